@@ -24,6 +24,7 @@ import numpy as np
 import scipy.optimize
 
 from fem._validate import check_count, check_real
+from params.constants import GRAVITY_M_S2
 
 __all__ = [
     "clamped_free_beta",
@@ -148,7 +149,7 @@ def static_tip_deflection_m(
     mass_per_length_kg_m: float,
     *,
     tip_mass_kg: float = 0.0,
-    gravity_m_s2: float = 9.81,
+    gravity_m_s2: float = GRAVITY_M_S2,
 ) -> float:
     """Magnitude of the cantilever tip deflection under self-weight and a tip weight (m).
 
@@ -169,7 +170,7 @@ def static_tip_slope_rad(
     mass_per_length_kg_m: float,
     *,
     tip_mass_kg: float = 0.0,
-    gravity_m_s2: float = 9.81,
+    gravity_m_s2: float = GRAVITY_M_S2,
 ) -> float:
     """Magnitude of the cantilever tip slope under self-weight and a tip weight (rad).
 

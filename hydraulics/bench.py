@@ -30,6 +30,7 @@ import time
 
 from hydraulics.actuator import HydraulicActuator, make_step_function
 from hydraulics.params import HydraulicsParams, ValveParams
+from params.constants import SAMPLE_TIME_S
 
 
 def _profile(kind: str, n: int, dt: float) -> tuple[list[float], list[float], list[float]]:
@@ -108,16 +109,16 @@ def _worst_case_step(repeats: int) -> dict:
     par = HydraulicsParams()
     step = make_step_function(par)
     state = (60e5, 60e5, -10.0, 0.0, 0.0, 0.0, 0.0)
-    new_state, _ = step(state, 10.0, 0.15, 0.3, 2e-3)
+    new_state, _ = step(state, 10.0, 0.15, 0.3, SAMPLE_TIME_S)
     act = HydraulicActuator(par, p_a_pa=60e5, p_b_pa=60e5)
     act.reset(p_a_pa=60e5, p_b_pa=60e5, spool_position_v=-10.0)
-    act.step(10.0, 0.15, 0.3, 2e-3)
+    act.step(10.0, 0.15, 0.3, SAMPLE_TIME_S)
     n = 2000
     best = math.inf
     for _ in range(repeats):
         t0 = time.perf_counter()
         for _ in range(n):
-            step(state, 10.0, 0.15, 0.3, 2e-3)
+            step(state, 10.0, 0.15, 0.3, SAMPLE_TIME_S)
         best = min(best, (time.perf_counter() - t0) / n)
     return {"us": round(best * 1e6, 3), "substeps": act.substeps}
 

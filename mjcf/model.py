@@ -55,6 +55,7 @@ from mjcf.boom import (
 )
 from mjcf.tuning import DEFAULT_FE_ELEMENTS, DEFAULT_STABILITY_NUMBER, HingeTuning, tune_hinges
 from params import BoomParams, ClosedChainBodies, ClosedChainGeometry, RigidBodyParams
+from params.constants import GRAVITY_M_S2
 
 #: Default number of boom hinges.  With hinges at the element midpoints the
 #: three IMUs (at 1/3, 2/3 and the end of the span) sit at segment centres
@@ -132,7 +133,7 @@ class PlantConfig:
     loop_solimp: tuple[float, float, float] = (0.99, 0.999, 0.001)
     limit_solref: tuple[float, float] | None = None
     limit_solimp: tuple[float, float, float] = (0.99, 0.999, 0.001)
-    gravity_m_s2: float = 9.81
+    gravity_m_s2: float = GRAVITY_M_S2
 
     def __post_init__(self) -> None:
         if not (isinstance(self.segments, (int, np.integer)) and MIN_SEGMENTS <= self.segments <= MAX_SEGMENTS):

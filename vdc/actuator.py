@@ -52,6 +52,7 @@ from typing import NamedTuple
 
 from hydraulics.friction import advance_friction_state, friction_regressor, friction_theta
 from hydraulics.params import HydraulicsParams
+from params.constants import SAMPLE_TIME_S
 from vdc.filters import DerivativeFilter, GMAFilter
 from vdc.gains import SignalConditioning, VDCGains, VDCOptions
 
@@ -200,7 +201,7 @@ class ActuatorController:
         hydraulics: HydraulicsParams,
         gains: VDCGains,
         *,
-        sample_time_s: float = 0.002,
+        sample_time_s: float = SAMPLE_TIME_S,
         conditioning: SignalConditioning | None = None,
         options: VDCOptions | None = None,
     ) -> None:

@@ -24,11 +24,12 @@ import numpy as np
 
 from hydraulics.params import HydraulicsParams
 from params import BoomParams, ClosedChainBodies, ClosedChainGeometry
+from params.constants import ENCODER_RESOLUTION_RAD, GRAVITY_M_S2, SAMPLE_TIME_S
 from vdc.controller import RigidTipObserver, VDCController
 from vdc.measurements import Measurements
 from vdc.trajectory import CubicPath, Sine, Trajectory
 
-_ENC = math.radians(0.009)
+_ENC = ENCODER_RESOLUTION_RAD
 
 
 def _measurements(n: int, traj: Trajectory, h: float, seed: int = 1) -> list[Measurements]:
@@ -38,7 +39,7 @@ def _measurements(n: int, traj: Trajectory, h: float, seed: int = 1) -> list[Mea
         t = k * h
         th, thd, _ = traj.evaluate(t - 0.1)
         gyro = tuple(float(thd + 3e-3 * rng.standard_normal()) for _ in range(3))
-        acc = tuple((float(9.81 * math.sin(th)), float(9.81 * math.cos(th))) for _ in range(3))
+        acc = tuple((float(GRAVITY_M_S2 * math.sin(th)), float(GRAVITY_M_S2 * math.cos(th))) for _ in range(3))
         p_a, p_b, p_s = (float(v) for v in np.array([60e5, 20e5, 200e5]) + 2.5e4 * rng.standard_normal(3))
         out.append(Measurements(t, _ENC * round(th / _ENC), gyro, acc, p_a, p_b, p_s, 0.0))
     return out
@@ -49,7 +50,7 @@ def run(*, steps: int = 20000, warmup: int = 1000, conditioning: str = "thesis",
     """Time ``steps`` controller steps; returns the statistics (µs) and the setup."""
     if steps < 10 or warmup < 0:
         raise ValueError(f"need steps >= 10 and warmup >= 0, got {steps!r}, {warmup!r}")
-    h = 0.002
+    h = SAMPLE_TIME_S
     traj = Trajectory(CubicPath.from_degrees(22.68, 50.0, 1.0, 11.0), Sine(math.radians(2.0), 1.0, 12.0))
     boom, geom = BoomParams(), ClosedChainGeometry()
     if observer == "boom":

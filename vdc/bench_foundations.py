@@ -14,6 +14,7 @@ import platform
 import sys
 import timeit
 
+from params.constants import SAMPLE_TIME_S
 from params.rigid import ClosedChainBodies
 from vdc import planar
 from vdc.filters import DerivativeFilter, GMAFilter
@@ -31,7 +32,7 @@ def _cases() -> dict[str, object]:
     f = (10.0, -20.0, 3.0)
     th = planar.theta_vector(ClosedChainBodies().boom_link)
     ga = planar.gravity_in_frame(0.4)
-    d = DerivativeFilter(0.002, initial=0.0)
+    d = DerivativeFilter(SAMPLE_TIME_S, initial=0.0)
     g = GMAFilter(alpha=0.04, initial=0.0)
     traj = Trajectory(CubicPath.from_degrees(22.68, 50.0, 1.0, 4.0), Sine(0.01, 1.0, 2.0))
     return {

@@ -121,6 +121,7 @@ from typing import NamedTuple, Sequence
 import numpy as np
 
 from params.beam import BoomParams
+from params.constants import GRAVITY_M_S2, SAMPLE_TIME_S
 from params.geometry import ClosedChainGeometry
 from vdc.filters import DerivativeFilter
 from vdc.gains import SignalConditioning, VDCGains, VDCOptions
@@ -135,7 +136,7 @@ __all__ = [
     "shape_loads",
 ]
 
-G = 9.81
+G = GRAVITY_M_S2
 
 
 # ---------------------------------------------------------------------------
@@ -600,7 +601,7 @@ class FlexibleLinkController:
         geometry: ClosedChainGeometry,
         gains: VDCGains,
         *,
-        sample_time_s: float = 0.002,
+        sample_time_s: float = SAMPLE_TIME_S,
         conditioning: SignalConditioning | None = None,
         options: VDCOptions | None = None,
         theta_range_rad: tuple[float, float] = (math.radians(0.0), math.radians(90.0)),

@@ -23,6 +23,7 @@ from __future__ import annotations
 import math
 from typing import NamedTuple
 
+from params.constants import GRAVITY_M_S2
 from params.rigid import RigidBodyParams
 
 __all__ = [
@@ -47,7 +48,7 @@ __all__ = [
 Vec3 = tuple[float, float, float]
 
 #: |g| of eq. 3.12 (m/s²); the inertial gravity vector is (0, +g) (up).
-G_MAGNITUDE: float = 9.81
+G_MAGNITUDE: float = GRAVITY_M_S2
 
 
 class PlanarTransform(NamedTuple):

@@ -35,6 +35,7 @@ import math
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from params.constants import GRAVITY_M_S2
 from params.rigid import RigidBodyParams
 
 __all__ = [
@@ -65,7 +66,7 @@ __all__ = [
 
 #: Gravity vector of eq. 3.12 in the inertial frame (m/s²), y up.  A tuple so
 #: that it cannot be mutated; convert with ``np.asarray`` where needed.
-GRAVITY: tuple[float, float, float] = (0.0, 9.81, 0.0)
+GRAVITY: tuple[float, float, float] = (0.0, GRAVITY_M_S2, 0.0)
 
 #: Index of the planar components [v_x, v_y, ω_z] / [f_x, f_y, m_z] in a 6-vector.
 _PLANAR_INDEX = (0, 1, 5)
