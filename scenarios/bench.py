@@ -23,45 +23,52 @@ from pathlib import Path
 import mujoco
 
 from scenarios.output import write_csv, write_json
+from scenarios.loop import Simulation
 from scenarios.registry import SCENARIOS
-from scenarios.runner import RunConfig, csv_columns, series_from_log, tip_points
+from scenarios.runner import RunConfig, run_metrics, write_run_recording
 
 
 def bench(scenario: str = "measurement2", controller: str = "vdc", *, record: bool = True) -> dict:
-    config = RunConfig(scenario, controller=controller, write=False, record=False)
+    config = RunConfig(scenario, controller=controller, write=False, record=record)
+    table = config.system.signals
     t_start = time.perf_counter()
     setup = SCENARIOS[scenario].setup(config)
+    simulation = Simulation(setup.plant, setup.sensors, setup.controller)
     t_setup = time.perf_counter() - t_start
+    enable = getattr(setup.plant, "enable_profiling", None)
+    if callable(enable):
+        enable()
     profile: dict = {}
+    qpos0 = setup.plant.data.qpos.copy()
     t0 = time.perf_counter()
-    log = setup.simulation.run(setup.duration_s, log_poses=record, profile=profile)
+    log = simulation.run(setup.duration_s, log_poses=record, profile=profile)
     t_loop = time.perf_counter() - t0
-    series = series_from_log(log)
+    series = table.series_from_log(log)
     sim_seconds = float(series["t"][-1] - series["t"][0])
     with tempfile.TemporaryDirectory() as tmp:
         out = Path(tmp)
         t0 = time.perf_counter()
-        write_csv(out / "timeseries.csv", csv_columns(series), series)
-        write_json(out / "metrics.json", setup.metrics(series))
+        write_csv(out / "timeseries.csv", table.csv_columns(series), series)
+        write_json(out / "metrics.json", run_metrics(config, setup, log, series))
         t_csv = time.perf_counter() - t0
         t_rec = 0.0
         if record:
-            from scenarios.recording import write_recording
-
             t0 = time.perf_counter()
-            write_recording(out / "recording.rrd", model=setup.plant.model, log=log, recording_name="bench",
-                            **tip_points(setup, series))
+            write_run_recording(out / "recording.rrd", config, setup, log, series)
             t_rec = time.perf_counter() - t0
-    n_steps = (len(series["t"]) - 1) * setup.simulation.n_substeps
+    n_steps = (len(series["t"]) - 1) * simulation.n_substeps
     model = setup.plant.model
-    data = setup.plant.make_data()
+    data = mujoco.MjData(model)
+    data.qpos[:] = qpos0
     data.ctrl[:] = 5400.0
     t0 = time.perf_counter()
     for _ in range(n_steps):
         mujoco.mj_step(model, data)
     t_bare = time.perf_counter() - t0
     wall = t_setup + t_loop + t_csv + t_rec
-    loop_other = t_loop - sum(profile.values())
+    loop_other = t_loop - sum(profile[k] for k in ("sensors", "controller", "plant", "logging"))
+    physics = profile.get("physics", profile["plant"])
+    actuators = profile.get("hydraulics", 0.0)
     return {
         "scenario": scenario,
         "controller": controller,
@@ -74,8 +81,8 @@ def bench(scenario: str = "measurement2", controller: str = "vdc", *, record: bo
         "control_steps": len(series["t"]),
         "breakdown_s": {
             "setup": t_setup,
-            "physics": profile["physics"],
-            "hydraulics": profile["hydraulics"],
+            "physics": physics,
+            "hydraulics": actuators,
             "controller": profile["controller"],
             "sensors": profile["sensors"],
             "logging": profile["logging"],
@@ -86,8 +93,8 @@ def bench(scenario: str = "measurement2", controller: str = "vdc", *, record: bo
         "bare_mj_step_s": t_bare,
         "per_call_us": {
             "mj_step_bare": 1e6 * t_bare / n_steps,
-            "physics_step": 1e6 * profile["physics"] / n_steps,
-            "hydraulics_step": 1e6 * profile["hydraulics"] / n_steps,
+            "physics_step": 1e6 * physics / n_steps,
+            "hydraulics_step": 1e6 * actuators / n_steps,
             "controller_step": 1e6 * profile["controller"] / len(series["t"]),
             "sensor_sample": 1e6 * profile["sensors"] / len(series["t"]),
         },
@@ -97,7 +104,7 @@ def bench(scenario: str = "measurement2", controller: str = "vdc", *, record: bo
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="python -m scenarios bench", description=__doc__.split("\n")[0])
     parser.add_argument("--scenario", default="measurement2", choices=sorted(SCENARIOS))
-    parser.add_argument("--controller", default="vdc", choices=("vdc", "p"))
+    parser.add_argument("--controller", default="vdc", help="a controller of the scenario's system")
     parser.add_argument("--no-record", action="store_true")
     parser.add_argument("--json", action="store_true")
     args = parser.parse_args(argv)

@@ -10,11 +10,18 @@ Commands (stable; tests and tooling rely on them):
     The scenarios, one line each.
 ``bench [--json] [--scenario NAME] [--controller vdc|p] [--no-record]``
     Real-time factor of a fixed run and its breakdown (:mod:`scenarios.bench`).
-``run NAME [--controller vdc|p] [--out DIR] [--duration S] [--segments N]
-[--seed K] [--gains thesis|tuned] [--transition S] [--no-record] [--no-progress]``
+``run NAME [--controller C] [--out DIR] [--duration S] [--segments N]
+[--seed K] [--gains G] [--transition S] [--option KEY=VALUE] [--plant KEY=VALUE]
+[--no-record] [--no-progress] [--json]``
     Run a scenario; writes ``DIR/timeseries.csv``, ``DIR/metrics.json`` and
     (unless ``--no-record``) ``DIR/recording.rrd``; default DIR is
-    ``runs/NAME-CONTROLLER``.
+    ``runs/NAME-CONTROLLER``.  The controllers, gain sets and options are
+    the scenario's system's (``list`` shows them).
+``eig SYSTEM [--closed-loop] [--json]``
+    Eigenvalues of the MuJoCo model linearised by finite differences
+    (:mod:`scenarios.linearize`), open loop or with the linear controller.
+``signals SYSTEM [--markdown]``
+    The system's signal table (the CSV columns with units).
 
 Errors in the arguments print one line to stderr and exit with code 2.
 """
@@ -77,16 +84,29 @@ def build_parser() -> argparse.ArgumentParser:
     sub.add_parser("list", help="list the scenarios")
     sub.add_parser("bench", help="time the simulation loop (see scenarios.bench)", add_help=False)
 
+    p = sub.add_parser("eig", help="eigenvalues of the linearised MuJoCo model")
+    p.add_argument("name", metavar="SYSTEM", help="linearisation case (see `list`)")
+    p.add_argument("--closed-loop", action="store_true", help="with the system's linear controller")
+    p.add_argument("--json", action="store_true", help="print JSON")
+
+    p = sub.add_parser("signals", help="a system's signal table")
+    p.add_argument("name", metavar="SYSTEM", help="system name (see `list`)")
+    p.add_argument("--markdown", action="store_true", help="the README's Markdown table")
+
     p = sub.add_parser("run", help="run a scenario")
     p.add_argument("name", help="scenario name (see `list`)")
-    p.add_argument("--controller", choices=("vdc", "p"), default="vdc")
+    p.add_argument("--controller", default=None, help="controller of the scenario's system (default: its first)")
     p.add_argument("--out", type=Path, default=None, help="output directory (default runs/NAME-CONTROLLER)")
     p.add_argument("--duration", type=_positive_float, default=None, help="simulated time (s)")
     p.add_argument("--segments", type=_segments, default=None, help="boom hinges N of the plant")
     p.add_argument("--seed", type=_seed, default=0, help="random seed (sensor noise)")
-    p.add_argument("--gains", choices=("thesis", "tuned"), default="tuned", help="VDC gain set")
+    p.add_argument("--gains", default=None, help="named gain set of the controller (boom VDC: thesis, tuned)")
     p.add_argument("--transition", type=_positive_float, default=None,
                    help="path transition time (s); measurement1 default 3 (Fig. 6.1; Ch. 7 says 5)")
+    p.add_argument("--option", action="append", default=[], metavar="KEY=VALUE",
+                   help="a scenario option (repeatable; see the scenario's options)")
+    p.add_argument("--plant", action="append", default=[], metavar="KEY=VALUE",
+                   help="a plant option (repeatable)")
     p.add_argument("--no-record", action="store_true", help="do not write recording.rrd")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     p.add_argument("--json", action="store_true", help="print the metrics as JSON instead of a table")
@@ -117,12 +137,34 @@ def main(argv: list[str] | None = None) -> int:
         print(json.dumps(desc, indent=2) if args.json else format_table(desc))
         return 0
     if args.command == "list":
-        from scenarios.registry import SCENARIOS
+        from scenarios.registry import SCENARIOS, SYSTEMS, linearizations
 
         width = max(len(n) for n in SCENARIOS)
-        for name, scenario in SCENARIOS.items():
-            print(f"{name:<{width}}  {scenario.summary}")
+        for system in SYSTEMS.values():
+            if not system.scenarios:
+                continue
+            print(f"{system.name}: {system.summary} (controllers: {', '.join(system.controllers)})")
+            for scenario in system.scenarios:
+                print(f"  {scenario.name:<{width}}  {scenario.summary}")
+        print("eig: " + ", ".join(linearizations()))
         return 0
+    if args.command == "signals":
+        from scenarios.registry import SYSTEMS
+
+        if args.name not in SYSTEMS:
+            parser.error(f"unknown system {args.name!r}; known: {', '.join(SYSTEMS)}")
+        table = SYSTEMS[args.name].signals
+        if args.markdown:
+            print(table.markdown())
+        else:
+            for sig in table:
+                if sig.csv:
+                    print(f"{sig.name:<22} {sig.unit:<6} {sig.description}")
+        return 0
+    if args.command == "eig":
+        from scenarios.linearize import eig_command
+
+        return eig_command(args, parser)
     if args.command == "run":
         return _run(args, parser)
     parser.error(f"unknown command {args.command!r}")
@@ -146,57 +188,68 @@ class _ProgressBar:
         sys.stderr.flush()
 
 
-SUMMARY_KEYS = (
-    ("boom_angle_rms_error_deg", "boom-angle RMS error on the path", "°"),
-    ("boom_angle_max_error_deg", "boom-angle max error on the path", "°"),
-    ("final_boom_angle_error_deg", "final boom-angle error", "°"),
-    ("residual_tip_vibration_p2p_mm", "residual tip vibration (p-p, 2-4 s after)", "mm"),
-    ("tip_estimate_rms_error_mm", "tip estimate RMS error", "mm"),
-    ("sine_boom_angle_rms_error_deg", "boom-angle RMS error during the sine", "°"),
-    ("peak_p_a_bar", "peak p_a", "bar"),
-    ("peak_p_b_bar", "peak p_b", "bar"),
-    ("valve_saturation_fraction", "valve saturated", "(fraction)"),
-    ("extend_speed_m_s", "steady extension speed", "m/s"),
-    ("hold_drift_m_s", "drift with the valve closed", "m/s"),
-    ("retract_speed_m_s", "steady retraction speed", "m/s"),
-    ("mode1_frequency_hz", "mode-1 frequency", "Hz"),
-    ("mode1_damping_ratio", "mode-1 damping ratio", ""),
-    ("real_time_factor", "real-time factor", "×"),
-)
-
-
-def _summary(metrics: dict) -> str:
-    lines = [f"{metrics['scenario']} ({metrics['controller']}), {metrics['duration_s']:.1f} s simulated"]
-    for key, label, unit in SUMMARY_KEYS:
-        if key in metrics and metrics[key] is not None:
-            lines.append(f"  {label:<44} {metrics[key]:>10.4g} {unit}")
-    return "\n".join(lines)
+def _key_values(items: list[str], what: str, parser: argparse.ArgumentParser) -> dict:
+    """``KEY=VALUE`` strings as a dict; values as int, float, true/false/none or text."""
+    out: dict = {}
+    for item in items:
+        key, sep, text = item.partition("=")
+        if not sep or not key:
+            parser.error(f"{what} must be KEY=VALUE, got {item!r}")
+        low = text.strip().lower()
+        value: object
+        if low in ("true", "false"):
+            value = low == "true"
+        elif low == "none":
+            value = None
+        else:
+            try:
+                value = int(text)
+            except ValueError:
+                try:
+                    value = float(text)
+                except ValueError:
+                    value = text
+        out[key.strip()] = value
+    return out
 
 
 def _run(args, parser: argparse.ArgumentParser) -> int:
-    from mjcf.model import DEFAULT_SEGMENTS
     from scenarios.output import OutputError
-    from scenarios.registry import SCENARIOS
+    from scenarios.registry import SCENARIOS, system_of
     from scenarios.runner import RunConfig, run
+    from scenarios.signals import format_summary
 
     if args.name not in SCENARIOS:
         parser.error(f"unknown scenario {args.name!r}; known: {', '.join(SCENARIOS)}")
-    options = {}
+    system = system_of(args.name)
+    options = _key_values(args.option, "--option", parser)
+    plant = _key_values(args.plant, "--plant", parser)
     if args.transition is not None:
         options["transition_s"] = args.transition
+    if args.segments is not None:
+        plant["segments"] = args.segments
     try:
+        controller = args.controller if args.controller is not None else system.default_controller
+        if controller not in system.controllers:
+            raise ValueError(f"--controller must be one of {', '.join(system.controllers)} for {args.name!r}, "
+                             f"got {controller!r}")
+        settings = None
+        if args.gains is not None:
+            if not system.gain_sets:
+                raise ValueError(f"--gains does not apply to the {system.name} system")
+            settings = system.settings(controller, args.gains)
         config = RunConfig(
             scenario=args.name,
-            controller=args.controller,
+            controller=controller,
             out_dir=args.out,
             duration_s=args.duration,
-            segments=args.segments if args.segments is not None else DEFAULT_SEGMENTS,
             seed=args.seed,
-            gains=args.gains,
             record=not args.no_record,
+            plant=plant,
             options=options,
+            settings=settings,
         )
-    except ValueError as exc:
+    except (ValueError, TypeError) as exc:
         parser.error(str(exc))
     show = not args.no_progress and sys.stderr.isatty()
     try:
@@ -207,7 +260,9 @@ def _run(args, parser: argparse.ArgumentParser) -> int:
     except (ValueError, FloatingPointError) as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 4
-    print(json.dumps(result.metrics, indent=2) if args.json else _summary(result.metrics))
+    m = result.metrics
+    title = f"{m['scenario']} ({m['controller']}), {m['duration_s']:.1f} s simulated"
+    print(json.dumps(m, indent=2) if args.json else format_summary(m, system.metrics, title=title))
     if result.out_dir is not None:
         print(f"wrote {result.out_dir}/", file=sys.stderr)
     return 0

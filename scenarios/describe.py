@@ -17,16 +17,16 @@ def describe_plant(plant: Plant) -> dict:
         "geometry": {
             "rest_angle_deg": geo.rest_angle_deg,
             "cylinder_min_length_m": geo.cylinder_min_length_m,
-            "stroke_m": geo.stroke_m,
-            "full_stroke_angle_deg": geo.full_stroke_angle_deg,
+            "stroke_m": cfg.cylinder.stroke_m,
+            "full_stroke_angle_deg": math.degrees(geo.theta_at_stroke(cfg.cylinder.stroke_m)),
             "l1_m": geo.l1,
             "l2_m": geo.l2,
             "a1_deg": geo.a1_deg,
             "a2_deg": geo.a2_deg,
             "q_horizontal_deg": geo.q_horizontal_deg,
             "phi_q_deg": math.degrees(geo.phi_q_rad),
-            "bore_m": geo.bore_m,
-            "rod_m": geo.rod_m,
+            "bore_m": cfg.cylinder.bore_m,
+            "rod_m": cfg.cylinder.rod_m,
             "boom_length_m": boom.total_length_m,
             "clamp_offset_m": boom.clamp_offset_m(geo),
             "flexible_length_m": boom.flexible_length_m(geo),
@@ -81,7 +81,8 @@ def _hydraulics_section() -> dict:
 def _sensors_section() -> dict:
     from dataclasses import asdict
 
-    from scenarios.sensors import SensorParams
+    from params.constants import SAMPLE_TIME_S
+    from systems.boom.sensors import SensorParams
 
     sp = SensorParams()
     return {
@@ -89,18 +90,22 @@ def _sensors_section() -> dict:
         "imu": asdict(sp.imu),
         "imu_gyro_noise_std_rad_s": sp.imu.gyro_noise_std_rad_s,
         "imu_accel_noise_std_m_s2": sp.imu.accel_noise_std_m_s2,
-        "sample_time_s": 0.002,
+        "sample_time_s": SAMPLE_TIME_S,
     }
 
 
 def _controller_section() -> dict:
     from dataclasses import asdict
 
-    from scenarios.library import _default_conditioning
+    from params.constants import SAMPLE_TIME_S
+    from systems.boom.controllers import DEFAULT_CONDITIONING
     from vdc.gains import GAIN_SETS, get_conditioning, get_p_gains
 
+    def _default_conditioning(name: str) -> str:
+        return DEFAULT_CONDITIONING[name]
+
     return {
-        "sample_time_s": 0.002,
+        "sample_time_s": SAMPLE_TIME_S,
         "vdc_gain_sets": {name: asdict(g) for name, g in GAIN_SETS.items()},
         "vdc_conditioning": {name: _default_conditioning(name) for name in GAIN_SETS},
         "vdc_conditioning_sets": {name: asdict(get_conditioning(_default_conditioning(name))) for name in GAIN_SETS},

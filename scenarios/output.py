@@ -1,5 +1,8 @@
 """Writing a run's outputs: ``timeseries.csv``, ``metrics.json``, ``recording.rrd``.
 
+The columns of the CSV come from the system's signal table
+(:meth:`scenarios.signals.SignalTable.csv_columns`).
+
 Every file is written to a temporary name in the output directory and moved
 into place with :func:`os.replace`, so an interrupted or failed run never
 leaves a half-written file.  :func:`prepare_out_dir` checks up front that
@@ -17,51 +20,6 @@ from collections.abc import Mapping, Sequence
 from pathlib import Path
 
 import numpy as np
-
-#: The CSV columns every closed-loop run writes, in this order (SI units):
-#: s, rad, rad, m, m, m, m, m, m, m, m/s, m/s, N, N, V, Pa, Pa, Pa.
-CSV_COLUMNS = (
-    "t",
-    "theta_ref",
-    "theta",
-    "tip_ref",
-    "tip_est",
-    "tip_true",
-    "tip_x_world",
-    "tip_z_world",
-    "x_ref",
-    "x",
-    "xdot_ref",
-    "xdot",
-    "f_ref",
-    "f",
-    "u",
-    "p_a",
-    "p_b",
-    "p_s",
-)
-
-CSV_UNITS = {
-    "t": "s",
-    "theta_ref": "rad",
-    "theta": "rad",
-    "tip_ref": "m",
-    "tip_est": "m",
-    "tip_true": "m",
-    "tip_x_world": "m",
-    "tip_z_world": "m",
-    "x_ref": "m",
-    "x": "m",
-    "xdot_ref": "m/s",
-    "xdot": "m/s",
-    "f_ref": "N",
-    "f": "N",
-    "u": "V",
-    "p_a": "Pa",
-    "p_b": "Pa",
-    "p_s": "Pa",
-}
-
 
 class OutputError(RuntimeError):
     """The output directory cannot be used."""

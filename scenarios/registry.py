@@ -1,81 +1,45 @@
-"""The scenario registry: name → :class:`Scenario`.  Importing builds nothing."""
+"""The registry: every system and every scenario by name.  Importing builds nothing.
+
+Systems are the packages listed in :data:`SYSTEM_PACKAGES`; each defines
+``SYSTEM`` (:class:`scenarios.system.System`) in its ``__init__``.  Adding a
+system is one line here plus its folder.
+"""
 
 from __future__ import annotations
 
-from collections.abc import Callable
-from dataclasses import dataclass
+import importlib
+
+from scenarios.system import Scenario, System
+
+#: One package per system (``systems/<name>/``), in the order ``list`` shows them.
+SYSTEM_PACKAGES = ("systems.boom", "systems.cart_arm")
 
 
-@dataclass(frozen=True)
-class Scenario:
-    """A runnable scenario.
-
-    Attributes
-    ----------
-    name : str
-    summary : str
-        One line for ``python -m scenarios list``.
-    setup : callable
-        ``setup(config: RunConfig) -> Setup`` (see :mod:`scenarios.library`).
-    closed_loop : bool
-        Whether ``--controller`` applies.
-    """
-
-    name: str
-    summary: str
-    setup: Callable
-    closed_loop: bool = True
+def _load() -> tuple[dict[str, System], dict[str, Scenario]]:
+    systems: dict[str, System] = {}
+    scenarios: dict[str, Scenario] = {}
+    for package in SYSTEM_PACKAGES:
+        system = importlib.import_module(package).SYSTEM
+        if system.name in systems:
+            raise RuntimeError(f"two systems named {system.name!r}")
+        systems[system.name] = system
+        for scenario in system.scenarios:
+            if scenario.name in scenarios:
+                raise RuntimeError(f"scenario {scenario.name!r} is declared by two systems")
+            scenarios[scenario.name] = scenario
+    return systems, scenarios
 
 
-def _lazy(name: str) -> Callable:
-    def setup(config):
-        from scenarios import library
-
-        return getattr(library, name)(config)
-
-    setup.__name__ = name
-    return setup
+SYSTEMS, SCENARIOS = _load()
 
 
-SCENARIOS: dict[str, Scenario] = {
-    s.name: s
-    for s in (
-        Scenario(
-            "measurement1",
-            "fast cubic path 22.68° → 50° in 3 s (thesis Fig. 6.1; option transition_s), hold 9 s",
-            _lazy("measurement1"),
-        ),
-        Scenario(
-            "measurement2",
-            "cubic path 22.68° → 50° in 10 s, then a 2° / 1 Hz sine from t = 30 s (40 s)",
-            _lazy("measurement2"),
-        ),
-        Scenario(
-            "measurement3",
-            "as measurement2 with a 3 Hz sine (thesis Appendix C)",
-            _lazy("measurement3"),
-        ),
-        Scenario(
-            "measurement4",
-            "as measurement2 with a 10 Hz sine (thesis Appendix D)",
-            _lazy("measurement4"),
-        ),
-        Scenario(
-            "payload",
-            "measurement2 with a 50 % heavier tip load than the controller's model",
-            _lazy("payload"),
-        ),
-        Scenario(
-            "valve-step",
-            "open loop from mid-stroke: +u until steady speed, 0 (hold), -u",
-            _lazy("valve_step"),
-            closed_loop=False,
-        ),
-        Scenario(
-            "free-vibration",
-            "boom held at mid-stroke, valve closed, released from a static shape under an extra tip force",
-            _lazy("free_vibration"),
-            closed_loop=False,
-        ),
-    )
-}
+def system_of(scenario: str) -> System:
+    """The system a scenario belongs to (``ValueError`` naming the known ones if unknown)."""
+    if scenario not in SCENARIOS:
+        raise ValueError(f"unknown scenario {scenario!r}; known: {', '.join(SCENARIOS)}")
+    return SYSTEMS[SCENARIOS[scenario].system]
+
+
+def linearizations() -> dict:
+    """``eig`` case name → :class:`scenarios.system.Linearization`, over all systems."""
+    return {lin.name: lin for system in SYSTEMS.values() for lin in system.linearizations}

@@ -1,7 +1,9 @@
 """Running a scenario: build, simulate, measure, write.
 
 ``run(config) -> RunResult`` is the importable entry point behind
-``python -m scenarios run NAME``.  Nothing happens at import time.
+``python -m scenarios run NAME``.  Nothing happens at import time.  The
+runner knows systems only through :class:`scenarios.system.System`: the
+signal table makes the series, the CSV and the recording.
 """
 
 from __future__ import annotations
@@ -10,77 +12,93 @@ import dataclasses
 import math
 import time
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
-import numpy as np
-
-from mjcf.model import DEFAULT_SEGMENTS, MAX_SEGMENTS, MIN_SEGMENTS
-from scenarios.loop import TRUTH_COLUMNS, SimulationLog
-from scenarios.output import CSV_COLUMNS, prepare_out_dir, write_csv, write_json
-
-CONTROLLERS = ("vdc", "p")
-GAIN_SETS = ("thesis", "tuned")
+from scenarios.loop import Simulation, SimulationLog
+from scenarios.output import prepare_out_dir, write_csv, write_json
+from scenarios.system import Setup, System, coerce_options
 
 
 @dataclass(frozen=True)
 class RunConfig:
-    """What to run and where the results go.
+    """What to run and where the results go (validated on construction).
 
     Attributes
     ----------
     scenario : str
         Registered scenario name (``python -m scenarios list``).
-    controller : str
-        ``vdc`` or ``p`` (ignored by open-loop scenarios, which say so in
-        their metrics).
+    controller : str or None
+        One of the system's controllers (default: its first, e.g. ``vdc``);
+        ignored by open-loop scenarios, which say so in their metrics.
     out_dir : Path or None
         Output directory; default ``runs/<scenario>-<controller>``.
     duration_s : float or None
         Simulated time (s); default: the scenario's own.
-    segments : int
-        Boom hinges N of the plant.
     seed : int
         Seed of every random generator of the run (sensor noise and biases).
-    gains : str
-        VDC gain set, ``thesis`` (Table 6.4) or ``tuned``.
     record : bool
         Write ``recording.rrd``.
     progress : bool
         Show a progress bar (only on a terminal).
     write : bool
         Write any files at all (tests and tuning loops turn this off).
-    options : dict
-        Scenario-specific options (e.g. ``transition_s``).
+    plant : frozen dataclass, mapping or None
+        The system's plant options (e.g. :class:`systems.boom.options.BoomPlantOptions`);
+        a mapping is checked field by field; ``None``: the defaults.
+    options : frozen dataclass, mapping or None
+        The scenario's options (its ``Scenario.options`` class), likewise.
+    settings : object or None
+        The controller's settings as a value (gains etc., e.g.
+        :class:`systems.boom.controllers.VDCSettings`); ``None``: the
+        system's default for ``controller``.
     """
 
     scenario: str
-    controller: str = "vdc"
+    controller: str | None = None
     out_dir: Path | None = None
     duration_s: float | None = None
-    segments: int = DEFAULT_SEGMENTS
     seed: int = 0
-    gains: str = "tuned"
     record: bool = True
     progress: bool = False
     write: bool = True
-    options: dict = field(default_factory=dict)
+    plant: Any = None
+    options: Any = None
+    settings: Any = None
 
     def __post_init__(self) -> None:
-        from scenarios.registry import SCENARIOS
+        from scenarios.registry import SCENARIOS, system_of
 
-        if self.scenario not in SCENARIOS:
-            raise ValueError(f"unknown scenario {self.scenario!r}; known: {', '.join(sorted(SCENARIOS))}")
-        if self.controller not in CONTROLLERS:
-            raise ValueError(f"controller must be one of {CONTROLLERS}, got {self.controller!r}")
-        if self.gains not in GAIN_SETS:
-            raise ValueError(f"gains must be one of {GAIN_SETS}, got {self.gains!r}")
+        system = system_of(self.scenario)
+        scenario = SCENARIOS[self.scenario]
+        controller = self.controller if self.controller is not None else system.default_controller
+        if controller not in system.controllers:
+            raise ValueError(
+                f"controller must be one of {system.controllers} for {self.scenario!r}, got {controller!r}"
+            )
+        object.__setattr__(self, "controller", controller)
         if self.duration_s is not None and not (math.isfinite(self.duration_s) and self.duration_s > 0.0):
             raise ValueError(f"duration must be > 0 s, got {self.duration_s!r}")
-        if not (isinstance(self.segments, int) and MIN_SEGMENTS <= self.segments <= MAX_SEGMENTS):
-            raise ValueError(f"segments must be an integer in [{MIN_SEGMENTS}, {MAX_SEGMENTS}], got {self.segments!r}")
-        if not isinstance(self.seed, int) or self.seed < 0:
+        if not isinstance(self.seed, int) or isinstance(self.seed, bool) or self.seed < 0:
             raise ValueError(f"seed must be a non-negative integer, got {self.seed!r}")
+        object.__setattr__(self, "plant", coerce_options(system.plant_options, self.plant, what="plant option"))
+        object.__setattr__(
+            self, "options", coerce_options(scenario.options, self.options, what=f"option of {self.scenario}")
+        )
+
+    @property
+    def system(self) -> System:
+        from scenarios.registry import system_of
+
+        return system_of(self.scenario)
+
+    @property
+    def resolved_settings(self) -> Any:
+        """``settings``, or the system's default for the controller."""
+        if self.settings is not None:
+            return self.settings
+        return self.system.settings(self.controller) if self.system.settings is not None else None
 
     @property
     def resolved_out_dir(self) -> Path:
@@ -99,119 +117,80 @@ class RunResult:
     wall_s: float
 
 
-def series_from_log(log: SimulationLog) -> dict[str, np.ndarray]:
-    """The CSV series (names of :data:`scenarios.output.CSV_COLUMNS`) plus extras."""
-    rec = log.controller
-    n = log.truth.shape[0]
-    nan = np.full(n, np.nan)
-
-    def ctrl(name: str) -> np.ndarray:
-        return np.asarray(rec[name], dtype=float) if name in rec else nan
-
-    out = {
-        "t": log.column("t"),
-        "theta_ref": ctrl("theta_ref"),
-        "theta": log.column("theta"),
-        "tip_ref": ctrl("tip_ref"),
-        "tip_est": ctrl("tip_est"),
-        "tip_true": log.column("tip_true"),
-        "tip_x_world": log.column("tip_x_world"),
-        "tip_z_world": log.column("tip_z_world"),
-        "x_ref": ctrl("x_ref"),
-        "x": log.column("x"),
-        "xdot_ref": ctrl("xdot_ref"),
-        "xdot": log.column("xdot"),
-        "f_ref": ctrl("f_ref"),
-        "f": log.column("f"),
-        "u": log.column("u"),
-        "p_a": log.column("p_a"),
-        "p_b": log.column("p_b"),
-        "p_s": log.column("p_s"),
-    }
-    for name in TRUTH_COLUMNS:
-        if name not in out:
-            out[name] = log.column(name)
-    for name, values in rec.items():
-        if name in ("theta_ref", "tip_ref", "tip_est", "x_ref", "xdot_ref", "f_ref"):
-            continue
-        key = name if name.startswith("vpf_") else f"ctrl_{name}"
-        out[key] = np.asarray(values, dtype=float)
-    return out
-
-
-#: Controller signals written to the CSV besides :data:`CSV_COLUMNS` and the
-#: virtual power flows (the full record is in the returned series).
-CSV_CONTROLLER_EXTRAS = ("ctrl_f_cr", "ctrl_f_b", "ctrl_m_b", "ctrl_tip_slope_ref", "ctrl_tip_slope_est",
-                         "ctrl_theta_dot_est", "ctrl_saturated")
-
-
-def csv_columns(series: dict) -> list[str]:
-    """CSV columns of a run: the fixed set, truth extras, VPFs, a few controller signals."""
-    cols = list(CSV_COLUMNS)
-    cols += [c for c in TRUTH_COLUMNS if c not in cols]
-    cols += sorted(c for c in series if c.startswith("vpf_"))
-    cols += [c for c in CSV_CONTROLLER_EXTRAS if c in series]
-    return cols
-
-
 def run(config: RunConfig, *, progress: Callable[[float], None] | None = None) -> RunResult:
     """Build the scenario, simulate it, compute its metrics and write its outputs."""
     from scenarios.registry import SCENARIOS
 
+    system = config.system
     scenario = SCENARIOS[config.scenario]
     out_dir = prepare_out_dir(config.resolved_out_dir) if config.write else None
     start = time.perf_counter()
-    setup = scenario.setup(config)
+    setup: Setup = scenario.setup(config)
+    simulation = Simulation(setup.plant, setup.sensors, setup.controller)
     duration = config.duration_s if config.duration_s is not None else setup.duration_s
-    log = setup.simulation.run(duration, log_poses=config.record and config.write, progress=progress)
-    series = series_from_log(log)
-    metrics = {
-        "scenario": config.scenario,
-        "controller": setup.controller_name,
-        "gains": config.gains if setup.controller_name == "vdc" else None,
-        "seed": config.seed,
-        "segments": config.segments,
-        "duration_s": float(series["t"][-1] - series["t"][0]),
-        "timestep_s": log.timestep_s,
-        "control_period_s": log.control_period_s,
-    }
-    metrics.update(setup.metrics(series))
+    log = simulation.run(duration, log_poses=config.record and config.write, progress=progress)
+    series = system.signals.series_from_log(log)
+    metrics = run_metrics(config, setup, log, series)
     wall = time.perf_counter() - start
     metrics["wall_s"] = wall
     metrics["real_time_factor"] = metrics["duration_s"] / wall if wall > 0 else float("nan")
     if out_dir is not None:
-        write_csv(out_dir / "timeseries.csv", csv_columns(series), series)
-        write_json(out_dir / "metrics.json", metrics)
-        if config.record:
-            from scenarios.recording import write_recording
-
-            write_recording(
-                out_dir / "recording.rrd",
-                model=setup.plant.model,
-                log=log,
-                recording_name=f"{config.scenario}-{setup.controller_name}",
-                **tip_points(setup, series),
-            )
+        write_outputs(out_dir, config, setup, log, series, metrics)
     return RunResult(config=config, metrics=metrics, series=series, log=log, out_dir=out_dir, wall_s=wall)
 
 
-def tip_points(setup, series: dict) -> dict:
-    """World (x, z) of the reference and estimated tip points for the 3-D scene."""
-    from scenarios.recording import tip_arc_to_xz
+def run_metrics(config: RunConfig, setup: Setup, log: SimulationLog, series: dict) -> dict:
+    """``metrics.json`` without the wall-clock entries: the run's identity, then the scenario's metrics."""
+    metrics: dict = {
+        "scenario": config.scenario,
+        "system": config.system.name,
+        "controller": setup.controller_name,
+        "gains": setup.info.get("gains"),
+        "seed": config.seed,
+    }
+    metrics.update(dataclasses.asdict(config.plant))
+    metrics.update({
+        "duration_s": float(series["t"][-1] - series["t"][0]),
+        "timestep_s": log.timestep_s,
+        "control_period_s": log.control_period_s,
+    })
+    metrics.update({k: v for k, v in setup.info.items() if k != "gains"})
+    metrics.update(setup.metrics(series))
+    return metrics
 
-    data = setup.plant.make_data()
-    pivot = data.site("pivot").xpos
-    length = setup.plant.config.boom.total_length_m
-    out = {}
-    if np.isfinite(series["tip_ref"]).any():
-        out["tip_ref_xz"] = tip_arc_to_xz(series["theta_ref"], series["tip_ref"], length_m=length,
-                                          pivot_xz=(pivot[0], pivot[2]))
-    if np.isfinite(series["tip_est"]).any():
-        out["tip_est_xz"] = tip_arc_to_xz(series["theta"], series["tip_est"], length_m=length,
-                                          pivot_xz=(pivot[0], pivot[2]))
-    return out
+
+def write_outputs(out_dir: Path, config: RunConfig, setup: Setup, log: SimulationLog, series: dict,
+                  metrics: dict) -> None:
+    """``timeseries.csv``, ``metrics.json`` and (if ``config.record``) ``recording.rrd``."""
+    table = config.system.signals
+    write_csv(out_dir / "timeseries.csv", table.csv_columns(series), series)
+    write_json(out_dir / "metrics.json", metrics)
+    if config.record:
+        write_run_recording(out_dir / "recording.rrd", config, setup, log, series)
+
+
+def write_run_recording(path: Path, config: RunConfig, setup: Setup, log: SimulationLog, series: dict) -> Path:
+    """The run's Rerun recording (scene, the table's plots, the system's points)."""
+    from scenarios.recording import plot_series, write_recording
+
+    system = config.system
+    extra = setup.scene(series) if setup.scene is not None else {}
+    return write_recording(
+        path,
+        model=setup.plant.model,
+        log=log,
+        table=system.signals,
+        series=plot_series(system.signals, series),
+        recording_name=f"{config.scenario}-{setup.controller_name}",
+        body_entities=system.body_entities,
+        body_patterns=system.body_patterns,
+        camera=system.camera,
+        scene_name=system.scene_name,
+        **extra,
+    )
 
 
 def replace(config: RunConfig, **changes) -> RunConfig:
     """``dataclasses.replace`` for :class:`RunConfig` (validates again)."""
     return dataclasses.replace(config, **changes)
+

@@ -19,7 +19,6 @@ The controller (thesis Ch. 5-6):
   internal force, force transformations, f_cr (5.104-5.118).
 * :mod:`vdc.actuator` — Sec. 5.6: friction compensation, u_fd, valve inverse.
 * :mod:`vdc.controller` — :class:`VDCController` (the Controller protocol).
-* :mod:`vdc.p_control` — the baseline P controller and K_p selection.
 * :mod:`vdc.gains` — Table 6.4 gain sets, Table 2 conditioning, options.
 * :mod:`vdc.tune_vdc` — ``python -m vdc.tune_vdc``: the closed-loop choice
   of the ``tuned`` set on the MuJoCo plant (the one module that imports
@@ -38,7 +37,6 @@ from vdc.trajectory import CubicPath, Sine, Trajectory
 from vdc import actuator, closed_chain, flexible_link, gains  # noqa: E402
 from vdc.controller import RigidTipObserver, VDCController  # noqa: E402
 from vdc.gains import PGains, SignalConditioning, VDCGains, VDCOptions, get_gains  # noqa: E402
-from vdc.p_control import PController, select_kp  # noqa: E402
 
 __all__ = [
     "ChainFrames",
@@ -59,7 +57,6 @@ __all__ = [
     "spatial",
     "trajectory",
     # controller
-    "PController",
     "PGains",
     "RigidTipObserver",
     "SignalConditioning",
@@ -71,5 +68,4 @@ __all__ = [
     "flexible_link",
     "gains",
     "get_gains",
-    "select_kp",
 ]

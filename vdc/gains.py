@@ -17,7 +17,7 @@ dataclasses selectable by name:
 * :class:`VDCOptions` — the switchable model features that go beyond the
   printed equations (tip-load feed-forward, beam gravity, friction
   compensation, ...), each documented where it is used.
-* :class:`PGains` — the baseline P controller (:mod:`vdc.p_control`).
+* :class:`PGains` — the baseline P controller (:mod:`control.boom_p`).
 
 GMA phase lag.  Eq. 6.3 with α = 0.04 at h = 2 ms is a first-order lag with
 time constant ``-h/ln(1-α)`` ≈ 49 ms (corner 3.3 Hz); at the 1.2 Hz first

@@ -1,4 +1,4 @@
-"""vdc.controller / vdc.p_control / vdc.gains: the assembled controllers."""
+"""vdc.controller / control.boom_p / vdc.gains: the assembled controllers."""
 
 from __future__ import annotations
 
@@ -22,7 +22,7 @@ from vdc.gains import (
     get_options,
 )
 from vdc.measurements import Controller, Measurements
-from vdc.p_control import PController, evaluate_kp_candidates, select_kp
+from control.boom_p import PController, evaluate_kp_candidates, select_kp
 from vdc.trajectory import CubicPath, Sine, Trajectory
 
 BOOM = BoomParams()
@@ -191,7 +191,7 @@ def _run_synthetic(c, n, seed, *, lag_s=0.15, quantise=True):
         p_a, p_b = 60e5 + 3e5 * math.sin(t) + 2.5e4 * rng.standard_normal(), 20e5 + 2.5e4 * rng.standard_normal()
         if k % 2500 == 1000:  # transducer glitches: out-of-range readings
             p_a, p_b = 260e5, -1e5
-        u = c.step(t, _meas(t, th, gyro=gyro, p_a=p_a, p_b=p_b, p_s=200e5 + 2.5e4 * rng.standard_normal()))
+        (u,) = c.step(t, _meas(t, th, gyro=gyro, p_a=p_a, p_b=p_b, p_s=200e5 + 2.5e4 * rng.standard_normal()))
         us[k] = u
         if not all(math.isfinite(v) for v in c.record.values()):
             bad.append(k)
@@ -220,7 +220,7 @@ def test_extreme_measurements_stay_bounded():
     c = _controller(traj)
     c.reset(_meas(0.0, 0.4))
     for k, th in enumerate([0.4, 3.0, -2.0, float("nan"), 0.4, 0.41, 1.5, 0.2] * 20):
-        u = c.step(k * 0.002, _meas(k * 0.002, th, p_a=-5e5, p_b=300e5, p_s=0.0))
+        (u,) = c.step(k * 0.002, _meas(k * 0.002, th, p_a=-5e5, p_b=300e5, p_s=0.0))
         assert math.isfinite(u) and -10.0 <= u <= 10.0
 
 
@@ -264,15 +264,15 @@ def test_p_controller_law_and_saturation():
     th = math.radians(33.0)
     p.reset(_meas(0.0, th))
     t = 0.5
-    u = p.step(t, _meas(t, th))
+    (u,) = p.step(t, _meas(t, th))
     x = GEOM.cylinder_length(th) - GEOM.x0
     x_d = GEOM.cylinder_length(traj.evaluate(t)[0]) - GEOM.x0
     assert u == pytest.approx(50.0 * (x_d - x), rel=1e-12)
     assert u > 0.0  # below the reference: extend (x grows with θ)
     assert p.record["x"] == pytest.approx(x, abs=1e-14) and p.record["saturated"] == 0.0
     p_big = PController(GEOM, PGains(kp_v_per_m=1e5), traj)
-    assert p_big.step(t, _meas(t, th)) == 10.0 and p_big.record["saturated"] == 1.0
-    assert p_big.step(t, _meas(t, math.radians(50.0))) == -10.0
+    assert p_big.step(t, _meas(t, th)) == (10.0,) and p_big.record["saturated"] == 1.0
+    assert p_big.step(t, _meas(t, math.radians(50.0))) == (-10.0,)
     with pytest.raises(ValueError):
         PController(GEOM, -1.0, traj)
 
@@ -282,7 +282,7 @@ def test_p_controller_passive_observer():
     traj = Trajectory(CubicPath(th, th, 0.0, 1.0))
     p = PController(GEOM, 50.0, traj, AttributeObserver(th), boom_length_m=BOOM.total_length_m)
     p.reset(_meas(0.0, th))
-    u = p.step(0.1, _meas(0.1, th))
+    (u,) = p.step(0.1, _meas(0.1, th))
     assert u == 0.0
     assert p.record["tip_est"] == pytest.approx(BOOM.total_length_m * th - 0.15, abs=1e-12)
 

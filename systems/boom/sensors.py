@@ -37,8 +37,8 @@ from dataclasses import dataclass, field
 import mujoco
 import numpy as np
 
-from hydraulics import HydraulicActuator
-from mjcf.model import ENCODER_SENSOR, Plant, imu_accel_sensor, imu_gyro_sensor
+from mjcf.model import ENCODER_SENSOR, imu_accel_sensor, imu_gyro_sensor
+from params.constants import ENCODER_RESOLUTION_RAD
 from vdc.measurements import Measurements
 
 _BLOCK = 1024
@@ -48,7 +48,7 @@ _BLOCK = 1024
 class EncoderParams:
     """Incremental boom-angle encoder (thesis eq. 6.1)."""
 
-    resolution_deg: float = 360.0 / (4 * 10_000)  # 10 000 pulses per 90°, 4× evaluation: eq. 6.1
+    resolution_deg: float = math.degrees(ENCODER_RESOLUTION_RAD)  # 10 000 pulses per 90°, 4× evaluation: eq. 6.1
 
     def __post_init__(self) -> None:
         if not self.resolution_deg > 0.0:
@@ -110,25 +110,29 @@ class SensorParams:
 
 
 class SensorSuite:
-    """Reads MuJoCo and the hydraulics, returns :class:`Measurements`.
+    """Reads MuJoCo and the hydraulics, returns :class:`Measurements`
+    (:class:`scenarios.protocols.Sensors`).
 
-    ``sample(data, hydraulics, u_applied)`` must be called after the
-    position/velocity stage of the current state (``mj_step1`` or
-    ``mj_forward``); the accelerometers read ``sensordata`` of the last
-    acceleration stage.
+    ``sample(t, data)`` must be called after the position/velocity stage of
+    the current state (``mj_step1`` or ``mj_forward``); the accelerometers
+    read ``sensordata`` of the last acceleration stage.  The pressure
+    transducers read ``plant.actuator``; the applied valve voltage is
+    ``plant.last_command``.
     """
 
     __slots__ = (
         "params", "_rng", "_enc_adr", "_gyro_adr", "_acc_adr", "_q", "_gyro_bias", "_acc_bias",
-        "_gyro_std", "_acc_std", "_transducers", "n_imu", "_noise", "_next",
+        "_gyro_std", "_acc_std", "_transducers", "n_imu", "_noise", "_next", "_plant",
     )
 
-    def __init__(self, plant: Plant, params: SensorParams, rng: np.random.Generator, transducers) -> None:
+    def __init__(self, plant, params: SensorParams, rng: np.random.Generator, transducers) -> None:
+        """``plant`` is the :class:`systems.boom.plant.BoomPlant` the suite reads."""
         model = plant.model
+        self._plant = plant
         self.params = params
         self._rng = rng
         self._enc_adr = int(model.sensor_adr[model.sensor(ENCODER_SENSOR).id])
-        self.n_imu = len(plant.imu_names)
+        self.n_imu = len(plant.built.imu_names)
         self._gyro_adr = [int(model.sensor_adr[model.sensor(imu_gyro_sensor(i)).id]) for i in range(1, self.n_imu + 1)]
         self._acc_adr = [int(model.sensor_adr[model.sensor(imu_accel_sensor(i)).id]) for i in range(1, self.n_imu + 1)]
         self._q = params.encoder.resolution_rad
@@ -144,7 +148,7 @@ class SensorSuite:
         self._noise: list = []
         self._next = _BLOCK
 
-    def sample(self, t_s: float, data: mujoco.MjData, hydraulics: HydraulicActuator, u_applied_v: float) -> Measurements:
+    def sample(self, t_s: float, data: mujoco.MjData) -> Measurements:
         sd = data.sensordata.tolist()  # Python floats: numpy scalars slow every later operation
         q = self._q
         theta = q * round(sd[self._enc_adr] / q)
@@ -165,5 +169,6 @@ class SensorSuite:
             gyro.append(-sd[g + 1] + self._gyro_bias[k] + gs * noise[3 * k])
             bx, bz = self._acc_bias[k]
             acc.append((sd[a] + bx + as_ * noise[3 * k + 1], sd[a + 2] + bz + as_ * noise[3 * k + 2]))
-        p_a, p_b, p_s = self._transducers.read(hydraulics)
-        return Measurements(t_s, theta, tuple(gyro), tuple(acc), p_a, p_b, p_s, u_applied_v)
+        plant = self._plant
+        p_a, p_b, p_s = self._transducers.read(plant.actuator)
+        return Measurements(t_s, theta, tuple(gyro), tuple(acc), p_a, p_b, p_s, plant.last_command[0])

@@ -1,7 +1,8 @@
-"""Scenario setups: plant, initial state, hydraulics, sensors, controller, metrics.
+"""The boom's scenarios: plant, initial state, hydraulics, sensors, controller, metrics.
 
-Each public function takes a :class:`scenarios.runner.RunConfig` and returns
-a :class:`Setup`.  Initial states are computed, not guessed:
+Each setup function takes a :class:`scenarios.runner.RunConfig` (its
+``options`` already the scenario's frozen options, its ``plant`` a
+:class:`BoomPlantOptions`) and returns a :class:`scenarios.system.Setup`.  Initial states are computed, not guessed:
 
 * resting on the end stop (closed-loop measurements): the plant's ``rest``
   equilibrium (x = 0, boom hinges at their static deflection) with both
@@ -24,61 +25,29 @@ import mujoco
 import numpy as np
 
 import hydraulics
+from control.open_loop import CommandSchedule
 from mjcf.analysis import solve_static_hinges
 from mjcf.model import Plant, PlantConfig, build_plant, static_state
-from scenarios.loop import Simulation
+from params.constants import SAMPLE_TIME_S
 from scenarios.metrics import mean
-from scenarios.sensors import SensorParams, SensorSuite
-
-
-@dataclass(frozen=True, eq=False)
-class Setup:
-    """Everything :func:`scenarios.runner.run` needs for one run."""
-
-    plant: Plant
-    simulation: Simulation
-    duration_s: float
-    controller_name: str
-    metrics: Callable[[dict], dict]
-
-
-class ValveSchedule:
-    """Open-loop valve command: piecewise-constant voltages (the Controller protocol).
-
-    ``schedule`` is a sequence of ``(start_s, voltage_v)``; the voltage holds
-    until the next start.
-    """
-
-    def __init__(self, schedule: list[tuple[float, float]], *, sample_time_s: float = 0.002) -> None:
-        self.schedule = sorted(schedule)
-        self.sample_time_s = sample_time_s
-        self._u = 0.0
-
-    def reset(self, meas) -> None:
-        self._u = 0.0
-
-    def step(self, t_s: float, meas) -> float:
-        u = 0.0
-        for start, value in self.schedule:
-            if t_s + 1e-12 >= start:
-                u = value
-        self._u = u
-        return u
-
-    @property
-    def record(self) -> dict[str, float]:
-        return {"u_cmd": self._u}
+from scenarios.system import Setup
+from systems.boom.options import BoomPlantOptions, FreeVibrationOptions, PathOptions, ValveStepOptions
+from systems.boom.plant import BoomPlant
+from systems.boom.sensors import SensorParams, SensorSuite
 
 
 def _plant(config, *, tip_mass_kg: float | None = None) -> Plant:
-    pc = PlantConfig(segments=config.segments)
-    if tip_mass_kg is not None:
-        boom = dataclasses.replace(pc.boom, tip=dataclasses.replace(pc.boom.tip, mass_kg=tip_mass_kg))
+    """The compiled MuJoCo model; the run's plant option overrides the scenario's load."""
+    opts: BoomPlantOptions = config.plant
+    pc = PlantConfig(segments=opts.segments)
+    mass = opts.tip_mass_kg if opts.tip_mass_kg is not None else tip_mass_kg
+    if mass is not None:
+        boom = dataclasses.replace(pc.boom, tip=dataclasses.replace(pc.boom.tip, mass_kg=mass))
         pc = dataclasses.replace(pc, boom=boom)
     return build_plant(pc)
 
 
-def _sensors(plant: Plant, config, hyd_params: hydraulics.HydraulicsParams, noise_scale: float = 1.0) -> SensorSuite:
+def _sensors(plant: BoomPlant, config, hyd_params: hydraulics.HydraulicsParams, noise_scale: float = 1.0) -> SensorSuite:
     rng = np.random.default_rng(config.seed)
     params = SensorParams(noise_scale=noise_scale)
     transducers = hydraulics.PressureTransducers(hyd_params.transducer, rng=rng, noise_scale=noise_scale)
@@ -100,19 +69,20 @@ def held_state(plant: Plant, hyd_params: hydraulics.HydraulicsParams, x_m: float
 # -- open-loop scenarios ---------------------------------------------------------
 
 
+def _valve(schedule) -> CommandSchedule:
+    return CommandSchedule([(t, (u,)) for t, u in schedule], ("u",), sample_time_s=SAMPLE_TIME_S)
+
+
 def valve_step(config) -> Setup:
     """+u until steady speed, 0 (hold), -u; from mid-stroke (issue: hydraulics)."""
-    u_v = float(config.options.get("u_v", 0.5))
-    if not 0.0 < u_v <= 10.0:
-        raise ValueError(f"valve-step voltage must be in (0, 10] V, got {u_v!r}")
-    x0 = float(config.options.get("x0_m", 0.15))
-    plant = _plant(config)
+    opts: ValveStepOptions = config.options
+    u_v, x0 = float(opts.u_v), float(opts.x0_m)
+    built = _plant(config)
     hyd_params = hydraulics.HydraulicsParams()
-    data, p_a, p_b = held_state(plant, hyd_params, x0)
+    data, p_a, p_b = held_state(built, hyd_params, x0)
     actuator = hydraulics.HydraulicActuator(hyd_params, p_a_pa=p_a, p_b_pa=p_b)
     phases = ((0.0, 0.0), (0.5, u_v), (2.0, 0.0), (3.5, -u_v), (5.0, 0.0))
-    controller = ValveSchedule(list(phases))
-    sim = Simulation(plant, actuator, controller, _sensors(plant, config, hyd_params), data=data)
+    plant = BoomPlant(built, actuator, data)
 
     def metrics(series: dict) -> dict:
         t, x, xdot = series["t"], series["x"], series["xdot"]
@@ -140,29 +110,28 @@ def valve_step(config) -> Setup:
             "finite": bool(np.all(np.isfinite(x)) and np.all(np.isfinite(series["p_a"]))),
         }
 
-    return Setup(plant, sim, 5.5, "open-loop", metrics)
+    return Setup(plant, _sensors(plant, config, hyd_params), _valve(phases), 5.5, "open-loop", metrics)
 
 
 def free_vibration(config) -> Setup:
     """Valve closed at mid-stroke; the boom starts from the static shape it takes
     under an extra tip force and is released (the force vanishes at t = 0)."""
-    x0 = float(config.options.get("x0_m", 0.15))
-    pluck = float(config.options.get("tip_force_n", -300.0))
-    plant = _plant(config)
+    opts: FreeVibrationOptions = config.options
+    x0, pluck = float(opts.x0_m), float(opts.tip_force_n)
+    built = _plant(config)
     hyd_params = hydraulics.HydraulicsParams()
-    data, p_a, p_b = held_state(plant, hyd_params, x0)
-    model = plant.model
+    data, p_a, p_b = held_state(built, hyd_params, x0)
+    model = built.model
     # Static shape under the extra tip force: the hinge statics with the load added
     # (the closed chain is held where it is; the hydraulics then take the change).
     tip_body = model.body("tip_load").id
 
     data.xfrc_applied[tip_body, 2] = pluck
-    solve_static_hinges(model, data, plant.hinge_names)
+    solve_static_hinges(model, data, built.hinge_names)
     data.xfrc_applied[tip_body, :] = 0.0
     mujoco.mj_forward(model, data)
     actuator = hydraulics.HydraulicActuator(hyd_params, p_a_pa=p_a, p_b_pa=p_b)
-    controller = ValveSchedule([(0.0, 0.0)])
-    sim = Simulation(plant, actuator, controller, _sensors(plant, config, hyd_params), data=data)
+    plant = BoomPlant(built, actuator, data)
 
     def metrics(series: dict) -> dict:
         t, z = series["t"], series["tip_z_world"]
@@ -182,7 +151,7 @@ def free_vibration(config) -> Setup:
             "finite": bool(np.all(np.isfinite(z))),
         }
 
-    return Setup(plant, sim, 8.0, "open-loop", metrics)
+    return Setup(plant, _sensors(plant, config, hyd_params), _valve([(0.0, 0.0)]), 8.0, "open-loop", metrics)
 
 
 # -- closed-loop scenarios (thesis measurements, Ch. 6.4 and 7) -----------------
@@ -232,81 +201,95 @@ class PathSpec:
         return Trajectory(path, sine)
 
 
-def _p_gain(config) -> float:
-    from vdc.gains import get_p_gains
-
-    return float(config.options.get("kp_v_per_m", get_p_gains("default").kp_v_per_m))
-
-
-def _closed_loop(config, spec: PathSpec, *, plant_tip_mass_kg: float | None = None, noise_scale: float = 1.0) -> Setup:
+def _closed_loop(config, spec: PathSpec, *, plant_tip_mass_kg: float | None = None) -> Setup:
+    from control.boom_p import PController
     from params import BoomParams, ClosedChainBodies, ClosedChainGeometry
-    from scenarios.metrics import tracking_metrics
+    from systems.boom.controllers import PSettings, VDCSettings
+    from systems.boom.metrics import tracking_metrics
     from vdc.controller import VDCController
     from vdc.observer import BoomObserver
-    from vdc.p_control import PController
 
-    plant = _plant(config, tip_mass_kg=plant_tip_mass_kg)
+    built = _plant(config, tip_mass_kg=plant_tip_mass_kg)
     hyd_params = hydraulics.HydraulicsParams()
     # The controller's own model: the thesis boom, whatever the plant carries.
     boom, geometry, bodies = BoomParams(), ClosedChainGeometry(), ClosedChainBodies()
     trajectory = spec.trajectory(geometry)
-    observer = BoomObserver.from_params(boom, geometry, sample_time_s=0.002)
+    observer = BoomObserver.from_params(boom, geometry, sample_time_s=SAMPLE_TIME_S)
+    settings = config.resolved_settings
+    info: dict = {}
     if config.controller == "vdc":
-        controller = VDCController(
-            boom, geometry, bodies, hyd_params, config.gains, trajectory, observer,
-            conditioning=config.options.get("conditioning", _default_conditioning(config.gains)),
-        )
+        assert isinstance(settings, VDCSettings)
+        controller = VDCController(boom, geometry, bodies, hyd_params, settings.gains, trajectory, observer,
+                                   conditioning=settings.conditioning)
+        info["gains"] = settings.name
     else:
+        assert isinstance(settings, PSettings)
         from vdc.flexible_link import StaticDeflectionTable
         from vdc.kinematics import ClosedChainKinematics
 
         kin = ClosedChainKinematics(geometry)
         table = StaticDeflectionTable(boom, geometry, theta_min_rad=kin.theta_min - 0.05,
                                       theta_max_rad=kin.theta_max + 0.05, axial_gravity=True)
-        controller = PController(geometry, _p_gain(config), trajectory, observer, boom_length_m=boom.total_length_m,
+        controller = PController(geometry, settings.gains, trajectory, observer, boom_length_m=boom.total_length_m,
                                  static_tip=lambda th: table.lookup(th)[0])
-    data = plant.make_data()
+        info["gains"] = None
+        info["kp_v_per_m"] = controller.kp_v_per_m
     p_null = 0.5 * hyd_params.supply.supply_pressure_pa
     actuator = hydraulics.HydraulicActuator(hyd_params, p_a_pa=p_null, p_b_pa=p_null)
-    sensors = _sensors(plant, config, hyd_params, noise_scale=noise_scale * float(config.options.get("noise_scale", 1.0)))
-    sim = Simulation(plant, actuator, controller, sensors, data=data)
+    plant = BoomPlant(built, actuator)
+    opts: PathOptions = config.options
+    sensors = _sensors(plant, config, hyd_params, noise_scale=opts.sensor_noise_scale)
     limit = hyd_params.valve.command_limit_v
 
     def metrics(series: dict) -> dict:
         out = {
             "transition_s": spec.transition_s,
-            "plant_tip_mass_kg": plant.config.boom.tip.mass_kg,
+            "plant_tip_mass_kg": built.config.boom.tip.mass_kg,
             "controller_tip_mass_kg": boom.tip.mass_kg,
             "noise_scale": sensors.params.noise_scale,
         }
-        if config.controller == "p":
-            out["kp_v_per_m"] = controller.kp_v_per_m
         out.update(tracking_metrics(
             series, path_start_s=spec.path_start_s, path_end_s=spec.path_end_s, valve_limit_v=limit,
             sine_start_s=spec.sine_start_s if spec.has_sine else None,
         ))
         return out
 
-    return Setup(plant, sim, spec.duration_s, config.controller, metrics)
+    def scene(series: dict) -> dict:
+        return tip_points(built, series)
+
+    return Setup(plant, sensors, controller, spec.duration_s, config.controller, metrics, info=info, scene=scene)
 
 
-def _default_conditioning(gains: str) -> str:
-    return "thesis" if gains == "thesis" else "regularised"
+def tip_points(built: Plant, series: dict) -> dict:
+    """``write_recording`` keywords: the reference and estimated tip points (world, per sample)."""
+    from systems.boom.scene import tip_arc_to_xz, xz_to_world
+
+    data = built.make_data()
+    pivot = data.site("pivot").xpos
+    length = built.config.boom.total_length_m
+    out = {}
+    points: dict[str, np.ndarray] = {}
+    if np.isfinite(series["tip_ref"]).any():
+        points["world/tip/ref"] = xz_to_world(tip_arc_to_xz(series["theta_ref"], series["tip_ref"], length_m=length,
+                                                            pivot_xz=(pivot[0], pivot[2])))
+    if np.isfinite(series["tip_est"]).any():
+        points["world/tip/estimate"] = xz_to_world(tip_arc_to_xz(series["theta"], series["tip_est"], length_m=length,
+                                                                 pivot_xz=(pivot[0], pivot[2])))
+    if points:
+        out["points"] = points
+    return out
 
 
 def measurement1(config) -> Setup:
     """Thesis measurement 1: cubic 22.68° → 50°.  Fig. 6.1 says 3 s, Ch. 7
     says 5 s; 3 s is the default and ``transition_s`` selects either."""
-    transition = float(config.options.get("transition_s", 3.0))
-    if not transition > 0.0:
-        raise ValueError(f"transition_s must be > 0, got {transition!r}")
-    return _closed_loop(config, PathSpec(transition_s=transition, hold_s=9.0),
-                        plant_tip_mass_kg=config.options.get("plant_tip_mass_kg"),
-                        noise_scale=float(config.options.get("sensor_noise_scale", 1.0)))
+    transition = config.options.transition_s if config.options.transition_s is not None else 3.0
+    return _closed_loop(config, PathSpec(transition_s=transition, hold_s=9.0))
 
 
 def _sine_measurement(config, frequency_hz: float, *, plant_tip_mass_kg=None) -> Setup:
-    spec = PathSpec(transition_s=float(config.options.get("transition_s", 10.0)), hold_s=0.0,
+    transition = config.options.transition_s if config.options.transition_s is not None else 10.0
+    spec = PathSpec(transition_s=transition, hold_s=0.0,
                     sine_amplitude_deg=2.0, sine_frequency_hz=frequency_hz, sine_start_s=30.0)
     return _closed_loop(config, spec, plant_tip_mass_kg=plant_tip_mass_kg)
 

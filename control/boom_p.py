@@ -1,4 +1,4 @@
-"""Baseline P controller of the piston position (thesis Sec. 7, Fig. 7.4).
+"""Baseline P controller of the boom's piston position (thesis Sec. 7, Fig. 7.4).
 
 ``u = K_p (x_d - x)``, saturated to ±10 V, with ``x = x(θ)`` from the encoder
 by eq. 5.34 and ``x_d = x(θ_d)`` from the same trajectory the VDC follows.
@@ -14,6 +14,7 @@ from __future__ import annotations
 import math
 from collections.abc import Callable, Iterable
 
+from params.constants import SAMPLE_TIME_S
 from params.geometry import ClosedChainGeometry
 from vdc.controller import THETA_MARGIN_RAD, TipObserver, tip_from_estimate
 from vdc.gains import PGains
@@ -25,7 +26,7 @@ __all__ = ["PController", "evaluate_kp_candidates", "select_kp"]
 
 
 class PController:
-    """Proportional piston-position controller (implements :class:`vdc.measurements.Controller`).
+    """Proportional piston-position controller (a :class:`scenarios.protocols.Controller`).
 
     Parameters
     ----------
@@ -58,7 +59,7 @@ class PController:
         observer: TipObserver | None = None,
         *,
         boom_length_m: float = 4.5,
-        sample_time_s: float = 0.002,
+        sample_time_s: float = SAMPLE_TIME_S,
         u_max_v: float = 10.0,
         static_tip: Callable[[float], float] | None = None,
     ) -> None:
@@ -92,7 +93,8 @@ class PController:
             self.observer.reset(meas)
         self._record = {}
 
-    def step(self, t_s: float, meas: Measurements) -> float:
+    def step(self, t_s: float, meas: Measurements) -> tuple[float]:
+        """One control period; returns ``(u,)``, the valve voltage (V), saturated."""
         th = self._clamp(meas.theta_rad)
         th_d = self.trajectory.evaluate(t_s)[0]
         x = self.kin.state(th).x  # 5.34
@@ -110,7 +112,7 @@ class PController:
             "tip_ref": L * th_d + (0.0 if self.static_tip is None else self.static_tip(th_d)),
             "tip_est": L * th + y_t, "y_t": y_t,
         }  # fmt: skip
-        return u
+        return (u,)
 
 
 def evaluate_kp_candidates(

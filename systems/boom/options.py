@@ -1,0 +1,86 @@
+"""Run options of the boom: the plant's and each scenario's (frozen, validated)."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from mjcf.model import DEFAULT_SEGMENTS, MAX_SEGMENTS, MIN_SEGMENTS
+
+
+@dataclass(frozen=True)
+class BoomPlantOptions:
+    """Run options of the boom plant.
+
+    Attributes
+    ----------
+    segments : int
+        Boom hinges N of the segmented flexible boom.
+    tip_mass_kg : float or None
+        Tip load of the plant (kg); ``None``: the scenario's own (the
+        thesis' 60 kg, or 90 kg in ``payload``).  The controller's model
+        always carries the thesis load.
+    """
+
+    segments: int = DEFAULT_SEGMENTS
+    tip_mass_kg: float | None = None
+
+    def __post_init__(self) -> None:
+        if not (isinstance(self.segments, int) and MIN_SEGMENTS <= self.segments <= MAX_SEGMENTS):
+            raise ValueError(f"segments must be an integer in [{MIN_SEGMENTS}, {MAX_SEGMENTS}], got {self.segments!r}")
+        if self.tip_mass_kg is not None and not (math.isfinite(self.tip_mass_kg) and self.tip_mass_kg >= 0.0):
+            raise ValueError(f"tip_mass_kg must be a finite mass >= 0 kg, got {self.tip_mass_kg!r}")
+
+
+@dataclass(frozen=True)
+class ValveStepOptions:
+    """``valve-step``: voltage step size ``u_v`` (V, in (0, 10]) from stroke ``x0_m`` (m)."""
+
+    u_v: float = 0.5
+    x0_m: float = 0.15
+
+    def __post_init__(self) -> None:
+        if not 0.0 < self.u_v <= 10.0:
+            raise ValueError(f"valve-step voltage must be in (0, 10] V, got {self.u_v!r}")
+        _check_stroke(self.x0_m)
+
+
+@dataclass(frozen=True)
+class FreeVibrationOptions:
+    """``free-vibration``: held at stroke ``x0_m`` (m), plucked by ``tip_force_n`` (N, up +)."""
+
+    x0_m: float = 0.15
+    tip_force_n: float = -300.0
+
+    def __post_init__(self) -> None:
+        _check_stroke(self.x0_m)
+        if not math.isfinite(self.tip_force_n):
+            raise ValueError(f"tip_force_n must be finite, got {self.tip_force_n!r}")
+
+
+def _check_stroke(x0_m: float) -> None:
+    if not 0.0 <= x0_m <= 0.3:
+        raise ValueError(f"x0_m must be a stroke in [0, 0.3] m, got {x0_m!r}")
+
+
+@dataclass(frozen=True)
+class PathOptions:
+    """Options of the closed-loop measurements.
+
+    Attributes
+    ----------
+    transition_s : float or None
+        Duration of the cubic path (s); ``None``: the scenario's (3 s for
+        measurement 1 as in Fig. 6.1 — Ch. 7 says 5 s —, 10 s for the sines).
+    sensor_noise_scale : float
+        Multiplies every sensor noise and bias standard deviation.
+    """
+
+    transition_s: float | None = None
+    sensor_noise_scale: float = 1.0
+
+    def __post_init__(self) -> None:
+        if self.transition_s is not None and not (math.isfinite(self.transition_s) and self.transition_s > 0.0):
+            raise ValueError(f"transition must be a finite time > 0 s, got {self.transition_s!r}")
+        if not (math.isfinite(self.sensor_noise_scale) and self.sensor_noise_scale >= 0.0):
+            raise ValueError(f"sensor_noise_scale must be finite and >= 0, got {self.sensor_noise_scale!r}")
