@@ -1,9 +1,10 @@
 """Parameters of the valve-controlled cylinder, one frozen dataclass per concept.
 
 Each default is the thesis value (Mäkinen 2016) with its table or equation,
-or a documented choice where the thesis gives no number.  The cylinder
-geometry (bore, rod, stroke, areas) is *not* repeated here: it is read from
-:class:`params.geometry.ClosedChainGeometry`.
+or a documented choice where the thesis gives no number.  The cylinder's own
+dimensions (bore, rod, stroke, hence the areas) live in :class:`CylinderParams`;
+the closed chain it sits in (:class:`params.geometry.ClosedChainGeometry`)
+only holds the pin positions and takes the stroke from here where it needs it.
 
 Pressures are **gauge** (relative to the atmosphere, ``p_atm`` = 101 325 Pa)
 everywhere in this package: that is what the transducers read, and it is what
@@ -41,8 +42,6 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field, fields
-
-from params.geometry import ClosedChainGeometry
 
 __all__ = [
     "ATMOSPHERIC_PRESSURE_PA",
@@ -234,13 +233,17 @@ class FluidParams:
 class CylinderParams:
     """Cylinder Ø35/25-300 with its hoses (Ch. 2, eq. 5.138-5.140).
 
-    Bore, rod, stroke and the areas come from ``geometry``
-    (:class:`params.geometry.ClosedChainGeometry`).
+    The single source of the cylinder's dimensions: the plant (``mjcf``),
+    the hydraulics and the controller's kinematics
+    (:class:`vdc.kinematics.ClosedChainKinematics`) all read bore, rod and
+    stroke from here.
 
     Attributes
     ----------
-    geometry : ClosedChainGeometry
-        Source of ``bore_m``, ``rod_m``, ``stroke_m`` and the piston areas.
+    bore_m, rod_m : float
+        Piston and rod diameters (m), 35 mm and 25 mm (Ø35/25-300, Ch. 2).
+    stroke_m : float
+        Stroke l_0 of eq. 5.139 (m), 300 mm (Ch. 2).
     hose_inner_diameter_m : float
         Valve-to-cylinder hose bore (m), 3/8" = 9.5 mm.
     hose_length_a_m, hose_length_b_m : float
@@ -253,7 +256,9 @@ class CylinderParams:
         (m³ s⁻¹ Pa⁻¹).  Default 0 (sealed piston, as in the thesis).
     """
 
-    geometry: ClosedChainGeometry = field(default_factory=ClosedChainGeometry)
+    bore_m: float = 0.035
+    rod_m: float = 0.025
+    stroke_m: float = 0.300
     hose_inner_diameter_m: float = 0.0095
     hose_length_a_m: float = 1.0
     hose_length_b_m: float = 1.0
@@ -261,9 +266,9 @@ class CylinderParams:
     piston_leakage_m3_per_s_pa: float = 0.0
 
     def __post_init__(self) -> None:
-        if not isinstance(self.geometry, ClosedChainGeometry):
-            raise ValueError(f"geometry must be a ClosedChainGeometry, got {self.geometry!r}")
-        _positive(self, "hose_inner_diameter_m")
+        _positive(self, "bore_m", "rod_m", "stroke_m", "hose_inner_diameter_m")
+        if not self.rod_m < self.bore_m:
+            raise ValueError(f"rod_m ({self.rod_m}) must be smaller than bore_m ({self.bore_m})")
         _nonnegative(self, "hose_length_a_m", "hose_length_b_m", "port_volume_m3",
                      "piston_leakage_m3_per_s_pa")
         for name in ("dead_volume_a_m3", "dead_volume_b_m3"):
@@ -272,18 +277,13 @@ class CylinderParams:
 
     @property
     def piston_area_a_m2(self) -> float:
-        """A_a, piston side (m²), from the geometry."""
-        return self.geometry.piston_area_a_m2
+        """A_a, piston side (m²)."""
+        return 0.25 * math.pi * self.bore_m**2
 
     @property
     def piston_area_b_m2(self) -> float:
-        """A_b, rod side (annulus) (m²), from the geometry."""
-        return self.geometry.piston_area_b_m2
-
-    @property
-    def stroke_m(self) -> float:
-        """Stroke l_0 of eq. 5.139 (m), from the geometry."""
-        return self.geometry.stroke_m
+        """A_b, rod side (annulus) (m²)."""
+        return 0.25 * math.pi * (self.bore_m**2 - self.rod_m**2)
 
     @property
     def hose_area_m2(self) -> float:

@@ -53,6 +53,7 @@ from mjcf.boom import (
     plane_quat,
     segment_body_name,
 )
+from hydraulics.params import CylinderParams
 from mjcf.tuning import DEFAULT_FE_ELEMENTS, DEFAULT_STABILITY_NUMBER, HingeTuning, tune_hinges
 from params import BoomParams, ClosedChainBodies, ClosedChainGeometry, RigidBodyParams
 from params.constants import GRAVITY_M_S2
@@ -92,6 +93,11 @@ class PlantConfig:
     ----------
     geometry, boom, bodies
         Physical parameters (:mod:`params`).
+    cylinder : hydraulics.params.CylinderParams
+        The cylinder: its stroke is the range of ``piston_stroke`` (the end
+        stops), bore and rod size the visual geoms.  Build the hydraulics
+        from the same object (``HydraulicsParams(cylinder=config.cylinder)``)
+        so that plant and oil columns agree.
     segments : int
         Number of boom hinges N.
     timestep_s : float
@@ -122,6 +128,7 @@ class PlantConfig:
     geometry: ClosedChainGeometry = field(default_factory=ClosedChainGeometry)
     boom: BoomParams = field(default_factory=BoomParams)
     bodies: ClosedChainBodies = field(default_factory=ClosedChainBodies)
+    cylinder: CylinderParams = field(default_factory=CylinderParams)
     segments: int = DEFAULT_SEGMENTS
     timestep_s: float = DEFAULT_TIMESTEP_S
     integrator: str = "implicitfast"
@@ -144,6 +151,7 @@ class PlantConfig:
             raise ValueError(f"timestep_s must be > 0, got {self.timestep_s!r}")
         if not all(0.0 < f <= 1.0 for f in self.imu_arc_fractions):
             raise ValueError(f"imu_arc_fractions must lie in (0, 1], got {self.imu_arc_fractions!r}")
+        self.geometry.check_stroke(self.cylinder.stroke_m)
 
     def solref(self, value: tuple[float, float] | None) -> list[float]:
         return [2.0 * self.timestep_s, 1.0] if value is None else [float(v) for v in value]
@@ -306,18 +314,19 @@ def build_spec(config: PlantConfig, tuning: HingeTuning) -> mujoco.MjSpec:
     joint = cylinder.add_joint(name=CYLINDER_PIVOT, type=mujoco.mjtJoint.mjJNT_HINGE, axis=list(PLANE_AXIS))
     joint.ref = phi_cyl
     _set_inertial(cylinder, config.bodies.cylinder, 0.0, (0.0, 0.0))
-    barrel_length = geo.stroke_m + 0.12
-    _capsule(cylinder, "cylinder_barrel", (0.0, 0.0), (barrel_length, 0.0), 0.5 * geo.bore_m + 0.006, [0.2, 0.35, 0.7, 1.0])
+    cyl = config.cylinder
+    barrel_length = cyl.stroke_m + 0.12
+    _capsule(cylinder, "cylinder_barrel", (0.0, 0.0), (barrel_length, 0.0), 0.5 * cyl.bore_m + 0.006, [0.2, 0.35, 0.7, 1.0])
 
     # {B22}: piston and rod; frame at the rod-eye pin (x0 from the base pin at x = 0).
     piston = cylinder.add_body(name="piston", pos=[0.0, 0.0, 0.0])
     joint = piston.add_joint(name=PISTON_STROKE, type=mujoco.mjtJoint.mjJNT_SLIDE, axis=[1.0, 0.0, 0.0])
-    joint.range = [0.0, geo.stroke_m]
+    joint.range = [0.0, cyl.stroke_m]
     joint.limited = mujoco.mjtLimited.mjLIMITED_TRUE
     joint.solref_limit = config.solref(config.limit_solref)
     joint.solimp_limit = list(config.limit_solimp) + [0.5, 2.0]
     _set_inertial(piston, config.bodies.piston, 0.0, (x0, 0.0))
-    _capsule(piston, "piston_rod", (x0 - barrel_length + 0.02, 0.0), (x0, 0.0), 0.5 * geo.rod_m, [0.8, 0.8, 0.82, 1.0])
+    _capsule(piston, "piston_rod", (x0 - barrel_length + 0.02, 0.0), (x0, 0.0), 0.5 * cyl.rod_m, [0.8, 0.8, 0.82, 1.0])
     piston.add_site(name="rod_eye", pos=[x0, 0.0, 0.0])
 
     eq = spec.add_equality(name=ROD_PIN_EQUALITY, type=mujoco.mjtEq.mjEQ_CONNECT)
@@ -424,8 +433,9 @@ def chain_qpos(plant: Plant, x_m: float, *, hinge_qpos: np.ndarray | None = None
     exactly: the rod eye sits on the boom's rod pin.
     """
     geo = plant.config.geometry
-    if not -1e-9 <= x_m <= geo.stroke_m + 1e-9:
-        raise ValueError(f"x_m={x_m!r} is outside the stroke [0, {geo.stroke_m}]")
+    stroke = plant.config.cylinder.stroke_m
+    if not -1e-9 <= x_m <= stroke + 1e-9:
+        raise ValueError(f"x_m={x_m!r} is outside the stroke [0, {stroke}]")
     model = plant.model
     theta = geo.theta_at_stroke(x_m)
     bx, bz = geo.base_pin_xz()
@@ -455,9 +465,8 @@ def static_state(plant: Plant, x_m: float) -> tuple[np.ndarray, float]:
     solve_static_hinges(model, data, plant.hinge_names)
     hinges = data.qpos[qpos_indices(model, plant.hinge_names)].copy()
     qpos = data.qpos.copy()
-    geo = plant.config.geometry
     h = 1e-5
-    lo, hi = max(x_m - h, 0.0), min(x_m + h, geo.stroke_m)
+    lo, hi = max(x_m - h, 0.0), min(x_m + h, plant.config.cylinder.stroke_m)
     energies = []
     for xs in (lo, hi):
         data.qpos[:] = chain_qpos(plant, xs, hinge_qpos=hinges)

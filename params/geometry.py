@@ -3,7 +3,11 @@
 Thesis Fig. 2.2 (the drawing with the link lengths) is missing from the text.
 What is given:
 
-* cylinder Ø35/25-300: bore 35 mm, rod 25 mm, stroke 300 mm (Ch. 2);
+* cylinder Ø35/25-300: bore 35 mm, rod 25 mm, stroke 300 mm (Ch. 2).  These
+  are the cylinder's own parameters (:class:`hydraulics.params.CylinderParams`,
+  their single source); the chain takes the stroke as an argument where it
+  needs it (:meth:`ClosedChainGeometry.check_stroke`,
+  :meth:`ClosedChainGeometry.angle_range_rad`);
 * minimum pin-to-pin length 570 mm, which gives a boom angle of 22.68° at rest
   (Ch. 2), i.e. ``x0 = 0.570 m`` in eq. 5.34 and ``x = 0`` at ``θ = 22.68°``;
 * Table 2.1: a1 = 17.82°, a2 = 40.16°, q = 32.02°.  These sum to exactly 90°,
@@ -44,6 +48,10 @@ from dataclasses import dataclass
 class ClosedChainGeometry:
     """Closed-chain (base, boom link, cylinder, piston) geometry.
 
+    Only the chain: pin positions, arm lengths and the cylinder's pin-to-pin
+    length at x = 0.  The cylinder's bore, rod and stroke belong to
+    :class:`hydraulics.params.CylinderParams`.
+
     Attributes
     ----------
     a1_deg : float
@@ -55,10 +63,6 @@ class ClosedChainGeometry:
         Table 2.1 ("q").
     cylinder_min_length_m : float
         Pin-to-pin cylinder length at x = 0, ``x0`` of eq. 5.34 (m), Ch. 2.
-    stroke_m : float
-        Cylinder stroke (m), Ø35/25-300, Ch. 2.
-    bore_m, rod_m : float
-        Piston and rod diameters (m), Ø35/25-300, Ch. 2.
     rest_angle_deg : float
         Boom angle θ at x = 0 (deg), Ch. 2.
     l1_m, l2_m : float or None
@@ -70,19 +74,13 @@ class ClosedChainGeometry:
     a2_deg: float = 40.16
     q_horizontal_deg: float = 32.02
     cylinder_min_length_m: float = 0.570
-    stroke_m: float = 0.300
-    bore_m: float = 0.035
-    rod_m: float = 0.025
     rest_angle_deg: float = 22.68
     l1_m: float | None = None
     l2_m: float | None = None
 
     def __post_init__(self) -> None:
-        for name in ("cylinder_min_length_m", "stroke_m", "bore_m", "rod_m"):
-            if not getattr(self, name) > 0.0:
-                raise ValueError(f"{name} must be > 0, got {getattr(self, name)!r}")
-        if not self.rod_m < self.bore_m:
-            raise ValueError(f"rod_m ({self.rod_m}) must be smaller than bore_m ({self.bore_m})")
+        if not self.cylinder_min_length_m > 0.0:
+            raise ValueError(f"cylinder_min_length_m must be > 0, got {self.cylinder_min_length_m!r}")
         if (self.l1_m is None) != (self.l2_m is None):
             raise ValueError("give both l1_m and l2_m, or neither (equal-arm reconstruction)")
         psi = math.radians(self.q_horizontal_deg + self.rest_angle_deg)
@@ -95,7 +93,26 @@ class ClosedChainGeometry:
                 f"l1_m={l1}, l2_m={l2} give a cylinder length {c0:.6f} m at the rest angle, "
                 f"not cylinder_min_length_m={self.cylinder_min_length_m}"
             )
-        cmax = self.cylinder_min_length_m + self.stroke_m
+
+    def check_stroke(self, stroke_m: float) -> None:
+        """Raise ValueError unless a cylinder of this stroke fits the chain.
+
+        Parameters
+        ----------
+        stroke_m : float
+            Cylinder stroke (m), e.g. ``CylinderParams.stroke_m``.
+
+        Raises
+        ------
+        ValueError
+            If the stroke is not > 0, or if the full stroke would straighten
+            the chain (pin-to-pin length L1 + L2: eq. 5.37-5.39 are singular
+            there).
+        """
+        if not stroke_m > 0.0:
+            raise ValueError(f"stroke_m must be > 0, got {stroke_m!r}")
+        l1, l2 = self.l1, self.l2
+        cmax = self.cylinder_min_length_m + stroke_m
         if not cmax < l1 + l2:
             raise ValueError(f"full stroke {cmax} m would straighten the chain (L1+L2={l1 + l2} m)")
 
@@ -128,16 +145,6 @@ class ClosedChainGeometry:
     @property
     def rest_angle_rad(self) -> float:
         return math.radians(self.rest_angle_deg)
-
-    @property
-    def piston_area_a_m2(self) -> float:
-        """Piston-side area A_a (m²)."""
-        return 0.25 * math.pi * self.bore_m**2
-
-    @property
-    def piston_area_b_m2(self) -> float:
-        """Rod-side (annulus) area A_b (m²)."""
-        return 0.25 * math.pi * (self.bore_m**2 - self.rod_m**2)
 
     # -- positions in the vertical plane of the boom ----------------------
     # Plane coordinates (X forward, Z up) with the boom pivot at the origin.
@@ -174,7 +181,6 @@ class ClosedChainGeometry:
         q = -math.acos(cos_q)
         return q - self.phi_q_rad
 
-    @property
-    def full_stroke_angle_deg(self) -> float:
-        """Boom angle at x = stroke (deg)."""
-        return math.degrees(self.theta_at_stroke(self.stroke_m))
+    def angle_range_rad(self, stroke_m: float) -> tuple[float, float]:
+        """Boom angles θ (rad) at x = 0 and at x = ``stroke_m`` (the cylinder's stroke)."""
+        return self.theta_at_stroke(0.0), self.theta_at_stroke(stroke_m)

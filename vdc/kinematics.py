@@ -53,6 +53,7 @@ from typing import Generic, NamedTuple, TypeVar
 import numpy as np
 from numpy.typing import NDArray
 
+from hydraulics.params import CylinderParams
 from params.geometry import ClosedChainGeometry
 from vdc import spatial
 from vdc.planar import PlanarTransform, Vec3, transform_velocity
@@ -163,8 +164,8 @@ def _wrap(angle: float) -> float:
 class ClosedChainKinematics:
     """Kinematics of the base / boom link / cylinder / piston closed chain.
 
-    Build once (``ClosedChainKinematics()`` or ``ClosedChainKinematics(geom)``)
-    and call :meth:`state` once per control step; the other methods take the
+    Build once (``ClosedChainKinematics()``, ``ClosedChainKinematics(geom)`` or
+    ``ClosedChainKinematics(geom, cylinder)``) and call :meth:`state` once per control step; the other methods take the
     returned :class:`ChainState`.  All methods are pure.
 
     Parameters
@@ -172,16 +173,22 @@ class ClosedChainKinematics:
     geometry : params.ClosedChainGeometry
         Arm lengths, angles and x0 (defaults: Table 2.1 with the equal-arm
         reconstruction of :mod:`params.geometry`).
+    cylinder : hydraulics.params.CylinderParams
+        The cylinder in the chain; only its stroke is used (the piston range
+        ``0 <= x <= stroke`` and with it ``theta_min``/``theta_max``).
+        Default: the thesis cylinder Ø35/25-300.
 
     Raises
     ------
     ValueError
         If the geometry's angles do not close (the {B11} angle ``φ_B1 + q``
         must equal the direction of the rod-eye pin, i.e.
-        ``a1 + a2 + q_horizontal = 90°`` for the Table 2.1 layout).
+        ``a1 + a2 + q_horizontal = 90°`` for the Table 2.1 layout), or if
+        the cylinder's full stroke would straighten the chain.
     """
 
     geometry: ClosedChainGeometry = field(default_factory=ClosedChainGeometry)
+    cylinder: CylinderParams = field(default_factory=CylinderParams)
     l1: float = field(init=False, repr=False)
     l2: float = field(init=False, repr=False)
     x0: float = field(init=False, repr=False)
@@ -200,12 +207,14 @@ class ClosedChainKinematics:
 
     def __post_init__(self) -> None:
         g = self.geometry
+        stroke = self.cylinder.stroke_m
+        g.check_stroke(stroke)
         put = object.__setattr__
         l1, l2 = g.l1, g.l2
         put(self, "l1", l1)
         put(self, "l2", l2)
         put(self, "x0", g.x0)
-        put(self, "stroke", g.stroke_m)
+        put(self, "stroke", stroke)
         put(self, "phi_q", g.phi_q_rad)
         bx, by = g.base_pin_xz()
         b1_angle = math.atan2(-by, -bx)  # x of {B1}: base pin -> pivot
@@ -231,7 +240,7 @@ class ClosedChainKinematics:
         put(self, "_lsq", l1 * l1 + l2 * l2)
         put(self, "_dsq", l1 * l1 - l2 * l2)
         put(self, "theta_min", self.theta_from_stroke(0.0, 0.0)[0])
-        put(self, "theta_max", self.theta_from_stroke(g.stroke_m, 0.0)[0])
+        put(self, "theta_max", self.theta_from_stroke(stroke, 0.0)[0])
 
     # ------------------------------------------------------------------
     # Configuration

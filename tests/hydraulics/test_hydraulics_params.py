@@ -22,14 +22,24 @@ from params.geometry import ClosedChainGeometry
 PAR = HydraulicsParams()
 
 
-def test_geometry_comes_from_params():
-    g = ClosedChainGeometry()
-    assert PAR.cylinder.piston_area_a_m2 == g.piston_area_a_m2
-    assert PAR.cylinder.piston_area_b_m2 == g.piston_area_b_m2
-    assert PAR.cylinder.stroke_m == g.stroke_m
-    other = ClosedChainGeometry(bore_m=0.04, rod_m=0.02)
-    cyl = CylinderParams(geometry=other)
-    assert cyl.piston_area_a_m2 == pytest.approx(math.pi * 0.02**2)
+def test_cylinder_owns_its_dimensions():
+    cyl = PAR.cylinder
+    # Ø35/25-300 (thesis Ch. 2).
+    assert (cyl.bore_m, cyl.rod_m, cyl.stroke_m) == (0.035, 0.025, 0.300)
+    assert cyl.piston_area_a_m2 == 0.25 * math.pi * 0.035**2
+    assert cyl.piston_area_b_m2 == 0.25 * math.pi * (0.035**2 - 0.025**2)
+    other = CylinderParams(bore_m=0.04, rod_m=0.02)
+    assert other.piston_area_a_m2 == pytest.approx(math.pi * 0.02**2)
+    assert other.piston_area_b_m2 == pytest.approx(0.25 * math.pi * (0.04**2 - 0.02**2))
+    # The chain keeps only its own geometry and takes the stroke from the cylinder.
+    geo = ClosedChainGeometry()
+    assert not any(hasattr(geo, name) for name in ("bore_m", "rod_m", "stroke_m", "piston_area_a_m2"))
+    geo.check_stroke(cyl.stroke_m)
+    with pytest.raises(ValueError, match="straighten"):
+        geo.check_stroke(1.0)
+    for bad in (dict(bore_m=0.0), dict(rod_m=-0.01), dict(stroke_m=0.0), dict(rod_m=0.035)):
+        with pytest.raises(ValueError):
+            CylinderParams(**bad)
 
 
 def test_thesis_defaults():
@@ -80,7 +90,9 @@ def test_cavitation_floor_is_absolute_0_1_bar():
     (CylinderParams, dict(hose_inner_diameter_m=0.0)),
     (CylinderParams, dict(hose_length_a_m=-1.0)),
     (CylinderParams, dict(hose_length_b_m=0.0, port_volume_m3=0.0)),
-    (CylinderParams, dict(geometry="Ø35/25-300")),
+    (CylinderParams, dict(bore_m=0.0)),
+    (CylinderParams, dict(rod_m=0.04)),
+    (CylinderParams, dict(stroke_m=float("nan"))),
 ])
 def test_validation_names_the_bad_value(cls, bad):
     name = next(iter(bad))

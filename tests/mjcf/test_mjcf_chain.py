@@ -14,6 +14,7 @@ from mjcf.model import (
     PlantConfig,
     build_plant,
 )
+from hydraulics.params import CylinderParams
 from vdc.kinematics import ClosedChainKinematics
 
 
@@ -109,10 +110,10 @@ def test_velocity_relations_against_finite_differences(plant):
 
 
 def test_stroke_covers_the_scenarios_without_singularity(plant):
-    geo = plant.config.geometry
-    assert geo.full_stroke_angle_deg > 55.0
-    kin = ClosedChainKinematics(geo)
-    for x in np.linspace(0.0, geo.stroke_m, 61):
+    geo, cyl = plant.config.geometry, plant.config.cylinder
+    assert math.degrees(geo.angle_range_rad(cyl.stroke_m)[1]) > 55.0
+    kin = ClosedChainKinematics(geo, cyl)
+    for x in np.linspace(0.0, cyl.stroke_m, 61):
         st = kin.state_from_stroke(float(x))
         assert min(abs(st.sin_q), abs(st.sin_q1), abs(st.sin_q2)) > 0.5
 
@@ -154,6 +155,8 @@ def test_bad_config_is_rejected():
         PlantConfig(segments=1)
     with pytest.raises(ValueError, match="timestep_s"):
         PlantConfig(timestep_s=-1.0)
+    with pytest.raises(ValueError, match="straighten"):
+        PlantConfig(cylinder=CylinderParams(stroke_m=1.0))
 
 
 def test_committed_mjcf_matches_the_builder():

@@ -7,6 +7,7 @@ import math
 import numpy as np
 import pytest
 
+from hydraulics.params import CylinderParams
 from params.geometry import ClosedChainGeometry
 from vdc import planar as pl
 from vdc import spatial as sp
@@ -228,6 +229,11 @@ def test_errors():
         KIN.state(-GEOM.phi_q_rad + 0.1)  # q > 0: chain folded the other way
     with pytest.raises(ValueError, match="do not close"):
         ClosedChainKinematics(ClosedChainGeometry(a1_deg=20.0))
+    with pytest.raises(ValueError, match="straighten"):
+        ClosedChainKinematics(GEOM, CylinderParams(stroke_m=1.0))
+    # theta_max follows the cylinder's stroke, not a copy in the geometry.
+    short = ClosedChainKinematics(GEOM, CylinderParams(stroke_m=0.2))
+    assert short.stroke == 0.2 and short.state(short.theta_max).x == pytest.approx(0.2, abs=1e-12)
     assert KIN.in_stroke(KIN.state(0.5)) and not KIN.in_stroke(KIN.state(1.2))
     assert KIN.in_stroke(KIN.state(KIN.theta_min - 1e-9), tol_m=1e-6)
 
