@@ -13,14 +13,15 @@ import json
 
 from scenarios.runner import RunConfig, run
 
+#: (scenario, scenario options, plant options)
 CASES = (
-    ("measurement1", {}),
-    ("measurement1", {"plant_tip_mass_kg": 72.0}),
-    ("measurement1", {"sensor_noise_scale": 2.0}),
-    ("measurement2", {}),
-    ("measurement3", {}),
-    ("measurement4", {}),
-    ("payload", {}),
+    ("measurement1", {}, {}),
+    ("measurement1", {}, {"tip_mass_kg": 72.0}),
+    ("measurement1", {"sensor_noise_scale": 2.0}, {}),
+    ("measurement2", {}, {}),
+    ("measurement3", {}, {}),
+    ("measurement4", {}, {}),
+    ("payload", {}, {}),
 )
 
 COLUMNS = (
@@ -44,16 +45,20 @@ def label(scenario: str, options: dict) -> str:
 
 
 def collect(gains: str = "tuned") -> list[dict]:
+    from systems.boom.controllers import default_settings
+
     rows = []
-    for scenario, options in CASES:
+    for scenario, options, plant in CASES:
         for controller in ("vdc", "p"):
+            settings = default_settings(controller, gains if controller == "vdc" else None)
             try:
-                m = run(RunConfig(scenario, controller=controller, gains=gains, write=False, record=False,
-                                  options=dict(options))).metrics
+                m = run(RunConfig(scenario, controller=controller, settings=settings, write=False, record=False,
+                                  options=dict(options), plant=dict(plant))).metrics
                 status = "ok" if m.get("finite", True) else "non-finite"
             except FloatingPointError as exc:
                 m, status = {}, f"diverged: {exc}"
-            rows.append({"case": label(scenario, options), "controller": controller, "status": status, **m})
+            rows.append({"case": label(scenario, {**options, **{f"plant_{k}": v for k, v in plant.items()}}),
+                         "controller": controller, "status": status, **m})
     return rows
 
 

@@ -24,6 +24,8 @@ import math
 import numpy as np
 
 from scenarios.runner import RunConfig, run
+from systems.boom.controllers import PSettings
+from vdc.gains import PGains
 
 CANDIDATES_V_PER_M = (25.0, 50.0, 100.0, 200.0, 300.0, 400.0, 600.0, 800.0, 1000.0, 1200.0, 1500.0, 2000.0, 3000.0)
 
@@ -31,8 +33,9 @@ CANDIDATES_V_PER_M = (25.0, 50.0, 100.0, 200.0, 300.0, 400.0, 600.0, 800.0, 1000
 def evaluate(kp: float, *, seed: int = 0) -> dict:
     """Measurement-1 metrics of the P controller with gain ``kp`` (V/m)."""
     try:
+        settings = PSettings(PGains(kp_v_per_m=kp), name=f"kp={kp:g}")
         result = run(RunConfig("measurement1", controller="p", seed=seed, write=False, record=False,
-                               options={"kp_v_per_m": kp}))
+                               settings=settings))
     except FloatingPointError:
         return {"kp_v_per_m": kp, "stable": False, "cost_deg": math.inf}
     m = result.metrics

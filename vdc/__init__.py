@@ -20,9 +20,9 @@ The controller (thesis Ch. 5-6):
 * :mod:`vdc.actuator` — Sec. 5.6: friction compensation, u_fd, valve inverse.
 * :mod:`vdc.controller` — :class:`VDCController` (the Controller protocol).
 * :mod:`vdc.gains` — Table 6.4 gain sets, Table 2 conditioning, options.
-* :mod:`vdc.tune_vdc` — ``python -m vdc.tune_vdc``: the closed-loop choice
-  of the ``tuned`` set on the MuJoCo plant (the one module that imports
-  :mod:`scenarios`; not imported by the package).
+
+The closed-loop choice of the ``tuned`` set on the MuJoCo plant is
+``python -m scenarios.tune_vdc`` (it runs scenarios, so it lives there).
 
 The package never imports mujoco: the controller sees the plant only through
 measurement records.

@@ -250,7 +250,7 @@ class VDCController:
         self.hydraulics_params = hydraulics_params
         self.trajectory = trajectory
         self.observer = RigidTipObserver() if observer is None else observer
-        self.kin = ClosedChainKinematics(geometry)
+        self.kin = ClosedChainKinematics(geometry, hydraulics_params.cylinder)
         g = self.gains
         self.chain = ClosedChainModel(self.kin, bodies, k_b1=g.k_b1, k_b11=g.k_b11, k_b21=g.k_b21, k_b22=g.k_b22)
         self._th_lo = self.kin.theta_min - THETA_MARGIN_RAD
@@ -293,8 +293,8 @@ class VDCController:
         self._record = {}
         self._started = True
 
-    def step(self, t_s: float, meas: Measurements) -> float:
-        """One control period; returns the valve voltage (V), saturated to ±10 V."""
+    def step(self, t_s: float, meas: Measurements) -> tuple[float]:
+        """One control period; returns ``(u,)``, the valve voltage (V), saturated to ±10 V."""
         if not self._started:
             self.reset(meas)
         kin = self.kin
@@ -369,4 +369,4 @@ class VDCController:
             "vpf_b21": vp[5], "vpf_b22": vp[6], "vpf_t2": vp[7], "vpf_tcc": vp[8],
             "vpf_flex_b": fl.p_b, "vpf_flex_t": fl.p_t, "vpf_actuator": act.p_act,
         }  # fmt: skip
-        return act.u
+        return (act.u,)

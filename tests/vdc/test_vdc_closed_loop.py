@@ -1,6 +1,6 @@
 """The VDC on the MuJoCo plant (scenario runner): measurement 1 with the tuned and the thesis sets.
 
-Requirements of the tuned set (``python -m vdc.tune_vdc`` checks the same on
+Requirements of the tuned set (``python -m scenarios.tune_vdc`` checks the same on
 more variants): stable, final boom-angle error ≤ 0.1°, residual tip vibration
 ≤ 3.5 mm (half the P baseline's 7.0 mm), RMS boom-angle error on the path
 below the P baseline's 0.163°, no valve saturation, pressures in [0, 230] bar.

@@ -1,4 +1,4 @@
-"""The tuned VDC: root-force low-pass, P-δ static table, the ``tuned`` set, vdc.tune_vdc logic.
+"""The tuned VDC: root-force low-pass, P-δ static table, the ``tuned`` set, scenarios.tune_vdc logic.
 
 No simulation here (see test_vdc_closed_loop.py for the plant runs).
 """
@@ -16,7 +16,7 @@ import scipy.signal
 import fem
 from params import BoomParams, ClosedChainGeometry
 from vdc import gains as vg
-from vdc import tune_vdc
+from scenarios import tune_vdc
 from vdc.flexible_link import FlexibleLinkController, SecondOrderLowPass, StaticDeflectionTable
 from vdc.gains import SignalConditioning, VDCGains, VDCOptions, get_conditioning, get_gains, get_options
 
@@ -198,9 +198,9 @@ def test_tune_selection_needs_passing_neighbours():
     assert tune_vdc.select(cands, results(lambda c: False)) is None
 
 
-def test_only_the_tuning_script_imports_scenarios():
+def test_vdc_never_imports_scenarios_or_systems():
     root = pathlib.Path(vg.__file__).parent
-    for path in root.glob("*.py"):
+    for path in root.rglob("*.py"):
         text = path.read_text()
-        uses = "import scenarios" in text or "from scenarios" in text
-        assert uses == (path.name == "tune_vdc.py"), path
+        for layer in ("scenarios", "systems"):
+            assert f"import {layer}" not in text and f"from {layer}" not in text, path

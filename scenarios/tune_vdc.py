@@ -1,4 +1,4 @@
-"""Reproducible closed-loop tuning of the VDC's ``tuned`` set: ``python -m vdc.tune_vdc``.
+"""Reproducible closed-loop tuning of the VDC's ``tuned`` set: ``python -m scenarios.tune_vdc``.
 
 The one module of :mod:`vdc` that imports :mod:`scenarios` (the MuJoCo plant
 and the scenario runner); the controller itself never does.
@@ -54,13 +54,12 @@ and the P baseline.
 
 Usage::
 
-    python -m vdc.tune_vdc            # reference rows + grid (~3 min on 2 cores)
-    python -m vdc.tune_vdc --quick    # reference rows + the tuned set only (~25 s)
-    python -m vdc.tune_vdc --json     # machine-readable
+    python -m scenarios.tune_vdc            # reference rows + grid (~3 min on 2 cores)
+    python -m scenarios.tune_vdc --quick    # reference rows + the tuned set only (~25 s)
+    python -m scenarios.tune_vdc --json     # machine-readable
 
-Candidates are handed to the runner by registering them, inside the worker
-process, as the ``"tuned"`` gain set and a temporary conditioning set of
-:mod:`vdc.gains` (the runner selects gain sets by name).
+Candidates are handed to the runner as values
+(:class:`systems.boom.controllers.VDCSettings`): nothing shared is modified.
 """
 
 from __future__ import annotations
@@ -81,12 +80,12 @@ import numpy as np
 from vdc import gains as vg
 from vdc.gains import SignalConditioning, VDCGains
 
-#: Scenarios: label -> (registered scenario, options).
-SCENARIOS: dict[str, tuple[str, dict]] = {
-    "m1": ("measurement1", {}),
-    "m1_72kg": ("measurement1", {"plant_tip_mass_kg": 72.0}),
-    "m1_noise2": ("measurement1", {"sensor_noise_scale": 2.0}),
-    "m2": ("measurement2", {}),
+#: Scenarios: label -> (registered scenario, scenario options, plant options).
+SCENARIOS: dict[str, tuple[str, dict, dict]] = {
+    "m1": ("measurement1", {}, {}),
+    "m1_72kg": ("measurement1", {}, {"tip_mass_kg": 72.0}),
+    "m1_noise2": ("measurement1", {"sensor_noise_scale": 2.0}, {}),
+    "m2": ("measurement2", {}, {}),
 }
 M1_VARIANTS = ("m1", "m1_72kg", "m1_noise2")
 
@@ -103,8 +102,6 @@ GRID_K_MB = (1750.0, 2500.0, 3500.0, 5000.0, 7000.0)
 GRID_LAMBDA_F = (120.0, 180.0, 250.0)
 GRID_FILTER_HZ = (5.0, 6.0, 8.0)
 GRID_BASE = vg.THESIS_GAINS.with_(lambda_m=20.0, lambda_x=9.0)
-
-_TMP_CONDITIONING = "_tune_vdc_candidate"
 
 
 @dataclass(frozen=True)
@@ -159,24 +156,20 @@ def _hf_rms(t: np.ndarray, u: np.ndarray, t0: float) -> float:
 def evaluate(candidate: Candidate, label: str, *, seed: int = 0) -> dict:
     """Run one candidate on one scenario; the runner's metrics plus ``hf_tail_v``, ``tail_speed_m_s``."""
     from scenarios.runner import RunConfig, run
+    from systems.boom.controllers import PSettings, VDCSettings
 
-    scenario, options = SCENARIOS[label]
-    options = dict(options)
-    old_tuned = vg.GAIN_SETS["tuned"]
+    scenario, options, plant = SCENARIOS[label]
+    if candidate.controller == "vdc":
+        settings = VDCSettings(candidate.gains, candidate.conditioning, candidate.name)
+    else:
+        settings = PSettings()
     try:
-        if candidate.controller == "vdc":
-            vg.GAIN_SETS["tuned"] = candidate.gains
-            vg.CONDITIONING_SETS[_TMP_CONDITIONING] = candidate.conditioning
-            options["conditioning"] = _TMP_CONDITIONING
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")
-            result = run(RunConfig(scenario, controller=candidate.controller, gains="tuned", seed=seed,
-                                   write=False, record=False, options=options))
+            result = run(RunConfig(scenario, controller=candidate.controller, settings=settings, seed=seed,
+                                   write=False, record=False, options=dict(options), plant=dict(plant)))
     except FloatingPointError as exc:
         return {"diverged": repr(exc), "finite": False}
-    finally:
-        vg.GAIN_SETS["tuned"] = old_tuned
-        vg.CONDITIONING_SETS.pop(_TMP_CONDITIONING, None)
     m = dict(result.metrics)
     t, u, xdot = result.series["t"], result.series["u"], result.series["xdot"]
     m["hf_tail_v"] = _hf_rms(t, u, t[-1] - 2.0)
@@ -265,7 +258,7 @@ def _row(c: Candidate, r: dict[str, dict]) -> str:
 
 
 def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(prog="python -m vdc.tune_vdc", description=__doc__.split("\n")[0])
+    parser = argparse.ArgumentParser(prog="python -m scenarios.tune_vdc", description=__doc__.split("\n")[0])
     parser.add_argument("--quick", action="store_true", help="reference rows and the tuned set only")
     parser.add_argument("--jobs", type=int, default=min(2, os.cpu_count() or 1))
     parser.add_argument("--json", action="store_true")
