@@ -21,10 +21,14 @@ not validate their inputs (hot path); the tests check every function against
 from __future__ import annotations
 
 import math
-from typing import NamedTuple
+from typing import TYPE_CHECKING, NamedTuple
 
 from params.constants import GRAVITY_M_S2
-from params.rigid import RigidBodyParams
+
+if TYPE_CHECKING:  # pragma: no cover - typing only
+    # Annotation only: any object with mass_kg, com_x_m, com_y_m, izz_kg_m2
+    # will do, so the frame algebra does not depend on the boom's parameters.
+    from params.rigid import RigidBodyParams
 
 __all__ = [
     "G_MAGNITUDE",

@@ -31,12 +31,17 @@ Nothing here imports mujoco; the module is pure numpy.
 from __future__ import annotations
 
 import math
+from typing import TYPE_CHECKING
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from params.constants import GRAVITY_M_S2
-from params.rigid import RigidBodyParams
+
+if TYPE_CHECKING:  # pragma: no cover - typing only
+    # Annotation only: any object with mass_kg, com_x_m, com_y_m, izz_kg_m2
+    # will do, so the frame algebra does not depend on the boom's parameters.
+    from params.rigid import RigidBodyParams
 
 __all__ = [
     "GRAVITY",
