@@ -13,21 +13,31 @@ from rerun.chunk import RrdReader
 
 from mjcf.model import BOOM_PIVOT, PISTON_STROKE, build_plant
 from scenarios import recording
-from scenarios.recording import (
-    SERIES,
-    TIMELINE,
-    body_entity_path,
-    series_from_log,
-    tip_arc_to_xz,
-    write_recording,
-)
-
-from scenarios.loop import TRUTH_COLUMNS, SimulationLog
+from scenarios.loop import SimulationLog
+from scenarios.recording import TIMELINE, body_entity_path, plot_series
+from scenarios.recording import write_recording as _write_recording
+from systems.boom import SYSTEM
+from systems.boom.scene import tip_arc_to_xz, xz_to_world
+from systems.boom.signals import BODY_ENTITIES, BODY_PATTERNS, SIGNALS, TRUTH_NAMES
 
 
 DT = 0.002
 N = 101  # 0.2 s at the 2 ms control rate
 VPFS = ("vpf_b11", "vpf_t1", "vpf_actuator")
+
+
+def write_recording(path, **kwargs):
+    """:func:`scenarios.recording.write_recording` with the boom's table, bodies and scene."""
+    kwargs.setdefault("table", SIGNALS)
+    kwargs.setdefault("body_entities", BODY_ENTITIES)
+    kwargs.setdefault("body_patterns", BODY_PATTERNS)
+    kwargs.setdefault("camera", SYSTEM.camera)
+    kwargs.setdefault("scene_name", SYSTEM.scene_name)
+    return _write_recording(path, **kwargs)
+
+
+def _tip_points(ref_xz, est_xz) -> dict:
+    return {"world/tip/ref": xz_to_world(ref_xz), "world/tip/estimate": xz_to_world(est_xz)}
 
 
 @pytest.fixture(scope="module")
@@ -44,22 +54,22 @@ def _synthetic_log(plant, *, closed_loop: bool = True, with_poses: bool = True) 
     x_adr = model.jnt_qposadr[model.joint(PISTON_STROKE).id]
     th0 = data.qpos[th_adr]
     t = np.arange(N) * DT
-    truth = np.zeros((N, len(TRUTH_COLUMNS)))
+    truth = np.zeros((N, len(TRUTH_NAMES)))
+    commands = np.zeros((N, 1))
     poses = np.empty((N, model.nbody, 7))
-    col = {name: i for i, name in enumerate(TRUTH_COLUMNS)}
+    col = {name: i for i, name in enumerate(TRUTH_NAMES)}
     for k, tk in enumerate(t):
         data.qpos[th_adr] = th0 + 0.2 * math.sin(10.0 * tk)
         data.qpos[x_adr] = 0.05 + 0.04 * math.sin(10.0 * tk)
         mujoco.mj_kinematics(model, data)
         poses[k, :, :3] = data.xpos
         poses[k, :, 3:] = data.xquat
-    truth[:, col["t"]] = t
     truth[:, col["theta"]] = th0 + 0.2 * np.sin(10.0 * t)
     truth[:, col["tip_true"]] = 4.5 * truth[:, col["theta"]] - 0.05
     truth[:, col["x"]] = 0.05 + 0.04 * np.sin(10.0 * t)
     truth[:, col["xdot"]] = 0.4 * np.cos(10.0 * t)
     truth[:, col["f"]] = 2.0e4 + 1.0e3 * np.sin(3.0 * t)
-    truth[:, col["u"]] = np.clip(5.0 * np.sin(20.0 * t), -10, 10)
+    commands[:, 0] = np.clip(5.0 * np.sin(20.0 * t), -10, 10)
     truth[:, col["p_a"]] = 1.0e7
     truth[:, col["p_b"]] = 2.0e6
     truth[:, col["p_s"]] = 1.4e7
@@ -72,14 +82,18 @@ def _synthetic_log(plant, *, closed_loop: bool = True, with_poses: bool = True) 
             "x_ref": truth[:, col["x"]],
             "xdot_ref": truth[:, col["xdot"]],
             "f_ref": truth[:, col["f"]] * 1.1,
-            "u": truth[:, col["u"]],  # a controller name that is not plotted by default
+            "u": commands[:, 0],  # a controller name that is not plotted by default
             "friction_z": np.zeros(N),
         }
         for name in VPFS:
             controller[name] = np.full(N, 1.5)
         controller["vpf_t1"][:3] = np.nan  # not recorded at the start: those samples are dropped
     return SimulationLog(
+        t=t,
         truth=truth,
+        truth_names=TRUTH_NAMES,
+        commands=commands,
+        command_names=("u",),
         measurements=[],
         controller=controller,
         poses=poses if with_poses else None,
@@ -130,8 +144,7 @@ def closed_loop_rrd(plant, tmp_path_factory):
         log=log,
         series={"my_signal": np.linspace(0.0, 1.0, N)},
         recording_name="synthetic closed loop",
-        tip_ref_xz=ref,
-        tip_est_xz=est,
+        points=_tip_points(ref, est),
         recording_id="test-run",
     )
     assert out == path
@@ -155,7 +168,7 @@ def test_entity_tree(plant, closed_loop_rrd):
         f"/world/boom/segment_{i}/box" for i in range(n_seg + 1)
     }  # fmt: skip
     assert expected_3d <= entities
-    expected_signals = {"/" + spec.path for spec in SERIES.values()}
+    expected_signals = {"/" + SIGNALS.plot_spec(s.name).path for s in SIGNALS if s.view and not s.is_pattern}
     expected_signals |= {"/vpf/b11", "/vpf/t1", "/vpf/actuator", "/other/my_signal"}
     assert expected_signals <= entities
     # Controller names outside the table are not plotted unless asked for.
@@ -235,7 +248,8 @@ def test_geometry_matches_mujoco(plant, closed_loop_rrd):
         ("base_lug", "/world/base/lug", "capsule"),
     ):
         g = model.geom(gname).id
-        body = "/" + body_entity_path(model, int(model.geom_bodyid[g]))
+        body = "/" + body_entity_path(model, int(model.geom_bodyid[g]), body_entities=BODY_ENTITIES,
+                                      body_patterns=BODY_PATTERNS)
         pos, quat = body_pose(body)
         if kind == "box":
             local = np.array(_column(path, entity, "Boxes3D:centers")[0][0])
@@ -316,7 +330,10 @@ def test_open_loop_skips_absent_series(plant, tmp_path):
     # No poses: the bodies stand still at the rest keyframe (static transforms).
     assert len(_times(path, "/world/boom/segment_3")) == 0
     assert _column(path, "/world/boom/segment_3", "Transform3D:translation")
-    assert series_from_log(log).keys() == {"theta", "tip_true", "x", "xdot", "f", "u", "p_a", "p_b", "p_s"}
+    # The plotted series with data (the table gives the controller's an all-NaN "not recorded").
+    plotted = plot_series(SIGNALS, SIGNALS.series_from_log(log))
+    with_data = {name for name, values in plotted.items() if np.isfinite(values).any()}
+    assert with_data == {"theta", "tip_true", "x", "xdot", "f", "u", "p_a", "p_b", "p_s"}
 
 
 def test_series_override_and_removal(plant, tmp_path):
@@ -354,16 +371,16 @@ def test_failing_write_leaves_nothing(plant, tmp_path, monkeypatch):
     def boom(*args, **kwargs):
         raise RuntimeError("disk on fire")
 
-    monkeypatch.setattr(recording, "_log_tip_point", boom)  # fails mid-write, after the scene
+    monkeypatch.setattr(recording, "_log_points", boom)  # fails mid-write, after the scene
     ref, est = _tip_xz(plant, log)
     with pytest.raises(RuntimeError, match="disk on fire"):
-        write_recording(target, model=plant.model, log=log, recording_name="x", tip_ref_xz=ref, tip_est_xz=est)
+        write_recording(target, model=plant.model, log=log, recording_name="x", points=_tip_points(ref, est))
     assert _leftovers(tmp_path) == []
 
     # An existing recording survives a failed rewrite untouched.
     target.write_bytes(b"old")
     with pytest.raises(RuntimeError):
-        write_recording(target, model=plant.model, log=log, recording_name="x", tip_ref_xz=ref, tip_est_xz=est)
+        write_recording(target, model=plant.model, log=log, recording_name="x", points=_tip_points(ref, est))
     assert _leftovers(tmp_path) == ["fail.rrd"] and target.read_bytes() == b"old"
 
 
@@ -372,8 +389,9 @@ def test_bad_input_is_refused_before_writing(plant, tmp_path):
     strict_before = rr.strict_mode()
     with pytest.raises(ValueError, match="series 'u'"):
         write_recording(tmp_path / "a.rrd", model=plant.model, log=log, series={"u": np.ones(3)}, recording_name="x")
-    with pytest.raises(ValueError, match="tip_ref_xz"):
-        write_recording(tmp_path / "a.rrd", model=plant.model, log=log, tip_ref_xz=np.ones((N, 3)), recording_name="x")
+    with pytest.raises(ValueError, match="world/tip/ref"):
+        write_recording(tmp_path / "a.rrd", model=plant.model, log=log, points={"world/tip/ref": np.ones((N, 2))},
+                        recording_name="x")
     with pytest.raises(ValueError, match="non-decreasing"):
         write_recording(tmp_path / "a.rrd", model=plant.model, t=np.array([0.0, 1.0, 0.5]), recording_name="x")
     with pytest.raises(ValueError, match="t is required"):
@@ -394,16 +412,17 @@ def test_long_run_is_fast(plant, tmp_path):
     base = _synthetic_log(plant).poses
     poses = np.repeat(base, n // N + 1, axis=0)[:n]
     rng = np.random.default_rng(0)
-    truth = rng.normal(size=(n, len(TRUTH_COLUMNS)))
-    truth[:, 0] = t
+    truth = rng.normal(size=(n, len(TRUTH_NAMES)))
+    commands = rng.normal(size=(n, 1))
     names = ("theta_ref", "tip_ref", "tip_est", "x_ref", "xdot_ref", "f_ref", *VPFS)
     controller = {name: rng.normal(size=n) for name in names}
     log = SimulationLog(
-        truth=truth, measurements=[], controller=controller, poses=poses, control_period_s=DT, timestep_s=5e-4
+        t=t, truth=truth, truth_names=TRUTH_NAMES, commands=commands, command_names=("u",), measurements=[],
+        controller=controller, poses=poses, control_period_s=DT, timestep_s=5e-4,
     )
     xz = rng.normal(size=(n, 2))
     start = time.perf_counter()
-    write_recording(tmp_path / "long.rrd", model=model, log=log, recording_name="long", tip_ref_xz=xz, tip_est_xz=xz)
+    write_recording(tmp_path / "long.rrd", model=model, log=log, recording_name="long", points=_tip_points(xz, xz))
     elapsed = time.perf_counter() - start
     assert elapsed < 3.0, f"writing took {elapsed:.2f} s"
     times = _times(tmp_path / "long.rrd", "/world/boom/segment_9")
