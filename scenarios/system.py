@@ -111,9 +111,11 @@ class Scenario:
 class Linearization:
     """A case for ``python -m scenarios eig NAME`` (see :mod:`scenarios.linearize`).
 
-    ``build(closed_loop: bool) -> (plant, command_or_controller)``: the plant
-    at its equilibrium and either the held command (open loop) or a
-    ``(sensors, controller)`` pair whose law is static at the equilibrium.
+    ``build(closed_loop: bool) -> dict`` with ``plant`` (at its equilibrium,
+    with ``get_state``/``set_state``), ``period_s`` (the control period) and
+    either ``command`` (open loop: the held command vector) or ``sensors``
+    and ``controller`` (closed loop: noise-free sensors and a controller
+    whose law is static at the equilibrium); optionally ``eps``.
     """
 
     name: str

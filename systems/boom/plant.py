@@ -33,6 +33,7 @@ import mujoco
 import numpy as np
 
 from hydraulics import HydraulicActuator
+from hydraulics.actuator import STATE_FIELDS
 from mjcf.model import BOOM_PIVOT, CYLINDER_ACTUATOR, PISTON_STROKE, Plant
 from systems.boom.signals import TRUTH_NAMES
 
@@ -126,7 +127,8 @@ class BoomPlant:
         x = np.asarray(x, dtype=float)
         self.data.qpos[:] = x[:nq]
         self.data.qvel[:] = x[nq:nq + nv]
-        self.actuator.set_state(tuple(float(v) for v in x[nq + nv:]))
+        for name, value in zip(STATE_FIELDS, x[nq + nv:]):
+            setattr(self.actuator, name, float(value))
         mujoco.mj_forward(self.model, self.data)
 
     def enable_profiling(self) -> None:
