@@ -9,11 +9,18 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from scenarios.output import CSV_COLUMNS
-from scenarios.registry import SCENARIOS
+from scenarios.registry import SCENARIOS, SYSTEMS
 from scenarios.runner import RunConfig, run
+from systems.boom.signals import SIGNALS
 
 REPO = Path(__file__).resolve().parents[2]
+
+#: The boom's scenarios (the checks below are the boom's signals).
+BOOM_SCENARIOS = sorted(s.name for s in SYSTEMS["boom"].scenarios)
+
+#: The fixed CSV columns every boom run starts with: the table's CSV signals up to ``p_s``.
+_CSV = [s.name for s in SIGNALS if s.csv]
+CSV_COLUMNS = tuple(_CSV[: _CSV.index("p_s") + 1])
 
 
 def _cli(*args, cwd=None):
@@ -26,7 +33,7 @@ def _read_csv(path: Path) -> dict[str, np.ndarray]:
     return {name: data[name] for name in data.dtype.names}
 
 
-@pytest.mark.parametrize("name", sorted(SCENARIOS))
+@pytest.mark.parametrize("name", BOOM_SCENARIOS)
 @pytest.mark.parametrize("controller", ["vdc", "p"])
 def test_every_scenario_runs_a_short_horizon(name, controller, tmp_path):
     if not SCENARIOS[name].closed_loop and controller == "p":
@@ -43,6 +50,10 @@ def test_every_scenario_runs_a_short_horizon(name, controller, tmp_path):
 def test_csv_schema_and_units(tmp_path):
     run(RunConfig("measurement1", duration_s=0.2, out_dir=tmp_path, record=False))
     header = (tmp_path / "timeseries.csv").read_text().splitlines()[0].split(",")
+    assert CSV_COLUMNS == (
+        "t", "theta_ref", "theta", "tip_ref", "tip_est", "tip_true", "tip_x_world", "tip_z_world",
+        "x_ref", "x", "xdot_ref", "xdot", "f_ref", "f", "u", "p_a", "p_b", "p_s",
+    )  # fmt: skip
     assert tuple(header[: len(CSV_COLUMNS)]) == CSV_COLUMNS
     data = _read_csv(tmp_path / "timeseries.csv")
     assert data["t"][1] - data["t"][0] == pytest.approx(0.002)
@@ -95,9 +106,9 @@ def test_control_period_must_be_whole_physics_steps():
     from scenarios.loop import Simulation
 
     setup = SCENARIOS["valve-step"].setup(RunConfig("valve-step", write=False, record=False))
-    sim = setup.simulation
+    setup.controller.sample_time_s = 0.0021  # the control period is the controller's sample time
     with pytest.raises(ValueError, match="whole number of physics steps"):
-        Simulation(setup.plant, sim.actuator, sim.controller, sim.sensors, control_period_s=0.0021)
+        Simulation(setup.plant, setup.sensors, setup.controller)
 
 
 def test_list_names_every_scenario():
@@ -107,6 +118,14 @@ def test_list_names_every_scenario():
         assert name in out.stdout
 
 
+def test_list_groups_the_scenarios_by_system():
+    lines = _cli("list").stdout.splitlines()
+    start = next(i for i, line in enumerate(lines) if line.startswith("boom: "))
+    for k, scenario in enumerate(SYSTEMS["boom"].scenarios, start + 1):
+        assert lines[k].startswith("  ") and lines[k].split()[0] == scenario.name
+    assert lines[-1].startswith("eig: ")
+
+
 @pytest.mark.parametrize(
     "args, message",
     [
@@ -114,7 +133,10 @@ def test_list_names_every_scenario():
         (("run", "measurement1", "--duration", "-1"), "must be > 0"),
         (("run", "measurement1", "--segments", "1"), "must be in"),
         (("run", "measurement1", "--segments", "999"), "must be in"),
-        (("run", "measurement1", "--controller", "pid"), "invalid choice"),
+        (("run", "measurement1", "--controller", "pid"), "must be one of"),
+        (("run", "measurement1", "--controller", "p", "--gains", "thesis"), "no gain set"),
+        (("run", "measurement1", "--option", "transiton_s=3"), "unknown option of measurement1 'transiton_s'"),
+        (("run", "measurement1", "--plant", "segmnts=3"), "unknown plant option 'segmnts'"),
     ],
 )
 def test_bad_input_is_refused_with_a_clear_error(args, message, tmp_path):
@@ -168,3 +190,13 @@ def test_full_voltage_into_both_end_stops_stays_physical():
         assert p.min() >= -101_325.0 + 1e4 - 1.0  # cavitation floor, 0.1 bar abs
         assert p.max() <= 230e5 + 1.0  # relief
     assert s["loop_gap"].max() < 1e-4
+
+
+def test_metrics_name_the_system_plant_options_and_gains(tmp_path):
+    run(RunConfig("measurement1", duration_s=0.1, out_dir=tmp_path, record=False, plant={"segments": 6}))
+    m = json.loads((tmp_path / "metrics.json").read_text())
+    assert m["system"] == "boom" and m["gains"] == "tuned"
+    assert m["segments"] == 6 and m["tip_mass_kg"] is None
+    p = run(RunConfig("measurement1", controller="p", duration_s=0.1, write=False, record=False,
+                      plant={"tip_mass_kg": 72.0})).metrics
+    assert p["gains"] is None and p["tip_mass_kg"] == 72.0 and p["plant_tip_mass_kg"] == 72.0
