@@ -665,13 +665,23 @@ def fe_targets(
     elements: int = DEFAULT_FE_ELEMENTS,
     damping_ratios: tuple[float, float] = (0.01, 0.01),
     gravity_m_s2: float = 9.81,
+    rayleigh: tuple[float, float] | None = None,
 ) -> FETargets:
-    """FE reference values for the tuning (module docstring, step 1)."""
+    """FE reference values for the tuning (module docstring, step 1).
+
+    ``rayleigh`` = (α, β), when given, replaces the pair fitted to
+    ``damping_ratios``.
+    """
     model = fem.assemble(beam, elements)
     modes = fem.modal_analysis(model, n_modes=max(n_modes, 2))
-    alpha, beta = fem.rayleigh_coefficients(
-        modes.omega_rad_s[0], modes.omega_rad_s[1], damping_ratios[0], damping_ratios[1]
-    )
+    if rayleigh is None:
+        alpha, beta = fem.rayleigh_coefficients(
+            modes.omega_rad_s[0], modes.omega_rad_s[1], damping_ratios[0], damping_ratios[1]
+        )
+    else:
+        alpha, beta = (float(v) for v in rayleigh)
+        if not (alpha >= 0.0 and beta >= 0.0):
+            raise ValueError(f"rayleigh (alpha, beta) must both be >= 0, got {rayleigh!r}")
     zeta = fem.modal_damping_ratios(modes.omega_rad_s[:n_modes], alpha, beta)
     static = fem.static_deflection(model, 0.0, gravity_m_s2=gravity_m_s2)
     return FETargets(
@@ -805,6 +815,7 @@ def tune_link_hinges(
     damping_ratios: tuple[float, float] = (0.01, 0.01),
     stability_number: float = DEFAULT_STABILITY_NUMBER,
     gravity_m_s2: float = 9.81,
+    rayleigh: tuple[float, float] | None = None,
 ) -> HingeTuning:
     """Tune N hinges to the FE beam (procedure in the module docstring).
 
@@ -831,6 +842,9 @@ def tune_link_hinges(
     gravity_m_s2 : float
         Magnitude of the uniform in-plane load of the static target (m/s²);
         any value > 0 gives the same stiffness (the targets are linear).
+    rayleigh : (float, float), optional
+        (α (1/s), β (s)), both >= 0, used instead of the pair fitted to
+        ``damping_ratios``.
 
     Raises
     ------
@@ -851,7 +865,12 @@ def tune_link_hinges(
     layout = SegmentLayout(beam.length_m, segments)
     n = layout.segments
     targets = fe_targets(
-        beam, n_modes=n_modes, elements=fe_elements, damping_ratios=damping_ratios, gravity_m_s2=gravity_m_s2
+        beam,
+        n_modes=n_modes,
+        elements=fe_elements,
+        damping_ratios=damping_ratios,
+        gravity_m_s2=gravity_m_s2,
+        rayleigh=rayleigh,
     )
     lin = linearize_link_chain(beam, section, layout, names=names, plane=plane, gravity_m_s2=gravity_m_s2)
     xi = layout.hinge_positions_m / layout.flexible_length_m

@@ -7,17 +7,40 @@ the text, and reconstructed here (each value says where it comes from):
 * the pulley radius ``r`` of the cart drive (eq. 7-9),
 * the total mass ``M``/``m`` of the cart with the arm driver(s) (eq. 4),
 * the viscous drag coefficients ``C_v`` of the gear trains (eq. 7),
+* the structural damping of the arms,
 * the strain-gauge positions (Fig. 2a/2b are lost),
 * the elbow (second motor's wire) ratio and the elbow mass (articulated case).
 
-The values marked RECONSTRUCTED are refined by ``python -m params.cart_arm_fit``
-(fit of the open-loop eigenvalues to Table 1/2); a test keeps them equal to
-what that command prints.
+The values marked FITTED are what ``python -m params.cart_arm_fit`` prints:
+a least-squares fit of the MuJoCo model's open-loop eigenvalues (at rest,
+zero voltage) to Table 1 (one arm: r, extra cart mass, C_v0, C_v1 and the
+arms' Rayleigh damping) and then Table 2 (articulated: the elbow mass); a
+test keeps them equal.  Both tables are in rad/s (Table 2's caption says
+Hz; see :mod:`params.cart_arm_fit` for why it cannot be).  Fit residuals:
+Table 1 real poles -0.2 %, -0.4 %, flexible modes -1.9 % and -1.7 %
+(damping 13.18 % vs 13.29 %, 1.95 % vs 1.92 %); Table 2 is not reachable by
+the physical model in its first and third flexible modes (-43 %, -13 %):
+its eq. 12 inertia matrix has M_θ1θ1 = 4 I1 = 4ρL³/3 where the straight
+two-arm chain has 8ρL³/3 about the hub, and M_θ1θ2 = ρL³/2 without the
+forearm's own ρL³/3.
+
+The pulley radius the eigenvalues demand, 0.60 m, is far larger than any
+real pulley: with the correct reflection of the cart motor (force τ/r,
+inertia I_m N_g²/r², damping (K_t K_b/R_a + C_v) N_g²/r²) the cart's real
+pole would be (K_t K_b/R_a) / I_m = 63 1/s for any small r, and Table 1's
+9.07 1/s needs the rotor's reflected inertia to be small next to the cart's
+mass.  Seed 004 writes r to the first power in eq. 9 (M̄, C̄ and B: a
+dimensional slip), so its r is not recoverable; 0.599 m is the effective
+value that reproduces its eigenvalues with the physical law.
 """
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
+
+#: β_n L of the first two clamped-free modes (roots of cos β cosh β = -1).
+_CLAMPED_FREE_BETA = (1.8751040687119611, 4.6940911329741745)
 
 
 @dataclass(frozen=True)
@@ -37,9 +60,13 @@ class DCMotorParams:
     gear_ratio : float
         N_g (-), motor turns per output turn.
     viscous_drag_n_m_s_rad : float
-        C_v (N m s/rad) at the motor shaft.  RECONSTRUCTED (not in Table 4).
+        C_v (N m s/rad) at the motor shaft, not in Table 4.  Arm motor:
+        FITTED to Table 1's arm pole (:mod:`params.cart_arm_fit`); cart
+        motor: 0, not identifiable (it trades with r), the back-EMF alone.
     voltage_limit_v : float
-        Amplifier saturation (V).  RECONSTRUCTED (not in the paper).
+        Amplifier saturation (V).  RECONSTRUCTED (not in the paper): 24 V, a
+        usual small servo amplifier; Table 3's gains ask for ~11 V at the
+        start of the Fig. 4 manoeuvre (1.5 m, 60°).
     """
 
     torque_constant_n_m_a: float
@@ -51,14 +78,25 @@ class DCMotorParams:
     voltage_limit_v: float = 24.0
 
 
+#: Gear viscous drag C_v (N m s/rad at the motor shaft): arm FITTED, cart held
+#: at 0 (not identifiable from Table 1, see params.cart_arm_fit).
+CART_VISCOUS_DRAG_N_M_S_RAD = 0.0
+ARM_VISCOUS_DRAG_N_M_S_RAD = 2.83346e-06
+
+
 def cart_motor() -> DCMotorParams:
-    """Table 4 (1), cart motor."""
-    return DCMotorParams(0.0346, 0.0342, 4.0, 4.7e-6)
+    """Table 4 (1), cart motor; C_v FITTED."""
+    return DCMotorParams(0.0346, 0.0342, 4.0, 4.7e-6, viscous_drag_n_m_s_rad=CART_VISCOUS_DRAG_N_M_S_RAD)
 
 
 def arm_motor() -> DCMotorParams:
-    """Table 4 (2), arm motor (also drives the forearm through the wire)."""
-    return DCMotorParams(9.3e-3, 9.2e-3, 1.1, 2.3e-6)
+    """Table 4 (2), arm motor (also drives the forearm through the wire); C_v FITTED."""
+    return DCMotorParams(9.3e-3, 9.2e-3, 1.1, 2.3e-6, viscous_drag_n_m_s_rad=ARM_VISCOUS_DRAG_N_M_S_RAD)
+
+
+# Module-level aliases: inside CartArmParams the field names shadow the functions.
+_cart_motor = cart_motor
+_arm_motor = arm_motor
 
 
 @dataclass(frozen=True)
@@ -80,9 +118,15 @@ class FlexibleArmParams:
         b = 0.47916 / (7850 · 0.00082) = 74.4 mm (consistent with EI:
         E b (2h)³/12 = 0.72 N m² at E = 210 GPa).  Visual only.
     gauge_positions_m : tuple of float
-        Strain gauges from the clamp (m).  RECONSTRUCTED (Fig. 2 lost).
+        Strain gauges from the clamp (m).  RECONSTRUCTED (Fig. 2 lost): one
+        near the root (Fig. 4 plots "the root strain"), one at mid-span,
+        where mode 2's curvature is large; they do not enter the
+        eigenvalues, only the output matrix (eq. 8).
     damping_ratios : tuple of float
-        Structural modal damping of modes 1-2 (-).  RECONSTRUCTED.
+        Structural modal damping ratios ζ1, ζ2 of the bare clamped-free arm
+        (-).  FITTED (params.cart_arm_fit): the fit puts all of it in the
+        mass-proportional Rayleigh term (α = 0.214968 1/s, β = 0), i.e.
+        ζ = α/(2ω): 2.51 % and 0.40 %.
     """
 
     length_m: float = 1.0
@@ -91,7 +135,53 @@ class FlexibleArmParams:
     half_thickness_m: float = 0.41e-3
     width_m: float = 0.0744
     gauge_positions_m: tuple[float, ...] = (0.05, 0.5)
-    damping_ratios: tuple[float, float] = (0.0, 0.0)
+    damping_ratios: tuple[float, float] = (0.025113322376609928, 0.004007300311867322)
+
+    def __post_init__(self) -> None:
+        for name in ("length_m", "bending_stiffness_n_m2", "mass_per_length_kg_m", "half_thickness_m", "width_m"):
+            value = getattr(self, name)
+            if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0.0):
+                raise ValueError(f"{name} must be finite and > 0, got {value!r}")
+        if not all(0.0 <= s <= self.length_m for s in self.gauge_positions_m):
+            raise ValueError(f"gauge_positions_m must lie in [0, {self.length_m}], got {self.gauge_positions_m!r}")
+        if len(self.damping_ratios) != 2 or not all(0.0 <= z < 1.0 for z in self.damping_ratios):
+            raise ValueError(f"damping_ratios must be two values in [0, 1), got {self.damping_ratios!r}")
+        self.rayleigh  # validates the pair
+
+    @property
+    def clamped_free_omega_rad_s(self) -> tuple[float, float]:
+        """ω1, ω2 of the bare clamped-free arm, β_n² sqrt(EI/ρL⁴) (rad/s)."""
+        c = math.sqrt(self.bending_stiffness_n_m2 / (self.mass_per_length_kg_m * self.length_m**4))
+        return (_CLAMPED_FREE_BETA[0] ** 2 * c, _CLAMPED_FREE_BETA[1] ** 2 * c)
+
+    @property
+    def rayleigh(self) -> tuple[float, float]:
+        """(α (1/s), β (s)) of C = αM + βK giving ``damping_ratios`` at ω1, ω2.
+
+        ζ = α/(2ω) + βω/2.  Round-off negatives (|·| below 1e-9 of the
+        pair's scale) are returned as 0.
+
+        Raises
+        ------
+        ValueError
+            If ζ2/ζ1 lies outside [ω1/ω2, ω2/ω1] (a negative α or β).
+        """
+        w1, w2 = self.clamped_free_omega_rad_s
+        z1, z2 = self.damping_ratios
+        d = w2 * w2 - w1 * w1
+        alpha = 2.0 * w1 * w2 * (z1 * w2 - z2 * w1) / d
+        beta = 2.0 * (z2 * w2 - z1 * w1) / d
+        scale = z1 + z2
+        if -1e-9 * scale * w1 <= alpha < 0.0:
+            alpha = 0.0
+        if -1e-9 * scale / w2 <= beta < 0.0:
+            beta = 0.0
+        if alpha < 0.0 or beta < 0.0:
+            raise ValueError(
+                f"damping_ratios={self.damping_ratios!r} need a negative Rayleigh coefficient "
+                f"(alpha={alpha!r}, beta={beta!r}); zeta2/zeta1 must lie in [w1/w2, w2/w1]"
+            )
+        return alpha, beta
 
 
 @dataclass(frozen=True)
@@ -106,16 +196,25 @@ class CartArmParams:
         m_c, the rigid cart alone (Table 4: 0.588 kg).
     hub_mass_kg : float
         m_1 of Table 4 (0.92 kg), read as the arm motor/driver on the cart.
+    forearm_motor_mass_kg : float
+        The forearm's motor, concatenated on the cart (articulated only):
+        seed 004 "the mass M includes the mass of the new motor"; taken as a
+        second arm motor, m_1 of Table 4.
     extra_cart_mass_kg : float
-        Any further mass moving with the cart (second motor, pulley, ...).
-        RECONSTRUCTED.
+        Any further mass moving with the cart (carriage, pulley, ...) (kg).
+        FITTED (Table 1: the cart pole and the first mode).
     pulley_radius_m : float
-        r (m) of the cart's drive pulley.  RECONSTRUCTED.
+        r (m) of the cart's drive pulley.  FITTED, an effective value (see
+        the module docstring).
     elbow_mass_kg : float
-        Point mass at the elbow (forearm hinge) (kg).  RECONSTRUCTED.
+        Point mass at the elbow (forearm hinge) (kg).  FITTED to Table 2: 0
+        (at its bound; any mass lowers every articulated mode, which are
+        already below the table's), as seed 004's eq. 12 has none.
     elbow_ratio : float
-        Wire transmission ratio from the second motor's output to the elbow
-        (-).  RECONSTRUCTED.
+        Wire ratio n_w, forearm-motor output rad per elbow rad (-): 1, from
+        seed 004 eq. 16 (B, M̄ and C̄ carry the arm motor's entries on θ2
+        unchanged).  Not fitted: it scales the elbow's armature and damping
+        together and leaves the flexible frequencies unchanged.
     cart_motor, arm_motor, forearm_motor : DCMotorParams
     arm, forearm : FlexibleArmParams
     """
@@ -123,17 +222,19 @@ class CartArmParams:
     articulated: bool = False
     cart_mass_kg: float = 0.588
     hub_mass_kg: float = 0.92
-    extra_cart_mass_kg: float = 0.0
-    pulley_radius_m: float = 0.02
+    forearm_motor_mass_kg: float = 0.92
+    extra_cart_mass_kg: float = 1.67986
+    pulley_radius_m: float = 0.599289
     elbow_mass_kg: float = 0.0
     elbow_ratio: float = 1.0
-    cart_motor: DCMotorParams = field(default_factory=cart_motor)
-    arm_motor: DCMotorParams = field(default_factory=arm_motor)
-    forearm_motor: DCMotorParams = field(default_factory=arm_motor)
+    cart_motor: DCMotorParams = field(default_factory=_cart_motor)
+    arm_motor: DCMotorParams = field(default_factory=_arm_motor)
+    forearm_motor: DCMotorParams = field(default_factory=_arm_motor)
     arm: FlexibleArmParams = field(default_factory=FlexibleArmParams)
     forearm: FlexibleArmParams = field(default_factory=FlexibleArmParams)
 
     @property
     def total_cart_mass_kg(self) -> float:
-        """M (eq. 4/12): everything that translates with the cart, arms excluded."""
-        return self.cart_mass_kg + self.hub_mass_kg + self.extra_cart_mass_kg
+        """M (eq. 4/12): everything that translates with the cart, arms excluded (kg)."""
+        motors = self.hub_mass_kg + (self.forearm_motor_mass_kg if self.articulated else 0.0)
+        return self.cart_mass_kg + motors + self.extra_cart_mass_kg
