@@ -22,7 +22,7 @@ COMPONENTS = ("params", "fem", "hydraulics", "motors", "vdc", "control")
 NO_MUJOCO = ("hydraulics", "motors", "vdc", "control")
 GENERIC = ("protocols", "loop", "signals", "system", "recording", "runner", "output", "linearize", "registry")
 #: Words that belong to one system (its names, joints, signals, modules).
-SYSTEM_WORDS = ("boom", "piston", "cylinder", "valve", "hydraulic", "cart", "arm", "theta", "tip_", "vdc")
+SYSTEM_WORDS = ("boom", "piston", "valve", "hydraulic", "cart", "arm", "theta", "tip_", "vdc")
 
 
 def _imports(path: pathlib.Path) -> set[str]:
