@@ -16,8 +16,9 @@ import pytest
 from scenarios.runner import RunConfig, run
 
 
-def _m1(controller, **options):
-    return run(RunConfig("measurement1", controller=controller, write=False, record=False, options=options))
+def _m1(controller, plant=None, options=None):
+    return run(RunConfig("measurement1", controller=controller, write=False, record=False, plant=plant,
+                         options=options))
 
 
 @pytest.fixture(scope="module")
@@ -25,11 +26,11 @@ def p_nominal():
     return _m1("p")
 
 
-@pytest.mark.parametrize("options", [{}, {"plant_tip_mass_kg": 72.0}, {"sensor_noise_scale": 2.0}],
+@pytest.mark.parametrize("plant, options", [({}, {}), ({"tip_mass_kg": 72.0}, {}), ({}, {"sensor_noise_scale": 2.0})],
                          ids=["nominal", "tip+20%", "noise×2"])
-def test_vdc_damps_better_than_p_and_settles(options, p_nominal):
-    vdc = _m1("vdc", **options).metrics
-    p = _m1("p", **options).metrics if options else p_nominal.metrics
+def test_vdc_damps_better_than_p_and_settles(plant, options, p_nominal):
+    vdc = _m1("vdc", plant, options).metrics
+    p = _m1("p", plant, options).metrics if (plant or options) else p_nominal.metrics
     for m in (vdc, p):
         assert m["finite"]
         assert -1e-3 < m["x_min_m"] and m["x_max_m"] < 0.3

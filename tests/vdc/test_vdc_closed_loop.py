@@ -14,15 +14,17 @@ import pytest
 pytest.importorskip("mujoco")
 
 from scenarios.runner import RunConfig, run  # noqa: E402
+from systems.boom.controllers import VDCSettings  # noqa: E402
 
 
-def _run(gains, **options):
-    return run(RunConfig("measurement1", controller="vdc", gains=gains, write=False, record=False, options=options))
+def _run(gains, plant=None):
+    return run(RunConfig("measurement1", controller="vdc", settings=VDCSettings.named(gains), write=False,
+                         record=False, plant=plant))
 
 
-@pytest.mark.parametrize("options", [{}, {"plant_tip_mass_kg": 72.0}])
-def test_tuned_vdc_meets_the_measurement1_goals(options):
-    r = _run("tuned", **options)
+@pytest.mark.parametrize("plant", [{}, {"tip_mass_kg": 72.0}])
+def test_tuned_vdc_meets_the_measurement1_goals(plant):
+    r = _run("tuned", plant)
     m = r.metrics
     assert m["finite"] and m["x_min_m"] > -1e-3 and m["x_max_m"] < 0.3
     assert min(m["min_p_a_bar"], m["min_p_b_bar"]) >= 0.0 and max(m["peak_p_a_bar"], m["peak_p_b_bar"]) <= 230.0
