@@ -72,7 +72,7 @@ def run(*, steps: int = 20000, warmup: int = 1000, conditioning: str = "thesis",
     u_max = -math.inf
     for k, m in enumerate(meas):
         t0 = clock()
-        u = step(m.t_s, m)
+        (u,) = step(m.t_s, m)  # the command tuple (valve voltage)
         dt = clock() - t0
         if k >= warmup:
             dts[k - warmup] = dt
