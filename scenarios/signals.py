@@ -75,9 +75,12 @@ class Signal:
     formula : callable, optional
         ``formula(series) -> array`` for ``source="derived"``.
     optional : bool
-        For controller signals: left out of the series (and the CSV) when
-        the controller does not record the key; otherwise such a signal is
-        NaN ("not recorded") so every run of a system has its core columns.
+        Left out of the series (and the CSV) when its source lacks the key
+        (a controller that does not record it, a plant variant without it,
+        e.g. the one-arm cart without an elbow).  A non-optional controller
+        signal the record lacks is NaN ("not recorded"), so every run of a
+        system has its core columns; a non-optional truth or command signal
+        the plant lacks is an error.
     """
 
     name: str
@@ -210,10 +213,12 @@ class SignalTable:
         for s in self.signals:
             if s.source == "time":
                 out[s.name] = np.asarray(t, dtype=float)
-            elif s.source == "truth":
-                out[s.name] = np.asarray(truth[s.source_key], dtype=float)
-            elif s.source == "command":
-                out[s.name] = np.asarray(commands[s.source_key], dtype=float)
+            elif s.source in ("truth", "command"):
+                values = truth if s.source == "truth" else commands
+                if s.source_key in values:
+                    out[s.name] = np.asarray(values[s.source_key], dtype=float)
+                elif not s.optional:
+                    raise KeyError(f"the plant logs no {s.source} value {s.source_key!r} for signal {s.name!r}")
             elif s.source == "controller":
                 if s.is_pattern:
                     prefix = s.name[:-1]
