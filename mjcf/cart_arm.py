@@ -43,13 +43,18 @@ Structural damping is the tuning's Rayleigh damping (hinge damping βk and
 αM tendons, :func:`mjcf.flexible_link.tune_link_hinges`) with the arm's
 modal damping ratios.
 
-Time step.  The hinge springs are integrated explicitly; with 10 segments
-per arm the highest chain mode is ~420 rad/s (ω·Δt = 0.42 at 1 ms, limit 2),
-the motor back-EMF damping applied explicitly in Python is c Δt / J ≤ 0.04.
-The default 1 ms is therefore stable with a wide margin and its
-discretisation error on the 35 rad/s modes is ~(ωΔt)²/24 ≈ 5e-5; the
-modal-armature trick of the tuning only acts above 1.5/Δt = 1500 rad/s and
-is not needed.
+Time step.  The hinge springs and the motors' back-EMF damping (applied in
+Python, :mod:`systems.cart_arm.plant`) are explicit.  With 10 segments per
+arm the highest chain mode is ~1060 rad/s (ω·Δt = 0.53 at the default
+0.5 ms, limit 2; the tuning's modal armature only acts above 1.5/Δt = 3000
+rad/s and is not needed); the back-EMF on the rotor inertia gives
+c Δt/J = 0.017.  The explicit back-EMF shifts the discrete rigid poles by
+about (c/J)Δt/2: +0.85 % on the 34 1/s arm poles at 0.5 ms (+1.7 % at
+1 ms).  1 ms is stable for the linear motions of seed 004's manoeuvres,
+but a sustained bang-bang at full voltage folds the strips (hinge angles
+~1 rad, strain near the steel's yield, far outside the elastic model) and
+whips the segments at hundreds of rad/s; at 0.5 ms a ±10 V bang-bang of all
+motors runs 6 s without divergence (tested), at 1 ms it does not always.
 """
 
 from __future__ import annotations
@@ -76,7 +81,7 @@ from mjcf.flexible_link import (
 from params.cart_arm import CartArmParams, FlexibleArmParams
 
 DEFAULT_SEGMENTS = 10
-DEFAULT_TIMESTEP_S = 0.001
+DEFAULT_TIMESTEP_S = 0.0005
 MIN_SEGMENTS = 4
 MAX_SEGMENTS = 40
 

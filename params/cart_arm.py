@@ -64,9 +64,12 @@ class DCMotorParams:
         FITTED to Table 1's arm pole (:mod:`params.cart_arm_fit`); cart
         motor: 0, not identifiable (it trades with r), the back-EMF alone.
     voltage_limit_v : float
-        Amplifier saturation (V).  RECONSTRUCTED (not in the paper): 24 V, a
-        usual small servo amplifier; Table 3's gains ask for ~11 V at the
-        start of the Fig. 4 manoeuvre (1.5 m, 60°).
+        Amplifier saturation (V).  RECONSTRUCTED (not in the paper): ±10 V,
+        the usual range of a laboratory DAC driving a voltage amplifier;
+        Table 3's gains ask for ~11 V on the cart motor at the start of the
+        Fig. 4 manoeuvre (1.5 m, 60°) and ~2.4 V on the arm motor.  (At
+        10 V the arm motor already gives 17.8 N m at stall, ~100 times what
+        the 1 m strip needs for the manoeuvres.)
     """
 
     torque_constant_n_m_a: float
@@ -75,7 +78,7 @@ class DCMotorParams:
     rotor_inertia_kg_m2: float
     gear_ratio: float = 210.0
     viscous_drag_n_m_s_rad: float = 0.0
-    voltage_limit_v: float = 24.0
+    voltage_limit_v: float = 10.0
 
 
 #: Gear viscous drag C_v (N m s/rad at the motor shaft): arm FITTED, cart held

@@ -9,9 +9,8 @@ Implements :class:`scenarios.protocols.Plant`.  Every physics step::
 (the shape of :mod:`scenarios.loop`: actuator dynamics on the state after
 ``mj_step1``, then ``mj_step2`` integrates, then ``mj_step1`` computes
 positions and velocities at t + Δt).  The motors' back-EMF and gear drag
-(the C̄ of eq. 9/16) are thus applied explicitly, one step behind nothing:
-they use the velocity at the start of the step, like MuJoCo's own explicit
-forces.  The rotor inertias are joint armature in the model
+(the C̄ of eq. 9/16) are thus applied explicitly, with the velocity at the
+start of the step (see :mod:`mjcf.cart_arm` on the time step).  The rotor inertias are joint armature in the model
 (:mod:`mjcf.cart_arm`).
 
 Ground truth (:attr:`CartArmPlant.truth_names`, SI):
@@ -174,7 +173,9 @@ class CartArmPlant:
     def check(self, t_s: float) -> None:
         """Raise ``FloatingPointError`` naming ``t_s`` if the state is not finite."""
         d = self.data
-        if not (np.all(np.isfinite(d.qpos)) and np.all(np.isfinite(d.qvel))):
+        # MuJoCo resets the data itself on a bad acceleration; its warning counter tells.
+        bad = d.warning[mujoco.mjtWarning.mjWARN_BADQACC].number
+        if bad > 0 or not (np.all(np.isfinite(d.qpos)) and np.all(np.isfinite(d.qvel))):
             raise FloatingPointError(f"cart-arm simulation diverged at t={t_s:.4f} s")
 
     def truth(self) -> tuple[float, ...]:
@@ -257,6 +258,8 @@ class CartArmPlant:
         """Go to :meth:`initial_state` at t = 0 with the motors' records cleared."""
         self.set_state(self.initial_state(cart_x_m, theta1_rad, theta2_rad), time_s=0.0)
         self.data.ctrl[:] = 0.0
+        for w in self.data.warning:
+            w.number = 0
         for m in self.motors:
             m.step(0.0, 0.0)
 
