@@ -103,7 +103,7 @@ HUB_VEL_SENSOR = "hub_vel"
 ELBOW_POS_SENSOR = "elbow_pos"
 ELBOW_VEL_SENSOR = "elbow_vel"
 
-#: Pulley radius for the visual only (the physics reads params).
+#: Half sizes of the cart's box (m); its inertia does not matter (the cart only translates).
 _CART_SIZE = (0.12, 0.10, 0.04)
 
 
