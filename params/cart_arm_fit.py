@@ -43,8 +43,8 @@ Unknowns (bounds) and what fixes them:
 
 Held fixed because the tables do not determine them: the cart's C_v = 0
 (it only enters with r as (K_t K_b/R_a + C_v)/r², a direction along which
-the least-squares Jacobian has a singular value of 1e-6 against 1e-2 for
-the others; seed 004 itself says the passive damping "results from the
+the scaled least-squares Jacobian has a singular value of 2e-7 against
+≥ 1.6e-2 for the four fitted; seed 004 itself says the passive damping "results from the
 second term in eq. 7", the back-EMF), and the stiffness-proportional β = 0
 (a free fit drives it onto its bound 0).
 
