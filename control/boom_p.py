@@ -14,6 +14,7 @@ from __future__ import annotations
 import math
 from collections.abc import Callable, Iterable
 
+from hydraulics.params import CylinderParams
 from params.constants import SAMPLE_TIME_S
 from params.geometry import ClosedChainGeometry
 from vdc.controller import THETA_MARGIN_RAD, TipObserver, tip_from_estimate
@@ -49,6 +50,9 @@ class PController:
         Control period (s).
     u_max_v : float, keyword-only
         Saturation (V).
+    cylinder : hydraulics.params.CylinderParams, keyword-only
+        The cylinder whose stroke bounds eq. 5.34 (default: the thesis'
+        Ø35/25-300).
     """
 
     def __init__(
@@ -62,6 +66,7 @@ class PController:
         sample_time_s: float = SAMPLE_TIME_S,
         u_max_v: float = 10.0,
         static_tip: Callable[[float], float] | None = None,
+        cylinder: CylinderParams | None = None,
     ) -> None:
         kp = gains.kp_v_per_m if isinstance(gains, PGains) else float(gains)
         if not (math.isfinite(kp) and kp >= 0.0):
@@ -69,7 +74,7 @@ class PController:
         if not hasattr(trajectory, "evaluate"):
             raise ValueError(f"trajectory must have evaluate(t), got {trajectory!r}")
         self.kp_v_per_m = kp
-        self.kin = ClosedChainKinematics(geometry)
+        self.kin = ClosedChainKinematics(geometry) if cylinder is None else ClosedChainKinematics(geometry, cylinder)
         self.trajectory = trajectory
         self.observer = observer
         self.boom_length_m = float(boom_length_m)

@@ -87,6 +87,7 @@ from typing import Any, Protocol
 
 from hydraulics.params import HydraulicsParams
 from params.beam import BoomParams
+from params.constants import SAMPLE_TIME_S
 from params.geometry import ClosedChainGeometry
 from params.rigid import ClosedChainBodies
 from vdc.actuator import ActuatorController
@@ -222,7 +223,7 @@ class VDCController:
         trajectory: Trajectory,
         observer: TipObserver | None,
         *,
-        sample_time_s: float = 0.002,
+        sample_time_s: float = SAMPLE_TIME_S,
         conditioning: SignalConditioning | str = "thesis",
         options: VDCOptions | str = "default",
     ) -> None:

@@ -38,6 +38,8 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, fields, replace
 
+from params.constants import SAMPLE_TIME_S
+
 __all__ = [
     "CONDITIONING_SETS",
     "GAIN_SETS",
@@ -127,7 +129,7 @@ class VDCGains:
     lambda_m: float = 180.0
     k_v: float = 0.0
     n_sections: int = 5
-    sample_time_s: float = 0.002
+    sample_time_s: float = SAMPLE_TIME_S
 
     def __post_init__(self) -> None:
         _check_nonneg(self, "k_fp", "k_x", "lambda_x", "k_fv", "k_mv", "k_fi", "k_mi",

@@ -21,7 +21,7 @@ def build(closed_loop: bool) -> dict:
     from systems.boom.scenarios import held_state
 
     built = build_plant(PlantConfig())
-    hyd_params = hydraulics.HydraulicsParams()
+    hyd_params = hydraulics.HydraulicsParams(cylinder=built.config.cylinder)
     data, p_a, p_b = held_state(built, hyd_params, MID_STROKE_M)
     actuator = hydraulics.HydraulicActuator(hyd_params, p_a_pa=p_a, p_b_pa=p_b)
     plant = BoomPlant(built, actuator, data)
@@ -43,6 +43,7 @@ def build(closed_loop: bool) -> dict:
                           hydraulics.PressureTransducers(hyd_params.transducer, rng=rng, noise_scale=0.0))
     geometry = ClosedChainGeometry()
     theta = float(data.joint("boom_pivot").qpos[0])
-    controller = PController(geometry, PSettings().gains, Trajectory(CubicPath(theta, theta, 0.0, 1.0)))
+    controller = PController(geometry, PSettings().gains, Trajectory(CubicPath(theta, theta, 0.0, 1.0)),
+                             cylinder=hyd_params.cylinder)
     out.update(sensors=sensors, controller=controller)
     return out

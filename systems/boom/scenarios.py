@@ -47,6 +47,11 @@ def _plant(config, *, tip_mass_kg: float | None = None) -> Plant:
     return build_plant(pc)
 
 
+def _hydraulics(built: Plant) -> hydraulics.HydraulicsParams:
+    """The hydraulics of the plant's own cylinder (one cylinder object for the model and the circuit)."""
+    return hydraulics.HydraulicsParams(cylinder=built.config.cylinder)
+
+
 def _sensors(plant: BoomPlant, config, hyd_params: hydraulics.HydraulicsParams, noise_scale: float = 1.0) -> SensorSuite:
     rng = np.random.default_rng(config.seed)
     params = SensorParams(noise_scale=noise_scale)
@@ -78,7 +83,7 @@ def valve_step(config) -> Setup:
     opts: ValveStepOptions = config.options
     u_v, x0 = float(opts.u_v), float(opts.x0_m)
     built = _plant(config)
-    hyd_params = hydraulics.HydraulicsParams()
+    hyd_params = _hydraulics(built)
     data, p_a, p_b = held_state(built, hyd_params, x0)
     actuator = hydraulics.HydraulicActuator(hyd_params, p_a_pa=p_a, p_b_pa=p_b)
     phases = ((0.0, 0.0), (0.5, u_v), (2.0, 0.0), (3.5, -u_v), (5.0, 0.0))
@@ -119,7 +124,7 @@ def free_vibration(config) -> Setup:
     opts: FreeVibrationOptions = config.options
     x0, pluck = float(opts.x0_m), float(opts.tip_force_n)
     built = _plant(config)
-    hyd_params = hydraulics.HydraulicsParams()
+    hyd_params = _hydraulics(built)
     data, p_a, p_b = held_state(built, hyd_params, x0)
     model = built.model
     # Static shape under the extra tip force: the hinge statics with the load added
@@ -210,7 +215,7 @@ def _closed_loop(config, spec: PathSpec, *, plant_tip_mass_kg: float | None = No
     from vdc.observer import BoomObserver
 
     built = _plant(config, tip_mass_kg=plant_tip_mass_kg)
-    hyd_params = hydraulics.HydraulicsParams()
+    hyd_params = _hydraulics(built)
     # The controller's own model: the thesis boom, whatever the plant carries.
     boom, geometry, bodies = BoomParams(), ClosedChainGeometry(), ClosedChainBodies()
     trajectory = spec.trajectory(geometry)
@@ -227,11 +232,11 @@ def _closed_loop(config, spec: PathSpec, *, plant_tip_mass_kg: float | None = No
         from vdc.flexible_link import StaticDeflectionTable
         from vdc.kinematics import ClosedChainKinematics
 
-        kin = ClosedChainKinematics(geometry)
+        kin = ClosedChainKinematics(geometry, hyd_params.cylinder)
         table = StaticDeflectionTable(boom, geometry, theta_min_rad=kin.theta_min - 0.05,
                                       theta_max_rad=kin.theta_max + 0.05, axial_gravity=True)
         controller = PController(geometry, settings.gains, trajectory, observer, boom_length_m=boom.total_length_m,
-                                 static_tip=lambda th: table.lookup(th)[0])
+                                 static_tip=lambda th: table.lookup(th)[0], cylinder=hyd_params.cylinder)
         info["gains"] = None
         info["kp_v_per_m"] = controller.kp_v_per_m
     p_null = 0.5 * hyd_params.supply.supply_pressure_pa
