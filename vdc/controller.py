@@ -1,7 +1,7 @@
 """The Virtual Decomposition Controller of the flexible hydraulic boom (thesis Ch. 5-6).
 
-:class:`VDCController` implements the :class:`vdc.measurements.Controller`
-protocol: ``reset(meas)``, ``step(t, meas) -> u`` (valve voltage, saturated
+:class:`VDCController` implements the :class:`scenarios.protocols.Controller`
+protocol: ``reset(meas)``, ``step(t, meas) -> (u,)`` (valve voltage, saturated
 to ±10 V), ``record`` (the internal signals of the last step, SI units) and
 ``sample_time_s``.  Its only inputs are :class:`vdc.measurements.Measurements`
 (quantised encoder θ, IMU gyros/accelerometers — through the injected tip

@@ -1,4 +1,7 @@
-"""What a controller may read: the simulated dSPACE inputs, nothing else.
+"""What the boom's controllers may read: the simulated dSPACE inputs, nothing else.
+
+(The controller protocol the loop drives is :class:`scenarios.protocols.Controller`;
+this module only defines the boom's measurement record.)
 
 The simulation loop builds one :class:`Measurements` per control sample
 (2 ms) from the *simulated sensors* (quantised encoder, noisy IMUs, pressure
@@ -22,7 +25,7 @@ plane, angles counter-clockwise = lifting):
 
 from __future__ import annotations
 
-from typing import NamedTuple, Protocol, runtime_checkable
+from typing import NamedTuple
 
 
 class Measurements(NamedTuple):
@@ -40,23 +43,3 @@ class Measurements(NamedTuple):
     p_b_pa: float
     p_s_pa: float
     u_applied_v: float = 0.0
-
-
-@runtime_checkable
-class Controller(Protocol):
-    """The interface the simulation loop drives.
-
-    ``reset`` is called once with the first sample (the plant at rest);
-    ``step`` once per control period and returns the valve voltage (V),
-    already saturated to the valve's range.  ``record`` holds the internal
-    signals of the last step, by name, in SI units (for logging only).
-    """
-
-    sample_time_s: float
-
-    def reset(self, meas: Measurements) -> None: ...
-
-    def step(self, t_s: float, meas: Measurements) -> float: ...
-
-    @property
-    def record(self) -> dict[str, float]: ...

@@ -21,7 +21,8 @@ from vdc.gains import (
     get_gains,
     get_options,
 )
-from vdc.measurements import Controller, Measurements
+from scenarios.protocols import Controller
+from vdc.measurements import Measurements
 from control.boom_p import PController, evaluate_kp_candidates, select_kp
 from vdc.trajectory import CubicPath, Sine, Trajectory
 
