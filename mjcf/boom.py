@@ -30,6 +30,7 @@ from mjcf.flexible_link import (
 from mjcf.flexible_link import add_hinge_tendons as _add_hinge_tendons
 from mjcf.flexible_link import cantilever_spec as _link_cantilever_spec
 from params import BeamSection
+from params.constants import GRAVITY_M_S2
 
 __all__ = [
     "BOOM_NAMES",
@@ -127,7 +128,7 @@ def cantilever_spec(
     hinges: HingeParams,
     timestep_s: float = 0.001,
     integrator: str = "implicitfast",
-    gravity_m_s2: float = 9.81,
+    gravity_m_s2: float = GRAVITY_M_S2,
     tip_side_m: float = 0.1,
 ) -> mujoco.MjSpec:
     """The textbook case: a horizontal clamped-free segmented beam.

@@ -66,6 +66,8 @@ from typing import Protocol
 
 import mujoco
 import numpy as np
+
+from params.constants import GRAVITY_M_S2
 import scipy.linalg
 import scipy.optimize
 
@@ -592,7 +594,7 @@ def cantilever_spec(
     hinges: HingeParams,
     timestep_s: float = 0.001,
     integrator: str = "implicitfast",
-    gravity_m_s2: float = 9.81,
+    gravity_m_s2: float = GRAVITY_M_S2,
     tip_side_m: float = 0.1,
 ) -> mujoco.MjSpec:
     """The textbook case: a clamped-free segmented beam loaded in its plane.
@@ -664,7 +666,7 @@ def fe_targets(
     n_modes: int = 3,
     elements: int = DEFAULT_FE_ELEMENTS,
     damping_ratios: tuple[float, float] = (0.01, 0.01),
-    gravity_m_s2: float = 9.81,
+    gravity_m_s2: float = GRAVITY_M_S2,
     rayleigh: tuple[float, float] | None = None,
 ) -> FETargets:
     """FE reference values for the tuning (module docstring, step 1).
@@ -770,7 +772,7 @@ def linearize_link_chain(
     *,
     names: LinkNames,
     plane: LinkPlane,
-    gravity_m_s2: float = 9.81,
+    gravity_m_s2: float = GRAVITY_M_S2,
 ) -> ChainLinearization:
     """Joint-space inertia, load and tip Jacobian of the clamped chain."""
     spec = cantilever_spec(
@@ -814,7 +816,7 @@ def tune_link_hinges(
     fe_elements: int = DEFAULT_FE_ELEMENTS,
     damping_ratios: tuple[float, float] = (0.01, 0.01),
     stability_number: float = DEFAULT_STABILITY_NUMBER,
-    gravity_m_s2: float = 9.81,
+    gravity_m_s2: float = GRAVITY_M_S2,
     rayleigh: tuple[float, float] | None = None,
 ) -> HingeTuning:
     """Tune N hinges to the FE beam (procedure in the module docstring).

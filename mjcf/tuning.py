@@ -26,6 +26,7 @@ from mjcf.flexible_link import (
     tune_link_hinges,
 )
 from params import BeamSection
+from params.constants import GRAVITY_M_S2
 
 __all__ = [
     "DEFAULT_FE_ELEMENTS",
@@ -41,7 +42,7 @@ __all__ = [
 
 
 def linearize_chain(
-    beam: fem.BeamFE, section: BeamSection, layout: SegmentLayout, *, gravity_m_s2: float = 9.81
+    beam: fem.BeamFE, section: BeamSection, layout: SegmentLayout, *, gravity_m_s2: float = GRAVITY_M_S2
 ) -> ChainLinearization:
     """Joint-space inertia, gravity and tip Jacobian of the clamped boom chain."""
     return linearize_link_chain(
@@ -64,7 +65,7 @@ def tune_hinges(
     fe_elements: int = DEFAULT_FE_ELEMENTS,
     damping_ratios: tuple[float, float] = (0.01, 0.01),
     stability_number: float = DEFAULT_STABILITY_NUMBER,
-    gravity_m_s2: float = 9.81,
+    gravity_m_s2: float = GRAVITY_M_S2,
 ) -> HingeTuning:
     """Tune N boom hinges to the FE beam (:func:`mjcf.flexible_link.tune_link_hinges`).
 
