@@ -7,9 +7,13 @@ Kinematic tree (every element named)::
         └── hub               hinge ``hub`` (θ1, rad) about +z, armature I_m1 N_g1²
             └── arm1_seg_0 … arm1_seg_N      arm 1, hinges arm1_hinge_1..N (about +z)
                 └── arm1_tip_load            elbow mass (articulated), site ``arm1_tip``
-                    └── elbow                hinge ``elbow`` (θ2, rad) about +z,
-                        │                    armature n_w² I_m2 N_g2² (articulated only)
+                    └── elbow                hinge ``elbow`` (θ2, rad) about +z, free
+                        │                    (articulated only)
                         └── arm2_seg_0 … arm2_seg_N   forearm, site ``arm2_tip``
+
+    fixed tendon ``forearm_drive`` = hub + arm1_hinge_1..N + elbow: the
+    forearm's absolute root angle φ2 (rad), armature n_w² I_m2 N_g2²
+    (articulated only)
 
 Axes follow seed 004 Fig. 1: the x-y plane is horizontal, the cart runs along
 the track in world +y (the paper's ``y``; the project calls the value
@@ -27,17 +31,33 @@ the rigid x1 axis; the two differ by arm 1's tip slope ψ1'(L) q1, a coupling
 the paper's eq. 12 leaves out.
 
 Actuators.  ``cart_motor`` (on ``cart_slide``, N), ``arm_motor`` (on
-``hub``, N m) and ``forearm_motor`` (on ``elbow``, N m) take the joint
-generalised force directly (gear 1, no ctrl clamp): the DC-motor law of
-eq. 7 (:mod:`motors`) is evaluated in Python every physics step from the
-voltage and the joint speed.  The rotor inertia term of eq. 7 is a constant
-inertia and is here, as joint armature: ``I_m N_g²`` on the hinges,
-``I_m N_g²/r²`` on the slide (M̄ of eq. 9/16).  The forearm's motor sits on
-the cart and drives the elbow through a wire; seed 004 eq. 16 puts its torque,
-inertia and damping on the θ2 coordinate with the arm motor's numbers
-(B₃₃ = N_g1 K_t1/R_a1), i.e. a wire ratio n_w = 1 (output-shaft rad per
-elbow rad); :attr:`params.cart_arm.CartArmParams.elbow_ratio` generalises it
-(torque n_w τ, armature n_w² I_m N_g², back-EMF at n_w θ̇2).
+``hub``, N m) and ``forearm_motor`` (on the tendon ``forearm_drive``, N m)
+take the generalised force directly (gear 1, no ctrl clamp): the DC-motor
+law of eq. 7 (:mod:`motors`) is evaluated in Python every physics step from
+the voltage and the joint (tendon) speed.  The rotor inertia term of eq. 7 is
+a constant inertia and is here, as armature: ``I_m N_g²`` on the hub,
+``I_m N_g²/r²`` on the slide (M̄ of eq. 9/16), ``n_w² I_m N_g²`` on the
+tendon.
+
+The forearm drive.  The forearm's motor sits on the cart, "concatenated
+axially" with the arm motor, and "transmits the torque to the elbow joint
+through a wire" (seed 004, Introduction and section b).  A wire loop from a
+cart-fixed pulley coaxial with the hub to a pulley fixed to the forearm at
+the elbow, its strands straight between the pulleys, is the parallelogram
+drive: the elbow pulley keeps the motor shaft's orientation relative to the
+cart whatever arm 1 does (rotation θ1 or bending, which moves the elbow and
+turns the tip frame by the tip slope ψ1'(L) q1).  The motor therefore turns
+the forearm's *absolute* root angle φ2 = θ1 + ψ1'(L) q1 + θ2 (θ2 measured
+from arm 1's tip frame), in the chain the sum hub + arm-1 hinges + elbow:
+the fixed tendon ``forearm_drive``.  Its torque, reflected inertia and
+back-EMF act on φ2 with the wire ratio n_w
+(:attr:`params.cart_arm.CartArmParams.elbow_ratio`, motor-output rad per rad
+of φ2; torque n_w τ, armature n_w² I_m N_g², back-EMF at n_w φ̇2); the elbow
+hinge itself is free.  Seed 004 eq. 16 writes the motor's entries on the
+θ2 diagonal (a relative drive); with its eq. 12 inertia that reproduces its
+Table 2, but a physical model with a relative drive misses Table 2's first
+and third flexible modes by -43 % and -13 %, the absolute drive matches all
+four within 3 % (:mod:`params.cart_arm_fit`).
 
 Structural damping is the tuning's Rayleigh damping (hinge damping βk and
 αM tendons, :func:`mjcf.flexible_link.tune_link_hinges`) with the arm's
@@ -92,6 +112,7 @@ ELBOW = "elbow"
 CART_MOTOR = "cart_motor"
 ARM_MOTOR = "arm_motor"
 FOREARM_MOTOR = "forearm_motor"
+FOREARM_DRIVE = "forearm_drive"
 ARM1 = LinkNames("arm1", sensor_prefix="arm1_gauge")
 ARM2 = LinkNames("arm2", sensor_prefix="arm2_gauge")
 
@@ -233,6 +254,12 @@ class CartArmModel:
         return (CART_MOTOR, ARM_MOTOR, FOREARM_MOTOR) if self.articulated else (CART_MOTOR, ARM_MOTOR)
 
     @property
+    def actuator_targets(self) -> tuple[tuple[str, str], ...]:
+        """(``"joint"`` or ``"tendon"``, name) each motor drives, in command order."""
+        t = (("joint", CART_SLIDE), ("joint", HUB))
+        return (*t, ("tendon", FOREARM_DRIVE)) if self.articulated else t
+
+    @property
     def hinge_names(self) -> tuple[tuple[str, ...], ...]:
         """Hinge names per arm, clamp to tip."""
         return tuple(tuple(n.hinges(self.config.segments)) for n in self.link_names)
@@ -267,8 +294,9 @@ def _rigid_body(body: mujoco.MjsBody, mass: float, size: tuple[float, float, flo
     body.explicitinertial = True
 
 
-def _motor_actuator(spec: mujoco.MjSpec, name: str, joint: str) -> None:
-    act = spec.add_actuator(name=name, target=joint, trntype=mujoco.mjtTrn.mjTRN_JOINT)
+def _motor_actuator(spec: mujoco.MjSpec, name: str, target: str, *, tendon: bool = False) -> None:
+    trn = mujoco.mjtTrn.mjTRN_TENDON if tendon else mujoco.mjtTrn.mjTRN_JOINT
+    act = spec.add_actuator(name=name, target=target, trntype=trn)
     act.gaintype = mujoco.mjtGain.mjGAIN_FIXED
     act.gainprm = [1.0] + [0.0] * 9
     act.biastype = mujoco.mjtBias.mjBIAS_NONE
@@ -346,7 +374,7 @@ def build_spec(config: CartArmPlantConfig, tunings: tuple[HingeTuning, ...]) -> 
         elbow = tip.add_body(name="elbow", pos=[0.0, 0.0, 0.0])
         _rigid_body(elbow, 1e-3, (0.005, 0.005, 0.005))
         joint = elbow.add_joint(name=ELBOW, type=mujoco.mjtJoint.mjJNT_HINGE, axis=[0.0, 0.0, 1.0])
-        joint.armature = p.elbow_ratio**2 * p.forearm_motor.rotor_inertia_kg_m2 * p.forearm_motor.gear_ratio**2
+        joint.armature = 0.0  # free: the forearm motor's inertia is on forearm_drive
         arm2 = tunings[1]
         add_link_chain(
             spec,
@@ -367,7 +395,12 @@ def build_spec(config: CartArmPlantConfig, tunings: tuple[HingeTuning, ...]) -> 
     _motor_actuator(spec, CART_MOTOR, CART_SLIDE)
     _motor_actuator(spec, ARM_MOTOR, HUB)
     if p.articulated:
-        _motor_actuator(spec, FOREARM_MOTOR, ELBOW)
+        # φ2 = θ1 + Σ arm-1 hinges (the tip slope) + θ2: the wire's absolute drive.
+        drive = spec.add_tendon(name=FOREARM_DRIVE)
+        for jname in (HUB, *ARM1.hinges(config.segments), ELBOW):
+            drive.wrap_joint(jname, 1.0)
+        drive.armature = p.elbow_ratio**2 * p.forearm_motor.rotor_inertia_kg_m2 * p.forearm_motor.gear_ratio**2
+        _motor_actuator(spec, FOREARM_MOTOR, FOREARM_DRIVE, tendon=True)
 
     S, O = mujoco.mjtSensor, mujoco.mjtObj
     joints = [(CART_POS_SENSOR, CART_VEL_SENSOR, CART_SLIDE), (HUB_POS_SENSOR, HUB_VEL_SENSOR, HUB)]

@@ -9,20 +9,24 @@ the text, and reconstructed here (each value says where it comes from):
 * the viscous drag coefficients ``C_v`` of the gear trains (eq. 7),
 * the structural damping of the arms,
 * the strain-gauge positions (Fig. 2a/2b are lost),
-* the elbow (second motor's wire) ratio and the elbow mass (articulated case).
+* the elbow (second motor's wire) ratio, the elbow mass and the forearm
+  motor's mass (articulated case).
 
 The values marked FITTED are what ``python -m params.cart_arm_fit`` prints:
 a least-squares fit of the MuJoCo model's open-loop eigenvalues (at rest,
-zero voltage) to Table 1 (one arm: r, extra cart mass, C_v0, C_v1 and the
-arms' Rayleigh damping) and then Table 2 (articulated: the elbow mass); a
-test keeps them equal.  Both tables are in rad/s (Table 2's caption says
+zero voltage) to Table 1 (one arm: r, extra cart mass, C_v1 and the arms'
+Rayleigh damping) and then Table 2 (articulated: the elbow mass and the
+forearm motor's mass); a test keeps them equal.  Both tables are in rad/s (Table 2's caption says
 Hz; see :mod:`params.cart_arm_fit` for why it cannot be).  Fit residuals:
 Table 1 real poles -0.2 %, -0.4 %, flexible modes -1.9 % and -1.7 %
-(damping 13.18 % vs 13.29 %, 1.95 % vs 1.92 %); Table 2 is not reachable by
-the physical model in its first and third flexible modes (-43 %, -13 %):
-its eq. 12 inertia matrix has M_θ1θ1 = 4 I1 = 4ρL³/3 where the straight
-two-arm chain has 8ρL³/3 about the hub, and M_θ1θ2 = ρL³/2 without the
-forearm's own ρL³/3.
+(damping 13.18 % vs 13.29 %, 1.95 % vs 1.92 %); Table 2 real poles +0.0 %,
+-0.3 %, +0.2 %, flexible modes -2.6 %, -2.2 %, -2.3 %, -2.5 % (damping
+21.2/8.5/2.6/1.3 % vs 24.1/5.2/2.3/0.5 %), with the forearm's wire drive
+acting on the forearm's absolute angle (the parallelogram drive of a motor on
+the cart, :mod:`mjcf.cart_arm`).  Read as a drive of the relative elbow
+angle θ2 (seed 004 eq. 16 literally), the physical model misses Table 2's
+first and third modes by -43 % and -13 % whatever the elbow mass or wire
+ratio (:mod:`params.cart_arm_fit`).
 
 The pulley radius the eigenvalues demand, 0.60 m, is far larger than any
 real pulley: with the correct reflection of the cart motor (force τ/r,
@@ -201,8 +205,11 @@ class CartArmParams:
         m_1 of Table 4 (0.92 kg), read as the arm motor/driver on the cart.
     forearm_motor_mass_kg : float
         The forearm's motor, concatenated on the cart (articulated only):
-        seed 004 "the mass M includes the mass of the new motor"; taken as a
-        second arm motor, m_1 of Table 4.
+        seed 004 "the mass M includes the mass of the new motor".  FITTED to
+        Table 2's cart pole (6.8068 1/s) with everything else from Table 1:
+        1.286 kg (Table 4 gives only the arm motor's m_1 = 0.92 kg; 0.92 kg
+        here leaves the cart pole at 7.32 1/s, +7.6 %).  Motor and wire
+        pulley together; it only translates with the cart.
     extra_cart_mass_kg : float
         Any further mass moving with the cart (carriage, pulley, ...) (kg).
         FITTED (Table 1: the cart pole and the first mode).
@@ -212,12 +219,16 @@ class CartArmParams:
     elbow_mass_kg : float
         Point mass at the elbow (forearm hinge) (kg).  FITTED to Table 2: 0
         (at its bound; any mass lowers every articulated mode, which are
-        already below the table's), as seed 004's eq. 12 has none.
+        already 2-3 % below the table's; 0.92 kg there, m_1 read as an elbow
+        pulley/bearing, gives -37 % on mode 1), as seed 004's eq. 12 has none.
     elbow_ratio : float
-        Wire ratio n_w, forearm-motor output rad per elbow rad (-): 1, from
-        seed 004 eq. 16 (B, M̄ and C̄ carry the arm motor's entries on θ2
-        unchanged).  Not fitted: it scales the elbow's armature and damping
-        together and leaves the flexible frequencies unchanged.
+        Wire ratio n_w, forearm-motor output rad per rad of the forearm's
+        absolute angle φ2 = θ1 + ψ1'(L) q1 + θ2 (-): 1, from seed 004 eq. 16
+        (B and M̄ carry the arm motor's entries N_g K_t/R_a and I_m N_g²
+        unchanged, i.e. equal pulleys).  Not fitted: a free fit of the
+        frequencies alone wants 0.39, which moves the forearm motor's real
+        pole to 28.7 1/s (-15 %, against K_t K_b/(R_a I_m) = 33.8 1/s that
+        Table 2 shows twice).
     cart_motor, arm_motor, forearm_motor : DCMotorParams
     arm, forearm : FlexibleArmParams
     """
@@ -225,7 +236,7 @@ class CartArmParams:
     articulated: bool = False
     cart_mass_kg: float = 0.588
     hub_mass_kg: float = 0.92
-    forearm_motor_mass_kg: float = 0.92
+    forearm_motor_mass_kg: float = 1.28576
     extra_cart_mass_kg: float = 1.67986
     pulley_radius_m: float = 0.599289
     elbow_mass_kg: float = 0.0

@@ -38,8 +38,10 @@ Unknowns (bounds) and what fixes them:
 * the Rayleigh α (1/s) of the arms (≥ 0): what the motors cannot explain
   of the flexible modes' damping; reported as ζ1, ζ2 of the bare clamped
   arm;
-* the elbow mass (kg, ≥ 0) from Table 2 alone, with everything else kept
-  from Table 1 (same machine; the forearm's motor is a second arm motor).
+* the elbow mass (kg, ≥ 0) and the forearm motor's mass on the cart (kg,
+  ≥ 0) from Table 2's real poles and frequencies alone (damping compared,
+  not fitted), with everything else kept from Table 1 (same cart, same
+  arm motor, same beam).
 
 Held fixed because the tables do not determine them: the cart's C_v = 0
 (it only enters with r as (K_t K_b/R_a + C_v)/r², a direction along which
@@ -48,10 +50,57 @@ the scaled least-squares Jacobian has a singular value of 2e-7 against
 second term in eq. 7", the back-EMF), and the stiffness-proportional β = 0
 (a free fit drives it onto its bound 0).
 
-Stage 1 fits Table 1 (6 numbers, 4 unknowns); stage 2 fits the elbow mass
-to Table 2 (10 numbers).  The wire ratio is not fitted: eq. 16 gives the
-forearm motor the arm motor's B, M̄ and C̄ entries on θ2, i.e. n_w = 1, and
-it leaves the flexible frequencies unchanged anyway.
+Stage 1 fits Table 1 (6 numbers, 4 unknowns); stage 2 fits the elbow and
+forearm-motor masses to Table 2's 7 real poles and frequencies.  The wire
+ratio is held at n_w = 1: eq. 16 gives the forearm motor the arm motor's B
+and M̄ entries N_g K_t/R_a and I_m N_g² unchanged.
+
+The forearm's wire drive (Table 2).  The forearm motor sits on the cart
+and drives the elbow "through a wire".  Readings tested (linear model of
+the compiled chain, :func:`drive_hypotheses`; errors vs Table 2 in %, real
+poles 6.8068/33.7053/34.1371, frequencies 1.8509/6.3521/21.3261/35.3678):
+
+==========================================  =================  ==========================  ======================
+drive, elbow mass m_e, wire ratio n_w       real poles         frequencies                 ζ (%)
+==========================================  =================  ==========================  ======================
+relative θ2 (eq. 16 literally), 0, 1        -0.5 -0.2 +1.7     -43.2 +6.2 -13.3 +3.5       21.8 7.8 4.7 1.1
+relative, m_e 0.92 (m_1 at the elbow)       -0.8 -0.2 +0.8     -52.7 -30.8 -13.8 -17.0     29.6 9.7 4.7 1.5
+relative, best m_e, n_w (freq.): 0.07, 0.18 -16 -54 -1.5       -29.7 +17.6 -13.2 +4.1      -
+relative, best m_e, n_w (all 7): 0, 12.3    -0.4 -0.2 +2.7     -43.1 +5.9 -13.3 +3.3       -
+absolute θ1 + θ2 (rigid arm 1), 0, 1        -0.6 -1.8 +2.0     -43.3 +7.3 -13.2 +3.2       11.4 13.4 4.8 0.8
+absolute θ1 + θ2, best (all 7): 0, 11.9     -0.6 -1.5 +2.7     -43.3 +6.9 -13.2 +3.0       -
+**absolute φ2 = θ1 + ψ1'(L)q1 + θ2**, 0, 1  +0.0 -0.3 +0.2     -2.6 -2.2 -2.3 -2.5         21.2 8.5 2.6 1.3
+absolute φ2, m_e 0.92                       0.0 -0.3 -1.2      -36.6 -24.2 -6.9 -20.2      29.5 10.5 2.9 1.5
+absolute φ2, best (freq.): 0, 0.39          0.0 -0.2 -15.8     +0.4 -0.5 -1.7 -0.6         37.7 32.2 3.8 3.9
+absolute φ2, best (all 7): 0, 0.82          0.0 -0.3 -1.0      -2.6 -1.9 -2.3 -2.4         -
+==========================================  =================  ==========================  ======================
+
+(forearm-motor mass 1.286 kg throughout, the stage-2 fit; with 0.92 kg the
+cart pole alone moves, to +7.6 %.)  Only the drive of the forearm's true
+absolute angle, the parallelogram wire from a cart-fixed pulley to an
+elbow pulley fixed to the forearm, straight strands, reaches Table 2: the
+elbow pulley keeps the motor shaft's orientation whatever arm 1 does, its
+bending included (the tip slope ψ1'(L) q1, in the chain the sum of arm 1's
+hinges); the reflected inertia 0.101 kg m² and back-EMF 3.56 N m s then
+hold the forearm's orientation instead of loading the arm-1 tip's rotation,
+which is what lifts mode 1 from 1.05 to 1.80 rad/s.  Reading the drive
+on θ1 + θ2 without the slope changes nothing against the relative drive.
+Any elbow mass lowers modes 1, 2 and 4 (m_1 = 0.92 kg of Table 4 is
+therefore not at the elbow: it is the arm motor on the cart).  A compliant
+wire (hypothesis of a spring between motor and forearm) is not in the
+paper (both arms are "fixed-free cantilever" beams, eq. 16 has no such
+stiffness) and is not needed.  n_w = 1 (eq. 16) is kept: n_w = 0.82 only
+trades 0.3 % between modes 2 and 4; 0.39 matches the frequencies within
+1.7 % but puts the forearm motor's real pole at 28.7 1/s (-16 %), where
+Table 2 shows it at K_t K_b/(R_a I_m) = 33.8 1/s.
+
+All four frequencies come out 2.2-2.6 % low, like Table 1's (-1.9, -1.7 %):
+seed 004's two assumed modes per arm are a Rayleigh-Ritz upper bound, the
+FE-tuned chain is not.  Damping: model 21.2/8.5/2.6/1.3 % vs Table 2's
+24.1/5.2/2.3/0.48 %; modes 2-4 carry the structural α = 0.215 1/s that
+Table 1 needed (ζ += α/2ω on each arm), which seed 004's eq. 16 model lacks
+(its only damping is the motors' C̄): without α the model gives
+20.2/4.8/2.0/0.53 %.
 
 The linearisation is exact for the model: M (``mj_fullM``, armatures
 included), the hinge stiffness and the structural damping are read from the
@@ -104,6 +153,9 @@ class FitParameters:
     rayleigh_alpha_1_s, rayleigh_beta_s : float
         Structural damping C = αM + βK of each arm.
     elbow_mass_kg : float
+        Point mass on arm 1's tip (articulated).
+    forearm_motor_mass_kg : float
+        The forearm motor on the cart (articulated): translates with it.
     """
 
     pulley_radius_m: float
@@ -113,6 +165,7 @@ class FitParameters:
     rayleigh_alpha_1_s: float
     rayleigh_beta_s: float
     elbow_mass_kg: float = 0.0
+    forearm_motor_mass_kg: float = 0.92
 
     def damping_ratios(self, arm) -> tuple[float, float]:
         """ζ1, ζ2 of the bare clamped arm for (α, β): α/(2ω) + βω/2 at the analytic ω1, ω2."""
@@ -127,6 +180,7 @@ class FitParameters:
             pulley_radius_m=self.pulley_radius_m,
             extra_cart_mass_kg=self.extra_cart_mass_kg,
             elbow_mass_kg=self.elbow_mass_kg,
+            forearm_motor_mass_kg=self.forearm_motor_mass_kg,
             cart_motor=replace(params.cart_motor, viscous_drag_n_m_s_rad=self.cart_viscous_drag_n_m_s_rad),
             arm_motor=replace(params.arm_motor, viscous_drag_n_m_s_rad=self.arm_viscous_drag_n_m_s_rad),
             forearm_motor=replace(params.forearm_motor, viscous_drag_n_m_s_rad=self.arm_viscous_drag_n_m_s_rad),
@@ -146,6 +200,7 @@ class FitParameters:
             rayleigh_alpha_1_s=float(alpha),
             rayleigh_beta_s=float(beta),
             elbow_mass_kg=params.elbow_mass_kg,
+            forearm_motor_mass_kg=params.forearm_motor_mass_kg,
         )
 
 
@@ -161,7 +216,9 @@ class LinearPieces:
     """Linear data of the compiled model at rest that the fit recombines.
 
     Built once at the reference values (no extra cart mass, no elbow mass,
-    pulley radius ``r_ref``, ζ = ``zeta_ref``); every matrix is (nv, nv).
+    no forearm-motor mass, pulley radius ``r_ref``, ζ = ``zeta_ref``); every
+    matrix is (nv, nv).  The forearm motor's armature n_w² I_m N_g² is in
+    ``mass`` already (tendon armature, ``mj_fullM``).
     """
 
     params: CartArmParams
@@ -170,6 +227,7 @@ class LinearPieces:
     chain_mass: np.ndarray  # Σ over arms of the clamped-chain hinge mass (embedded)
     hinge_stiffness: np.ndarray  # the same for the hinge stiffness
     tip_jacobian: np.ndarray  # (3, nv) translational Jacobian of arm 1's tip body
+    drive: np.ndarray | None  # (nv,) forearm_drive tendon's coefficients (articulated), dφ2/dq
     rigid_dofs: tuple[int, ...]
     r_ref: float
 
@@ -182,13 +240,28 @@ class LinearPieces:
         m[cart, cart] += x.extra_cart_mass_kg + j0 / x.pulley_radius_m**2 - j0 / self.r_ref**2
         if p.articulated:
             m += x.elbow_mass_kg * self.tip_jacobian.T @ self.tip_jacobian
+            m[cart, cart] += x.forearm_motor_mass_kg
         c = x.rayleigh_alpha_1_s * self.chain_mass + x.rayleigh_beta_s * self.hinge_stiffness
         c[cart, cart] += _motor_damping(p.cart_motor, 1.0 / x.pulley_radius_m, x.cart_viscous_drag_n_m_s_rad)
         c[hub, hub] += _motor_damping(p.arm_motor, 1.0, x.arm_viscous_drag_n_m_s_rad)
         if p.articulated:
-            el = self.rigid_dofs[2]
-            c[el, el] += _motor_damping(p.forearm_motor, p.elbow_ratio, x.arm_viscous_drag_n_m_s_rad)
+            # The wire drives φ2 (the tendon): damping c n_w² on φ̇2, i.e. c n_w² w wᵀ.
+            w = self.drive
+            c += _motor_damping(p.forearm_motor, p.elbow_ratio, x.arm_viscous_drag_n_m_s_rad) * np.outer(w, w)
         return m, c, self.stiffness
+
+    def with_drive(self, w: np.ndarray) -> "LinearPieces":
+        """These pieces with the forearm motor on the coordinate ``w``·q instead (articulated).
+
+        Moves the motor's armature n_w² I_m N_g² from the tendon to ``w`` (the
+        damping follows ``drive`` in :meth:`matrices`); for the hypotheses in
+        the module docstring.
+        """
+        p = self.params
+        j = p.elbow_ratio**2 * p.forearm_motor.rotor_inertia_kg_m2 * p.forearm_motor.gear_ratio**2
+        w = np.asarray(w, dtype=float)
+        mass = self.mass - j * np.outer(self.drive, self.drive) + j * np.outer(w, w)
+        return replace(self, mass=mass, drive=w)
 
     def eigenvalues(self, x: FitParameters) -> np.ndarray:
         """Continuous open-loop eigenvalues λ (1/s) of the model at rest."""
@@ -213,6 +286,7 @@ def linear_pieces(articulated: bool, *, segments: int = FIT_SEGMENTS, base: Cart
         articulated=articulated,
         extra_cart_mass_kg=0.0,
         elbow_mass_kg=0.0,
+        forearm_motor_mass_kg=0.0,
         arm=replace(base.arm, damping_ratios=zeta_ref),
         forearm=replace(base.forearm, damping_ratios=zeta_ref),
     )
@@ -247,6 +321,15 @@ def linear_pieces(articulated: bool, *, segments: int = FIT_SEGMENTS, base: Cart
     jac = np.zeros((3, nv))
     mujoco.mj_jacBodyCom(model, data, jac, None, model.body(ARM1.tip_body_name).id)
     dofs = tuple(int(model.jnt_dofadr[model.joint(j).id]) for j in built.rigid_joint_names)
+    drive = None
+    if articulated:
+        from mjcf.cart_arm import FOREARM_DRIVE
+
+        tid = model.tendon(FOREARM_DRIVE).id
+        adr, num = int(model.tendon_adr[tid]), int(model.tendon_num[tid])
+        drive = np.zeros(nv)
+        for k in range(adr, adr + num):  # a fixed tendon: joint wraps
+            drive[model.jnt_dofadr[model.wrap_objid[k]]] += model.wrap_prm[k]
     return LinearPieces(
         params=ref,
         mass=mass,
@@ -254,9 +337,26 @@ def linear_pieces(articulated: bool, *, segments: int = FIT_SEGMENTS, base: Cart
         chain_mass=0.5 * (chain_mass + chain_mass.T),
         hinge_stiffness=0.5 * (stiffness + stiffness.T),
         tip_jacobian=jac,
+        drive=drive,
         rigid_dofs=dofs,
         r_ref=ref.pulley_radius_m,
     )
+
+
+def drive_hypotheses(pieces: LinearPieces) -> dict[str, LinearPieces]:
+    """The articulated pieces for each reading of the forearm's wire drive.
+
+    ``"absolute"``: φ2 = θ1 + ψ1'(L) q1 + θ2, the tendon of the model (the
+    parallelogram wire); ``"absolute_rigid"``: θ1 + θ2 (arm 1's bending
+    ignored); ``"relative"``: θ2 (eq. 16 literally, a motor at the elbow).
+    """
+    _, hub, el = pieces.rigid_dofs
+    e = np.eye(pieces.mass.shape[0])
+    return {
+        "absolute": pieces,
+        "absolute_rigid": pieces.with_drive(e[hub] + e[el]),
+        "relative": pieces.with_drive(e[el]),
+    }
 
 
 @dataclass(frozen=True)
@@ -329,6 +429,13 @@ _STAGE1 = (
     ("arm_viscous_drag_n_m_s_rad", 0.0, 1e-2),
     ("rayleigh_alpha_1_s", 0.0, 10.0),
 )
+#: Stage 2 (Table 2), everything else from stage 1.
+_STAGE2 = (
+    ("elbow_mass_kg", 0.0, 2.0),
+    ("forearm_motor_mass_kg", 0.0, 5.0),
+)
+#: Stage 2 fits Table 2's 3 real poles and 4 frequencies; its damping is compared, not fitted.
+_N_TABLE2_FITTED = 7
 #: Not identifiable from the tables (see the module docstring); held at these.
 _FIXED = {"cart_viscous_drag_n_m_s_rad": 0.0, "rayleigh_beta_s": 0.0}
 
@@ -408,7 +515,7 @@ def _finalize(values: FitParameters, bounds) -> FitParameters:
 
 
 def fit(*, segments: int = FIT_SEGMENTS, start: FitParameters | None = None) -> FitResult:
-    """Stage 1 (Table 1: r, extra mass, C_v0, C_v1, α, β) then stage 2 (Table 2: elbow mass)."""
+    """Stage 1 (Table 1: r, extra mass, C_v1, α) then stage 2 (Table 2: elbow and forearm-motor masses)."""
     base = CartArmParams()
     p1 = linear_pieces(False, segments=segments, base=base)
     p2 = linear_pieces(True, segments=segments, base=base)
@@ -428,11 +535,17 @@ def fit(*, segments: int = FIT_SEGMENTS, start: FitParameters | None = None) -> 
                                        xtol=1e-14, ftol=1e-14, gtol=1e-14, max_nfev=4000)
     x1 = make(sol.x)
 
-    def res2(z: np.ndarray) -> np.ndarray:
-        return residuals(match(p2.eigenvalues(replace(x1, elbow_mass_kg=float(z[0]))), TABLE2), TABLE2)
+    names2 = [n for n, _, _ in _STAGE2]
+    lo2 = np.array([b for _, b, _ in _STAGE2])
+    hi2 = np.array([b for _, _, b in _STAGE2])
 
-    sol2 = scipy.optimize.least_squares(res2, [0.05], bounds=([0.0], [2.0]), xtol=1e-14, ftol=1e-14, gtol=1e-14)
-    values = _finalize(replace(x1, elbow_mass_kg=float(sol2.x[0])), _STAGE1 + (("elbow_mass_kg", 0.0, 2.0),))
+    def res2(z: np.ndarray) -> np.ndarray:
+        y = replace(x1, **{n: float(v) for n, v in zip(names2, z)})
+        return residuals(match(p2.eigenvalues(y), TABLE2), TABLE2)[:_N_TABLE2_FITTED]
+
+    sol2 = scipy.optimize.least_squares(res2, [0.05, 0.92], bounds=(lo2, hi2), xtol=1e-14, ftol=1e-14, gtol=1e-14)
+    x2 = replace(x1, **{n: float(v) for n, v in zip(names2, sol2.x)})
+    values = _finalize(x2, _STAGE1 + _STAGE2)
     m1, m2 = evaluate(values, p1, p2)
     return FitResult(
         values=values,

@@ -10,7 +10,10 @@ Implements :class:`scenarios.protocols.Plant`.  Every physics step::
 ``mj_step1``, then ``mj_step2`` integrates, then ``mj_step1`` computes
 positions and velocities at t + Δt).  The motors' back-EMF and gear drag
 (the C̄ of eq. 9/16) are thus applied explicitly, with the velocity at the
-start of the step (see :mod:`mjcf.cart_arm` on the time step).  The rotor inertias are joint armature in the model
+start of the step (see :mod:`mjcf.cart_arm` on the time step).  The
+forearm motor drives the forearm's absolute angle through the wire: it reads
+the speed of the tendon ``forearm_drive`` (φ̇2 = θ̇1 + tip-slope rate + θ̇2)
+and its force acts along that tendon (:mod:`mjcf.cart_arm`).  The rotor inertias are joint armature in the model
 (:mod:`mjcf.cart_arm`).
 
 Ground truth (:attr:`CartArmPlant.truth_names`, SI):
@@ -96,7 +99,7 @@ ARTICULATED_TRUTH = (
 
 
 def make_motors(built: CartArmModel) -> tuple[DCMotor, ...]:
-    """The plant's motors in command order: cart (pulley 1/r), arm (1), forearm (wire n_w)."""
+    """The plant's motors in command order: cart (pulley 1/r), arm (1), forearm (wire n_w on φ2)."""
     p = built.params
     motors = [
         DCMotor.pulley(p.cart_motor, p.pulley_radius_m, name=CART_MOTOR),
@@ -144,6 +147,12 @@ class CartArmPlant:
         self._dof = tuple(int(model.jnt_dofadr[model.joint(j).id]) for j in joints)
         self._qadr = tuple(int(model.jnt_qposadr[model.joint(j).id]) for j in joints)
         self._act = tuple(int(model.actuator(a).id) for a in built.actuator_names)
+        # Where each motor reads its speed: a joint's qvel, or (forearm wire) a tendon's velocity.
+        self._speed = tuple(
+            (False, int(model.jnt_dofadr[model.joint(name).id])) if kind == "joint"
+            else (True, int(model.tendon(name).id))
+            for kind, name in built.actuator_targets
+        )
         if len(self._act) != len(self.motors):
             raise ValueError("one actuator per motor expected")
         self._hub_body = int(model.body("hub").id)
@@ -164,9 +173,9 @@ class CartArmPlant:
         if len(command) != self._n:
             raise ValueError(f"command must have {self._n} voltages {self.command_names}, got {len(command)}")
         data = self.data
-        qvel, ctrl = data.qvel, data.ctrl
-        for motor, v, dof, act in zip(self.motors, command, self._dof, self._act):
-            ctrl[act] = motor.step(float(v), qvel.item(dof))
+        qvel, ten, ctrl = data.qvel, data.ten_velocity, data.ctrl
+        for motor, v, (is_tendon, k), act in zip(self.motors, command, self._speed, self._act):
+            ctrl[act] = motor.step(float(v), ten.item(k) if is_tendon else qvel.item(k))
         mujoco.mj_step2(self.model, data)
         mujoco.mj_step1(self.model, data)
 

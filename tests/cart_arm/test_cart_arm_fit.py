@@ -11,7 +11,18 @@ import numpy as np
 import pytest
 
 from params.cart_arm import CartArmParams
-from params.cart_arm_fit import TABLE1, TABLE2, FitParameters, evaluate, fit, linear_pieces, main, residuals
+from params.cart_arm_fit import (
+    TABLE1,
+    TABLE2,
+    FitParameters,
+    drive_hypotheses,
+    evaluate,
+    fit,
+    linear_pieces,
+    main,
+    match,
+    residuals,
+)
 
 
 @pytest.fixture(scope="module")
@@ -27,13 +38,13 @@ def test_defaults_equal_the_fit(result):
 
 
 def test_residual_at_the_shipped_values_is_the_minimum():
-    """Residual norms at the defaults (Table 1: 0.0285, Table 2: 1.12) and no better neighbour."""
+    """Residual norms at the defaults (Table 1: 0.0285, Table 2: 0.762 incl. damping) and no better neighbour."""
     p1, p2 = linear_pieces(False), linear_pieces(True)
     x = FitParameters.from_params(CartArmParams())
     m1, m2 = evaluate(x, p1, p2)
     r1 = np.linalg.norm(residuals(m1, TABLE1))
     assert r1 == pytest.approx(0.02854, abs=2e-4)
-    assert np.linalg.norm(residuals(m2, TABLE2)) == pytest.approx(1.119, abs=5e-3)
+    assert np.linalg.norm(residuals(m2, TABLE2)) == pytest.approx(0.7623, abs=5e-3)
     for name in ("pulley_radius_m", "extra_cart_mass_kg", "arm_viscous_drag_n_m_s_rad", "rayleigh_alpha_1_s"):
         for f in (0.99, 1.01):
             y = replace(x, **{name: getattr(x, name) * f})
@@ -54,3 +65,19 @@ def test_command_line_json(capsys):
     out = json.loads(capsys.readouterr().out)
     assert out["table1"]["zeros"] == 2 and out["table2"]["zeros"] == 3
     assert out["values"]["pulley_radius_m"] == pytest.approx(CartArmParams().pulley_radius_m, rel=1e-5)
+
+
+def test_table2_needs_the_absolute_wire_drive():
+    """Pinned numbers of the module docstring's table: only the drive of φ2 = θ1 + ψ1'(L) q1 + θ2 fits Table 2."""
+    x = FitParameters.from_params(CartArmParams())
+    tf = np.asarray(TABLE2["flexible"])[:, 0]
+    err = {}
+    for name, pieces in drive_hypotheses(linear_pieces(True)).items():
+        for me in (0.0, 0.92):
+            m = match(pieces.eigenvalues(replace(x, elbow_mass_kg=me)), TABLE2)
+            err[name, me] = 100 * (m.frequencies_rad_s / tf - 1.0)
+    np.testing.assert_allclose(err["absolute", 0.0], [-2.6, -2.2, -2.3, -2.5], atol=0.15)
+    np.testing.assert_allclose(err["relative", 0.0], [-43.2, 6.2, -13.3, 3.5], atol=0.15)
+    np.testing.assert_allclose(err["absolute_rigid", 0.0], [-43.3, 7.3, -13.2, 3.2], atol=0.15)
+    np.testing.assert_allclose(err["absolute", 0.92], [-36.6, -24.2, -6.9, -20.2], atol=0.15)
+    assert np.max(np.abs(err["absolute", 0.0])) < 5.0

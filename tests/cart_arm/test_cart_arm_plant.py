@@ -20,6 +20,7 @@ from mjcf.cart_arm import (
     CART_MOTOR,
     CART_SLIDE,
     ELBOW,
+    FOREARM_DRIVE,
     FOREARM_MOTOR,
     HUB,
     CartArmPlantConfig,
@@ -80,7 +81,11 @@ def test_names_and_armatures(articulated):
         assert m.actuator(name).gear[0] == 1.0
     jm = p.arm_motor.rotor_inertia_kg_m2 * p.arm_motor.gear_ratio**2
     assert m.joint(HUB).armature[0] == pytest.approx(jm)
-    assert m.joint(ELBOW).armature[0] == pytest.approx(jm * p.elbow_ratio**2)
+    # The wire drives the forearm's absolute angle: the motor's inertia is on the tendon, the elbow is free.
+    assert m.joint(ELBOW).armature[0] == 0.0
+    assert m.tendon_armature[m.tendon(FOREARM_DRIVE).id] == pytest.approx(jm * p.elbow_ratio**2)
+    assert m.actuator(FOREARM_MOTOR).trntype[0] == mujoco.mjtTrn.mjTRN_TENDON
+    assert m.actuator(FOREARM_MOTOR).trnid[0] == m.tendon(FOREARM_DRIVE).id
     j0 = p.cart_motor.rotor_inertia_kg_m2 * p.cart_motor.gear_ratio**2 / p.pulley_radius_m**2
     assert m.joint(CART_SLIDE).armature[0] == pytest.approx(j0)
     # Total translating mass: cart + motors + extra + arms (+ the nominal 1 g hub/elbow bodies).
@@ -194,29 +199,38 @@ def test_one_arm_eigenvalues_match_table_1(one_arm):
     np.testing.assert_allclose(m.damping_ratios, tf[:, 1], atol=0.005)
 
 
-def test_articulated_eigenvalues_against_table_2(articulated):
-    """Table 2 is only partly reachable: the physical model is stiffer in inertia than eq. 12.
+def test_articulated_eigenvalues_match_table_2(articulated):
+    """Table 2 with the wire on the forearm's absolute angle (mjcf.cart_arm).
 
-    Matched within 5 %: the two arm-motor poles (-0.2/+1.7 % continuous,
-    +0.7/+2.6 % at 0.5 ms) and the highest flexible mode (+3.5 %).  Not
-    matched, and pinned here so a change shows: the cart pole (+7.3 %) and
-    the flexible modes 1-3 (-43 %, +6.2 %, -13 %).  Seed 004's eq. 12 has
-    M_θ1θ1 = 4 I1 = 4ρL³/3 where the straight two-arm chain has 8ρL³/3 about
-    the hub, and M_θ1θ2 = ρL³/2 without the forearm's own ρL³/3: its
-    articulated inertia is about half the physical one, which raises its
-    lowest mode; no positive elbow mass or wire ratio brings this model's
-    1.05 rad/s up to 1.85 (both lower it or leave it).  Damping follows the
-    same pattern (model 21.8/7.8/4.7/1.1 % vs 24.1/5.2/2.3/0.48 %).
+    Real poles within 0.3 % continuous (the two motor poles +0.6/+1.0 % at
+    the 0.5 ms step), frequencies within 3 % (-2.6, -2.2, -2.3, -2.5 %, the
+    same few per cent low as Table 1's).  Damping, compared (not fitted):
+    model 21.2/8.5/2.6/1.3 % vs 24.1/5.2/2.3/0.48 %: modes 2-4 carry the
+    arms' structural Rayleigh α fitted to Table 1 (α/2ω), which seed 004's
+    eq. 16 model has not (without it: 20.2/4.8/2.0/0.53 %).
     """
     m = match(fd_eigenvalues(articulated), TABLE2)
     assert m.zeros == TABLE2["zeros"]
-    real_err = m.real / np.asarray(TABLE2["real"]) - 1.0
-    freq_err = m.frequencies_rad_s / np.asarray(TABLE2["flexible"])[:, 0] - 1.0
-    assert np.all(np.abs(real_err[1:]) < 0.05)
-    assert abs(freq_err[3]) < 0.05
-    np.testing.assert_allclose(real_err[0], 0.073, atol=0.01)
-    np.testing.assert_allclose(freq_err[:3], [-0.432, 0.062, -0.133], atol=0.01)
-    np.testing.assert_allclose(m.damping_ratios, [0.2176, 0.0784, 0.0473, 0.0112], atol=0.003)
+    np.testing.assert_allclose(m.real, TABLE2["real"], rtol=0.05)
+    tf = np.asarray(TABLE2["flexible"])
+    np.testing.assert_allclose(m.frequencies_rad_s, tf[:, 0], rtol=0.05)
+    np.testing.assert_allclose(m.frequencies_rad_s / tf[:, 0] - 1.0, [-0.026, -0.022, -0.023, -0.025], atol=0.003)
+    np.testing.assert_allclose(m.damping_ratios, [0.2118, 0.0849, 0.0259, 0.0127], atol=0.003)
+
+
+def test_forearm_motor_reads_the_tendon_speed(articulated):
+    """The forearm motor's shaft speed is n_w φ̇2 (φ2 = θ1 + arm-1 hinges + θ2), its force acts along φ2."""
+    p = articulated
+    x = p.initial_state(0.0, 0.0, 0.0)
+    m = p.model
+    hub, el = p.rigid_dofs[1], p.rigid_dofs[2]
+    h1 = int(m.jnt_dofadr[m.joint("arm1_hinge_3").id])
+    x[m.nq + hub], x[m.nq + h1], x[m.nq + el] = 0.3, 0.05, -0.1
+    p.set_state(x)
+    p.step((0.0, 0.0, 2.0))
+    motor = p.motors[2]
+    assert motor.shaft_speed_rad_s == pytest.approx(p.built.params.elbow_ratio * (0.3 + 0.05 - 0.1), rel=1e-12)
+    p.reset()
 
 
 @pytest.mark.parametrize("articulated_", [False, True])
