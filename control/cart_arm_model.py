@@ -7,11 +7,18 @@ Plain numpy; no MuJoCo.  Generalised coordinates (SI)::
 
 ``y`` (m) is the cart position along the track, ``θ1`` (rad) the hub angle of
 arm 1 relative to the cart, ``θ2`` (rad) the elbow angle of the forearm
-relative to arm 1's undeformed axis (the x1-y1 frame of seed 004 Fig. 3, as
-the potentiometer reads it), ``q`` (m) the modal coordinates of the
-deflection ``w(x, t) = Ψ(x)ᵀ q(t)`` (seed 004 eq. A3) with the exact
-clamped-free Euler-Bernoulli eigenfunctions normalised to ``∫₀ᴸ Ψ_i² dx = L``
-(so ``m_ij = ρ L δ_ij`` and ``κ_ij = ρ L ω_i² δ_ij``, seed 004 eq. 4-5).
+relative to arm 1's *undeformed* axis (the x1-y1 frame of seed 004 Fig. 3),
+``q`` (m) the modal coordinates of the deflection ``w(x, t) = Ψ(x)ᵀ q(t)``
+(seed 004 eq. A3) with the exact clamped-free Euler-Bernoulli
+eigenfunctions normalised to ``∫₀ᴸ Ψ_i² dx = L`` (so ``m_ij = ρ L δ_ij``
+and ``κ_ij = ρ L ω_i² δ_ij``, seed 004 eq. 4-5).
+
+The elbow hinge sits on arm 1's deformed tip, so its potentiometer (and
+MuJoCo's elbow joint) reads the angle to the tip *tangent*, θ2_hinge; the
+two are related by ``θ2 = θ2_hinge + ψ1'(L)ᵀ q1``
+(:meth:`CartArmModel.theta2_from_hinge`).  In the paper's θ2 the forearm's
+orientation is exactly θ1 + θ2 and the wire drive acts on the rigid
+coordinates only, which keeps eq. 16-25 in their form.
 
 Geometry: at θ1 = 0 the arm is perpendicular to the track (the cart moves
 along the arm's normal n1 = (−sin θ1, cos θ1)), which is what the paper's
@@ -70,15 +77,15 @@ Corrections to the OCR'd equations (all derived from A1/A6, see
 7. A8: ``ρ L² c(θ1+θ2) ÿ`` is ``ρ L² c(θ1+θ2) φ̇ ẏ`` and ``−2 L c θ2 h2``
    has a missing ``θ̇1``/``φ̇`` pairing; both follow from item 5.
 
-The second motor (articulated) drives the elbow either through the wire
-(``elbow_drive="wire"``, the paper: the motor's output angle relative to
-the cart is ψ = θ1 + θ2 / n_e, n_e = ``CartArmParams.elbow_ratio`` the
-elbow's rotation relative to arm 1 per motor-output rotation relative to
-arm 1; for n_e = 1, ψ = φ) or directly at the elbow hinge
-(``elbow_drive="joint"``: ψ = θ2 / n_e, the reaction acting on arm 1).
-The motor's reflected inertia, back-EMF damping and torque then enter along
-the drive vector d = ∂ψ/∂ξ (``M̄ += I_m N_g² d dᵀ``, ``C̄ += c d dᵀ``,
-``B = N_g K_t / R · d``), which is the paper's eq. 16 for the wire drive.
+The second motor (articulated) drives the forearm either through the wire
+(``elbow_drive="wire"``, the paper and :mod:`params.cart_arm`: the motor's
+output angle is ψ = n_w (θ1 + θ2) = n_w φ, n_w = ``CartArmParams.elbow_ratio``
+motor-output rad per rad of the forearm's absolute angle φ) or directly at
+the elbow hinge (``elbow_drive="joint"``: ψ = n_w θ2, the reaction acting on
+arm 1).  The motor's reflected inertia, back-EMF damping and torque then
+enter along the drive vector d = ∂ψ/∂ξ (``M̄ += I_m N_g² d dᵀ``,
+``C̄ += c d dᵀ``, ``B = N_g K_t / R · d``), which is the paper's eq. 16 for
+the wire drive with n_w = 1.
 """
 
 from __future__ import annotations
@@ -460,6 +467,15 @@ class CartArmModel:
         xi = self._check(xi, "xi")
         return self.arms[arm].strain_matrix @ xi[self.flex_slice(arm)]
 
+    def theta2_from_hinge(self, theta2_hinge_rad: float, q1_m: np.ndarray) -> float:
+        """θ2 of this model (to arm 1's undeformed axis) from the elbow hinge angle (rad).
+
+        ``θ2 = θ2_hinge + ψ1'(L)ᵀ q1`` (module docstring).
+        """
+        if not self.articulated:
+            raise ValueError("theta2_from_hinge needs the articulated model")
+        return float(theta2_hinge_rad) + float(self.arms[0].tip_slope_per_m @ np.asarray(q1_m, dtype=float))
+
     def tip_deflection(self, xi: np.ndarray, arm: int) -> float:
         """w(L) = ψ(L)ᵀ q of ``arm`` (m), relative to its undeformed axis."""
         xi = self._check(xi, "xi")
@@ -563,8 +579,8 @@ def build_model(params: CartArmParams, *, n_modes: int = 2, elbow_drive: str = "
     # motors (corrected eq. 7, 9, 16)
     motors = [(params.cart_motor, 1.0 / r, unit(iy)), (params.arm_motor, 1.0, unit(i1))]
     if params.articulated:
-        ne = params.elbow_ratio
-        d2 = unit(2) / ne if elbow_drive == "joint" else unit(1) + unit(2) / ne
+        nw = params.elbow_ratio
+        d2 = nw * unit(2) if elbow_drive == "joint" else nw * (unit(1) + unit(2))
         motors.append((params.forearm_motor, 1.0, d2))
     m_mot = np.zeros((n, n))
     c_bar = np.zeros((n, n))
