@@ -26,6 +26,7 @@ Tits-Yang refinement of the same robustness criterion).  The design:
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -43,6 +44,7 @@ __all__ = [
     "place_state_feedback",
     "pole_errors",
     "target_poles",
+    "transient_cost",
 ]
 
 #: Seed 004 Table 3 (1): one-arm gain, columns (y, θ1, q11, q12, ẏ, θ̇1, q̇11, q̇12),
@@ -369,6 +371,68 @@ def _minimize_weighted_gain(
     return g
 
 
+def _minimize_cost(
+    a: np.ndarray, b: np.ndarray, g: np.ndarray, free: np.ndarray, tgt: np.ndarray,
+    clusters: list[list[int]], scale: np.ndarray, cost: Callable[[np.ndarray], float], *,
+    tol: float, iterations: int,
+) -> np.ndarray:
+    """Projected-gradient descent of ``cost(G)`` on the set of gains with the target poles.
+
+    Finite-difference gradient in the scaled gains, projected on the null
+    space of the pole-residual Jacobian; each step is corrected back onto
+    the poles (Gauss-Newton) and kept only if the cost decreases.
+    """
+    step = 0.1
+    for _ in range(iterations):
+        jac, _res = _eig_jacobian(a, b, g, free, tgt, clusters)
+        x0 = g[:, free].ravel()
+        c0 = cost(g)
+        grad = np.zeros_like(x0)
+        for k in range(x0.size):
+            gg = g.copy()
+            xk = x0.copy()
+            xk[k] += 1e-6 * scale[k]
+            gg[:, free] = xk.reshape(gg[:, free].shape)
+            grad[k] = (cost(gg) - c0) / 1e-6
+        null = sla.null_space(jac * scale[None, :])
+        if null.size == 0:
+            break
+        dz = -null @ (null.T @ grad)
+        norm = float(np.linalg.norm(dz))
+        if norm < 1e-14:
+            break
+        accepted = False
+        while step > 1e-5:
+            trial = g.copy()
+            trial[:, free] += (step / norm * dz * scale).reshape(trial[:, free].shape)
+            trial, err = _correct(a, b, trial, free, tgt, clusters, scale, tol=tol, max_iter=20)
+            if err < tol and cost(trial) < c0:
+                g, accepted = trial, True
+                step = min(2.0 * step, 1.0)
+                break
+            step *= 0.5
+        if not accepted:
+            break
+    return g
+
+
+def transient_cost(a: np.ndarray, b: np.ndarray, q: np.ndarray, r: np.ndarray, x0s: np.ndarray) -> Callable[[np.ndarray], float]:
+    """``G ↦ Σ x0ᵀ P x0`` with ``(A−BG)ᵀP + P(A−BG) + Q + GᵀRG = 0``: ∫(xᵀQx + uᵀRu) dt from each x0.
+
+    ``inf`` if the closed loop is not stable.
+    """
+    x0s = np.atleast_2d(np.asarray(x0s, dtype=float))
+
+    def cost(g: np.ndarray) -> float:
+        acl = a - b @ g
+        if np.max(np.linalg.eigvals(acl).real) >= 0.0:
+            return float("inf")
+        p = sla.solve_continuous_lyapunov(acl.T, -(q + g.T @ r @ g))
+        return float(np.einsum("ki,ij,kj->", x0s, p, x0s))
+
+    return cost
+
+
 def output_feedback_gain(
     a: np.ndarray,
     b: np.ndarray,
@@ -381,6 +445,8 @@ def output_feedback_gain(
     state_weights: np.ndarray | None = None,
     reference_gain: np.ndarray | None = None,
     gain_iterations: int = 60,
+    cost: Callable[[np.ndarray], float] | None = None,
+    cost_iterations: int = 60,
 ) -> tuple[np.ndarray, float]:
     """Gain G with ``G[:, ~free] = 0`` whose closed loop ``A − B G`` has ``poles``.
 
@@ -414,6 +480,12 @@ def output_feedback_gain(
         G_ref of that reduction (None: 0).
     gain_iterations : int, keyword-only
         Iterations of that reduction.
+    cost : callable or None, keyword-only
+        Finally, the remaining freedom minimises ``cost(G)`` (e.g.
+        :func:`transient_cost`: the transient of the manoeuvres), poles
+        held.  None: skipped.
+    cost_iterations : int, keyword-only
+        Iterations of that minimisation.
 
     Returns
     -------
@@ -460,4 +532,8 @@ def output_feedback_gain(
         g = _minimize_weighted_gain(a, b, g, free, tgt, clusters, scale, w, ref, tol=max(tol, 1e-9),
                                     iterations=gain_iterations)
         g, err = _correct(a, b, g, free, tgt, clusters, scale, tol=0.01 * tol, max_iter=50)
+    if cost is not None:
+        scale2 = np.maximum(np.abs(g[:, free]).ravel(), 1e-2 * max(1.0, float(np.max(np.abs(g)))))
+        g = _minimize_cost(a, b, g, free, tgt, clusters, scale2, cost, tol=max(tol, 1e-9), iterations=cost_iterations)
+        g, err = _correct(a, b, g, free, tgt, clusters, scale2, tol=0.01 * tol, max_iter=50)
     return g, err

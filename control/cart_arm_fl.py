@@ -1,0 +1,319 @@
+"""Controllers of the cart-arm system (seed 004): feedback linearization + output feedback, and PD.
+
+Both follow :class:`scenarios.protocols.Controller` and read
+:class:`systems.cart_arm.measurements.CartArmMeasurements` (duck-typed: the
+fields ``cart_x_m, theta1_rad, theta2_rad, cart_v_m_s, theta1_dot_rad_s,
+theta2_dot_rad_s, strain1, strain2``).  No MuJoCo.
+
+:class:`CartArmFLController` (seed 004 eq. 8, 17-26):
+
+1. ξ from the sensors: y, θ1 (potentiometers), q = c_ε⁺ ε from the strain
+   gauges of each arm (least-squares inverse of eq. 8 / 15; exact for two
+   gauges and two modes), and, articulated, the model's θ2 (to arm 1's
+   undeformed axis) from the elbow potentiometer, θ2 = θ2_hinge + ψ1'(L)ᵀ q1
+   (:meth:`control.cart_arm_model.CartArmModel.theta2_from_hinge`).
+2. ξ̇: rigid rates from the tachometers.  The modal rates are not measured
+   (seed 004); the feedback gain has zeros there (eq. 26), but the FL terms
+   of eq. 23 (Coriolis/centrifugal f̃, structural damping, θ̇2's ψ1'(L)ᵀ q̇1
+   term) use them: ``modal_rate="filtered"`` (default) estimates q̇ by a
+   first-order filtered derivative ``ω_c s / (s + ω_c)`` of q (backward
+   Euler, ω_c = ``modal_rate_cutoff_rad_s``); ``"none"`` sets q̇ = 0 there
+   (those terms dropped).
+3. U = −G (ξ − ξ_ref, ξ̇) (eq. 26 on the linear system of eq. 22 + 25,
+   regulation to ξ_ref = (y_ref, θ1_ref[, θ2_ref], 0), default the origin as
+   in the paper's manoeuvres), E_a = eq. 23(ξ, ξ̇, U), clipped to each
+   motor's ``voltage_limit_v``.
+
+:class:`CartArmPDController`: the baseline, decoupled PD per motor on the
+potentiometers and tachometers only (rule of
+:class:`control.cart_arm_design.PDDesign`).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from typing import Any
+
+import numpy as np
+
+from control.cart_arm_design import FLDesign, PDDesign, design_fl, pd_design
+from control.cart_arm_model import CartArmModel, build_model
+from control.eigenstructure import PoleTargets
+from params.cart_arm import CartArmParams
+
+__all__ = ["CartArmFLController", "CartArmPDController", "MODAL_RATE_MODES", "minimum_jerk"]
+
+MODAL_RATE_MODES = ("filtered", "none")
+
+
+def minimum_jerk(t_s: float, duration_s: float) -> tuple[float, float, float]:
+    """Progress s(t) ∈ [0, 1] of a minimum-jerk blend, ṡ (1/s) and s̈ (1/s²).
+
+    ``s = 10 τ³ − 15 τ⁴ + 6 τ⁵``, τ = t / duration, held at 1 afterwards.
+    """
+    if duration_s <= 0.0:
+        return 1.0, 0.0, 0.0
+    tau = min(max(t_s / duration_s, 0.0), 1.0)
+    s = tau**3 * (10.0 - 15.0 * tau + 6.0 * tau**2)
+    sd = 30.0 * tau**2 * (1.0 - tau) ** 2 / duration_s
+    sdd = 60.0 * tau * (1.0 - tau) * (1.0 - 2.0 * tau) / duration_s**2
+    return s, sd, sdd
+
+
+def feedforward(fl: Any, position: np.ndarray, velocity: np.ndarray, acceleration: np.ndarray) -> np.ndarray:
+    """U_ff of eq. 22 for a rigid reference (γ0, γ̇0, γ̈0), arms undeformed (γ1 = 0) (V).
+
+    ``B̂0 U_ff = M̂00 γ̈0 + Ĉ00 γ̇0 + K̂00 γ0``.
+    """
+    rhs = fl.mhat00 @ acceleration + fl.chat00 @ velocity + fl.khat00 @ position
+    return np.linalg.solve(fl.bhat0, rhs)
+
+
+def _positive(name: str, v: float) -> float:
+    v = float(v)
+    if not (math.isfinite(v) and v > 0.0):
+        raise ValueError(f"{name} must be finite and > 0, got {v!r}")
+    return v
+
+
+def _reference(model: CartArmModel, reference: Sequence[float]) -> np.ndarray:
+    ref = np.asarray(reference, dtype=float)
+    nr = model.n_rigid
+    if ref.shape == (3,) and nr == 2:
+        ref = ref[:2]
+    if ref.shape != (nr,) or not np.all(np.isfinite(ref)):
+        raise ValueError(f"reference must be {nr} finite values (y m, θ1 rad[, θ2 rad]), got {reference!r}")
+    return ref
+
+
+def _strain(values: Sequence[float], n_gauges: int, arm: int) -> np.ndarray:
+    e = np.asarray(values, dtype=float)
+    if e.shape != (n_gauges,):
+        raise ValueError(f"strain{arm + 1} must have {n_gauges} gauge readings, got {e.shape}")
+    return e
+
+
+class CartArmFLController:
+    """Feedback linearization (eq. 23) + robust output feedback (eq. 26) of seed 004.
+
+    Parameters
+    ----------
+    design : FLDesign
+        From :func:`control.cart_arm_design.design_fl`.
+    sample_time_s : float, keyword-only
+        Control period (s).
+    reference : sequence of float, keyword-only
+        (y_ref m, θ1_ref rad[, θ2_ref rad]) to regulate to; θ2 as the
+        elbow potentiometer reads it (to arm 1's tip tangent; equal to the
+        model's θ2 at rest).
+    modal_rate : {"filtered", "none"}, keyword-only
+        q̇ for the FL terms (module docstring).
+    modal_rate_cutoff_rad_s : float, keyword-only
+        ω_c of the filtered derivative (rad/s).
+    feedback_linearization : bool, keyword-only
+        False: E_a = U (the linear output feedback alone, for comparison).
+    """
+
+    def __init__(
+        self,
+        design: FLDesign,
+        *,
+        sample_time_s: float,
+        reference: Sequence[float] = (0.0, 0.0, 0.0),
+        modal_rate: str = "filtered",
+        modal_rate_cutoff_rad_s: float = 150.0,
+        feedback_linearization: bool = True,
+    ) -> None:
+        if not isinstance(design, FLDesign):
+            raise ValueError(f"design must be an FLDesign, got {type(design).__name__}")
+        if modal_rate not in MODAL_RATE_MODES:
+            raise ValueError(f"modal_rate must be one of {MODAL_RATE_MODES}, got {modal_rate!r}")
+        self.design = design
+        self.sample_time_s = _positive("sample_time_s", sample_time_s)
+        self._wc = _positive("modal_rate_cutoff_rad_s", modal_rate_cutoff_rad_s)
+        self._modal_rate = modal_rate
+        self._use_fl = bool(feedback_linearization)
+        m = design.model
+        self._model = m
+        self._ref = _reference(m, reference)
+        self._inv = [np.linalg.pinv(a.strain_matrix) for a in m.arms]
+        self._gain = np.array(design.gain)
+        self._limits = np.array(m.voltage_limits_v)
+        self._q_prev: np.ndarray | None = None
+        self._qd = np.zeros(m.n_flex)
+        self._record: dict[str, float] = {}
+
+    @classmethod
+    def from_params(
+        cls,
+        params: CartArmParams,
+        *,
+        sample_time_s: float,
+        targets: PoleTargets | None = None,
+        n_modes: int = 2,
+        elbow_drive: str = "wire",
+        **options: Any,
+    ) -> CartArmFLController:
+        """Run the design (:func:`control.cart_arm_design.design_fl`) and build the controller.
+
+        ``options`` are the keyword options of the constructor.
+        """
+        d = design_fl(params, targets=targets, n_modes=n_modes, elbow_drive=elbow_drive, check_robustness=False)
+        return cls(d, sample_time_s=sample_time_s, **options)
+
+    # -------------------------------------------------------------- helpers
+    def state_from(self, meas: Any, *, q_dot: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
+        """(ξ, ξ̇) reconstructed from a measurement (module docstring, steps 1-2).
+
+        ``q_dot`` overrides the modal-rate estimate (None: the controller's
+        current estimate).
+        """
+        m = self._model
+        nr = m.n_rigid
+        q = np.concatenate([inv @ _strain(s, a.strain_matrix.shape[0], i)
+                            for i, (inv, a, s) in enumerate(zip(self._inv, m.arms, (meas.strain1, meas.strain2)))])
+        qd = self._qd if q_dot is None else np.asarray(q_dot, dtype=float)
+        xi = np.zeros(m.n)
+        xd = np.zeros(m.n)
+        xi[0], xi[1] = meas.cart_x_m, meas.theta1_rad
+        xd[0], xd[1] = meas.cart_v_m_s, meas.theta1_dot_rad_s
+        xi[nr:] = q
+        xd[nr:] = qd
+        if m.articulated:
+            s1 = m.flex_slice(0)
+            slope = m.arms[0].tip_slope_per_m
+            xi[2] = meas.theta2_rad + float(slope @ xi[s1])
+            xd[2] = meas.theta2_dot_rad_s + float(slope @ xd[s1])
+        return xi, xd
+
+    def _reference_state(self) -> np.ndarray:
+        r = np.zeros(self._model.n)
+        r[: self._model.n_rigid] = self._ref
+        return r
+
+    # ------------------------------------------------------------- protocol
+    def reset(self, meas: Any) -> None:
+        """Start from ``meas``: the modal-rate filter starts at rest on its q."""
+        xi, _ = self.state_from(meas, q_dot=np.zeros(self._model.n_flex))
+        self._q_prev = xi[self._model.n_rigid:].copy()
+        self._qd = np.zeros(self._model.n_flex)
+        self._record = {}
+
+    def step(self, t_s: float, meas: Any) -> tuple[float, ...]:
+        """Motor voltages (V) for this period (v0 cart, v1 arm[, v2 forearm])."""
+        m = self._model
+        nr = m.n_rigid
+        xi, _ = self.state_from(meas, q_dot=np.zeros(m.n_flex))
+        q = xi[nr:]
+        if self._q_prev is None:
+            self._q_prev = q.copy()
+        if self._modal_rate == "filtered":
+            self._qd = (self._qd + self._wc * (q - self._q_prev)) / (1.0 + self._wc * self.sample_time_s)
+        else:
+            self._qd = np.zeros(m.n_flex)
+        self._q_prev = q.copy()
+        xi, xd = self.state_from(meas)
+        x = np.concatenate([xi - self._reference_state(), xd])
+        u = -self._gain @ x
+        if self._use_fl:
+            xd_fl = xd.copy()
+            e = self.design.fl.voltage(xi, xd_fl, u)
+        else:
+            e = u
+        v = np.clip(e, -self._limits, self._limits)
+        sat = bool(np.any(np.abs(e) > self._limits))
+        rec = {
+            "cart_x_ref": float(self._ref[0]),
+            "theta1_ref": float(self._ref[1]),
+            "theta2_ref": float(self._ref[2]) if nr == 3 else 0.0,
+            "saturated": 1.0 if sat else 0.0,
+        }
+        for i, a in enumerate(m.arms):
+            qa = xi[m.flex_slice(i)]
+            for j, val in enumerate(qa):
+                rec[f"q{i + 1}_est_{j + 1}"] = float(val)
+            rec[f"tip{i + 1}_est_m"] = float(a.tip @ qa)
+        if nr == 3:
+            rec["theta2_model_rad"] = float(xi[2])
+        for j in range(m.n_inputs):
+            rec[f"u{j}_v"] = float(u[j])
+            rec[f"ea{j}_v"] = float(e[j])
+        self._record = rec
+        return tuple(float(x) for x in v)
+
+    @property
+    def record(self) -> dict[str, float]:
+        """Signals of the last step (SI): references, q estimates, U (``u{j}_v``),
+        unsaturated E_a (``ea{j}_v``), ``saturated`` (1.0/0.0)."""
+        return dict(self._record)
+
+
+class CartArmPDController:
+    """Baseline: decoupled PD per motor on potentiometers and tachometers (no strain gauges).
+
+    ``v_j = −k_p,j (ψ_j − ψ_ref,j) − k_d,j ψ̇_j`` with ψ the motor coordinates
+    (y, θ1 and, articulated, θ1 + θ2 for the wire drive / θ2 for a joint
+    drive, θ2 as the elbow potentiometer reads it), gains of
+    :class:`control.cart_arm_design.PDDesign` (slow pole at seed 004's rigid
+    target, fast pole left at the motor's back-EMF pole), clipped to the
+    voltage limits.
+
+    Parameters
+    ----------
+    model : CartArmModel
+    pd : PDDesign
+    sample_time_s : float, keyword-only
+    reference : sequence of float, keyword-only
+        (y_ref, θ1_ref[, θ2_ref]) (m, rad).
+    """
+
+    def __init__(self, model: CartArmModel, pd: PDDesign, *, sample_time_s: float,
+                 reference: Sequence[float] = (0.0, 0.0, 0.0)) -> None:
+        if not isinstance(model, CartArmModel):
+            raise ValueError(f"model must be a CartArmModel, got {type(model).__name__}")
+        if not isinstance(pd, PDDesign):
+            raise ValueError(f"pd must be a PDDesign, got {type(pd).__name__}")
+        self.sample_time_s = _positive("sample_time_s", sample_time_s)
+        self._model = model
+        self.pd = pd
+        self._ref = _reference(model, reference)
+        nr, n = model.n_rigid, model.n
+        self._gp = np.array(pd.gain[:, :nr])
+        self._gd = np.array(pd.gain[:, n:n + nr])
+        self._limits = np.array(model.voltage_limits_v)
+        self._record: dict[str, float] = {}
+
+    @classmethod
+    def from_params(cls, params: CartArmParams, *, sample_time_s: float, targets: PoleTargets | None = None,
+                    elbow_drive: str = "wire", **options: Any) -> CartArmPDController:
+        """Build the model and the PD rule for ``params``."""
+        model = build_model(params, elbow_drive=elbow_drive)
+        return cls(model, pd_design(model, targets), sample_time_s=sample_time_s, **options)
+
+    def reset(self, meas: Any) -> None:
+        """Nothing to initialise (no dynamic state)."""
+        self._record = {}
+
+    def step(self, t_s: float, meas: Any) -> tuple[float, ...]:
+        """Motor voltages (V)."""
+        nr = self._model.n_rigid
+        pos = np.array([meas.cart_x_m, meas.theta1_rad, meas.theta2_rad][:nr]) - self._ref
+        vel = np.array([meas.cart_v_m_s, meas.theta1_dot_rad_s, meas.theta2_dot_rad_s][:nr])
+        e = -self._gp @ pos - self._gd @ vel
+        v = np.clip(e, -self._limits, self._limits)
+        rec = {
+            "cart_x_ref": float(self._ref[0]),
+            "theta1_ref": float(self._ref[1]),
+            "theta2_ref": float(self._ref[2]) if nr == 3 else 0.0,
+            "saturated": 1.0 if np.any(np.abs(e) > self._limits) else 0.0,
+        }
+        for j in range(self._model.n_inputs):
+            rec[f"ea{j}_v"] = float(e[j])
+        self._record = rec
+        return tuple(float(x) for x in v)
+
+    @property
+    def record(self) -> dict[str, float]:
+        """Signals of the last step (SI)."""
+        return dict(self._record)
