@@ -1,15 +1,82 @@
-"""Seed 004: flexible arm(s) on a cart, DC motors, feedback linearization (being built)."""
+"""Seed 004: a flexible arm (or arm + forearm) on a cart, driven by DC motors.
+
+The system's folder holds its wiring; its components live in the project's
+component packages: the parameters in :mod:`params.cart_arm` (Table 4 and
+the reconstructions, fitted by ``python -m params.cart_arm_fit``), the MuJoCo
+model in :mod:`mjcf.cart_arm` (the FE-tuned flexible link of
+:mod:`mjcf.flexible_link`), the motors in :mod:`motors`, the controllers in
+:mod:`control.cart_arm_fl` (feedback linearisation, eigenstructure
+assignment, PD).
+
+========================  ============================================
+module                    what
+========================  ============================================
+``measurements``          the controller's measurement record
+``signals``               the signal table, CLI summary, body entities
+``plant``                 :class:`CartArmPlant` (MuJoCo + DC motors)
+``sensors``               potentiometers, tachometers, strain gauges
+``controllers``           run settings of ``fl`` and ``pd`` and a factory
+``options``               the plant's and the maneuvers' run options
+``scenarios``             the maneuvers of Figs. 4-5 and their metrics (``metrics``)
+``linear``                the ``eig`` cases ``cart-arm`` and ``cart-arm-articulated``
+========================  ============================================
+"""
 
 from __future__ import annotations
 
-from scenarios.signals import Signal, SignalTable
-from scenarios.system import System
+from scenarios.system import Linearization, Scenario, System
+from systems.cart_arm.options import CartArmPlantOptions, ManeuverOptions
+from systems.cart_arm.signals import BODY_ENTITIES, BODY_PATTERNS, METRICS, SIGNALS
+
+
+def _lazy(name: str):
+    def setup(config):
+        from systems.cart_arm import scenarios
+
+        return getattr(scenarios, name)(config)
+
+    setup.__name__ = name
+    return setup
+
+
+def _settings(controller: str, gains: str | None = None):
+    from systems.cart_arm.controllers import default_settings
+
+    return default_settings(controller, gains)
+
+
+def _linear(articulated: bool):
+    def build(closed_loop: bool):
+        from systems.cart_arm.linear import build as build_case
+
+        return build_case(closed_loop, articulated=articulated)
+
+    return build
+
 
 SYSTEM = System(
     name="cart-arm",
-    summary="flexible arm(s) on a cart driven by DC motors (seed 004)",
-    signals=SignalTable((Signal("t", "s", "sample time", "time"),)),
-    metrics=(),
-    scenarios=(),
+    summary="flexible arm(s) on a cart driven by DC motors, feedback linearisation (seed 004)",
+    signals=SIGNALS,
+    metrics=METRICS,
+    scenarios=(
+        Scenario("cart-arm-maneuver", "one arm: cart 1.5 m → 0 while the arm turns 60° → 0 (seed 004 Fig. 4)",
+                 _lazy("maneuver"), ManeuverOptions),
+        Scenario("cart-arm-articulated-pm", "arm + forearm: cart 1.5 m, arms (+60°, −60°) → 0 (Fig. 5a)",
+                 _lazy("articulated_pm"), ManeuverOptions),
+        Scenario("cart-arm-articulated-mp", "arm + forearm: cart 1.5 m, arms (−60°, +60°) → 0 (Fig. 5b)",
+                 _lazy("articulated_mp"), ManeuverOptions),
+    ),
     controllers=("fl", "pd"),
+    plant_options=CartArmPlantOptions,
+    settings=_settings,
+    gain_sets=("paper",),
+    body_entities=BODY_ENTITIES,
+    body_patterns=BODY_PATTERNS,
+    camera="-z",
+    scene_name="Cart and arms (x-y plane, from above)",
+    linearizations=(
+        Linearization("cart-arm", "one arm at the origin, motors at 0 V (closed loop: fl)", _linear(False)),
+        Linearization("cart-arm-articulated", "arm + forearm at the origin (closed loop: fl)", _linear(True)),
+    ),
 )

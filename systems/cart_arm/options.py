@@ -1,0 +1,63 @@
+"""Run options of the cart-arm: the plant's and the maneuvers' (frozen, validated)."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from mjcf.cart_arm import DEFAULT_SEGMENTS, DEFAULT_TIMESTEP_S, MAX_SEGMENTS, MIN_SEGMENTS
+
+
+@dataclass(frozen=True)
+class CartArmPlantOptions:
+    """Run options of the cart-arm plant.
+
+    Attributes
+    ----------
+    segments : int
+        Hinges N per flexible arm.
+    timestep_s : float
+        Physics time step (s); the 2 ms control period must be a whole
+        number of steps.
+    """
+
+    segments: int = DEFAULT_SEGMENTS
+    timestep_s: float = DEFAULT_TIMESTEP_S
+
+    def __post_init__(self) -> None:
+        if not (isinstance(self.segments, int) and MIN_SEGMENTS <= self.segments <= MAX_SEGMENTS):
+            raise ValueError(f"segments must be an integer in [{MIN_SEGMENTS}, {MAX_SEGMENTS}], got {self.segments!r}")
+        if not (math.isfinite(self.timestep_s) and 0.0 < self.timestep_s <= 0.002):
+            raise ValueError(f"timestep_s must be in (0, 0.002] s, got {self.timestep_s!r}")
+
+
+@dataclass(frozen=True)
+class ManeuverOptions:
+    """A regulation maneuver: start at (cart, θ1[, θ2]) at rest, the controller brings it to 0.
+
+    ``None`` keeps the scenario's start (the paper's Figs. 4-5).
+
+    Attributes
+    ----------
+    cart_x0_m : float or None
+        Initial cart position (m).
+    theta1_0_deg, theta2_0_deg : float or None
+        Initial hub and elbow angles (deg).
+    sensor_noise_scale : float
+        Multiplies every sensor noise standard deviation.
+    """
+
+    cart_x0_m: float | None = None
+    theta1_0_deg: float | None = None
+    theta2_0_deg: float | None = None
+    sensor_noise_scale: float = 1.0
+
+    def __post_init__(self) -> None:
+        if self.cart_x0_m is not None and not (math.isfinite(self.cart_x0_m) and abs(self.cart_x0_m) <= 3.0):
+            raise ValueError(f"cart_x0_m must be within ±3 m of the origin, got {self.cart_x0_m!r}")
+        for name in ("theta1_0_deg", "theta2_0_deg"):
+            v = getattr(self, name)
+            if v is not None and not (math.isfinite(v) and abs(v) <= 120.0):
+                raise ValueError(f"{name} must be within ±120°, got {v!r}")
+        if not (math.isfinite(self.sensor_noise_scale) and self.sensor_noise_scale >= 0.0):
+            raise ValueError(f"sensor_noise_scale must be finite and >= 0, got {self.sensor_noise_scale!r}")

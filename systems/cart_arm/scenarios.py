@@ -1,0 +1,81 @@
+"""The cart-arm's maneuvers (seed 004, Figs. 4-5): regulation from an offset start to the origin.
+
+``cart-arm-maneuver``: one arm, cart 1.5 m → 0 while the arm turns 60° → 0
+(Fig. 4, "about 4 s").  ``cart-arm-articulated-pm`` / ``-mp``: cart 1.5 m with
+the arms at (+60°, −60°) / (−60°, +60°) → 0 (Figs. 5a/5b, "within 8 s").
+The paper's controller regulates the state to zero (eq. 26); the plant
+starts at rest with the arms straight.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, replace
+
+import numpy as np
+
+from params.cart_arm import CartArmParams
+from params.constants import SAMPLE_TIME_S
+from scenarios.system import Setup
+from systems.cart_arm.metrics import maneuver_metrics
+from systems.cart_arm.options import CartArmPlantOptions, ManeuverOptions
+
+
+@dataclass(frozen=True)
+class Start:
+    """A maneuver's start and length: cart (m), hub and elbow angles (deg), duration (s)."""
+
+    cart_x_m: float
+    theta1_deg: float
+    theta2_deg: float
+    duration_s: float
+
+
+def _build(config, *, articulated: bool, start: Start) -> Setup:
+    from mjcf.cart_arm import CartArmPlantConfig, build_cart_arm
+    from systems.cart_arm.controllers import make_controller
+    from systems.cart_arm.plant import CartArmPlant
+    from systems.cart_arm.sensors import CartArmSensors
+
+    opts: ManeuverOptions = config.options
+    popts: CartArmPlantOptions = config.plant
+    params = replace(CartArmParams(), articulated=articulated)
+    built = build_cart_arm(CartArmPlantConfig(params=params, segments=popts.segments, timestep_s=popts.timestep_s))
+    plant = CartArmPlant(built)
+    x0 = start.cart_x_m if opts.cart_x0_m is None else opts.cart_x0_m
+    th1 = start.theta1_deg if opts.theta1_0_deg is None else opts.theta1_0_deg
+    th2 = start.theta2_deg if opts.theta2_0_deg is None else opts.theta2_0_deg
+    if not articulated and th2 != 0.0:
+        raise ValueError(f"theta2_0_deg={th2!r} needs the articulated arm")
+    plant.reset(x0, math.radians(th1), math.radians(th2))
+    sensors = CartArmSensors(plant, rng=np.random.default_rng(config.seed), noise_scale=opts.sensor_noise_scale)
+    controller, info = make_controller(config.controller, params, config.resolved_settings,
+                                       sample_time_s=SAMPLE_TIME_S)
+    limits = tuple(m.voltage_limit_v for m in plant.motors)
+    info = {**info, "cart_x0_m": x0, "theta1_0_deg": th1, **({"theta2_0_deg": th2} if articulated else {})}
+
+    def metrics(series: dict) -> dict:
+        return maneuver_metrics(series, voltage_limits_v=limits)
+
+    def scene(series: dict) -> dict:
+        points = {}
+        for k in (1, 2):
+            if f"tip{k}_x" in series:
+                xyz = np.zeros((len(series["t"]), 3))
+                xyz[:, 0], xyz[:, 1] = series[f"tip{k}_x"], series[f"tip{k}_y"]
+                points[f"world/tip{k}/true"] = xyz
+        return {"points": points}
+
+    return Setup(plant, sensors, controller, start.duration_s, config.controller, metrics, info=info, scene=scene)
+
+
+def maneuver(config) -> Setup:
+    return _build(config, articulated=False, start=Start(1.5, 60.0, 0.0, 8.0))
+
+
+def articulated_pm(config) -> Setup:
+    return _build(config, articulated=True, start=Start(1.5, 60.0, -60.0, 12.0))
+
+
+def articulated_mp(config) -> Setup:
+    return _build(config, articulated=True, start=Start(1.5, -60.0, 60.0, 12.0))
