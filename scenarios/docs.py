@@ -28,17 +28,28 @@ def _signals(system: str) -> Callable[[], str]:
     return make
 
 
-def _layout() -> str:
-    from scenarios.registry import SYSTEM_PACKAGES
+def _paper_tables() -> str:
+    """Open-loop eigenvalues of the linearised MuJoCo cart-arms vs seed 004 Tables 1-2."""
+    from params.cart_arm_fit import TABLE1, TABLE2, match
+    from scenarios.linearize import eigen_of_case
 
-    return "\n".join(f"- `{p.replace('.', '/')}/`" for p in SYSTEM_PACKAGES)
+    lines = ["| system | eigenvalue | MuJoCo (FD) | paper | error | ζ MuJoCo | ζ paper |", "|---|---|---|---|---|---|---|"]
+    for name, table, label in (("cart-arm", TABLE1, "Table 1"), ("cart-arm-articulated", TABLE2, "Table 2")):
+        m = match(eigen_of_case(name, closed_loop=False).eigenvalues, table)
+        for k, (model, paper) in enumerate(zip(m.real, table["real"])):
+            lines.append(f"| {name} | real pole {k + 1} (1/s) | {model:.4f} | {paper:.4f} ({label}) | "
+                         f"{100 * (model / paper - 1):+.2f} % | | |")
+        for k, (w, z, (wp, zp)) in enumerate(zip(m.frequencies_rad_s, m.damping_ratios, table["flexible"])):
+            lines.append(f"| {name} | mode {k + 1} (rad/s) | {w:.4f} | {wp:.4f} ({label}) | "
+                         f"{100 * (w / wp - 1):+.2f} % | {100 * z:.2f} % | {100 * zp:.2f} % |")
+    return "\n".join(lines)
 
 
 #: Block key → generator of its text (without the trailing newline).
 GENERATORS: dict[str, Callable[[], str]] = {
     "signals:boom": _signals("boom"),
     "signals:cart-arm": _signals("cart-arm"),
-    "systems": _layout,
+    "cart-arm:paper-tables": _paper_tables,
 }
 
 

@@ -1,0 +1,17 @@
+"""The README's generated blocks are current (``python -m scenarios.docs`` regenerates them)."""
+
+from __future__ import annotations
+
+from scenarios.docs import GENERATORS, README, render
+
+
+def test_generated_blocks_are_current():
+    text = README.read_text(encoding="utf-8")
+    _, changed = render(text)
+    assert not changed, f"stale README blocks {changed}: run `python -m scenarios.docs`"
+
+
+def test_every_generator_has_a_block():
+    text = README.read_text(encoding="utf-8")
+    for key in GENERATORS:
+        assert f"<!-- generated:{key} -->" in text, key
