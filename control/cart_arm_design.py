@@ -29,7 +29,7 @@ from control.eigenstructure import (
 from control.feedback_linearization import FeedbackLinearization, build_feedback_linearization
 from params.cart_arm import CartArmParams
 
-__all__ = ["FLDesign", "PDDesign", "pd_design", "design_fl", "parameter_perturbations", "pole_shifts", "state_weights"]
+__all__ = ["FLDesign", "PDDesign", "measured_coordinates_matrix", "pd_design", "design_fl", "parameter_perturbations", "pole_shifts", "state_weights"]
 
 
 @dataclass(frozen=True)
@@ -50,8 +50,10 @@ class FLDesign:
     full_state_gain : numpy.ndarray
         K of the robust full-state placement (m × 2n).
     gain : numpy.ndarray
-        G (m × 2n) on (ξ, ξ̇), columns ``state_names``; the modal-velocity
-        columns are exactly 0.  Units V/m, V/rad, V s/m, V s/rad.
+        G (m × 2n) on (ξ, ξ̇), columns ``state_names``; zero on the
+        modal velocities *in the measured coordinates*
+        (:func:`measured_coordinates_matrix`): exactly 0 columns for one arm
+        and the forearm, ``−G[:, θ̇2] ψ1'(L)ᵀ`` on arm 1's q̇1 (articulated).  Units V/m, V/rad, V s/m, V s/rad.
     achieved_poles : numpy.ndarray
         Eigenvalues of A − B G (rad/s).
     frequency_error, damping_error : float
@@ -201,6 +203,28 @@ def pd_design(model: CartArmModel, targets: PoleTargets | None = None) -> PDDesi
     return PDDesign(kp=kp, kd=kd, gain=gain, slow_poles_rad_s=p)
 
 
+def measured_coordinates_matrix(model: CartArmModel) -> np.ndarray:
+    """S with ξ_m = S ξ: the coordinates the sensors read (potentiometers, c_ε⁺ of the gauges).
+
+    One arm: the identity.  Articulated: ξ_m = (y, θ1, θ2_hinge, q1, q2)
+    with ``θ2_hinge = θ2 − ψ1'(L)ᵀ q1`` (the elbow potentiometer and
+    tachometer read the hinge, :meth:`control.cart_arm_model.CartArmModel.theta2_from_hinge`).
+    The rates transform alike, so "modal velocities not fed back" is
+    ``G_m[:, modal rates] = 0`` in these coordinates: in ξ the arm-1
+    modal-rate columns of G are ``−G[:, θ̇2] ψ1'(L)ᵀ``, which cancels the
+    ψ1'(L)ᵀ q̇1 the controller adds to the tachometer's θ̇2 whatever q̇1
+    estimate it uses.  (Designing with zeros on q̇1 *in ξ* instead, while the
+    controller's θ̇2 lacks q̇1 — reset / no rate estimate — puts an
+    unintended gain −G_θ̇2 ψ1'(L)ᵀ on q̇1: on the colleague's own linear model
+    that destabilised the loop, 1.37 rad/s ζ −6.9 %, 24.1 rad/s ζ −2.7 %,
+    35.9 rad/s ζ −2.3 %, the MuJoCo closed loop's modes.)
+    """
+    s = np.eye(model.n)
+    if model.articulated:
+        s[2, model.flex_slice(0)] = -model.arms[0].tip_slope_per_m
+    return s
+
+
 def state_weights(model: CartArmModel) -> np.ndarray:
     """Typical state magnitudes of the seed-004 manoeuvres, for the gain reduction.
 
@@ -253,13 +277,21 @@ def design_fl(
         raise ValueError(f"targets must be a PoleTargets, got {type(targets).__name__}")
     ol = np.linalg.eigvals(ss.a)
     poles = target_poles(targets, ol, model.n_rigid)
-    k = place_state_feedback(ss.a, ss.b, poles, method=method)
     n, nr = model.n, model.n_rigid
+    # Design in the measured coordinates x_m = T x (articulated: the elbow
+    # tachometer reads θ̇2_hinge = θ̇2 − ψ1'(L)ᵀ q̇1, not θ̇2), where the
+    # unmeasured modal rates are exactly the zero columns; G = G_m T.
+    t = np.kron(np.eye(2), measured_coordinates_matrix(model))
+    t_inv = np.linalg.inv(t)
+    am, bm = t @ ss.a @ t_inv, t @ ss.b
+    km = place_state_feedback(am, bm, poles, method=method)
+    k = km @ t
     free = np.ones(2 * n, dtype=bool)
     free[n + nr:] = False  # modal velocities: not measured (seed 004, Table 3 zeros)
-    pd = pd_design(model, targets)
-    g, _ = output_feedback_gain(ss.a, ss.b, poles, free=free, k0=k, state_weights=state_weights(model),
-                                reference_gain=pd.gain)
+    pd = pd_design(model, targets)  # acts on the pots and tachos: a gain on x_m
+    gm, _ = output_feedback_gain(am, bm, poles, free=free, k0=km, state_weights=state_weights(model),
+                                 reference_gain=pd.gain)
+    g = gm @ t
     g.setflags(write=False)
     ach = np.linalg.eigvals(ss.a - ss.b @ g)
     ferr, zerr = pole_errors(ach, poles)

@@ -66,7 +66,8 @@ def test_sampled_controller_small_manoeuvre(design):
     nr = m.n_rigid  # rigid coordinates; the 0.5 %-damped high modes are sensitive to the 2 ms ZOH
     scale = np.max(np.abs(rc.xi[:k, :nr]), axis=0)
     assert np.max(np.abs(r.xi[:k, :nr] - rc.xi[:k, :nr]) / scale) < 0.1
-    assert np.max(np.abs(r.xi[-1, :m.n_rigid])) < 0.05 * 0.05
+    # decays (articulated: the 1.8 rad/s, 17 % mode decays at 0.31 1/s, so 8 s leave ~1/6)
+    assert np.max(np.abs(r.xi[-1, :nr])) < (0.05 * 0.05 if not m.articulated else 0.25 * 0.05)
 
 
 def test_pd_baseline_sampled(design):
