@@ -54,6 +54,7 @@ from mjcf.boom import (
     segment_body_name,
 )
 from hydraulics.params import CylinderParams
+from mjcf.closed_chain import NEAR_RIGID_SOLIMP, add_site_connect, loop_solref, solimp
 from mjcf.tuning import DEFAULT_FE_ELEMENTS, DEFAULT_STABILITY_NUMBER, HingeTuning, tune_hinges
 from params import BoomParams, ClosedChainBodies, ClosedChainGeometry, RigidBodyParams
 from params.constants import GRAVITY_M_S2
@@ -137,9 +138,9 @@ class PlantConfig:
     imu_arc_fractions: tuple[float, ...] = (1.0 / 3.0, 2.0 / 3.0, 1.0)
     pivot_height_m: float = 1.6
     loop_solref: tuple[float, float] | None = None
-    loop_solimp: tuple[float, float, float] = (0.99, 0.999, 0.001)
+    loop_solimp: tuple[float, float, float] = NEAR_RIGID_SOLIMP
     limit_solref: tuple[float, float] | None = None
-    limit_solimp: tuple[float, float, float] = (0.99, 0.999, 0.001)
+    limit_solimp: tuple[float, float, float] = NEAR_RIGID_SOLIMP
     gravity_m_s2: float = GRAVITY_M_S2
 
     def __post_init__(self) -> None:
@@ -154,7 +155,7 @@ class PlantConfig:
         self.geometry.check_stroke(self.cylinder.stroke_m)
 
     def solref(self, value: tuple[float, float] | None) -> list[float]:
-        return [2.0 * self.timestep_s, 1.0] if value is None else [float(v) for v in value]
+        return loop_solref(self.timestep_s, value)
 
     def beam_fe(self, *, point_tip: bool = False) -> fem.BeamFE:
         """The flexible span as an FE beam (clamped at the cylinder attachment)."""
@@ -324,17 +325,13 @@ def build_spec(config: PlantConfig, tuning: HingeTuning) -> mujoco.MjSpec:
     joint.range = [0.0, cyl.stroke_m]
     joint.limited = mujoco.mjtLimited.mjLIMITED_TRUE
     joint.solref_limit = config.solref(config.limit_solref)
-    joint.solimp_limit = list(config.limit_solimp) + [0.5, 2.0]
+    joint.solimp_limit = solimp(config.limit_solimp)
     _set_inertial(piston, config.bodies.piston, 0.0, (x0, 0.0))
     _capsule(piston, "piston_rod", (x0 - barrel_length + 0.02, 0.0), (x0, 0.0), 0.5 * cyl.rod_m, [0.8, 0.8, 0.82, 1.0])
     piston.add_site(name="rod_eye", pos=[x0, 0.0, 0.0])
 
-    eq = spec.add_equality(name=ROD_PIN_EQUALITY, type=mujoco.mjtEq.mjEQ_CONNECT)
-    eq.objtype = mujoco.mjtObj.mjOBJ_SITE
-    eq.name1 = "rod_eye"
-    eq.name2 = "boom_rod_pin"
-    eq.solref = config.solref(config.loop_solref)
-    eq.solimp = list(config.loop_solimp) + [0.5, 2.0]
+    add_site_connect(spec, ROD_PIN_EQUALITY, "rod_eye", "boom_rod_pin", timestep_s=config.timestep_s,
+                     solref=config.loop_solref, impedance=config.loop_solimp)
 
     act = spec.add_actuator(name=CYLINDER_ACTUATOR, target=PISTON_STROKE, trntype=mujoco.mjtTrn.mjTRN_JOINT)
     act.gaintype = mujoco.mjtGain.mjGAIN_FIXED
