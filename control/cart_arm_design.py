@@ -14,6 +14,7 @@ import dataclasses
 from dataclasses import dataclass
 
 import numpy as np
+from scipy.optimize import linear_sum_assignment
 
 from control.cart_arm_model import CartArmModel, build_model, paper_coordinates_matrix
 from control.eigenstructure import (
@@ -29,7 +30,7 @@ from control.eigenstructure import (
 from control.feedback_linearization import FeedbackLinearization, build_feedback_linearization
 from params.cart_arm import CartArmParams
 
-__all__ = ["FLDesign", "PDDesign", "measured_coordinates_matrix", "pd_design", "design_fl", "parameter_perturbations", "pole_shifts", "state_weights"]
+__all__ = ["FLDesign", "PDDesign", "measured_coordinates_matrix", "spillover_cost", "truncated_modes_closed_loop", "pd_design", "design_fl", "parameter_perturbations", "pole_shifts", "state_weights"]
 
 
 @dataclass(frozen=True)
@@ -241,6 +242,61 @@ def state_weights(model: CartArmModel) -> np.ndarray:
     return w
 
 
+def truncated_modes_closed_loop(design_model: CartArmModel, params: CartArmParams, *, n_modes: int,
+                                elbow_drive: str = "wire") -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(A_t, B_t, R) of a finer assumed-modes "truth" and the map of its state to the measured coordinates.
+
+    The controller sees the truth through its sensors only: the pots and
+    tachometers (y, θ1, θ2_hinge = θ2 − ψ1'(L)ᵀ q1 with *all* the truth's
+    modes in the tip slope) and the gauges (q̂ = c_ε⁺ c_ε,t q_t, the
+    truncated modes aliased onto the design's).  With ``x_m = R x_t`` the
+    closed loop at the origin is ``A_t − B_t G_m R`` (the linearised FL law
+    is E_a = U there), which shows the spillover of the modes the design
+    omits.
+    """
+    mt = build_model(params, n_modes=n_modes, elbow_drive=elbow_drive)
+    a_t, b_t = mt.linearization()
+    m = design_model
+    p = np.zeros((m.n, mt.n))
+    for i in range(m.n_rigid):
+        p[i, i] = 1.0
+    if m.articulated:
+        p[2, mt.flex_slice(0)] = -mt.arms[0].tip_slope_per_m
+    for k, (ad, at) in enumerate(zip(m.arms, mt.arms)):
+        p[m.flex_slice(k), mt.flex_slice(k)] = np.linalg.pinv(ad.strain_matrix) @ at.strain_matrix
+    return a_t, b_t, np.kron(np.eye(2), p)
+
+
+def spillover_cost(design_model: CartArmModel, params: CartArmParams, poles: np.ndarray, *, n_modes: int,
+                   elbow_drive: str = "wire", frequency_tol: float = 0.05, damping_tol: float = 0.02,
+                   min_damping: float = 0.002):
+    """``G_m ↦ cost`` of the closed loop on the ``n_modes``-per-arm truth (:func:`truncated_modes_closed_loop`).
+
+    Sum over the design's target poles of ((|s| error)/frequency_tol)² +
+    (ζ error/damping_tol)² of the matched truth poles, plus, for every other
+    (truncated-mode) pole, (max(0, min_damping − ζ)/0.001)² (the truth's
+    extra modes have no structural damping, so ζ ≥ min_damping there is a
+    margin); ``inf`` if the truth's closed loop is unstable.
+    """
+    a_t, b_t, r = truncated_modes_closed_loop(design_model, params, n_modes=n_modes, elbow_drive=elbow_drive)
+    tgt = np.asarray(poles, dtype=complex)
+
+    def cost(gm: np.ndarray) -> float:
+        lam = np.linalg.eigvals(a_t - b_t @ gm @ r)
+        cst = np.abs(lam[:, None] - tgt[None, :]) / np.abs(tgt)[None, :]
+        rows, cols = linear_sum_assignment(cst)
+        lt, tt = lam[rows], tgt[cols]
+        c = float(np.sum(((np.abs(lt) - np.abs(tt)) / np.abs(tt) / frequency_tol) ** 2))
+        c += float(np.sum(((-lt.real / np.abs(lt) + tt.real / np.abs(tt)) / damping_tol) ** 2))
+        rest = np.delete(lam, rows)
+        rest = rest[np.abs(rest) > 1e-9]
+        z = -rest.real / np.abs(rest)
+        c += float(np.sum((np.maximum(0.0, min_damping - z) / 0.001) ** 2))
+        return c
+
+    return cost
+
+
 def design_fl(
     params: CartArmParams,
     *,
@@ -249,6 +305,7 @@ def design_fl(
     elbow_drive: str = "wire",
     method: str = "YT",
     check_robustness: bool = True,
+    spillover_modes: int | str | None = "auto",
 ) -> FLDesign:
     """Design the output feedback of seed 004 eq. 26 on the linear model of eq. 22 + 25.
 
@@ -263,6 +320,16 @@ def design_fl(
         The robust full-state placement (:func:`scipy.signal.place_poles`).
     check_robustness : bool, keyword-only
         Fill ``perturbation_errors`` (1 % parameter errors).
+    spillover_modes : int, "auto" or None, keyword-only
+        ``"auto"``: 8 for the articulated arm, None for one arm (whose
+        MuJoCo loop meets the targets without it; it only reshuffles that
+        loop's transient).  After the gain reduction, the freedom the poles leave minimises
+        :func:`spillover_cost` on a model with this many modes per arm (the
+        truncated modes seen through the pots and gauges; poles on the
+        design model held exactly).  None: skipped.  On the articulated
+        MuJoCo plant this is what keeps the ~130 and ~330 rad/s modes
+        (arm-1/forearm 4th-5th modes, fed back through the elbow pot/tacho:
+        moving the gauges does not change them) from going unstable.
 
     Returns
     -------
@@ -289,8 +356,13 @@ def design_fl(
     free = np.ones(2 * n, dtype=bool)
     free[n + nr:] = False  # modal velocities: not measured (seed 004, Table 3 zeros)
     pd = pd_design(model, targets)  # acts on the pots and tachos: a gain on x_m
+    cost = None
+    if spillover_modes == "auto":
+        spillover_modes = 8 if model.articulated else None
+    if spillover_modes is not None and spillover_modes > n_modes:
+        cost = spillover_cost(model, params, poles, n_modes=spillover_modes, elbow_drive=elbow_drive)
     gm, _ = output_feedback_gain(am, bm, poles, free=free, k0=km, state_weights=state_weights(model),
-                                 reference_gain=pd.gain)
+                                 reference_gain=pd.gain, cost=cost)
     g = gm @ t
     g.setflags(write=False)
     ach = np.linalg.eigvals(ss.a - ss.b @ g)
