@@ -161,9 +161,12 @@ def run_metrics(config: RunConfig, setup: Setup, log: SimulationLog, series: dic
 
 def write_outputs(out_dir: Path, config: RunConfig, setup: Setup, log: SimulationLog, series: dict,
                   metrics: dict) -> None:
-    """``timeseries.csv``, ``metrics.json`` and (if ``config.record``) ``recording.rrd``."""
+    """``timeseries.csv``, its ``columns.json`` (unit and description of every column, from the
+    signal table), ``metrics.json`` and (if ``config.record``) ``recording.rrd``."""
     table = config.system.signals
-    write_csv(out_dir / "timeseries.csv", table.csv_columns(series), series)
+    columns = table.csv_columns(series)
+    write_csv(out_dir / "timeseries.csv", columns, series)
+    write_json(out_dir / "columns.json", table.column_docs(columns))
     write_json(out_dir / "metrics.json", metrics)
     if config.record:
         write_run_recording(out_dir / "recording.rrd", config, setup, log, series)

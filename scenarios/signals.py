@@ -275,6 +275,14 @@ class SignalTable:
                 return s.unit
         return ""
 
+    def column_docs(self, columns: Sequence[str]) -> dict[str, dict[str, str]]:
+        """``{column: {"unit": ..., "description": ...}}`` for ``columns`` (patterns resolved)."""
+        out = {}
+        for c in columns:
+            s = self._by_name.get(c) or self._pattern_for(c)
+            out[c] = {"unit": self.unit(c), "description": s.description if s is not None else ""}
+        return out
+
     # ------------------------------------------------------------ recording
 
     def _pattern_for(self, name: str) -> Signal | None:

@@ -62,6 +62,10 @@ def test_csv_schema_and_units(tmp_path):
     assert 1e6 < data["p_s"][0] < 3e7
     metrics = json.loads((tmp_path / "metrics.json").read_text())
     assert metrics["scenario"] == "measurement1" and metrics["controller"] == "vdc"
+    columns = json.loads((tmp_path / "columns.json").read_text())
+    assert list(columns) == header
+    assert columns["theta"]["unit"] == "rad" and columns["p_a"]["unit"] == "Pa" and columns["u"]["unit"] == "V"
+    assert columns["vpf_b11"]["unit"] == "W" and all(c["description"] for c in columns.values())
 
 
 def test_same_seed_gives_byte_identical_csv(tmp_path):
