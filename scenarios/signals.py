@@ -144,7 +144,7 @@ class PlotSpec:
 def _slug(text: str) -> str:
     out = []
     for ch in text.lower():
-        out.append(ch if ch.isalnum() else "_")
+        out.append(ch if (ch.isascii() and ch.isalnum()) else "_")
     slug = "".join(out).strip("_")
     while "__" in slug:
         slug = slug.replace("__", "_")
@@ -153,7 +153,7 @@ def _slug(text: str) -> str:
 
 def entity_part(text: str) -> str:
     """``text`` as one entity-path part (what Rerun's escaping would keep)."""
-    return "".join(ch if (ch.isalnum() or ch in "_-.") else "_" for ch in text) or "_"
+    return "".join(ch if (ch.isascii() and (ch.isalnum() or ch in "_-.")) else "_" for ch in text) or "_"
 
 
 class SignalTable:
