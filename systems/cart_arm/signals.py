@@ -14,7 +14,7 @@ from scenarios.signals import BLUE, GREEN, GREY, ORANGE, RED, Metric, Signal, Si
 
 _DEG = 180.0 / math.pi
 _MOTION, _MOTORS = "Motion (Figs. 4-5)", "Motors"
-_CART, _HUB, _ELBOW, _TIP = "Cart position [m]", "Hub angle θ1 [deg]", "Elbow angle θ2 [deg]", "Tip deflection [mm]"
+_CART, _HUB, _ELBOW, _TIP = "Cart position [m]", "Hub angle [deg]", "Elbow angle [deg]", "Tip deflection [mm]"
 _V, _I, _TAU = "Voltage [V]", "Current [A]", "Shaft torque [N m]"
 
 
