@@ -31,8 +31,10 @@ potentiometers and tachometers only (rule of
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from collections.abc import Sequence
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
@@ -42,7 +44,9 @@ from control.cart_arm_model import CartArmModel, build_model
 from control.eigenstructure import PoleTargets
 from params.cart_arm import CartArmParams
 
-__all__ = ["CartArmFLController", "CartArmPDController", "MODAL_RATE_MODES", "minimum_jerk"]
+__all__ = ["CartArmFLController", "CartArmPDController", "MODAL_RATE_MODES", "ReferenceTrajectory", "feedforward",
+           "reference_state", "smooth_step7",
+           "minimum_jerk"]
 
 MODAL_RATE_MODES = ("filtered", "none")
 
@@ -59,6 +63,126 @@ def minimum_jerk(t_s: float, duration_s: float) -> tuple[float, float, float]:
     sd = 30.0 * tau**2 * (1.0 - tau) ** 2 / duration_s
     sdd = 60.0 * tau * (1.0 - tau) * (1.0 - 2.0 * tau) / duration_s**2
     return s, sd, sdd
+
+
+@dataclass(frozen=True)
+class ReferenceTrajectory:
+    """A smooth rigid reference from the start to ``target`` (minimum-jerk, 5th order), then held.
+
+    ``ξ_r,ref(t) = start + (target − start) s(t / duration_s)`` with
+    :func:`minimum_jerk`'s s, and its first two derivatives: zero velocity
+    and acceleration at both ends, peak acceleration 5.77 Δ / T², so that
+    the arms are not excited by a step (the paper's E_a = −G[ξ; ξ̇]
+    regulation from the start state saturates the cart motor for ~1 s and
+    swings the tip ±330 mm; the quasi-static deflection is ≈ ρ a L⁴ / 8EI,
+    0.084 m per m/s² of base acceleration).
+
+    Attributes
+    ----------
+    duration_s : float
+        T (s).
+    target : tuple of float
+        (y m, θ1 rad[, θ2 rad]) at the end (θ2 as the elbow pot reads it).
+    start : tuple of float or None
+        At t = 0; None: the rigid coordinates the controller measures at
+        ``reset`` (the maneuver's start state).
+    """
+
+    duration_s: float
+    target: tuple[float, ...] = (0.0, 0.0, 0.0)
+    start: tuple[float, ...] | None = None
+
+    def __post_init__(self) -> None:
+        if not (math.isfinite(self.duration_s) and self.duration_s > 0.0):
+            raise ValueError(f"duration_s must be finite and > 0, got {self.duration_s!r}")
+
+    def with_start(self, start: Sequence[float]) -> ReferenceTrajectory:
+        """The same trajectory starting at ``start``."""
+        return dataclasses.replace(self, start=tuple(float(v) for v in start))
+
+    def __call__(self, t_s: float) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """(γ0, γ̇0, γ̈0, γ⃛0) of the reference at ``t_s`` (rigid coordinates only)."""
+        tgt = np.asarray(self.target, dtype=float)
+        st = tgt if self.start is None else np.asarray(self.start, dtype=float)[: tgt.size]
+        tgt = tgt[: st.size]
+        s, sd, sdd, sddd = smooth_step7(t_s, self.duration_s)
+        d = tgt - st
+        return st + s * d, sd * d, sdd * d, sddd * d
+
+
+class _Reference:
+    """A constant, callable or :class:`ReferenceTrajectory` reference, resolved at reset."""
+
+    def __init__(self, model: CartArmModel, reference: Any) -> None:
+        self._nr = model.n_rigid
+        self._model = model
+        self._spec = reference
+        self._fn: Any = None
+        if isinstance(reference, ReferenceTrajectory):
+            _reference(model, tuple(reference.target) + (0.0,) * (3 - len(reference.target)))
+        elif callable(reference):
+            self._fn = reference
+        else:
+            const = _reference(model, reference)
+            z = np.zeros(self._nr)
+            self._fn = lambda t: (const, z, z, z)
+        self._t0 = 0.0
+
+    def reset(self, t_s: float, rigid: np.ndarray) -> None:
+        self._t0 = float(t_s)
+        if isinstance(self._spec, ReferenceTrajectory):
+            spec = self._spec if self._spec.start is not None else self._spec.with_start(rigid)
+            self._fn = spec
+
+    def __call__(self, t_s: float) -> tuple[np.ndarray, ...]:
+        """(position, velocity, acceleration, jerk) of the rigid reference (jerk 0 if not given)."""
+        if self._fn is None:  # never reset: start = target
+            self._fn = self._spec.with_start(self._spec.target)
+        out = [np.asarray(v, dtype=float)[: self._nr] for v in self._fn(float(t_s) - self._t0)]
+        while len(out) < 4:
+            out.append(np.zeros(self._nr))
+        return tuple(out)
+
+
+def smooth_step7(t_s: float, duration_s: float) -> tuple[float, float, float, float]:
+    """Progress s ∈ [0, 1] of the 7th-order rest-to-rest blend and ṡ, s̈, s⃛ (1/s^k).
+
+    ``s = 35 τ⁴ − 84 τ⁵ + 70 τ⁶ − 20 τ⁷``: velocity, acceleration and jerk
+    zero at both ends (the quasi-static arm deflection of
+    :func:`reference_state` then starts and ends at rest), held at 1 after.
+    """
+    if duration_s <= 0.0:
+        return 1.0, 0.0, 0.0, 0.0
+    tau = min(max(t_s / duration_s, 0.0), 1.0)
+    s = tau**4 * (35.0 - 84.0 * tau + 70.0 * tau**2 - 20.0 * tau**3)
+    sd = 140.0 * tau**3 * (1.0 - tau) ** 3 / duration_s
+    sdd = 420.0 * tau**2 * (1.0 - tau) ** 2 * (1.0 - 2.0 * tau) / duration_s**2
+    sddd = 840.0 * tau * (1.0 - tau) * (5.0 * tau**2 - 5.0 * tau + 1.0) / duration_s**3
+    return s, sd, sdd, sddd
+
+
+def reference_state(fl: Any, position: np.ndarray, velocity: np.ndarray, acceleration: np.ndarray,
+                    jerk: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(ξ_ref, ξ̇_ref, U_ff) of a rigid reference γ0(t) with the arms' quasi-static deflection.
+
+    On the linear model of eq. 22 + 25 (η = (γ0, γ1), :meth:`FeedbackLinearization.second_order_matrices`)
+    with γ̈1 = γ̇1 = 0 in the flexible rows::
+
+        B̂0 U − K̂01 γ1 = M̂00 γ̈0 + Ĉ00 γ̇0
+        X ᵀB0 U − K11 γ1 = M̃01ᵀ γ̈0 + C̃10 γ̇0
+
+    solved for (U_ff, γ1); γ̇1 the same with (γ⃛0, γ̈0).  ξ = L̃ η.  A reference
+    that asked the arm to stay straight while the base accelerates would
+    have the modal gains fight the deflection it needs (≈ ρ a L⁴ / 8EI).
+    """
+    nr = fl.model.n_rigid
+    m, c, k, b = fl.second_order_matrices()
+    lhs = np.hstack([b, -k[:, nr:]])
+    sol = np.linalg.solve(lhs, m[:, :nr] @ acceleration + c[:, :nr] @ velocity)
+    sol_d = np.linalg.solve(lhs, m[:, :nr] @ jerk + c[:, :nr] @ acceleration)
+    eta = np.concatenate([position, sol[b.shape[1]:]])
+    eta_d = np.concatenate([velocity, sol_d[b.shape[1]:]])
+    return fl.l_tilde @ eta, fl.l_tilde @ eta_d, sol[: b.shape[1]]
 
 
 def feedforward(fl: Any, position: np.ndarray, velocity: np.ndarray, acceleration: np.ndarray) -> np.ndarray:
@@ -103,10 +227,14 @@ class CartArmFLController:
         From :func:`control.cart_arm_design.design_fl`.
     sample_time_s : float, keyword-only
         Control period (s).
-    reference : sequence of float, keyword-only
-        (y_ref m, θ1_ref rad[, θ2_ref rad]) to regulate to; θ2 as the
-        elbow potentiometer reads it (to arm 1's tip tangent; equal to the
-        model's θ2 at rest).
+    reference : sequence of float, callable or ReferenceTrajectory, keyword-only
+        (y_ref m, θ1_ref rad[, θ2_ref rad]) to regulate to (the paper's
+        step); θ2 as the elbow potentiometer reads it (to arm 1's tip
+        tangent; equal to the model's θ2 at rest).  A callable
+        ``t → (ξ_r,ref, ξ̇_r,ref, ξ̈_r,ref)`` (t from ``reset``) or a
+        :class:`ReferenceTrajectory` is tracked: ``U = U_ff − G (ξ − ξ_ref,
+        ξ̇ − ξ̇_ref)`` with the rigid feed-forward of eq. 22
+        (:func:`feedforward`, arms undeformed in the reference).
     modal_rate : {"filtered", "none"}, keyword-only
         q̇ for the FL terms (module docstring).
     modal_rate_cutoff_rad_s : float, keyword-only
@@ -120,7 +248,7 @@ class CartArmFLController:
         design: FLDesign,
         *,
         sample_time_s: float,
-        reference: Sequence[float] = (0.0, 0.0, 0.0),
+        reference: Any = (0.0, 0.0, 0.0),
         modal_rate: str = "filtered",
         modal_rate_cutoff_rad_s: float = 150.0,
         feedback_linearization: bool = True,
@@ -136,7 +264,8 @@ class CartArmFLController:
         self._use_fl = bool(feedback_linearization)
         m = design.model
         self._model = m
-        self._ref = _reference(m, reference)
+        self._reference = _Reference(m, reference)
+        self._ref = np.zeros(m.n_rigid)
         self._inv = [np.linalg.pinv(a.strain_matrix) for a in m.arms]
         self._gain = np.array(design.gain)
         self._limits = np.array(m.voltage_limits_v)
@@ -187,10 +316,16 @@ class CartArmFLController:
             xd[2] = meas.theta2_dot_rad_s + float(slope @ xd[s1])
         return xi, xd
 
-    def _reference_state(self) -> np.ndarray:
-        r = np.zeros(self._model.n)
-        r[: self._model.n_rigid] = self._ref
-        return r
+    def _reference_state(self, t_s: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(ξ_ref, ξ̇_ref, U_ff) at ``t_s``."""
+        n, nr = self._model.n, self._model.n_rigid
+        pos, vel, acc, jerk = self._reference(t_s)
+        self._ref = pos
+        if not (np.any(vel != 0.0) or np.any(acc != 0.0) or np.any(jerk != 0.0)):
+            r = np.zeros(n)
+            r[:nr] = pos
+            return r, np.zeros(n), np.zeros(self._model.n_inputs)
+        return reference_state(self.design.fl, pos, vel, acc, jerk)
 
     # ------------------------------------------------------------- protocol
     def reset(self, meas: Any) -> None:
@@ -198,6 +333,8 @@ class CartArmFLController:
         xi, _ = self.state_from(meas, q_dot=np.zeros(self._model.n_flex))
         self._q_prev = xi[self._model.n_rigid:].copy()
         self._qd = np.zeros(self._model.n_flex)
+        rigid = np.array([meas.cart_x_m, meas.theta1_rad, meas.theta2_rad][: self._model.n_rigid])
+        self._reference.reset(float(meas.t_s), rigid)
         self._record = {}
 
     def step(self, t_s: float, meas: Any) -> tuple[float, ...]:
@@ -214,8 +351,9 @@ class CartArmFLController:
             self._qd = np.zeros(m.n_flex)
         self._q_prev = q.copy()
         xi, xd = self.state_from(meas)
-        x = np.concatenate([xi - self._reference_state(), xd])
-        u = -self._gain @ x
+        r, rd, uff = self._reference_state(t_s)
+        x = np.concatenate([xi - r, xd - rd])
+        u = uff - self._gain @ x
         if self._use_fl:
             xd_fl = xd.copy()
             e = self.design.fl.voltage(xi, xd_fl, u)
@@ -264,12 +402,14 @@ class CartArmPDController:
     model : CartArmModel
     pd : PDDesign
     sample_time_s : float, keyword-only
-    reference : sequence of float, keyword-only
-        (y_ref, θ1_ref[, θ2_ref]) (m, rad).
+    reference : sequence of float, callable or ReferenceTrajectory, keyword-only
+        (y_ref, θ1_ref[, θ2_ref]) (m, rad), or a trajectory as for
+        :class:`CartArmFLController` (tracked with ``ψ̇_ref`` in the rate
+        term, no feed-forward).
     """
 
     def __init__(self, model: CartArmModel, pd: PDDesign, *, sample_time_s: float,
-                 reference: Sequence[float] = (0.0, 0.0, 0.0)) -> None:
+                 reference: Any = (0.0, 0.0, 0.0)) -> None:
         if not isinstance(model, CartArmModel):
             raise ValueError(f"model must be a CartArmModel, got {type(model).__name__}")
         if not isinstance(pd, PDDesign):
@@ -277,7 +417,8 @@ class CartArmPDController:
         self.sample_time_s = _positive("sample_time_s", sample_time_s)
         self._model = model
         self.pd = pd
-        self._ref = _reference(model, reference)
+        self._reference = _Reference(model, reference)
+        self._ref = np.zeros(model.n_rigid)
         nr, n = model.n_rigid, model.n
         self._gp = np.array(pd.gain[:, :nr])
         self._gd = np.array(pd.gain[:, n:n + nr])
@@ -292,14 +433,18 @@ class CartArmPDController:
         return cls(model, pd_design(model, targets), sample_time_s=sample_time_s, **options)
 
     def reset(self, meas: Any) -> None:
-        """Nothing to initialise (no dynamic state)."""
+        """Start the reference at ``meas`` (no other state)."""
+        nr = self._model.n_rigid
+        self._reference.reset(float(meas.t_s), np.array([meas.cart_x_m, meas.theta1_rad, meas.theta2_rad][:nr]))
         self._record = {}
 
     def step(self, t_s: float, meas: Any) -> tuple[float, ...]:
         """Motor voltages (V)."""
         nr = self._model.n_rigid
-        pos = np.array([meas.cart_x_m, meas.theta1_rad, meas.theta2_rad][:nr]) - self._ref
-        vel = np.array([meas.cart_v_m_s, meas.theta1_dot_rad_s, meas.theta2_dot_rad_s][:nr])
+        ref, ref_v, _, _ = self._reference(t_s)
+        self._ref = ref
+        pos = np.array([meas.cart_x_m, meas.theta1_rad, meas.theta2_rad][:nr]) - ref
+        vel = np.array([meas.cart_v_m_s, meas.theta1_dot_rad_s, meas.theta2_dot_rad_s][:nr]) - ref_v
         e = -self._gp @ pos - self._gd @ vel
         v = np.clip(e, -self._limits, self._limits)
         rec = {

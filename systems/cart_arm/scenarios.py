@@ -49,8 +49,9 @@ def _build(config, *, articulated: bool, start: Start) -> Setup:
         raise ValueError(f"theta2_0_deg={th2!r} needs the articulated arm")
     plant.reset(x0, math.radians(th1), math.radians(th2))
     sensors = CartArmSensors(plant, rng=np.random.default_rng(config.seed), noise_scale=opts.sensor_noise_scale)
+    start_rad = (x0, math.radians(th1)) + ((math.radians(th2),) if articulated else ())
     controller, info = make_controller(config.controller, params, config.resolved_settings,
-                                       sample_time_s=SAMPLE_TIME_S)
+                                       sample_time_s=SAMPLE_TIME_S, start=start_rad)
     limits = tuple(m.voltage_limit_v for m in plant.motors)
     info = {**info, "cart_x0_m": x0, "theta1_0_deg": th1, **({"theta2_0_deg": th2} if articulated else {})}
 
