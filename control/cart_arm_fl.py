@@ -44,11 +44,12 @@ from control.cart_arm_model import CartArmModel, build_model
 from control.eigenstructure import PoleTargets
 from params.cart_arm import CartArmParams
 
-__all__ = ["CartArmFLController", "CartArmPDController", "MODAL_RATE_MODES", "ReferenceTrajectory", "feedforward",
+__all__ = ["CartArmFLController", "CartArmPDController", "MODAL_RATE_MODES", "SATURATION_MODES", "ReferenceTrajectory", "feedforward",
            "reference_state", "smooth_step7",
            "minimum_jerk"]
 
 MODAL_RATE_MODES = ("filtered", "none")
+SATURATION_MODES = ("scale", "clip")
 
 
 def minimum_jerk(t_s: float, duration_s: float) -> tuple[float, float, float]:
@@ -241,6 +242,9 @@ class CartArmFLController:
         ω_c of the filtered derivative (rad/s).
     feedback_linearization : bool, keyword-only
         False: E_a = U (the linear output feedback alone, for comparison).
+    saturation : {"clip", "scale"}, keyword-only
+        How E_a is kept inside the voltage limits: ``clip`` clips each motor,
+        ``scale`` shrinks U along its direction (:meth:`_within_limits`).
     """
 
     def __init__(
@@ -249,10 +253,14 @@ class CartArmFLController:
         *,
         sample_time_s: float,
         reference: Any = (0.0, 0.0, 0.0),
-        modal_rate: str = "filtered",
+        modal_rate: str = "none",
         modal_rate_cutoff_rad_s: float = 150.0,
         feedback_linearization: bool = True,
+        saturation: str = "clip",
     ) -> None:
+        if saturation not in SATURATION_MODES:
+            raise ValueError(f"saturation must be one of {SATURATION_MODES}, got {saturation!r}")
+        self._scale_u = saturation == "scale"
         if not isinstance(design, FLDesign):
             raise ValueError(f"design must be an FLDesign, got {type(design).__name__}")
         if modal_rate not in MODAL_RATE_MODES:
@@ -355,11 +363,11 @@ class CartArmFLController:
         x = np.concatenate([xi - r, xd - rd])
         u = uff - self._gain @ x
         if self._use_fl:
-            xd_fl = xd.copy()
-            e = self.design.fl.voltage(xi, xd_fl, u)
+            e = self.design.fl.voltage(xi, xd.copy(), u)
+            v = self._within_limits(e, xi, xd, u) if self._scale_u else np.clip(e, -self._limits, self._limits)
         else:
             e = u
-        v = np.clip(e, -self._limits, self._limits)
+            v = np.clip(e, -self._limits, self._limits)
         sat = bool(np.any(np.abs(e) > self._limits))
         rec = {
             "cart_x_ref": float(self._ref[0]),
@@ -379,6 +387,33 @@ class CartArmFLController:
             rec[f"ea{j}_v"] = float(e[j])
         self._record = rec
         return tuple(float(x) for x in v)
+
+    def _within_limits(self, e: np.ndarray, xi: np.ndarray, xd: np.ndarray, u: np.ndarray) -> np.ndarray:
+        """E_a inside the voltage limits by scaling U, not by clipping E_a.
+
+        E_a of eq. 23 is affine in U: E_a(αU) = E_a(0) + α (E_a(U) − E_a(0)).
+        Clipping each motor's voltage separately breaks the linearisation in
+        an arbitrary direction (the loop then limit-cycles at the limits);
+        the largest α ∈ [0, 1] that keeps every motor inside its limit keeps
+        the direction of the linear design's input.  If E_a(0) alone (the
+        compensation of the nonlinear and coupling terms) exceeds a limit,
+        that part is clipped.
+        """
+        lim = self._limits
+        if np.all(np.abs(e) <= lim):
+            return e
+        e0 = self.design.fl.voltage(xi, xd.copy(), np.zeros_like(u))
+        d = e - e0
+        alpha = 1.0
+        for j in range(len(e)):
+            if abs(e0[j]) >= lim[j]:
+                alpha = 0.0
+                break
+            if d[j] > 0.0:
+                alpha = min(alpha, (lim[j] - e0[j]) / d[j])
+            elif d[j] < 0.0:
+                alpha = min(alpha, (-lim[j] - e0[j]) / d[j])
+        return np.clip(e0 + max(alpha, 0.0) * d, -lim, lim)
 
     @property
     def record(self) -> dict[str, float]:

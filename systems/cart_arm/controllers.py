@@ -25,9 +25,15 @@ class FLSettings:
     ----------
     targets : control.eigenstructure.PoleTargets or None
         Closed-loop pole targets; ``None``: the paper's (Table 1/2).
-    modal_rate : {"filtered", "none"}
-        Modal rates for the FL terms (filtered derivative of the strain-gauge
-        estimate, or zero).
+    modal_rate : {"none", "filtered"}
+        Modal rates for the FL terms: zero (default), or a filtered
+        derivative of the strain-gauge estimate — that derivative feeds the
+        higher modes the gauges see back through the FL terms and makes the
+        articulated loop limit-cycle at the voltage limits.
+    saturation : {"clip", "scale"}
+        Keep E_a inside the voltage limits by clipping each motor (default)
+        or by shrinking U along its direction (measured: one-arm maneuver
+        settles later, 13.8 s vs 11.5 s; the articulated ones fail either way).
     feedback_linearization : bool
         False: the output feedback alone (E_a = U), for comparison.
     name : str
@@ -45,8 +51,9 @@ class FLSettings:
     """
 
     targets: PoleTargets | None = None
-    modal_rate: str = "filtered"
+    modal_rate: str = "none"
     feedback_linearization: bool = True
+    saturation: str = "clip"
     name: str = "paper"
     trajectory_s: float | str | None = None
 
@@ -106,7 +113,7 @@ def make_controller(controller: str, params: CartArmParams, settings: Any, *, sa
             raise ValueError(f"the fl controller takes FLSettings, got {type(settings).__name__}")
         ctrl = CartArmFLController.from_params(
             params, sample_time_s=sample_time_s, targets=settings.targets, modal_rate=settings.modal_rate,
-            feedback_linearization=settings.feedback_linearization,
+            feedback_linearization=settings.feedback_linearization, saturation=settings.saturation,
             reference=_reference(settings, params, start),
         )
         d = ctrl.design
