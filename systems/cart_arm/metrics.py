@@ -12,13 +12,23 @@ ANGLE_BAND_RAD = math.radians(1.0)
 TIP_BAND_M = 1e-3
 
 
-def settling_time(t: np.ndarray, inside: np.ndarray) -> float:
-    """First time after which ``inside`` holds to the end of the run (s); NaN if it never settles."""
+#: A run counts as settled only if it stays inside the bands for at least this
+#: long before it ends (s): a vibration that dips inside at the last sample
+#: has not settled.
+MIN_HOLD_S = 1.0
+
+
+def settling_time(t: np.ndarray, inside: np.ndarray, *, min_hold_s: float = MIN_HOLD_S) -> float:
+    """First time after which ``inside`` holds to the end of the run (s).
+
+    NaN if it does not hold at the end, or holds for less than ``min_hold_s``.
+    """
     inside = np.asarray(inside, dtype=bool)
     if not inside[-1]:
         return float("nan")
     outside = np.nonzero(~inside)[0]
-    return float(t[0]) if len(outside) == 0 else float(t[outside[-1] + 1])
+    ts = float(t[0]) if len(outside) == 0 else float(t[outside[-1] + 1])
+    return ts if float(t[-1]) - ts >= min_hold_s else float("nan")
 
 
 def maneuver_metrics(series: dict, *, voltage_limits_v: tuple[float, ...]) -> dict:
@@ -33,6 +43,9 @@ def maneuver_metrics(series: dict, *, voltage_limits_v: tuple[float, ...]) -> di
     for w in tips:
         inside &= np.abs(w) <= TIP_BAND_M
     ts = settling_time(t, inside)
+    rigid = np.abs(cart) <= CART_BAND_M
+    for a in angles:
+        rigid &= np.abs(a) <= ANGLE_BAND_RAD
     after = t >= (ts if ts == ts else t[-1])
     volts = [series[f"v{k}"] for k in range(len(voltage_limits_v))]
     currents = [series[f"i{k}"] for k in range(len(voltage_limits_v)) if f"i{k}" in series]
@@ -41,6 +54,7 @@ def maneuver_metrics(series: dict, *, voltage_limits_v: tuple[float, ...]) -> di
         sat |= np.abs(v) >= lim * (1.0 - 1e-9)
     out = {
         "settling_time_s": ts,
+        "rigid_settling_time_s": settling_time(t, rigid),
         "final_cart_error_mm": 1e3 * float(cart[-1]),
         "final_theta1_error_deg": math.degrees(float(angles[0][-1])),
         "final_tip_vibration_mm": 1e3 * max(float(np.max(np.abs(w[after]))) for w in tips),

@@ -3,6 +3,8 @@
 ``cart-arm-maneuver``: one arm, cart 1.5 m → 0 while the arm turns 60° → 0
 (Fig. 4, "about 4 s").  ``cart-arm-articulated-pm`` / ``-mp``: cart 1.5 m with
 the arms at (+60°, −60°) / (−60°, +60°) → 0 (Figs. 5a/5b, "within 8 s").
+The runs last 15 s / 25 s so that the settling (which the metrics require
+to hold for 1 s before the end) can be seen.
 The paper's controller regulates the state to zero (eq. 26); the plant
 starts at rest with the arms straight.
 """
@@ -71,12 +73,12 @@ def _build(config, *, articulated: bool, start: Start) -> Setup:
 
 
 def maneuver(config) -> Setup:
-    return _build(config, articulated=False, start=Start(1.5, 60.0, 0.0, 8.0))
+    return _build(config, articulated=False, start=Start(1.5, 60.0, 0.0, 15.0))
 
 
 def articulated_pm(config) -> Setup:
-    return _build(config, articulated=True, start=Start(1.5, 60.0, -60.0, 12.0))
+    return _build(config, articulated=True, start=Start(1.5, 60.0, -60.0, 25.0))
 
 
 def articulated_mp(config) -> Setup:
-    return _build(config, articulated=True, start=Start(1.5, -60.0, 60.0, 12.0))
+    return _build(config, articulated=True, start=Start(1.5, -60.0, 60.0, 25.0))

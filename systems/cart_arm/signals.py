@@ -73,6 +73,7 @@ SIGNALS = SignalTable(
 #: The CLI's run summary.
 METRICS = (
     Metric("settling_time_s", "settling time (cart 1 cm, angles 1°, tips 1 mm)", "s"),
+    Metric("rigid_settling_time_s", "settling time of cart and angles only", "s"),
     Metric("final_cart_error_mm", "final cart error", "mm"),
     Metric("final_theta1_error_deg", "final hub-angle error", "°"),
     Metric("final_theta2_error_deg", "final elbow-angle error", "°"),

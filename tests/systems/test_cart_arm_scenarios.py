@@ -1,0 +1,53 @@
+"""The cart-arm system end to end: CSV columns, recording, metrics, options (short runs)."""
+
+from __future__ import annotations
+
+import csv
+import json
+import math
+
+import numpy as np
+import pytest
+
+from scenarios.runner import RunConfig, run
+from systems.cart_arm.metrics import settling_time
+
+
+def _header(path):
+    with open(path, newline="") as fh:
+        return next(csv.reader(fh))
+
+
+@pytest.mark.parametrize("scenario, articulated", [("cart-arm-maneuver", False), ("cart-arm-articulated-pm", True)])
+def test_run_writes_the_issue_columns(tmp_path, scenario, articulated):
+    r = run(RunConfig(scenario, duration_s=0.2, out_dir=tmp_path, record=True))
+    header = _header(tmp_path / "timeseries.csv")
+    for col in ("t", "cart_x", "theta1", "tip_deflection1", "v0", "v1"):
+        assert col in header
+    assert ("theta2" in header) == articulated and ("v2" in header) == articulated
+    assert (tmp_path / "recording.rrd").stat().st_size > 0
+    m = json.loads((tmp_path / "metrics.json").read_text())
+    assert m["system"] == "cart-arm" and m["controller"] == "fl" and m["segments"] == 10
+    # the start state of the paper's maneuver: cart 1.5 m, arm 60°
+    assert r.series["cart_x"][0] == pytest.approx(1.5) and r.series["theta1"][0] == pytest.approx(math.radians(60))
+    # the motors start pushing the cart back (v0 < 0) within the first samples
+    assert np.min(r.series["v0"][:20]) < -1.0
+
+
+def test_options_are_checked():
+    with pytest.raises(ValueError, match="theta2_0_deg"):
+        run(RunConfig("cart-arm-maneuver", duration_s=0.01, write=False, record=False,
+                      options={"theta2_0_deg": 10.0}))
+    with pytest.raises(ValueError, match="unknown option"):
+        RunConfig("cart-arm-maneuver", options={"theta_0": 1.0})
+    with pytest.raises(ValueError, match="controller must be one of"):
+        RunConfig("cart-arm-maneuver", controller="vdc")
+
+
+def test_settling_time_needs_a_hold():
+    t = np.arange(0.0, 5.0, 0.5)
+    inside = t >= 2.0
+    assert settling_time(t, inside) == 2.0
+    assert math.isnan(settling_time(t, t >= 4.5))  # inside only for the last 0.5 s
+    assert math.isnan(settling_time(t, t < 3.0))  # leaves the band again
+    assert settling_time(t, np.ones_like(t, dtype=bool)) == 0.0
