@@ -156,6 +156,8 @@ class System:
         ``-z`` top view of the x-y plane).
     scene_name : str
         Recording: title of the 3-D view.
+    docs : dict
+        README block key → generator of its Markdown (``python -m scenarios.docs``).
     """
 
     name: str
@@ -172,6 +174,7 @@ class System:
     gain_sets: tuple[str, ...] = ()
     camera: str = "+y"
     scene_name: str = "Scene"
+    docs: Mapping[str, Callable[[], str]] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
         tagged = tuple(dataclasses.replace(s, system=self.name) for s in self.scenarios)

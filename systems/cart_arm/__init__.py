@@ -19,6 +19,7 @@ module                    what
 ``options``               the plant's and the maneuvers' run options
 ``scenarios``             the maneuvers of Figs. 4-5 and their metrics (``metrics``)
 ``linear``                the ``eig`` cases ``cart-arm`` and ``cart-arm-articulated``
+``docs``                  its README tables (paper tables, closed loop vs targets)
 ========================  ============================================
 """
 
@@ -43,6 +44,15 @@ def _settings(controller: str, gains: str | None = None):
     from systems.cart_arm.controllers import default_settings
 
     return default_settings(controller, gains)
+
+
+def _doc(name: str):
+    def make() -> str:
+        from systems.cart_arm import docs
+
+        return docs.DOCS[name]()
+
+    return make
 
 
 def _linear(articulated: bool):
@@ -74,6 +84,7 @@ SYSTEM = System(
     body_entities=BODY_ENTITIES,
     body_patterns=BODY_PATTERNS,
     camera="-z",
+    docs={key: _doc(key) for key in ("cart-arm:paper-tables", "cart-arm:closed-loop")},
     scene_name="Cart and arms (x-y plane, from above)",
     linearizations=(
         Linearization("cart-arm", "one arm at the origin, motors at 0 V (closed loop: fl)", _linear(False)),

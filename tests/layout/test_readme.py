@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from scenarios.docs import GENERATORS, README, render
+from scenarios.docs import README, generators, render
 
 
 def test_generated_blocks_are_current():
@@ -13,5 +13,5 @@ def test_generated_blocks_are_current():
 
 def test_every_generator_has_a_block():
     text = README.read_text(encoding="utf-8")
-    for key in GENERATORS:
+    for key in generators():
         assert f"<!-- generated:{key} -->" in text, key

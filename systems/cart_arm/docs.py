@@ -1,0 +1,83 @@
+"""README tables of the cart-arm, generated from the code (``python -m scenarios.docs``)."""
+
+from __future__ import annotations
+
+import warnings
+from dataclasses import replace
+
+import numpy as np
+
+
+def paper_tables() -> str:
+    """Open-loop eigenvalues of the linearised MuJoCo cart-arms vs seed 004 Tables 1-2."""
+    from params.cart_arm_fit import TABLE1, TABLE2, match
+    from scenarios.linearize import eigen_of_case
+
+    lines = ["| system | eigenvalue | MuJoCo (FD) | paper | error | ζ MuJoCo | ζ paper |",
+             "|---|---|---|---|---|---|---|"]
+    for name, table, label in (("cart-arm", TABLE1, "Table 1"), ("cart-arm-articulated", TABLE2, "Table 2")):
+        m = match(eigen_of_case(name, closed_loop=False).eigenvalues, table)
+        for k, (model, paper) in enumerate(zip(m.real, table["real"])):
+            lines.append(f"| {name} | real pole {k + 1} (1/s) | {model:.4f} | {paper:.4f} ({label}) | "
+                         f"{100 * (model / paper - 1):+.2f} % | | |")
+        for k, (w, z, (wp, zp)) in enumerate(zip(m.frequencies_rad_s, m.damping_ratios, table["flexible"])):
+            lines.append(f"| {name} | mode {k + 1} (rad/s) | {w:.4f} | {wp:.4f} ({label}) | "
+                         f"{100 * (w / wp - 1):+.2f} % | {100 * z:.2f} % | {100 * zp:.2f} % |")
+    return "\n".join(lines)
+
+
+def closed_loop(articulated: bool):
+    """(MuJoCo closed-loop eigenvalues (1/s), the FL design) at the origin, noise-free sensors."""
+    from mjcf.cart_arm import CartArmPlantConfig, build_cart_arm
+    from params.cart_arm import CartArmParams
+    from params.constants import SAMPLE_TIME_S
+    from scenarios.linearize import continuous_eigen, transition_jacobian
+    from scenarios.loop import substeps
+    from systems.cart_arm.controllers import default_settings, make_controller
+    from systems.cart_arm.plant import CartArmPlant
+    from systems.cart_arm.sensors import CartArmSensors
+
+    params = replace(CartArmParams(), articulated=articulated)
+    plant = CartArmPlant(build_cart_arm(CartArmPlantConfig(params=params)))
+    plant.reset()
+    plant.start()
+    sensors = CartArmSensors(plant, np.random.default_rng(0), noise_scale=0.0, quantize=False)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        ctrl, _ = make_controller("fl", params, default_settings("fl"), sample_time_s=SAMPLE_TIME_S)
+    jac = transition_jacobian(plant, SAMPLE_TIME_S, substeps(SAMPLE_TIME_S, plant.model.opt.timestep),
+                              sensors=sensors, controller=ctrl)
+    return continuous_eigen(jac, SAMPLE_TIME_S).eigenvalues, ctrl.design
+
+
+def closed_loop_table() -> str:
+    """The FL design's target poles vs the MuJoCo closed loop (matched one to one)."""
+    from control.eigenstructure import _match as matched_poles  # one-to-one assignment, as pole_errors
+
+    lines = ["| system | target | MuJoCo closed loop | error |", "|---|---|---|---|"]
+    for articulated, name in ((False, "cart-arm"), (True, "cart-arm-articulated")):
+        lam, design = closed_loop(articulated)
+        lam = lam[np.abs(lam) > 1e-6]
+        tgt = np.asarray(design.target_poles, dtype=complex)
+        ach = matched_poles(lam, tgt)
+        seen = set()
+        for t, a in sorted(zip(tgt, ach), key=lambda p: abs(p[0])):
+            if t.imag < -1e-9:
+                continue
+            key = (round(abs(t), 6), round(t.imag, 6))
+            if key in seen:
+                continue
+            seen.add(key)
+            if abs(t.imag) > 1e-9:
+                zt, za = -t.real / abs(t), -a.real / abs(a)
+                lines.append(f"| {name} | {abs(t):.4f} rad/s, ζ {100 * zt:.2f} % | {abs(a):.4f} rad/s, "
+                             f"ζ {100 * za:.2f} % | {100 * (abs(a) / abs(t) - 1):+.2f} %, {100 * (za - zt):+.2f} pts |")
+            else:
+                lines.append(f"| {name} | real {t.real:.4f} 1/s | {a.real:.4f} 1/s"
+                             f"{'' if abs(a.imag) < 1e-6 else f' ± {abs(a.imag):.3f}j'} | "
+                             f"{100 * (abs(a) / abs(t) - 1):+.2f} % |")
+    return "\n".join(lines)
+
+
+#: README blocks of this system (key → generator).
+DOCS = {"cart-arm:paper-tables": paper_tables, "cart-arm:closed-loop": closed_loop_table}
