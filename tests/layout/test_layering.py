@@ -68,6 +68,6 @@ def test_every_system_follows_the_folder_pattern():
 
     for package in SYSTEM_PACKAGES:
         folder = ROOT / package.replace(".", "/")
-        for module in ("__init__", "signals", "plant", "sensors", "options", "scenarios", "linear"):
+        for module in ("__init__", "signals", "plant", "sensors", "options", "controllers", "scenarios", "linear"):
             assert (folder / f"{module}.py").is_file(), f"{package} lacks {module}.py"
     assert set(SYSTEMS) == {"boom", "cart-arm"}
