@@ -44,12 +44,13 @@ from control.cart_arm_model import CartArmModel, build_model
 from control.eigenstructure import PoleTargets
 from params.cart_arm import CartArmParams
 
-__all__ = ["CartArmFLController", "CartArmPDController", "MODAL_RATE_MODES", "SATURATION_MODES", "ReferenceTrajectory", "feedforward",
+__all__ = ["CartArmFLController", "CartArmPDController", "MODAL_RATE_MODES", "SATURATION_MODES", "LINEARIZATION_MODES", "ReferenceTrajectory", "feedforward",
            "reference_state", "smooth_step7",
            "minimum_jerk"]
 
 MODAL_RATE_MODES = ("filtered", "none")
 SATURATION_MODES = ("scale", "clip")
+LINEARIZATION_MODES = ("collocated", "paper")
 
 
 def minimum_jerk(t_s: float, duration_s: float) -> tuple[float, float, float]:
@@ -245,6 +246,16 @@ class CartArmFLController:
     saturation : {"clip", "scale"}, keyword-only
         How E_a is kept inside the voltage limits: ``clip`` clips each motor,
         ``scale`` shrinks U along its direction (:meth:`_within_limits`).
+    linearization : {"collocated", "paper"}, keyword-only
+        ``"paper"``: E_a of eq. 23 (prescribes the transformed coordinates
+        γ0 = ξ_r − L̃01 q; off the origin its eq. 25 remainder is linear in
+        the state and the articulated loop is unstable for θ2 ≠ 0).
+        ``"collocated"``: the same inversion in ξ, prescribing the hub
+        accelerations (:meth:`FeedbackLinearization.voltage_collocated`);
+        identical to eq. 23 at the origin (same design, same poles there).
+        None (default): ``"collocated"`` articulated, ``"paper"`` one arm
+        (whose eq. 23 loop is fine: cart-arm-maneuver settles in 11.45 s
+        vs 12.95 s collocated).
     """
 
     def __init__(
@@ -257,7 +268,13 @@ class CartArmFLController:
         modal_rate_cutoff_rad_s: float = 150.0,
         feedback_linearization: bool = True,
         saturation: str = "clip",
+        linearization: str | None = None,
     ) -> None:
+        if linearization is None:
+            linearization = "collocated" if design.model.articulated else "paper"
+        if linearization not in LINEARIZATION_MODES:
+            raise ValueError(f"linearization must be one of {LINEARIZATION_MODES}, got {linearization!r}")
+        self._linearization = linearization
         if saturation not in SATURATION_MODES:
             raise ValueError(f"saturation must be one of {SATURATION_MODES}, got {saturation!r}")
         self._scale_u = saturation == "scale"
@@ -363,7 +380,7 @@ class CartArmFLController:
         x = np.concatenate([xi - r, xd - rd])
         u = uff - self._gain @ x
         if self._use_fl:
-            e = self.design.fl.voltage(xi, xd.copy(), u)
+            e = self._voltage(xi, xd.copy(), u)
             v = self._within_limits(e, xi, xd, u) if self._scale_u else np.clip(e, -self._limits, self._limits)
         else:
             e = u
@@ -388,6 +405,12 @@ class CartArmFLController:
         self._record = rec
         return tuple(float(x) for x in v)
 
+    def _voltage(self, xi: np.ndarray, xd: np.ndarray, u: np.ndarray) -> np.ndarray:
+        fl = self.design.fl
+        if self._linearization == "paper":
+            return fl.voltage(xi, xd, u)
+        return fl.voltage_collocated(xi, xd, u)
+
     def _within_limits(self, e: np.ndarray, xi: np.ndarray, xd: np.ndarray, u: np.ndarray) -> np.ndarray:
         """E_a inside the voltage limits by scaling U, not by clipping E_a.
 
@@ -402,7 +425,7 @@ class CartArmFLController:
         lim = self._limits
         if np.all(np.abs(e) <= lim):
             return e
-        e0 = self.design.fl.voltage(xi, xd.copy(), np.zeros_like(u))
+        e0 = self._voltage(xi, xd.copy(), np.zeros_like(u))
         d = e - e0
         alpha = 1.0
         for j in range(len(e)):

@@ -230,6 +230,56 @@ class FeedbackLinearization:
                - (ft[:nr] - w @ ft[nr:]))
         return np.linalg.solve(bhat0, rhs)
 
+    def _hub_schur(self, xi: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(S, W) of M̄(ξ) in ξ: S = M̄rr − M̄rq M̄qq⁻¹ M̄qr, W = M̄rq M̄qq⁻¹."""
+        nr = self.model.n_rigid
+        m = self.model.mass_matrix(xi)
+        w = np.linalg.solve(m[nr:, nr:], m[nr:, :nr]).T  # M̄qq symmetric
+        return m[:nr, :nr] - w @ m[nr:, :nr], w
+
+    def hub_acceleration(self, xi: np.ndarray, xi_dot: np.ndarray, u: np.ndarray) -> np.ndarray:
+        """ξ̈_r that the linear model of eq. 22 + 25 (at ξ = 0, in ξ) gives for U."""
+        nr = self.model.n_rigid
+        c, k, b = self.model.c_bar, self.model.k, self.model.b
+        s0, w0 = self._hub_schur(np.zeros(self.model.n))
+        rhs = b[:nr] @ u - (c[:nr] - w0 @ c[nr:]) @ xi_dot - (k[:nr] - w0 @ k[nr:]) @ xi
+        return np.linalg.solve(s0, rhs)
+
+    def voltage_collocated(self, xi: np.ndarray, xi_dot: np.ndarray, u: np.ndarray) -> np.ndarray:
+        """E_a that makes the *hub* (collocated) accelerations configuration independent (V).
+
+        The remedy for the off-origin instability of eq. 23: the same
+        inversion as eq. 21-23, but in ξ (L̃ = I) instead of η = L̃⁻¹ ξ.
+        Eliminating ξ̈_q with the modal rows (B acts on the rigid rows only)
+        gives, exactly,
+
+        ``S(θ) ξ̈_r + (C̄r − W C̄q) ξ̇ + (Kr − W Kq) ξ = Br E_a + fr − W fq``
+
+        with ``W = M̄rq M̄qq⁻¹``, ``S = M̄rr − W M̄qr``; E_a is chosen so that
+        ξ̈_r equals :meth:`hub_acceleration` (the origin's linear model).  At
+        ξ = 0 this is E_a = U, so the linearisation there — and the design
+        of eq. 26 — is that of eq. 23.  Off the origin the modal equations
+        are those of the arms with prescribed hub motion,
+        ``M̄qq(θ) ξ̈_q + Kq ξ_q + … = −M̄qr(θ) ξ̈_r``, whose zero dynamics are
+        stable (M̄qq > 0), whereas prescribing γ̈0 (eq. 22: the chord angles
+        γ0 = ξ_r − X q, a non-collocated output) leaves the remainder
+        f_N = L̃01ᵀ B0 (E_a − U) of eq. 25 *linear* in the state off the
+        origin, which destabilises the articulated loop (θ2 ≠ 0).
+        """
+        xi = np.asarray(xi, dtype=float)
+        xi_dot = np.asarray(xi_dot, dtype=float)
+        u = np.asarray(u, dtype=float)
+        if u.shape != (self.model.n_inputs,):
+            raise ValueError(f"u must have shape ({self.model.n_inputs},), got {u.shape}")
+        nr = self.model.n_rigid
+        c, k, b = self.model.c_bar, self.model.k, self.model.b
+        s, w = self._hub_schur(xi)
+        f = self.model.nonlinear_force(xi, xi_dot)
+        a0 = self.hub_acceleration(xi, xi_dot, u)
+        rhs = (s @ a0 + (c[:nr] - w @ c[nr:]) @ xi_dot + (k[:nr] - w @ k[nr:]) @ xi
+               - (f[:nr] - w @ f[nr:]))
+        return np.linalg.solve(b[:nr], rhs)
+
     def voltage_eq24(self, xi: np.ndarray, xi_dot: np.ndarray, u: np.ndarray) -> np.ndarray:
         """E_a(t) in the arranged form of eq. 24 (only valid when M̃01 is constant).
 

@@ -89,3 +89,41 @@ def test_bad_input(fl):
         fl.voltage(np.zeros(fl.model.n), np.zeros(fl.model.n), np.zeros(7))
     with pytest.raises(ValueError, match="coordinates"):
         fl.linear_state_space(coordinates="q")
+
+
+def _model_closed_loop_eigs(theta2_rad, law):
+    import warnings
+    from dataclasses import replace
+
+    from control.cart_arm_design import design_fl
+    from params.cart_arm import CartArmParams
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        d = design_fl(replace(CartArmParams(), articulated=True), check_robustness=False)
+    m, fl, g = d.model, d.fl, d.gain
+    n, nr = m.n, m.n_rigid
+    ref = np.zeros(n)
+    ref[2] = theta2_rad
+    volt = getattr(fl, law)
+
+    def f(x):
+        xd = x[n:].copy()
+        xd[nr:] = 0.0  # modal rates not measured
+        u = -g @ np.concatenate([x[:n] - ref, xd])
+        return np.concatenate([x[n:], m.accelerations(x[:n], x[n:], volt(x[:n], xd, u))])
+
+    x0 = np.concatenate([ref, np.zeros(n)])
+    a = np.column_stack([(f(x0 + 1e-6 * e) - f(x0 - 1e-6 * e)) / 2e-6 for e in np.eye(2 * n)])
+    return np.linalg.eigvals(a)
+
+
+def test_collocated_fl_equals_eq23_at_origin_and_is_stable_off_origin():
+    import math
+
+    e0_paper = _model_closed_loop_eigs(0.0, "voltage")
+    e0_coll = _model_closed_loop_eigs(0.0, "voltage_collocated")
+    np.testing.assert_allclose(np.sort_complex(e0_coll), np.sort_complex(e0_paper), rtol=1e-5, atol=1e-6)
+    th = math.radians(-30.0)
+    assert np.max(_model_closed_loop_eigs(th, "voltage").real) > 1.0  # eq. 23: unstable (5.1 ± 30.7j, ...)
+    assert np.max(_model_closed_loop_eigs(th, "voltage_collocated").real) < 0.0  # model: all stable

@@ -55,3 +55,37 @@ def test_one_arm_maneuver_settles(tmp_path):
                     "--no-record", "--out", str(out), "--no-progress"], check=True, capture_output=True)
     m = json.loads((out / "metrics.json").read_text())
     assert m["settling_time_s"] is not None and m["settling_time_s"] < 12.5  # measured 11.45 s (paper: ~4 s)
+
+
+def test_mujoco_articulated_off_origin_no_divergent_pole():
+    """Held at (0°, −30°): eq. 23 ("paper") gave real poles +3.7, +20.8 1/s and ζ −13 %/−21 % modes.
+
+    With the collocated FL (default) only the design's 0.5 %-damped ~21 rad/s
+    arm mode is left marginal there (measured 20.94 rad/s ζ −0.64 %); the
+    bound guards against the return of the eq. 23 instability.
+    """
+    import math
+
+    from mjcf.cart_arm import CartArmPlantConfig, build_cart_arm
+    from params.cart_arm import CartArmParams
+    from params.constants import SAMPLE_TIME_S
+    from scenarios.linearize import continuous_eigen, transition_jacobian
+    from scenarios.loop import substeps
+    from control.cart_arm_fl import CartArmFLController
+    from systems.cart_arm.plant import CartArmPlant
+    from systems.cart_arm.sensors import CartArmSensors
+
+    th2 = math.radians(-30.0)
+    params = replace(CartArmParams(), articulated=True)
+    plant = CartArmPlant(build_cart_arm(CartArmPlantConfig(params=params)))
+    plant.reset(0.0, 0.0, th2)
+    plant.start()
+    sensors = CartArmSensors(plant, np.random.default_rng(0), noise_scale=0.0, quantize=False)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        ctrl = CartArmFLController.from_params(params, sample_time_s=SAMPLE_TIME_S, reference=(0.0, 0.0, th2))
+    jac = transition_jacobian(plant, SAMPLE_TIME_S, substeps(SAMPLE_TIME_S, plant.model.opt.timestep),
+                              sensors=sensors, controller=ctrl)
+    eig = continuous_eigen(jac, SAMPLE_TIME_S)
+    assert max(eig.real_poles_1_s, default=-1.0) < 0.0
+    assert min(m.zeta for m in eig.modes) > -0.015
