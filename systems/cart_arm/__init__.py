@@ -84,7 +84,7 @@ SYSTEM = System(
     body_entities=BODY_ENTITIES,
     body_patterns=BODY_PATTERNS,
     camera="-z",
-    docs={key: _doc(key) for key in ("cart-arm:paper-tables", "cart-arm:closed-loop")},
+    docs={key: _doc(key) for key in ("cart-arm:paper-tables", "cart-arm:closed-loop", "cart-arm:maneuvers")},
     scene_name="Cart and arms (x-y plane, from above)",
     linearizations=(
         Linearization("cart-arm", "one arm at the origin, motors at 0 V (closed loop: fl)", _linear(False)),

@@ -38,16 +38,6 @@ class FLSettings:
         False: the output feedback alone (E_a = U), for comparison.
     name : str
         Label in ``metrics.json``.
-    trajectory_s : float, "auto" or None
-        Length T (s) of the minimum-jerk reference from the maneuver's
-        start to the origin (:class:`control.cart_arm_fl.ReferenceTrajectory`,
-        with the eq. 22 feed-forward); ``"auto"``: :data:`AUTO_TRAJECTORY_S`
-        (3 s one arm, 6 s articulated); None: the paper's step regulation
-        (E_a = −G[ξ; ξ̇] from the start state, which saturates the motors), the
-        default: the trajectory as built (7th order, quasi-static arm
-        deflection in the reference) has not yet shortened the settling.
-        Only where the start is known (the maneuvers); the ``eig`` cases
-        regulate at the origin.
     """
 
     targets: PoleTargets | None = None
@@ -55,37 +45,26 @@ class FLSettings:
     feedback_linearization: bool = True
     saturation: str = "clip"
     name: str = "paper"
-    trajectory_s: float | str | None = None
 
 
 @dataclass(frozen=True)
 class PDSettings:
-    """The PD baseline: slow rigid poles at the targets' (``None``: the paper's).
-
-    ``trajectory_s`` as in :class:`FLSettings` (the same reference, tracked
-    without feed-forward).
-    """
+    """The PD baseline: slow rigid poles at the targets' (``None``: the paper's)."""
 
     targets: PoleTargets | None = None
     name: str = "paper"
-    trajectory_s: float | str | None = None
 
 
-AUTO_TRAJECTORY_S = {False: 3.0, True: 6.0}
-"""``trajectory_s="auto"``: reference length (s) for one arm (False) and articulated (True)."""
-
-
-def _reference(settings: Any, params: CartArmParams, start: tuple[float, ...] | None):
+def _reference(start: tuple[float, ...] | None, reference_s: float):
+    """The reference: a rest-to-rest trajectory from ``start`` to the origin over ``reference_s``,
+    or the origin itself (the paper's step regulation) when ``reference_s`` is 0 or there is no start."""
     from control.cart_arm_fl import ReferenceTrajectory
 
-    t = settings.trajectory_s
-    if t == "auto":
-        t = AUTO_TRAJECTORY_S[bool(params.articulated)]
-    if t is None or start is None:
+    if start is None or reference_s == 0.0:
         return (0.0, 0.0, 0.0)
-    if isinstance(t, str) or not t > 0.0:
-        raise ValueError(f"trajectory_s must be > 0, 'auto' or None, got {t!r}")
-    return ReferenceTrajectory(float(t), target=(0.0, 0.0, 0.0), start=tuple(float(v) for v in start))
+    if not reference_s > 0.0:
+        raise ValueError(f"reference_s must be >= 0 s, got {reference_s!r}")
+    return ReferenceTrajectory(float(reference_s), target=(0.0, 0.0, 0.0), start=tuple(float(v) for v in start))
 
 
 def default_settings(controller: str, gains: str | None = None):
@@ -100,12 +79,17 @@ def default_settings(controller: str, gains: str | None = None):
 
 
 def make_controller(controller: str, params: CartArmParams, settings: Any, *, sample_time_s: float,
-                    start: tuple[float, ...] | None = None):
+                    start: tuple[float, ...] | None = None, reference_s: float = 0.0):
     """(controller, info for metrics.json) of ``controller`` designed for ``params``.
 
     ``start``: the maneuver's (y m, θ1 rad[, θ2 rad]) at rest, where the
-    reference trajectory begins (None: regulation to the origin).
+    reference trajectory begins; ``reference_s``: its length (s), 0 for the
+    paper's step regulation to the origin (:class:`control.cart_arm_fl.ReferenceTrajectory`:
+    7th-order rest-to-rest, the arms' quasi-static deflection in the
+    reference, the eq. 22 rigid feed-forward for ``fl``).
     """
+    reference = _reference(start, reference_s)
+    t_ref = None if isinstance(reference, tuple) else float(reference.duration_s)
     from control.cart_arm_fl import CartArmFLController, CartArmPDController
 
     if controller == "fl":
@@ -114,21 +98,17 @@ def make_controller(controller: str, params: CartArmParams, settings: Any, *, sa
         ctrl = CartArmFLController.from_params(
             params, sample_time_s=sample_time_s, targets=settings.targets, modal_rate=settings.modal_rate,
             feedback_linearization=settings.feedback_linearization, saturation=settings.saturation,
-            reference=_reference(settings, params, start),
+            reference=reference,
         )
         d = ctrl.design
         info = {"gains": settings.name, "design_frequency_error": float(d.frequency_error),
-                "design_damping_error": float(d.damping_error), "trajectory_s": _info_t(settings, params, start)}
+                "design_damping_error": float(d.damping_error), "reference_s": t_ref}
         return ctrl, info
     if controller == "pd":
         if not isinstance(settings, PDSettings):
             raise ValueError(f"the pd controller takes PDSettings, got {type(settings).__name__}")
         ctrl = CartArmPDController.from_params(params, sample_time_s=sample_time_s, targets=settings.targets,
-                                               reference=_reference(settings, params, start))
-        return ctrl, {"gains": settings.name, "trajectory_s": _info_t(settings, params, start)}
+                                               reference=reference)
+        return ctrl, {"gains": settings.name, "reference_s": t_ref}
     raise ValueError(f"the cart-arm has no controller {controller!r}; known: fl, pd")
 
-
-def _info_t(settings: Any, params: CartArmParams, start: tuple[float, ...] | None) -> float | None:
-    ref = _reference(settings, params, start)
-    return None if isinstance(ref, tuple) else float(ref.duration_s)

@@ -79,5 +79,40 @@ def closed_loop_table() -> str:
     return "\n".join(lines)
 
 
+#: The maneuvers of Figs. 4-5 and what the paper reports for them (s).
+MANEUVERS = (("cart-arm-maneuver", "about 4 s"), ("cart-arm-articulated-pm", "within 8 s"),
+             ("cart-arm-articulated-mp", "within 8 s"))
+
+
+def maneuver_results() -> list[dict]:
+    """Metrics of every maneuver with ``fl`` and ``pd`` (seed 0, the scenarios' durations)."""
+    from scenarios.runner import RunConfig, run
+
+    rows = []
+    for scenario, paper in MANEUVERS:
+        for controller in ("fl", "pd"):
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore")
+                m = run(RunConfig(scenario, controller=controller, write=False, record=False)).metrics
+            rows.append({"scenario": scenario, "controller": controller, "paper": paper, **m})
+    return rows
+
+
+def maneuver_table() -> str:
+    """Settling of the maneuvers (cart 1 cm, angles 1°, tips 1 mm, held ≥ 1 s to the end)."""
+
+    def sec(v) -> str:
+        return "not settled" if v is None or v != v else f"{v:.2f} s"
+
+    lines = ["| maneuver | ctrl | run | settling (all bands) | cart & angles only | paper | max tip deflection "
+             "| peak voltage | saturated |", "|---|---|---|---|---|---|---|---|---|"]
+    for r in maneuver_results():
+        lines.append(f"| {r['scenario']} | {r['controller']} | {r['duration_s']:.0f} s | {sec(r['settling_time_s'])} | "
+                     f"{sec(r['rigid_settling_time_s'])} | {r['paper']} | {r['max_tip_deflection_mm']:.0f} mm | "
+                     f"{r['peak_voltage_v']:.1f} V | {100 * r['saturation_fraction']:.1f} % |")
+    return "\n".join(lines)
+
+
 #: README blocks of this system (key → generator).
-DOCS = {"cart-arm:paper-tables": paper_tables, "cart-arm:closed-loop": closed_loop_table}
+DOCS = {"cart-arm:paper-tables": paper_tables, "cart-arm:closed-loop": closed_loop_table,
+        "cart-arm:maneuvers": maneuver_table}

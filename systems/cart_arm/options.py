@@ -45,12 +45,19 @@ class ManeuverOptions:
         Initial hub and elbow angles (deg).
     sensor_noise_scale : float
         Multiplies every sensor noise standard deviation.
+    reference_s : float
+        Length (s) of the rest-to-rest reference trajectory from the start to
+        the origin; 0: the paper's step regulation (E_a = −G[ξ; ξ̇] from the
+        start state, which saturates the 10 V motors and swings the arm
+        tips by 0.4-0.9 m).  Default 6 s: the shortest the cart motor
+        follows unsaturated (its top speed at 10 V is 0.83 m/s).
     """
 
     cart_x0_m: float | None = None
     theta1_0_deg: float | None = None
     theta2_0_deg: float | None = None
     sensor_noise_scale: float = 1.0
+    reference_s: float = 6.0
 
     def __post_init__(self) -> None:
         if self.cart_x0_m is not None and not (math.isfinite(self.cart_x0_m) and abs(self.cart_x0_m) <= 3.0):
@@ -61,3 +68,5 @@ class ManeuverOptions:
                 raise ValueError(f"{name} must be within ±120°, got {v!r}")
         if not (math.isfinite(self.sensor_noise_scale) and self.sensor_noise_scale >= 0.0):
             raise ValueError(f"sensor_noise_scale must be finite and >= 0, got {self.sensor_noise_scale!r}")
+        if not (math.isfinite(self.reference_s) and 0.0 <= self.reference_s <= 60.0):
+            raise ValueError(f"reference_s must be in [0, 60] s (0: step), got {self.reference_s!r}")

@@ -4,9 +4,11 @@
 (Fig. 4, "about 4 s").  ``cart-arm-articulated-pm`` / ``-mp``: cart 1.5 m with
 the arms at (+60°, −60°) / (−60°, +60°) → 0 (Figs. 5a/5b, "within 8 s").
 The runs last 15 s / 25 s so that the settling (which the metrics require
-to hold for 1 s before the end) can be seen.
-The paper's controller regulates the state to zero (eq. 26); the plant
-starts at rest with the arms straight.
+to hold for 1 s before the end) can be seen.  The plant starts at rest with
+the arms straight.  The paper's controller regulates the state to zero from
+there (eq. 26, a step); by default the controllers follow a 6 s rest-to-rest
+reference to the origin instead (option ``reference_s``; 0 is the paper's
+step), which keeps the 10 V motors out of saturation.
 """
 
 from __future__ import annotations
@@ -53,7 +55,8 @@ def _build(config, *, articulated: bool, start: Start) -> Setup:
     sensors = CartArmSensors(plant, rng=np.random.default_rng(config.seed), noise_scale=opts.sensor_noise_scale)
     start_rad = (x0, math.radians(th1)) + ((math.radians(th2),) if articulated else ())
     controller, info = make_controller(config.controller, params, config.resolved_settings,
-                                       sample_time_s=SAMPLE_TIME_S, start=start_rad)
+                                       sample_time_s=SAMPLE_TIME_S, start=start_rad,
+                                       reference_s=opts.reference_s)
     limits = tuple(m.voltage_limit_v for m in plant.motors)
     info = {**info, "cart_x0_m": x0, "theta1_0_deg": th1, **({"theta2_0_deg": th2} if articulated else {})}
 

@@ -45,16 +45,18 @@ def test_mujoco_closed_loop_reaches_targets(articulated):
 
 
 @pytest.mark.slow
-def test_one_arm_maneuver_settles(tmp_path):
-    import json
-    import subprocess
-    import sys
+def test_fl_maneuvers_settle():
+    """All three maneuvers settle with the FL controller (6 s reference, seed 0); the README table shows them."""
+    from systems.cart_arm.docs import maneuver_results
 
-    out = tmp_path / "run"
-    subprocess.run([sys.executable, "-m", "scenarios", "run", "cart-arm-maneuver", "--controller", "fl",
-                    "--no-record", "--out", str(out), "--no-progress"], check=True, capture_output=True)
-    m = json.loads((out / "metrics.json").read_text())
-    assert m["settling_time_s"] is not None and m["settling_time_s"] < 12.5  # measured 11.45 s (paper: ~4 s)
+    measured = {"cart-arm-maneuver": 10.90, "cart-arm-articulated-pm": 19.04, "cart-arm-articulated-mp": 12.50}
+    for r in maneuver_results():
+        if r["controller"] != "fl":
+            continue
+        assert r["settling_time_s"] == r["settling_time_s"], r["scenario"]  # settled (not NaN)
+        assert r["settling_time_s"] < measured[r["scenario"]] + 0.5, r["scenario"]
+        assert r["saturation_fraction"] == 0.0
+
 
 
 def test_mujoco_articulated_off_origin_no_divergent_pole():

@@ -30,8 +30,13 @@ def test_run_writes_the_issue_columns(tmp_path, scenario, articulated):
     assert m["system"] == "cart-arm" and m["controller"] == "fl" and m["segments"] == 10
     # the start state of the paper's maneuver: cart 1.5 m, arm 60°
     assert r.series["cart_x"][0] == pytest.approx(1.5) and r.series["theta1"][0] == pytest.approx(math.radians(60))
-    # the motors start pushing the cart back (v0 < 0) within the first samples
-    assert np.min(r.series["v0"][:20]) < -1.0
+    # the default 6 s reference starts at the start state and heads for the origin
+    ref = r.series["cart_x_ref"]
+    assert ref[0] == pytest.approx(1.5) and 1.4 < ref[-1] < 1.5
+    assert json.loads((tmp_path / "metrics.json").read_text())["reference_s"] == 6.0
+    # the paper's step: the motors push the cart back (v0 < 0) at once
+    step = run(RunConfig(scenario, duration_s=0.04, write=False, record=False, options={"reference_s": 0.0}))
+    assert np.min(step.series["v0"]) < -1.0 and np.all(step.series["cart_x_ref"] == 0.0)
 
 
 def test_options_are_checked():
