@@ -1,7 +1,7 @@
 """Controllers of the cart-arm system (seed 004): feedback linearization + output feedback, and PD.
 
 Both follow :class:`scenarios.protocols.Controller` and read
-:class:`systems.cart_arm.measurements.CartArmMeasurements` (duck-typed: the
+:class:`control.cart_arm_measurements.CartArmMeasurements` (duck-typed: the
 fields ``cart_x_m, theta1_rad, theta2_rad, cart_v_m_s, theta1_dot_rad_s,
 theta2_dot_rad_s, strain1, strain2``).  No MuJoCo.
 
@@ -389,7 +389,7 @@ class CartArmFLController:
         rec = {
             "cart_x_ref": float(self._ref[0]),
             "theta1_ref": float(self._ref[1]),
-            "theta2_ref": float(self._ref[2]) if nr == 3 else 0.0,
+            **({"theta2_ref": float(self._ref[2])} if nr == 3 else {}),
             "saturated": 1.0 if sat else 0.0,
         }
         for i, a in enumerate(m.arms):
@@ -508,7 +508,7 @@ class CartArmPDController:
         rec = {
             "cart_x_ref": float(self._ref[0]),
             "theta1_ref": float(self._ref[1]),
-            "theta2_ref": float(self._ref[2]) if nr == 3 else 0.0,
+            **({"theta2_ref": float(self._ref[2])} if nr == 3 else {}),
             "saturated": 1.0 if np.any(np.abs(e) > self._limits) else 0.0,
         }
         for j in range(self._model.n_inputs):

@@ -25,7 +25,7 @@ along the arm's normal n1 = (−sin θ1, cos θ1)), which is what the paper's
 ``ρ L² cos θ1 / 2`` coupling of ẏ and θ̇1 requires.  The deflection ``w`` is
 positive along +n (toward +θ), so the surface strain of a gauge is
 ``ε = + h Ψ''(x_g)ᵀ q`` (seed 004 eq. 8) and is positive when the arm bends
-toward +θ, as :class:`systems.cart_arm.measurements.CartArmMeasurements`
+toward +θ, as :class:`control.cart_arm_measurements.CartArmMeasurements`
 states.
 
 The kinetic energy is the one of seed 004 eq. A1/A6 (velocity of a beam

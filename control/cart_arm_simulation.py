@@ -16,31 +16,21 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Any, NamedTuple
+from typing import Any
 
 import numpy as np
 from scipy.integrate import solve_ivp
 
 from control.cart_arm_design import FLDesign
+from control.cart_arm_measurements import CartArmMeasurements
 from control.cart_arm_model import CartArmModel
 
 __all__ = ["ModelMeasurements", "SimulationResult", "initial_state", "measure", "settling_time",
            "simulate_continuous", "simulate_sampled"]
 
 
-class ModelMeasurements(NamedTuple):
-    """The fields of :class:`systems.cart_arm.measurements.CartArmMeasurements`, from the model."""
-
-    t_s: float
-    cart_x_m: float
-    theta1_rad: float
-    theta2_rad: float
-    cart_v_m_s: float
-    theta1_dot_rad_s: float
-    theta2_dot_rad_s: float
-    strain1: tuple[float, ...]
-    strain2: tuple[float, ...]
-    v_applied: tuple[float, ...]
+#: The model simulation hands the controllers the same record as the MuJoCo sensors.
+ModelMeasurements = CartArmMeasurements
 
 
 @dataclass(frozen=True)

@@ -26,6 +26,7 @@ Tits-Yang refinement of the same robustness criterion).  The design:
 from __future__ import annotations
 
 import math
+import warnings
 from collections.abc import Callable
 from dataclasses import dataclass
 
@@ -207,14 +208,23 @@ def target_poles(targets: PoleTargets, open_loop_poles: np.ndarray, n_rigid: int
 
 
 def place_state_feedback(a: np.ndarray, b: np.ndarray, poles: np.ndarray, *, method: str = "YT") -> np.ndarray:
-    """Robust full-state gain K (u = −K x) by KNV / Tits-Yang (seed 004 ref. [14])."""
+    """Robust full-state gain K (u = −K x) by KNV / Tits-Yang (seed 004 ref. [14]).
+
+    The poles are placed exactly; ``maxiter`` bounds only the robustness
+    (eigenvector conditioning) iterations, whose non-convergence scipy
+    reports as a warning.  The output-feedback step re-solves the gains from
+    this start anyway, so the warning is not passed on.
+    """
     if method not in ("YT", "KNV0"):
         raise ValueError(f"method must be 'YT' or 'KNV0', got {method!r}")
-    res = place_poles(a, b, poles, method=method, maxiter=200)
+    with warnings.catch_warnings():
+        warnings.filterwarnings("ignore", message="Convergence was not reached", category=UserWarning)
+        res = place_poles(a, b, poles, method=method, maxiter=200)
     return np.asarray(res.gain_matrix)
 
 
-def _match(ev: np.ndarray, tgt: np.ndarray) -> np.ndarray:
+def matched_poles(ev: np.ndarray, tgt: np.ndarray) -> np.ndarray:
+    """``ev`` reordered to match ``tgt`` one to one (Hungarian assignment on the relative distance)."""
     cost = np.abs(ev[:, None] - tgt[None, :]) / np.abs(tgt)[None, :]
     rows, cols = linear_sum_assignment(cost)
     out = np.empty_like(tgt)
@@ -229,7 +239,7 @@ def pole_errors(achieved: np.ndarray, targets: np.ndarray) -> tuple[float, float
     distance).  For real poles ζ = 1.
     """
     tgt = np.asarray(targets, dtype=complex)
-    ach = _match(np.asarray(achieved, dtype=complex), tgt)
+    ach = matched_poles(np.asarray(achieved, dtype=complex), tgt)
     ferr = np.max(np.abs(np.abs(ach) - np.abs(tgt)) / np.abs(tgt))
     zt = -tgt.real / np.abs(tgt)
     za = -ach.real / np.abs(ach)

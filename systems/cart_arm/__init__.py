@@ -11,7 +11,6 @@ assignment, PD).
 ========================  ============================================
 module                    what
 ========================  ============================================
-``measurements``          the controller's measurement record
 ``signals``               the signal table, CLI summary, body entities
 ``plant``                 :class:`CartArmPlant` (MuJoCo + DC motors)
 ``sensors``               potentiometers, tachometers, strain gauges

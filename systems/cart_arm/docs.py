@@ -52,7 +52,7 @@ def closed_loop(articulated: bool):
 
 def closed_loop_table() -> str:
     """The FL design's target poles vs the MuJoCo closed loop (matched one to one)."""
-    from control.eigenstructure import _match as matched_poles  # one-to-one assignment, as pole_errors
+    from control.eigenstructure import matched_poles
 
     lines = ["| system | target | MuJoCo closed loop | error |", "|---|---|---|---|"]
     for articulated, name in ((False, "cart-arm"), (True, "cart-arm-articulated")):

@@ -1,6 +1,6 @@
 """Simulated sensors of the cart arm (seed 004 eq. 8 and 15).
 
-What the controller may read, as :class:`systems.cart_arm.measurements.CartArmMeasurements`:
+What the controller may read, as :class:`control.cart_arm_measurements.CartArmMeasurements`:
 
 * **Potentiometers** - 10-turn rotary pots on the hub, the elbow drive and
   the cart's pulley shaft.  RECONSTRUCTED (seed 004 gives only the type and
@@ -49,7 +49,7 @@ from mjcf.cart_arm import (
     HUB_POS_SENSOR,
     HUB_VEL_SENSOR,
 )
-from systems.cart_arm.measurements import CartArmMeasurements
+from control.cart_arm_measurements import CartArmMeasurements
 
 
 @dataclass(frozen=True)

@@ -37,8 +37,9 @@ def test_protocol_record_and_saturation(design):
     assert len(v) == m.n_inputs and all(isinstance(x, float) for x in v)
     assert np.all(np.abs(v) <= np.array(m.voltage_limits_v))
     rec = c.record
-    for key in ("cart_x_ref", "theta1_ref", "theta2_ref", "q1_est_1", "q1_est_2", "u0_v", "u1_v", "saturated"):
+    for key in ("cart_x_ref", "theta1_ref", "q1_est_1", "q1_est_2", "u0_v", "u1_v", "saturated"):
         assert key in rec
+    assert ("theta2_ref" in rec) == m.articulated  # no elbow reference for one arm
     assert rec["saturated"] == 1.0  # 1.5 m, 60° asks for more than 10 V
     with pytest.raises(ValueError, match="strain1"):
         c.step(0.0, meas._replace(strain1=(0.0,)))

@@ -1,5 +1,10 @@
 """What the cart-arm controllers may read: the paper's sensors (seed 004 eq. 8, 15).
 
+The controllers' input record lives with the controllers (as the boom's
+:class:`vdc.measurements.Measurements` lives with the VDC); the simulated
+sensors (:mod:`systems.cart_arm.sensors`) and the model simulation
+(:mod:`control.cart_arm_simulation`) both build it.
+
 Potentiometers give the cart position (through the pulley), the hub angle and
 the elbow angle; tachometers their rates; two strain gauges per arm give the
 surface strain ε = h ψ''(x) q at the gauge.  SI units; angles in rad,
