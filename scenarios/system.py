@@ -21,6 +21,24 @@ from typing import Any
 from scenarios.signals import Metric, SignalTable
 
 
+def lazy(module: str, name: str) -> Callable:
+    """``module.name`` as a callable that imports ``module`` only when called.
+
+    Systems declare their setups, settings and documentation generators
+    with it, so that listing the scenarios imports no plant, controller or
+    MuJoCo model.
+    """
+
+    def call(*args, **kwargs):
+        import importlib
+
+        return getattr(importlib.import_module(module), name)(*args, **kwargs)
+
+    call.__name__ = name
+    call.__qualname__ = f"lazy({module}.{name})"
+    return call
+
+
 @dataclass(frozen=True)
 class NoOptions:
     """A scenario or plant without options."""

@@ -20,30 +20,11 @@ module                    what
 
 from __future__ import annotations
 
-from scenarios.system import Linearization, Scenario, System
+from scenarios.system import Linearization, Scenario, System, lazy
 from systems.boom.signals import BODY_ENTITIES, BODY_PATTERNS, METRICS, SIGNALS
 
 
-def _lazy(name: str):
-    def setup(config):
-        from systems.boom import scenarios
-
-        return getattr(scenarios, name)(config)
-
-    setup.__name__ = name
-    return setup
-
-
-def _settings(controller: str, gains: str | None = None):
-    from systems.boom.controllers import default_settings
-
-    return default_settings(controller, gains)
-
-
-def _linearization(closed_loop: bool):
-    from systems.boom.linear import build
-
-    return build(closed_loop)
+_SCENARIOS = "systems.boom.scenarios"
 
 
 def _scenarios() -> tuple[Scenario, ...]:
@@ -52,20 +33,20 @@ def _scenarios() -> tuple[Scenario, ...]:
     return (
         Scenario("measurement1",
                  "fast cubic path 22.68° → 50° in 3 s (thesis Fig. 6.1; option transition_s), hold 9 s",
-                 _lazy("measurement1"), PathOptions),
+                 lazy(_SCENARIOS, "measurement1"), PathOptions),
         Scenario("measurement2", "cubic path 22.68° → 50° in 10 s, then a 2° / 1 Hz sine from t = 30 s (40 s)",
-                 _lazy("measurement2"), PathOptions),
-        Scenario("measurement3", "as measurement2 with a 3 Hz sine (thesis Appendix C)", _lazy("measurement3"),
+                 lazy(_SCENARIOS, "measurement2"), PathOptions),
+        Scenario("measurement3", "as measurement2 with a 3 Hz sine (thesis Appendix C)", lazy(_SCENARIOS, "measurement3"),
                  PathOptions),
-        Scenario("measurement4", "as measurement2 with a 10 Hz sine (thesis Appendix D)", _lazy("measurement4"),
+        Scenario("measurement4", "as measurement2 with a 10 Hz sine (thesis Appendix D)", lazy(_SCENARIOS, "measurement4"),
                  PathOptions),
         Scenario("payload", "measurement2 with a 50 % heavier tip load than the controller's model",
-                 _lazy("payload"), PathOptions),
+                 lazy(_SCENARIOS, "payload"), PathOptions),
         Scenario("valve-step", "open loop from mid-stroke: +u until steady speed, 0 (hold), -u",
-                 _lazy("valve_step"), ValveStepOptions, closed_loop=False),
+                 lazy(_SCENARIOS, "valve_step"), ValveStepOptions, closed_loop=False),
         Scenario("free-vibration",
                  "boom held at mid-stroke, valve closed, released from a static shape under an extra tip force",
-                 _lazy("free_vibration"), FreeVibrationOptions, closed_loop=False),
+                 lazy(_SCENARIOS, "free_vibration"), FreeVibrationOptions, closed_loop=False),
     ), BoomPlantOptions
 
 
@@ -79,12 +60,12 @@ SYSTEM = System(
     scenarios=_SCENARIOS,
     controllers=("vdc", "p"),
     plant_options=_PLANT_OPTIONS,
-    settings=_settings,
+    settings=lazy("systems.boom.controllers", "default_settings"),
     gain_sets=("thesis", "tuned"),
     body_entities=BODY_ENTITIES,
     body_patterns=BODY_PATTERNS,
     camera="+y",
     scene_name="Boom (x-z plane)",
     linearizations=(Linearization("boom", "the boom held at mid-stroke, valve at null (P baseline closed loop)",
-                                  _linearization),),
+                                  lazy("systems.boom.linear", "build")),),
 )

@@ -24,44 +24,14 @@ module                    what
 
 from __future__ import annotations
 
-from scenarios.system import Linearization, Scenario, System
+from scenarios.system import Linearization, Scenario, System, lazy
 from systems.cart_arm.options import CartArmPlantOptions, ManeuverOptions
 from systems.cart_arm.signals import BODY_ENTITIES, BODY_PATTERNS, METRICS, SIGNALS
 
 
-def _lazy(name: str):
-    def setup(config):
-        from systems.cart_arm import scenarios
-
-        return getattr(scenarios, name)(config)
-
-    setup.__name__ = name
-    return setup
-
-
-def _settings(controller: str, gains: str | None = None):
-    from systems.cart_arm.controllers import default_settings
-
-    return default_settings(controller, gains)
-
-
-def _doc(name: str):
-    def make() -> str:
-        from systems.cart_arm import docs
-
-        return docs.DOCS[name]()
-
-    return make
-
-
-def _linear(articulated: bool):
-    def build(closed_loop: bool):
-        from systems.cart_arm.linear import build as build_case
-
-        return build_case(closed_loop, articulated=articulated)
-
-    return build
-
+_SCENARIOS = "systems.cart_arm.scenarios"
+_LINEAR = "systems.cart_arm.linear"
+_DOCS = "systems.cart_arm.docs"
 
 SYSTEM = System(
     name="cart-arm",
@@ -70,23 +40,26 @@ SYSTEM = System(
     metrics=METRICS,
     scenarios=(
         Scenario("cart-arm-maneuver", "one arm: cart 1.5 m → 0 while the arm turns 60° → 0 (seed 004 Fig. 4)",
-                 _lazy("maneuver"), ManeuverOptions),
+                 lazy(_SCENARIOS, "maneuver"), ManeuverOptions),
         Scenario("cart-arm-articulated-pm", "arm + forearm: cart 1.5 m, arms (+60°, −60°) → 0 (Fig. 5a)",
-                 _lazy("articulated_pm"), ManeuverOptions),
+                 lazy(_SCENARIOS, "articulated_pm"), ManeuverOptions),
         Scenario("cart-arm-articulated-mp", "arm + forearm: cart 1.5 m, arms (−60°, +60°) → 0 (Fig. 5b)",
-                 _lazy("articulated_mp"), ManeuverOptions),
+                 lazy(_SCENARIOS, "articulated_mp"), ManeuverOptions),
     ),
     controllers=("fl", "pd"),
     plant_options=CartArmPlantOptions,
-    settings=_settings,
+    settings=lazy("systems.cart_arm.controllers", "default_settings"),
     gain_sets=("paper",),
     body_entities=BODY_ENTITIES,
     body_patterns=BODY_PATTERNS,
     camera="-z",
-    docs={key: _doc(key) for key in ("cart-arm:paper-tables", "cart-arm:closed-loop", "cart-arm:maneuvers")},
+    docs={"cart-arm:paper-tables": lazy(_DOCS, "paper_tables"), "cart-arm:closed-loop": lazy(_DOCS, "closed_loop_table"),
+          "cart-arm:maneuvers": lazy(_DOCS, "maneuver_table")},
     scene_name="Cart and arms (x-y plane, from above)",
     linearizations=(
-        Linearization("cart-arm", "one arm at the origin, motors at 0 V (closed loop: fl)", _linear(False)),
-        Linearization("cart-arm-articulated", "arm + forearm at the origin (closed loop: fl)", _linear(True)),
+        Linearization("cart-arm", "one arm at the origin, motors at 0 V (closed loop: fl)",
+                      lazy(_LINEAR, "one_arm")),
+        Linearization("cart-arm-articulated", "arm + forearm at the origin (closed loop: fl)",
+                      lazy(_LINEAR, "articulated")),
     ),
 )

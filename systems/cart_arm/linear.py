@@ -37,3 +37,13 @@ def build(closed_loop: bool, *, articulated: bool) -> dict:
     controller, _ = make_controller("fl", params, default_settings("fl"), sample_time_s=SAMPLE_TIME_S)
     out.update(sensors=sensors, controller=controller)
     return out
+
+
+def one_arm(closed_loop: bool) -> dict:
+    """The ``cart-arm`` case."""
+    return build(closed_loop, articulated=False)
+
+
+def articulated(closed_loop: bool) -> dict:
+    """The ``cart-arm-articulated`` case."""
+    return build(closed_loop, articulated=True)

@@ -11,37 +11,17 @@ import pytest
 from control.eigenstructure import pole_errors
 
 
-def _closed_loop(articulated: bool):
-    from mjcf.cart_arm import CartArmPlantConfig, build_cart_arm
-    from params.cart_arm import CartArmParams
-    from params.constants import SAMPLE_TIME_S
-    from scenarios.linearize import continuous_eigen, transition_jacobian
-    from scenarios.loop import substeps
-    from systems.cart_arm.controllers import default_settings, make_controller
-    from systems.cart_arm.plant import CartArmPlant
-    from systems.cart_arm.sensors import CartArmSensors
-
-    params = replace(CartArmParams(), articulated=articulated)
-    plant = CartArmPlant(build_cart_arm(CartArmPlantConfig(params=params)))
-    plant.reset()
-    plant.start()
-    sensors = CartArmSensors(plant, np.random.default_rng(0), noise_scale=0.0, quantize=False)
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore")
-        ctrl, _ = make_controller("fl", params, default_settings("fl"), sample_time_s=SAMPLE_TIME_S)
-    jac = transition_jacobian(plant, SAMPLE_TIME_S, substeps(SAMPLE_TIME_S, plant.model.opt.timestep),
-                              sensors=sensors, controller=ctrl)
-    return continuous_eigen(jac, SAMPLE_TIME_S), ctrl.design
-
-
 @pytest.mark.parametrize("articulated", [False, True], ids=["one_arm", "articulated"])
 def test_mujoco_closed_loop_reaches_targets(articulated):
-    eig, design = _closed_loop(articulated)
-    lam = eig.eigenvalues[np.abs(eig.eigenvalues) > 1e-6]
+    from systems.cart_arm.docs import closed_loop
+
+    lam, design = closed_loop(articulated)
+    modes = [(-z.real / abs(z)) for z in lam if z.imag > 1e-6]
+    lam = lam[np.abs(lam) > 1e-6]
     ferr, zerr = pole_errors(lam, design.target_poles)
     assert ferr < 0.05 and zerr < 0.02  # measured: 1.9 %/0.3 pts (one arm), 3.4 %/1.1 pts (articulated)
-    assert min(m.zeta for m in eig.modes) > 0.0  # no unstable (spillover) mode
-    assert max(eig.real_poles_1_s) < 0.0
+    assert min(modes) > 0.0  # no unstable (spillover) mode
+    assert max(z.real for z in lam if abs(z.imag) <= 1e-6) < 0.0
 
 
 @pytest.mark.slow
