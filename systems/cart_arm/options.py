@@ -6,6 +6,7 @@ import math
 from dataclasses import dataclass
 
 from mjcf.cart_arm import DEFAULT_SEGMENTS, DEFAULT_TIMESTEP_S, MAX_SEGMENTS, MIN_SEGMENTS
+from params.constants import SAMPLE_TIME_S
 
 
 @dataclass(frozen=True)
@@ -27,8 +28,11 @@ class CartArmPlantOptions:
     def __post_init__(self) -> None:
         if not (isinstance(self.segments, int) and MIN_SEGMENTS <= self.segments <= MAX_SEGMENTS):
             raise ValueError(f"segments must be an integer in [{MIN_SEGMENTS}, {MAX_SEGMENTS}], got {self.segments!r}")
-        if not (math.isfinite(self.timestep_s) and 0.0 < self.timestep_s <= 0.002):
-            raise ValueError(f"timestep_s must be in (0, 0.002] s, got {self.timestep_s!r}")
+        if not (math.isfinite(self.timestep_s) and 0.0 < self.timestep_s <= SAMPLE_TIME_S):
+            raise ValueError(f"timestep_s must be in (0, {SAMPLE_TIME_S}] s, got {self.timestep_s!r}")
+        ratio = SAMPLE_TIME_S / self.timestep_s
+        if abs(ratio - round(ratio)) > 1e-9 * ratio:
+            raise ValueError(f"timestep_s must divide the {SAMPLE_TIME_S} s control period, got {self.timestep_s!r}")
 
 
 @dataclass(frozen=True)

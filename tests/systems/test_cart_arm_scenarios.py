@@ -47,6 +47,8 @@ def test_options_are_checked():
         RunConfig("cart-arm-maneuver", options={"theta_0": 1.0})
     with pytest.raises(ValueError, match="controller must be one of"):
         RunConfig("cart-arm-maneuver", controller="vdc")
+    with pytest.raises(ValueError, match="divide the 0.002 s control period"):
+        RunConfig("cart-arm-maneuver", plant={"timestep_s": 0.0015})
 
 
 def test_settling_time_needs_a_hold():
