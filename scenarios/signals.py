@@ -221,8 +221,7 @@ class SignalTable:
                     raise KeyError(f"the plant logs no {s.source} value {s.source_key!r} for signal {s.name!r}")
             elif s.source == "controller":
                 if s.is_pattern:
-                    prefix = s.name[:-1]
-                    for key in sorted(k for k in record if k.startswith(prefix) and len(k) > len(prefix)):
+                    for key in self._matches(s, record):
                         out[key] = np.asarray(record[key], dtype=float)
                         used_record.add(key)
                 else:
@@ -259,21 +258,15 @@ class SignalTable:
             if not s.csv:
                 continue
             if s.is_pattern:
-                prefix = s.name[:-1]
-                cols += sorted(k for k in series if k.startswith(prefix) and len(k) > len(prefix)
-                               and k not in self._by_name)
+                cols += self._matches(s, series)
             elif s.name in series:
                 cols.append(s.name)
         return cols
 
     def unit(self, column: str) -> str:
         """SI unit of a series or CSV column (patterns included)."""
-        if column in self._by_name:
-            return self._by_name[column].unit
-        for s in self.signals:
-            if s.is_pattern and column.startswith(s.name[:-1]):
-                return s.unit
-        return ""
+        s = self._by_name.get(column) or self._pattern_for(column)
+        return s.unit if s is not None else ""
 
     def column_docs(self, columns: Sequence[str]) -> dict[str, dict[str, str]]:
         """``{column: {"unit": ..., "description": ...}}`` for ``columns`` (patterns resolved)."""
@@ -284,6 +277,10 @@ class SignalTable:
         return out
 
     # ------------------------------------------------------------ recording
+
+    def _matches(self, pattern: Signal, keys) -> list[str]:
+        """The keys a pattern row stands for: its prefix plus something, not a table name (sorted)."""
+        return sorted(k for k in keys if k not in self._by_name and self._pattern_for(k) is pattern)
 
     def _pattern_for(self, name: str) -> Signal | None:
         for s in self.signals:
@@ -318,9 +315,7 @@ class SignalTable:
             if s.view is None:
                 continue
             if s.is_pattern:
-                prefix = s.name[:-1]
-                out += sorted(k for k in series if k.startswith(prefix) and len(k) > len(prefix)
-                              and k not in self._by_name)
+                out += self._matches(s, series)
             elif s.name in series:
                 out.append(s.name)
         return out
