@@ -253,15 +253,7 @@ class SignalTable:
         A controller signal the run's controller did not record is left out
         only if it is entirely absent from ``series``.
         """
-        cols: list[str] = []
-        for s in self.signals:
-            if not s.csv:
-                continue
-            if s.is_pattern:
-                cols += self._matches(s, series)
-            elif s.name in series:
-                cols.append(s.name)
-        return cols
+        return self._present((s for s in self.signals if s.csv), series)
 
     def unit(self, column: str) -> str:
         """SI unit of a series or CSV column (patterns included)."""
@@ -277,6 +269,16 @@ class SignalTable:
         return out
 
     # ------------------------------------------------------------ recording
+
+    def _present(self, rows, series: Mapping[str, np.ndarray]) -> list[str]:
+        """Series names of ``rows`` that ``series`` holds, in row order, patterns expanded."""
+        out: list[str] = []
+        for s in rows:
+            if s.is_pattern:
+                out += self._matches(s, series)
+            elif s.name in series:
+                out.append(s.name)
+        return out
 
     def _matches(self, pattern: Signal, keys) -> list[str]:
         """The keys a pattern row stands for: its prefix plus something, not a table name (sorted)."""
@@ -310,15 +312,7 @@ class SignalTable:
 
     def plotted(self, series: Mapping[str, np.ndarray]) -> list[str]:
         """Names of the series the recording draws (table order, then patterns)."""
-        out = []
-        for s in self.signals:
-            if s.view is None:
-                continue
-            if s.is_pattern:
-                out += self._matches(s, series)
-            elif s.name in series:
-                out.append(s.name)
-        return out
+        return self._present((s for s in self.signals if s.view is not None), series)
 
     def figures(self) -> tuple[tuple[str, tuple[tuple[str, tuple[str, ...]], ...]], ...]:
         """Blueprint: ``(tab, ((view, (entity, ...)), ...))`` in table order.
