@@ -11,7 +11,7 @@ Commands (stable; tests and tooling rely on them):
 ``bench [--json] [--scenario NAME] [--controller vdc|p] [--no-record]``
     Real-time factor of a fixed run and its breakdown (:mod:`scenarios.bench`).
 ``run NAME [--controller C] [--out DIR] [--duration S] [--segments N]
-[--seed K] [--gains G] [--transition S] [--option KEY=VALUE] [--plant KEY=VALUE]
+[--seed K] [--gains G] [--derivatives D] [--transition S] [--option KEY=VALUE] [--plant KEY=VALUE]
 [--no-record] [--no-progress] [--json]``
     Run a scenario; writes ``DIR/timeseries.csv``, ``DIR/metrics.json`` and
     (unless ``--no-record``) ``DIR/recording.rrd``; default DIR is
@@ -101,6 +101,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--segments", type=_segments, default=None, help="boom hinges N of the plant")
     p.add_argument("--seed", type=_seed, default=0, help="random seed (sensor noise)")
     p.add_argument("--gains", default=None, help="named gain set of the controller (boom VDC: thesis, tuned)")
+    p.add_argument("--derivatives", default=None,
+                   help="how the controller forms its derivatives (boom VDC: printed = the thesis' backward "
+                        "differences, eq. 5.13, 5.20-5.21; regularised; default: the gain set's own)")
     p.add_argument("--transition", type=_positive_float, default=None,
                    help="path transition time (s); measurement1 default 3 (Fig. 6.1; Ch. 7 says 5)")
     p.add_argument("--option", action="append", default=[], metavar="KEY=VALUE",
@@ -234,10 +237,13 @@ def _run(args, parser: argparse.ArgumentParser) -> int:
             raise ValueError(f"--controller must be one of {', '.join(system.controllers)} for {args.name!r}, "
                              f"got {controller!r}")
         settings = None
-        if args.gains is not None:
-            if not system.gain_sets:
-                raise ValueError(f"--gains does not apply to the {system.name} system")
-            settings = system.settings(controller, args.gains)
+        if args.gains is not None and not system.gain_sets:
+            raise ValueError(f"--gains does not apply to the {system.name} system")
+        if args.derivatives is not None and not system.derivative_schemes:
+            raise ValueError(f"--derivatives does not apply to the {system.name} system")
+        if args.gains is not None or args.derivatives is not None:
+            extra = {} if args.derivatives is None else {"derivatives": args.derivatives}
+            settings = system.settings(controller, args.gains, **extra)
         config = RunConfig(
             scenario=args.name,
             controller=controller,

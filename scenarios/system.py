@@ -169,6 +169,10 @@ class System:
     linearizations : tuple of Linearization
     gain_sets : tuple of str
         Names ``--gains`` accepts (empty: the option does not apply).
+    derivative_schemes : tuple of str
+        Names ``--derivatives`` accepts (how a controller forms its
+        derivatives; empty: the option does not apply).  ``settings`` then
+        takes ``derivatives=NAME``.
     camera : str
         Recording: the 3-D view's axis (``+y`` side view of the x-z plane,
         ``-z`` top view of the x-y plane).
@@ -190,6 +194,7 @@ class System:
     body_patterns: tuple[tuple[str, str], ...] = ()
     linearizations: tuple[Linearization, ...] = ()
     gain_sets: tuple[str, ...] = ()
+    derivative_schemes: tuple[str, ...] = ()
     camera: str = "+y"
     scene_name: str = "Scene"
     docs: Mapping[str, Callable[[], str]] = field(default_factory=dict)

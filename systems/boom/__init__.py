@@ -62,6 +62,7 @@ SYSTEM = System(
     plant_options=_PLANT_OPTIONS,
     settings=lazy("systems.boom.controllers", "default_settings"),
     gain_sets=("thesis", "tuned"),
+    derivative_schemes=("printed", "regularised"),
     body_entities=BODY_ENTITIES,
     body_patterns=BODY_PATTERNS,
     camera="+y",

@@ -227,6 +227,7 @@ def _closed_loop(config, spec: PathSpec, *, plant_tip_mass_kg: float | None = No
         controller = VDCController(boom, geometry, bodies, hyd_params, settings.gains, trajectory, observer,
                                    conditioning=settings.conditioning)
         info["gains"] = settings.name
+        info["derivatives"] = settings.derivatives
     else:
         assert isinstance(settings, PSettings)
         from vdc.flexible_link import StaticDeflectionTable
