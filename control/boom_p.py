@@ -18,12 +18,45 @@ from hydraulics.params import CylinderParams
 from params.constants import SAMPLE_TIME_S
 from params.geometry import ClosedChainGeometry
 from vdc.controller import THETA_MARGIN_RAD, TipObserver, tip_from_estimate
-from vdc.gains import PGains
+from dataclasses import dataclass
+
 from vdc.kinematics import ClosedChainKinematics
 from vdc.measurements import Measurements
 from vdc.trajectory import Trajectory
 
-__all__ = ["PController", "evaluate_kp_candidates", "select_kp"]
+__all__ = ["P_GAIN_SETS", "PController", "PGains", "evaluate_kp_candidates", "get_p_gains", "select_kp"]
+
+
+@dataclass(frozen=True)
+class PGains:
+    """Baseline P controller u = K_p (x_d - x) (thesis Sec. 7, Fig. 7.4).
+
+    The thesis gives no value for K_p.  The default is the gain chosen by the
+    reproducible procedure of :mod:`scenarios.tune_p` (``python -m
+    scenarios.tune_p``): the smallest RMS boom-angle error on measurement 1
+    among the stable candidates; 800 V/m (1000 V/m ends in a limit cycle).
+    It saturates the valve at 12.5 mm of stroke error.
+    """
+
+    kp_v_per_m: float = 800.0
+
+    def __post_init__(self) -> None:
+        v = self.kp_v_per_m
+        if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v) or v < 0.0:
+            raise ValueError(f"kp_v_per_m must be a finite number >= 0, got {v!r}")
+
+
+P_GAIN_SETS: dict[str, PGains] = {"default": PGains()}
+
+
+def get_p_gains(name: "str | PGains" = "default") -> PGains:
+    """A :class:`PGains` by name, or pass one through."""
+    if isinstance(name, PGains):
+        return name
+    try:
+        return P_GAIN_SETS[name]  # type: ignore[index]
+    except (KeyError, TypeError):
+        raise ValueError(f"unknown P gain set {name!r}; choose one of {sorted(P_GAIN_SETS)}") from None
 
 
 class PController:
@@ -34,7 +67,7 @@ class PController:
     geometry : params.ClosedChainGeometry
         For eq. 5.34 (x from θ).
     gains : float or PGains
-        K_p (V/m), or a :class:`vdc.gains.PGains`.
+        K_p (V/m), or a :class:`PGains`.
     trajectory : vdc.trajectory.Trajectory
         θ_d(t).
     observer : TipObserver or None

@@ -99,7 +99,8 @@ def _controller_section() -> dict:
 
     from params.constants import SAMPLE_TIME_S
     from systems.boom.controllers import DEFAULT_CONDITIONING
-    from vdc.gains import GAIN_SETS, get_conditioning, get_p_gains
+    from control.boom_p import get_p_gains
+    from vdc.gains import GAIN_SETS, get_conditioning
 
     def _default_conditioning(name: str) -> str:
         return DEFAULT_CONDITIONING[name]

@@ -11,7 +11,7 @@ encoder's 0.009° quantisation steps excite through K_p — about 0.13 mm/s
 RMS at 100 V/m, 3 mm/s at 800 V/m, a stationary noise response rather than
 an instability; above the stability limit a ~0.2 m/s limit cycle appears.)
 
-The selected value is :data:`vdc.gains.P_GAIN_SETS` ``["default"]``; rerun
+The selected value is :data:`control.boom_p.P_GAIN_SETS` ``["default"]``; rerun
 this script after changing the plant and update it.
 """
 
@@ -25,7 +25,7 @@ import numpy as np
 
 from scenarios.runner import RunConfig, run
 from systems.boom.controllers import PSettings
-from vdc.gains import PGains
+from control.boom_p import PGains
 
 CANDIDATES_V_PER_M = (25.0, 50.0, 100.0, 200.0, 300.0, 400.0, 600.0, 800.0, 1000.0, 1200.0, 1500.0, 2000.0, 3000.0)
 

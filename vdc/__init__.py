@@ -36,7 +36,7 @@ from vdc.trajectory import CubicPath, Sine, Trajectory
 
 from vdc import actuator, closed_chain, flexible_link, gains  # noqa: E402
 from vdc.controller import RigidTipObserver, VDCController  # noqa: E402
-from vdc.gains import PGains, SignalConditioning, VDCGains, VDCOptions, get_gains  # noqa: E402
+from vdc.gains import SignalConditioning, VDCGains, VDCOptions, get_gains  # noqa: E402
 
 __all__ = [
     "ChainFrames",
@@ -57,7 +57,6 @@ __all__ = [
     "spatial",
     "trajectory",
     # controller
-    "PGains",
     "RigidTipObserver",
     "SignalConditioning",
     "VDCController",

@@ -17,7 +17,6 @@ dataclasses selectable by name:
 * :class:`VDCOptions` — the switchable model features that go beyond the
   printed equations (tip-load feed-forward, beam gravity, friction
   compensation, ...), each documented where it is used.
-* :class:`PGains` — the baseline P controller (:mod:`control.boom_p`).
 
 GMA phase lag.  Eq. 6.3 with α = 0.04 at h = 2 ms is a first-order lag with
 time constant ``-h/ln(1-α)`` ≈ 49 ms (corner 3.3 Hz); at the 1.2 Hz first
@@ -44,15 +43,12 @@ __all__ = [
     "CONDITIONING_SETS",
     "GAIN_SETS",
     "OPTION_SETS",
-    "P_GAIN_SETS",
-    "PGains",
     "SignalConditioning",
     "VDCGains",
     "VDCOptions",
     "get_conditioning",
     "get_gains",
     "get_options",
-    "get_p_gains",
 ]
 
 _Diag3 = tuple[float, float, float]
@@ -327,23 +323,6 @@ class VDCOptions:
             raise ValueError(f"fe_elements must be an integer >= 1, got {self.fe_elements!r}")
 
 
-@dataclass(frozen=True)
-class PGains:
-    """Baseline P controller u = K_p (x_d - x) (thesis Sec. 7, Fig. 7.4).
-
-    The thesis gives no value for K_p.  The default is the gain chosen by the
-    reproducible procedure of :mod:`scenarios.tune_p` (``python -m
-    scenarios.tune_p``): the smallest RMS boom-angle error on measurement 1
-    among the stable candidates; 800 V/m (1000 V/m ends in a limit cycle).
-    It saturates the valve at 12.5 mm of stroke error.
-    """
-
-    kp_v_per_m: float = 800.0
-
-    def __post_init__(self) -> None:
-        _check_nonneg(self, "kp_v_per_m")
-
-
 THESIS_GAINS = VDCGains()
 
 #: Closed-loop set for the project's plant (``python -m vdc.tune_vdc``), to be
@@ -394,7 +373,6 @@ OPTION_SETS: dict[str, VDCOptions] = {
     "default": VDCOptions(),
     "literal": VDCOptions(tip_load_feedforward=False, beam_gravity=False, static_axial_gravity=False),
 }
-P_GAIN_SETS: dict[str, PGains] = {"default": PGains()}
 
 
 def _get(table: dict, name: object, kind: type, what: str):
@@ -419,8 +397,3 @@ def get_conditioning(name: "str | SignalConditioning" = "thesis") -> SignalCondi
 def get_options(name: "str | VDCOptions" = "default") -> VDCOptions:
     """A :class:`VDCOptions` by name (``"default"``, ``"literal"``), or pass one through."""
     return _get(OPTION_SETS, name, VDCOptions, "option set")
-
-
-def get_p_gains(name: "str | PGains" = "default") -> PGains:
-    """A :class:`PGains` by name, or pass one through."""
-    return _get(P_GAIN_SETS, name, PGains, "P gain set")

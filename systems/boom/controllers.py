@@ -9,7 +9,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-from vdc.gains import CONDITIONING_SETS, GAIN_SETS, PGains, SignalConditioning, VDCGains, get_p_gains
+from control.boom_p import PGains, get_p_gains
+from vdc.gains import CONDITIONING_SETS, GAIN_SETS, SignalConditioning, VDCGains
 
 #: Gain-set name → the signal conditioning it comes with by default.  The
 #: thesis' Table 6.4 goes with its printed backward differences (eq. 5.13,

@@ -10,11 +10,11 @@ import pytest
 
 from hydraulics.params import HydraulicsParams
 from params import BoomParams, ClosedChainBodies, ClosedChainGeometry
+from control.boom_p import PGains
 from vdc import bench_controller
 from vdc.controller import RECORD_KEYS, RigidTipObserver, VDCController
 from vdc.gains import (
     GAIN_SETS,
-    PGains,
     VDCGains,
     VDCOptions,
     get_conditioning,
