@@ -29,7 +29,10 @@ stroke ends, plus the friction model's presliding stiffness) acting on the
 2.3 kg piston, and the hydraulic force is applied explicitly (one step
 behind the state).  Measured on this model: an explicit spring on the piston
 is stable up to ~1e7 N/m at 1 ms and ~3e7 N/m at 0.5 ms (the limit is
-k < 4 m_piston / Δt²), so the default step is 0.5 ms.
+k < 4 m_piston / Δt²), so the default step is 0.5 ms.  A shorter
+``PlantConfig.timestep_s`` changes only the integration step: the boom's
+modal armature and the constraints' softness stay the ones derived for
+``tuning_timestep_s`` (0.5 ms) unless that is set to ``None``.
 """
 
 from __future__ import annotations
@@ -102,8 +105,19 @@ class PlantConfig:
     segments : int
         Number of boom hinges N.
     timestep_s : float
-        Physics time step (s).  The 2 ms control period must be a whole
-        number of steps.
+        Physics time step (s), ``model.opt.timestep``.  The 2 ms control
+        period must be a whole number of steps.
+    tuning_timestep_s : float or None
+        The step the model's Δt-dependent parameters are derived for: the
+        boom's modal armature (ω_j·Δt ≤ ``stability_number``), the Rayleigh
+        damping tendons that include it, and the default constraint softness
+        of the loop and the end stops (time constant 2 Δt).  The default, the
+        plant's 0.5 ms, holds the tuned model fixed so that ``timestep_s``
+        changes only the integration step (it may then not exceed
+        ``tuning_timestep_s``: MuJoCo would silently soften a constraint
+        whose time constant is below 2 steps, and the armature would no
+        longer keep the springs stable).  ``None`` re-derives all of them for
+        ``timestep_s`` (a different model for every step).
     integrator : str
         MuJoCo integrator name.
     stability_number : float
@@ -117,7 +131,8 @@ class PlantConfig:
         Height of the boom pivot above the floor (m); visual only.
     loop_solref, loop_solimp
         Constraint softness of the loop-closing ``connect``.  ``None`` (the
-        default) uses a time constant of two physics steps, the smallest
+        default) uses a time constant of two steps of ``model_timestep_s``
+        (two physics steps at the default step), the smallest
         MuJoCo's ``refsafe`` allows, with critical damping; with the
         near-rigid impedance this keeps the loop gap in the µm range under
         load (MuJoCo's default 20 ms opens it by 25-35 mm).
@@ -132,6 +147,7 @@ class PlantConfig:
     cylinder: CylinderParams = field(default_factory=CylinderParams)
     segments: int = DEFAULT_SEGMENTS
     timestep_s: float = DEFAULT_TIMESTEP_S
+    tuning_timestep_s: float | None = DEFAULT_TIMESTEP_S
     integrator: str = "implicitfast"
     stability_number: float = DEFAULT_STABILITY_NUMBER
     fe_elements: int = DEFAULT_FE_ELEMENTS
@@ -148,14 +164,27 @@ class PlantConfig:
             raise ValueError(
                 f"segments must be an integer in [{MIN_SEGMENTS}, {MAX_SEGMENTS}], got {self.segments!r}"
             )
-        if not self.timestep_s > 0.0:
-            raise ValueError(f"timestep_s must be > 0, got {self.timestep_s!r}")
+        if not (math.isfinite(self.timestep_s) and self.timestep_s > 0.0):
+            raise ValueError(f"timestep_s must be finite and > 0, got {self.timestep_s!r}")
+        if self.tuning_timestep_s is not None:
+            if not (math.isfinite(self.tuning_timestep_s) and self.tuning_timestep_s > 0.0):
+                raise ValueError(f"tuning_timestep_s must be finite and > 0 or None, got {self.tuning_timestep_s!r}")
+            if self.timestep_s > self.tuning_timestep_s * (1.0 + 1e-12):
+                raise ValueError(
+                    f"timestep_s={self.timestep_s!r} is longer than tuning_timestep_s={self.tuning_timestep_s!r}, "
+                    "the step the model is tuned for; set tuning_timestep_s=None to re-derive the model for it"
+                )
         if not all(0.0 < f <= 1.0 for f in self.imu_arc_fractions):
             raise ValueError(f"imu_arc_fractions must lie in (0, 1], got {self.imu_arc_fractions!r}")
         self.geometry.check_stroke(self.cylinder.stroke_m)
 
+    @property
+    def model_timestep_s(self) -> float:
+        """The step the Δt-dependent model parameters are derived for (s): ``tuning_timestep_s`` or ``timestep_s``."""
+        return self.timestep_s if self.tuning_timestep_s is None else self.tuning_timestep_s
+
     def solref(self, value: tuple[float, float] | None) -> list[float]:
-        return loop_solref(self.timestep_s, value)
+        return loop_solref(self.model_timestep_s, value)
 
     def beam_fe(self, *, point_tip: bool = False) -> fem.BeamFE:
         """The flexible span as an FE beam (clamped at the cylinder attachment)."""
@@ -330,7 +359,7 @@ def build_spec(config: PlantConfig, tuning: HingeTuning) -> mujoco.MjSpec:
     _capsule(piston, "piston_rod", (x0 - barrel_length + 0.02, 0.0), (x0, 0.0), 0.5 * cyl.rod_m, [0.8, 0.8, 0.82, 1.0])
     piston.add_site(name="rod_eye", pos=[x0, 0.0, 0.0])
 
-    add_site_connect(spec, ROD_PIN_EQUALITY, "rod_eye", "boom_rod_pin", timestep_s=config.timestep_s,
+    add_site_connect(spec, ROD_PIN_EQUALITY, "rod_eye", "boom_rod_pin", timestep_s=config.model_timestep_s,
                      solref=config.loop_solref, impedance=config.loop_solimp)
 
     act = spec.add_actuator(name=CYLINDER_ACTUATOR, target=PISTON_STROKE, trntype=mujoco.mjtTrn.mjTRN_JOINT)
@@ -367,12 +396,12 @@ def _add_sensors(spec: mujoco.MjSpec, n_imu: int) -> None:
 
 
 def tune_for(config: PlantConfig) -> HingeTuning:
-    """Boom hinge tuning for ``config`` (its flexible span and tip load)."""
+    """Boom hinge tuning for ``config`` (its flexible span and tip load; armature for ``model_timestep_s``)."""
     return tune_hinges(
         config.beam_fe(),
         config.boom.section,
         segments=config.segments,
-        timestep_s=config.timestep_s,
+        timestep_s=config.model_timestep_s,
         fe_elements=config.fe_elements,
         damping_ratios=config.boom.damping_ratios,
         stability_number=config.stability_number,

@@ -5,7 +5,8 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from mjcf.model import DEFAULT_SEGMENTS, MAX_SEGMENTS, MIN_SEGMENTS
+from mjcf.model import DEFAULT_SEGMENTS, DEFAULT_TIMESTEP_S, MAX_SEGMENTS, MIN_SEGMENTS
+from params.constants import SAMPLE_TIME_S
 
 
 @dataclass(frozen=True)
@@ -20,16 +21,39 @@ class BoomPlantOptions:
         Tip load of the plant (kg); ``None``: the scenario's own (the
         thesis' 60 kg, or 90 kg in ``payload``).  The controller's model
         always carries the thesis load.
+    timestep_s : float
+        Physics step (s).  It changes only the integration step: the boom's
+        modal armature, hinge stiffness and damping and the constraints'
+        softness stay the ones tuned for the default 0.5 ms, so it must be
+        at most 0.5 ms, and the 2 ms control period a whole number of steps.
+    retune_for_timestep : bool
+        Re-derive the Δt-dependent model (armature, damping tendons,
+        constraint softness) for ``timestep_s`` instead (steps up to 2 ms;
+        a different model for every step).
     """
 
     segments: int = DEFAULT_SEGMENTS
     tip_mass_kg: float | None = None
+    timestep_s: float = DEFAULT_TIMESTEP_S
+    retune_for_timestep: bool = False
 
     def __post_init__(self) -> None:
         if not (isinstance(self.segments, int) and MIN_SEGMENTS <= self.segments <= MAX_SEGMENTS):
             raise ValueError(f"segments must be an integer in [{MIN_SEGMENTS}, {MAX_SEGMENTS}], got {self.segments!r}")
         if self.tip_mass_kg is not None and not (math.isfinite(self.tip_mass_kg) and self.tip_mass_kg >= 0.0):
             raise ValueError(f"tip_mass_kg must be a finite mass >= 0 kg, got {self.tip_mass_kg!r}")
+        if not isinstance(self.retune_for_timestep, bool):
+            raise ValueError(f"retune_for_timestep must be true or false, got {self.retune_for_timestep!r}")
+        dt = self.timestep_s
+        longest = SAMPLE_TIME_S if self.retune_for_timestep else DEFAULT_TIMESTEP_S
+        if isinstance(dt, bool) or not (isinstance(dt, (int, float)) and math.isfinite(dt) and 0.0 < dt <= longest):
+            hint = "" if self.retune_for_timestep else (
+                " (the step the model is tuned for; retune_for_timestep=true allows up to 0.002 s)")
+            raise ValueError(f"timestep_s must be in (0, {longest:g}] s{hint}, got {dt!r}")
+        steps = SAMPLE_TIME_S / dt
+        if abs(steps - round(steps)) > 1e-9 * steps:
+            raise ValueError(f"timestep_s must divide the {SAMPLE_TIME_S:g} s control period into whole steps "
+                             f"(0.002/n s), got {dt!r} ({steps:.6g} steps)")
 
 
 @dataclass(frozen=True)

@@ -37,9 +37,16 @@ from systems.boom.sensors import SensorParams, SensorSuite
 
 
 def _plant(config, *, tip_mass_kg: float | None = None) -> Plant:
-    """The compiled MuJoCo model; the run's plant option overrides the scenario's load."""
+    """The compiled MuJoCo model; the run's plant option overrides the scenario's load.
+
+    ``timestep_s`` changes only the integration step (the model stays the one
+    tuned for the default step) unless ``retune_for_timestep`` is set.
+    """
+    from mjcf.model import DEFAULT_TIMESTEP_S
+
     opts: BoomPlantOptions = config.plant
-    pc = PlantConfig(segments=opts.segments)
+    pc = PlantConfig(segments=opts.segments, timestep_s=float(opts.timestep_s),
+                     tuning_timestep_s=None if opts.retune_for_timestep else DEFAULT_TIMESTEP_S)
     mass = opts.tip_mass_kg if opts.tip_mass_kg is not None else tip_mass_kg
     if mass is not None:
         boom = dataclasses.replace(pc.boom, tip=dataclasses.replace(pc.boom.tip, mass_kg=mass))
