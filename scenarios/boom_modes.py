@@ -673,8 +673,10 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def case_from_args(args: argparse.Namespace) -> TextbookCase:
+    """The case of parsed ``args`` (``--timestep`` / ``--retune`` optional: a parser without them works too)."""
     return TextbookCase.default(length_m=args.length, tip_mass_kg=args.tip_mass, segments=args.segments,
-                                elements=args.elements, timestep_s=args.timestep, retune=bool(args.retune))
+                                elements=args.elements, timestep_s=getattr(args, "timestep", None),
+                                retune=bool(getattr(args, "retune", False)))
 
 
 def command(args: argparse.Namespace) -> int:
