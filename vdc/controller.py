@@ -164,13 +164,13 @@ def tip_from_estimate(est: Any) -> tuple[float, float, float, float, float | Non
 
 RECORD_KEYS: tuple[str, ...] = (
     # boom angle and piston
-    "theta", "theta_ref", "theta_dot_ref", "theta_ddot_ref", "theta_dot_est", "theta_ddot_est",
+    "theta", "theta_ref", "theta_gov", "theta_cmd", "theta_dot_ref", "theta_ddot_ref", "theta_dot_est", "theta_ddot_est",
     "x", "xdot", "x_ref", "xdot_des", "xdot_ref", "xdot_ref_filt", "xdot_filt", "theta_dot_req",
     # forces and valve
     "f_cr", "f_pr", "f_ref", "f_pr_dot", "f_p", "f_f", "f_c_meas", "u_fd", "u_raw", "u", "saturated",
     "p_a_filt", "p_b_filt", "p_s_filt", "friction_z", "friction_xdot_tilde",
     # flexible link
-    "tip_ref", "tip_est", "tip_slope_ref", "tip_slope_est", "tip_rate_ref", "tip_rate_est",
+    "tip_ref", "tip_target", "tip_est", "tip_slope_ref", "tip_slope_est", "tip_rate_ref", "tip_rate_est",
     "tip_slope_rate_ref", "tip_slope_rate_est", "tip_rate_req", "tip_slope_rate_req",
     "tip_accel_req", "tip_slope_accel_req", "y_t", "phi_t",
     "f_tr", "m_tr", "f_tff", "m_tff", "f_br", "m_br", "f_b", "m_b", "f_b_est", "m_b_est",
@@ -264,6 +264,15 @@ class VDCController:
             hydraulics_params, g, sample_time_s=h, conditioning=self.conditioning, options=self.options,
         )
         self._tip_from_observer = self.conditioning.tip_angle_source == "observer"
+        self.reference = None
+        if g.tip_reference == "modal":
+            from vdc.reference import FirstModeModel, ReferenceGenerator
+
+            mode = FirstModeModel.from_boom(boom, geometry, damping_ratio=g.tip_reference_zeta,
+                                            n_elements=self.options.fe_elements)
+            self.reference = ReferenceGenerator(trajectory, mode, sample_time_s=h, invert_path=g.path_feedforward)
+        self._requested = getattr(trajectory, "requested_position", None)
+        self._ix = 0.0
         self._d_theta = DerivativeFilter(h)
         self._d_theta_dot = DerivativeFilter(h)
         self._record: dict[str, float] = {}
@@ -291,6 +300,10 @@ class VDCController:
         y_t, phi_t, _, _, _, _ = tip_from_estimate(self.observer.reset(meas))
         self.flex.reset(th, y_t, phi_t)
         self.actuator.reset()
+        if self.reference is not None:
+            self.reference.reset()
+        self._ix = 0.0
+        self._u_last = 0.0
         self._record = {}
         self._started = True
 
@@ -309,23 +322,44 @@ class VDCController:
         kx = st.dx_dq
         xdot = kx * thd  # 5.37
         # 3. trajectory and required rates
-        th_d, thd_d, thdd_d = self.trajectory.evaluate(t_s)
+        if self.reference is not None:
+            rs = self.reference.step(t_s)
+            th_d, thd_d, thdd_d, th_gov = rs.theta, rs.theta_dot, rs.theta_ddot, rs.theta_path
+            tip_dyn = (rs.y_dyn, rs.y_dyn_dot, rs.y_dyn_ddot, rs.phi_dyn, rs.phi_dyn_dot, rs.phi_dyn_ddot)
+        else:
+            th_d, thd_d, thdd_d = self.trajectory.evaluate(t_s)
+            th_gov = th_d
+            tip_dyn = None
+        th_req = th_gov if self._requested is None else self._requested(t_s)
         std = kin.state(self._clamp(th_d))
         x_d = std.x
         xdot_d = std.dx_dq * thd_d
         xddot_d = std.dx_dq * thdd_d + std.d2x_dq2 * thd_d * thd_d
         lam = g.lambda_x
-        xdot_r = xdot_d + lam * (x_d - x)  # 5.150
+        e_x = x_d - x
+        xdot_r = xdot_d + lam * e_x  # 5.150
         xddot_r = xddot_d + lam * (xdot_d - xdot)
+        if g.k_ix > 0.0:  # integral action (VDCGains.k_ix), with anti-windup
+            u_last = self._u_last
+            if not (abs(u_last) >= self.actuator.vm.u_max * (1.0 - 1e-9) and u_last * e_x > 0.0):
+                self._ix += e_x * self.sample_time_s
+            lim = g.ix_limit_m_s / g.k_ix
+            if self._ix > lim:
+                self._ix = lim
+            elif self._ix < -lim:
+                self._ix = -lim
+            xdot_r += g.k_ix * self._ix
+            if -lim < self._ix < lim:
+                xddot_r += g.k_ix * e_x
         qd_r = xdot_r / kx  # 5.81 inverted
         qdd_r = (xddot_r - st.d2x_dq2 * thd * qd_r) / kx
         # 4. flexible link
         y_t, phi_t, y_t_dot, phi_t_dot, th_obs, thd_obs = tip_from_estimate(self.observer.update(meas))
         if self._tip_from_observer and th_obs is not None:
             fl = self.flex.step(th_d, thd_d, th, thd, y_t, phi_t, y_t_dot, phi_t_dot, thdd_d,
-                                th_obs, thd if thd_obs is None else thd_obs)
+                                th_obs, thd if thd_obs is None else thd_obs, tip_dyn)
         else:
-            fl = self.flex.step(th_d, thd_d, th, thd, y_t, phi_t, y_t_dot, phi_t_dot, thdd_d)
+            fl = self.flex.step(th_d, thd_d, th, thd, y_t, phi_t, y_t_dot, phi_t_dot, thdd_d, tip_dyn=tip_dyn)
         tcc_b3 = kin.tcc_b3
         f_tcc_r = transform_force(tcc_b3, (0.0, fl.f_b, fl.m_b))  # 5.29, 5.31
         # 5. closed chain
@@ -335,6 +369,7 @@ class VDCController:
         f_cr = cf_r.f_c  # 5.115
         # 6. actuator
         act = self.actuator.step(f_cr, xdot_r, xdot, x, meas.p_a_pa, meas.p_b_pa, meas.p_s_pa)
+        self._u_last = act.u
         # 7. virtual power flows (record only)
         if self.options.compute_vpf:
             f_tcc = transform_force(tcc_b3, (0.0, fl.f_b_est, fl.m_b_est))  # 5.30, estimated
@@ -346,7 +381,8 @@ class VDCController:
             f_c_model = 0.0
         eta = cf_r.eta
         self._record = {
-            "theta": th, "theta_ref": th_d, "theta_dot_ref": thd_d, "theta_ddot_ref": thdd_d,
+            "theta": th, "theta_ref": th_req, "theta_gov": th_gov, "theta_cmd": th_d,
+            "theta_dot_ref": thd_d, "theta_ddot_ref": thdd_d,
             "theta_dot_est": thd, "theta_ddot_est": thdd,
             "x": x, "xdot": xdot, "x_ref": x_d, "xdot_des": xdot_d, "xdot_ref": xdot_r,
             "xdot_ref_filt": act.xdot_r, "xdot_filt": act.xdot, "theta_dot_req": qd_r,
@@ -354,7 +390,8 @@ class VDCController:
             "f_f": act.f_f, "f_c_meas": act.f_c_meas, "u_fd": act.u_fd, "u_raw": act.u_raw, "u": act.u,
             "saturated": act.saturated, "p_a_filt": act.p_a, "p_b_filt": act.p_b, "p_s_filt": act.p_s,
             "friction_z": act.z, "friction_xdot_tilde": act.xdot_tilde,
-            "tip_ref": fl.tip_ref, "tip_est": fl.tip_est, "tip_slope_ref": fl.slope_ref,
+            "tip_ref": fl.tip_ref if th_req == th_d and tip_dyn is None else self.flex.desired_tip(th_req)[0],
+            "tip_target": fl.tip_ref, "tip_est": fl.tip_est, "tip_slope_ref": fl.slope_ref,
             "tip_slope_est": fl.slope_est, "tip_rate_ref": fl.tip_rate_ref, "tip_rate_est": fl.tip_rate_est,
             "tip_slope_rate_ref": fl.slope_rate_ref, "tip_slope_rate_est": fl.slope_rate_est,
             "tip_rate_req": fl.tip_rate_req, "tip_slope_rate_req": fl.slope_rate_req,

@@ -684,6 +684,7 @@ class FlexibleLinkController:
         theta_ddot_d: float = 0.0,
         theta_tip: float | None = None,
         theta_dot_tip: float | None = None,
+        tip_dyn: Sequence[float] | None = None,
     ) -> FlexibleLinkOutput:
         """One sample of Sec. 5.2 (eq. 5.13-5.28, 5.160-5.161).
 
@@ -701,6 +702,12 @@ class FlexibleLinkController:
         theta_tip, theta_dot_tip : float or None
             θ and θ̇ for the tip arc and angle (default: ``theta``,
             ``theta_dot``), e.g. the observer's filtered estimates.
+        tip_dyn : sequence of 6 floats or None
+            ``(y, ẏ, ÿ, φ, φ̇, φ̈)``: a dynamic tip deflection and slope
+            target relative to the rigid line at θ_d (m, rad and rates),
+            added to the static one (:class:`vdc.reference.ReferenceGenerator`,
+            not in the thesis); None: the thesis' ``y_d(l) = L θ_d +
+            y_t,static``.
         """
         g = self.gains
         dt = self.dt
@@ -708,6 +715,12 @@ class FlexibleLinkController:
         ys, ps, dys, dps = self.table.lookup(theta_d)
         p_d = L * theta_d + ys  # y_d(l)
         s_d = theta_d + ps  # y'_d(l)
+        if tip_dyn is not None:
+            yd, ydd, yddd, fd, fdd, fddd = tip_dyn
+            p_d += yd
+            s_d += fd
+        else:
+            ydd = yddd = fdd = fddd = 0.0
         th_tip = theta if theta_tip is None else theta_tip
         thd_tip = theta_dot if theta_dot_tip is None else theta_dot_tip
         p = L * th_tip + y_t  # y(l), eq. 5.22
@@ -716,8 +729,8 @@ class FlexibleLinkController:
             pd_dot = self._d_pd.update(p_d)  # Table 2, eq. 6.2
             sd_dot = self._d_sd.update(s_d)
         else:
-            pd_dot = (L + dys) * theta_dot_d
-            sd_dot = (1.0 + dps) * theta_dot_d
+            pd_dot = (L + dys) * theta_dot_d + ydd
+            sd_dot = (1.0 + dps) * theta_dot_d + fdd
         if self._deriv_tip:
             p_dot = self._d_p.update(p)
             s_dot = self._d_s.update(s)
@@ -728,8 +741,8 @@ class FlexibleLinkController:
         w_r = sd_dot + g.lambda_m * (s_d - s)  # 5.24
         mode = self._acc_mode
         if mode == "analytic":  # d/dt of 5.23-5.24 (d²y_static/dθ² θ̇_d² neglected)
-            a_r = (L + dys) * theta_ddot_d + g.lambda_f * (pd_dot - p_dot)
-            al_r = (1.0 + dps) * theta_ddot_d + g.lambda_m * (sd_dot - s_dot)
+            a_r = (L + dys) * theta_ddot_d + yddd + g.lambda_f * (pd_dot - p_dot)
+            al_r = (1.0 + dps) * theta_ddot_d + fddd + g.lambda_m * (sd_dot - s_dot)
         elif mode == "derivative":
             a_r = self._d_vr.update(v_r)
             al_r = self._d_wr.update(w_r)

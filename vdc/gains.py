@@ -106,6 +106,27 @@ class VDCGains:
         The sample time the set was tuned for (ΔT of eq. 5.13), 2 ms
         (Sec. 6.3).  The controller's own ``sample_time_s`` is what it uses;
         it warns when the two differ.
+
+    Beyond the thesis (off in Table 6.4's set)
+    ------------------------------------------
+    k_ix : float
+        Integral gain of the piston-position error in the required velocity
+        (1/s²): ``ẋ_r = ẋ_d + λ_x (x_d - x) + k_ix ∫(x_d - x) dt`` (5.150
+        extended).  Removes the steady angle error the eq. 5.150 loop leaves
+        against friction, the valve's leakage and the tip loop's bias.
+    ix_limit_m_s : float
+        Anti-windup: the integral term is clamped to ± this velocity (m/s);
+        it also stops integrating while the valve is saturated in the
+        direction that would grow it.
+    tip_reference : {"static", "modal"}
+        The flexible link's tip target: ``"static"`` is the thesis' rigid line
+        plus the static sag (Sec. 5.2.4); ``"modal"`` adds the first mode's
+        response to the joint command (:mod:`vdc.reference`).
+    tip_reference_zeta : float
+        ζ of that reference model (-).
+    path_feedforward : bool
+        Lead the joint on the path by the first-mode inversion so that the
+        tip follows the path (:mod:`vdc.reference`; needs ``"modal"``).
     """
 
     k_fp: float = 5e-8
@@ -126,10 +147,23 @@ class VDCGains:
     k_v: float = 0.0
     n_sections: int = 5
     sample_time_s: float = SAMPLE_TIME_S
+    k_ix: float = 0.0
+    ix_limit_m_s: float = 0.005
+    tip_reference: str = "static"
+    tip_reference_zeta: float = 0.3
+    path_feedforward: bool = False
 
     def __post_init__(self) -> None:
         _check_nonneg(self, "k_fp", "k_x", "lambda_x", "k_fv", "k_mv", "k_fi", "k_mi",
-                      "k_fb", "k_mb", "lambda_f", "lambda_m", "k_v")
+                      "k_fb", "k_mb", "lambda_f", "lambda_m", "k_v", "k_ix", "ix_limit_m_s",
+                      "tip_reference_zeta")
+        if self.tip_reference not in ("static", "modal"):
+            raise ValueError(f"tip_reference must be 'static' or 'modal', got {self.tip_reference!r}")
+        if not isinstance(self.path_feedforward, bool):
+            raise ValueError(f"path_feedforward must be a bool, got {self.path_feedforward!r}")
+        if self.path_feedforward and self.tip_reference != "modal":
+            raise ValueError("path_feedforward needs tip_reference='modal' (the lead bends the beam the "
+                             "modal tip target expects)")
         _check_diag(self, "k_b1", "k_b11", "k_b21", "k_b22")
         if isinstance(self.n_sections, bool) or not isinstance(self.n_sections, int) or self.n_sections < 1:
             raise ValueError(f"n_sections must be an integer >= 1, got {self.n_sections!r}")
@@ -360,7 +394,8 @@ THESIS_GAINS = VDCGains()
 #: velocity loop on its own), k_fv, k_mv, k_fI, k_mI (the tip PI has little
 #: effect with the tip-load feed-forward), k_fB (its lever arm l0 is short),
 #: K_A = 0, N = 5, k_v = 0.
-TUNED_GAINS = VDCGains(lambda_x=9.0, k_mb=3500.0, lambda_m=20.0)
+TUNED_GAINS = VDCGains(lambda_x=9.0, k_mb=3500.0, lambda_m=20.0, k_fp=1e-8, k_ix=20.0, tip_reference="modal",
+                       tip_reference_zeta=0.02, path_feedforward=True)
 
 GAIN_SETS: dict[str, VDCGains] = {"thesis": THESIS_GAINS, "tuned": TUNED_GAINS}
 CONDITIONING_SETS: dict[str, SignalConditioning] = {

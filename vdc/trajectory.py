@@ -23,7 +23,16 @@
   ``ramp_periods`` periods (default 1); e, e', e'' vanish at the start, so
   position, velocity and acceleration are all continuous.  ``ramp_periods=0``
   gives the bare sine.
-* :class:`Trajectory` — a :class:`CubicPath` plus an optional :class:`Sine`.
+* :class:`SmoothPath` — rest-to-rest polynomial paths of odd order 3, 5 or 7
+  in the normalised time ``s = (t - t0)/T``: ``3s² - 2s³`` (the cubic),
+  ``10s³ - 15s⁴ + 6s⁵`` (quintic: acceleration continuous, zero at both
+  ends) and ``35s⁴ - 84s⁵ + 70s⁶ - 20s⁷`` (septic: jerk continuous, zero at
+  both ends).  Not in the thesis; a flexible boom's tip can follow the path
+  only where the joint reference that bends the beam as the path needs is
+  smooth, and the first-mode inversion of :mod:`vdc.reference` takes two
+  more derivatives of the path than the path itself: the cubic's
+  acceleration steps (``±6Δ/T²``) become steps of the joint reference.
+* :class:`Trajectory` — a path plus an optional :class:`Sine`.
 
 Units: angles in rad, time in s.  ``evaluate(t)`` takes and returns plain
 floats (fast, for the control loop); ``evaluate_array(t)`` is vectorised.
@@ -37,7 +46,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-__all__ = ["CubicPath", "Sine", "Trajectory"]
+__all__ = ["PATH_ORDERS", "CubicPath", "Sine", "SmoothPath", "Trajectory"]
 
 _TWO_PI = 2.0 * math.pi
 FloatTriple = tuple[float, float, float]
@@ -109,6 +118,18 @@ class CubicPath:
             2.0 * a2 + 6.0 * tau * a3,
         )
 
+    def derivatives(self, t_s: float, n: int = 2) -> list[float]:
+        """``[q, q̇, ..., q⁽ⁿ⁾]`` at time t; the cubic's third derivative is
+        ``6 A3`` inside the path (its acceleration steps at t0, tf are not
+        impulses here), zero outside."""
+        q, v, a = self.evaluate(t_s)
+        out = [q, v, a][: n + 1]
+        if n >= 3:
+            inside = self.t0_s <= t_s <= self.tf_s
+            out.append(6.0 * self._a3 if inside else 0.0)
+            out.extend([0.0] * (n - 3))
+        return out
+
     def evaluate_array(self, t_s: ArrayLike) -> ArrayTriple:
         """Vectorised :meth:`evaluate`; returns arrays shaped like ``t_s``."""
         t = np.asarray(t_s, dtype=float)
@@ -138,6 +159,97 @@ class CubicPath:
         ) / t3
         a3 = (2 * q0 - 2 * q1 + d0 * (tf - t0) + d1 * (tf - t0)) / t3
         return (a0, a1, a2, a3)
+
+
+#: Normalised rest-to-rest polynomials p(s), s in [0, 1], p(0) = 0, p(1) = 1,
+#: as coefficients of s^0.. (their first (order-1)/2 derivatives vanish at both ends).
+_SMOOTH_COEFFS: dict[int, tuple[float, ...]] = {
+    3: (0.0, 0.0, 3.0, -2.0),
+    5: (0.0, 0.0, 0.0, 10.0, -15.0, 6.0),
+    7: (0.0, 0.0, 0.0, 0.0, 35.0, -84.0, 70.0, -20.0),
+}
+PATH_ORDERS: tuple[int, ...] = tuple(_SMOOTH_COEFFS)
+
+
+@dataclass(frozen=True)
+class SmoothPath:
+    """Rest-to-rest polynomial path of order 3, 5 or 7 (see the module docstring).
+
+    ``q(t) = q0 + Δ p((t - t0)/T)``; held at ``q0`` before t0 and at ``qf``
+    after tf.  Order 3 is the rest-to-rest cubic of eq. 6.4-6.12 (same values
+    as :class:`CubicPath`).
+
+    Parameters
+    ----------
+    q0_rad, qf_rad : float
+        Start and end angles (rad).
+    t0_s, tf_s : float
+        Start and end times (s), ``tf_s > t0_s``.
+    order : {3, 5, 7}, keyword-only
+        Polynomial order (default 7).
+    """
+
+    q0_rad: float
+    qf_rad: float
+    t0_s: float
+    tf_s: float
+    order: int = field(default=7, kw_only=True)
+    _d: tuple[tuple[float, ...], ...] = field(init=False, repr=False, compare=False)
+
+    def __post_init__(self) -> None:
+        for name in ("q0_rad", "qf_rad", "t0_s", "tf_s"):
+            _finite(name, getattr(self, name))
+        if not self.tf_s > self.t0_s:
+            raise ValueError(f"tf_s ({self.tf_s!r}) must be greater than t0_s ({self.t0_s!r})")
+        if self.order not in _SMOOTH_COEFFS or isinstance(self.order, bool):
+            raise ValueError(f"order must be one of {PATH_ORDERS}, got {self.order!r}")
+        # Coefficients (in τ = t - t0, rad) of q - q0 and of its derivatives 1..order.
+        t, d = self.tf_s - self.t0_s, self.qf_rad - self.q0_rad
+        c = [d * a / t**k for k, a in enumerate(_SMOOTH_COEFFS[self.order])]
+        ders = [tuple(c)]
+        for _ in range(self.order):
+            c = [k * c[k] for k in range(1, len(c))] or [0.0]
+            ders.append(tuple(c))
+        object.__setattr__(self, "_d", tuple(ders))
+
+    @property
+    def duration_s(self) -> float:
+        return self.tf_s - self.t0_s
+
+    def derivatives(self, t_s: float, n: int = 2) -> list[float]:
+        """``[q, q̇, ..., q⁽ⁿ⁾]`` at time t (rad, rad/s, ...); held outside [t0, tf]."""
+        if t_s <= self.t0_s or t_s >= self.tf_s:
+            return [self.q0_rad if t_s <= self.t0_s else self.qf_rad] + [0.0] * n
+        tau = t_s - self.t0_s
+        out = []
+        for k in range(n + 1):
+            if k >= len(self._d):
+                out.append(0.0)
+                continue
+            acc = 0.0
+            for a in reversed(self._d[k]):
+                acc = acc * tau + a
+            out.append(acc)
+        out[0] += self.q0_rad
+        return out
+
+    def evaluate(self, t_s: float) -> FloatTriple:
+        """``(q, q̇, q̈)`` at time t (rad, rad/s, rad/s²)."""
+        q, v, a = self.derivatives(t_s, 2)
+        return (q, v, a)
+
+    def evaluate_array(self, t_s: ArrayLike) -> ArrayTriple:
+        """Vectorised :meth:`evaluate`; arrays shaped like ``t_s``."""
+        t = np.asarray(t_s, dtype=float)
+        tau = np.clip(t - self.t0_s, 0.0, self.duration_s)
+        inside = (t > self.t0_s) & (t < self.tf_s)
+        out = []
+        for k in range(3):
+            val = np.polyval(self._d[k][::-1], tau)
+            out.append(val if k == 0 else np.where(inside, val, 0.0))
+        q = self.q0_rad + out[0]
+        q = np.where(t <= self.t0_s, self.q0_rad, np.where(t >= self.tf_s, self.qf_rad, q))
+        return q, out[1], out[2]
 
 
 @dataclass(frozen=True)
@@ -214,20 +326,20 @@ class Sine:
 
 @dataclass(frozen=True)
 class Trajectory:
-    """Boom-angle reference: a cubic path plus an optional sine.
+    """Boom-angle reference: a path plus an optional sine.
 
     Parameters
     ----------
-    path : CubicPath
+    path : CubicPath or SmoothPath
     sine : Sine or None
     """
 
-    path: CubicPath
+    path: CubicPath | SmoothPath
     sine: Sine | None = None
 
     def __post_init__(self) -> None:
-        if not isinstance(self.path, CubicPath):
-            raise ValueError(f"path must be a CubicPath, got {type(self.path).__name__}")
+        if not isinstance(self.path, (CubicPath, SmoothPath)):
+            raise ValueError(f"path must be a CubicPath or SmoothPath, got {type(self.path).__name__}")
         if self.sine is not None and not isinstance(self.sine, Sine):
             raise ValueError(f"sine must be a Sine or None, got {type(self.sine).__name__}")
 
@@ -238,6 +350,14 @@ class Trajectory:
             return (q, v, a)
         sq, sv, sa = self.sine.evaluate(t_s)
         return (q + sq, v + sv, a + sa)
+
+    def with_sine_amplitude(self, amplitude_rad: float) -> "Trajectory":
+        """The same path with the sine's amplitude replaced (e.g. by a governor)."""
+        if self.sine is None:
+            return self
+        import dataclasses
+
+        return Trajectory(self.path, dataclasses.replace(self.sine, amplitude_rad=float(amplitude_rad)))
 
     def position(self, t_s: float) -> float:
         return self.evaluate(t_s)[0]

@@ -14,8 +14,43 @@ from scenarios.metrics import max_abs, mean, peak_to_peak_detrended, rms
 from scenarios.metrics import window as _window
 
 
+#: Length of the sine-fit window at the end of a run (s) and of the hold window before the sine (s).
+SINE_FIT_S = 8.0
+HOLD_S = 5.0
+HF_CUTOFF_HZ = 8.0
+
+
+def sine_fit(t: np.ndarray, y: np.ndarray, frequency_hz: float) -> tuple[float, float]:
+    """Amplitude and phase (rad) of the ``frequency_hz`` component of ``y(t)``.
+
+    Least squares on ``a sin ωt + b cos ωt + c + d t`` (offset and drift
+    removed); ``y ≈ A sin(ωt + φ)`` with ``A = hypot(a, b)``, ``φ = atan2(b, a)``.
+    """
+    w = 2.0 * math.pi * frequency_hz
+    if len(t) < 4:
+        return float("nan"), float("nan")
+    basis = np.c_[np.sin(w * t), np.cos(w * t), np.ones_like(t), t - t.mean()]
+    c, *_ = np.linalg.lstsq(basis, y, rcond=None)
+    return float(math.hypot(c[0], c[1])), float(math.atan2(c[1], c[0]))
+
+
+def high_frequency_rms(t: np.ndarray, u: np.ndarray, cutoff_hz: float = HF_CUTOFF_HZ) -> float:
+    """RMS of the part of ``u(t)`` above ``cutoff_hz`` (FFT mask; NaN for < 4 samples)."""
+    if len(u) < 4:
+        return float("nan")
+    y = u - np.mean(u)
+    spec = np.fft.rfft(y)
+    spec[np.fft.rfftfreq(len(y), t[1] - t[0]) < cutoff_hz] = 0.0
+    return float(np.sqrt(np.mean(np.fft.irfft(spec, len(y)) ** 2)))
+
+
+def _lag_deg(phase_ref: float, phase: float) -> float:
+    return math.degrees((phase_ref - phase + math.pi) % (2.0 * math.pi) - math.pi)
+
+
 def tracking_metrics(series: dict[str, np.ndarray], *, path_start_s: float, path_end_s: float,
-                     valve_limit_v: float, sine_start_s: float | None = None) -> dict:
+                     valve_limit_v: float, sine_start_s: float | None = None,
+                     sine_frequency_hz: float | None = None) -> dict:
     """Metrics of a closed-loop boom path (issue: VDC controller).
 
     Parameters
@@ -29,6 +64,18 @@ def tracking_metrics(series: dict[str, np.ndarray], *, path_start_s: float, path
         Saturation level of the valve command (V).
     sine_start_s : float, optional
         Start of an added sine reference (s).
+    sine_frequency_hz : float, optional
+        Its frequency (Hz), for the sine fit.
+
+    The hold window is the last :data:`HOLD_S` before the sine starts (or
+    before the end of a run without a sine): the boom-angle RMS error, the
+    valve voltage and piston speed RMS and the valve's content above 8 Hz
+    there say whether the controller holds still (no limit cycle).  The
+    sine metrics fit a sinusoid at the known frequency over the last
+    :data:`SINE_FIT_S` of the run (:func:`sine_fit`) to the true angle, the
+    requested reference ``theta_ref`` and the governed one ``theta_gov`` (if
+    the series has it; else the request): amplitude ratio and lag (deg,
+    positive = the boom lags) against each.
     """
     t = series["t"]
     err = series["theta_ref"] - series["theta"]
@@ -58,9 +105,32 @@ def tracking_metrics(series: dict[str, np.ndarray], *, path_start_s: float, path
         "x_min_m": float(np.min(series["x"])),
         "x_max_m": float(np.max(series["x"])),
     }
+    hold = _window(t, end - HOLD_S, end) & (t < end)
+    u, xdot = series["u"], series["xdot"]
+    out["hold_boom_angle_rms_error_deg"] = math.degrees(rms(err[hold]))
+    out["hold_valve_rms_v"] = rms(u[hold])
+    out["hold_piston_speed_rms_mm_s"] = 1e3 * rms(xdot[hold])
+    out["hold_hf_rms_v"] = high_frequency_rms(t[hold], u[hold])
     if sine_start_s is not None:
         sine = t >= sine_start_s + 1.0
         out["sine_boom_angle_rms_error_deg"] = math.degrees(rms(err[sine]))
         out["sine_tip_rms_error_mm"] = 1e3 * rms((series["tip_ref"] - series["tip_true"])[sine])
+        out["sine_saturation_fraction"] = float(np.mean(np.abs(u[t >= sine_start_s]) >= valve_limit_v * (1 - 1e-9)))
+        if sine_frequency_hz is not None:
+            fit = t >= t[-1] - SINE_FIT_S
+            gov = series.get("theta_gov")
+            if gov is None or not np.isfinite(gov[fit]).all():
+                gov = series["theta_ref"]
+            a_req, ph_req = sine_fit(t[fit], series["theta_ref"][fit], sine_frequency_hz)
+            a_gov, ph_gov = sine_fit(t[fit], gov[fit], sine_frequency_hz)
+            a, ph = sine_fit(t[fit], series["theta"][fit], sine_frequency_hz)
+            out["sine_frequency_hz"] = sine_frequency_hz
+            out["sine_amplitude_requested_deg"] = math.degrees(a_req)
+            out["sine_amplitude_gov_deg"] = math.degrees(a_gov)
+            out["sine_amplitude_deg"] = math.degrees(a)
+            out["sine_amplitude_ratio"] = a / a_req if a_req > 0 else float("nan")
+            out["sine_lag_deg"] = _lag_deg(ph_req, ph)
+            out["sine_amplitude_ratio_gov"] = a / a_gov if a_gov > 0 else float("nan")
+            out["sine_lag_gov_deg"] = _lag_deg(ph_gov, ph)
     out["finite"] = bool(all(np.all(np.isfinite(series[k])) for k in ("theta", "x", "p_a", "p_b", "u")))
     return out

@@ -98,13 +98,51 @@ class PathOptions:
         measurement 1 as in Fig. 6.1 — Ch. 7 says 5 s —, 10 s for the sines).
     sensor_noise_scale : float
         Multiplies every sensor noise and bias standard deviation.
+    path_order : {3, 5, 7}
+        Polynomial order of the rest-to-rest path (:class:`vdc.trajectory.SmoothPath`):
+        3 is the thesis' cubic (eq. 6.4-6.12); 5 and 7 keep the acceleration
+        (and, for 7, the jerk) continuous, which the first-mode feed-forward
+        needs for the tip to follow the path.
+    governor : bool
+        Scale a requested sine to the amplitude the actuator can deliver
+        (:mod:`vdc.feasibility`, :class:`vdc.reference.GovernedTrajectory`);
+        ``theta_ref`` stays the request, ``theta_gov`` is followed.  False:
+        the request as it is (the thesis' 2°).
+    governor_margin : float
+        The governor asks for at most this fraction of the valve's command
+        limit in the feasibility model (0 < margin ≤ 1): the closed loop
+        needs headroom for its feedback and for the model's errors.
+    sine_amplitude_deg, sine_frequency_hz : float or None
+        The requested sine (deg, Hz) of measurements 2-4 and ``payload``;
+        ``None``: the scenario's (2° at 1, 3, 10 Hz, thesis Ch. 7).
+    sine_start_s : float or None
+        Start of the sine (s; ``None``: 30 s); it must leave the path at
+        least 2 s to settle.
     """
 
     transition_s: float | None = None
     sensor_noise_scale: float = 1.0
+    path_order: int = 7
+    governor: bool = True
+    governor_margin: float = 0.8
+    sine_amplitude_deg: float | None = None
+    sine_frequency_hz: float | None = None
+    sine_start_s: float | None = None
 
     def __post_init__(self) -> None:
         if self.transition_s is not None and not (math.isfinite(self.transition_s) and self.transition_s > 0.0):
             raise ValueError(f"transition must be a finite time > 0 s, got {self.transition_s!r}")
         if not (math.isfinite(self.sensor_noise_scale) and self.sensor_noise_scale >= 0.0):
             raise ValueError(f"sensor_noise_scale must be finite and >= 0, got {self.sensor_noise_scale!r}")
+        if self.path_order not in (3, 5, 7) or isinstance(self.path_order, bool):
+            raise ValueError(f"path_order must be 3, 5 or 7, got {self.path_order!r}")
+        if self.sine_amplitude_deg is not None and not (
+                math.isfinite(self.sine_amplitude_deg) and 0.0 < self.sine_amplitude_deg <= 10.0):
+            raise ValueError(f"sine_amplitude_deg must be in (0, 10] deg, got {self.sine_amplitude_deg!r}")
+        if self.sine_frequency_hz is not None and not (
+                math.isfinite(self.sine_frequency_hz) and 0.0 < self.sine_frequency_hz <= 50.0):
+            raise ValueError(f"sine_frequency_hz must be in (0, 50] Hz, got {self.sine_frequency_hz!r}")
+        if not (math.isfinite(self.governor_margin) and 0.0 < self.governor_margin <= 1.0):
+            raise ValueError(f"governor_margin must be in (0, 1], got {self.governor_margin!r}")
+        if not isinstance(self.governor, bool):
+            raise ValueError(f"governor must be true or false, got {self.governor!r}")

@@ -184,6 +184,7 @@ class PathSpec:
     sine_frequency_hz: float = 0.0
     sine_start_s: float = 30.0
     sine_duration_s: float = 11.0
+    path_order: int = 3
 
     @property
     def path_start_s(self) -> float:
@@ -204,9 +205,13 @@ class PathSpec:
         return self.path_end_s + self.hold_s
 
     def trajectory(self, geometry):
-        from vdc.trajectory import CubicPath, Sine, Trajectory
+        from vdc.trajectory import CubicPath, Sine, SmoothPath, Trajectory
 
-        path = CubicPath(geometry.rest_angle_rad, math.radians(THESIS_TARGET_DEG), self.path_start_s, self.path_end_s)
+        q0, qf = geometry.rest_angle_rad, math.radians(THESIS_TARGET_DEG)
+        if self.path_order == 3:
+            path = CubicPath(q0, qf, self.path_start_s, self.path_end_s)
+        else:
+            path = SmoothPath(q0, qf, self.path_start_s, self.path_end_s, order=self.path_order)
         sine = None
         if self.has_sine:
             sine = Sine(math.radians(self.sine_amplitude_deg), self.sine_frequency_hz, self.sine_start_s)
@@ -228,6 +233,10 @@ def _closed_loop(config, spec: PathSpec, *, plant_tip_mass_kg: float | None = No
     trajectory = spec.trajectory(geometry)
     observer = BoomObserver.from_params(boom, geometry, sample_time_s=SAMPLE_TIME_S)
     settings = config.resolved_settings
+    opts: PathOptions = config.options
+    info_gov: dict = {}
+    if spec.has_sine:
+        trajectory, info_gov = _governed(trajectory, spec, opts, hyd_params, geometry, boom, bodies, settings)
     info: dict = {}
     if config.controller == "vdc":
         assert isinstance(settings, VDCSettings)
@@ -250,7 +259,6 @@ def _closed_loop(config, spec: PathSpec, *, plant_tip_mass_kg: float | None = No
     p_null = 0.5 * hyd_params.supply.supply_pressure_pa
     actuator = hydraulics.HydraulicActuator(hyd_params, p_a_pa=p_null, p_b_pa=p_null)
     plant = BoomPlant(built, actuator)
-    opts: PathOptions = config.options
     sensors = _sensors(plant, config, hyd_params, noise_scale=opts.sensor_noise_scale)
     limit = hyd_params.valve.command_limit_v
 
@@ -264,13 +272,38 @@ def _closed_loop(config, spec: PathSpec, *, plant_tip_mass_kg: float | None = No
         out.update(tracking_metrics(
             series, path_start_s=spec.path_start_s, path_end_s=spec.path_end_s, valve_limit_v=limit,
             sine_start_s=spec.sine_start_s if spec.has_sine else None,
+            sine_frequency_hz=spec.sine_frequency_hz if spec.has_sine else None,
         ))
+        out.update(info_gov)
         return out
 
     def scene(series: dict) -> dict:
         return tip_points(built, series)
 
     return Setup(plant, sensors, controller, spec.duration_s, config.controller, metrics, info=info, scene=scene)
+
+
+def _governed(trajectory, spec: PathSpec, opts: PathOptions, hyd_params, geometry, boom, bodies, settings):
+    """The sine scaled to what the actuator can deliver (:mod:`vdc.feasibility`), and its metrics entries."""
+    from vdc.reference import GovernedTrajectory
+
+    requested = math.radians(spec.sine_amplitude_deg)
+    info = {"governor": bool(opts.governor), "governor_margin": opts.governor_margin}
+    if not opts.governor:
+        info["governed_amplitude_deg"] = spec.sine_amplitude_deg
+        return GovernedTrajectory(trajectory, trajectory), info
+    from vdc.feasibility import SineFeasibility
+
+    zeta = getattr(getattr(settings, "gains", None), "tip_reference_zeta", None)
+    kwargs = {"margin": opts.governor_margin}
+    if zeta is not None:
+        kwargs["mode1_damping_ratio"] = zeta
+    feas = SineFeasibility.from_params(hyd_params, geometry, boom, bodies, **kwargs)
+    feasible = feas.max_amplitude_rad(math.radians(THESIS_TARGET_DEG), spec.sine_frequency_hz)
+    governed = min(requested, feasible)
+    info["feasible_amplitude_deg"] = math.degrees(feasible)
+    info["governed_amplitude_deg"] = math.degrees(governed)
+    return GovernedTrajectory(trajectory, trajectory.with_sine_amplitude(governed)), info
 
 
 def tip_points(built: Plant, series: dict) -> dict:
@@ -297,13 +330,20 @@ def measurement1(config) -> Setup:
     """Thesis measurement 1: cubic 22.68° → 50°.  Fig. 6.1 says 3 s, Ch. 7
     says 5 s; 3 s is the default and ``transition_s`` selects either."""
     transition = config.options.transition_s if config.options.transition_s is not None else 3.0
-    return _closed_loop(config, PathSpec(transition_s=transition, hold_s=9.0))
+    return _closed_loop(config, PathSpec(transition_s=transition, hold_s=9.0, path_order=config.options.path_order))
 
 
 def _sine_measurement(config, frequency_hz: float, *, plant_tip_mass_kg=None) -> Setup:
     transition = config.options.transition_s if config.options.transition_s is not None else 10.0
-    spec = PathSpec(transition_s=transition, hold_s=0.0,
-                    sine_amplitude_deg=2.0, sine_frequency_hz=frequency_hz, sine_start_s=30.0)
+    opts = config.options
+    amplitude = 2.0 if opts.sine_amplitude_deg is None else opts.sine_amplitude_deg
+    frequency = frequency_hz if opts.sine_frequency_hz is None else opts.sine_frequency_hz
+    spec = PathSpec(transition_s=transition, hold_s=0.0, sine_amplitude_deg=amplitude, sine_frequency_hz=frequency,
+                    sine_start_s=30.0 if opts.sine_start_s is None else opts.sine_start_s,
+                    path_order=opts.path_order)
+    if spec.sine_start_s < spec.path_end_s + 2.0:
+        raise ValueError(f"sine_start_s must be at least 2 s after the path ends ({spec.path_end_s + 2.0:g} s), "
+                         f"got {spec.sine_start_s!r}")
     return _closed_loop(config, spec, plant_tip_mass_kg=plant_tip_mass_kg)
 
 

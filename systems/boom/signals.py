@@ -75,6 +75,9 @@ SIGNALS = SignalTable(
         _s("f_friction", "N", "piston friction force"),
         _s("endstop_force", "N", "end-stop (joint-limit) force on the piston"),
         _s("loop_gap", "m", "closed-chain equality-constraint gap"),
+        _s("theta_gov", "rad", "governed boom-angle reference (the sine scaled to the feasible amplitude; "
+           "= theta_ref without a governor)", "controller", tab=_F71, view=_ANGLE, entity="signals/boom_angle/governed",
+           label="governed", plot_unit="deg", plot_scale=_DEG, color=ORANGE, optional=True),
         _s("vpf_*", "W", "virtual power flows of the VDC subsystems (eq. 3.24 ff.)", "controller", tab="VPFs",
            view="VPFs [W]", entity="vpf"),
         _s("ctrl_f_cr", "N", "required cylinder force f_cr (eq. 5.120)", "controller", key="f_cr", optional=True),

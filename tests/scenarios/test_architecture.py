@@ -154,7 +154,8 @@ def test_coerce_options_refuses_an_unknown_key_naming_it_and_the_known_ones():
     with pytest.raises(ValueError) as err:
         coerce_options(PathOptions, {"noise_scale": 2.0, "transition_s": 4.0}, what="option of measurement1")
     msg = str(err.value)
-    assert msg == "unknown option of measurement1 'noise_scale'; known: transition_s, sensor_noise_scale"
+    assert msg == ("unknown option of measurement1 'noise_scale'; known: transition_s, sensor_noise_scale, "
+                   "path_order, governor, governor_margin, sine_amplitude_deg, sine_frequency_hz, sine_start_s")
     with pytest.raises(ValueError, match="unknown plant option 'x'; known: none"):
         coerce_options(NoOptions, {"x": 1}, what="plant option")
     with pytest.raises(ValueError, match="must be a PathOptions or a mapping"):

@@ -168,7 +168,9 @@ def test_entity_tree(plant, closed_loop_rrd):
         f"/world/boom/segment_{i}/box" for i in range(n_seg + 1)
     }  # fmt: skip
     assert expected_3d <= entities
-    expected_signals = {"/" + SIGNALS.plot_spec(s.name).path for s in SIGNALS if s.view and not s.is_pattern}
+    # optional rows (e.g. theta_gov) appear only when the controller records them
+    expected_signals = {"/" + SIGNALS.plot_spec(s.name).path for s in SIGNALS
+                        if s.view and not s.is_pattern and not s.optional}
     expected_signals |= {"/vpf/b11", "/vpf/t1", "/vpf/actuator", "/other/my_signal"}
     assert expected_signals <= entities
     # Controller names outside the table are not plotted unless asked for.

@@ -1,9 +1,12 @@
 """The VDC on the MuJoCo plant (scenario runner): measurement 1 with the tuned and the thesis sets.
 
-Requirements of the tuned set (``python -m scenarios.tune_vdc`` checks the same on
-more variants): stable, final boom-angle error ≤ 0.1°, residual tip vibration
-≤ 3.5 mm (half the P baseline's 7.0 mm), RMS boom-angle error on the path
-below the P baseline's 0.163°, no valve saturation, pressures in [0, 230] bar.
+Stability requirements of the tuned set on the nominal and a heavier (72 kg)
+plant: in the stroke, pressures in [0, 230] bar, final boom-angle error ≤ 0.1°,
+residual tip vibration ≤ 3.5 mm, no valve saturation, at rest at the end.
+(The tracking targets are in ``test_vdc_tracking.py``.  The boom angle
+*leads* its reference on the path by design — the first-mode feed-forward
+bends the beam so that the tip follows —, so the angle error on the path is
+no longer a target.)
 """
 
 from __future__ import annotations
@@ -30,7 +33,6 @@ def test_tuned_vdc_meets_the_measurement1_goals(plant):
     assert min(m["min_p_a_bar"], m["min_p_b_bar"]) >= 0.0 and max(m["peak_p_a_bar"], m["peak_p_b_bar"]) <= 230.0
     assert abs(m["final_boom_angle_error_deg"]) <= 0.1
     assert m["residual_tip_vibration_p2p_mm"] <= 3.5
-    assert m["boom_angle_rms_error_deg"] < 0.163
     assert m["valve_saturation_fraction"] == 0.0
     t, u = r.series["t"], r.series["u"]
     tail = u[t >= t[-1] - 2.0]
