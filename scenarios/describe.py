@@ -69,7 +69,65 @@ def describe(config: PlantConfig | None = None) -> dict:
     out = describe_plant(build_plant(config))
     for name, provider in _SECTIONS:
         out[name] = provider()
+    out["actuator"] = describe_actuator(config)
     return out
+
+
+#: Boom angle and frequencies of the feasible-amplitude table (thesis Ch. 7 sines at 50°).
+FEASIBILITY_THETA0_DEG = 50.0
+FEASIBILITY_FREQUENCIES_HZ = (0.5, 1.0, 2.0, 3.0, 5.0, 10.0)
+
+
+def describe_actuator(config: PlantConfig | None = None) -> dict:
+    """Static limits of the cylinder drive and the largest feasible sine amplitudes.
+
+    From :mod:`vdc.feasibility` with the plant's geometry, boom, rigid bodies
+    and cylinder and the default hydraulics: stall forces, full-opening
+    speeds, lever-arm range, and for θ0 = 50° and each frequency of
+    :data:`FEASIBILITY_FREQUENCIES_HZ` the largest amplitude the valve,
+    supply and stroke allow, the constraint that binds there and the peak
+    command and pressures at that amplitude.
+    """
+    import hydraulics
+    from vdc.feasibility import SineFeasibility
+
+    cfg = PlantConfig() if config is None else config
+    hyd = hydraulics.HydraulicsParams(cylinder=cfg.cylinder)
+    model = SineFeasibility.from_params(hyd, cfg.geometry, cfg.boom, cfg.bodies)
+    lim = model.limits()
+    theta0 = math.radians(FEASIBILITY_THETA0_DEG)
+    table = {}
+    for f in FEASIBILITY_FREQUENCIES_HZ:
+        limit = model.max_amplitude(theta0, f)
+        req = limit.requirement
+        table[f"{f:g} Hz"] = {
+            "max_amplitude_deg": math.degrees(limit.amplitude_rad),
+            "limiting": limit.limiting,
+            "peak_command_v": req.max_abs_command_v,
+            "peak_speed_m_s": req.max_speed_m_s,
+            "piston_force_range_n": [req.min_piston_force_n, req.max_piston_force_n],
+            "p_a_range_pa": [req.min_p_a_pa, req.max_p_a_pa],
+            "p_b_range_pa": [req.min_p_b_pa, req.max_p_b_pa],
+        }
+    return {
+        "stall_force_extend_n": lim.stall_force_extend_n,
+        "stall_force_retract_n": lim.stall_force_retract_n,
+        "no_load_speed_extend_m_s": lim.no_load_speed_extend_m_s,
+        "no_load_speed_retract_m_s": lim.no_load_speed_retract_m_s,
+        "rated_edge_flow_l_min": lim.rated_edge_flow_m3_per_s * 60e3,
+        "lever_arm_min_m_per_rad": lim.lever_arm_min_m_per_rad,
+        "lever_arm_max_m_per_rad": lim.lever_arm_max_m_per_rad,
+        "lever_arm_min_at_deg": math.degrees(lim.lever_arm_min_theta_rad),
+        "lever_arm_max_at_deg": math.degrees(lim.lever_arm_max_theta_rad),
+        "stroke_angle_range_deg": [math.degrees(lim.theta_min_rad), math.degrees(lim.theta_max_rad)],
+        "sine_feasibility": {
+            "model": "vdc.feasibility.SineFeasibility",
+            "theta0_deg": FEASIBILITY_THETA0_DEG,
+            "mode1_damping_ratio": model.mode1_damping_ratio,
+            "margin": model.margin,
+            "amplitudes": table,
+        },
+    }
 
 
 def _hydraulics_section() -> dict:
