@@ -1,7 +1,12 @@
-"""``python -m scenarios``: see :mod:`scenarios.cli`."""
+"""``python -m scenarios``: see :mod:`scenarios.cli` (exit codes there)."""
 
 import sys
 
-from scenarios.cli import main
+try:
+    from scenarios.cli import main
 
-sys.exit(main())
+    code = main()
+except KeyboardInterrupt:  # before the CLI's own handlers are in place
+    print("interrupted (SIGINT)", file=sys.stderr)
+    code = 130
+sys.exit(code)

@@ -14,15 +14,13 @@ depend on the machine (and on whatever else it is doing).
 
 from __future__ import annotations
 
-import argparse
-import json
 import tempfile
 import time
 from pathlib import Path
 
 import mujoco
 
-from scenarios.output import write_csv, write_json
+from scenarios.output import dumps_json, write_csv, write_json
 from scenarios.loop import Simulation
 from scenarios.registry import SCENARIOS
 from scenarios.runner import RunConfig, run_metrics, write_run_recording
@@ -102,15 +100,22 @@ def bench(scenario: str = "measurement2", controller: str = "vdc", *, record: bo
 
 
 def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(prog="python -m scenarios bench", description=__doc__.split("\n")[0])
+    from scenarios.cli import Parser
+    from scenarios.registry import system_of
+
+    parser = Parser(prog="python -m scenarios bench", description=__doc__.split("\n")[0])
     parser.add_argument("--scenario", default="measurement2", choices=sorted(SCENARIOS))
-    parser.add_argument("--controller", default="vdc", help="a controller of the scenario's system")
+    parser.add_argument("--controller", default=None, help="a controller of the scenario's system (default: its first)")
     parser.add_argument("--no-record", action="store_true")
     parser.add_argument("--json", action="store_true")
     args = parser.parse_args(argv)
-    result = bench(args.scenario, args.controller, record=not args.no_record)
+    controllers = system_of(args.scenario).controllers
+    controller = args.controller if args.controller is not None else controllers[0]
+    if controller not in controllers:
+        parser.error(f"--controller must be one of {', '.join(controllers)} for {args.scenario}, got {controller!r}")
+    result = bench(args.scenario, controller, record=not args.no_record)
     if args.json:
-        print(json.dumps(result, indent=2))
+        print(dumps_json(result))
     else:
         print(f"{result['scenario']} ({result['controller']}, recording {'on' if result['record'] else 'off'}): "
               f"{result['sim_seconds']:.1f} s simulated in {result['wall_seconds']:.2f} s "

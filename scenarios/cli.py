@@ -12,26 +12,110 @@ Commands (stable; tests and tooling rely on them):
     Real-time factor of a fixed run and its breakdown (:mod:`scenarios.bench`).
 ``run NAME [--controller C] [--out DIR] [--duration S] [--segments N]
 [--seed K] [--gains G] [--derivatives D] [--transition S] [--option KEY=VALUE] [--plant KEY=VALUE]
-[--no-record] [--no-progress] [--json]``
-    Run a scenario; writes ``DIR/timeseries.csv``, ``DIR/metrics.json`` and
-    (unless ``--no-record``) ``DIR/recording.rrd``; default DIR is
-    ``runs/NAME-CONTROLLER``.  The controllers, gain sets and options are
-    the scenario's system's (``list`` shows them).
+[--no-record] [--keep-partial] [--no-progress] [--json]``
+    Run a scenario; writes ``DIR/timeseries.csv``, ``DIR/columns.json``,
+    ``DIR/metrics.json`` and (unless ``--no-record``) ``DIR/recording.rrd``;
+    default DIR is ``runs/NAME-CONTROLLER``.  The controllers, gain sets and
+    options are the scenario's system's (``list`` shows them).  DIR is
+    replaced as a whole, only once the run is complete, and never by two
+    runs at once (:mod:`scenarios.output`); an interrupted run leaves it as
+    it was and, with ``--keep-partial``, what it simulated in
+    ``DIR.partial-<id>/`` (metrics ``"partial": true``).  A run has at least
+    one control period and at most :data:`scenarios.runner.MAX_SAMPLES`
+    control samples (600 s at 500 Hz); a ``--duration`` shorter than the
+    scenario's own that leaves metrics null says so in one warning line.
 ``eig SYSTEM [--closed-loop] [--json]``
     Eigenvalues of the MuJoCo model linearised by finite differences
     (:mod:`scenarios.linearize`), open loop or with the linear controller.
 ``signals SYSTEM [--markdown]``
     The system's signal table (the CSV columns with units).
 
-Errors in the arguments print one line to stderr and exit with code 2.
+Errors
+------
+Every failure a user can cause prints one line to stderr
+(``... error: MESSAGE``, naming the bad value and what is allowed) and exits
+with one of these codes; ``--json`` prints strict JSON (``null`` for NaN
+and infinities):
+
+===  ===========================================================================
+0    success
+1    an internal error (a bug: the traceback is printed)
+2    usage: a bad argument, option or value; an option that does not apply;
+     a duration outside the run's limits (before anything is simulated or written)
+3    output / I-O: the output directory cannot be used or a file cannot be
+     written (the path and the system's reason, e.g. "No space left on device")
+4    the simulation failed (a non-finite command or state) or ran out of memory
+5    busy: another run is writing to the same output directory
+6    a missing optional extra (``python -m scenarios.plot``: ``pip install -e '.[plot]'``)
+130  interrupted by SIGINT (Ctrl-C): one line, the previous results left as they were
+143  interrupted by SIGTERM, likewise
+===  ===========================================================================
+
+Rerun's own log output is off (``RUST_LOG=off``) unless ``RUST_LOG`` is set.
 """
 
 from __future__ import annotations
 
 import argparse
-import json
+import dataclasses
+import math
+import os
+import signal
 import sys
+import threading
 from pathlib import Path
+
+EXIT_OK, EXIT_USAGE, EXIT_OUTPUT, EXIT_SIMULATION, EXIT_BUSY, EXIT_MISSING_EXTRA = 0, 2, 3, 4, 5, 6
+EXIT_SIGINT, EXIT_SIGTERM = 128 + signal.SIGINT, 128 + signal.SIGTERM
+
+#: ``--transition`` bounds (s): at least a few control periods, at most an hour.
+MIN_TRANSITION_S, MAX_TRANSITION_S = 0.01, 3600.0
+
+
+def one_line(text: object) -> str:
+    """``text`` on one line (inner newlines and runs of spaces collapsed)."""
+    return " ".join(str(text).split())
+
+
+class Parser(argparse.ArgumentParser):
+    """An ``ArgumentParser`` whose errors are one line: ``PROG: error: MESSAGE (see PROG --help)``.
+
+    Sub-parsers made by ``add_subparsers().add_parser`` are of the same class.
+    """
+
+    def error(self, message: str):  # type: ignore[override]
+        self.exit(EXIT_USAGE, f"{self.prog}: error: {one_line(message)} (see {self.prog} --help)\n")
+
+
+def exit_code(signum: int) -> int:
+    return 128 + int(signum)
+
+
+class _Signals:
+    """SIGINT and SIGTERM raise :class:`scenarios.output.Interrupted` once (later ones are ignored,
+    so that the clean-up runs); a directory swap in progress is finished first."""
+
+    def __init__(self) -> None:
+        self._previous: dict = {}
+        self._fired = False
+
+    def __enter__(self) -> _Signals:
+        if threading.current_thread() is threading.main_thread():
+            for signum in (signal.SIGINT, signal.SIGTERM):
+                self._previous[signum] = signal.signal(signum, self._handle)
+        return self
+
+    def __exit__(self, *exc_info) -> None:
+        for signum, handler in self._previous.items():
+            signal.signal(signum, handler)
+
+    def _handle(self, signum, frame) -> None:
+        from scenarios.output import Interrupted, interrupt_deferred
+
+        if self._fired or interrupt_deferred(signum):
+            return
+        self._fired = True
+        raise Interrupted(signum)
 
 
 def _argument(parse, check, requirement: str):
@@ -56,8 +140,19 @@ def _segments_range():
     return MIN_SEGMENTS, MAX_SEGMENTS
 
 
-_positive_float = _argument(float, lambda v: v > 0.0, "must be > 0")
-_nonnegative_float = _argument(float, lambda v: v >= 0.0, "must be >= 0")
+def _path(text: str) -> Path:
+    if not text.strip():
+        raise argparse.ArgumentTypeError("must not be empty")
+    return Path(text)
+
+
+_positive_float = _argument(float, lambda v: math.isfinite(v) and v > 0.0, "must be > 0 and finite")
+_nonnegative_float = _argument(float, lambda v: math.isfinite(v) and v >= 0.0, "must be >= 0 and finite")
+_duration = _argument(float, lambda v: math.isfinite(v) and v > 0.0, "must be > 0 s and finite")
+_transition = _argument(
+    float, lambda v: MIN_TRANSITION_S <= v <= MAX_TRANSITION_S,
+    f"must be a time in [{MIN_TRANSITION_S:g}, {MAX_TRANSITION_S:g}] s",
+)
 _seed = _argument(int, lambda v: v >= 0, "must be >= 0")
 _elements = _argument(int, lambda v: 1 <= v <= 400, "must be in [1, 400]")
 _segments = _argument(
@@ -68,7 +163,7 @@ _segments = _argument(
 
 
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(prog="python -m scenarios", description=__doc__.split("\n")[0])
+    parser = Parser(prog="python -m scenarios", description=__doc__.split("\n")[0])
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
 
     p = sub.add_parser("boom-modes", help="FEM vs MuJoCo on the textbook clamped-free beam")
@@ -96,28 +191,55 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("run", help="run a scenario")
     p.add_argument("name", help="scenario name (see `list`)")
     p.add_argument("--controller", default=None, help="controller of the scenario's system (default: its first)")
-    p.add_argument("--out", type=Path, default=None, help="output directory (default runs/NAME-CONTROLLER)")
-    p.add_argument("--duration", type=_positive_float, default=None, help="simulated time (s)")
+    p.add_argument("--out", type=_path, default=None,
+                   help="output directory, replaced as a whole (default runs/NAME-CONTROLLER)")
+    p.add_argument("--duration", type=_duration, default=None,
+                   help="simulated time (s; at least one control period, at most 600 s at 500 Hz)")
     p.add_argument("--segments", type=_segments, default=None, help="boom hinges N of the plant")
     p.add_argument("--seed", type=_seed, default=0, help="random seed (sensor noise)")
     p.add_argument("--gains", default=None, help="named gain set of the controller (boom VDC: thesis, tuned)")
     p.add_argument("--derivatives", default=None,
                    help="how the controller forms its derivatives (boom VDC: printed = the thesis' backward "
                         "differences, eq. 5.13, 5.20-5.21; regularised; default: the gain set's own)")
-    p.add_argument("--transition", type=_positive_float, default=None,
+    p.add_argument("--transition", type=_transition, default=None,
                    help="path transition time (s); measurement1 default 3 (Fig. 6.1; Ch. 7 says 5)")
     p.add_argument("--option", action="append", default=[], metavar="KEY=VALUE",
                    help="a scenario option (repeatable; see the scenario's options)")
     p.add_argument("--plant", action="append", default=[], metavar="KEY=VALUE",
                    help="a plant option (repeatable)")
     p.add_argument("--no-record", action="store_true", help="do not write recording.rrd")
+    p.add_argument("--keep-partial", action="store_true",
+                   help="if interrupted, keep what was simulated in DIR.partial-<id>/")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     p.add_argument("--json", action="store_true", help="print the metrics as JSON instead of a table")
     return parser
 
 
+def _subparser(parser: argparse.ArgumentParser, name: str) -> argparse.ArgumentParser:
+    for action in parser._actions:
+        if isinstance(action, argparse._SubParsersAction):
+            return action.choices[name]
+    return parser
+
+
 def main(argv: list[str] | None = None) -> int:
+    """The CLI; returns the exit code (see the module docstring)."""
     argv = sys.argv[1:] if argv is None else argv
+    # Rerun's own log lines (a failing file writer prints three) would break the one-line errors;
+    # RUST_LOG set by the user wins.  Read when rerun is first imported, which the commands do lazily.
+    os.environ.setdefault("RUST_LOG", "off")
+    with _Signals():
+        try:
+            return _main(argv)
+        except KeyboardInterrupt as exc:
+            signum = getattr(exc, "signum", signal.SIGINT)
+            print(f"interrupted ({signal.Signals(signum).name})", file=sys.stderr)
+            return exit_code(signum)
+
+
+def _main(argv: list[str]) -> int:
+    from scenarios.output import dumps_json
+
     if argv[:1] == ["bench"]:
         from scenarios.bench import main as bench_main
 
@@ -131,13 +253,13 @@ def main(argv: list[str] | None = None) -> int:
             length_m=args.length, tip_mass_kg=args.tip_mass, segments=args.segments, elements=args.elements
         )
         result = compare(case)
-        print(json.dumps(result, indent=2) if args.json else format_table(result))
+        print(dumps_json(result) if args.json else format_table(result))
         return 0
     if args.command == "describe":
         from scenarios.describe import describe, format_table
 
         desc = describe()
-        print(json.dumps(desc, indent=2) if args.json else format_table(desc))
+        print(dumps_json(desc) if args.json else format_table(desc))
         return 0
     if args.command == "list":
         from scenarios.registry import SCENARIOS, SYSTEMS, linearizations
@@ -155,7 +277,7 @@ def main(argv: list[str] | None = None) -> int:
         from scenarios.registry import SYSTEMS
 
         if args.name not in SYSTEMS:
-            parser.error(f"unknown system {args.name!r}; known: {', '.join(SYSTEMS)}")
+            _subparser(parser, "signals").error(f"unknown system {args.name!r}; known: {', '.join(SYSTEMS)}")
         table = SYSTEMS[args.name].signals
         if args.markdown:
             print(table.markdown())
@@ -167,11 +289,11 @@ def main(argv: list[str] | None = None) -> int:
     if args.command == "eig":
         from scenarios.linearize import eig_command
 
-        return eig_command(args, parser)
+        return eig_command(args, _subparser(parser, "eig"))
     if args.command == "run":
-        return _run(args, parser)
+        return _run(args, _subparser(parser, "run"))
     parser.error(f"unknown command {args.command!r}")
-    return 2
+    return EXIT_USAGE
 
 
 class _ProgressBar:
@@ -179,6 +301,7 @@ class _ProgressBar:
 
     def __init__(self, label: str, width: int = 40) -> None:
         self.label, self.width, self._last = label, width, -1
+        self.open = False  # a bar is on the line (no newline yet)
 
     def __call__(self, fraction: float) -> None:
         filled = int(self.width * fraction)
@@ -186,9 +309,16 @@ class _ProgressBar:
             return
         self._last = filled
         sys.stderr.write(f"\r{self.label} [{'#' * filled}{'.' * (self.width - filled)}] {100 * fraction:5.1f}%")
+        self.open = True
         if fraction >= 1.0:
             sys.stderr.write("\n")
+            self.open = False
         sys.stderr.flush()
+
+    def end_line(self) -> None:
+        if self.open:
+            sys.stderr.write("\n")
+            self.open = False
 
 
 def _key_values(items: list[str], what: str, parser: argparse.ArgumentParser) -> dict:
@@ -196,7 +326,7 @@ def _key_values(items: list[str], what: str, parser: argparse.ArgumentParser) ->
     out: dict = {}
     for item in items:
         key, sep, text = item.partition("=")
-        if not sep or not key:
+        if not sep or not key.strip():
             parser.error(f"{what} must be KEY=VALUE, got {item!r}")
         low = text.strip().lower()
         value: object
@@ -216,20 +346,58 @@ def _key_values(items: list[str], what: str, parser: argparse.ArgumentParser) ->
     return out
 
 
+def _fields(cls) -> list[str]:
+    return [f.name for f in dataclasses.fields(cls)] if dataclasses.is_dataclass(cls) else []
+
+
+def _check_applicable(args, parser: argparse.ArgumentParser, scenario, system) -> None:
+    """Refuse the options that do not apply to ``scenario`` (one line each, exit 2)."""
+    options = _fields(scenario.options)
+    if args.transition is not None and "transition_s" not in options:
+        known = f"its options: {', '.join(options)}" if options else "it has no options"
+        parser.error(f"--transition does not apply to {scenario.name} ({known})")
+    if args.segments is not None and "segments" not in _fields(system.plant_options):
+        parser.error(f"--segments does not apply to the {system.name} system")
+    if not scenario.closed_loop:
+        for flag, value in (("--controller", args.controller), ("--gains", args.gains),
+                            ("--derivatives", args.derivatives)):
+            if value is not None:
+                parser.error(f"{flag} does not apply to {scenario.name} (an open-loop scenario)")
+    if args.gains is not None and not system.gain_sets:
+        parser.error(f"--gains does not apply to the {system.name} system")
+    if args.derivatives is not None and not system.derivative_schemes:
+        parser.error(f"--derivatives does not apply to the {system.name} system")
+
+
+def _check_transition(value, flag: str, parser: argparse.ArgumentParser) -> None:
+    if value is None:
+        return
+    ok = isinstance(value, (int, float)) and not isinstance(value, bool)
+    if not ok or not MIN_TRANSITION_S <= value <= MAX_TRANSITION_S:
+        parser.error(f"{flag} must be a time in [{MIN_TRANSITION_S:g}, {MAX_TRANSITION_S:g}] s, got {value!r}")
+
+
 def _run(args, parser: argparse.ArgumentParser) -> int:
-    from scenarios.output import OutputError
+    from scenarios.output import OutputBusy, OutputError, dumps_json, os_error_text
     from scenarios.registry import SCENARIOS, system_of
-    from scenarios.runner import RunConfig, run
+    from scenarios.runner import RunConfig, RunConfigError, RunInterrupted, run
     from scenarios.signals import format_summary
 
     if args.name not in SCENARIOS:
         parser.error(f"unknown scenario {args.name!r}; known: {', '.join(SCENARIOS)}")
-    system = system_of(args.name)
+    scenario, system = SCENARIOS[args.name], system_of(args.name)
+    _check_applicable(args, parser, scenario, system)
     options = _key_values(args.option, "--option", parser)
     plant = _key_values(args.plant, "--plant", parser)
+    if "transition_s" in options:
+        if args.transition is not None:
+            parser.error("--transition and --option transition_s=... both given; give one")
+        _check_transition(options["transition_s"], "--option transition_s", parser)
     if args.transition is not None:
         options["transition_s"] = args.transition
     if args.segments is not None:
+        if "segments" in plant:
+            parser.error("--segments and --plant segments=... both given; give one")
         plant["segments"] = args.segments
     try:
         controller = args.controller if args.controller is not None else system.default_controller
@@ -237,10 +405,6 @@ def _run(args, parser: argparse.ArgumentParser) -> int:
             raise ValueError(f"--controller must be one of {', '.join(system.controllers)} for {args.name!r}, "
                              f"got {controller!r}")
         settings = None
-        if args.gains is not None and not system.gain_sets:
-            raise ValueError(f"--gains does not apply to the {system.name} system")
-        if args.derivatives is not None and not system.derivative_schemes:
-            raise ValueError(f"--derivatives does not apply to the {system.name} system")
         if args.gains is not None or args.derivatives is not None:
             extra = {} if args.derivatives is None else {"derivatives": args.derivatives}
             settings = system.settings(controller, args.gains, **extra)
@@ -254,24 +418,68 @@ def _run(args, parser: argparse.ArgumentParser) -> int:
             plant=plant,
             options=options,
             settings=settings,
+            keep_partial=args.keep_partial,
         )
     except (ValueError, TypeError) as exc:
         parser.error(str(exc))
     show = not args.no_progress and sys.stderr.isatty()
+    bar = _ProgressBar(args.name) if show else None
     try:
-        result = run(config, progress=_ProgressBar(args.name) if show else None)
+        result = run(config, progress=bar)
+    except RunConfigError as exc:
+        message = str(exc)
+        if exc.option == "duration" and message.startswith("duration "):
+            message = "--" + message
+        parser.error(message)
+    except OutputBusy as exc:
+        _error(bar, exc)
+        return EXIT_BUSY
     except OutputError as exc:
-        print(f"error: {exc}", file=sys.stderr)
-        return 3
+        _error(bar, exc)
+        return EXIT_OUTPUT
+    except OSError as exc:  # anything the output layer did not name itself
+        _error(bar, os_error_text(exc))
+        return EXIT_OUTPUT
+    except MemoryError:
+        _error(bar, "out of memory while simulating; give a shorter --duration or --no-record")
+        return EXIT_SIMULATION
     except (ValueError, FloatingPointError) as exc:
-        print(f"error: {exc}", file=sys.stderr)
-        return 4
+        _error(bar, f"simulation failed: {exc}")
+        return EXIT_SIMULATION
+    except RunInterrupted as exc:
+        if bar is not None:
+            bar.end_line()
+        name = signal.Signals(exc.signum).name
+        if exc.committed:
+            what = f"after the run was complete: {exc.out_dir} holds it"
+        else:
+            what = f"after {exc.simulated_s:.3g} s simulated: {exc.out_dir} left as it was"
+            if exc.partial_dir is not None:
+                what += f"; what was simulated is in {exc.partial_dir}"
+            elif exc.partial_error is not None:
+                what += f"; the partial run could not be kept ({exc.partial_error})"
+        print(one_line(f"interrupted ({name}) {what}"), file=sys.stderr)
+        return exit_code(exc.signum)
+    except KeyboardInterrupt as exc:  # before the output directory was opened
+        if bar is not None:
+            bar.end_line()
+        signum = getattr(exc, "signum", signal.SIGINT)
+        print(f"interrupted ({signal.Signals(signum).name}) before simulating; nothing written", file=sys.stderr)
+        return exit_code(signum)
     m = result.metrics
     title = f"{m['scenario']} ({m['controller']}), {m['duration_s']:.1f} s simulated"
-    print(json.dumps(m, indent=2) if args.json else format_summary(m, system.metrics, title=title))
+    print(dumps_json(m) if args.json else format_summary(m, system.metrics, title=title))
+    for note in result.notes:
+        print(one_line(f"warning: {note}"), file=sys.stderr)
     if result.out_dir is not None:
         print(f"wrote {result.out_dir}/", file=sys.stderr)
-    return 0
+    return EXIT_OK
+
+
+def _error(bar, exc) -> None:
+    if bar is not None:
+        bar.end_line()
+    print(one_line(f"error: {exc}"), file=sys.stderr)
 
 
 if __name__ == "__main__":

@@ -3,30 +3,431 @@
 The columns of the CSV come from the system's signal table
 (:meth:`scenarios.signals.SignalTable.csv_columns`).
 
-Every file is written to a temporary name in the output directory and moved
-into place with :func:`os.replace`, so an interrupted or failed run never
-leaves a half-written file.  :func:`prepare_out_dir` checks up front that
-the directory can be written, before any simulation time is spent.
+Run directories
+---------------
+A run directory always holds one whole run.  :class:`RunDirectory` writes a
+run into a fresh directory ``.<name>.new-<id>`` beside the target (same
+parent, so the same file system) and puts it in place only when every file
+is complete and flushed to disk:
+
+* no target yet: ``rename(new, target)``;
+* a target: ``renameat2(new, target, RENAME_EXCHANGE)`` swaps the two names
+  in one atomic step (Linux >= 3.15 on ext4, xfs, btrfs, tmpfs, ...), then
+  the old run, now under the temporary name, is removed.  Where the exchange
+  is not available the two-rename dance is used: ``rename(target,
+  .<name>.old-<id>)``, ``rename(new, target)``, remove the old one.  Its
+  window lies between the two renames: a crash there leaves no ``target``
+  but the old run, complete, in ``.<name>.old-<id>`` (and the new one,
+  complete, in ``.<name>.new-<id>``); the next run into the same target puts
+  the old one back before it starts.
+
+Whatever the moment of a crash, the target is therefore the old complete run
+or the new complete run, never a mix; an existing target is only ever
+replaced as a whole (a run without a recording leaves no old recording).
+SIGINT/SIGTERM, if the handler consults :func:`interrupt_deferred` (the CLI's
+does), wait until the swap is over.  Leftover ``.<name>.new-*`` directories
+(a run killed with SIGKILL) are removed by the next run into the target.
+
+An existing target is replaced only if it is a run directory: it may hold
+only the files of a run (:data:`RUN_FILES`) and the temporary files of
+earlier versions; anything else is refused, so that ``--out ~`` cannot delete
+a home directory.  The current directory (or one above it) and mount points
+are refused too.
+
+Concurrent runs into one target: the run holds an exclusive
+``fcntl.flock`` on ``<target>.lock`` beside the target (the file contains
+the holder's pid) from before the simulation until the swap is over, and
+removes the file when done; a second run into the same target is refused
+with :class:`OutputBusy` before it simulates.  The lock dies with its
+process, so a killed run leaves at most a stale, harmless ``.lock`` file.
 """
 
 from __future__ import annotations
 
+import contextlib
+import ctypes
+import errno
 import io
 import json
 import math
 import os
+import shutil
 import tempfile
-from collections.abc import Mapping, Sequence
+from collections.abc import Iterator, Mapping, Sequence
 from pathlib import Path
 
 import numpy as np
 
+try:  # POSIX; elsewhere the lock is an O_EXCL file
+    import fcntl
+except ImportError:  # pragma: no cover
+    fcntl = None  # type: ignore[assignment]
+
+#: The files of a run directory (what :class:`RunDirectory` may replace).
+RUN_FILES = ("timeseries.csv", "columns.json", "metrics.json", "recording.rrd")
+
+
 class OutputError(RuntimeError):
-    """The output directory cannot be used."""
+    """The output directory cannot be used, or a file of the run cannot be written."""
+
+
+class OutputBusy(OutputError):
+    """Another run holds the output directory's lock."""
+
+
+class Interrupted(KeyboardInterrupt):
+    """SIGINT or SIGTERM, as raised by a signal handler (``signum`` says which)."""
+
+    def __init__(self, signum: int) -> None:
+        super().__init__(signum)
+        self.signum = int(signum)
+
+
+# ---- signals: a swap in progress is finished first -------------------------
+
+_critical_depth = 0
+_pending_signal: int | None = None
+
+
+def interrupt_deferred(signum: int) -> bool:
+    """For a signal handler: inside a swap, remember ``signum`` and return True
+    (the swap then raises :class:`Interrupted` when it is over); else False."""
+    global _pending_signal
+    if _critical_depth > 0:
+        if _pending_signal is None:
+            _pending_signal = int(signum)
+        return True
+    return False
+
+
+@contextlib.contextmanager
+def _uninterrupted() -> Iterator[None]:
+    global _critical_depth, _pending_signal
+    _critical_depth += 1
+    try:
+        yield
+    finally:
+        _critical_depth -= 1
+        if _critical_depth == 0 and _pending_signal is not None:
+            signum, _pending_signal = _pending_signal, None
+            raise Interrupted(signum)
+
+
+# ---- messages --------------------------------------------------------------
+
+
+def os_error_text(exc: BaseException, path: str | os.PathLike[str] | None = None) -> str:
+    """``path: strerror`` of an OSError, in one line (``No space left on device`` etc.)."""
+    if isinstance(exc, OSError):
+        why = exc.strerror or (os.strerror(exc.errno) if exc.errno else "") or str(exc)
+        if path is None and exc.filename is not None:
+            path = exc.filename
+    else:
+        why = str(exc)
+    why = " ".join(why.split()) or type(exc).__name__
+    return f"{os.fspath(path)}: {why}" if path is not None else why
+
+
+def low_space_note(path: str | os.PathLike[str]) -> str:
+    """``" (disk full: N kB free)"`` when the file system of ``path`` is (almost) full, else ``""``."""
+    try:
+        free = shutil.disk_usage(path).free
+    except OSError:
+        return ""
+    return f" (disk full: {free // 1024} kB free)" if free < (1 << 20) else ""
+
+
+# ---- run directories --------------------------------------------------------
+
+
+def _is_leftover(name: str) -> bool:
+    """Temporary files of an earlier (per-file atomic) writer."""
+    return name.startswith(".") and name.endswith(".tmp")
+
+
+def _renameat2_exchange():
+    try:
+        func = ctypes.CDLL(None, use_errno=True).renameat2
+    except (AttributeError, OSError, TypeError):
+        return None
+    func.argtypes = (ctypes.c_int, ctypes.c_char_p, ctypes.c_int, ctypes.c_char_p, ctypes.c_uint)
+    func.restype = ctypes.c_int
+    return func
+
+
+_RENAMEAT2 = _renameat2_exchange() if os.name == "posix" else None
+_AT_FDCWD = -100
+_RENAME_EXCHANGE = 2
+
+
+def _exchange(a: Path, b: Path) -> bool:
+    """Swap the names ``a`` and ``b`` atomically; False where the system cannot."""
+    if _RENAMEAT2 is None:
+        return False
+    if _RENAMEAT2(_AT_FDCWD, os.fsencode(a), _AT_FDCWD, os.fsencode(b), _RENAME_EXCHANGE) == 0:
+        return True
+    err = ctypes.get_errno()
+    if err in (errno.ENOSYS, errno.EINVAL, errno.ENOTSUP, errno.EOPNOTSUPP):
+        return False
+    raise OSError(err, os.strerror(err), os.fspath(b))
+
+
+def _fsync(path: Path, *, directory: bool = False) -> None:
+    try:
+        fd = os.open(path, os.O_RDONLY | (getattr(os, "O_DIRECTORY", 0) if directory else 0))
+    except OSError:
+        if directory:
+            return
+        raise
+    try:
+        os.fsync(fd)
+    except OSError:
+        if not directory:  # some file systems cannot sync a directory
+            raise
+    finally:
+        os.close(fd)
+
+
+class RunDirectory:
+    """The output directory of one run, replaced as a whole (see the module docstring).
+
+    Use::
+
+        directory = RunDirectory(target, run_id)
+        directory.check()              # before any work: refuses a bad target
+        with directory as tmp:         # lock + fresh ``tmp`` beside the target
+            ...write files into tmp...
+            directory.commit()         # tmp becomes the target
+        # leaving the block without commit() removes tmp; the lock is released
+
+    ``keep_partial()`` instead renames ``tmp`` to ``<target>.partial-<id>``.
+    Errors are :class:`OutputError` (one line, with the path) or
+    :class:`OutputBusy`.
+    """
+
+    def __init__(self, target: str | os.PathLike[str], run_id: str) -> None:
+        self.target = Path(target)
+        self.run_id = run_id
+        self.tag = run_id[:12]
+        text = os.fspath(target)
+        self._empty = not text.strip()
+        # Symbolic links are followed: the run replaces what the link names.
+        self.path = Path(os.path.realpath(text)) if not self._empty else Path()
+        self.parent, self.name = self.path.parent, self.path.name
+        self.lock_path = self.parent / f"{self.name}.lock"
+        self.temp = self.parent / f".{self.name}.new-{self.tag}"
+        self.partial_path = self.parent / f"{self.name}.partial-{self.tag}"
+        # as the user would name it (the target's own spelling, unless a link was followed)
+        given = Path(text)
+        self.partial_shown = (given.parent / self.partial_path.name
+                              if not self._empty and given.name == self.name else self.partial_path)
+        self.committed = False
+        self._lock_fd: int | None = None
+        self._made: list[Path] = []
+        self._temp_made = False
+
+    # -- checks, no side effects
+    def check(self) -> None:
+        """Refuse a target that cannot or must not be replaced (raises :class:`OutputError`)."""
+        t = str(self.target)
+        if self._empty:
+            raise OutputError("the output directory must not be empty")
+        cwd = Path(os.path.realpath(os.getcwd()))
+        if self.path == self.parent or self.path == cwd or self.path in cwd.parents:
+            raise OutputError(
+                f"output directory {t!r} is {'the current directory' if self.path == cwd else 'above the current directory'}"
+                f"; a run replaces its directory as a whole: name a directory of its own (e.g. runs/NAME)"
+            )
+        if os.path.lexists(self.path):
+            if not self.path.is_dir():
+                raise OutputError(f"output path {t!r} exists and is not a directory")
+            if os.path.ismount(self.path):
+                raise OutputError(f"output directory {t!r} is a mount point; name a directory inside it")
+            try:
+                names = sorted(os.listdir(self.path))
+            except OSError as exc:
+                raise OutputError(f"cannot read output directory {os_error_text(exc, t)}") from None
+            foreign = [n for n in names if n not in RUN_FILES and not _is_leftover(n)]
+            if foreign:
+                shown = ", ".join(foreign[:3]) + (f" and {len(foreign) - 3} more" if len(foreign) > 3 else "")
+                raise OutputError(
+                    f"output directory {t!r} holds files that are not a run's ({shown}); a run replaces its "
+                    f"directory as a whole: name an empty or a run directory"
+                )
+            if not os.access(self.path, os.W_OK | os.X_OK):
+                raise OutputError(f"cannot replace output directory {os_error_text(OSError(errno.EACCES, os.strerror(errno.EACCES)), t)}")
+        ancestor = self.parent
+        while not os.path.lexists(ancestor) and ancestor != ancestor.parent:
+            ancestor = ancestor.parent
+        if not ancestor.is_dir():
+            raise OutputError(f"cannot create output directory {t!r}: {ancestor} is not a directory")
+        if not os.access(ancestor, os.W_OK | os.X_OK):
+            raise OutputError(
+                f"cannot create output directory {t!r}: {os_error_text(OSError(errno.EACCES, os.strerror(errno.EACCES)), ancestor)}"
+            )
+
+    # -- lock, temporary directory
+    def __enter__(self) -> Path:
+        try:
+            self._make_parent()
+            self._lock()
+            try:
+                self.check()  # again, under the lock (an earlier run may have finished meanwhile)
+                self._clean_leftovers()
+                os.mkdir(self.temp)
+                self._temp_made = True
+            except BaseException:
+                self._release()
+                raise
+        except OSError as exc:
+            self._remove_made_parents()
+            raise OutputError(f"cannot prepare output directory {os_error_text(exc)}") from None
+        except BaseException:
+            self._remove_made_parents()
+            raise
+        return self.temp
+
+    def __exit__(self, *exc_info) -> None:
+        try:
+            if self._temp_made and os.path.lexists(self.temp):
+                shutil.rmtree(self.temp, ignore_errors=True)
+        finally:
+            self._release()
+            if not self.committed and not os.path.lexists(self.partial_path):
+                self._remove_made_parents()
+
+    def _make_parent(self) -> None:
+        missing = []
+        p = self.parent
+        while not os.path.lexists(p) and p != p.parent:
+            missing.append(p)
+            p = p.parent
+        for p in reversed(missing):
+            os.mkdir(p)
+            self._made.append(p)
+
+    def _remove_made_parents(self) -> None:
+        for p in reversed(self._made):
+            try:
+                os.rmdir(p)
+            except OSError:
+                break
+        self._made = []
+
+    def _lock(self) -> None:
+        path = self.lock_path
+        if fcntl is None:  # pragma: no cover - no flock: an exclusive file
+            try:
+                self._lock_fd = os.open(path, os.O_RDWR | os.O_CREAT | os.O_EXCL, 0o666)
+            except FileExistsError:
+                raise OutputBusy(f"{self.target} is in use by another run (lock {path}; remove it if no run is "
+                                 f"active)") from None
+            os.write(self._lock_fd, f"{os.getpid()}\n".encode())
+            return
+        for _ in range(20):
+            fd = os.open(path, os.O_RDWR | os.O_CREAT, 0o666)
+            try:
+                fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+            except BlockingIOError:
+                try:
+                    holder = os.read(fd, 32).decode(errors="replace").strip() or "unknown"
+                finally:
+                    os.close(fd)
+                raise OutputBusy(
+                    f"{self.target} is in use by another run (pid {holder}, lock {path}): wait for it to finish "
+                    f"or name another output directory"
+                ) from None
+            except BaseException:
+                os.close(fd)
+                raise
+            # The holder that just let go may have removed the file we opened.
+            try:
+                same = os.stat(path).st_ino == os.fstat(fd).st_ino
+            except FileNotFoundError:
+                same = False
+            if same:
+                os.ftruncate(fd, 0)
+                os.write(fd, f"{os.getpid()}\n".encode())
+                self._lock_fd = fd
+                return
+            os.close(fd)
+        raise OutputBusy(f"{self.target} is in use by another run (lock {path} keeps changing)")
+
+    def _release(self) -> None:
+        fd, self._lock_fd = self._lock_fd, None
+        if fd is None:
+            return
+        try:
+            if os.stat(self.lock_path).st_ino == os.fstat(fd).st_ino:
+                os.unlink(self.lock_path)  # while still held: see _lock
+        except OSError:
+            pass
+        finally:
+            os.close(fd)
+
+    def _clean_leftovers(self) -> None:
+        """Remove what killed runs into this target left; put back an old run a crashed swap moved aside."""
+        new_prefix, old_prefix = f".{self.name}.new-", f".{self.name}.old-"
+        olds = []
+        for entry in os.listdir(self.parent):
+            p = self.parent / entry
+            if entry.startswith(new_prefix):
+                shutil.rmtree(p, ignore_errors=True)
+            elif entry.startswith(old_prefix):
+                olds.append(p)
+        olds.sort(key=lambda p: p.stat().st_mtime)
+        if olds and not os.path.lexists(self.path):
+            os.rename(olds.pop(), self.path)
+        for p in olds:
+            shutil.rmtree(p, ignore_errors=True)
+
+    # -- the swap
+    def commit(self) -> None:
+        """Put the temporary directory in place of the target (see the module docstring)."""
+        where = self.target
+        try:
+            for entry in os.scandir(self.temp):
+                if entry.is_file(follow_symlinks=False):
+                    _fsync(Path(entry.path))
+            _fsync(self.temp, directory=True)
+            with _uninterrupted():
+                if not os.path.lexists(self.path):
+                    os.rename(self.temp, self.path)
+                    self.committed = True
+                elif _exchange(self.temp, self.path):
+                    self.committed = True  # the old run is now under the temporary name
+                else:
+                    old = self.parent / f".{self.name}.old-{self.tag}"
+                    os.rename(self.path, old)
+                    try:
+                        os.rename(self.temp, self.path)
+                    except BaseException:
+                        os.rename(old, self.path)
+                        raise
+                    self.committed = True
+                    shutil.rmtree(old, ignore_errors=True)
+                _fsync(self.parent, directory=True)
+        except OSError as exc:
+            raise OutputError(f"cannot put the run in place at {os_error_text(exc, where)}") from None
+        self._made = []
+
+    def keep_partial(self) -> Path:
+        """Rename the temporary directory to ``<target>.partial-<id>`` (kept after the run)."""
+        try:
+            with _uninterrupted():
+                os.rename(self.temp, self.partial_path)
+        except OSError as exc:
+            raise OutputError(f"cannot keep the partial run: {os_error_text(exc, self.partial_path)}") from None
+        self._made = []
+        return self.partial_shown
 
 
 def prepare_out_dir(path: Path) -> Path:
-    """Create ``path`` if needed and check it is a writable directory."""
+    """Create ``path`` if needed and check it is a writable directory.
+
+    For writing files straight into a directory; :func:`scenarios.runner.run`
+    uses :class:`RunDirectory` instead.
+    """
     path = Path(path)
     if path.exists() and not path.is_dir():
         raise OutputError(f"output path {str(path)!r} exists and is not a directory")
@@ -75,11 +476,12 @@ def write_csv(path: Path, columns: Sequence[str], data: Mapping[str, np.ndarray]
     _atomic_write_text(path, buf.getvalue())
 
 
-def _json_safe(value):
+def json_safe(value):
+    """``value`` with NaN/±inf as ``None`` and numpy scalars as Python ones (valid JSON)."""
     if isinstance(value, dict):
-        return {str(k): _json_safe(v) for k, v in value.items()}
+        return {str(k): json_safe(v) for k, v in value.items()}
     if isinstance(value, (list, tuple)):
-        return [_json_safe(v) for v in value]
+        return [json_safe(v) for v in value]
     if isinstance(value, (np.floating, float)):
         v = float(value)
         return v if math.isfinite(v) else None
@@ -87,9 +489,19 @@ def _json_safe(value):
         return int(value)
     if isinstance(value, np.bool_):
         return bool(value)
+    if isinstance(value, np.ndarray):
+        return json_safe(value.tolist())
     return value
+
+
+_json_safe = json_safe
+
+
+def dumps_json(payload, *, indent: int | None = 2) -> str:
+    """Strict JSON text of ``payload``: NaN/inf become ``null`` (``allow_nan=False`` proves it)."""
+    return json.dumps(json_safe(payload), indent=indent, sort_keys=False, allow_nan=False)
 
 
 def write_json(path: Path, payload: Mapping) -> None:
     """Pretty JSON; NaN/inf become null."""
-    _atomic_write_text(path, json.dumps(_json_safe(payload), indent=2, sort_keys=False) + "\n")
+    _atomic_write_text(path, dumps_json(payload) + "\n")

@@ -11,8 +11,9 @@ side.  Needs matplotlib (``pip install -e '.[plot]'``).
 
 from __future__ import annotations
 
-import argparse
 import json
+import math
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -87,13 +88,47 @@ def plot_runs(run_dirs: list[Path], out: Path, *, t_max: float | None = None) ->
     return out
 
 
+#: The columns :func:`plot_runs` draws.
+COLUMNS = ("t", "theta_ref", "theta", "tip_ref", "tip_est", "tip_true", "x_ref", "x", "xdot_ref", "xdot",
+           "f_ref", "f", "u", "tip_z_world")
+
+
 def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(prog="python -m scenarios.plot", description=__doc__.split("\n")[0])
-    parser.add_argument("runs", nargs="+", type=Path, help="run directories (with timeseries.csv)")
-    parser.add_argument("--out", type=Path, required=True, help="PNG file to write")
-    parser.add_argument("--t-max", type=float, default=None, help="plot up to this time (s)")
+    from scenarios.cli import EXIT_MISSING_EXTRA, EXIT_OUTPUT, Parser, _argument, _path, one_line
+    from scenarios.output import os_error_text
+
+    parser = Parser(prog="python -m scenarios.plot", description=__doc__.split("\n")[0])
+    parser.add_argument("runs", nargs="+", type=_path, help="run directories (with timeseries.csv)")
+    parser.add_argument("--out", type=_path, required=True, help="PNG file to write")
+    parser.add_argument("--t-max", type=_argument(float, lambda v: math.isfinite(v) and v > 0.0, "must be > 0 s"),
+                        default=None, help="plot up to this time (s)")
     args = parser.parse_args(argv)
-    print(plot_runs(args.runs, args.out, t_max=args.t_max))
+    try:
+        import matplotlib  # noqa: F401
+    except ImportError:
+        print("error: python -m scenarios.plot needs matplotlib: pip install -e '.[plot]'", file=sys.stderr)
+        return EXIT_MISSING_EXTRA
+    for run_dir in args.runs:
+        csv = Path(run_dir) / "timeseries.csv"
+        try:
+            with open(csv, encoding="utf-8") as fh:
+                header = fh.readline().strip().split(",")
+        except OSError as exc:
+            print(one_line(f"error: cannot read run directory {os_error_text(exc, csv)}"), file=sys.stderr)
+            return EXIT_OUTPUT
+        missing = [c for c in COLUMNS if c not in header]
+        if missing:
+            parser.error(f"{run_dir} is not a boom run: timeseries.csv has no column {missing[0]!r}")
+    try:
+        print(plot_runs(args.runs, args.out, t_max=args.t_max))
+    except OSError as exc:
+        print(one_line(f"error: cannot write {os_error_text(exc, args.out)}"), file=sys.stderr)
+        return EXIT_OUTPUT
+    except ValueError as exc:  # e.g. an unknown image format, a CSV with too few rows
+        parser.error(str(exc))
+    except KeyboardInterrupt:
+        print("interrupted (SIGINT)", file=sys.stderr)
+        return 130
     return 0
 
 
