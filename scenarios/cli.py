@@ -2,7 +2,7 @@
 
 Commands (stable; tests and tooling rely on them):
 
-``boom-modes [--length M] [--tip-mass KG] [--segments N] [--elements E] [--json]``
+``boom-modes [--length M] [--tip-mass KG] [--segments N] [--elements E] [--timestep S] [--retune] [--json]``
     FEM vs MuJoCo on the textbook clamped-free beam.
 ``describe [--json]``
     The default model as built.
@@ -171,6 +171,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--tip-mass", type=_nonnegative_float, default=None, help="point tip mass (kg); default 60")
     p.add_argument("--segments", type=_segments, default=None, help="MuJoCo hinges N")
     p.add_argument("--elements", type=_elements, default=None, help="FE elements")
+    p.add_argument("--timestep", type=_positive_float, default=None,
+                   help="physics step (s); only the integration step changes (model tuned for 0.0005 s)")
+    p.add_argument("--retune", action="store_true", help="re-derive the modal armature for --timestep (up to 0.002 s)")
     p.add_argument("--json", action="store_true", help="print JSON")
 
     p = sub.add_parser("describe", help="describe the default model as built")
@@ -196,6 +199,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--duration", type=_duration, default=None,
                    help="simulated time (s; at least one control period, at most 600 s at 500 Hz)")
     p.add_argument("--segments", type=_segments, default=None, help="boom hinges N of the plant")
+    p.add_argument("--timestep", type=_positive_float, default=None,
+                   help="physics step (s) = --plant timestep_s=S (the plant's own model is kept)")
     p.add_argument("--seed", type=_seed, default=0, help="random seed (sensor noise)")
     p.add_argument("--gains", default=None, help="named gain set of the controller (boom VDC: thesis, tuned)")
     p.add_argument("--derivatives", default=None,
@@ -247,14 +252,9 @@ def _main(argv: list[str]) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
     if args.command == "boom-modes":
-        from scenarios.boom_modes import TextbookCase, compare, format_table
+        from scenarios.boom_modes import command
 
-        case = TextbookCase.default(
-            length_m=args.length, tip_mass_kg=args.tip_mass, segments=args.segments, elements=args.elements
-        )
-        result = compare(case)
-        print(dumps_json(result) if args.json else format_table(result))
-        return 0
+        return command(args)
     if args.command == "describe":
         from scenarios.describe import describe, format_table
 
@@ -399,6 +399,10 @@ def _run(args, parser: argparse.ArgumentParser) -> int:
         if "segments" in plant:
             parser.error("--segments and --plant segments=... both given; give one")
         plant["segments"] = args.segments
+    if args.timestep is not None:
+        if "timestep_s" in plant:
+            parser.error("--timestep and --plant timestep_s=... both given; give one")
+        plant["timestep_s"] = args.timestep
     try:
         controller = args.controller if args.controller is not None else system.default_controller
         if controller not in system.controllers:

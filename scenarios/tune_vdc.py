@@ -25,9 +25,10 @@ in [0, 230] bar (gauge; 230 bar = relief); no chatter: the RMS of the part
 of u above 8 Hz over the last 2 s is below :data:`HF_LIMIT_V` (the P
 baseline at 800 V/m has ~0.03 V, unstable second-mode loops 0.1-10 V).  On
 the three measurement-1 variants also: final boom-angle error ≤ 0.1°;
-residual tip vibration ≤ :data:`VIBRATION_LIMIT_MM` (half the P
-baseline's 7.0 mm); boom-angle RMS error on the path ≤ :data:`RMS_LIMIT_DEG`
-(the P baseline's 0.163°); piston at rest at the end (RMS of ẋ over the last
+residual tip vibration ≤ :data:`VIBRATION_LIMIT_MM`; tip error on the path
+(RMS) ≤ :data:`TIP_RMS_LIMIT_MM` (not on the 72 kg variant, whose unmodelled
+static sag the 60 kg model cannot know; the boom *angle* leads its reference
+on the path by design, so its error is not a check); piston at rest at the end (RMS of ẋ over the last
 2 s < 10 mm/s, as :mod:`scenarios.tune_p`); no valve saturation.
 
 Selection rule (the ``grid`` rows)
@@ -38,7 +39,7 @@ tip-velocity gain λ_f, whose product sets the first-mode damping, and the
 corner of the root-force low-pass (``root_filter_hz``, Butterworth), which
 trades first-mode phase against second-mode leakage; λ_m = 20 and λ_x = 9
 are held.  Selected: the passing candidate with the smallest worst-case
-(over the three measurement-1 variants) RMS boom-angle error among those
+(over the nominal and noisy measurement-1 variants) tip error on the path among those
 whose four grid neighbours pass as well: one k_mB step below and above
 (×~1.4, same λ_f and corner: a ±40 % error in the damping gain) and one
 corner step below and above (same gains).  Candidates on the edge of the
@@ -89,7 +90,6 @@ SCENARIOS: dict[str, tuple[str, dict, dict]] = {
 }
 M1_VARIANTS = ("m1", "m1_72kg", "m1_noise2")
 
-RMS_LIMIT_DEG = 0.163  #: P baseline (K_p = 800 V/m) on measurement 1
 VIBRATION_LIMIT_MM = 3.5  #: half the P baseline's 7.0 mm
 FINAL_LIMIT_DEG = 0.1
 HF_LIMIT_V = 0.05
@@ -101,7 +101,10 @@ P_MIN_BAR, P_MAX_BAR = 0.0, 230.0
 GRID_K_MB = (1750.0, 2500.0, 3500.0, 5000.0, 7000.0)
 GRID_LAMBDA_F = (120.0, 180.0, 250.0)
 GRID_FILTER_HZ = (5.0, 6.0, 8.0)
-GRID_BASE = vg.THESIS_GAINS.with_(lambda_m=20.0, lambda_x=9.0)
+#: Held at the values :mod:`scenarios.tune_tracking` chose (the tracking additions and λ_x).
+TRACKING_FIELDS = ("lambda_x", "k_fp", "k_ix", "tip_reference", "tip_reference_zeta", "path_feedforward")
+GRID_BASE = vg.THESIS_GAINS.with_(lambda_m=20.0, **{f: getattr(vg.TUNED_GAINS, f) for f in TRACKING_FIELDS})
+TIP_RMS_LIMIT_MM = 5.0  #: tip error on the path (tracking issue); the 72 kg variant's static sag is not counted
 
 
 @dataclass(frozen=True)
@@ -193,8 +196,8 @@ def failed_checks(m: dict, label: str) -> list[str]:
             bad.append("final")
         if not m["residual_tip_vibration_p2p_mm"] <= VIBRATION_LIMIT_MM:
             bad.append("vibration")
-        if not m["boom_angle_rms_error_deg"] <= RMS_LIMIT_DEG:
-            bad.append("rms")
+        if label != "m1_72kg" and not m["tip_rms_error_mm"] <= TIP_RMS_LIMIT_MM:
+            bad.append("tip")
         if not m["tail_speed_m_s"] < TAIL_SPEED_LIMIT_M_S:
             bad.append("settling")
         if m["valve_saturation_fraction"] > 0.0:
@@ -224,7 +227,7 @@ def run_all(candidates: list[Candidate], labels: tuple[str, ...], jobs: int) -> 
 def select(candidates: list[Candidate], results: list[dict[str, dict]]) -> Candidate | None:
     """The grid candidate chosen by the selection rule (module docstring), or None."""
     passed = {c.name: not any(failed_checks(r[lab], lab) for lab in r) for c, r in zip(candidates, results)}
-    worst = {c.name: max(r[lab].get("boom_angle_rms_error_deg", math.inf) for lab in M1_VARIANTS)
+    worst = {c.name: max(r[lab].get("tip_rms_error_mm", math.inf) for lab in ("m1", "m1_noise2"))
              for c, r in zip(candidates, results)}
     best = None
     for c in candidates:
@@ -251,7 +254,7 @@ def _row(c: Candidate, r: dict[str, dict]) -> str:
             cells.append(f"{'diverged':>27s}")
             continue
         bad = failed_checks(m, lab)
-        cells.append(f"{m['boom_angle_rms_error_deg']:5.3f} {m['final_boom_angle_error_deg']:+6.3f} "
+        cells.append(f"{m['tip_rms_error_mm']:5.2f} {m['final_boom_angle_error_deg']:+6.3f} "
                      f"{m['residual_tip_vibration_p2p_mm']:5.2f} {m['hf_tail_v']:5.3f} "
                      f"{'ok' if not bad else 'x':>2s}")
     return f"{c.name:36s} " + " | ".join(cells)
@@ -283,13 +286,14 @@ def main(argv: list[str] | None = None) -> int:
         return 0
     head = " | ".join(f"{lab:^27s}" for lab in labels)
     print(f"{'':36s} {head}")
-    print(f"{'candidate':36s} " + " | ".join(f"{'rms°   fin°    vib   hf   ':27s}" for _ in labels))
+    print(f"{'candidate':36s} " + " | ".join(f"{'tipmm  fin°    vib   hf   ':27s}" for _ in labels))
     for c, r in zip(candidates, results):
         if c.role != "grid" and candidates.index(c) == 0:
-            print("-- reference rows (rms/fin: boom-angle error °, vib: residual tip p-p mm, hf: u > 8 Hz, V)")
+            print("-- reference rows (tipmm: tip error on the path mm, fin: boom-angle error °, vib: residual tip p-p mm,"
+                  " hf: u > 8 Hz, V)")
         if c.role == "grid" and (candidates.index(c) == 0 or candidates[candidates.index(c) - 1].role != "grid"):
-            print(f"-- grid: {GRID_BASE.__class__.__name__}(Table 6.4, lambda_m=20, lambda_x=9) with k_mB, lf, "
-                  "root-filter corner fc")
+            print(f"-- grid: {GRID_BASE.__class__.__name__}(Table 6.4, lambda_m=20, tracking fields of TUNED_GAINS) "
+                  "with k_mB, lf, root-filter corner fc")
         print(_row(c, r))
     if not args.quick:
         print(f"selected: {chosen.name if chosen else None}")

@@ -134,8 +134,12 @@ def test_options_select_the_static_model():
 def test_tuned_set_differs_from_table_6_4_only_where_documented():
     thesis, tuned = get_gains("thesis"), get_gains("tuned")
     changed = {f.name for f in dataclasses.fields(VDCGains) if getattr(thesis, f.name) != getattr(tuned, f.name)}
-    assert changed == {"k_mb", "lambda_m", "lambda_x"}
-    assert (tuned.k_mb, tuned.lambda_m, tuned.lambda_x) == (3500.0, 20.0, 9.0)
+    grid = {"k_mb", "lambda_m"}  # scenarios.tune_vdc
+    tracking = {"lambda_x", "k_fp", "k_ix", "tip_reference", "tip_reference_zeta", "path_feedforward"}
+    assert changed <= grid | tracking and grid <= changed
+    assert set(tune_vdc.TRACKING_FIELDS) == tracking
+    assert (tuned.k_mb, tuned.lambda_m) == (3500.0, 20.0)
+    assert tuned.tip_reference == "modal" and tuned.path_feedforward
     assert tuned.k_mb * tuned.lambda_f > 4.5e5  # the first-mode damping product (gains.TUNED_GAINS)
     assert tuned.lambda_m > 0.0  # 5.24 keeps λ_m > 0
 
@@ -152,7 +156,7 @@ def test_tuned_set_is_a_grid_point_of_the_tuning_script():
 def _metrics(**kw):
     m = {"finite": True, "x_min_m": 0.0, "x_max_m": 0.25, "min_p_a_bar": 50.0, "min_p_b_bar": 40.0,
          "peak_p_a_bar": 120.0, "peak_p_b_bar": 110.0, "hf_tail_v": 0.02, "final_boom_angle_error_deg": -0.02,
-         "residual_tip_vibration_p2p_mm": 0.3, "boom_angle_rms_error_deg": 0.08, "tail_speed_m_s": 1e-3,
+         "residual_tip_vibration_p2p_mm": 0.3, "tip_rms_error_mm": 2.0, "tail_speed_m_s": 1e-3,
          "valve_saturation_fraction": 0.0}
     m.update(kw)
     return m
@@ -164,8 +168,10 @@ def test_tune_checks():
     assert tune_vdc.failed_checks(_metrics(residual_tip_vibration_p2p_mm=7.0), "m1") == ["vibration"]
     assert tune_vdc.failed_checks(_metrics(residual_tip_vibration_p2p_mm=7.0), "m2") == []  # m1 checks only
     assert tune_vdc.failed_checks(_metrics(hf_tail_v=0.5, min_p_a_bar=-0.9), "m2") == ["pressure", "chatter"]
-    assert tune_vdc.failed_checks(_metrics(final_boom_angle_error_deg=0.2, boom_angle_rms_error_deg=0.2),
-                                  "m1_72kg") == ["final", "rms"]
+    assert tune_vdc.failed_checks(_metrics(final_boom_angle_error_deg=0.2, tip_rms_error_mm=6.0),
+                                  "m1") == ["final", "tip"]
+    # the 72 kg variant's tip error is its unmodelled static sag: not a check
+    assert tune_vdc.failed_checks(_metrics(tip_rms_error_mm=30.0), "m1_72kg") == []
 
 
 def test_tune_selection_needs_passing_neighbours():
@@ -179,7 +185,7 @@ def test_tune_selection_needs_passing_neighbours():
         for c in cands:
             r = {lab: dict(m) for lab, m in (good if rule(c) else bad).items()}
             for lab in tune_vdc.M1_VARIANTS:  # prefer small λ_f and large k_mB, if allowed
-                r[lab]["boom_angle_rms_error_deg"] = 0.05 + c.gains.lambda_f / 1e4 - c.gains.k_mb / 1e6
+                r[lab]["tip_rms_error_mm"] = 2.0 + c.gains.lambda_f / 1e2 - c.gains.k_mb / 1e4
             out.append(r)
         return out
 

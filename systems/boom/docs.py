@@ -1,0 +1,149 @@
+"""README tables of the boom, generated from runs (``python -m scenarios.docs``).
+
+* ``boom:results`` — VDC and P on every closed-loop scenario (seed 0, the
+  shipped settings): :func:`results_table`.
+* ``boom:derivatives`` — the 2×2 of gain set × derivative scheme on
+  measurement 1, with the root-force magnitudes: :func:`derivatives_table`.
+* ``boom:modes``, ``boom:convergence`` — :mod:`scenarios.boom_modes`.
+
+Each generator runs the simulations it reports (no cached numbers), so the
+README test fails when a change moves a number.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+#: (case label, scenario, scenario options, plant options)
+RESULT_CASES = (
+    ("measurement1", "measurement1", {}, {}),
+    ("measurement1, 72 kg plant", "measurement1", {}, {"tip_mass_kg": 72.0}),
+    ("measurement1, noise ×2", "measurement1", {"sensor_noise_scale": 2.0}, {}),
+    ("measurement2 (1 Hz)", "measurement2", {}, {}),
+    ("measurement3 (3 Hz)", "measurement3", {}, {}),
+    ("measurement4 (10 Hz)", "measurement4", {}, {}),
+    ("payload (1 Hz, 90 kg)", "payload", {}, {}),
+)
+
+
+def _fmt(v, fmt: str) -> str:
+    if v is None or (isinstance(v, float) and not math.isfinite(v)):
+        return "–"
+    return fmt.format(v)
+
+
+def _run(scenario: str, controller: str, options: dict, plant: dict, settings=None):
+    import warnings
+
+    from scenarios.runner import RunConfig, run
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        return run(RunConfig(scenario, controller=controller, settings=settings, write=False, record=False,
+                             options=dict(options), plant=dict(plant)))
+
+
+def results_rows() -> list[dict]:
+    """The metrics of every :data:`RESULT_CASES` entry with VDC and P."""
+    rows = []
+    for label, scenario, options, plant in RESULT_CASES:
+        for controller in ("vdc", "p"):
+            m = _run(scenario, controller, options, plant).metrics
+            rows.append({"case": label, "controller": controller, **m})
+    return rows
+
+
+def results_table() -> str:
+    """Markdown: the path/hold metrics of measurement 1 and the sine metrics of measurements 2-4."""
+    rows = results_rows()
+    out = ["| case | ctrl | tip err on path RMS (mm) | residual tip vib. p-p (mm) | angle err in hold RMS (°) "
+           "| valve RMS in hold (V) | piston speed RMS in hold (mm/s) | sine: governed / requested (°) "
+           "| sine: ratio to governed | sine: lag (°) | sine: ratio to requested | valve saturated (frac.) |",
+           "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    for r in rows:
+        sine = "sine_amplitude_ratio" in r
+        out.append(" | ".join([
+            f"| {r['case']}", r["controller"],
+            _fmt(r.get("tip_rms_error_mm") if not sine else None, "{:.2f}"),
+            _fmt(r.get("residual_tip_vibration_p2p_mm") if not sine else None, "{:.3f}"),
+            _fmt(r.get("hold_boom_angle_rms_error_deg"), "{:.4f}"),
+            _fmt(r.get("hold_valve_rms_v"), "{:.3f}"),
+            _fmt(r.get("hold_piston_speed_rms_mm_s"), "{:.2f}"),
+            (f"{r['sine_amplitude_gov_deg']:.2f} / {r['sine_amplitude_requested_deg']:.2f}" if sine else "–"),
+            _fmt(r.get("sine_amplitude_ratio_gov"), "{:.3f}"),
+            _fmt(r.get("sine_lag_gov_deg"), "{:+.1f}"),
+            _fmt(r.get("sine_amplitude_ratio"), "{:.3f}"),
+            _fmt(r.get("sine_saturation_fraction") if sine else r.get("valve_saturation_fraction"), "{:.3f}"),
+        ]) + " |")
+    return "\n".join(out)
+
+
+def derivatives_rows() -> list[dict]:
+    """Measurement 1 for each gain set × derivative scheme, with the root forces f_B, m_B."""
+    from systems.boom.controllers import VDCSettings
+
+    rows = []
+    for gains in ("thesis", "tuned"):
+        for scheme in ("printed", "regularised"):
+            r = _run("measurement1", "vdc", {}, {}, VDCSettings.named(gains, derivatives=scheme))
+            m, s = r.metrics, r.series
+            t = s["t"]
+            on = (t >= m["path_start_s"]) & (t <= m["path_end_s"] + 2.0)
+            f_b, m_b = s["ctrl_f_b"][on], s["ctrl_m_b"][on]
+            rows.append({
+                "gains": gains, "derivatives": scheme, **m,
+                "f_b_rms_n": float(np.sqrt(np.mean(f_b**2))), "f_b_max_n": float(np.max(np.abs(f_b))),
+                "m_b_rms_n_m": float(np.sqrt(np.mean(m_b**2))), "m_b_max_n_m": float(np.max(np.abs(m_b))),
+            })
+    return rows
+
+
+def derivatives_table() -> str:
+    """Markdown of :func:`derivatives_rows`."""
+    out = ["| gains | derivatives | angle err on path RMS (°) | tip err on path RMS (mm) "
+           "| residual tip vib. p-p (mm) | valve saturated (frac.) | f_B RMS / max (N) | m_B RMS / max (N m) |",
+           "|---|---|---|---|---|---|---|---|"]
+    for r in derivatives_rows():
+        out.append(f"| {r['gains']} | {r['derivatives']} | {r['boom_angle_rms_error_deg']:.3f} "
+                   f"| {r['tip_rms_error_mm']:.1f} | {r['residual_tip_vibration_p2p_mm']:.2f} "
+                   f"| {r['valve_saturation_fraction']:.3f} | {r['f_b_rms_n']:.3g} / {r['f_b_max_n']:.3g} "
+                   f"| {r['m_b_rms_n_m']:.3g} / {r['m_b_max_n_m']:.3g} |")
+    return "\n".join(out)
+
+
+def feasibility_table() -> str:
+    """Markdown: the largest sine amplitude the actuator can deliver at 50° (:mod:`vdc.feasibility`)."""
+    from hydraulics.params import HydraulicsParams
+    from params import BoomParams, ClosedChainBodies, ClosedChainGeometry
+    from systems.boom.options import PathOptions
+    from vdc.feasibility import SineFeasibility
+    from vdc.gains import TUNED_GAINS
+
+    margin = PathOptions().governor_margin
+    feas = SineFeasibility.from_params(HydraulicsParams(), ClosedChainGeometry(), BoomParams(), ClosedChainBodies(),
+                                       mode1_damping_ratio=TUNED_GAINS.tip_reference_zeta, margin=margin)
+    full = SineFeasibility.from_params(HydraulicsParams(), ClosedChainGeometry(), BoomParams(), ClosedChainBodies(),
+                                       mode1_damping_ratio=TUNED_GAINS.tip_reference_zeta, margin=1.0)
+    th = math.radians(50.0)
+    freqs = (0.5, 1.0, 2.0, 3.0, 5.0, 10.0)
+    out = ["| frequency (Hz) | " + " | ".join(f"{f:g}" for f in freqs) + " |",
+           "|---|" + "---|" * len(freqs),
+           "| feasible amplitude at 10 V (°) | "
+           + " | ".join(f"{math.degrees(full.max_amplitude_rad(th, f)):.2f}" for f in freqs) + " |",
+           f"| governed amplitude, margin {margin:g} (°) | "
+           + " | ".join(f"{min(2.0, math.degrees(feas.max_amplitude_rad(th, f))):.2f}" for f in freqs) + " |"]
+    return "\n".join(out)
+
+
+def modes_table() -> str:
+    from scenarios.boom_modes import modes_markdown
+
+    return modes_markdown()
+
+
+def convergence_table() -> str:
+    from scenarios.boom_modes import convergence_markdown
+
+    return convergence_markdown()
