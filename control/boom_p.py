@@ -190,9 +190,12 @@ class PController:
         if self.observer is not None:
             y_t = tip_from_estimate(self.observer.update(meas))[0]
         L = self.boom_length_m
+        # a governed trajectory (vdc.reference.GovernedTrajectory) is followed; its request is recorded
+        requested = getattr(self.trajectory, "requested_position", None)
+        th_req = th_d if requested is None else requested(t_s)
         self._record = {
-            "theta": th, "theta_ref": th_d, "x": x, "x_ref": x_d, "u": u, "saturated": sat,
-            "tip_ref": L * th_d + (0.0 if self.static_tip is None else self.static_tip(th_d)),
+            "theta": th, "theta_ref": th_req, "theta_gov": th_d, "x": x, "x_ref": x_d, "u": u, "saturated": sat,
+            "tip_ref": L * th_req + (0.0 if self.static_tip is None else self.static_tip(th_req)),
             "tip_est": L * th + y_t, "y_t": y_t,
         }  # fmt: skip
         return (u,)

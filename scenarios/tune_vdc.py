@@ -23,7 +23,7 @@ Checks (all must hold for a candidate to *pass*)
 On every scenario: finite; piston inside [-1 mm, 300 mm]; chamber pressures
 in [0, 230] bar (gauge; 230 bar = relief); no chatter: the RMS of the part
 of u above 8 Hz over the last 2 s is below :data:`HF_LIMIT_V` (the P
-baseline at 800 V/m has ~0.03 V, unstable second-mode loops 0.1-10 V).  On
+baseline has ~0.01 V, unstable second-mode loops 0.1-10 V).  On
 the three measurement-1 variants also: final boom-angle error ≤ 0.1°;
 residual tip vibration ≤ :data:`VIBRATION_LIMIT_MM`; tip error on the path
 (RMS) ≤ :data:`TIP_RMS_LIMIT_MM` (not on the 72 kg variant, whose unmodelled
@@ -90,7 +90,7 @@ SCENARIOS: dict[str, tuple[str, dict, dict]] = {
 }
 M1_VARIANTS = ("m1", "m1_72kg", "m1_noise2")
 
-VIBRATION_LIMIT_MM = 3.5  #: half the P baseline's 7.0 mm
+VIBRATION_LIMIT_MM = 3.5  #: a stability bound (the P baseline: 4.6 mm at 200 V/m)
 FINAL_LIMIT_DEG = 0.1
 HF_LIMIT_V = 0.05
 HF_CUTOFF_HZ = 8.0
@@ -127,7 +127,7 @@ def reference_candidates() -> list[Candidate]:
     """The rows that explain the mechanism, the tuned set and the P baseline."""
     thesis = vg.THESIS_GAINS
     return [
-        Candidate("P K_p=800 V/m", None, None, "reference", "p"),
+        Candidate("P baseline (control.boom_p.PGains)", None, None, "reference", "p"),
         Candidate("Table 6.4, thesis cond.", thesis, vg.CONDITIONING_SETS["thesis"], "reference"),
         Candidate("Table 6.4, regularised, no filter", thesis, regularised(0.0), "reference"),
         Candidate("lf=lm=0, regularised, no filter", thesis.with_(lambda_f=0.0, lambda_m=0.0), regularised(0.0),

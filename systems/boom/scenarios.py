@@ -294,10 +294,13 @@ def _governed(trajectory, spec: PathSpec, opts: PathOptions, hyd_params, geometr
         return GovernedTrajectory(trajectory, trajectory), info
     from vdc.feasibility import SineFeasibility
 
-    zeta = getattr(getattr(settings, "gains", None), "tip_reference_zeta", None)
-    kwargs = {"margin": opts.governor_margin}
-    if zeta is not None:
-        kwargs["mode1_damping_ratio"] = zeta
+    # The first mode's damping the governor assumes: the VDC's reference model's (its tip target is the
+    # mode's response to the joint command, so the closed loop leaves the mode about that damped); a
+    # controller without one (P) tracks the joint and damps the mode no more: the tuned set's value.
+    from vdc.gains import TUNED_GAINS
+
+    zeta = getattr(getattr(settings, "gains", None), "tip_reference_zeta", TUNED_GAINS.tip_reference_zeta)
+    kwargs = {"margin": opts.governor_margin, "mode1_damping_ratio": zeta}
     feas = SineFeasibility.from_params(hyd_params, geometry, boom, bodies, **kwargs)
     feasible = feas.max_amplitude_rad(math.radians(THESIS_TARGET_DEG), spec.sine_frequency_hz)
     governed = min(requested, feasible)
