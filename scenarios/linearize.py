@@ -22,7 +22,6 @@ damping, the oil column's stiffness) would be missing from it.
 from __future__ import annotations
 
 import cmath
-import json
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -158,7 +157,9 @@ def eig_command(args, parser) -> int:
         if closed is not None:
             out["closed_loop"] = [m.as_dict() for m in closed.modes]
             out["closed_loop_real_poles_1_s"] = list(closed.real_poles_1_s)
-        print(json.dumps(out, indent=2))
+        from scenarios.output import dumps_json
+
+        print(dumps_json(out))  # strict JSON: null for NaN/inf
     else:
         print(_table(f"{args.name}: open loop", open_loop))
         if closed is not None:

@@ -130,8 +130,9 @@ class PathOptions:
     sine_start_s: float | None = None
 
     def __post_init__(self) -> None:
-        if self.transition_s is not None and not (math.isfinite(self.transition_s) and self.transition_s > 0.0):
-            raise ValueError(f"transition must be a finite time > 0 s, got {self.transition_s!r}")
+        if self.transition_s is not None and not (math.isfinite(self.transition_s)
+                                                  and 0.01 <= self.transition_s <= 3600.0):
+            raise ValueError(f"transition_s must be a time in [0.01, 3600] s, got {self.transition_s!r}")
         if not (math.isfinite(self.sensor_noise_scale) and self.sensor_noise_scale >= 0.0):
             raise ValueError(f"sensor_noise_scale must be finite and >= 0, got {self.sensor_noise_scale!r}")
         if self.path_order not in (3, 5, 7) or isinstance(self.path_order, bool):

@@ -66,3 +66,20 @@ def test_without_the_governor_10_hz_is_out_of_reach_but_stable():
     assert m["finite"] and m["x_min_m"] >= -1e-3 and m["x_max_m"] <= 0.3
     assert m["governed_amplitude_deg"] == 2.0
     assert m["sine_saturation_fraction"] > 0.1  # the request exceeds what the valve can deliver
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("seed", [0, 1, 2])
+@pytest.mark.parametrize(("scenario", "tol", "lag", "sat"), [
+    ("measurement2", 0.10, 10.0, 0.05),
+    ("measurement3", 0.20, 30.0, 0.05),
+    ("measurement4", 0.20, None, 0.10),
+])
+def test_shipped_sine_scenarios_every_seed(scenario, tol, lag, sat, seed):
+    """The shipped 41 s scenarios (10 s path, sine from 30 s), seeds 0-2."""
+    m = _m(scenario, seed)
+    assert abs(m["sine_amplitude_ratio_gov"] - 1.0) <= tol
+    if lag is not None:
+        assert abs(m["sine_lag_gov_deg"]) <= lag
+    assert m["sine_saturation_fraction"] <= sat
+    assert m["hold_boom_angle_rms_error_deg"] <= 0.01
