@@ -93,7 +93,11 @@ def describe_actuator(config: PlantConfig | None = None) -> dict:
 
     cfg = PlantConfig() if config is None else config
     hyd = hydraulics.HydraulicsParams(cylinder=cfg.cylinder)
-    model = SineFeasibility.from_params(hyd, cfg.geometry, cfg.boom, cfg.bodies)
+    from vdc.gains import TUNED_GAINS
+
+    # the damping the reference governor assumes (systems.boom.scenarios): the VDC reference model's
+    model = SineFeasibility.from_params(hyd, cfg.geometry, cfg.boom, cfg.bodies,
+                                        mode1_damping_ratio=TUNED_GAINS.tip_reference_zeta)
     lim = model.limits()
     theta0 = math.radians(FEASIBILITY_THETA0_DEG)
     table = {}
