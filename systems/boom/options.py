@@ -30,12 +30,44 @@ class BoomPlantOptions:
         Re-derive the Δt-dependent model (armature, damping tendons,
         constraint softness) for ``timestep_s`` instead (steps up to 2 ms;
         a different model for every step).
+
+    Plant perturbations (robustness sweeps, :mod:`scenarios.sweep`).  They
+    change the simulated plant only: the controller and its observer keep
+    their nominal model (the thesis values), which is the point of a
+    robustness study.  The defaults leave the plant exactly as it is.
+
+    supply_pressure_pa : float or None
+        Supply pressure p_s of the plant's circuit (Pa gauge); ``None``: 200 bar.
+        The relief valve stays 30 bar above it.
+    bulk_modulus_pa : float or None
+        Effective bulk modulus β of the plant's oil (Pa); ``None``: 1.2 GPa.
+    friction_scale : float
+        Multiplies the piston friction's Coulomb, viscous and break-away
+        coefficients (k_c, k_v, k_f of eq. 5.121-5.123).
+    dead_volume_scale : float
+        Multiplies both chambers' dead volumes (hose lengths and port volume).
+    damping_scale : float
+        Multiplies the boom's structural (modal) damping ratios of modes 1-2.
+    l1_m, l2_m : float or None
+        Arm lengths L1, L2 of the reconstructed base (m); ``None``: the
+        equal-arm reconstruction (0.6203 m).  The chain is re-solved: with
+        one of them given the other is solved so that the cylinder is still
+        570 mm long at the 22.68° rest angle (both measurements kept); with
+        both given the rest angle is kept and the cylinder's pin-to-pin
+        length at x = 0 follows from them.
     """
 
     segments: int = DEFAULT_SEGMENTS
     tip_mass_kg: float | None = None
     timestep_s: float = DEFAULT_TIMESTEP_S
     retune_for_timestep: bool = False
+    supply_pressure_pa: float | None = None
+    bulk_modulus_pa: float | None = None
+    friction_scale: float = 1.0
+    dead_volume_scale: float = 1.0
+    damping_scale: float = 1.0
+    l1_m: float | None = None
+    l2_m: float | None = None
 
     def __post_init__(self) -> None:
         if not (isinstance(self.segments, int) and MIN_SEGMENTS <= self.segments <= MAX_SEGMENTS):
@@ -54,6 +86,55 @@ class BoomPlantOptions:
         if abs(steps - round(steps)) > 1e-9 * steps:
             raise ValueError(f"timestep_s must divide the {SAMPLE_TIME_S:g} s control period into whole steps "
                              f"(0.002/n s), got {dt!r} ({steps:.6g} steps)")
+        _check_real(self.supply_pressure_pa, "supply_pressure_pa", 10e5, 400e5, optional=True, unit="Pa")
+        _check_real(self.bulk_modulus_pa, "bulk_modulus_pa", 1e7, 1e11, optional=True, unit="Pa")
+        _check_real(self.friction_scale, "friction_scale", 0.0, 10.0)
+        _check_real(self.dead_volume_scale, "dead_volume_scale", 0.01, 100.0)
+        _check_real(self.damping_scale, "damping_scale", 0.0, 50.0)
+        _check_real(self.l1_m, "l1_m", 0.3, 1.5, optional=True, unit="m")
+        _check_real(self.l2_m, "l2_m", 0.3, 1.5, optional=True, unit="m")
+        if self.l1_m is not None or self.l2_m is not None:
+            self.chain_geometry()  # raises ValueError for a chain that does not close or fit the stroke
+
+    def chain_geometry(self):
+        """The closed chain of the plant (:class:`params.ClosedChainGeometry`), re-solved for ``l1_m``/``l2_m``."""
+        from hydraulics.params import CylinderParams
+        from params import ClosedChainGeometry
+
+        nominal = ClosedChainGeometry()
+        if self.l1_m is None and self.l2_m is None:
+            return nominal
+        psi = math.radians(nominal.q_horizontal_deg + nominal.rest_angle_deg)
+        c0 = nominal.cylinder_min_length_m
+        if self.l1_m is not None and self.l2_m is not None:
+            l1, l2 = float(self.l1_m), float(self.l2_m)
+            c0 = math.sqrt(l1 * l1 + l2 * l2 - 2.0 * l1 * l2 * math.cos(psi))
+        else:
+            known = float(self.l1_m if self.l1_m is not None else self.l2_m)
+            disc = c0 * c0 - (known * math.sin(psi)) ** 2
+            if disc < 0.0:
+                raise ValueError(f"no closed chain with an arm of {known!r} m keeps the cylinder at {c0} m at rest")
+            other = known * math.cos(psi) + math.sqrt(disc)
+            l1, l2 = (known, other) if self.l1_m is not None else (other, known)
+        try:
+            geo = ClosedChainGeometry(cylinder_min_length_m=c0, l1_m=l1, l2_m=l2)
+            geo.check_stroke(CylinderParams().stroke_m)
+        except ValueError as exc:
+            raise ValueError(f"l1_m={self.l1_m!r}, l2_m={self.l2_m!r}: {exc}") from None
+        return geo
+
+    @property
+    def perturbed(self) -> bool:
+        """Any plant perturbation set (the plant differs from the controller's model beyond the load)."""
+        return (self.supply_pressure_pa, self.bulk_modulus_pa, self.friction_scale, self.dead_volume_scale,
+                self.damping_scale, self.l1_m, self.l2_m) != (None, None, 1.0, 1.0, 1.0, None, None)
+
+
+def _check_real(value, name: str, lo: float, hi: float, *, optional: bool = False, unit: str = "") -> None:
+    if value is None and optional:
+        return
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or not (math.isfinite(value) and lo <= value <= hi):
+        raise ValueError(f"{name} must be a number in [{lo:g}, {hi:g}]{(' ' + unit) if unit else ''}, got {value!r}")
 
 
 @dataclass(frozen=True)

@@ -40,7 +40,11 @@ def _plant(config, *, tip_mass_kg: float | None = None) -> Plant:
     """The compiled MuJoCo model; the run's plant option overrides the scenario's load.
 
     ``timestep_s`` changes only the integration step (the model stays the one
-    tuned for the default step) unless ``retune_for_timestep`` is set.
+    tuned for the default step) unless ``retune_for_timestep`` is set.  The
+    plant perturbations of :class:`BoomPlantOptions` that the model carries
+    (structural damping, the arms L1/L2 with the chain re-solved, the
+    cylinder's dead volumes) are applied here; without them the model is
+    built exactly as before.
     """
     from mjcf.model import DEFAULT_TIMESTEP_S
 
@@ -51,12 +55,39 @@ def _plant(config, *, tip_mass_kg: float | None = None) -> Plant:
     if mass is not None:
         boom = dataclasses.replace(pc.boom, tip=dataclasses.replace(pc.boom.tip, mass_kg=mass))
         pc = dataclasses.replace(pc, boom=boom)
+    if opts.damping_scale != 1.0:
+        ratios = tuple(float(z) * float(opts.damping_scale) for z in pc.boom.damping_ratios)
+        pc = dataclasses.replace(pc, boom=dataclasses.replace(pc.boom, damping_ratios=ratios))
+    if opts.l1_m is not None or opts.l2_m is not None:
+        pc = dataclasses.replace(pc, geometry=opts.chain_geometry())
+    if opts.dead_volume_scale != 1.0:
+        cyl, k = pc.cylinder, float(opts.dead_volume_scale)
+        pc = dataclasses.replace(pc, cylinder=dataclasses.replace(
+            cyl, hose_length_a_m=cyl.hose_length_a_m * k, hose_length_b_m=cyl.hose_length_b_m * k,
+            port_volume_m3=cyl.port_volume_m3 * k))
     return build_plant(pc)
 
 
-def _hydraulics(built: Plant) -> hydraulics.HydraulicsParams:
-    """The hydraulics of the plant's own cylinder (one cylinder object for the model and the circuit)."""
-    return hydraulics.HydraulicsParams(cylinder=built.config.cylinder)
+def _hydraulics(built: Plant, opts: BoomPlantOptions | None = None) -> hydraulics.HydraulicsParams:
+    """The hydraulics of the plant's own cylinder (one cylinder object for the model and the circuit),
+    with the run's supply pressure, bulk modulus and friction perturbations (``opts``) if any."""
+    params = hydraulics.HydraulicsParams(cylinder=built.config.cylinder)
+    if opts is None:
+        return params
+    changes: dict = {}
+    if opts.supply_pressure_pa is not None:
+        sup = params.supply
+        margin = sup.relief_pressure_pa - sup.supply_pressure_pa
+        changes["supply"] = dataclasses.replace(sup, supply_pressure_pa=float(opts.supply_pressure_pa),
+                                                relief_pressure_pa=float(opts.supply_pressure_pa) + margin)
+    if opts.bulk_modulus_pa is not None:
+        changes["fluid"] = dataclasses.replace(params.fluid, bulk_modulus_pa=float(opts.bulk_modulus_pa))
+    if opts.friction_scale != 1.0:
+        f, k = params.friction, float(opts.friction_scale)
+        changes["friction"] = dataclasses.replace(
+            f, k_cp_n=f.k_cp_n * k, k_cn_n=f.k_cn_n * k, k_vp_n_s_per_m=f.k_vp_n_s_per_m * k,
+            k_vn_n_s_per_m=f.k_vn_n_s_per_m * k, k_fp_n=f.k_fp_n * k, k_fn_n=f.k_fn_n * k)
+    return dataclasses.replace(params, **changes) if changes else params
 
 
 def _sensors(plant: BoomPlant, config, hyd_params: hydraulics.HydraulicsParams, noise_scale: float = 1.0) -> SensorSuite:
@@ -90,7 +121,7 @@ def valve_step(config) -> Setup:
     opts: ValveStepOptions = config.options
     u_v, x0 = float(opts.u_v), float(opts.x0_m)
     built = _plant(config)
-    hyd_params = _hydraulics(built)
+    hyd_params = _hydraulics(built, config.plant)
     data, p_a, p_b = held_state(built, hyd_params, x0)
     actuator = hydraulics.HydraulicActuator(hyd_params, p_a_pa=p_a, p_b_pa=p_b)
     phases = ((0.0, 0.0), (0.5, u_v), (2.0, 0.0), (3.5, -u_v), (5.0, 0.0))
@@ -131,7 +162,7 @@ def free_vibration(config) -> Setup:
     opts: FreeVibrationOptions = config.options
     x0, pluck = float(opts.x0_m), float(opts.tip_force_n)
     built = _plant(config)
-    hyd_params = _hydraulics(built)
+    hyd_params = _hydraulics(built, config.plant)
     data, p_a, p_b = held_state(built, hyd_params, x0)
     model = built.model
     # Static shape under the extra tip force: the hinge statics with the load added
@@ -227,8 +258,9 @@ def _closed_loop(config, spec: PathSpec, *, plant_tip_mass_kg: float | None = No
     from vdc.observer import BoomObserver
 
     built = _plant(config, tip_mass_kg=plant_tip_mass_kg)
-    hyd_params = _hydraulics(built)
-    # The controller's own model: the thesis boom, whatever the plant carries.
+    plant_hyd = _hydraulics(built, config.plant)
+    # The controller's own model: the thesis boom and circuit, whatever the plant carries.
+    hyd_params = plant_hyd if not config.plant.perturbed else hydraulics.HydraulicsParams()
     boom, geometry, bodies = BoomParams(), ClosedChainGeometry(), ClosedChainBodies()
     trajectory = spec.trajectory(geometry)
     observer = BoomObserver.from_params(boom, geometry, sample_time_s=SAMPLE_TIME_S)
@@ -256,10 +288,10 @@ def _closed_loop(config, spec: PathSpec, *, plant_tip_mass_kg: float | None = No
                                  static_tip=lambda th: table.lookup(th)[0], cylinder=hyd_params.cylinder)
         info["gains"] = None
         info["kp_v_per_m"] = controller.kp_v_per_m
-    p_null = 0.5 * hyd_params.supply.supply_pressure_pa
-    actuator = hydraulics.HydraulicActuator(hyd_params, p_a_pa=p_null, p_b_pa=p_null)
+    p_null = 0.5 * plant_hyd.supply.supply_pressure_pa
+    actuator = hydraulics.HydraulicActuator(plant_hyd, p_a_pa=p_null, p_b_pa=p_null)
     plant = BoomPlant(built, actuator)
-    sensors = _sensors(plant, config, hyd_params, noise_scale=opts.sensor_noise_scale)
+    sensors = _sensors(plant, config, plant_hyd, noise_scale=opts.sensor_noise_scale)
     limit = hyd_params.valve.command_limit_v
 
     def metrics(series: dict) -> dict:
