@@ -32,9 +32,9 @@ def _scenarios() -> tuple[Scenario, ...]:
 
     return (
         Scenario("measurement1",
-                 "fast cubic path 22.68° → 50° in 3 s (thesis Fig. 6.1; option transition_s), hold 9 s",
+                 "fast path 22.68° → 50° in 3 s (thesis Fig. 6.1; options transition_s, path_order), hold 9 s",
                  lazy(_SCENARIOS, "measurement1"), PathOptions),
-        Scenario("measurement2", "cubic path 22.68° → 50° in 10 s, then a 2° / 1 Hz sine from t = 30 s (40 s)",
+        Scenario("measurement2", "path 22.68° → 50° in 10 s, then a 2° / 1 Hz sine from t = 30 s (41 s), governed",
                  lazy(_SCENARIOS, "measurement2"), PathOptions),
         Scenario("measurement3", "as measurement2 with a 3 Hz sine (thesis Appendix C)", lazy(_SCENARIOS, "measurement3"),
                  PathOptions),

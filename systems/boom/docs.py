@@ -60,8 +60,9 @@ def results_table() -> str:
     rows = results_rows()
     out = ["| case | ctrl | tip err on path RMS (mm) | residual tip vib. p-p (mm) | angle err in hold RMS (°) "
            "| valve RMS in hold (V) | piston speed RMS in hold (mm/s) | sine: governed / requested (°) "
-           "| sine: ratio to governed | sine: lag (°) | sine: ratio to requested | valve saturated (frac.) |",
-           "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+           "| sine: ratio to governed | sine: lag (°) | sine: ratio to requested | valve saturated (frac.) "
+           "| tip estimate RMS err (mm) |",
+           "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
         sine = "sine_amplitude_ratio" in r
         out.append(" | ".join([
@@ -76,6 +77,7 @@ def results_table() -> str:
             _fmt(r.get("sine_lag_gov_deg"), "{:+.1f}"),
             _fmt(r.get("sine_amplitude_ratio"), "{:.3f}"),
             _fmt(r.get("sine_saturation_fraction") if sine else r.get("valve_saturation_fraction"), "{:.3f}"),
+            _fmt(r.get("tip_estimate_rms_error_mm"), "{:.2f}"),
         ]) + " |")
     return "\n".join(out)
 

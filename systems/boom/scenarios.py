@@ -362,7 +362,8 @@ def tip_points(built: Plant, series: dict) -> dict:
 
 
 def measurement1(config) -> Setup:
-    """Thesis measurement 1: cubic 22.68° → 50°.  Fig. 6.1 says 3 s, Ch. 7
+    """Thesis measurement 1: 22.68° → 50° (the thesis' cubic with ``path_order=3``,
+    by default the septic path).  Fig. 6.1 says 3 s, Ch. 7
     says 5 s; 3 s is the default and ``transition_s`` selects either."""
     transition = config.options.transition_s if config.options.transition_s is not None else 3.0
     return _closed_loop(config, PathSpec(transition_s=transition, hold_s=9.0, path_order=config.options.path_order))
