@@ -29,6 +29,11 @@ Commands (stable; tests and tooling rely on them):
     (:mod:`scenarios.linearize`), open loop or with the linear controller.
 ``signals SYSTEM [--markdown]``
     The system's signal table (the CSV columns with units).
+``sweep SPEC --out DIR [--workers N] [--scheduler ADDRESS] [--samples K] [--resume] [--no-progress] [--json]``
+    Grid / Monte Carlo sweep on Dask distributed (:mod:`scenarios.sweep`);
+    a bad spec is refused (exit 2) before anything runs.
+``tune SPEC --out FILE [--workers N] [--scheduler ADDRESS] [--generations G] [--no-progress]``
+    CMA-ES over controller gains, each generation one Dask batch (:mod:`scenarios.tune`).
 
 Errors
 ------
@@ -217,6 +222,16 @@ def build_parser() -> argparse.ArgumentParser:
                    help="if interrupted, keep what was simulated in DIR.partial-<id>/")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     p.add_argument("--json", action="store_true", help="print the metrics as JSON instead of a table")
+
+    from scenarios import sweep as _sweep
+
+    _sweep.add_arguments(sub.add_parser("sweep", help="grid / Monte Carlo sweep on Dask distributed"))
+    try:
+        from scenarios import tune as _tune
+    except ImportError:  # pragma: no cover - tune is optional
+        _tune = None
+    if _tune is not None:
+        _tune.add_arguments(sub.add_parser("tune", help="CMA-ES gain tuning over scenarios and perturbed plants"))
     return parser
 
 
@@ -292,6 +307,14 @@ def _main(argv: list[str]) -> int:
         return eig_command(args, _subparser(parser, "eig"))
     if args.command == "run":
         return _run(args, _subparser(parser, "run"))
+    if args.command == "sweep":
+        from scenarios.sweep import command as sweep_command
+
+        return sweep_command(args, _subparser(parser, "sweep"))
+    if args.command == "tune":
+        from scenarios.tune import command as tune_command
+
+        return tune_command(args, _subparser(parser, "tune"))
     parser.error(f"unknown command {args.command!r}")
     return EXIT_USAGE
 

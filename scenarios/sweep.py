@@ -1,0 +1,907 @@
+"""Parameter sweeps and Monte Carlo robustness runs on Dask distributed: ``python -m scenarios sweep``.
+
+A :class:`SweepSpec` (a TOML file, a shipped spec name, or the same as a
+Python object) names a scenario, its controller(s) and, for each parameter, a
+list of values (a grid) or a distribution (Monte Carlo).  The variants are
+
+    controllers × (grid points, cartesian product) × samples
+
+(``samples`` only when the spec has a distribution; a pure grid has one
+sample per point).  The plant variant ``k`` (grid point, sample) is shared by
+every controller, so VDC and P meet the same perturbed plants.
+
+Seeds.  Plant variant ``k`` draws its distributed parameters, and its run
+seed (sensor noise and biases), from child ``k`` of
+``numpy.random.SeedSequence(spec.seed).spawn(K)``: a variant's values do not
+depend on how many workers run it, or in which order.
+
+Parameter names (stable; an unknown name is a one-line error before
+anything runs):
+
+=============================================  ===============================================================
+``plant.segments``, ``plant.tip_mass_kg``,     :class:`systems.boom.options.BoomPlantOptions` fields
+``plant.timestep_s``, ``plant.damping_scale``  (``damping_scale``: structural damping ×)
+``hydraulics.supply_pressure_pa``,             the plant's circuit (the controller keeps the nominal one)
+``hydraulics.bulk_modulus_pa``,
+``hydraulics.friction_scale``,
+``hydraulics.dead_volume_scale``
+``geometry.l1_m``, ``geometry.l2_m``           arms of the reconstructed base, the chain re-solved
+``options.<field>``                            the scenario's options, e.g. ``options.sensor_noise_scale``
+``run.duration_s``                             simulated time (s)
+``vdc.<field>``                                :class:`vdc.gains.VDCGains` or :class:`vdc.gains.SignalConditioning`
+``p.kp_v_per_m``                               :class:`control.boom_p.PGains`
+``debug.fail``                                 a truthy value makes the variant raise (tests)
+=============================================  ===============================================================
+
+Spec file (TOML)::
+
+    name = "example"
+    scenario = "measurement1"
+    controllers = ["vdc", "p"]
+    samples = 8                 # Monte Carlo draws per grid point
+    seed = 1
+    duration_s = 13.0           # optional: the scenario's own by default
+    gains = { vdc = "tuned" }   # optional: a gain set name or a gain-set file per controller
+
+    [parameters]
+    "plant.tip_mass_kg" = { dist = "uniform", low = 30.0, high = 90.0 }
+    "hydraulics.bulk_modulus_pa" = { dist = "loguniform", low = 0.6e9, high = 1.8e9 }
+    "options.sensor_noise_scale" = { dist = "normal", mean = 1.0, std = 0.3, low = 0.0, high = 2.0 }
+    "plant.segments" = [6, 9]   # a grid
+    "options.path_order" = 7    # a constant
+
+    [goals]                     # optional; measurement-like scenarios have the default goals below
+    final_boom_angle_error_deg = { abs_max = 0.1 }
+
+A normal distribution with bounds is clipped to them.
+
+Outputs in ``--out DIR``: ``results.csv`` (one row per variant, sorted by
+variant: its index, controller, plant variant, seed, status, ``pass``, the
+goals it missed, the error if it raised, its wall time, its parameters, its
+metrics), ``results.jsonl`` (the rows in the order they finished, appended as
+they finish; ``--resume`` reads it), ``spec.json``, ``summary.json`` (pass
+rates per controller and goal, metric quantiles, the worst variants) and
+``summary.png`` (needs the ``plot`` extra).
+"""
+
+from __future__ import annotations
+
+import csv
+import dataclasses
+import hashlib
+import itertools
+import json
+import math
+import os
+import sys
+import time
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+#: Directory of the shipped specs (``python -m scenarios sweep robustness``).
+SPECS_DIR = Path(__file__).resolve().parent / "specs"
+
+#: Measurement goals (thesis measurement 1, as ``scenarios.tune_vdc`` checks them):
+#: metric -> bounds.  ``abs_max``: |value| <= bound; ``max``/``min``: value <= / >= bound; ``equals``.
+DEFAULT_GOALS: dict[str, dict[str, Any]] = {
+    "final_boom_angle_error_deg": {"abs_max": 0.1},
+    "residual_tip_vibration_p2p_mm": {"max": 3.5},
+    "valve_saturation_fraction": {"max": 0.0},
+    "finite": {"equals": True},
+    "x_min_m": {"min": -0.001},
+    "x_max_m": {"max": 0.301},
+    "min_p_a_bar": {"min": 0.0},
+    "min_p_b_bar": {"min": 0.0},
+    "peak_p_a_bar": {"max": 230.0},
+    "peak_p_b_bar": {"max": 230.0},
+}
+
+#: Run metrics that depend on the wall clock or the run's identity, left out of the rows (only ``wall_s``,
+#: the variant's own, is kept) so that the same spec gives the same table.
+WALL_CLOCK_METRICS = frozenset({"run_id", "wall_s", "real_time_factor"})
+
+FIRST_COLUMNS = ("variant", "controller", "plant_variant", "sample", "seed", "status", "pass", "failed_goals",
+                 "error", "wall_s")
+
+_PLANT_ALIASES = {
+    "plant.segments": "segments",
+    "plant.tip_mass_kg": "tip_mass_kg",
+    "plant.timestep_s": "timestep_s",
+    "plant.damping_scale": "damping_scale",
+    "plant.structural_damping_scale": "damping_scale",
+    "hydraulics.supply_pressure_pa": "supply_pressure_pa",
+    "hydraulics.bulk_modulus_pa": "bulk_modulus_pa",
+    "hydraulics.friction_scale": "friction_scale",
+    "hydraulics.dead_volume_scale": "dead_volume_scale",
+    "geometry.l1_m": "l1_m",
+    "geometry.l2_m": "l2_m",
+}
+
+
+class SpecError(ValueError):
+    """A sweep specification that cannot be run (raised before anything runs; one line)."""
+
+
+# -- the spec ---------------------------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class Grid:
+    """A list of values: every one is run (cartesian product with the other grids)."""
+
+    values: tuple
+
+    def __post_init__(self) -> None:
+        if not self.values:
+            raise SpecError("a grid needs at least one value")
+
+
+@dataclass(frozen=True)
+class Distribution:
+    """A Monte Carlo distribution: ``uniform`` / ``loguniform`` on [low, high], ``normal`` (mean, std) clipped
+    to [low, high] if given."""
+
+    dist: str
+    low: float | None = None
+    high: float | None = None
+    mean: float | None = None
+    std: float | None = None
+
+    def __post_init__(self) -> None:
+        def real(v):
+            return v is not None and not isinstance(v, bool) and isinstance(v, (int, float)) and math.isfinite(v)
+
+        if self.dist in ("uniform", "loguniform"):
+            if not (real(self.low) and real(self.high) and self.low <= self.high):
+                raise SpecError(f"{self.dist} needs finite low <= high, got low={self.low!r}, high={self.high!r}")
+            if self.dist == "loguniform" and not self.low > 0:
+                raise SpecError(f"loguniform needs low > 0, got {self.low!r}")
+            if self.mean is not None or self.std is not None:
+                raise SpecError(f"{self.dist} takes low and high, not mean/std")
+        elif self.dist == "normal":
+            if not (real(self.mean) and real(self.std) and self.std >= 0):
+                raise SpecError(f"normal needs a finite mean and std >= 0, got mean={self.mean!r}, std={self.std!r}")
+            for b in (self.low, self.high):
+                if b is not None and not real(b):
+                    raise SpecError(f"normal bounds must be finite, got {b!r}")
+            if self.low is not None and self.high is not None and self.low > self.high:
+                raise SpecError(f"normal bounds need low <= high, got {self.low!r} > {self.high!r}")
+        else:
+            raise SpecError(f"unknown distribution {self.dist!r}; known: uniform, normal, loguniform")
+
+    def draw(self, rng: np.random.Generator) -> float:
+        if self.dist == "uniform":
+            return float(rng.uniform(self.low, self.high))
+        if self.dist == "loguniform":
+            return float(math.exp(rng.uniform(math.log(self.low), math.log(self.high))))
+        value = float(rng.normal(self.mean, self.std))
+        lo = -math.inf if self.low is None else self.low
+        hi = math.inf if self.high is None else self.high
+        return float(min(max(value, lo), hi))
+
+
+@dataclass(frozen=True)
+class SweepSpec:
+    """A sweep: scenario, controllers, parameters (name → :class:`Grid` or :class:`Distribution`), samples, seed.
+
+    ``gains`` maps a controller to a gain-set name or gain-set file; ``goals``
+    maps a metric to its bounds (default: :data:`DEFAULT_GOALS` for closed-loop
+    measurements).  Validated on construction (names, distributions, every
+    variant's values; :class:`SpecError`, one line).
+    """
+
+    scenario: str
+    controllers: tuple[str, ...] = ("vdc",)
+    parameters: tuple[tuple[str, Any], ...] = ()
+    samples: int = 1
+    seed: int = 0
+    name: str = "sweep"
+    duration_s: float | None = None
+    gains: tuple[tuple[str, str], ...] = ()
+    goals: tuple[tuple[str, tuple[tuple[str, Any], ...]], ...] | None = None
+
+    def __post_init__(self) -> None:
+        from scenarios.registry import SCENARIOS
+
+        if self.scenario not in SCENARIOS:
+            raise SpecError(f"unknown scenario {self.scenario!r}; known: {', '.join(SCENARIOS)}")
+        if isinstance(self.controllers, str):
+            object.__setattr__(self, "controllers", (self.controllers,))
+        object.__setattr__(self, "controllers", tuple(self.controllers))
+        if isinstance(self.parameters, Mapping):
+            object.__setattr__(self, "parameters", tuple(self.parameters.items()))
+        params = []
+        for key, value in self.parameters:
+            params.append((str(key), _as_parameter(key, value)))
+        object.__setattr__(self, "parameters", tuple(params))
+        if isinstance(self.gains, Mapping):
+            object.__setattr__(self, "gains", tuple(self.gains.items()))
+        if isinstance(self.goals, Mapping):
+            object.__setattr__(self, "goals", tuple((k, tuple(dict(v).items())) for k, v in self.goals.items()))
+        if isinstance(self.samples, bool) or not isinstance(self.samples, int) or not 1 <= self.samples <= 1_000_000:
+            raise SpecError(f"samples must be an integer in [1, 1000000], got {self.samples!r}")
+        if isinstance(self.seed, bool) or not isinstance(self.seed, int) or self.seed < 0:
+            raise SpecError(f"seed must be a non-negative integer, got {self.seed!r}")
+        if self.duration_s is not None and not (
+                isinstance(self.duration_s, (int, float)) and math.isfinite(self.duration_s) and self.duration_s > 0):
+            raise SpecError(f"duration_s must be > 0 s, got {self.duration_s!r}")
+        names = [k for k, _ in self.parameters]
+        dupes = sorted({n for n in names if names.count(n) > 1})
+        if dupes:
+            raise SpecError(f"parameter(s) given twice: {', '.join(dupes)}")
+        from scenarios.registry import system_of
+
+        system = system_of(self.scenario)
+        if not self.controllers:
+            raise SpecError("controllers must name at least one controller")
+        for c in self.controllers:
+            if c not in system.controllers:
+                raise SpecError(f"unknown controller {c!r} for {self.scenario}; known: {', '.join(system.controllers)}")
+        for c, _ in self.gains:
+            if c not in self.controllers:
+                raise SpecError(f"gains given for {c!r}, which the sweep does not run")
+        for name in names:
+            _check_name(name, self.scenario)
+        for metric, bounds in self.goal_items():
+            for kind, _ in bounds:
+                if kind not in ("abs_max", "max", "min", "equals"):
+                    raise SpecError(f"goal {metric}: unknown bound {kind!r}; known: abs_max, max, min, equals")
+
+    # -- variants ---------------------------------------------------------------------------------------
+    @property
+    def monte_carlo(self) -> bool:
+        return any(isinstance(v, Distribution) for _, v in self.parameters)
+
+    @property
+    def grid_points(self) -> list[dict]:
+        grids = [(k, v.values) for k, v in self.parameters if isinstance(v, Grid)]
+        return [dict(zip([k for k, _ in grids], combo)) for combo in itertools.product(*[vals for _, vals in grids])]
+
+    @property
+    def samples_per_point(self) -> int:
+        return self.samples if self.monte_carlo else 1
+
+    @property
+    def n_plant_variants(self) -> int:
+        return len(self.grid_points) * self.samples_per_point
+
+    @property
+    def n_variants(self) -> int:
+        """Rows of ``results.csv``: controllers × grid points × samples (1 without a distribution)."""
+        return len(self.controllers) * self.n_plant_variants
+
+    def goal_items(self) -> tuple:
+        if self.goals is not None:
+            return self.goals
+        return tuple((k, tuple(v.items())) for k, v in DEFAULT_GOALS.items())
+
+    def plant_variants(self) -> list[tuple[dict, int]]:
+        """``(parameter values, run seed)`` of every plant variant, in order."""
+        children = np.random.SeedSequence(self.seed).spawn(self.n_plant_variants)
+        out = []
+        points = self.grid_points
+        for k, child in enumerate(children):
+            point = points[k // self.samples_per_point]
+            rng = np.random.default_rng(child)
+            run_seed = int(child.generate_state(1, dtype=np.uint32)[0])
+            values = {}
+            for name, par in self.parameters:
+                values[name] = point[name] if isinstance(par, Grid) else par.draw(rng)
+                values[name] = _typed(name, values[name], self.scenario)
+            out.append((values, run_seed))
+        return out
+
+    def tasks(self) -> list[dict]:
+        """Every variant as a plain (picklable) task for :func:`run_variant`."""
+        tasks = []
+        gains = dict(self.gains)
+        variants = self.plant_variants()
+        for ci, controller in enumerate(self.controllers):
+            for k, (values, run_seed) in enumerate(variants):
+                tasks.append({
+                    "variant": ci * len(variants) + k, "controller": controller, "plant_variant": k,
+                    "sample": k % self.samples_per_point, "seed": run_seed, "scenario": self.scenario,
+                    "duration_s": self.duration_s, "gains": gains.get(controller), "parameters": values,
+                })
+        return tasks
+
+    def with_samples(self, samples: int) -> SweepSpec:
+        return dataclasses.replace(self, samples=samples)
+
+    def to_dict(self) -> dict:
+        def par(v):
+            return list(v.values) if isinstance(v, Grid) else {k: x for k, x in dataclasses.asdict(v).items()
+                                                               if x is not None}
+        return {"name": self.name, "scenario": self.scenario, "controllers": list(self.controllers),
+                "samples": self.samples, "seed": self.seed, "duration_s": self.duration_s,
+                "gains": dict(self.gains), "parameters": {k: par(v) for k, v in self.parameters},
+                "goals": {k: dict(b) for k, b in self.goal_items()}}
+
+    def digest(self) -> str:
+        return hashlib.sha256(json.dumps(self.to_dict(), sort_keys=True).encode()).hexdigest()[:16]
+
+    def validate_variants(self) -> None:
+        """Build every variant's run configuration (no simulation): a bad value is a :class:`SpecError`."""
+        seen: set = set()
+        for task in self.tasks():
+            key = (task["controller"], json.dumps(task["parameters"], sort_keys=True, default=str))
+            if key in seen:
+                continue
+            seen.add(key)
+            try:
+                _run_config(task)
+            except SpecError:
+                raise
+            except ValueError as exc:
+                raise SpecError(f"variant {task['variant']} ({_describe(task['parameters'])}): "
+                                f"{' '.join(str(exc).split())}") from None
+
+
+def _as_parameter(key, value):
+    if isinstance(value, (Grid, Distribution)):
+        return value
+    if isinstance(value, Mapping):
+        kw = dict(value)
+        if "dist" not in kw:
+            raise SpecError(f"parameter {key}: a table needs dist = uniform | normal | loguniform")
+        allowed = {"dist", "low", "high", "mean", "std"}
+        extra = sorted(set(kw) - allowed)
+        if extra:
+            raise SpecError(f"parameter {key}: unknown key(s) {', '.join(extra)}; known: {', '.join(sorted(allowed))}")
+        try:
+            return Distribution(**kw)
+        except SpecError as exc:
+            raise SpecError(f"parameter {key}: {exc}") from None
+    if isinstance(value, (list, tuple)):
+        try:
+            return Grid(tuple(value))
+        except SpecError as exc:
+            raise SpecError(f"parameter {key}: {exc}") from None
+    return Grid((value,))
+
+
+def known_names(scenario: str) -> list[str]:
+    """Every parameter name a sweep of ``scenario`` may use."""
+    from scenarios.registry import SCENARIOS, system_of
+
+    system = system_of(scenario)
+    names = []
+    plant_fields = [f.name for f in dataclasses.fields(system.plant_options)]
+    if system.name == "boom":
+        names += [n for n, f in _PLANT_ALIASES.items() if f in plant_fields]
+    else:
+        names += [f"plant.{f}" for f in plant_fields]
+    opts = SCENARIOS[scenario].options
+    if opts is not None and dataclasses.is_dataclass(opts):
+        names += [f"options.{f.name}" for f in dataclasses.fields(opts)]
+    names.append("run.duration_s")
+    if system.name == "boom":
+        from control.boom_p import PGains
+        from vdc.gains import SignalConditioning, VDCGains
+
+        names += [f"vdc.{f.name}" for f in dataclasses.fields(VDCGains)]
+        names += [f"vdc.{f.name}" for f in dataclasses.fields(SignalConditioning)
+                  if f.name not in {g.name for g in dataclasses.fields(VDCGains)}]
+        names += [f"p.{f.name}" for f in dataclasses.fields(PGains)]
+    names.append("debug.fail")
+    return names
+
+
+def _check_name(name: str, scenario: str) -> None:
+    known = known_names(scenario)
+    if name not in known:
+        groups = sorted({n.split(".")[0] + ".*" if n.startswith(("vdc.", "options.")) else n for n in known})
+        raise SpecError(f"unknown parameter {name!r} for {scenario}; known: {', '.join(groups)} "
+                        f"(vdc.* = VDCGains/SignalConditioning fields, options.* = the scenario's options)")
+
+
+def _typed(name: str, value, scenario: str):
+    """Integers where the field is an integer (``plant.segments`` drawn from a distribution is rounded)."""
+    if name in ("plant.segments", "vdc.n_sections", "options.path_order") and isinstance(value, float):
+        return int(round(value))
+    if isinstance(value, np.generic):
+        return value.item()
+    return value
+
+
+def _describe(values: dict) -> str:
+    return ", ".join(f"{k}={_fmt(v)}" for k, v in values.items())
+
+
+def _fmt(v) -> str:
+    return f"{v:.6g}" if isinstance(v, float) else str(v)
+
+
+# -- loading ----------------------------------------------------------------------------------------------
+
+
+def shipped_specs() -> list[str]:
+    return sorted(p.stem for p in SPECS_DIR.glob("*.toml"))
+
+
+def load_spec(source: str | os.PathLike | Mapping | SweepSpec) -> SweepSpec:
+    """A :class:`SweepSpec` from a TOML/JSON file, a shipped spec name, a mapping or a spec."""
+    import tomllib
+
+    if isinstance(source, SweepSpec):
+        return source
+    if isinstance(source, Mapping):
+        return spec_from_dict(source)
+    text = os.fspath(source)
+    path = Path(text)
+    if not path.is_file():
+        shipped = SPECS_DIR / f"{text}.toml"
+        if "/" not in text and shipped.is_file():
+            path = shipped
+        else:
+            raise SpecError(f"no spec file {text!r} and no shipped spec of that name; shipped: "
+                            f"{', '.join(shipped_specs()) or 'none'}")
+    try:
+        raw = path.read_text()
+        data = json.loads(raw) if path.suffix == ".json" else tomllib.loads(raw)
+    except OSError as exc:
+        raise SpecError(f"cannot read spec {path}: {exc.strerror or exc}") from None
+    except (ValueError, tomllib.TOMLDecodeError) as exc:
+        raise SpecError(f"spec {path}: {' '.join(str(exc).split())}") from None
+    data.setdefault("name", path.stem)
+    return spec_from_dict(data)
+
+
+def spec_from_dict(data: Mapping) -> SweepSpec:
+    allowed = {f.name for f in dataclasses.fields(SweepSpec)} | {"controller"}
+    extra = sorted(set(data) - allowed)
+    if extra:
+        raise SpecError(f"unknown spec key(s) {', '.join(extra)}; known: {', '.join(sorted(allowed - {'controller'}))}")
+    kw = dict(data)
+    if "controller" in kw:
+        if "controllers" in kw:
+            raise SpecError("give controller or controllers, not both")
+        kw["controllers"] = kw.pop("controller")
+    if "scenario" not in kw:
+        raise SpecError("the spec needs a scenario")
+    for key in ("parameters", "gains", "goals"):
+        if key in kw and kw[key] is not None and not isinstance(kw[key], Mapping):
+            raise SpecError(f"{key} must be a table")
+    try:
+        return SweepSpec(**kw)
+    except TypeError as exc:
+        raise SpecError(f"spec: {exc}") from None
+
+
+# -- one variant (runs on a Dask worker) --------------------------------------------------------------------
+
+
+def _run_config(task: dict):
+    """The :class:`scenarios.runner.RunConfig` of a task (validates; ``ValueError`` on a bad value)."""
+    from scenarios.registry import system_of
+    from scenarios.runner import RunConfig
+
+    system = system_of(task["scenario"])
+    plant: dict = {}
+    options: dict = {}
+    gains_vdc: dict = {}
+    gains_p: dict = {}
+    duration = task["duration_s"]
+    for name, value in task["parameters"].items():
+        if name in _PLANT_ALIASES:
+            plant[_PLANT_ALIASES[name]] = value
+        elif name.startswith("plant."):
+            plant[name[6:]] = value
+        elif name.startswith("options."):
+            options[name[8:]] = value
+        elif name == "run.duration_s":
+            duration = value
+        elif name.startswith("vdc."):
+            gains_vdc[name[4:]] = value
+        elif name.startswith("p."):
+            gains_p[name[2:]] = value
+    controller = task["controller"]
+    settings = None
+    if system.settings is not None and (task["gains"] is not None or gains_vdc or gains_p):
+        settings = system.settings(controller, task["gains"])
+        changes = gains_vdc if controller == "vdc" else gains_p if controller == "p" else {}
+        if changes:
+            settings = _with_gains(settings, changes)
+    return RunConfig(task["scenario"], controller=controller, seed=task["seed"], write=False, record=False,
+                     progress=False, duration_s=duration, plant=plant or None, options=options or None,
+                     settings=settings)
+
+
+def _with_gains(settings, changes: dict):
+    from systems.boom.controllers import _replace_fields
+
+    gain_fields = {f.name for f in dataclasses.fields(settings.gains)}
+    g = {k: v for k, v in changes.items() if k in gain_fields}
+    c = {k: v for k, v in changes.items() if k not in gain_fields}
+    new = dataclasses.replace(settings, gains=_replace_fields(settings.gains, g, "gains"),
+                              name=f"{settings.name}+sweep")
+    if c:
+        new = dataclasses.replace(new, conditioning=_replace_fields(settings.conditioning, c, "conditioning"),
+                                  derivatives="custom")
+    return new
+
+
+def run_variant(task: dict) -> dict:
+    """Run one variant; never raises: a failure is a row with ``status = "error"`` and its message."""
+    from scenarios.runner import run
+
+    start = time.perf_counter()
+    row = {k: task[k] for k in ("variant", "controller", "plant_variant", "sample", "seed")}
+    row.update({f"param:{k}": v for k, v in task["parameters"].items()})
+    try:
+        if task["parameters"].get("debug.fail"):
+            raise RuntimeError("deliberate failure (debug.fail)")
+        result = run(_run_config(task))
+        metrics = {k: v for k, v in result.metrics.items()
+                   if (isinstance(v, (int, float, str, bool)) or v is None) and k not in WALL_CLOCK_METRICS}
+        row["status"] = "ok"
+        row["error"] = ""
+        row["metrics"] = metrics
+    except Exception as exc:  # noqa: BLE001 - a variant's failure is its row
+        row["status"] = "error"
+        row["error"] = f"{type(exc).__name__}: {' '.join(str(exc).split())}"[:500]
+        row["metrics"] = {}
+    row["wall_s"] = time.perf_counter() - start
+    return row
+
+
+# -- goals ------------------------------------------------------------------------------------------------
+
+
+def evaluate_goals(metrics: dict, goals) -> tuple[bool, list[str], float]:
+    """``(pass, missed goals, worst violation ratio)``; a missing or non-finite metric misses its goal."""
+    missed = []
+    worst = 0.0
+    for metric, bounds in goals:
+        value = metrics.get(metric)
+        for kind, bound in bounds:
+            ok, ratio = _check(value, kind, bound)
+            worst = max(worst, ratio)
+            if not ok:
+                missed.append(metric)
+    return not missed, sorted(set(missed)), worst
+
+
+def _check(value, kind: str, bound) -> tuple[bool, float]:
+    if kind == "equals":
+        return (value == bound), (0.0 if value == bound else math.inf)
+    if value is None or isinstance(value, (str, bool)) or not math.isfinite(float(value)):
+        return False, math.inf
+    v = float(value)
+    b = float(bound)
+    if kind == "abs_max":
+        return abs(v) <= b, abs(v) / b if b > 0 else (0.0 if v == 0 else math.inf)
+    if kind == "max":
+        return v <= b, (v / b if b > 0 else (0.0 if v <= b else 1.0 + v - b))
+    # min
+    return v >= b, (0.0 if v >= b else 1.0 + (b - v))
+
+
+def finish_row(row: dict, spec: SweepSpec) -> dict:
+    """The flat ``results.csv`` row of a worker's result."""
+    out = {k: row[k] for k in ("variant", "controller", "plant_variant", "sample", "seed", "status")}
+    if row["status"] == "ok":
+        passed, missed, worst = evaluate_goals(row["metrics"], spec.goal_items())
+    else:
+        passed, missed, worst = False, ["error"], math.inf
+    out["pass"] = passed
+    out["failed_goals"] = ";".join(missed)
+    out["error"] = row["error"]
+    out["wall_s"] = round(float(row["wall_s"]), 3)
+    out["worst_goal_ratio"] = worst
+    for k, v in row.items():
+        if k.startswith("param:"):
+            out[k[6:]] = v
+    for k, v in row["metrics"].items():
+        out[k] = v
+    return out
+
+
+# -- the sweep --------------------------------------------------------------------------------------------
+
+
+class _Bar:
+    def __init__(self, total: int, enabled: bool) -> None:
+        self.total, self.done, self.failed = total, 0, 0
+        self.enabled = enabled and sys.stderr.isatty()
+        self.start = time.perf_counter()
+
+    def update(self, ok: bool) -> None:
+        self.done += 1
+        self.failed += 0 if ok else 1
+        if self.enabled:
+            frac = self.done / max(self.total, 1)
+            n = int(30 * frac)
+            el = time.perf_counter() - self.start
+            eta = el / frac - el if frac > 0 else 0
+            sys.stderr.write(f"\r[{'#' * n}{'.' * (30 - n)}] {self.done}/{self.total} "
+                             f"({self.failed} failed) {el:5.0f}s eta {eta:4.0f}s")
+            sys.stderr.flush()
+
+    def close(self) -> None:
+        if self.enabled:
+            sys.stderr.write("\n")
+
+
+def _read_jsonl(path: Path) -> list[dict]:
+    rows = []
+    if not path.exists():
+        return rows
+    for line in path.read_text().splitlines():
+        line = line.strip()
+        if not line:
+            continue
+        try:
+            rows.append(json.loads(line))
+        except json.JSONDecodeError:
+            continue  # a line cut by an interruption
+    return rows
+
+
+def write_results_csv(path: Path, rows: list[dict], spec: SweepSpec) -> None:
+    rows = sorted(rows, key=lambda r: r["variant"])
+    params = [k for k, _ in spec.parameters]
+    metric_keys = sorted({k for r in rows for k in r} - set(FIRST_COLUMNS) - set(params) - {"worst_goal_ratio"})
+    columns = list(FIRST_COLUMNS) + ["worst_goal_ratio"] + params + metric_keys
+    tmp = path.with_suffix(".csv.tmp")
+    with tmp.open("w", newline="") as fh:
+        w = csv.writer(fh)
+        w.writerow(columns)
+        for r in rows:
+            w.writerow([_cell(r.get(c, "")) for c in columns])
+    os.replace(tmp, path)
+
+
+def _cell(v):
+    if v is None:
+        return ""
+    if isinstance(v, float):
+        return repr(v)
+    return v
+
+
+@dataclass
+class SweepResult:
+    rows: list[dict]
+    summary: dict
+    out_dir: Path
+    ran: int
+    skipped: int
+    wall_s: float
+    figure: Path | None = None
+    figure_note: str | None = None
+
+
+def run_sweep(spec: SweepSpec, out_dir: str | os.PathLike, *, workers: int | None = None,
+              scheduler: str | None = None, client=None, resume: bool = False, progress: bool = True,
+              figure: bool = True) -> SweepResult:
+    """Run every variant of ``spec`` on Dask distributed and write ``out_dir``.
+
+    ``client``: an existing ``distributed.Client`` (tests); else ``scheduler``
+    (an address of a running scheduler) or a ``LocalCluster`` of ``workers``
+    single-threaded worker processes (default: the CPU count).  Rows are
+    appended to ``results.jsonl`` as they finish and ``results.csv`` is
+    rewritten; with ``resume`` the rows already there are kept and their
+    variants not run again (the spec must be the same).
+    """
+    spec.validate_variants()
+    out = Path(out_dir)
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise OSError(f"cannot create {out}: {exc.strerror or exc}") from None
+    spec_file = out / "spec.json"
+    jsonl = out / "results.jsonl"
+    digest = spec.digest()
+    done: dict[int, dict] = {}
+    if resume and spec_file.exists():
+        old = json.loads(spec_file.read_text())
+        if old.get("digest") != digest:
+            raise SpecError(f"--resume: {out} holds a different sweep ({old.get('name')}, digest {old.get('digest')}); "
+                            "give the same spec or another --out")
+        for r in _read_jsonl(jsonl):
+            done[int(r["variant"])] = r
+    elif not resume:
+        for name in ("results.jsonl", "results.csv", "summary.json", "summary.png"):
+            (out / name).unlink(missing_ok=True)
+    spec_file.write_text(json.dumps({"digest": digest, **spec.to_dict()}, indent=2))
+    tasks = [t for t in spec.tasks() if t["variant"] not in done]
+    rows = list(done.values())
+    t0 = time.perf_counter()
+    bar = _Bar(len(tasks), progress)
+    own_cluster = None
+    own_client = None
+    try:
+        if tasks:
+            from distributed import Client, LocalCluster, as_completed
+
+            if client is None:
+                if scheduler:
+                    own_client = client = Client(scheduler, timeout="20s")
+                else:
+                    n = workers or os.cpu_count() or 1
+                    own_cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
+                                               dashboard_address=None, silence_logs=40)
+                    own_client = client = Client(own_cluster)
+            futures = client.map(run_variant, tasks, pure=False)
+            with jsonl.open("a") as fh:
+                last_csv = 0.0
+                for _fut, result in as_completed(futures, with_results=True):
+                    row = finish_row(result, spec)
+                    rows.append(row)
+                    fh.write(json.dumps(row, default=_json_default) + "\n")
+                    fh.flush()
+                    bar.update(row["status"] == "ok")
+                    if time.perf_counter() - last_csv > 1.0:
+                        write_results_csv(out / "results.csv", rows, spec)
+                        last_csv = time.perf_counter()
+    finally:
+        bar.close()
+        if rows:
+            write_results_csv(out / "results.csv", rows, spec)
+        if own_client is not None:
+            own_client.close()
+        if own_cluster is not None:
+            own_cluster.close()
+    wall = time.perf_counter() - t0
+    summary = summarize(rows, spec)
+    summary["wall_s"] = wall
+    summary["ran"], summary["skipped"] = len(tasks), len(done)
+    ran_rows = [r for r in rows if r["variant"] not in done]
+    sim = sum(float(r.get("duration_s") or 0.0) for r in ran_rows if r["status"] == "ok")
+    summary["simulated_s"] = sim
+    summary["simulated_s_per_wall_s"] = sim / wall if wall > 0 and ran_rows else None
+    (out / "summary.json").write_text(json.dumps(summary, indent=2, default=_json_default, allow_nan=False))
+    fig, note = (None, None)
+    if figure:
+        fig, note = write_figure(out / "summary.png", rows, spec)
+    return SweepResult(sorted(rows, key=lambda r: r["variant"]), summary, out, len(tasks), len(done), wall, fig, note)
+
+
+def _json_default(v):
+    if isinstance(v, np.generic):
+        return v.item()
+    return str(v)
+
+
+def _finite_or_none(x):
+    return x if isinstance(x, (int, float)) and not isinstance(x, bool) and math.isfinite(x) else None
+
+
+def summarize(rows: list[dict], spec: SweepSpec) -> dict:
+    """Pass rates per controller and goal, metric quantiles, the worst variants."""
+    out: dict = {"name": spec.name, "scenario": spec.scenario, "seed": spec.seed, "samples": spec.samples,
+                 "n_variants": spec.n_variants, "n_rows": len(rows),
+                 "goals": {k: dict(b) for k, b in spec.goal_items()}, "controllers": {}}
+    params = [k for k, _ in spec.parameters]
+    for c in spec.controllers:
+        rs = sorted((r for r in rows if r["controller"] == c), key=lambda r: r["variant"])
+        if not rs:
+            continue
+        ok = [r for r in rs if r["status"] == "ok"]
+        entry: dict = {"rows": len(rs), "ok": len(ok), "errors": len(rs) - len(ok),
+                       "passed": sum(bool(r["pass"]) for r in rs),
+                       "pass_rate": sum(bool(r["pass"]) for r in rs) / len(rs)}
+        entry["goal_pass_rate"] = {
+            g: sum(1 for r in rs if r["status"] == "ok" and g not in r["failed_goals"].split(";")) / len(rs)
+            for g, _ in spec.goal_items()}
+        stats = {}
+        for g, _ in spec.goal_items():
+            vals = np.array([float(r[g]) for r in ok if isinstance(r.get(g), (int, float))
+                             and not isinstance(r.get(g), bool) and math.isfinite(float(r[g]))])
+            if vals.size:
+                stats[g] = {"median": float(np.median(vals)), "p95": float(np.percentile(vals, 95)),
+                            "max": float(np.max(vals)), "min": float(np.min(vals))}
+        entry["metrics"] = stats
+        worst = sorted(rs, key=lambda r: (-(r["worst_goal_ratio"] if math.isfinite(r["worst_goal_ratio"]) else 1e300),
+                                          r["variant"]))[:5]
+        entry["worst"] = [{"variant": r["variant"], "plant_variant": r["plant_variant"], "status": r["status"],
+                           "failed_goals": r["failed_goals"], "error": r["error"],
+                           "worst_goal_ratio": _finite_or_none(r["worst_goal_ratio"]),
+                           "parameters": {p: r.get(p) for p in params},
+                           "metrics": {g: _finite_or_none(r.get(g)) if not isinstance(r.get(g), bool) else r.get(g)
+                                       for g, _ in spec.goal_items()}} for r in worst]
+        out["controllers"][c] = entry
+    return out
+
+
+def write_figure(path: Path, rows: list[dict], spec: SweepSpec) -> tuple[Path | None, str | None]:
+    """``summary.png``: the goal metrics' distributions per controller, and each against every parameter."""
+    try:
+        import matplotlib
+
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+    except ImportError:
+        return None, "summary.png skipped: matplotlib is missing (pip install -e '.[plot]')"
+    metrics = [m for m in ("final_boom_angle_error_deg", "residual_tip_vibration_p2p_mm", "tip_rms_error_mm",
+                           "valve_saturation_fraction") if any(isinstance(r.get(m), float) for r in rows)]
+    if not metrics:
+        metrics = [k for k, _ in spec.goal_items() if any(isinstance(r.get(k), float) for r in rows)][:4]
+    params = [k for k, v in spec.parameters if not (isinstance(v, Grid) and len(v.values) == 1)][:8]
+    if not metrics:
+        return None, "summary.png skipped: no numeric metrics"
+    ncols = 1 + len(params)
+    fig, axes = plt.subplots(len(metrics), ncols, figsize=(3.2 * ncols, 2.6 * len(metrics)), squeeze=False)
+    for i, m in enumerate(metrics):
+        for c in spec.controllers:
+            rs = [r for r in rows if r["controller"] == c and isinstance(r.get(m), (int, float))
+                  and not isinstance(r.get(m), bool) and math.isfinite(r[m])]
+            vals = [r[m] for r in rs]
+            if vals:
+                axes[i, 0].hist(vals, bins=20, alpha=0.6, label=c)
+            for j, p in enumerate(params):
+                xs = [r.get(p) for r in rs]
+                if all(isinstance(x, (int, float)) for x in xs):
+                    axes[i, j + 1].plot(xs, vals, ".", label=c)
+        axes[i, 0].set_ylabel(m, fontsize=7)
+        if axes[i, 0].get_legend_handles_labels()[0]:
+            axes[i, 0].legend(fontsize=7)
+        for j, p in enumerate(params):
+            if i == len(metrics) - 1:
+                axes[i, j + 1].set_xlabel(p, fontsize=7)
+    axes[0, 0].set_title(f"{spec.name}: {spec.scenario}", fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path, dpi=80)
+    plt.close(fig)
+    return path, None
+
+
+def format_summary(summary: dict) -> str:
+    lines = [f"{summary['name']} on {summary['scenario']}: {summary['n_rows']}/{summary['n_variants']} rows "
+             f"({summary.get('ran', 0)} run, {summary.get('skipped', 0)} kept), {summary.get('wall_s', 0):.1f} s"]
+    for c, e in summary["controllers"].items():
+        lines.append(f"  {c}: pass {e['passed']}/{e['rows']} ({100 * e['pass_rate']:.0f} %), errors {e['errors']}")
+        for g, rate in e["goal_pass_rate"].items():
+            lines.append(f"    {g:<34} {100 * rate:5.1f} %")
+    return "\n".join(lines)
+
+
+# -- command line -----------------------------------------------------------------------------------------
+
+
+def add_arguments(p) -> None:
+    p.add_argument("spec", metavar="SPEC", help="a spec file (TOML/JSON) or a shipped spec name")
+    p.add_argument("--out", required=True, help="output directory")
+    p.add_argument("--workers", type=int, default=None, help="worker processes of the local cluster (default: CPUs)")
+    p.add_argument("--scheduler", default=None, help="address of a running Dask scheduler (tcp://HOST:PORT)")
+    p.add_argument("--samples", type=int, default=None, help="override the spec's sample count")
+    p.add_argument("--resume", action="store_true", help="keep the rows already in --out and run the rest")
+    p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    p.add_argument("--json", action="store_true", help="print summary.json instead of a table")
+
+
+def command(args, parser) -> int:
+    try:
+        if args.workers is not None and args.workers < 1:
+            raise SpecError(f"--workers must be >= 1, got {args.workers}")
+        if args.workers is not None and args.scheduler:
+            raise SpecError("give --workers or --scheduler, not both")
+        spec = load_spec(args.spec)
+        if args.samples is not None:
+            spec = spec.with_samples(args.samples)
+        spec.validate_variants()
+    except SpecError as exc:
+        parser.error(" ".join(str(exc).split()))
+        return 2
+    try:
+        result = run_sweep(spec, args.out, workers=args.workers, scheduler=args.scheduler, resume=args.resume,
+                           progress=not args.no_progress)
+    except SpecError as exc:
+        parser.error(" ".join(str(exc).split()))
+        return 2
+    except OSError as exc:
+        print(f"python -m scenarios sweep: error: {' '.join(str(exc).split())}", file=sys.stderr)
+        return 3
+    if args.json:
+        print(json.dumps(result.summary, indent=2, default=_json_default))
+    else:
+        print(format_summary(result.summary))
+        if result.figure_note:
+            print(result.figure_note)
+        print(f"wrote {result.out_dir}/")
+    return 0

@@ -1,0 +1,369 @@
+"""Gain tuning with CMA-ES on Dask distributed: ``python -m scenarios tune SPEC --out FILE``.
+
+Each generation's candidates are evaluated as **one Dask batch**: every
+candidate × every scenario × every plant (the nominal plant and
+``plants`` perturbed ones, drawn once from the spec's ``[perturbations]``
+with the sweep's seed rule, so every generation meets the same plants).
+
+Objective and constraints
+-------------------------
+For a candidate, each run gives the ``objective`` metric (default
+``tip_rms_error_mm``, the tip error on the path) and the goals of the spec
+(default: :data:`scenarios.sweep.DEFAULT_GOALS`, the measurement-1 goals —
+final angle error, residual vibration, no saturation, finite, in the stroke,
+pressures within [0, 230] bar).  The fitness (minimised) is
+
+    f = max over runs of the objective  +  PENALTY × (number of runs that miss a goal or fail)
+
+(``reduce = "mean"`` takes the mean instead of the max).  A failed run (it
+raised, or the objective is not finite) counts as a miss and contributes
+:data:`FAILED_OBJECTIVE` as its objective.  So any candidate that meets
+every goal on every run beats any candidate that misses one (PENALTY is far
+above any objective value of a working controller), and among candidates
+that miss, fewer misses win: an additive static penalty.
+
+Search space: each ``[variables]`` entry ``{ low, high }`` is searched on
+[0, 1] (log scale when low > 0, linear otherwise) with CMA's box bounds;
+the start is the base gain set's value, σ0 = ``sigma0`` of that unit box.
+
+Result: the best candidate seen (lowest f over all generations; the base
+set is evaluated in generation 0) as a gain-set file
+(:func:`systems.boom.controllers.write_gain_file`) that ``scenarios run
+--gains FILE`` and sweep specs (``gains = { vdc = "FILE" }``) accept.
+
+Spec (TOML)::
+
+    name = "tune_vdc_robust"
+    controller = "vdc"
+    base = "tuned"
+    scenarios = ["measurement1"]
+    generations = 6
+    population = 8
+    plants = 3              # perturbed plants besides the nominal one
+    seed = 1
+    sigma0 = 0.25
+    objective = "tip_rms_error_mm"
+    reduce = "max"
+    [variables]
+    "vdc.k_mb" = { low = 1500.0, high = 8000.0 }
+    [perturbations]
+    "plant.tip_mass_kg" = { dist = "uniform", low = 45.0, high = 75.0 }
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import sys
+import time
+import tomllib
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from scenarios.sweep import (
+    SPECS_DIR,
+    SpecError,
+    SweepSpec,
+    _check_name,
+    _run_config,
+    _with_gains,
+    evaluate_goals,
+    run_variant,
+)
+
+#: Added to the fitness for every run that misses a goal or fails.
+PENALTY = 1.0e4
+#: Objective value of a failed run.
+FAILED_OBJECTIVE = 1.0e4
+
+
+@dataclass(frozen=True)
+class TuneSpec:
+    """What ``scenarios tune`` optimises (validated on construction, :class:`SpecError`)."""
+
+    variables: tuple[tuple[str, float, float], ...]
+    controller: str = "vdc"
+    base: str = "tuned"
+    scenarios: tuple[str, ...] = ("measurement1",)
+    generations: int = 6
+    population: int = 8
+    plants: int = 3
+    seed: int = 1
+    sigma0: float = 0.25
+    objective: str = "tip_rms_error_mm"
+    reduce: str = "max"
+    duration_s: float | None = None
+    perturbations: tuple = ()
+    goals: Any = None
+    name: str = "tune"
+
+    def __post_init__(self) -> None:
+        if isinstance(self.variables, Mapping):
+            vs = []
+            for k, v in self.variables.items():
+                if not isinstance(v, Mapping) or set(v) != {"low", "high"}:
+                    raise SpecError(f"variable {k}: give {{ low = ..., high = ... }}")
+                vs.append((k, float(v["low"]), float(v["high"])))
+            object.__setattr__(self, "variables", tuple(vs))
+        if not self.variables:
+            raise SpecError("tune needs at least one variable")
+        if self.controller not in ("vdc", "p"):
+            raise SpecError(f"controller must be vdc or p, got {self.controller!r}")
+        prefix = f"{self.controller}."
+        for name, low, high in self.variables:
+            if not name.startswith(prefix):
+                raise SpecError(f"variable {name!r}: the {self.controller} controller's variables are {prefix}*")
+            _check_name(name, self.scenarios[0] if self.scenarios else "measurement1")
+            if not (math.isfinite(low) and math.isfinite(high) and low < high):
+                raise SpecError(f"variable {name}: needs finite low < high, got {low!r}, {high!r}")
+        object.__setattr__(self, "scenarios", tuple([self.scenarios] if isinstance(self.scenarios, str)
+                                                    else self.scenarios))
+        for label, value, lo in (("generations", self.generations, 1), ("population", self.population, 2),
+                                 ("plants", self.plants, 0)):
+            if isinstance(value, bool) or not isinstance(value, int) or value < lo:
+                raise SpecError(f"{label} must be an integer >= {lo}, got {value!r}")
+        if not (0.0 < float(self.sigma0) <= 1.0):
+            raise SpecError(f"sigma0 must be in (0, 1], got {self.sigma0!r}")
+        if self.reduce not in ("max", "mean"):
+            raise SpecError(f"reduce must be max or mean, got {self.reduce!r}")
+        # The perturbed plants and goals are a sweep spec's; it validates names and distributions.
+        self.plant_spec()
+        from scenarios.registry import SCENARIOS
+
+        for s in self.scenarios:
+            if s not in SCENARIOS:
+                raise SpecError(f"unknown scenario {s!r}; known: {', '.join(SCENARIOS)}")
+
+    def plant_spec(self) -> SweepSpec:
+        pert = dict(self.perturbations) if not isinstance(self.perturbations, Mapping) else self.perturbations
+        return SweepSpec(self.scenarios[0], controllers=(self.controller,), parameters=pert,
+                         samples=max(self.plants, 1), seed=self.seed, goals=self.goals, name=self.name)
+
+    def plants_list(self) -> list[tuple[dict, int]]:
+        """The nominal plant (seed 0) and the ``plants`` perturbed ones."""
+        out: list[tuple[dict, int]] = [({}, 0)]
+        if self.plants and self.perturbations:
+            out += self.plant_spec().plant_variants()[: self.plants]
+        return out
+
+    # -- encoding ----------------------------------------------------------------------------------------
+    def decode(self, x) -> dict:
+        out = {}
+        for (name, low, high), u in zip(self.variables, np.clip(np.asarray(x, float), 0.0, 1.0)):
+            value = math.exp(math.log(low) + u * (math.log(high) - math.log(low))) if low > 0 else low + u * (high - low)
+            out[name] = float(value)
+        return out
+
+    def encode(self, values: dict) -> list[float]:
+        xs = []
+        for name, low, high in self.variables:
+            v = min(max(float(values[name]), low), high)
+            xs.append((math.log(v) - math.log(low)) / (math.log(high) - math.log(low)) if low > 0
+                      else (v - low) / (high - low))
+        return xs
+
+    def base_values(self) -> dict:
+        from systems.boom.controllers import default_settings
+
+        settings = default_settings(self.controller, self.base if self.controller == "vdc" else None)
+        out = {}
+        for name, _, _ in self.variables:
+            key = name.split(".", 1)[1]
+            obj = settings.gains if hasattr(settings.gains, key) else settings.conditioning
+            out[name] = float(getattr(obj, key))
+        return out
+
+
+def load_tune_spec(source) -> TuneSpec:
+    if isinstance(source, TuneSpec):
+        return source
+    if isinstance(source, Mapping):
+        data = dict(source)
+    else:
+        text = os.fspath(source)
+        path = Path(text)
+        if not path.is_file():
+            shipped = SPECS_DIR / f"{text}.toml"
+            if "/" not in text and shipped.is_file():
+                path = shipped
+            else:
+                raise SpecError(f"no tune spec file {text!r} and no shipped spec of that name")
+        try:
+            data = tomllib.loads(path.read_text())
+        except (OSError, tomllib.TOMLDecodeError) as exc:
+            raise SpecError(f"tune spec {path}: {' '.join(str(exc).split())}") from None
+        data.setdefault("name", path.stem)
+    from dataclasses import fields
+
+    known = {f.name for f in fields(TuneSpec)}
+    extra = sorted(set(data) - known)
+    if extra:
+        raise SpecError(f"unknown tune spec key(s) {', '.join(extra)}; known: {', '.join(sorted(known))}")
+    if "variables" not in data:
+        raise SpecError("the tune spec needs [variables]")
+    try:
+        return TuneSpec(**data)
+    except TypeError as exc:
+        raise SpecError(f"tune spec: {exc}") from None
+
+
+@dataclass
+class TuneResult:
+    best_values: dict
+    best_fitness: float
+    base_fitness: float
+    history: list = field(default_factory=list)
+    path: Path | None = None
+    evaluations: int = 0
+    wall_s: float = 0.0
+
+
+def _tasks(spec: TuneSpec, candidates: list[dict], start: int) -> list[dict]:
+    tasks = []
+    plants = spec.plants_list()
+    i = start
+    for ci, cand in enumerate(candidates):
+        for s in spec.scenarios:
+            for k, (pvals, seed) in enumerate(plants):
+                tasks.append({"variant": i, "candidate": ci, "controller": spec.controller, "plant_variant": k,
+                              "sample": 0, "seed": seed, "scenario": s, "duration_s": spec.duration_s,
+                              "gains": spec.base if spec.controller == "vdc" else None,
+                              "parameters": {**pvals, **cand}})
+                i += 1
+    return tasks
+
+
+def fitness(spec: TuneSpec, rows: list[dict]) -> tuple[float, int, float]:
+    """``(f, misses, objective)`` of one candidate's rows (see the module docstring)."""
+    goals = spec.plant_spec().goal_items()
+    objs, misses = [], 0
+    for r in rows:
+        if r["status"] != "ok":
+            misses += 1
+            objs.append(FAILED_OBJECTIVE)
+            continue
+        ok, _, _ = evaluate_goals(r["metrics"], goals)
+        v = r["metrics"].get(spec.objective)
+        if not isinstance(v, (int, float)) or isinstance(v, bool) or not math.isfinite(v):
+            ok, v = False, FAILED_OBJECTIVE
+        misses += 0 if ok else 1
+        objs.append(float(v))
+    obj = max(objs) if spec.reduce == "max" else float(np.mean(objs))
+    return obj + PENALTY * misses, misses, obj
+
+
+def run_tune(spec: TuneSpec, out_file: str | os.PathLike, *, workers: int | None = None,
+             scheduler: str | None = None, client=None, generations: int | None = None,
+             progress: bool = True) -> TuneResult:
+    import cma
+    from distributed import Client, LocalCluster
+
+    from systems.boom.controllers import default_settings, write_gain_file
+
+    # Validate every run configuration before anything runs.
+    base = spec.base_values()
+    for t in _tasks(spec, [base], 0):
+        try:
+            _run_config(t)
+        except ValueError as exc:
+            raise SpecError(" ".join(str(exc).split())) from None
+    gens = generations or spec.generations
+    out = Path(out_file)
+    own_cluster = own_client = None
+    t0 = time.perf_counter()
+    history = []
+    try:
+        if client is None:
+            if scheduler:
+                own_client = client = Client(scheduler, timeout="20s")
+            else:
+                own_cluster = LocalCluster(n_workers=workers or os.cpu_count() or 1, threads_per_worker=1,
+                                           processes=True, dashboard_address=None, silence_logs=40)
+                own_client = client = Client(own_cluster)
+        x0 = spec.encode(base)
+        es = cma.CMAEvolutionStrategy(x0, spec.sigma0, {
+            "bounds": [0.0, 1.0], "popsize": spec.population, "seed": spec.seed + 1, "verbose": -9,
+            "maxiter": gens})
+        best = (math.inf, base, None)
+        base_f = None
+        n_eval = 0
+        for g in range(gens):
+            xs = es.ask()
+            cands = [spec.decode(x) for x in xs]
+            if g == 0:
+                cands = [base] + cands
+            tasks = _tasks(spec, cands, n_eval)
+            results = client.gather(client.map(run_variant, tasks, pure=False))
+            n_eval += len(tasks)
+            by: dict[int, list] = {}
+            for t, r in zip(tasks, results):
+                by.setdefault(t["candidate"], []).append(r)
+            fs = []
+            for ci, cand in enumerate(cands):
+                f, misses, obj = fitness(spec, by[ci])
+                fs.append(f)
+                if f < best[0]:
+                    best = (f, cand, (misses, obj))
+            if g == 0:
+                base_f = fs[0]
+                fs = fs[1:]
+            es.tell(xs, fs)
+            history.append({"generation": g, "best_f": float(min(fs)), "median_f": float(np.median(fs)),
+                            "best_so_far": float(best[0])})
+            if progress and sys.stderr.isatty():
+                sys.stderr.write(f"\rgeneration {g + 1}/{gens}: best {best[0]:.4g} (base {base_f:.4g})")
+                sys.stderr.flush()
+        if progress and sys.stderr.isatty():
+            sys.stderr.write("\n")
+    finally:
+        if own_client is not None:
+            own_client.close()
+        if own_cluster is not None:
+            own_cluster.close()
+    settings = default_settings(spec.controller, spec.base if spec.controller == "vdc" else None)
+    tuned = _with_gains(settings, {k.split(".", 1)[1]: v for k, v in best[1].items()})
+    import dataclasses
+
+    tuned = dataclasses.replace(tuned, name=spec.name)
+    wall = time.perf_counter() - t0
+    meta = {"spec": spec.name, "objective": spec.objective, "reduce": spec.reduce, "penalty": PENALTY,
+            "best_fitness": float(best[0]), "base_fitness": float(base_f), "generations": gens,
+            "population": spec.population, "evaluations": n_eval, "scenarios": list(spec.scenarios),
+            "plants": len(spec.plants_list()), "seed": spec.seed}
+    out.parent.mkdir(parents=True, exist_ok=True)
+    write_gain_file(out, tuned, base=spec.base if spec.controller == "vdc" else "tuned", tuning=meta)
+    return TuneResult(best[1], float(best[0]), float(base_f), history, out, n_eval, wall)
+
+
+def add_arguments(p) -> None:
+    p.add_argument("spec", metavar="SPEC", help="a tune spec file (TOML) or a shipped spec name")
+    p.add_argument("--out", required=True, help="gain-set file to write (TOML)")
+    p.add_argument("--workers", type=int, default=None, help="worker processes of the local cluster")
+    p.add_argument("--scheduler", default=None, help="address of a running Dask scheduler")
+    p.add_argument("--generations", type=int, default=None, help="override the spec's generations")
+    p.add_argument("--no-progress", action="store_true", help="no progress line")
+
+
+def command(args, parser) -> int:
+    try:
+        if args.generations is not None and args.generations < 1:
+            raise SpecError(f"--generations must be >= 1, got {args.generations}")
+        spec = load_tune_spec(args.spec)
+        result = run_tune(spec, args.out, workers=args.workers, scheduler=args.scheduler,
+                          generations=args.generations, progress=not args.no_progress)
+    except SpecError as exc:
+        parser.error(" ".join(str(exc).split()))
+        return 2
+    except OSError as exc:
+        print(f"python -m scenarios tune: error: {' '.join(str(exc).split())}", file=sys.stderr)
+        return 3
+    print(json.dumps({"best": result.best_values, "best_fitness": result.best_fitness,
+                      "base_fitness": result.base_fitness, "evaluations": result.evaluations,
+                      "wall_s": round(result.wall_s, 1), "history": result.history}, indent=2))
+    print(f"wrote {result.path}")
+    return 0
