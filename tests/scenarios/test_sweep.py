@@ -210,3 +210,23 @@ def test_gain_set_file_is_accepted_by_run(tmp_path, capsys):
     assert _cli(["run", "measurement1", "--gains", str(f), "--duration", "0.1", "--out", str(tmp_path / "r"),
                      "--no-record", "--no-progress", "--json"]) == 0
     assert json.loads(capsys.readouterr().out)["gains"] == "mine"
+
+
+def test_tune_writes_a_gain_file_that_run_accepts(client, tmp_path, capsys):
+    from scenarios.tune import PENALTY, TuneSpec, load_tune_spec, run_tune
+    from systems.boom.controllers import default_settings
+
+    spec = TuneSpec(variables={"p.kp_v_per_m": {"low": 100.0, "high": 400.0}}, controller="p", generations=1,
+                    population=2, plants=1, duration_s=1.6, objective="boom_angle_rms_error_deg", name="tiny",
+                    perturbations={"plant.tip_mass_kg": {"dist": "uniform", "low": 50.0, "high": 70.0}},
+                    goals={"finite": {"equals": True}})
+    assert len(spec.plants_list()) == 2  # nominal + 1 perturbed
+    res = run_tune(spec, tmp_path / "g.toml", client=client, progress=False)
+    assert res.evaluations == (1 + 2) * 2  # (base + population) x plants, one batch
+    assert res.best_fitness <= res.base_fitness < PENALTY
+    s = default_settings("p", str(tmp_path / "g.toml"))
+    assert s.name == "tiny" and 100.0 <= s.gains.kp_v_per_m <= 400.0
+    for name in ("tune_p", "tune_vdc"):
+        assert load_tune_spec(name).variables
+    with pytest.raises(SpecError, match="vdc"):
+        TuneSpec(variables={"p.kp_v_per_m": {"low": 1.0, "high": 2.0}}, controller="vdc")
