@@ -905,3 +905,60 @@ def command(args, parser) -> int:
             print(result.figure_note)
         print(f"wrote {result.out_dir}/")
     return 0
+
+
+# -- throughput (``python -m scenarios.sweep --throughput``) ------------------------------------------------
+
+
+def throughput(workers: Sequence[int] = (1, 2), variants: int = 16, spec: str = "robustness",
+               controller: str = "vdc") -> dict:
+    """Simulated seconds per wall second of a ``variants``-variant sweep of ``spec`` (one controller) on a
+    LocalCluster of each worker count (cluster start-up excluded: the clock runs from submission to the
+    last row).  The rows must be identical whatever the workers; that is checked too."""
+    import tempfile
+
+    from distributed import Client, LocalCluster
+
+    base = load_spec(spec)
+    s = dataclasses.replace(base, controllers=(controller,), samples=variants, name=f"{base.name}-throughput")
+    out: dict = {"spec": s.name, "scenario": s.scenario, "controller": controller, "variants": s.n_variants,
+                 "cpus": os.cpu_count(), "runs": []}
+    tables = []
+    for n in workers:
+        cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=None,
+                               silence_logs=40)
+        with Client(cluster) as client, tempfile.TemporaryDirectory() as tmp:
+            client.run(lambda: __import__("scenarios.sweep"))  # imports warm in every worker
+            res = run_sweep(s, tmp, client=client, progress=False, figure=False)
+            with open(Path(tmp) / "results.csv", newline="") as fh:
+                tables.append([{k: v for k, v in r.items() if k != "wall_s"} for r in csv.DictReader(fh)])
+        cluster.close()
+        out["runs"].append({"workers": n, "wall_s": res.wall_s, "simulated_s": res.summary["simulated_s"],
+                            "simulated_s_per_wall_s": res.summary["simulated_s_per_wall_s"]})
+    out["identical_rows"] = all(t == tables[0] for t in tables)
+    r = out["runs"]
+    if len(r) >= 2:
+        out["ratio"] = r[-1]["simulated_s_per_wall_s"] / r[0]["simulated_s_per_wall_s"]
+    return out
+
+
+def main(argv: list[str] | None = None) -> int:
+    import argparse
+
+    p = argparse.ArgumentParser(prog="python -m scenarios.sweep",
+                                description="sweep throughput: simulated s per wall s at several worker counts")
+    p.add_argument("--throughput", action="store_true", help="measure (the only action)")
+    p.add_argument("--workers", default="1,2", help="comma-separated worker counts")
+    p.add_argument("--variants", type=int, default=16)
+    p.add_argument("--spec", default="robustness")
+    p.add_argument("--controller", default="vdc")
+    args = p.parse_args(argv)
+    if not args.throughput:
+        p.error("nothing to do (give --throughput); sweeps run with python -m scenarios sweep")
+    res = throughput([int(w) for w in args.workers.split(",")], args.variants, args.spec, args.controller)
+    print(json.dumps(res, indent=2))
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
