@@ -1,6 +1,18 @@
 """Step integrator against scipy's Radau (rtol 1e-9) on the same model and inputs.
 
 Metric: max over all physics steps of |p_step - p_Radau| (both chambers), relative to p_s.
+Measured (MuJoCo-free, deterministic) and the tolerance of each case (about twice the measured):
+
+==========================================  =========  =========
+case                                        measured   tolerance
+==========================================  =========  =========
+bang-bang ±10 V, 1 ms, spool dynamics       7.08e-4    1.5e-3
+bang-bang ±10 V, 2 ms, spool dynamics       7.70e-4    1.5e-3
+bang-bang ±10 V, 2 ms, no spool dynamics    2.95e-6    1e-5
+slow sine, 2 ms                             3.21e-5    1e-4
+entrained air 0.5 %, bang-bang, 1 ms        1.48e-3    3e-3
+==========================================  =========  =========
+
 The inputs follow the coupling contract: command held and x linear over each step.  The
 reference (``hydraulics.reference``) integrates the continuous equations with nothing frozen
 (spool, volumes, limits); it needs a 0.01 bar laminar transition at Δp = 0 for a finite
@@ -17,7 +29,6 @@ import pytest
 from hydraulics import FluidParams, HydraulicActuator, HydraulicsParams, ValveParams
 from hydraulics.reference import simulate_reference
 
-TOL = 0.01  # 1 % of p_s
 
 
 def _bang_bang(dt, t_end, phase_rad):
@@ -56,19 +67,19 @@ def _max_error(par, u, x, xdot, dt):
     return err, p, act
 
 
-@pytest.mark.parametrize("dt, phase, spool", [
-    (1e-3, 0.2, True),
-    (2e-3, -0.6, True),
-    (2e-3, -0.6, False),
+@pytest.mark.parametrize("dt, phase, spool, tol", [
+    (1e-3, 0.2, True, 1.5e-3),
+    (2e-3, -0.6, True, 1.5e-3),
+    (2e-3, -0.6, False, 1e-5),
 ])
-def test_bang_bang_near_both_ends_against_radau(dt, phase, spool, record_property):
+def test_bang_bang_near_both_ends_against_radau(dt, phase, spool, tol, record_property):
     par = HydraulicsParams(valve=ValveParams(spool_dynamics=spool))
     u, x, xdot = _bang_bang(dt, 1.1, phase)
     assert min(x) < 0.003 and max(x) > 0.297
     err, p, act = _max_error(par, u, x, xdot, dt)
     record_property("max_pressure_error_rel_ps", err)
     print(f"bang-bang dt={dt} phase={phase} spool={spool}: max |Δp|/p_s = {err:.2e}")
-    assert err <= TOL
+    assert err <= tol
     if phase < 0:  # the demanding variant really reaches both pressure limits
         assert p.min() == par.fluid.cavitation_pressure_pa
         assert p.max() == par.supply.relief_pressure_pa
@@ -81,7 +92,7 @@ def test_slow_sine_against_radau(record_property):
     err, _, _ = _max_error(par, u, x, xdot, dt)
     record_property("max_pressure_error_rel_ps", err)
     print(f"slow sine dt={dt}: max |Δp|/p_s = {err:.2e}")
-    assert err <= TOL
+    assert err <= 1e-4
 
 
 def test_entrained_air_bulk_modulus_against_radau(record_property):
@@ -91,4 +102,4 @@ def test_entrained_air_bulk_modulus_against_radau(record_property):
     err, _, _ = _max_error(par, u, x, xdot, dt)
     record_property("max_pressure_error_rel_ps", err)
     print(f"entrained air 0.5 %, dt={dt}: max |Δp|/p_s = {err:.2e}")
-    assert err <= TOL
+    assert err <= 3e-3

@@ -73,10 +73,11 @@ def test_steady_extension_speed_matches_orifice_force_balance():
     rec = _mass_run(act, lambda t: u, mass, load, 0.02, 2.5, 1e-3, stops=False)
     tail = rec[-200:]
     assert 0.05 < v_ss < 0.2
-    assert tail[:, 1].mean() == pytest.approx(v_ss, rel=2e-4)
-    assert np.ptp(tail[:, 1]) < 1e-3 * v_ss  # settled
-    assert tail[-1, 2] == pytest.approx(P_S - (A_A * v_ss / (PAR.valve.c_p1 * u)) ** 2, rel=1e-3)
-    assert tail[-1, 3] == pytest.approx(P_R + (A_B * v_ss / (PAR.valve.c_n2 * u)) ** 2, rel=1e-3)
+    # measured: speed -5.5e-8, ripple 1.8e-6 of v_ss; pressures +6.6e-8 / -1.6e-7
+    assert tail[:, 1].mean() == pytest.approx(v_ss, rel=2e-7)
+    assert np.ptp(tail[:, 1]) < 1e-5 * v_ss  # settled
+    assert tail[-1, 2] == pytest.approx(P_S - (A_A * v_ss / (PAR.valve.c_p1 * u)) ** 2, rel=5e-7)
+    assert tail[-1, 3] == pytest.approx(P_R + (A_B * v_ss / (PAR.valve.c_n2 * u)) ** 2, rel=5e-7)
 
 
 @pytest.mark.parametrize("dt", [0.5e-3, 1e-3, 2e-3])
@@ -299,10 +300,21 @@ def test_long_hold_with_the_spool_decaying_to_zero_stays_finite():
         assert math.isfinite(f) and math.isfinite(act.p_a_pa) and math.isfinite(act.p_b_pa)
 
 
-def test_hydraulic_stiffness():
+#: The oil-column stiffness β (A_a² / V_a + A_b² / V_b) by hand: A_a = 962.113 mm², A_b = 471.239 mm²,
+#: dead volume 80.8822 cm³ per side, V_a = 80.8822 + 0.9621 x[mm] cm³, V_b = 80.8822 + 0.4712 (300 − x[mm]) cm³:
+#: x = 0: V_a = 80.882, V_b = 222.254 cm³; x = 150 mm: 225.199, 151.568 cm³; x = 300 mm: 369.516, 80.882 cm³.
+HAND_STIFFNESS_N_PER_M = {0.0: 1.493246e7, 0.15: 6.690644e6, 0.3: 6.300736e6}
+
+
+@pytest.mark.parametrize("x", sorted(HAND_STIFFNESS_N_PER_M))
+def test_hydraulic_stiffness(x):
     act = HydraulicActuator(PAR, p_a_pa=70e5, p_b_pa=40e5)
-    for x in (0.0, 0.15, 0.3):
-        v_a, v_b = chamber_volumes_m3(PAR, x)
-        assert act.hydraulic_stiffness_n_per_m(x) == pytest.approx(
-            BETA * (A_A**2 / v_a + A_B**2 / v_b), rel=1e-12)
-    assert act.hydraulic_stiffness_n_per_m(0.0) > act.hydraulic_stiffness_n_per_m(0.15)
+    assert act.hydraulic_stiffness_n_per_m(x) == pytest.approx(HAND_STIFFNESS_N_PER_M[x], rel=3e-6)
+    # Second method: the force the simulated chambers push back with, valve closed, piston moved by
+    # 0.1 µm in one step (V at the step midpoint: the secant differs from the tangent by ~1e-6).
+    par = HydraulicsParams(valve=ValveParams(spool_dynamics=False))
+    act = HydraulicActuator(par, p_a_pa=70e5, p_b_pa=40e5)
+    dx = 1e-7 if x < 0.3 else -1e-7
+    f0 = A_A * act.p_a_pa - A_B * act.p_b_pa
+    act.step(0.0, x, dx / 1e-3, 1e-3)
+    assert -(act.force_pressure_n - f0) / dx == pytest.approx(HAND_STIFFNESS_N_PER_M[x], rel=3e-6)

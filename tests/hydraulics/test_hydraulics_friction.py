@@ -75,8 +75,12 @@ def test_sliding_force_velocity_curve_matches_eq_5_121(xdot):
         act.step(0.0, x, xdot, dt)  # the pressures are irrelevant here (x is prescribed)
     f_cf = sliding_friction(math.copysign(Z_SS, xdot), xdot, FP)
     assert f_cf == pytest.approx(math.copysign(600.0, xdot) + 1800.0 * xdot, rel=1e-12)
-    lam = switching_function(abs(xdot), FP.delta1_s_per_m)
-    expected = (1 - lam) * f_cf + lam * math.copysign(800.0, xdot)  # eq. 5.125, plant
+    # Written out from Table 6.3: after 2 s, z = ±z_ss (eq. 5.122), x̃ = |ẋ| (1 − e^(−10·2)) (eq.
+    # 5.127 from x̃(0) = 0), 𝓛 = 1 / (1 + (500 x̃)³) (eq. 5.126); the plant's presliding term is
+    # its elastic-plastic contact, saturated at ±800 N while sliding; f_f = (1 − 𝓛) f_cf + 𝓛 f_sf (5.125).
+    x_tilde = abs(xdot) * (1.0 - math.exp(-20.0))
+    lam = 1.0 / (1.0 + (500.0 * x_tilde) ** 3)
+    expected = (1 - lam) * (math.copysign(600.0, xdot) + 1800.0 * xdot) + lam * math.copysign(800.0, xdot)
     assert act.force_friction_n == pytest.approx(expected, rel=1e-9)
     assert abs(act.force_friction_n - f_cf) < 0.2  # 𝓛 < 7e-5 at |ẋ| ≥ 0.05 m/s
     assert act.force_output_n == pytest.approx(act.force_pressure_n - act.force_friction_n)
@@ -100,15 +104,28 @@ def test_actuator_friction_equals_plant_friction_function():
 def test_friction_states_are_integrated_exactly(xdot):
     z0, xf0, dt = 0.3 * Z_SS, 2e-3, 2e-3
 
-    def f(t, y):
-        return [xdot - abs(xdot) * y[0] / Z_SS, FP.speed_filter_rate_per_s * (abs(xdot) - y[1])]
+    def f(t, y):  # eq. 5.122 and 5.127 with Table 6.3's z_ss = 1e-4 m and the printed rate 10 1/s
+        return [xdot - abs(xdot) * y[0] / 1e-4, 10.0 * (abs(xdot) - y[1])]
 
     sol = solve_ivp(f, (0, dt), [z0, xf0], method="Radau", rtol=1e-12, atol=1e-16)
     z1, xf1 = advance_friction_state(z0, xf0, xdot, dt, FP)
-    assert z1 == pytest.approx(sol.y[0, -1], rel=1e-8, abs=1e-15)
-    assert xf1 == pytest.approx(sol.y[1, -1], rel=1e-8, abs=1e-15)
-    assert advance_presliding_deflection(0.5 * Z_SS, xdot, dt, FP) == \
-        min(max(0.5 * Z_SS + xdot * dt, -Z_SS), Z_SS)
+    # measured: 2e-16 / 2e-15 relative; the tolerance is the reference's own rtol
+    assert z1 == pytest.approx(sol.y[0, -1], rel=1e-12, abs=1e-18)
+    assert xf1 == pytest.approx(sol.y[1, -1], rel=1e-12, abs=1e-18)
+
+
+@pytest.mark.parametrize("y0_um, xdot, dt, expected_um", [
+    (50.0, 0.02, 2e-3, 90.0),     # 50 + 0.02 m/s · 2 ms = 50 + 40 µm, inside ±z_ss = ±100 µm
+    (50.0, 0.02, 5e-3, 100.0),    # 50 + 100 µm: slips at +z_ss
+    (50.0, -0.05, 2e-3, -50.0),   # 50 − 100 µm
+    (50.0, -0.05, 4e-3, -100.0),  # 50 − 200 µm: slips at −z_ss
+    (-100.0, 0.01, 3e-3, -70.0),  # leaves the −z_ss stop: −100 + 30 µm
+    (50.0, 0.0, 2e-3, 50.0),      # at rest it holds its deflection
+])
+def test_presliding_deflection_is_the_elastic_plastic_contact(y0_um, xdot, dt, expected_um):
+    """dy/dt = ẋ while |y| < z_ss, slip at ±z_ss: values by hand (z_ss = 100 µm, Table 6.3)."""
+    y1 = advance_presliding_deflection(y0_um * 1e-6, xdot, dt, FP)
+    assert y1 == pytest.approx(expected_um * 1e-6, rel=1e-12, abs=1e-18)
 
 
 def _friction_mass(force_n, mass_kg, t_end, dt=1e-4, damping=0.0):

@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import dataclasses
 import json
-import math
 
 import pytest
 
@@ -12,6 +11,7 @@ import hydraulics
 from hydraulics import (
     CylinderParams,
     FluidParams,
+    HydraulicActuator,
     HydraulicsParams,
     SupplyParams,
     ValveParams,
@@ -26,11 +26,13 @@ def test_cylinder_owns_its_dimensions():
     cyl = PAR.cylinder
     # Ø35/25-300 (thesis Ch. 2).
     assert (cyl.bore_m, cyl.rod_m, cyl.stroke_m) == (0.035, 0.025, 0.300)
-    assert cyl.piston_area_a_m2 == 0.25 * math.pi * 0.035**2
-    assert cyl.piston_area_b_m2 == 0.25 * math.pi * (0.035**2 - 0.025**2)
+    # By hand: A_a = π/4 · 35² mm² = 962.113 mm², A_b = π/4 · (35² − 25²) mm² = π/4 · 600 mm² = 471.239 mm².
+    assert cyl.piston_area_a_m2 == pytest.approx(962.113e-6, rel=1e-6)
+    assert cyl.piston_area_b_m2 == pytest.approx(471.239e-6, rel=1e-6)
     other = CylinderParams(bore_m=0.04, rod_m=0.02)
-    assert other.piston_area_a_m2 == pytest.approx(math.pi * 0.02**2)
-    assert other.piston_area_b_m2 == pytest.approx(0.25 * math.pi * (0.04**2 - 0.02**2))
+    # π/4 · 40² = 1256.637 mm², π/4 · (40² − 20²) = π/4 · 1200 = 942.478 mm².
+    assert other.piston_area_a_m2 == pytest.approx(1256.637e-6, rel=1e-6)
+    assert other.piston_area_b_m2 == pytest.approx(942.478e-6, rel=1e-6)
     # The chain keeps only its own geometry and takes the stroke from the cylinder.
     geo = ClosedChainGeometry()
     assert not any(hasattr(geo, name) for name in ("bore_m", "rod_m", "stroke_m", "piston_area_a_m2"))
@@ -60,17 +62,47 @@ def test_supply_pressure_is_sufficient_with_margin():
     assert sup.relief_pressure_pa <= PAR.transducer.range_max_pa  # the controller sees it all
 
 
+#: Dead volume per side, by hand (the README's parameter table: 80.9 cm³): 1 m of 9.5 mm ID
+#: hose, π/4 · 9.5² mm² · 1000 mm = 70 882.2 mm³, plus 10 cm³ of ports and end cap = 80 882.2 mm³.
+DEAD_VOLUME_M3 = 80.8822e-6
+
+
 def test_dead_volumes():
     cyl = PAR.cylinder
-    hose = math.pi / 4 * 0.0095**2 * 1.0
-    assert cyl.dead_volume_a_m3 == pytest.approx(hose + 10e-6)
-    assert cyl.dead_volume_b_m3 == pytest.approx(hose + 10e-6)
-    # small against the swept volume, but not zero: x = 0 and x = stroke are regular
-    assert 0.1 < cyl.dead_volume_a_m3 / (cyl.piston_area_a_m2 * cyl.stroke_m) < 0.5
+    assert cyl.dead_volume_a_m3 == pytest.approx(DEAD_VOLUME_M3, rel=1e-5)
+    assert cyl.dead_volume_b_m3 == pytest.approx(DEAD_VOLUME_M3, rel=1e-5)
+    # small against the swept volume (962.1 mm² · 300 mm = 288.6 cm³), but not zero: the ends are regular
+    assert cyl.dead_volume_a_m3 / (cyl.piston_area_a_m2 * cyl.stroke_m) == pytest.approx(80.8822 / 288.634, rel=1e-5)
+
+
+@pytest.mark.parametrize("x_m, side", [(0.0, "a"), (0.3, "b")])
+def test_the_dead_volume_is_the_chamber_volume_at_the_stroke_end(x_m, side):
+    """Measured from the simulated pressure: valve closed, the piston moved by dx at the end of the
+    stroke where that chamber is empty; eq. 5.133 gives Δp = −β A dx / V, so V = −β A dx / Δp must
+    be the dead volume (eq. 5.138-5.139 as printed, A_a x and A_b (l0 − x), would give V = 0 there)."""
+    par = HydraulicsParams(valve=ValveParams(spool_dynamics=False))
+    act = HydraulicActuator(par, p_a_pa=80e5, p_b_pa=60e5)
+    dt = 1e-3
+    dx = 1e-7 if side == "a" else -1e-7  # into the stroke
+    p0 = act.p_a_pa if side == "a" else act.p_b_pa
+    act.step(0.0, x_m, dx / dt, dt)
+    if side == "a":
+        volume = -1.2e9 * 962.113e-6 * dx / (act.p_a_pa - p0)
+    else:
+        volume = 1.2e9 * 471.239e-6 * dx / (act.p_b_pa - p0)
+    # V is taken at the step midpoint (A dx / 2 = 5e-11 m³ from the end: 6e-7 of V).
+    assert volume == pytest.approx(DEAD_VOLUME_M3, rel=2e-6)
 
 
 def test_cavitation_floor_is_absolute_0_1_bar():
-    assert PAR.fluid.cavitation_pressure_pa == pytest.approx(1e4 - 101325.0)
+    # 0.1 bar absolute = 10 000 Pa − 101 325 Pa (standard atmosphere) = −91 325 Pa gauge.
+    assert PAR.fluid.cavitation_pressure_pa == -91_325.0
+    # ... and it is the floor the chamber really stops at: valve closed, the piston pulled out at
+    # 0.5 m/s expands the piston side (which cavitates) and compresses the rod side (relief, 230 bar).
+    act = HydraulicActuator(HydraulicsParams(valve=ValveParams(spool_dynamics=False)), p_a_pa=20e5, p_b_pa=20e5)
+    for k in range(20):
+        act.step(0.0, 0.1 + 0.5 * k * 1e-3, 0.5, 1e-3)
+    assert act.p_a_pa == -91_325.0 and act.p_b_pa == 230e5
 
 
 @pytest.mark.parametrize("cls, bad", [

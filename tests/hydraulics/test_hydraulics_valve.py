@@ -106,8 +106,10 @@ def test_command_saturation():
 def test_valve_leakage_flows():
     v = ValveParams(valve_leakage_m3_per_s_pa=1e-13)
     qa, qb = valve_leakage_flows(50e5, 150e5, P_S, P_R, v)
-    assert qa == pytest.approx(1e-13 * ((P_S - 50e5) - (50e5 - P_R)))
-    assert qb == pytest.approx(1e-13 * ((P_S - 150e5) - (150e5 - P_R)))
+    # By hand: laminar leakage in from P, out to T: 1e-13 · ((200 − 50) − (50 − 3)) bar = 1e-13 · 103e5,
+    # and 1e-13 · ((200 − 150) − (150 − 3)) bar = −1e-13 · 97e5 (m³/s).
+    assert qa == pytest.approx(1.03e-6, rel=1e-12)
+    assert qb == pytest.approx(-0.97e-6, rel=1e-12)
     assert valve_leakage_flows(50e5, 150e5, P_S, P_R) == (0.0, 0.0)
 
 
