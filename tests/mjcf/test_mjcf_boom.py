@@ -1,10 +1,21 @@
 """The segmented MuJoCo boom against the FE reference (textbook cantilever).
 
-Tolerances (issue: plant model): modes 1-3 within 0.5 / 1 / 3 %, static tip
-deflection within 1 %, for the default N and for another length and tip
-mass.  The free-vibration metric is the normalised RMS of the tip-deflection
-history difference over 4 s (5 periods of mode 1), ≤ 2 %; the mode-1 decay
-rate within 10 %.
+The thesis beam's modes and statics (and a 3 m / 20 kg beam's) are checked
+independently of the tuning in ``test_boom_modes_independent.py``; here the
+README's other two beams, 2.5 m / 20 kg and 5 m / 40 kg (N = 9, Δt = 0.5 ms,
+40 FE elements), and the free vibration.  Measured (MuJoCo 4.0) and the
+tolerances (about 3× the measured):
+
+* step frequency vs FE, modes 1-3: 2.5 m / 20 kg -5.7e-5 / +2.2e-4 / +2.9e-3
+  (tol 2e-4 / 7e-4 / 9e-3); 5 m / 40 kg -1.5e-5 / -1.3e-4 / -1.17e-3 (tol
+  5e-5 / 4e-4 / 3.5e-3).
+* static tip deflection vs the elastica: -1.2e-8 (tol 5e-8) and -5.7e-6
+  (tol 2e-5).
+* free vibration released from the static shape, 4 s: tip-history NRMSE
+  against the Rayleigh-damped FE Newmark simulation 0.297 % / 0.500 % /
+  0.318 % (thesis / 2.5 m / 5 m beam; tol 0.45 % / 0.75 % / 0.5 %); mode-1
+  decay rate -6.8e-4 / -1.2e-4 / -1.0e-3 (tol 2e-3 / 5e-4 / 3e-3).
+* modes 4-5 (not tuned) at N = 24: worst 2.5e-4 (tol 7.5e-4).
 """
 
 import mujoco
@@ -17,21 +28,22 @@ from mjcf.boom import SegmentLayout, hinge_joint_name
 from mjcf.model import DEFAULT_SEGMENTS
 from scenarios.boom_modes import TextbookCase, build_cantilever, compare
 
-MODE_TOL = (0.005, 0.01, 0.03)
+SHORT_LIGHT = TextbookCase.default(length_m=2.5, tip_mass_kg=20.0)
+LONG_LIGHT = TextbookCase.default(length_m=5.0, tip_mass_kg=40.0)
 
 
 @pytest.mark.parametrize(
-    "case",
-    [TextbookCase.default(), TextbookCase.default(length_m=2.5, tip_mass_kg=20.0), TextbookCase.default(length_m=5.0, tip_mass_kg=40.0)],
-    ids=["thesis", "short-light", "long-light"],
+    "case, mode_tol, static_tol",
+    [(SHORT_LIGHT, (2e-4, 7e-4, 9e-3), 5e-8), (LONG_LIGHT, (5e-5, 4e-4, 3.5e-3), 2e-5)],
+    ids=["short-light", "long-light"],
 )
-def test_modes_and_static_match_fem(case):
+def test_modes_and_static_match_fem(case, mode_tol, static_tol):
     result = compare(case)
     errors = result["errors"]["frequency_rel"]
-    for mode, tol in enumerate(MODE_TOL):
-        assert abs(errors[mode]) <= tol, f"mode {mode + 1}: {errors[mode]:+.4%} (tol {tol:.1%})"
-    # MuJoCo's static equilibrium is nonlinear (finite rotations), the FE's linear.
-    assert abs(result["errors"]["static_tip_deflection_rel"]) <= 0.01
+    for mode, tol in enumerate(mode_tol):
+        assert abs(errors[mode]) <= tol, f"mode {mode + 1}: {errors[mode]:+.2e} (tol {tol:.1e})"
+    # MuJoCo's static equilibrium is nonlinear (finite rotations): against the elastica.
+    assert abs(result["errors"]["static_tip_deflection_rel_elastica"]) <= static_tol
     assert result["mujoco"]["static_tip_deflection_m"] < 0.0
 
 
@@ -72,7 +84,7 @@ def test_convergence_toward_fem_as_segments_grow():
         f = linear_modes(model, mujoco.MjData(model), [hinge_joint_name(i) for i in range(1, n + 1)]).frequencies_hz
         worst.append(np.max(np.abs(f[3:5] / fe[3:5] - 1)))
     assert worst[0] > worst[1] > worst[2]
-    assert worst[2] < 0.002
+    assert worst[2] < 7.5e-4  # measured 2.5e-4
 
 
 def _release_from_static(case, t_end_s=4.0):
@@ -108,13 +120,17 @@ def _decay_rate(t, y):
     return -np.polyfit(t[i], np.log(y[i]), 1)[0]
 
 
-@pytest.mark.parametrize("case", [TextbookCase.default(), TextbookCase.default(length_m=2.5, tip_mass_kg=20.0)], ids=["thesis", "short-light"])
-def test_free_vibration_matches_fem_time_simulation(case):
+@pytest.mark.parametrize(
+    "case, nrmse_tol, decay_tol",
+    [(TextbookCase.default(), 0.0045, 2e-3), (SHORT_LIGHT, 0.0075, 5e-4), (LONG_LIGHT, 0.005, 3e-3)],
+    ids=["thesis", "short-light", "long-light"],
+)
+def test_free_vibration_matches_fem_time_simulation(case, nrmse_tol, decay_tol):
     t, mj, ref = _release_from_static(case)
     nrmse = np.sqrt(np.mean((mj - ref) ** 2) / np.mean(ref**2))
-    assert nrmse < 0.02, f"tip history NRMSE {nrmse:.3%}"
-    # Rayleigh-damped FE vs MuJoCo: mode-1 decay rate within 10 %.
-    assert _decay_rate(t, mj) == pytest.approx(_decay_rate(t, ref), rel=0.10)
+    assert nrmse < nrmse_tol, f"tip history NRMSE {nrmse:.3%}"
+    # Rayleigh-damped FE vs MuJoCo: the mode-1 decay rate.
+    assert _decay_rate(t, mj) == pytest.approx(_decay_rate(t, ref), rel=decay_tol)
 
 
 def test_default_segments_is_a_multiple_of_three():

@@ -404,10 +404,9 @@ def test_bad_input_is_refused_before_writing(plant, tmp_path):
     assert rr.strict_mode() == strict_before  # strict mode was local to the write
 
 
-def test_long_run_is_fast(plant, tmp_path):
-    """40 s at 500 Hz with every body animated: well under a few seconds."""
-    import time
-
+def test_long_recording_keeps_every_sample(plant, tmp_path):
+    """40 s at 500 Hz with every body animated (how long writing takes is reported by
+    ``python -m scenarios bench``, row "recording": ~0.15 s for 41 s, not asserted)."""
     n = 20001
     model = plant.model
     t = np.arange(n) * DT
@@ -423,9 +422,6 @@ def test_long_run_is_fast(plant, tmp_path):
         controller=controller, poses=poses, control_period_s=DT, timestep_s=5e-4,
     )
     xz = rng.normal(size=(n, 2))
-    start = time.perf_counter()
     write_recording(tmp_path / "long.rrd", model=model, log=log, recording_name="long", points=_tip_points(xz, xz))
-    elapsed = time.perf_counter() - start
-    assert elapsed < 3.0, f"writing took {elapsed:.2f} s"
     times = _times(tmp_path / "long.rrd", "/world/boom/segment_9")
     assert len(times) == n and times.max() == pytest.approx(40.0)

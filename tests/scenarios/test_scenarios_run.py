@@ -33,18 +33,51 @@ def _read_csv(path: Path) -> dict[str, np.ndarray]:
     return {name: data[name] for name in data.dtype.names}
 
 
+#: Past the path start (1 s after the rest on the end stop) far enough for every path to move the boom:
+#: at 3 s the septic path of measurement 1 has covered 22.6° of 27.3°, that of measurements 2-4 0.91°.
+SHORT_HORIZON_S = 3.0
+
+
 @pytest.mark.parametrize("name", BOOM_SCENARIOS)
 @pytest.mark.parametrize("controller", ["vdc", "p"])
 def test_every_scenario_runs_a_short_horizon(name, controller, tmp_path):
+    """Every scenario, 3 s: the outputs are written, and the boom does what the scenario asks.
+
+    Closed loop (measured at 3 s, seed 0): the boom angle moved by 0.88-1.03 of the reference's
+    change since the path start and ends within 0.12 of it behind the reference; open loop: +0.5 V
+    extends the piston (39 mm/s), 0 V holds it; the released boom swings at its first mode."""
     if not SCENARIOS[name].closed_loop and controller == "p":
         pytest.skip("open-loop scenario")
-    result = run(RunConfig(name, controller=controller, duration_s=0.6, out_dir=tmp_path, record=False))
+    result = run(RunConfig(name, controller=controller, duration_s=SHORT_HORIZON_S, out_dir=tmp_path, record=False))
     s = result.series
-    assert len(s["t"]) == 301
+    t = s["t"]
+    assert len(t) == 1501 and t[-1] == pytest.approx(SHORT_HORIZON_S)
     for key in ("theta", "x", "p_a", "p_b", "u", "tip_true"):
         assert np.all(np.isfinite(s[key])), key
     assert (tmp_path / "timeseries.csv").is_file() and (tmp_path / "metrics.json").is_file()
     assert not (tmp_path / "recording.rrd").exists()
+    # In the stroke (the end stop at x = 0 gives by < 0.1 mm under the load), pressures physical.
+    assert s["x"].min() > -1e-4 and s["x"].max() < 0.3
+    for p in (s["p_a"], s["p_b"]):
+        assert p.min() >= -91_325.0 and p.max() <= 230e5  # 0.1 bar absolute .. relief
+    if SCENARIOS[name].closed_loop:
+        start = np.searchsorted(t, 1.0)  # the path starts after 1 s at rest
+        moved_ref = s["theta_ref"][-1] - s["theta_ref"][start]
+        moved = s["theta"][-1] - s["theta"][0]
+        assert moved_ref > np.radians(0.5), "the horizon ends before the path has moved"
+        assert moved > 0.8 * moved_ref, (np.degrees(moved), np.degrees(moved_ref))
+        assert abs(s["theta_ref"][-1] - s["theta"][-1]) < 0.2 * moved_ref
+    elif name == "valve-step":
+        x_at = lambda time_s: s["x"][np.searchsorted(t, time_s)]  # noqa: E731
+        assert x_at(2.0) - x_at(0.5) > 0.04  # +0.5 V for 1.5 s
+        assert abs(x_at(3.0) - x_at(2.5)) < 1e-3  # 0 V: held
+    else:  # free-vibration: released from the plucked shape, the valve closed
+        z = s["tip_z_world"] - s["tip_z_world"].mean()
+        peaks = np.where((z[1:-1] > z[:-2]) & (z[1:-1] > z[2:]) & (z[1:-1] > 0))[0] + 1
+        assert len(peaks) >= 2
+        # the boom's first mode: near the clamped beam's 1.18 Hz (the oil column and chain lower it)
+        assert 1.05 < 1.0 / np.mean(np.diff(t[peaks])) < 1.2
+        assert np.ptp(s["x"]) < 1e-3
 
 
 def test_csv_schema_and_units(tmp_path):
@@ -180,7 +213,10 @@ def test_boom_modes_json_interface():
     result = json.loads(out.stdout)
     assert len(result["fem"]["frequencies_hz"]) >= 3
     assert result["mujoco"]["static_tip_deflection_m"] < 0
-    assert abs(result["errors"]["frequency_rel"][0]) < 0.005
+    # N = 6, 16 elements: measured mode 1-3 -1.8e-5 / -1.5e-4 / -1.36e-3, static vs elastica -1.0e-5
+    err = result["errors"]["frequency_rel"]
+    assert abs(err[0]) < 6e-5 and abs(err[1]) < 5e-4 and abs(err[2]) < 4e-3
+    assert abs(result["errors"]["static_tip_deflection_rel_elastica"]) < 3e-5
 
 
 def test_full_voltage_into_both_end_stops_stays_physical():

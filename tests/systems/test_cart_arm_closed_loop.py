@@ -24,19 +24,28 @@ def test_mujoco_closed_loop_reaches_targets(articulated):
     assert max(z.real for z in lam if abs(z.imag) <= 1e-6) < 0.0
 
 
+#: The design's slowest flexible mode, ζω (1/s), from its targets (README "Controllers of the cart-arm"):
+#: one arm ζ 15 % at 4.3440 rad/s, articulated ζ 17 % at 1.8251 rad/s.
+DESIGN_DECAY_1_S = {False: 0.15 * 4.3440, True: 0.17 * 1.8251}
+REFERENCE_S = 6.0  # the default rest-to-rest reference
+
+
 @pytest.mark.slow
 def test_fl_maneuvers_settle():
-    """All three maneuvers settle with the FL controller (6 s reference, seed 0); the README table shows them."""
+    """All three maneuvers settle with the FL controller (6 s reference, seed 0), within the envelope of
+    the design: the reference's 6 s, then the slowest designed mode decaying from the largest tip
+    deflection to the 1 mm band, t ≤ 6 s + ln(w_max / 1 mm) / ζω (+0.5 s for the 1 s hold and the
+    other bands).  Measured 10.90 / 19.04 / 12.50 s against 14.3 / 23.1 / 17.7 s."""
     from systems.cart_arm.docs import maneuver_results
 
-    measured = {"cart-arm-maneuver": 10.90, "cart-arm-articulated-pm": 19.04, "cart-arm-articulated-mp": 12.50}
     for r in maneuver_results():
         if r["controller"] != "fl":
             continue
         assert r["settling_time_s"] == r["settling_time_s"], r["scenario"]  # settled (not NaN)
-        assert r["settling_time_s"] < measured[r["scenario"]] + 0.5, r["scenario"]
+        decay = DESIGN_DECAY_1_S["articulated" in r["scenario"]]
+        envelope = REFERENCE_S + np.log(r["max_tip_deflection_mm"] / 1.0) / decay + 0.5
+        assert REFERENCE_S - 1.0 < r["settling_time_s"] < envelope, (r["scenario"], r["settling_time_s"], envelope)
         assert r["saturation_fraction"] == 0.0
-
 
 
 def test_mujoco_articulated_off_origin_no_divergent_pole():

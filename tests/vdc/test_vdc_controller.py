@@ -249,10 +249,22 @@ def test_with_boom_observer_smoke():
     assert np.all(np.isfinite(us)) and not bad and np.all(np.abs(us) <= 10.0)
 
 
-def test_bench_runs():
+def test_bench_reports_the_time_it_measured():
+    import time
+
+    t0 = time.perf_counter()
     out = bench_controller.run(steps=200, warmup=10)
-    assert out["step_us_mean"] > 0.0 and out["step_us_p99"] >= out["step_us_median"]
-    assert -10.0 <= out["u_range_v"][0] <= out["u_range_v"][1] <= 10.0
+    elapsed = time.perf_counter() - t0
+    assert out["steps"] == 200 and out["warmup"] == 10
+    # The timed steps are part of the call, in µs (not ns or ms): measured 43 % of it.
+    assert 0.05 * elapsed < out["step_us_mean"] * 200e-6 <= elapsed
+    assert out["step_us_median"] <= out["step_us_p99"] <= out["step_us_max"]
+    # The synthetic run moves the valve (measured -10 .. +4.95 V) inside its range, reproducibly,
+    # and the controller fills every record key.
+    lo, hi = out["u_range_v"]
+    assert -10.0 <= lo < hi <= 10.0 and hi - lo > 1.0
+    assert bench_controller.run(steps=200, warmup=10)["u_range_v"] == [lo, hi]
+    assert out["record_keys"] == len(RECORD_KEYS)
 
 
 # ---------------------------------------------------------------------------

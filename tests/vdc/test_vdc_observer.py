@@ -302,12 +302,21 @@ def vars_with_tip() -> dict:
                                          "accel_noise_density_m_s2_rthz")}
 
 
-def test_bench_runs():
+def test_bench_reports_the_time_it_measured():
+    import time
+
     from vdc import bench_observer
 
-    out = bench_observer.run(repeat=1, number=50)
-    assert set(out["us_per_step"]) == {"default", "accelerometers", "with_tip_load_estimation"}
-    assert all(v > 0.0 for v in out["us_per_step"].values())
+    t0 = time.perf_counter()
+    out = bench_observer.run(repeat=2, number=200)
+    elapsed = time.perf_counter() - t0
+    us = out["us_per_step"]
+    assert set(us) == {"default", "accelerometers", "with_tip_load_estimation"}
+    # In µs and part of the call (measured 48 %; the designs take the rest).
+    timed = sum(us.values()) * 1e-6 * 200 * 2 + sum(out["design_ms"].values()) * 1e-3
+    assert 0.05 * elapsed < timed <= elapsed
+    # The tip-load estimation adds one state (the tip force) to the observer it times.
+    assert out["n_states"]["with_tip_load_estimation"] == out["n_states"]["default"] + 1
 
 
 def test_observer_does_not_import_mujoco():

@@ -18,10 +18,17 @@ def test_vdc_does_not_import_mujoco():
         assert "import mujoco" not in text and "from mujoco" not in text, path
 
 
-def test_bench_runs():
+def test_bench_reports_the_time_it_measured():
+    import time
+
     from vdc import bench_foundations
 
-    out = bench_foundations.run(repeat=1, number=5)
+    t0 = time.perf_counter()
+    out = bench_foundations.run(repeat=3, number=2000)
+    elapsed = time.perf_counter() - t0
     us = out["us_per_call"]
-    assert "planar.regressor_product" in us and "kinematics.state" in us
-    assert all(v >= 0.0 for v in us.values())
+    assert set(us) == set(bench_foundations._cases())
+    assert all(v > 0.0 for v in us.values())
+    # Best of 3 × 2000 calls per case, in µs: all cases together are part of the call (measured 94 %).
+    timed = sum(us.values()) * 1e-6 * out["number"] * out["repeat"]
+    assert 0.1 * elapsed < timed <= elapsed
