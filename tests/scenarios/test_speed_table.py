@@ -1,0 +1,78 @@
+"""The README's speed table (``python -m scenarios bench --markdown``) against a fresh benchmark.
+
+Timings are not reproducible bit for bit, so ``scenarios.docs`` does not check
+this block; this slow test does.  It regenerates the table (measurement 2,
+VDC and P, recording on, each time the minimum of 3 runs) and checks the
+README's *ratios to bare* ``mj_step`` (same steps, same model, same process),
+which carry over between machines, within ±20 %.
+
+Band: four regenerations on the 2-core development machine while other
+processes kept it loaded (load average 2.6) spread by at most 8 % on the
+checked rows (physics 5.5 %, hydraulics 7 %, controller 7.4 %, sensors
+10 %, logging 7.8 %, totals 7.6 / 8 %); ±20 % is about 2.5 times that.
+Setup (~0.06 s), loop overhead, CSV and recording spread by 14-200 % and
+are printed for information only.
+"""
+
+from __future__ import annotations
+
+import re
+
+import pytest
+
+from scenarios import bench
+from scenarios.docs import README
+
+BAND = 0.20
+CHECKED = ("physics (`mj_step1`/`mj_step2`)", "hydraulics", "controller", "sensors", "logging",
+           "total, vdc", "total, p")
+_BLOCK = re.compile(r"<!-- generated:speed\b[^>]*-->\n(?P<body>.*?)<!-- /generated:speed -->", re.S)
+
+
+def readme_speed_block() -> str:
+    match = _BLOCK.search(README.read_text(encoding="utf-8"))
+    assert match, "README has no speed block (<!-- generated:speed ... --> ... <!-- /generated:speed -->)"
+    return match.group("body")
+
+
+def test_readme_speed_block_is_a_bench_table():
+    """Fast: the block parses and has every row the benchmark prints."""
+    ratios = bench.parse_markdown_ratios(readme_speed_block())
+    for label in CHECKED:
+        assert label in ratios, label
+    assert ratios["bare `mj_step` (same steps)"] == 1.0
+    assert all(value > 0.0 for value in ratios.values())
+
+
+def test_markdown_round_trips_through_the_parser():
+    """Fast: :func:`bench.markdown` on a synthetic result gives back its ratios."""
+    parts = ("setup", "physics", "hydraulics", "controller", "sensors", "logging", "loop_overhead", "csv",
+             "recording")
+    result = {
+        "scenario": "measurement2", "controller": "vdc", "record": True, "sim_seconds": 41.0,
+        "physics_steps": 82000, "control_steps": 20501, "wall_seconds": 4.0, "real_time_factor": 10.25,
+        "bare_mj_step_s": 0.8, "breakdown_s": {k: 0.1 * (i + 1) for i, k in enumerate(parts)},
+        "per_call_us": {"mj_step_bare": 9.76, "physics_step": 1.0, "hydraulics_step": 1.0,
+                        "controller_step": 1.0, "sensor_sample": 1.0, "recording_sample": 1.0},
+    }
+    result["ratios_to_bare_mj_step"] = {k: v / 0.8 for k, v in result["breakdown_s"].items()}
+    result["ratios_to_bare_mj_step"]["total"] = 5.0
+    other = dict(result, controller="p", ratios_to_bare_mj_step={"total": 3.25})
+    text = bench.markdown([result, other])
+    ratios = bench.parse_markdown_ratios(text)
+    assert ratios["controller"] == pytest.approx(0.4 / 0.8, abs=0.005)
+    assert ratios["total, vdc"] == 5.0 and ratios["total, p"] == 3.25
+    assert "82 000 physics steps" in text
+
+
+@pytest.mark.slow
+def test_readme_speed_ratios_hold_on_this_machine():
+    """Slow (~30 s): regenerate and compare the ratios within the band."""
+    readme = bench.parse_markdown_ratios(readme_speed_block())
+    results = [bench.bench("measurement2", c, repeat=bench.MARKDOWN_REPEAT) for c in ("vdc", "p")]
+    fresh = bench.parse_markdown_ratios(bench.markdown(results))
+    assert set(fresh) == set(readme)
+    off = {label: fresh[label] / readme[label] - 1.0 for label in CHECKED}
+    bad = {label: f"{err:+.0%} (README {readme[label]}, now {fresh[label]:.2f})"
+           for label, err in off.items() if abs(err) > BAND}
+    assert not bad, f"README speed ratios off by more than ±{BAND:.0%}: {bad}; run `python -m scenarios bench --markdown`"
