@@ -223,6 +223,11 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     p.add_argument("--json", action="store_true", help="print the metrics as JSON instead of a table")
 
+    p = sub.add_parser("render", help="a PNG, GIF or MP4 of a run's 3-D scene (MuJoCo offscreen renderer)")
+    from scenarios.render import add_arguments as _render_arguments
+
+    _render_arguments(p)
+
     from scenarios import sweep as _sweep
 
     _sweep.add_arguments(sub.add_parser("sweep", help="grid / Monte Carlo sweep on Dask distributed"))
@@ -307,6 +312,10 @@ def _main(argv: list[str]) -> int:
         return eig_command(args, _subparser(parser, "eig"))
     if args.command == "run":
         return _run(args, _subparser(parser, "run"))
+    if args.command == "render":
+        from scenarios.render import command as render_command
+
+        return render_command(args, _subparser(parser, "render"))
     if args.command == "sweep":
         from scenarios.sweep import command as sweep_command
 
