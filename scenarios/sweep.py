@@ -725,7 +725,7 @@ def run_sweep(spec: SweepSpec, out_dir: str | os.PathLike, *, workers: int | Non
                 else:
                     n = workers or os.cpu_count() or 1
                     own_cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
-                                               dashboard_address=None, silence_logs=40)
+                                               dashboard_address=":0", silence_logs=40)
                     own_client = client = Client(own_cluster)
             futures = client.map(run_variant, tasks, pure=False)
             with jsonl.open("a") as fh:
@@ -925,7 +925,7 @@ def throughput(workers: Sequence[int] = (1, 2), variants: int = 16, spec: str = 
                  "cpus": os.cpu_count(), "runs": []}
     tables = []
     for n in workers:
-        cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=None,
+        cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=":0",
                                silence_logs=40)
         with Client(cluster) as client, tempfile.TemporaryDirectory() as tmp:
             client.run(lambda: __import__("scenarios.sweep"))  # imports warm in every worker

@@ -283,7 +283,7 @@ def run_tune(spec: TuneSpec, out_file: str | os.PathLike, *, workers: int | None
                 own_client = client = Client(scheduler, timeout="20s")
             else:
                 own_cluster = LocalCluster(n_workers=workers or os.cpu_count() or 1, threads_per_worker=1,
-                                           processes=True, dashboard_address=None, silence_logs=40)
+                                           processes=True, dashboard_address=":0", silence_logs=40)
                 own_client = client = Client(own_cluster)
         x0 = spec.encode(base)
         es = cma.CMAEvolutionStrategy(x0, spec.sigma0, {

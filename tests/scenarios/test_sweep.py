@@ -22,7 +22,7 @@ DUR = 0.3
 @pytest.fixture(scope="module")
 def client():
     cluster = distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
-                                       dashboard_address=None, silence_logs=40)
+                                       dashboard_address=":0", silence_logs=40)
     c = distributed.Client(cluster)
     yield c
     c.close()
@@ -63,7 +63,7 @@ def test_monte_carlo_rows_and_identical_results_with_1_and_2_workers(client, tmp
     spec = load_spec("smoke")  # 2 controllers x 2 grid points x 2 samples
     assert spec.n_variants == 8
     run_sweep(spec, tmp_path / "two", client=client, progress=False)
-    one = distributed.LocalCluster(n_workers=1, threads_per_worker=1, processes=True, dashboard_address=None,
+    one = distributed.LocalCluster(n_workers=1, threads_per_worker=1, processes=True, dashboard_address=":0",
                                    silence_logs=40)
     with distributed.Client(one) as c1:
         run_sweep(spec, tmp_path / "one", client=c1, progress=False, figure=False)
