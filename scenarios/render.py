@@ -16,8 +16,9 @@ does not name).
 
 The output's extension picks the format: ``.png`` is one frame at
 ``--time`` (default: the end of the run); ``.gif`` / ``.mp4`` the whole run
-(or ``--start``..``--end``) at ``--fps`` frames per simulated second
-(MP4 needs ``imageio-ffmpeg``; both come with the ``render`` extra).
+(or ``--start``..``--end``) at ``--fps`` frames per simulated second,
+played in real time (GIF through Pillow; MP4 through ``imageio`` with
+``imageio-ffmpeg``; all come with the ``render`` extra).
 ``--magnify K`` multiplies the flexible boom's hinge angles by K so the
 deflection is visible; the factor and the time are written on each frame.
 """
@@ -316,13 +317,18 @@ def render_run(run_dir: Path, out: Path, *, time_s: float | None = None, fps: fl
             k = int(np.argmin(np.abs(rep.t - t)))
             Image.fromarray(renderer.render_qpos(rep.qpos[k], time_s=float(rep.t[k]))).save(out)
             return out
+        idx = frame_indices(rep.t, fps, start, end)
+        if kind == ".gif":  # Pillow: frame durations in ms whatever imageio's version says
+            from PIL import Image
+
+            frames = [Image.fromarray(renderer.render_qpos(rep.qpos[k], time_s=float(rep.t[k]))).quantize(
+                colors=128, method=Image.Quantize.MEDIANCUT) for k in idx]
+            frames[0].save(out, save_all=True, append_images=frames[1:], duration=max(1, round(1000.0 / fps)),
+                           loop=0, optimize=False)
+            return out
         import imageio.v2 as imageio
 
-        idx = frame_indices(rep.t, fps, start, end)
-        if kind == ".gif":
-            writer = imageio.get_writer(out, mode="I", duration=1.0 / fps, loop=0)
-        else:
-            writer = imageio.get_writer(out, fps=fps, codec="libx264", quality=7, macro_block_size=8)
+        writer = imageio.get_writer(out, fps=fps, codec="libx264", quality=7, macro_block_size=8)
         with writer:
             for k in idx:
                 writer.append_data(renderer.render_qpos(rep.qpos[k], time_s=float(rep.t[k])))

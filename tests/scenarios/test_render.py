@@ -61,8 +61,13 @@ def test_gif_of_the_run(run_dir, tmp_path):
     import imageio.v2 as imageio
 
     out = render.render_run(run_dir, tmp_path / "run.gif", fps=4, width=160, height=100, magnify=3)
+    from PIL import Image
+
     frames = imageio.mimread(out)
     assert len(frames) == 11  # 0 .. 2.5 s at 4 frames per simulated second
+    with Image.open(out) as gif:
+        gif.seek(1)
+        assert gif.info["duration"] == 250  # ms: real time
     first, last = (np.asarray(f)[..., :3].astype(float) for f in (frames[0], frames[-1]))
     assert np.abs(first - last).max() > 30
 
