@@ -676,6 +676,25 @@ class SweepResult:
     figure_note: str | None = None
 
 
+def local_cluster(n_workers: int):
+    """A ``LocalCluster`` of ``n_workers`` single-threaded worker processes (see :func:`_ignore_sigint`)."""
+    from distributed import LocalCluster
+
+    return LocalCluster(n_workers=n_workers, threads_per_worker=1, processes=True, dashboard_address=":0",
+                        silence_logs=40)
+
+
+def _ignore_sigint() -> bool:
+    """Run on every worker of a local cluster: a Ctrl-C (sent to the whole process group) is for the client."""
+    import signal
+    import threading
+
+    if threading.current_thread() is not threading.main_thread():
+        return False
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    return True
+
+
 def run_sweep(spec: SweepSpec, out_dir: str | os.PathLike, *, workers: int | None = None,
               scheduler: str | None = None, client=None, resume: bool = False, progress: bool = True,
               figure: bool = True) -> SweepResult:
@@ -724,9 +743,9 @@ def run_sweep(spec: SweepSpec, out_dir: str | os.PathLike, *, workers: int | Non
                     own_client = client = Client(scheduler, timeout="20s")
                 else:
                     n = workers or os.cpu_count() or 1
-                    own_cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
-                                               dashboard_address=":0", silence_logs=40)
+                    own_cluster = local_cluster(n)
                     own_client = client = Client(own_cluster)
+                    client.run(_ignore_sigint)
             futures = client.map(run_variant, tasks, pure=False)
             with jsonl.open("a") as fh:
                 last_csv = 0.0

@@ -73,6 +73,8 @@ from scenarios.sweep import (
     _run_config,
     _with_gains,
     evaluate_goals,
+    _ignore_sigint,
+    local_cluster,
     run_variant,
 )
 
@@ -261,7 +263,7 @@ def run_tune(spec: TuneSpec, out_file: str | os.PathLike, *, workers: int | None
              scheduler: str | None = None, client=None, generations: int | None = None,
              progress: bool = True) -> TuneResult:
     import cma
-    from distributed import Client, LocalCluster
+    from distributed import Client
 
     from systems.boom.controllers import default_settings, write_gain_file
 
@@ -282,9 +284,9 @@ def run_tune(spec: TuneSpec, out_file: str | os.PathLike, *, workers: int | None
             if scheduler:
                 own_client = client = Client(scheduler, timeout="20s")
             else:
-                own_cluster = LocalCluster(n_workers=workers or os.cpu_count() or 1, threads_per_worker=1,
-                                           processes=True, dashboard_address=":0", silence_logs=40)
+                own_cluster = local_cluster(workers or os.cpu_count() or 1)
                 own_client = client = Client(own_cluster)
+                client.run(_ignore_sigint)
         x0 = spec.encode(base)
         es = cma.CMAEvolutionStrategy(x0, spec.sigma0, {
             "bounds": [0.0, 1.0], "popsize": spec.population, "seed": spec.seed + 1, "verbose": -9,
