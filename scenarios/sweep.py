@@ -880,6 +880,37 @@ def format_summary(summary: dict) -> str:
     return "\n".join(lines)
 
 
+def summary_markdown(summary: dict, *, worst: int = 3) -> str:
+    """The README's table of a sweep: pass rates per controller and goal, then the worst variants."""
+    goals = None
+    lines = []
+    for c, e in summary["controllers"].items():
+        if goals is None:
+            goals = list(e["goal_pass_rate"])
+            lines.append("| ctrl | pass all goals | " + " | ".join(goals) + " |")
+            lines.append("|---|---|" + "---|" * len(goals))
+        rates = " | ".join(f"{100 * e['goal_pass_rate'][g]:.0f} %" for g in goals)
+        lines.append(f"| {c} | {e['passed']}/{e['rows']} ({100 * e['pass_rate']:.0f} %) | {rates} |")
+    lines.append("")
+    params = None
+    for c, e in summary["controllers"].items():
+        for w in e["worst"][:worst]:
+            if not w["failed_goals"] and w["status"] == "ok":
+                continue
+            if params is None:
+                params = list(w["parameters"])
+                lines.append("| ctrl | plant variant | missed | final err (°) | residual vib. (mm) | "
+                             + " | ".join(f"`{p}`" for p in params) + " |")
+                lines.append("|---|---|---|---|---|" + "---|" * len(params))
+            m = w["metrics"]
+            cells = [("–" if v is None else f"{v:.4g}") for v in (m.get("final_boom_angle_error_deg"),
+                                                                  m.get("residual_tip_vibration_p2p_mm"))]
+            cells += [("–" if w["parameters"][p] is None else f"{w['parameters'][p]:.3g}") for p in params]
+            missed = (w["failed_goals"].replace(";", ", ") or w["status"]).replace("_", " ")
+            lines.append(f"| {c} | {w['plant_variant']} | {missed} | " + " | ".join(cells) + " |")
+    return "\n".join(lines)
+
+
 # -- command line -----------------------------------------------------------------------------------------
 
 
@@ -892,6 +923,7 @@ def add_arguments(p) -> None:
     p.add_argument("--resume", action="store_true", help="keep the rows already in --out and run the rest")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     p.add_argument("--json", action="store_true", help="print summary.json instead of a table")
+    p.add_argument("--markdown", action="store_true", help="print the README's pass-rate and worst-variant tables")
 
 
 def command(args, parser) -> int:
@@ -918,6 +950,8 @@ def command(args, parser) -> int:
         return 3
     if args.json:
         print(json.dumps(result.summary, indent=2, default=_json_default))
+    elif getattr(args, "markdown", False):
+        print(summary_markdown(result.summary))
     else:
         print(format_summary(result.summary))
         if result.figure_note:
