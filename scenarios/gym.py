@@ -9,8 +9,15 @@ Importing this module registers, under the namespace ``flexboom``:
     and its sensors are the ones ``python -m scenarios run SCENARIO`` builds
     (the env is made from the same :class:`scenarios.system.Setup`).
 
+``flexboom/CartArm-v0``
+    Seed 004's cart-arm (:mod:`systems.cart_arm`) on its scenarios
+    (``cart-arm-maneuver`` — the default —, ``cart-arm-articulated-pm``,
+    ``-mp``): :class:`CartArmEnv` (motor voltages in, the potentiometer /
+    tachometer / strain-gauge record out, a regulation cost to the origin).
+
 ``gymnasium.make("scenarios.gym:flexboom/Boom-v0", scenario="measurement2")``
-imports the module and makes the env.
+imports the module and makes the env.  The rest of this docstring is the
+boom's; the cart-arm's is on :class:`CartArmEnv`.
 
 Spaces and signals (SI units)
 -----------------------------
@@ -312,10 +319,191 @@ class BoomEnv(gym.Env):
             self._renderer = None
 
 
+class CartArmEnv(gym.Env):
+    """Seed 004's cart-arm (:mod:`systems.cart_arm`) as a Gymnasium env.
+
+    Same construction as :class:`BoomEnv`: the plant, initial state and
+    sensors of ``python -m scenarios run SCENARIO`` (``cart-arm-maneuver``,
+    the default, or ``cart-arm-articulated-pm`` / ``-mp``), built from the
+    same :class:`scenarios.system.Setup`.
+
+    *Observation* — the sensors' :class:`control.cart_arm_measurements.CartArmMeasurements`
+    flattened, ``float64``: ``t_s``; the potentiometers (cart y in m, θ1,
+    θ2 in rad; θ2 = 0 for one arm); the tachometers (m/s, rad/s); the strain
+    gauges of arm 1 and of the forearm (-); the motor voltages applied last
+    (V).  :attr:`obs_names` names them; :meth:`measurements` rebuilds the
+    record.  Box: ±3 m, ±π rad, ±10 m/s and rad/s, ±0.01 strain, ± the
+    voltage limit.
+
+    *Action* — the motor voltages (V), ``Box(-V, V, (n_motors,))`` with V
+    the amplifier limit (10 V, :class:`params.cart_arm.CartArmParams`).
+
+    *Reward* — the regulation to the origin (the maneuvers' goal) on the
+    **true** state, and the effort::
+
+        r = -[ (cart_x / 0.1 m)^2 + Σ (θ_i / 0.1 rad)^2 + Σ (tip_deflection_i / 10 mm)^2
+               + 0.01 Σ (v_k / V)^2 ]
+
+    *terminated* — a non-finite state or the cart beyond ±3 m;
+    *truncated* — the scenario's duration.  *info* — the ground truth.
+    ``reset(seed=K)`` gives the sensor noise of ``scenarios run --seed K``.
+    """
+
+    metadata = {"render_modes": ["rgb_array"], "render_fps": 30}
+    CART_LIMIT_M = 3.0
+
+    def __init__(self, scenario: str = "cart-arm-maneuver", controller: str = "fl", *,
+                 duration_s: float | None = None, options: Any = None, plant: Any = None, settings: Any = None,
+                 render_mode: str | None = None, render_width: int = 480, render_height: int = 320) -> None:
+        from scenarios.registry import SCENARIOS, system_of
+
+        if scenario not in SCENARIOS or system_of(scenario).name != "cart-arm":
+            arms = [s.name for s in SCENARIOS.values() if system_of(s.name).name == "cart-arm"]
+            raise ValueError(f"scenario must be a cart-arm scenario ({', '.join(arms)}), got {scenario!r}")
+        if render_mode is not None and render_mode not in self.metadata["render_modes"]:
+            raise ValueError(f"render_mode must be one of {self.metadata['render_modes']} or None, got {render_mode!r}")
+        self.scenario, self.controller_name = scenario, controller
+        self._duration, self._options, self._plant_opts, self._settings = duration_s, options, plant, settings
+        self.render_mode = render_mode
+        self._render_size = (int(render_height), int(render_width))
+        self._renderer = None
+        self._build(0)
+        meas = self.sensors.sample(0.0, self.plant.data)
+        self._shape = (len(meas.strain1), len(meas.strain2))
+        self.obs_names = ("t_s", "cart_x_m", "theta1_rad", "theta2_rad", "cart_v_m_s", "theta1_dot_rad_s",
+                          "theta2_dot_rad_s", *(f"strain1_{k + 1}" for k in range(self._shape[0])),
+                          *(f"strain2_{k + 1}" for k in range(self._shape[1])),
+                          *(f"v{k}_applied_v" for k in range(self.n_motors)))
+        vmax = self.voltage_limit_v
+        low = [0.0, -self.CART_LIMIT_M, -math.pi, -math.pi, -10.0, -10.0, -10.0] + [-0.01] * sum(self._shape) + [
+            -vmax] * self.n_motors
+        high = [self.duration_s + 1.0, self.CART_LIMIT_M, math.pi, math.pi, 10.0, 10.0, 10.0] + [0.01] * sum(
+            self._shape) + [vmax] * self.n_motors
+        self.observation_space = spaces.Box(np.array(low), np.array(high), dtype=np.float64)
+        self.action_space = spaces.Box(-vmax, vmax, shape=(self.n_motors,), dtype=np.float32)
+
+    def config(self, seed: int):
+        from scenarios.runner import RunConfig
+
+        return RunConfig(self.scenario, controller=self.controller_name, duration_s=self._duration, seed=int(seed),
+                         record=False, write=False, plant=self._plant_opts, options=self._options,
+                         settings=self._settings)
+
+    def _build(self, seed: int) -> None:
+        from scenarios.loop import substeps
+        from scenarios.registry import SCENARIOS
+
+        cfg = self.config(seed)
+        setup = SCENARIOS[self.scenario].setup(cfg)
+        self.run_config, self.setup = cfg, setup
+        self.plant, self.sensors = setup.plant, setup.sensors
+        self.n_motors = len(self.plant.command_names)
+        self.voltage_limit_v = float(min(m.voltage_limit_v for m in self.plant.motors))
+        self.control_period_s = float(setup.controller.sample_time_s)
+        self.n_substeps = substeps(self.control_period_s, float(self.plant.model.opt.timestep))
+        self.duration_s = float(cfg.duration_s if cfg.duration_s is not None else setup.duration_s)
+        self.max_steps = int(round(self.duration_s / self.control_period_s))
+        self._truth_names = tuple(self.plant.truth_names)
+        names = self._truth_names
+        self._i_cost = [(names.index("cart_x"), 0.1)]
+        self._i_cost += [(names.index(n), 0.1) for n in ("theta1", "theta2") if n in names]
+        self._i_cost += [(names.index(n), 0.01) for n in ("tip_deflection1", "tip_deflection2") if n in names]
+        self._i_cart = names.index("cart_x")
+        if self._renderer is not None:
+            self._renderer.close()
+            self._renderer = None
+
+    def _flatten(self, meas) -> np.ndarray:
+        return np.array([meas.t_s, meas.cart_x_m, meas.theta1_rad, meas.theta2_rad, meas.cart_v_m_s,
+                         meas.theta1_dot_rad_s, meas.theta2_dot_rad_s, *meas.strain1, *meas.strain2,
+                         *meas.v_applied], dtype=float)
+
+    def measurements(self, obs=None):
+        """The observation (default: the last one) as the controllers' measurement record."""
+        if obs is None:
+            return self._meas
+        from control.cart_arm_measurements import CartArmMeasurements
+
+        v = [float(x) for x in obs]
+        n1, n2 = self._shape
+        return CartArmMeasurements(v[0], v[1], v[2], v[3], v[4], v[5], v[6], tuple(v[7:7 + n1]),
+                                   tuple(v[7 + n1:7 + n1 + n2]), tuple(v[7 + n1 + n2:]))
+
+    def reset(self, *, seed: int | None = None, options: dict | None = None):
+        super().reset(seed=seed)
+        run_seed = int(seed) if seed is not None else int(self.np_random.integers(0, 2**31 - 1))
+        self._build(run_seed)
+        self.plant.start()
+        self._t0 = self._t = float(self.plant.data.time)
+        self._k = 0
+        self._meas = self.sensors.sample(self._t, self.plant.data)
+        info = self._info(self.plant.truth())
+        info["seed"] = run_seed
+        return self._flatten(self._meas), info
+
+    def _info(self, truth) -> dict:
+        info = {name: float(v) for name, v in zip(self._truth_names, truth)}
+        info["t_s"] = self._t
+        return info
+
+    def step(self, action):
+        if not hasattr(self, "_k"):
+            raise RuntimeError("call reset() before step()")
+        vmax = self.voltage_limit_v
+        v = np.clip(np.asarray(action, dtype=float).reshape(-1), -vmax, vmax)
+        if v.shape != (self.n_motors,) or not np.all(np.isfinite(v)):
+            raise ValueError(f"action must be {self.n_motors} finite voltages, got {action!r}")
+        command = tuple(float(x) for x in v)
+        for _ in range(self.n_substeps):
+            self.plant.step(command)
+        self._k += 1
+        self._t = self._t0 + self._k * self.control_period_s
+        truth = self.plant.truth()
+        finite = all(math.isfinite(x) for x in truth)
+        if finite:
+            self._meas = self.sensors.sample(self._t, self.plant.data)
+        info = self._info(truth)
+        reason = None
+        if not finite:
+            reason = "non-finite state"
+        elif abs(truth[self._i_cart]) > self.CART_LIMIT_M:
+            reason = "cart beyond its rail"
+        if reason is not None:
+            info["termination"] = reason
+        if finite:
+            cost = sum((truth[i] / s) ** 2 for i, s in self._i_cost) + EFFORT_WEIGHT * float(np.sum((v / vmax) ** 2))
+            reward = -cost
+        else:
+            reward = -1e6
+        terminated = reason is not None
+        truncated = (not terminated) and self._k >= self.max_steps
+        obs = np.clip(self._flatten(self._meas), self.observation_space.low, self.observation_space.high)
+        return obs, float(reward), bool(terminated), bool(truncated), info
+
+    def render(self):
+        if self.render_mode != "rgb_array":
+            return None
+        from scenarios.render import SceneRenderer
+
+        if self._renderer is None:
+            self._renderer = SceneRenderer(self.plant.model, height=self._render_size[0], width=self._render_size[1])
+        return self._renderer.render(self.plant.data)
+
+    def close(self) -> None:
+        if self._renderer is not None:
+            self._renderer.close()
+            self._renderer = None
+
+
+CART_ARM_ID = f"{NAMESPACE}/CartArm-v0"
+
+
 def register() -> None:
     """Register the project's envs under :data:`NAMESPACE` (done on import; idempotent)."""
     if BOOM_ID not in gym.registry:
         gym.register(id=BOOM_ID, entry_point="scenarios.gym:BoomEnv", disable_env_checker=False)
+    if CART_ARM_ID not in gym.registry:
+        gym.register(id=CART_ARM_ID, entry_point="scenarios.gym:CartArmEnv", disable_env_checker=False)
 
 
 os.environ.setdefault("MUJOCO_GL", "egl")
