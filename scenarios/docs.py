@@ -40,6 +40,14 @@ def generators() -> dict[str, Callable[[], str]]:
     return out
 
 
+#: Generated blocks whose generator is too slow for this command (or not reproducible bit for bit);
+#: each is checked by a slow test instead.  Key → the command that prints it and its check.
+CHECKED_ELSEWHERE = {
+    "robustness": "python -m scenarios sweep robustness --markdown (tests/scenarios/test_robustness_readme.py, slow)",
+    "speed": "python -m scenarios bench --markdown (tests/scenarios/test_speed_table.py, slow, within a band)",
+}
+
+
 def render(text: str) -> tuple[str, list[str]]:
     """``text`` with every generated block regenerated, and the keys that changed."""
     changed: list[str] = []
@@ -47,6 +55,8 @@ def render(text: str) -> tuple[str, list[str]]:
 
     def repl(m: re.Match) -> str:
         key = m.group("key")
+        if key in CHECKED_ELSEWHERE:
+            return m.group(0)
         if key not in gens:
             raise ValueError(f"README block {key!r} has no generator; known: {', '.join(gens)}")
         body = gens[key]().rstrip("\n") + "\n"

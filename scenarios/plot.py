@@ -42,9 +42,11 @@ def plot_runs(run_dirs: list[Path], out: Path, *, t_max: float | None = None) ->
         t = t[keep]
         c = {k: v[keep] for k, v in s.items()}
         title = f"{m.get('scenario', Path(run_dirs[j]).name)} — {m.get('controller', '')}"
-        if "residual_tip_vibration_p2p_mm" in m:
-            title += (f"\nRMS angle error {m['boom_angle_rms_error_deg']:.3f}°, "
-                      f"residual tip vibration {m['residual_tip_vibration_p2p_mm']:.1f} mm p-p")
+        rms_deg, vib_mm = m.get("boom_angle_rms_error_deg"), m.get("residual_tip_vibration_p2p_mm")
+        if isinstance(rms_deg, (int, float)) and isinstance(vib_mm, (int, float)):
+            title += f"\nRMS angle error {rms_deg:.3f}°, residual tip vibration {vib_mm:.1f} mm p-p"
+        elif "residual_tip_vibration_p2p_mm" in m:  # null: the run ended before its metric windows
+            title += "\n(run shorter than its metric windows)"
         ax = axes[0, j]
         ax.set_title(title, fontsize=10)
         ax.plot(t, np.degrees(c["theta_ref"]), "k--", lw=1, label="reference")

@@ -124,8 +124,6 @@ def feasibility_table() -> str:
     from vdc.gains import TUNED_GAINS
 
     margin = PathOptions().governor_margin
-    feas = SineFeasibility.from_params(HydraulicsParams(), ClosedChainGeometry(), BoomParams(), ClosedChainBodies(),
-                                       mode1_damping_ratio=TUNED_GAINS.tip_reference_zeta, margin=margin)
     full = SineFeasibility.from_params(HydraulicsParams(), ClosedChainGeometry(), BoomParams(), ClosedChainBodies(),
                                        mode1_damping_ratio=TUNED_GAINS.tip_reference_zeta, margin=1.0)
     th = math.radians(50.0)
@@ -134,8 +132,9 @@ def feasibility_table() -> str:
            "|---|" + "---|" * len(freqs),
            "| feasible amplitude at 10 V (°) | "
            + " | ".join(f"{math.degrees(full.max_amplitude_rad(th, f)):.2f}" for f in freqs) + " |",
-           f"| governed amplitude, margin {margin:g} (°) | "
-           + " | ".join(f"{min(2.0, math.degrees(feas.max_amplitude_rad(th, f))):.2f}" for f in freqs) + " |"]
+           f"| governed 2° request, margin {margin:g} (°) | "
+           + " | ".join(f"{min(2.0, margin * math.degrees(full.max_amplitude_rad(th, f))):.2f}" for f in freqs)
+           + " |"]
     return "\n".join(out)
 
 

@@ -332,10 +332,9 @@ def _governed(trajectory, spec: PathSpec, opts: PathOptions, hyd_params, geometr
     from vdc.gains import TUNED_GAINS
 
     zeta = getattr(getattr(settings, "gains", None), "tip_reference_zeta", TUNED_GAINS.tip_reference_zeta)
-    kwargs = {"margin": opts.governor_margin, "mode1_damping_ratio": zeta}
-    feas = SineFeasibility.from_params(hyd_params, geometry, boom, bodies, **kwargs)
+    feas = SineFeasibility.from_params(hyd_params, geometry, boom, bodies, mode1_damping_ratio=zeta, margin=1.0)
     feasible = feas.max_amplitude_rad(math.radians(THESIS_TARGET_DEG), spec.sine_frequency_hz)
-    governed = min(requested, feasible)
+    governed = min(requested, opts.governor_margin * feasible)
     info["feasible_amplitude_deg"] = math.degrees(feasible)
     info["governed_amplitude_deg"] = math.degrees(governed)
     return GovernedTrajectory(trajectory, trajectory.with_sine_amplitude(governed)), info

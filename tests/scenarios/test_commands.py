@@ -103,8 +103,6 @@ def test_plot_writes_a_png_of_the_documented_size(tmp_path):
     assert png.stat().st_size > 20_000  # seven panels of curves, not an empty canvas
 
 
-@pytest.mark.xfail(strict=True, reason="scenarios.plot formats a null metric (a run shorter than its path) "
-                                        "and exits 1 with a traceback; reported, not fixed here")
 def test_plot_of_a_shortened_run_is_not_a_traceback(tmp_path):
     pytest.importorskip("matplotlib")
     from scenarios.runner import RunConfig, run
@@ -256,9 +254,9 @@ def test_tune_vdc_quick_passes_measurement1_and_fails_the_printed_derivatives(tu
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(strict=True, reason="the shipped tuned set fails tune_vdc's own m2 checks (measured: "
-                                        "'pressure', 'chatter' on measurement 2), so the full tune_vdc cannot "
-                                        "select it; reported")
+@pytest.mark.xfail(strict=True, reason="the shipped tuned set fails tune_vdc's own m2 chatter check by a hair "
+                                        "(u above 8 Hz 0.0500 V RMS against 0.05 V at the governed 0.73 deg, "
+                                        "1 Hz): harmonics of the sine, measured 0.046-0.054 V from 0.68 to 0.9 deg")
 def test_tune_vdc_quick_tuned_set_passes_measurement2(tune_vdc_quick):
     tuned = next(c for c in tune_vdc_quick["candidates"] if c["role"] == "tuned")
     assert tuned["results"]["m2"]["failed"] == []
