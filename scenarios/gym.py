@@ -132,7 +132,19 @@ def unflatten(obs, n_imu: int):
     )
 
 
-class BoomEnv(gym.Env):
+class _ScenarioEnv(gym.Env):
+    """What the project's envs share: the run configuration of a scenario (no files)."""
+
+    def config(self, seed: int):
+        """The :class:`scenarios.runner.RunConfig` the env's run is built from (no files)."""
+        from scenarios.runner import RunConfig
+
+        return RunConfig(self.scenario, controller=self.controller_name, duration_s=self._duration, seed=int(seed),
+                         record=False, write=False, plant=self._plant_opts, options=self._options,
+                         settings=self._settings)
+
+
+class BoomEnv(_ScenarioEnv):
     """The thesis boom as a Gymnasium env (see the module docstring).
 
     Parameters
@@ -190,13 +202,6 @@ class BoomEnv(gym.Env):
 
     # -- building --------------------------------------------------------
 
-    def config(self, seed: int):
-        """The :class:`scenarios.runner.RunConfig` the env's run is built from (no files)."""
-        from scenarios.runner import RunConfig
-
-        return RunConfig(self.scenario, controller=self.controller_name, duration_s=self._duration, seed=int(seed),
-                         record=False, write=False, plant=self._plant_opts, options=self._options,
-                         settings=self._settings)
 
     def _build(self, seed: int) -> None:
         from scenarios.loop import substeps
@@ -319,7 +324,7 @@ class BoomEnv(gym.Env):
             self._renderer = None
 
 
-class CartArmEnv(gym.Env):
+class CartArmEnv(_ScenarioEnv):
     """Seed 004's cart-arm (:mod:`systems.cart_arm`) as a Gymnasium env.
 
     Same construction as :class:`BoomEnv`: the plant, initial state and
@@ -382,12 +387,6 @@ class CartArmEnv(gym.Env):
         self.observation_space = spaces.Box(np.array(low), np.array(high), dtype=np.float64)
         self.action_space = spaces.Box(-vmax, vmax, shape=(self.n_motors,), dtype=np.float32)
 
-    def config(self, seed: int):
-        from scenarios.runner import RunConfig
-
-        return RunConfig(self.scenario, controller=self.controller_name, duration_s=self._duration, seed=int(seed),
-                         record=False, write=False, plant=self._plant_opts, options=self._options,
-                         settings=self._settings)
 
     def _build(self, seed: int) -> None:
         from scenarios.loop import substeps

@@ -73,17 +73,10 @@ class VDCSettings:
             return settings
         if name not in GAIN_SETS:
             raise ValueError(f"unknown VDC gain set {name!r}; known: {', '.join(GAIN_SETS)}, or a gain-set file")
-        if conditioning is not None and derivatives is not None:
-            raise ValueError("give derivatives or conditioning, not both")
-        if derivatives is not None:
-            if derivatives not in DERIVATIVE_SCHEMES:
-                raise ValueError(f"unknown derivatives {derivatives!r}; known: {', '.join(DERIVATIVE_SCHEMES)}")
-            conditioning = DERIVATIVE_SCHEMES[derivatives]
-        cond = conditioning if conditioning is not None else DEFAULT_CONDITIONING[name]
-        if cond not in CONDITIONING_SETS:
-            raise ValueError(f"unknown conditioning {cond!r}; known: {', '.join(CONDITIONING_SETS)}")
-        label = {v: k for k, v in DERIVATIVE_SCHEMES.items()}.get(cond, cond)
-        return cls(GAIN_SETS[name], CONDITIONING_SETS[cond], name, label)
+        if conditioning is None and derivatives is None:
+            conditioning = DEFAULT_CONDITIONING[name]
+        cond = _conditioning_of(conditioning, derivatives, f"gain set {name!r}")
+        return cls(GAIN_SETS[name], cond["conditioning"], name, cond["derivatives"])
 
 
 @dataclass(frozen=True)
