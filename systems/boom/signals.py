@@ -104,12 +104,17 @@ TRUTH_NAMES = SIGNALS.names("truth")
 
 #: The CLI's run summary.
 METRICS = (
+    Metric("tip_rms_error_mm", "tip error on the path (RMS)", "mm"),
     Metric("boom_angle_rms_error_deg", "boom-angle RMS error on the path", "°"),
-    Metric("boom_angle_max_error_deg", "boom-angle max error on the path", "°"),
+    Metric("hold_boom_angle_rms_error_deg", "boom-angle RMS error in the hold", "°"),
     Metric("final_boom_angle_error_deg", "final boom-angle error", "°"),
     Metric("residual_tip_vibration_p2p_mm", "residual tip vibration (p-p, 2-4 s after)", "mm"),
     Metric("tip_estimate_rms_error_mm", "tip estimate RMS error", "mm"),
-    Metric("sine_boom_angle_rms_error_deg", "boom-angle RMS error during the sine", "°"),
+    Metric("governed_amplitude_deg", "sine amplitude, governed", "°"),
+    Metric("sine_amplitude_ratio_gov", "sine: amplitude ratio to governed", ""),
+    Metric("sine_lag_gov_deg", "sine: lag behind governed", "°"),
+    Metric("sine_amplitude_ratio", "sine: amplitude ratio to requested", ""),
+    Metric("sine_saturation_fraction", "sine: valve saturated", "(fraction)"),
     Metric("peak_p_a_bar", "peak p_a", "bar"),
     Metric("peak_p_b_bar", "peak p_b", "bar"),
     Metric("valve_saturation_fraction", "valve saturated", "(fraction)"),
