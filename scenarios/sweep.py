@@ -423,14 +423,13 @@ def shipped_specs() -> list[str]:
     return sorted(p.stem for p in SPECS_DIR.glob("*.toml"))
 
 
-def load_spec(source: str | os.PathLike | Mapping | SweepSpec) -> SweepSpec:
-    """A :class:`SweepSpec` from a TOML/JSON file, a shipped spec name, a mapping or a spec."""
+def read_spec_file(source: str | os.PathLike, *, what: str = "spec") -> dict:
+    """The mapping in a TOML/JSON spec file, or in the shipped spec of that name (``name`` defaults to the stem).
+
+    Every failure is a one-line :class:`SpecError` (no such file or spec, unreadable, bad syntax).
+    """
     import tomllib
 
-    if isinstance(source, SweepSpec):
-        return source
-    if isinstance(source, Mapping):
-        return spec_from_dict(source)
     text = os.fspath(source)
     path = Path(text)
     if not path.is_file():
@@ -438,17 +437,26 @@ def load_spec(source: str | os.PathLike | Mapping | SweepSpec) -> SweepSpec:
         if "/" not in text and shipped.is_file():
             path = shipped
         else:
-            raise SpecError(f"no spec file {text!r} and no shipped spec of that name; shipped: "
+            raise SpecError(f"no {what} file {text!r} and no shipped spec of that name; shipped: "
                             f"{', '.join(shipped_specs()) or 'none'}")
     try:
         raw = path.read_text()
         data = json.loads(raw) if path.suffix == ".json" else tomllib.loads(raw)
     except OSError as exc:
-        raise SpecError(f"cannot read spec {path}: {exc.strerror or exc}") from None
+        raise SpecError(f"cannot read {what} {path}: {exc.strerror or exc}") from None
     except (ValueError, tomllib.TOMLDecodeError) as exc:
-        raise SpecError(f"spec {path}: {' '.join(str(exc).split())}") from None
+        raise SpecError(f"{what} {path}: {' '.join(str(exc).split())}") from None
     data.setdefault("name", path.stem)
-    return spec_from_dict(data)
+    return data
+
+
+def load_spec(source: str | os.PathLike | Mapping | SweepSpec) -> SweepSpec:
+    """A :class:`SweepSpec` from a TOML/JSON file, a shipped spec name, a mapping or a spec."""
+    if isinstance(source, SweepSpec):
+        return source
+    if isinstance(source, Mapping):
+        return spec_from_dict(source)
+    return spec_from_dict(read_spec_file(source))
 
 
 def spec_from_dict(data: Mapping) -> SweepSpec:

@@ -75,6 +75,7 @@ from scenarios.sweep import (
     evaluate_goals,
     _ignore_sigint,
     local_cluster,
+    read_spec_file,
     run_variant,
 )
 
@@ -187,19 +188,7 @@ def load_tune_spec(source) -> TuneSpec:
     if isinstance(source, Mapping):
         data = dict(source)
     else:
-        text = os.fspath(source)
-        path = Path(text)
-        if not path.is_file():
-            shipped = SPECS_DIR / f"{text}.toml"
-            if "/" not in text and shipped.is_file():
-                path = shipped
-            else:
-                raise SpecError(f"no tune spec file {text!r} and no shipped spec of that name")
-        try:
-            data = tomllib.loads(path.read_text())
-        except (OSError, tomllib.TOMLDecodeError) as exc:
-            raise SpecError(f"tune spec {path}: {' '.join(str(exc).split())}") from None
-        data.setdefault("name", path.stem)
+        data = read_spec_file(source, what="tune spec")
     from dataclasses import fields
 
     known = {f.name for f in fields(TuneSpec)}
