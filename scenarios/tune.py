@@ -57,7 +57,6 @@ import math
 import os
 import sys
 import time
-import tomllib
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -66,7 +65,6 @@ from typing import Any
 import numpy as np
 
 from scenarios.sweep import (
-    SPECS_DIR,
     SpecError,
     SweepSpec,
     _check_name,
