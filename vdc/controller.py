@@ -62,6 +62,16 @@ implemented):
   (:class:`vdc.gains.SignalConditioning`);
 * the desired tip's static sag includes the axial-gravity (P-δ) softening
   of the observer's model (``VDCOptions.static_axial_gravity``);
+* with ``VDCGains.tip_reference="modal"`` (the ``tuned`` set) the trajectory
+  passes :class:`vdc.reference.ReferenceGenerator` first: the joint command
+  θ_c leads the path by the first-mode inversion (``path_feedforward``) and
+  the flexible link's desired tip gains the first mode's response to θ_c
+  (``FlexibleLinkController.step(tip_dyn=...)``); steps 3-6 then use θ_c.
+  The record keeps ``theta_ref`` = the requested θ, ``theta_gov`` = the
+  governed one (:class:`vdc.reference.GovernedTrajectory`), ``theta_cmd`` = θ_c;
+* integral action in 5.150 (``VDCGains.k_ix``): ``ẋ_r += k_ix ∫(x_d - x)``,
+  clamped to ``ix_limit_m_s`` and frozen while the valve is saturated in its
+  direction;
 * tip-load force/moment and beam-weight feed-forward (default on,
   :class:`vdc.gains.VDCOptions`; ``options="literal"`` switches them off);
 * f_p formed from the raw pressures before its GMA; ḟ_pr is the eq. 6.2
