@@ -1,0 +1,156 @@
+"""Streamed logging (issue 12): the same CSV bytes and the same recording content as before.
+
+The reference files in ``tests/scenarios/data/streaming/`` were written by the
+implementation that kept every sample as Python objects and built the CSV
+whole in a ``StringIO`` (commit cb84a98), *before* the loop was changed to
+preallocated arrays, a chunked CSV writer and a recording streamed during
+the run: ``python tests/scenarios/test_streaming.py --write`` regenerates
+them (only ever from a trusted implementation).
+
+Each case is a short run (0.3 s = 151 control samples) with a chunk size
+of 64 samples, so that the chunk boundaries of the CSV and of the streamed
+poses fall inside the run.  The CSV is compared byte for byte (stored
+gzipped).  The recording is compared by content: for every entity and
+component of the recording store, the static values and the
+``(sim_time, value)`` rows sorted by time, hashed; the store's row ids,
+the wall-clock timelines and how Rerun cut the data into chunks are not
+content.  The blueprint is compared by its view and container names and the
+3-D eye (view ids are fresh UUIDs in every run).
+"""
+
+from __future__ import annotations
+
+import gzip
+import hashlib
+import json
+import sys
+import types
+from pathlib import Path
+
+import pytest
+
+DATA = Path(__file__).parent / "data" / "streaming"
+
+#: (case name, scenario, controller, record): the VDC and the P controller of the boom,
+#: an open-loop scenario and the second system.
+CASES = (
+    ("measurement2-vdc", "measurement2", "vdc", True),
+    ("measurement1-p", "measurement1", "p", True),
+    ("valve-step", "valve-step", None, True),
+    ("cart-arm-maneuver-fl", "cart-arm-maneuver", "fl", True),
+)
+DURATION_S = 0.3
+CHUNK = 64
+RUN_ID = "0123456789abcdef0123456789abcdef"
+
+
+def _run(scenario: str, controller: str | None, record: bool, out: Path, *, chunk: int | None = CHUNK) -> Path:
+    """One short run into ``out`` with a fixed recording id."""
+    import scenarios.runner as runner
+
+    config = runner.RunConfig(scenario, controller=controller, duration_s=DURATION_S, out_dir=out, seed=0,
+                              record=record)
+    kwargs = {}
+    if chunk is not None and "chunk_samples" in runner.run.__code__.co_varnames:
+        kwargs["chunk_samples"] = chunk
+    original = runner.uuid
+    # The run id is the recording's id: fixed (in the runner only) so that recordings compare.
+    runner.uuid = types.SimpleNamespace(uuid4=lambda: types.SimpleNamespace(hex=RUN_ID))
+    try:
+        runner.run(config, **kwargs)
+    finally:
+        runner.uuid = original
+    return out
+
+
+def _canonical(value):
+    """A JSON-able form of an Arrow cell (floats exact, via their hex form)."""
+    if isinstance(value, float):
+        return value.hex()
+    if isinstance(value, (list, tuple)):
+        return [_canonical(v) for v in value]
+    if isinstance(value, dict):
+        return {k: _canonical(v) for k, v in sorted(value.items())}
+    if isinstance(value, bytes):
+        return value.hex()
+    return value
+
+
+#: Columns that are not content: row ids, wall-clock timelines, the wall-clock start time.
+_NOT_CONTENT_PREFIXES = ("rerun.controls.RowId", "log_time", "log_tick", "RecordingInfo:start_time")
+
+
+def recording_digest(path: Path) -> dict:
+    """``{"store": {entity: {component: sha256}}, "blueprint": {...}}`` of a recording (see the docstring)."""
+    import pyarrow as pa
+    from rerun.chunk import RrdReader
+
+    reader = RrdReader(path)
+    rows: dict[str, dict[str, list]] = {}
+    for ch in reader.store().stream():
+        rb = ch.to_record_batch()
+        names = rb.schema.names
+        times = rb.column("sim_time").cast(pa.int64()).to_pylist() if "sim_time" in names else None
+        for name in names:
+            if name.startswith(_NOT_CONTENT_PREFIXES) or name == "sim_time":
+                continue
+            cells = rb.column(name).to_pylist()
+            bucket = rows.setdefault(ch.entity_path, {}).setdefault(name, [])
+            for i, cell in enumerate(cells):
+                if cell is None:
+                    continue
+                bucket.append((None if times is None else times[i], _canonical(cell)))
+    store = {}
+    for entity, comps in sorted(rows.items()):
+        store[entity] = {}
+        for comp, values in sorted(comps.items()):
+            values.sort(key=lambda tv: (tv[0] is not None, tv[0] if tv[0] is not None else 0))
+            text = json.dumps(values, sort_keys=True, separators=(",", ":"))
+            store[entity][comp] = hashlib.sha256(text.encode()).hexdigest()
+    blueprint: dict[str, list] = {}
+    for bp in reader.blueprints():
+        for ch in reader.store(store=bp).stream():
+            rb = ch.to_record_batch()
+            for name in rb.schema.names:
+                if name.endswith(":display_name") or "EyeControls3D" in name:
+                    blueprint.setdefault(name, []).extend(_canonical(c) for c in rb.column(name).to_pylist())
+    return {"store": store, "blueprint": {k: sorted(json.dumps(v, sort_keys=True) for v in vals)
+                                          for k, vals in sorted(blueprint.items())}}
+
+
+def write_reference() -> None:
+    """Regenerate the reference files from the implementation in this working tree."""
+    import tempfile
+
+    DATA.mkdir(parents=True, exist_ok=True)
+    for name, scenario, controller, record in CASES:
+        with tempfile.TemporaryDirectory() as tmp:
+            out = _run(scenario, controller, record, Path(tmp) / "run", chunk=None)
+            csv = (out / "timeseries.csv").read_bytes()
+            with gzip.GzipFile(DATA / f"{name}.csv.gz", "wb", mtime=0) as fh:
+                fh.write(csv)
+            if record:
+                digest = recording_digest(out / "recording.rrd")
+                (DATA / f"{name}.recording.json").write_text(json.dumps(digest, indent=1, sort_keys=True) + "\n")
+        print(f"wrote {name}: {len(csv)} CSV bytes")
+
+
+@pytest.mark.parametrize("name, scenario, controller, record", CASES, ids=[c[0] for c in CASES])
+def test_same_csv_bytes_and_recording_as_the_reference(tmp_path, name, scenario, controller, record):
+    out = _run(scenario, controller, record, tmp_path / "run")
+    expected = gzip.decompress((DATA / f"{name}.csv.gz").read_bytes())
+    got = (out / "timeseries.csv").read_bytes()
+    assert got == expected, f"{name}: the CSV differs from the reference"
+    if record:
+        want = json.loads((DATA / f"{name}.recording.json").read_text())
+        have = recording_digest(out / "recording.rrd")
+        assert have["store"].keys() == want["store"].keys()
+        for entity in want["store"]:
+            assert have["store"][entity] == want["store"][entity], entity
+        assert have["blueprint"] == want["blueprint"]
+
+
+if __name__ == "__main__":
+    if sys.argv[1:] != ["--write"]:
+        raise SystemExit("usage: python tests/scenarios/test_streaming.py --write  (regenerates the reference)")
+    write_reference()
