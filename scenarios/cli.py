@@ -123,8 +123,13 @@ class _Signals:
         raise Interrupted(signum)
 
 
-def _argument(parse, check, requirement: str):
-    """An argparse ``type``: ``parse`` the text, then require ``check(value)``."""
+def _argument(parse, check, requirement):
+    """An argparse ``type``: ``parse`` the text, then require ``check(value)``.
+
+    ``requirement`` is the message's text, or a function giving it (called
+    only for the message, so that a bound read from a heavy module, e.g. the
+    segment range of :mod:`mjcf.model`, costs nothing at import).
+    """
 
     def convert(text: str):
         try:
@@ -133,7 +138,8 @@ def _argument(parse, check, requirement: str):
             kind = "an integer" if parse is int else "a number"
             raise argparse.ArgumentTypeError(f"not {kind}: {text!r}") from None
         if not check(value):
-            raise argparse.ArgumentTypeError(f"{requirement}, got {text}")
+            needed = requirement() if callable(requirement) else requirement
+            raise argparse.ArgumentTypeError(f"{needed}, got {text}")
         return value
 
     return convert
@@ -163,7 +169,7 @@ _elements = _argument(int, lambda v: 1 <= v <= 400, "must be in [1, 400]")
 _segments = _argument(
     int,
     lambda v: _segments_range()[0] <= v <= _segments_range()[1],
-    "must be in [{}, {}]".format(*_segments_range()),
+    lambda: "must be in [{}, {}]".format(*_segments_range()),
 )
 
 
@@ -208,6 +214,9 @@ def build_parser() -> argparse.ArgumentParser:
                    help="physics step (s) = --plant timestep_s=S (the plant's own model is kept)")
     p.add_argument("--seed", type=_seed, default=0, help="random seed (sensor noise)")
     p.add_argument("--gains", default=None, help="named gain set of the controller (boom VDC: thesis, tuned)")
+    p.add_argument("--adapt", action="store_true",
+                   help="parameter adaptation with projection (boom VDC: tip load, rigid bodies, friction, "
+                        "hydraulics; and the accelerometer tip-load observer)")
     p.add_argument("--derivatives", default=None,
                    help="how the controller forms its derivatives (boom VDC: printed = the thesis' backward "
                         "differences, eq. 5.13, 5.20-5.21; regularised; default: the gain set's own)")
@@ -399,6 +408,11 @@ def _check_applicable(args, parser: argparse.ArgumentParser, scenario, system) -
         parser.error(f"--gains does not apply to the {system.name} system")
     if args.derivatives is not None and not system.derivative_schemes:
         parser.error(f"--derivatives does not apply to the {system.name} system")
+    if getattr(args, "adapt", False):
+        if not scenario.closed_loop:
+            parser.error(f"--adapt does not apply to {scenario.name} (an open-loop scenario)")
+        if not system.adaptive_controllers:
+            parser.error(f"--adapt does not apply to the {system.name} system")
 
 
 def _check_transition(value, flag: str, parser: argparse.ArgumentParser) -> None:
@@ -441,8 +455,14 @@ def _run(args, parser: argparse.ArgumentParser) -> int:
             raise ValueError(f"--controller must be one of {', '.join(system.controllers)} for {args.name!r}, "
                              f"got {controller!r}")
         settings = None
-        if args.gains is not None or args.derivatives is not None:
+        adapt = getattr(args, "adapt", False)
+        if adapt and controller not in system.adaptive_controllers:
+            raise ValueError(f"--adapt applies to the {', '.join(system.adaptive_controllers)} controller, "
+                             f"not {controller!r}")
+        if args.gains is not None or args.derivatives is not None or adapt:
             extra = {} if args.derivatives is None else {"derivatives": args.derivatives}
+            if adapt:
+                extra["adapt"] = True
             settings = system.settings(controller, args.gains, **extra)
         config = RunConfig(
             scenario=args.name,

@@ -173,6 +173,9 @@ class System:
         Names ``--derivatives`` accepts (how a controller forms its
         derivatives; empty: the option does not apply).  ``settings`` then
         takes ``derivatives=NAME``.
+    adaptive_controllers : tuple of str
+        Controllers that have a parameter-adaptive variant (``--adapt``);
+        ``settings`` then takes ``adapt=True``.
     camera : str
         Recording: the 3-D view's axis (``+y`` side view of the x-z plane,
         ``-z`` top view of the x-y plane).
@@ -195,6 +198,7 @@ class System:
     linearizations: tuple[Linearization, ...] = ()
     gain_sets: tuple[str, ...] = ()
     derivative_schemes: tuple[str, ...] = ()
+    adaptive_controllers: tuple[str, ...] = ()
     camera: str = "+y"
     scene_name: str = "Scene"
     docs: Mapping[str, Callable[[], str]] = field(default_factory=dict)

@@ -63,6 +63,7 @@ SYSTEM = System(
     settings=lazy("systems.boom.controllers", "default_settings"),
     gain_sets=("thesis", "tuned"),
     derivative_schemes=("printed", "regularised"),
+    adaptive_controllers=("vdc",),
     docs={"boom:results": lazy("systems.boom.docs", "results_table"),
           "boom:derivatives": lazy("systems.boom.docs", "derivatives_table"),
           "boom:feasibility": lazy("systems.boom.docs", "feasibility_table"),

@@ -42,12 +42,17 @@ class VDCSettings:
     derivatives : str
         Label of the conditioning written to ``metrics.json``
         (``derivatives``: ``printed``, ``regularised`` or ``custom``).
+    adapt : bool
+        Parameter adaptation with projection (``--adapt``,
+        :mod:`vdc.adaptive`) and the accelerometer tip-load observer
+        (:mod:`vdc.observer.load`); False: the fixed controller.
     """
 
     gains: VDCGains = field(default_factory=lambda: GAIN_SETS["tuned"])
     conditioning: SignalConditioning = field(default_factory=lambda: CONDITIONING_SETS["regularised"])
     name: str = "tuned"
     derivatives: str = "regularised"
+    adapt: bool = False
 
     def __post_init__(self) -> None:
         if not isinstance(self.gains, VDCGains):
@@ -244,10 +249,16 @@ def _toml(value) -> str:
     return json.dumps(str(value))
 
 
-def default_settings(controller: str, gains: str | None = None, *, derivatives: str | None = None):
+def default_settings(controller: str, gains: str | None = None, *, derivatives: str | None = None,
+                     adapt: bool = False):
     """Settings of ``controller`` (``vdc`` or ``p``); ``gains`` names a VDC set
     or a gain-set file (:func:`load_gain_file`, any controller),
-    ``derivatives`` its derivative scheme (``printed`` or ``regularised``)."""
+    ``derivatives`` its derivative scheme (``printed`` or ``regularised``),
+    ``adapt`` the VDC's parameter adaptation (``--adapt``)."""
+    if adapt:
+        if controller != "vdc":
+            raise ValueError("--adapt applies to the VDC only (the P baseline has no model parameters)")
+        return dataclasses.replace(default_settings(controller, gains, derivatives=derivatives), adapt=True)
     if gains is not None and controller in ("vdc", "p") and is_gain_file(gains) and gains not in GAIN_SETS:
         settings = load_gain_file(gains)
         if not isinstance(settings, VDCSettings if controller == "vdc" else PSettings):
