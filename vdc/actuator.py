@@ -194,7 +194,8 @@ class ActuatorController:
 
     __slots__ = ("hp", "vm", "gains", "dt", "conditioning", "options", "theta_f", "fp",
                  "_g_pa", "_g_pb", "_g_ps", "_g_fp", "_g_fpr", "_g_xdr", "_g_xd", "_d_fpr",
-                 "_z", "_xt", "_fric", "_inv_beta", "_kfp", "_kx")
+                 "_z", "_xt", "_fric", "_inv_beta", "_kfp", "_kx", "flow_area_a", "flow_area_b",
+                 "track_regressors", "regressors")
 
     def __init__(
         self,
@@ -226,6 +227,13 @@ class ActuatorController:
         self._d_fpr = DerivativeFilter(self.dt)
         self._fric = self.options.friction_compensation
         self._inv_beta = 1.0 / self.vm.beta
+        # θ_d of eq. 5.152-5.153 (seed 001 eq. 116): 1/β and the flow areas; f_p keeps the known areas.
+        self.flow_area_a = self.vm.area_a
+        self.flow_area_b = self.vm.area_b
+        #: With ``track_regressors`` every step leaves ``regressors = (Y_f, Y_d, Y_v(u), f_pr - f_p, saturated)``
+        #: for the adaptation (:mod:`vdc.adaptive`).
+        self.track_regressors = False
+        self.regressors = None
         self._kfp = gains.k_fp
         self._kx = gains.k_x
         self.reset()
@@ -238,6 +246,15 @@ class ActuatorController:
         self._d_fpr.reset(None)
         self._z = 0.0
         self._xt = 0.0
+
+    def set_parameters(self, theta_f, inv_beta: float, area_a: float, area_b: float, valve) -> None:
+        """Adapted θ_f (7), 1/β (1/Pa), flow areas (m²) and valve coefficients (c_p1, c_n1, c_p2, c_n2)."""
+        self.theta_f = tuple(theta_f)
+        self._inv_beta = float(inv_beta)
+        self.flow_area_a = float(area_a)
+        self.flow_area_b = float(area_b)
+        c_p1, c_n1, c_p2, c_n2 = valve
+        self.vm = self.vm._replace(c_p1=c_p1, c_n1=c_n1, c_p2=c_p2, c_n2=c_n2)
 
     def friction(self, f_d: float, xdot: float) -> float:
         """``f_f = Y_f θ_f`` (eq. 5.129-5.130) at the current friction state, F_d = f_d."""
@@ -288,7 +305,7 @@ class ActuatorController:
         # -- 5.149 with the effective chamber lengths --
         xa, xb = vm.effective_lengths(x)
         u_fd = (
-            f_pr_dot * self._inv_beta + (vm.area_a / xa + vm.area_b / xb) * xd  # Y_c θ_c (5.152-5.153)
+            f_pr_dot * self._inv_beta + (self.flow_area_a / xa + self.flow_area_b / xb) * xd  # Y_c θ_c (5.152-5.153)
             + self._kfp * (f_pr - f_p)
             + self._kx * (xdr - xd)
         )
@@ -303,6 +320,17 @@ class ActuatorController:
         else:  # NaN guard: never command a NaN
             u, sat = 0.0, 1.0
         f_c_meas = f_p - f_f
+        if self.track_regressors:
+            y_f = friction_regressor(self._z, xd, self._xt, f_cr, self.fp)
+            p_r = vm.p_r
+            ps_c = p_r if ps < p_r else ps
+            pa_c = p_r if pa < p_r else (ps_c if pa > ps_c else pa)
+            pb_c = p_r if pb < p_r else (ps_c if pb > ps_c else pb)
+            if u > 0.0:
+                y_v = (math.sqrt(ps_c - pa_c) / xa * u, 0.0, 0.0, math.sqrt(pb_c - p_r) / xb * u)
+            else:
+                y_v = (0.0, math.sqrt(pa_c - p_r) / xa * u, math.sqrt(ps_c - pb_c) / xb * u, 0.0)
+            self.regressors = (y_f, (f_pr_dot, xd / xa, xd / xb), y_v, f_pr - f_p, sat > 0.0)
         return tuple.__new__(ActuatorOutput, (
             f_f, f_pr, f_pr_dot, f_p, f_c_meas, xd, xdr, pa, pb, ps, u_fd, u_raw, u, sat,
             self._z, self._xt, (xdr - xd) * (f_cr - f_c_meas),

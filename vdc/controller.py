@@ -93,7 +93,7 @@ from __future__ import annotations
 
 import math
 import warnings
-from typing import Any, Protocol
+from typing import TYPE_CHECKING, Any, Protocol
 
 from hydraulics.params import HydraulicsParams
 from params.beam import BoomParams
@@ -116,6 +116,9 @@ from vdc.kinematics import ClosedChainKinematics
 from vdc.measurements import Measurements
 from vdc.planar import transform_force
 from vdc.trajectory import Trajectory
+
+if TYPE_CHECKING:  # pragma: no cover
+    from vdc.adaptive import AdaptationGains
 
 __all__ = ["RECORD_KEYS", "RigidTipObserver", "TipObserver", "VDCController", "tip_from_estimate"]
 
@@ -236,6 +239,9 @@ class VDCController:
         sample_time_s: float = SAMPLE_TIME_S,
         conditioning: SignalConditioning | str = "thesis",
         options: VDCOptions | str = "default",
+        adapt: bool = False,
+        adaptation_gains: "AdaptationGains | None" = None,
+        adaptation_tracking: bool = False,
     ) -> None:
         if not isinstance(boom, BoomParams):
             raise ValueError(f"boom must be a BoomParams, got {boom!r}")
@@ -281,6 +287,17 @@ class VDCController:
             mode = FirstModeModel.from_boom(boom, geometry, damping_ratio=g.tip_reference_zeta,
                                             n_elements=self.options.fe_elements)
             self.reference = ReferenceGenerator(trajectory, mode, sample_time_s=h, invert_path=g.path_feedforward)
+        self.adaptation = None
+        if adapt or adaptation_tracking:
+            from vdc.adaptive import AdaptationGains, BoomAdaptation, parameter_table
+
+            ag = AdaptationGains() if adaptation_gains is None else adaptation_gains
+            self.flex.enable_load_adaptation(boom, geometry)
+            sag_per_kg = abs(self.flex.table_dm.lookup(ag.reference_angle_rad)[0])
+            table = parameter_table(boom, bodies, hydraulics_params, lambda_f=g.lambda_f,
+                                    static_sag_per_kg_m=sag_per_kg, gains=ag)
+            self.adaptation = BoomAdaptation(table, sample_time_s=h, enabled=bool(adapt))
+            self.actuator.track_regressors = True
         self._requested = getattr(trajectory, "requested_position", None)
         self._ix = 0.0
         self._d_theta = DerivativeFilter(h)
@@ -312,10 +329,45 @@ class VDCController:
         self.actuator.reset()
         if self.reference is not None:
             self.reference.reset()
+        if self.adaptation is not None:
+            self.adaptation.reset()
+            self._apply_estimates()
         self._ix = 0.0
         self._u_last = 0.0
         self._record = {}
         self._started = True
+
+    def _apply_estimates(self) -> None:
+        """Put the adapted parameters (:mod:`vdc.adaptive`) into the chain, the link and the actuator."""
+        ad = self.adaptation
+        chain = self.chain
+        chain.theta_b11 = ad.body_theta("b11")
+        chain.theta_b21 = ad.body_theta("b21")
+        chain.theta_b22 = ad.body_theta("b22")
+        p = ad.values
+        self.flex.m_tip = p[ad.i_tip_m]
+        self.flex.i_tip = p[ad.i_tip_i]
+        self.actuator.set_parameters([p[i] for i in ad.i_fric], p[ad.i_beta], p[ad.i_aa], p[ad.i_ab],
+                                     [p[i] for i in ad.i_valve])
+
+    def _adapt(self, st, thd: float, qd_r: float, qdd_r: float, ang, v_r, v, fl, act) -> None:
+        """Drives of every adapted parameter (seed 001 eq. 102, 121-123) and one projection step (eq. 8)."""
+        from vdc.planar import gravity_in_frame, regressor
+
+        ad = self.adaptation
+        dv_r = self.kin.frame_accelerations(st, thd, qd_r, qdd_r)
+        for name in ("b11", "b21", "b22"):
+            a_r, a = getattr(v_r, name), getattr(v, name)
+            rows = regressor(getattr(dv_r, name), a[2], a_r, gravity_in_frame(getattr(ang, name)))
+            ad.drive_body(name, rows, (a_r[0] - a[0], a_r[1] - a[1], a_r[2] - a[2]))
+        ad.drive_tip(fl.tip_accel_req + 9.80665 * math.cos(fl.slope_est), fl.tip_rate_req - fl.tip_rate_est,
+                     fl.slope_accel_req, fl.slope_rate_req - fl.slope_rate_est)
+        y_f, y_d, y_v, e_f, sat = self.actuator.regressors
+        ad.drive_friction(y_f, act.xdot_r - act.xdot)
+        ad.drive_cylinder(y_d, y_v, e_f, sat)
+        if ad.adapter.enabled:
+            ad.update()
+            self._apply_estimates()
 
     def step(self, t_s: float, meas: Measurements) -> tuple[float]:
         """One control period; returns ``(u,)``, the valve voltage (V), saturated to ±10 V."""
@@ -380,6 +432,9 @@ class VDCController:
         # 6. actuator
         act = self.actuator.step(f_cr, xdot_r, xdot, x, meas.p_a_pa, meas.p_b_pa, meas.p_s_pa)
         self._u_last = act.u
+        # 6b. parameter adaptation (option; the estimates take effect from the next sample)
+        if self.adaptation is not None:
+            self._adapt(st, thd, qd_r, qdd_r, ang, v_r, v, fl, act)
         # 7. virtual power flows (record only)
         if self.options.compute_vpf:
             f_tcc = transform_force(tcc_b3, (0.0, fl.f_b_est, fl.m_b_est))  # 5.30, estimated
@@ -417,4 +472,13 @@ class VDCController:
             "vpf_b21": vp[5], "vpf_b22": vp[6], "vpf_t2": vp[7], "vpf_tcc": vp[8],
             "vpf_flex_b": fl.p_b, "vpf_flex_t": fl.p_t, "vpf_actuator": act.p_act,
         }  # fmt: skip
+        if self.adaptation is not None:
+            rec = self._record
+            ad = self.adaptation
+            for name, value, drive in zip(ad.names, ad.values, ad.drives):
+                rec["adapt_" + name] = value
+                rec["drive_" + name] = drive
+            obs_m = getattr(self.observer, "tip_mass_kg", None)
+            if obs_m is not None:
+                rec["observer_tip_mass_kg"] = obs_m
         return (act.u,)

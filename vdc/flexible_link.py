@@ -593,6 +593,7 @@ class FlexibleLinkController:
         "m_tip", "i_tip", "table", "recursion", "_d_pd", "_d_sd", "_d_p", "_d_s", "_d_vr", "_d_wr",
         "_int_v", "_int_w", "_y_l", "_dy_l", "_vr_prev", "_wr_prev", "_primed",
         "_deriv_desired", "_deriv_tip", "_ff", "_grav", "_acc_mode", "_lp_f", "_lp_m",
+        "m_tip0", "table_dm",
     )
 
     def __init__(
@@ -618,6 +619,8 @@ class FlexibleLinkController:
         self.rho = boom.mass_per_length_kg_m
         self.m_tip = boom.tip.mass_kg
         self.i_tip = boom.tip.rotary_inertia_kg_m2
+        self.m_tip0 = self.m_tip
+        self.table_dm = None
         self.table = StaticDeflectionTable(
             boom, geometry, theta_min_rad=theta_range_rad[0], theta_max_rad=theta_range_rad[1],
             step_rad=math.radians(self.options.static_table_step_deg), n_elements=self.options.fe_elements,
@@ -666,9 +669,39 @@ class FlexibleLinkController:
             self._y_l = self.boom_length * theta + y_t
             self._dy_l = theta + phi_t
 
+    def enable_load_adaptation(self, boom: BoomParams, geometry: ClosedChainGeometry,
+                               delta_kg: float = 30.0) -> None:
+        """Let the desired static sag follow ``m_tip`` (an adapted tip mass, :mod:`vdc.adaptive`).
+
+        Tabulates the sag per kg of tip mass, ``(sag(m₀ + Δ) − sag(m₀))/Δ``
+        (Δ = 30 kg, P-δ included as in :class:`StaticDeflectionTable`); the
+        sag is then ``sag(m₀) + (m_tip − m₀) ∂sag/∂m`` (the residual
+        curvature in m, from the P-δ term, is < 1 % of the change).
+        """
+        import dataclasses
+
+        heavy = dataclasses.replace(boom, tip=dataclasses.replace(boom.tip, mass_kg=boom.tip.mass_kg + delta_kg))
+        t0 = self.table
+        t1 = StaticDeflectionTable(heavy, geometry, theta_min_rad=t0.theta0,
+                                   theta_max_rad=t0.theta0 + t0.step * (t0.n - 1) + 1e-12, step_rad=t0.step,
+                                   n_elements=self.options.fe_elements, axial_gravity=self.options.static_axial_gravity)
+        t1.y = [(a - b) / delta_kg for a, b in zip(t1.y, t0.y)]
+        t1.phi = [(a - b) / delta_kg for a, b in zip(t1.phi, t0.phi)]
+        t1.dy = [(a - b) / delta_kg for a, b in zip(t1.dy, t0.dy)]
+        t1.dphi = [(a - b) / delta_kg for a, b in zip(t1.dphi, t0.dphi)]
+        self.table_dm = t1
+
+    def _static(self, theta_d: float) -> tuple[float, float, float, float]:
+        ys, ps, dys, dps = self.table.lookup(theta_d)
+        if self.table_dm is not None:
+            dm = self.m_tip - self.m_tip0
+            a, b, c, d = self.table_dm.lookup(theta_d)
+            return ys + dm * a, ps + dm * b, dys + dm * c, dps + dm * d
+        return ys, ps, dys, dps
+
     def desired_tip(self, theta_d: float) -> tuple[float, float]:
         """``(y_d(l), y'_d(l)) = (L θ_d + y_t,static(θ_d), θ_d + φ_t,static(θ_d))``."""
-        ys, ps, _, _ = self.table.lookup(theta_d)
+        ys, ps, _, _ = self._static(theta_d)
         return self.boom_length * theta_d + ys, theta_d + ps
 
     def step(
@@ -712,7 +745,7 @@ class FlexibleLinkController:
         g = self.gains
         dt = self.dt
         L = self.boom_length
-        ys, ps, dys, dps = self.table.lookup(theta_d)
+        ys, ps, dys, dps = self._static(theta_d)
         p_d = L * theta_d + ys  # y_d(l)
         s_d = theta_d + ps  # y'_d(l)
         if tip_dyn is not None:

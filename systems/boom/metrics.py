@@ -96,6 +96,7 @@ def tracking_metrics(series: dict[str, np.ndarray], *, path_start_s: float, path
         "residual_tip_vibration_p2p_mm": 1e3 * peak_to_peak_detrended(t[after], series["tip_z_world"][after]),
         "tip_estimate_rms_error_mm": 1e3 * rms(tip_err[settled]),
         "tip_estimate_max_error_mm": 1e3 * max_abs(tip_err[settled]),
+        "tip_estimate_rms_error_last5_mm": 1e3 * rms(tip_err[t >= t[-1] - 5.0]),
         "tip_rms_error_mm": 1e3 * rms((series["tip_ref"] - series["tip_true"])[on_path]),
         "peak_p_a_bar": float(np.max(series["p_a"])) / 1e5,
         "peak_p_b_bar": float(np.max(series["p_b"])) / 1e5,

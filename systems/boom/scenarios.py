@@ -263,8 +263,14 @@ def _closed_loop(config, spec: PathSpec, *, plant_tip_mass_kg: float | None = No
     hyd_params = plant_hyd if not config.plant.perturbed else hydraulics.HydraulicsParams()
     boom, geometry, bodies = BoomParams(), ClosedChainGeometry(), ClosedChainBodies()
     trajectory = spec.trajectory(geometry)
-    observer = BoomObserver.from_params(boom, geometry, sample_time_s=SAMPLE_TIME_S)
     settings = config.resolved_settings
+    adapt = bool(getattr(settings, "adapt", False))
+    if adapt:
+        from vdc.observer.load import LoadAwareObserver
+
+        observer = LoadAwareObserver.from_params(boom, geometry, sample_time_s=SAMPLE_TIME_S)
+    else:
+        observer = BoomObserver.from_params(boom, geometry, sample_time_s=SAMPLE_TIME_S)
     opts: PathOptions = config.options
     info_gov: dict = {}
     if spec.has_sine:
@@ -273,7 +279,7 @@ def _closed_loop(config, spec: PathSpec, *, plant_tip_mass_kg: float | None = No
     if config.controller == "vdc":
         assert isinstance(settings, VDCSettings)
         controller = VDCController(boom, geometry, bodies, hyd_params, settings.gains, trajectory, observer,
-                                   conditioning=settings.conditioning)
+                                   conditioning=settings.conditioning, adapt=adapt)
         info["gains"] = settings.name
         info["derivatives"] = settings.derivatives
     else:

@@ -1,0 +1,291 @@
+"""The boom VDC's adapted parameters: table, regressors and drives (``--adapt``).
+
+Parameter adaptation is the step the thesis leaves to "future research"
+(Ch. 7-8).  It is done here as in seed 001 (eq. 8, 30-31, 101-103, 121-126)
+and seed 002 (eq. 10-14, 18-21): every parameter that enters the control law
+linearly, through a regressor ``Y``, is updated by the projection function of
+:mod:`vdc.adaptation` with the scalar ``s`` that makes its error a term of
+the subsystem's accompanying function:
+
+==================  ===  ===========================================  ===================================
+group               n    parameters (θ)                               drive s (seed 001 eq.)
+==================  ===  ===========================================  ===================================
+rigid bodies        12   per body {B11, B21, B22}: m, m r_x,      ``Y_Aᵀ (V_r − V)`` (102)
+                         m r_y, I_O = I_zz + m(r_x² + r_y²)
+tip load             2   m_L, I_L (the load the flexible link         ``[ÿ_r(l) + g cos y'(l)] e_v``,
+                         drives, Sec. 5.2 / 5.162-5.163)             ``ÿ'_r(l) e_w`` (102 for the load)
+piston friction      7   θ_f of eq. 5.131                             ``(ẋ_r − ẋ) Y_fᵀ`` (121)
+cylinder             3   θ_d = (1/β, A_a, A_b) of 5.152-5.153         ``(f_pr − f_p) Y_dᵀ`` (122)
+valve                4   θ_v = (c_p1, c_n1, c_p2, c_n2) of 5.142      ``−(f_pr − f_p) Y_vᵀ`` (123)
+==================  ===  ===========================================  ===================================
+
+28 parameters (the thesis guessed "about 40" bounds and gains).  The base
+{B1} is fixed (``^B1 V = 0``): its drive is identically zero and it is left
+out.
+
+Planar reduction of the 13-parameter vector.  In the plane of motion only
+rows (1, 2, 6) of ``Y_A`` are non-zero and its last three columns
+(``m r_x², m r_y², I_zz``) all multiply the angular acceleration
+(:func:`vdc.planar.regressor`), so only their sum ``I_O`` (the inertia about
+the frame origin) is identifiable: 4 parameters per body, mapped back to the
+6-vector of eq. 5.103 as ``(m, m r_x, m r_y, I_O, 0, 0)``.
+
+Tip load.  ``e_v = ẏ_r(l) − ẏ(l)`` and ``e_w = ẏ'_r(l) − ẏ'(l)`` are the tip
+velocity errors of eq. 5.25-5.26; the regressor is that of the load
+feed-forward ``f_T = m_L (ÿ_r(l) + g cos y'(l))``, ``m_T = I_L ÿ'_r(l)``.
+The load also sets the desired static sag (:class:`vdc.flexible_link.FlexibleLinkController`
+with ``tip_mass_kg``): at a hold ``e_v = λ_f (y_d(l) − y(l))``, so the mass
+stops only where the desired sag of ``m̂_L`` is the observed one.
+
+Valve sign.  The plant's flow balance is ``ḟ_p/β = Y_v(u) θ_v − (A_a/x_a +
+A_b/x_b) ẋ`` and the valve inverse sets ``Y_v(u) θ̂_v = u_fd``; subtracting
+gives ``(ḟ_pr − ḟ_p)/β = Y_d (θ_d − θ̂_d) − Y_v (θ_v − θ̂_v) − K_Fp e_f −
+K_x e_x``, hence ``s_v = −e_f Y_vᵀ`` (seed 001 writes ``u_fd = −Y_v θ̂_v``
+and has ``+``).  While the valve saturates the inverse does not hold, so
+``s_d`` and ``s_v`` are held at 0.
+
+Bounds and gains (:func:`parameter_table`)
+-----------------------------------------
+Bounds are physical ranges around the nominal model, with the reason on
+each row (e.g. CAD masses ± 50 %, the tip load 0-250 kg, bulk modulus
+0.5-1.8 GPa).  Gains follow one rule per group, not a sweep:
+
+* tip load: the linearised hold dynamics of the mass estimate is
+  ``ṁ_L = −ρ_m g cos θ λ_f (∂y_s/∂m) (m̂_L − m_L)``; ``ρ_m`` gives it the
+  time constant ``τ_load`` = 1.5 s at 50° (converged within 10 % in ~3.5 s);
+  ``ρ_I`` scales with the load's radius of gyration squared;
+* every other group: ``ρ_i = range_i / (τ_group · s_ref,i)``: a drive of the
+  size ``s_ref,i`` (the RMS of ``s_i`` measured on the nominal measurement 1
+  with adaptation off, :data:`S_REF`) moves the estimate across its whole
+  range in ``τ_group`` = 600 s.  Those parameters are nominally right and
+  weakly excited by a point-to-point path; a slow gain lets them follow a
+  real mismatch without letting noise-driven drives move them.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from hydraulics.params import HydraulicsParams
+from params.beam import BoomParams
+from params.constants import GRAVITY_M_S2
+from params.rigid import ClosedChainBodies
+from vdc.adaptation import AdaptedParameter, ProjectionAdapter
+
+__all__ = ["BODY_NAMES", "S_REF", "AdaptationGains", "BoomAdaptation", "parameter_table", "reference_drive"]
+
+#: Rigid bodies of the closed chain (ClosedChainModel attribute suffixes).
+BODY_NAMES = ("b11", "b21", "b22")
+_BODY_FIELDS = {"b1": "base", "b11": "boom_link", "b21": "cylinder", "b22": "piston"}
+_BODY_PARAMS = ("m", "mrx", "mry", "io")
+_FRICTION = ("k_cp", "k_cn", "k_0", "k_vp", "k_vn", "k_fp", "k_fn")
+
+#: RMS of every drive ``s_i`` on the nominal measurement 1 (adaptation off,
+#: seed 0), the ``s_ref`` of the gain rule; measured by
+#: ``python -m vdc.adaptive`` (a slow test re-measures them).  Units: those
+#: of ``s`` (parameter unit / (s ρ)).
+S_REF: dict[str, float] = {
+    "b11_m": 0.0, "b11_mrx": 0.08731, "b11_mry": 0.01581, "b11_io": 0.001799,
+    "b21_m": 0.0, "b21_mrx": 0.02396, "b21_mry": 0.03734, "b21_io": 0.0004499,
+    "b22_m": 0.05422, "b22_mrx": 0.02402, "b22_mry": 0.03741, "b22_io": 0.0004499,
+    "tip_mass_kg": 12.26, "tip_inertia_kg_m2": 0.07015,
+    "friction_k_cp": 0.001191, "friction_k_cn": 6.394e-07, "friction_k_0": 0.001192,
+    "friction_k_vp": 0.0001088, "friction_k_vn": 4.449e-08, "friction_k_fp": 0.0005952,
+    "friction_k_fn": 5.713e-17,
+    "inv_bulk_modulus_1_pa": 7.62e+06, "area_a_m2": 588.7, "area_b_m2": 326.4,
+    "c_p1": 2.787e+07, "c_n1": 1.929e+05, "c_p2": 1.136e+05, "c_n2": 7.2e+06,
+}
+
+#: Groups of the slow rule, for the floor of ``s_ref`` (module docstring).
+_GROUP_OF = {**{f"{b}_{p}": b for b in BODY_NAMES for p in _BODY_PARAMS},
+             **{f"friction_{n}": "friction" for n in _FRICTION},
+             "inv_bulk_modulus_1_pa": "cylinder", "area_a_m2": "cylinder", "area_b_m2": "cylinder",
+             "c_p1": "valve", "c_n1": "valve", "c_p2": "valve", "c_n2": "valve"}
+
+
+def reference_drive(name: str, s_ref: dict[str, float] | None = None) -> float:
+    """``s_ref`` of the slow gain rule: the measured RMS, floored at 1 % of its group's largest.
+
+    The floor keeps a parameter the nominal path hardly excites (e.g. the
+    negative-direction friction terms, a body's mass whose regressor is
+    zero in the plane) from getting an unbounded gain.
+    """
+    table = S_REF if s_ref is None else s_ref
+    group = _GROUP_OF[name]
+    peak = max(v for k, v in table.items() if _GROUP_OF.get(k) == group)
+    return max(table.get(name, 0.0), 0.01 * peak)
+
+
+@dataclass(frozen=True)
+class AdaptationGains:
+    """The time constants of the gain rules (module docstring), s."""
+
+    tau_load_s: float = 0.7
+    tau_slow_s: float = 600.0
+    reference_angle_rad: float = math.radians(50.0)
+
+
+def _body(name: str, group_field: str, bodies: ClosedChainBodies, rule) -> list[AdaptedParameter]:
+    b = getattr(bodies, group_field)
+    m, rx, ry, izz = b.mass_kg, b.com_x_m, b.com_y_m, b.izz_kg_m2
+    io = izz + m * (rx * rx + ry * ry)
+    r_max = max(abs(rx), abs(ry), 0.05) * 1.5
+    rows = [
+        (f"{name}_m", "kg", m, 0.5 * m, 1.5 * m, "CAD mass (Table 6.1) ± 50 %"),
+        (f"{name}_mrx", "kg m", m * rx, m * rx - 1.5 * m * r_max, m * rx + 1.5 * m * r_max,
+         "first moment: mass ± 50 % times the centre of mass moved by up to 1.5 × its offset"),
+        (f"{name}_mry", "kg m", m * ry, m * ry - 1.5 * m * r_max, m * ry + 1.5 * m * r_max,
+         "first moment, as m r_x"),
+        (f"{name}_io", "kg m²", io, 0.25 * io, 2.5 * io, "inertia about the frame origin: ×0.25 to ×2.5"),
+    ]
+    return [AdaptedParameter(n, u, v, lo, hi, rule(n, lo, hi), why, f"rigid body {name}") for n, u, v, lo, hi, why in rows]
+
+
+def parameter_table(boom: BoomParams, bodies: ClosedChainBodies, hp: HydraulicsParams, *, lambda_f: float,
+                    static_sag_per_kg_m: float, gains: AdaptationGains = AdaptationGains()
+                    ) -> tuple[AdaptedParameter, ...]:
+    """The 28 adapted parameters with bounds, gains and reasons (module docstring).
+
+    Parameters
+    ----------
+    boom, bodies, hp
+        The controller's nominal model (the starting values).
+    lambda_f : float
+        λ_f of eq. 5.23 (1/s), for the tip-load gain rule.
+    static_sag_per_kg_m : float
+        |∂y_s/∂m| of the desired static tip sag at the reference angle (m/kg).
+    gains : AdaptationGains
+        Time constants of the rules.
+    """
+
+    def slow(name: str, lo: float, hi: float) -> float:
+        return (hi - lo) / (gains.tau_slow_s * reference_drive(name))
+
+    rows: list[AdaptedParameter] = []
+    for name in BODY_NAMES:
+        rows += _body(name, _BODY_FIELDS[name], bodies, slow)
+    m0 = boom.tip.mass_kg
+    i0 = boom.tip.rotary_inertia_kg_m2
+    yg = GRAVITY_M_S2 * math.cos(gains.reference_angle_rad)
+    rho_m = 1.0 / (gains.tau_load_s * yg * lambda_f * static_sag_per_kg_m)
+    gyr2 = i0 / m0 if m0 > 0.0 else 0.01
+    rows += [
+        AdaptedParameter("tip_mass_kg", "kg", m0, 0.0, 250.0, rho_m,
+                         "0 (no load) to 250 kg (the cylinder's holding limit at full reach with margin); "
+                         f"gain: τ = {gains.tau_load_s:g} s at 50°", "tip load"),
+        AdaptedParameter("tip_inertia_kg_m2", "kg m²", i0, 0.0, max(5.0 * i0, 1e-3), rho_m * gyr2,
+                         "0 to 5 × the nominal cube's; gain: the mass's times its radius of gyration²", "tip load"),
+    ]
+    f = hp.friction
+    th_f = f.theta
+    fric = [
+        ("k_cp", "N", th_f[0], 0.0, 3.0 * max(th_f[0], 1.0), "Coulomb level, 0 to 3 × Table 6.3"),
+        ("k_cn", "N", th_f[1], 0.0, 3.0 * max(th_f[1], 1.0), "Coulomb level, 0 to 3 × Table 6.3"),
+        ("k_0", "N", th_f[2], -500.0, 500.0, "constant offset (nominal 0): ±500 N"),
+        ("k_vp", "N s/m", th_f[3], 3.0 * min(th_f[3], -1.0), 0.0, "viscous (sign of Table 6.3, φ = −1): 0 to 3 ×"),
+        ("k_vn", "N s/m", th_f[4], 3.0 * min(th_f[4], -1.0), 0.0, "viscous, as k_vp"),
+        ("k_fp", "N", th_f[5], 0.0, 3.0 * max(th_f[5], 1.0), "load-dependent level, 0 to 3 ×"),
+        ("k_fn", "N", th_f[6], 0.0, 3.0 * max(th_f[6], 1.0), "load-dependent level, 0 to 3 ×"),
+    ]
+    rows += [AdaptedParameter(f"friction_{n}", u, v, lo, hi, slow(f"friction_{n}", lo, hi), why, "piston friction")
+             for n, u, v, lo, hi, why in fric]
+    beta = hp.fluid.bulk_modulus_pa
+    cyl = hp.cylinder
+    a_a, a_b = cyl.piston_area_a_m2, cyl.piston_area_b_m2
+    cyl_rows = [
+        ("inv_bulk_modulus_1_pa", "1/Pa", 1.0 / beta, 1.0 / 1.8e9, 1.0 / 0.5e9,
+         "1/β for β in 0.5-1.8 GPa (entrained air to stiff mineral oil)"),
+        ("area_a_m2", "m²", a_a, 0.9 * a_a, 1.1 * a_a, "flow area A_a ± 10 % (seal, dead-volume model error)"),
+        ("area_b_m2", "m²", a_b, 0.9 * a_b, 1.1 * a_b, "flow area A_b ± 10 %"),
+    ]
+    rows += [AdaptedParameter(n, u, v, lo, hi, slow(n, lo, hi), why, "cylinder") for n, u, v, lo, hi, why in cyl_rows]
+    v = hp.valve
+    rows += [AdaptedParameter(n, "m³/(s V √Pa)", c, 0.5 * c, 1.5 * c, slow(n, 0.5 * c, 1.5 * c),
+                              "flow coefficient ± 50 % (Table 6.2 is one operating point)", "valve")
+             for n, c in (("c_p1", v.c_p1), ("c_n1", v.c_n1), ("c_p2", v.c_p2), ("c_n2", v.c_n2))]
+    return tuple(rows)
+
+
+class BoomAdaptation:
+    """The running estimates of :func:`parameter_table` and the drives of the boom VDC.
+
+    Parameters
+    ----------
+    table : tuple of AdaptedParameter
+    sample_time_s : float
+    enabled : bool
+        False: estimates stay nominal, drives are still computed (the fixed
+        controller with the bookkeeping, for the gain rule's ``s_ref``).
+    """
+
+    def __init__(self, table: tuple[AdaptedParameter, ...], *, sample_time_s: float, enabled: bool = True) -> None:
+        self.adapter = ProjectionAdapter(table, sample_time_s=sample_time_s, enabled=enabled)
+        idx = self.adapter.index
+        self._i_body = {b: [idx(f"{b}_{p}") for p in _BODY_PARAMS] for b in BODY_NAMES}
+        self.i_tip_m = idx("tip_mass_kg")
+        self.i_tip_i = idx("tip_inertia_kg_m2")
+        self.i_fric = [idx(f"friction_{n}") for n in _FRICTION]
+        self.i_beta = idx("inv_bulk_modulus_1_pa")
+        self.i_aa = idx("area_a_m2")
+        self.i_ab = idx("area_b_m2")
+        self.i_valve = [idx(n) for n in ("c_p1", "c_n1", "c_p2", "c_n2")]
+        self._s = [0.0] * len(table)
+
+    @property
+    def names(self) -> tuple[str, ...]:
+        return self.adapter.names
+
+    @property
+    def values(self) -> tuple[float, ...]:
+        return self.adapter.values
+
+    def reset(self) -> None:
+        self.adapter.reset()
+        self._s = [0.0] * len(self.adapter)
+
+    def body_theta(self, body: str) -> tuple[float, float, float, float, float, float]:
+        """Θ_A of eq. 5.103 for ``body`` from the estimates (planar reduction, module docstring)."""
+        p = self.adapter._p
+        m, mrx, mry, io = (p[i] for i in self._i_body[body])
+        return (m, mrx, mry, io, 0.0, 0.0)
+
+    def drive_body(self, body: str, rows, err) -> None:
+        """``s = Y_Aᵀ (V_r − V)`` for one body; ``rows`` = :func:`vdc.planar.regressor`, ``err`` = V_r − V."""
+        r0, r1, r2 = rows
+        ex, ey, ew = err
+        i_m, i_x, i_y, i_o = self._i_body[body]
+        s = self._s
+        s[i_m] = r0[0] * ex + r1[0] * ey + r2[0] * ew
+        s[i_x] = r0[1] * ex + r1[1] * ey + r2[1] * ew
+        s[i_y] = r0[2] * ex + r1[2] * ey + r2[2] * ew
+        s[i_o] = r2[3] * ew
+
+    def drive_tip(self, y_force: float, e_v: float, y_moment: float, e_w: float) -> None:
+        self._s[self.i_tip_m] = y_force * e_v
+        self._s[self.i_tip_i] = y_moment * e_w
+
+    def drive_friction(self, regressor, e_x: float) -> None:
+        s = self._s
+        for i, y in zip(self.i_fric, regressor):
+            s[i] = y * e_x
+
+    def drive_cylinder(self, y_d, y_v, e_f: float, saturated: bool) -> None:
+        s = self._s
+        if saturated:
+            for i in (self.i_beta, self.i_aa, self.i_ab, *self.i_valve):
+                s[i] = 0.0
+            return
+        s[self.i_beta] = e_f * y_d[0]
+        s[self.i_aa] = e_f * y_d[1]
+        s[self.i_ab] = e_f * y_d[2]
+        for i, y in zip(self.i_valve, y_v):
+            s[i] = -e_f * y
+
+    @property
+    def drives(self) -> tuple[float, ...]:
+        return tuple(self._s)
+
+    def update(self) -> tuple[float, ...]:
+        """One projection step of every estimate with the drives set this sample."""
+        return self.adapter.update(self._s)
