@@ -97,7 +97,7 @@ from typing import TYPE_CHECKING, Any, Protocol
 
 from hydraulics.params import HydraulicsParams
 from params.beam import BoomParams
-from params.constants import SAMPLE_TIME_S
+from params.constants import GRAVITY_M_S2, SAMPLE_TIME_S
 from params.geometry import ClosedChainGeometry
 from params.rigid import ClosedChainBodies
 from vdc.actuator import ActuatorController
@@ -360,7 +360,7 @@ class VDCController:
             a_r, a = getattr(v_r, name), getattr(v, name)
             rows = regressor(getattr(dv_r, name), a[2], a_r, gravity_in_frame(getattr(ang, name)))
             ad.drive_body(name, rows, (a_r[0] - a[0], a_r[1] - a[1], a_r[2] - a[2]))
-        ad.drive_tip(fl.tip_accel_req + 9.80665 * math.cos(fl.slope_est), fl.tip_rate_req - fl.tip_rate_est,
+        ad.drive_tip(fl.tip_accel_req + GRAVITY_M_S2 * math.cos(fl.slope_est), fl.tip_rate_req - fl.tip_rate_est,
                      fl.slope_accel_req, fl.slope_rate_req - fl.slope_rate_est)
         y_f, y_d, y_v, e_f, sat = self.actuator.regressors
         ad.drive_friction(y_f, act.xdot_r - act.xdot)
@@ -475,9 +475,11 @@ class VDCController:
         if self.adaptation is not None:
             rec = self._record
             ad = self.adaptation
-            for name, value, drive in zip(ad.names, ad.values, ad.drives):
+            for name, value, drive, q in zip(ad.names, ad.values, ad.drives, ad.adapter.parameters):
                 rec["adapt_" + name] = value
                 rec["drive_" + name] = drive
+                rec["bound_lo_" + name] = q.lower
+                rec["bound_hi_" + name] = q.upper
             obs_m = getattr(self.observer, "tip_mass_kg", None)
             if obs_m is not None:
                 rec["observer_tip_mass_kg"] = obs_m

@@ -135,3 +135,41 @@ def tracking_metrics(series: dict[str, np.ndarray], *, path_start_s: float, path
             out["sine_lag_gov_deg"] = _lag_deg(ph_gov, ph)
     out["finite"] = bool(all(np.all(np.isfinite(series[k])) for k in ("theta", "x", "p_a", "p_b", "u")))
     return out
+
+
+#: Time after the path's end at which the adapted tip mass is judged (s).
+MASS_SETTLE_S = 10.0
+
+
+def adaptation_metrics(series: dict[str, np.ndarray], parameters, *, path_end_s: float,
+                       true_tip_mass_kg: float) -> dict:
+    """Metrics of a ``--adapt`` run (:mod:`vdc.adaptive`, :mod:`vdc.observer.load`).
+
+    ``tip_mass_estimate_kg`` is the VDC's adapted m̂_L at the end of the run,
+    ``observer_tip_mass_kg`` the observer's accelerometer estimate;
+    ``tip_mass_error_10s_pct`` the error of m̂_L :data:`MASS_SETTLE_S` after
+    the path ends (or at the end of a shorter run, then also reported as
+    ``tip_mass_error_at_s``); ``adaptation_outside_bounds`` counts samples
+    where any estimate left its bounds (must be 0); ``adapted_final`` holds
+    every final estimate (SI unit of its table row).
+    """
+    t = series["t"]
+    m_hat = series["tip_mass_est"]
+    at = min(path_end_s + MASS_SETTLE_S, float(t[-1]))
+    i = int(np.searchsorted(t, at - 1e-9))
+    i = min(i, len(t) - 1)
+    outside = 0
+    final = {}
+    for q in parameters:
+        v = series["adapt_" + q.name]
+        outside += int(np.count_nonzero((v < q.lower) | (v > q.upper)))
+        final[q.name] = float(v[-1])
+    obs = series.get("tip_mass_observer")
+    return {
+        "tip_mass_estimate_kg": float(m_hat[-1]),
+        "observer_tip_mass_kg": float(obs[-1]) if obs is not None and np.isfinite(obs[-1]) else None,
+        "tip_mass_error_10s_pct": 100.0 * abs(float(m_hat[i]) - true_tip_mass_kg) / true_tip_mass_kg,
+        "tip_mass_error_at_s": float(t[i]),
+        "adaptation_outside_bounds": outside,
+        "adapted_final": final,
+    }

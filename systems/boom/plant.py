@@ -59,6 +59,7 @@ class BoomPlant:
         self.model = built.model
         self.data = built.make_data() if data is None else data
         self.actuator = actuator
+        self._tip_mass = float(built.config.boom.tip.mass_kg)
         #: The command held over the last sub-step (the sensors report it back).
         self.last_command: tuple[float, ...] = (0.0,)
         model = self.model
@@ -113,7 +114,7 @@ class BoomPlant:
             theta, self._boom_length * theta + w, tip[0], tip[2], data.qpos[self._x_adr], data.qvel[self._v_adr],
             hyd.force_pressure_n, hyd.p_a_pa, hyd.p_b_pa, hyd.supply_pressure_effective_pa,
             data.qvel[self._theta_dot_adr], w, slope, hyd.force_output_n, hyd.force_friction_n,
-            data.sensordata[self._stop_adr], gap,
+            data.sensordata[self._stop_adr], gap, self._tip_mass,
         )  # fmt: skip
 
     # -- extras -------------------------------------------------------------

@@ -253,7 +253,7 @@ def _closed_loop(config, spec: PathSpec, *, plant_tip_mass_kg: float | None = No
     from control.boom_p import PController
     from params import BoomParams, ClosedChainBodies, ClosedChainGeometry
     from systems.boom.controllers import PSettings, VDCSettings
-    from systems.boom.metrics import tracking_metrics
+    from systems.boom.metrics import adaptation_metrics, tracking_metrics
     from vdc.controller import VDCController
     from vdc.observer import BoomObserver
 
@@ -313,6 +313,12 @@ def _closed_loop(config, spec: PathSpec, *, plant_tip_mass_kg: float | None = No
             sine_frequency_hz=spec.sine_frequency_hz if spec.has_sine else None,
         ))
         out.update(info_gov)
+        if config.controller == "vdc":
+            out["adapt"] = adapt
+            if adapt:
+                out.update(adaptation_metrics(series, controller.adaptation.adapter.parameters,
+                                              path_end_s=spec.path_end_s,
+                                              true_tip_mass_kg=built.config.boom.tip.mass_kg))
         return out
 
     def scene(series: dict) -> dict:

@@ -14,6 +14,7 @@ from scenarios.signals import BLUE, GREEN, GREY, ORANGE, RED, Metric, Signal, Si
 
 _DEG = 180.0 / math.pi
 _F71, _F72, _F73, _HYD = "Fig. 7.1 angle & tip", "Fig. 7.2 piston", "Fig. 7.3 force & valve", "Hydraulics"
+_ADAPT, _MASS = "Adaptation", "Tip mass [kg]"
 _ANGLE, _ANGLE_ERR = "Boom angle [deg]", "Boom angle error [deg]"
 _TIP, _TIP_ERR = "Tip position [m]", "Tip position error [mm]"
 _VEL, _POS, _FORCE, _VALVE, _P = (
@@ -90,12 +91,30 @@ SIGNALS = SignalTable(
            optional=True),
         _s("ctrl_saturated", "-", "1 where the valve command saturated", "controller", key="saturated",
            optional=True),
+        # --adapt (vdc.adaptive, vdc.observer.load): estimates beside their bounds and the truth
+        _s("tip_mass_est", "kg", "VDC's adapted tip mass m̂_L (projection, seed 001 eq. 8)", "controller",
+           key="adapt_tip_mass_kg", optional=True, tab=_ADAPT, view=_MASS, entity="adaptation/tip_mass/vdc",
+           label="VDC m̂_L", color=BLUE),
+        _s("tip_mass_observer", "kg", "observer's accelerometer tip-mass estimate", "controller",
+           key="observer_tip_mass_kg", optional=True, tab=_ADAPT, view=_MASS,
+           entity="adaptation/tip_mass/observer", label="observer", color=ORANGE),
+        _s("tip_mass_lower", "kg", "lower bound of m̂_L", "controller", key="bound_lo_tip_mass_kg", optional=True,
+           csv=False, tab=_ADAPT, view=_MASS, entity="adaptation/tip_mass/lower", label="lower bound", color=GREY),
+        _s("tip_mass_upper", "kg", "upper bound of m̂_L", "controller", key="bound_hi_tip_mass_kg", optional=True,
+           csv=False, tab=_ADAPT, view=_MASS, entity="adaptation/tip_mass/upper", label="upper bound", color=GREY),
+        _s("tip_mass_true", "kg", "the plant's tip mass (truth)", csv=False, tab=_ADAPT, view=_MASS,
+           entity="adaptation/tip_mass/true", label="true", color=GREEN),
+        _s("adapt_*", "-", "every adapted parameter (SI unit of its row in vdc.adaptive.parameter_table)",
+           "controller", tab=_ADAPT, view="Adapted parameters", entity="adaptation/estimates"),
+        _s("bound_*", "-", "lower/upper bounds of every adapted parameter (constant)", "controller", csv=False,
+           tab=_ADAPT, view="Adapted parameters", entity="adaptation/bounds"),
     ),
     layout=(
         (_F71, (_ANGLE, _ANGLE_ERR, _TIP, _TIP_ERR)),
         (_F72, (_VEL, _POS)),
         (_F73, (_FORCE, _VALVE)),
         (_HYD, (_P,)),
+        (_ADAPT, (_MASS, "Adapted parameters")),
     ),
 )
 
