@@ -30,25 +30,50 @@ the parts then add up to about ``wall_seconds``, the minimum total).
 breakdown of the selected (first) controller with the ratio to bare
 ``mj_step``, seconds and µs per call, and a total row for every other
 controller.
+
+The suite (``--suite``; also what ``--json`` and ``--markdown`` run when
+none of ``--scenario``, ``--controller``, ``--no-record``, ``--segments``
+is given) runs in one process: the table above, then every case of
+:data:`SUITE` (measurement 2 with VDC with and without the recording, with
+P, the open-loop scenarios, VDC at N = 5, 9, 15 segments), then, each in a
+fresh interpreter, the peak RSS of whole runs of 20 s and 80 s simulated
+(:func:`memory_growth`: the growth per simulated second is the difference
+over the 60 s between them) and the start-up (:func:`import_times`:
+``import scenarios`` and ``python -m scenarios list``).  ``--markdown``
+prints the README's speed table followed by the suite's tables.
 """
 
 from __future__ import annotations
 
 import gc
+import json
+import os
+import subprocess
+import sys
 import tempfile
 import time
 from pathlib import Path
 
-import mujoco
+# Nothing heavy at import (mujoco, the registry, the runner): ``python -m scenarios bench --help``
+# and ``import scenarios.bench`` stay cheap; the benchmark imports them when it runs.
 
-from scenarios.output import dumps_json, write_csv, write_json
-from scenarios.loop import Simulation
-from scenarios.registry import SCENARIOS
-from scenarios.runner import RunConfig, run_metrics, write_run_recording
 
-def _bench_once(scenario: str, controller: str, record: bool) -> dict:
-    """One timed run: (seconds per part, loop, wall, bare mj_step, counts)."""
-    config = RunConfig(scenario, controller=controller, write=False, record=record)
+def _bench_once(scenario: str, controller: str, record: bool, segments: int | None = None) -> dict:
+    """One timed run: (seconds per part, loop, wall, bare mj_step, counts).
+
+    As :func:`scenarios.runner.run` does it: the recording opened before
+    the loop and the body poses streamed into it, then the CSV, the metrics
+    and the recording's series.
+    """
+    import mujoco
+
+    from scenarios.loop import Simulation
+    from scenarios.output import write_csv, write_json
+    from scenarios.registry import SCENARIOS
+    from scenarios.runner import RunConfig, open_run_recording, run_metrics, write_run_recording
+
+    plant = {"segments": segments} if segments is not None else None
+    config = RunConfig(scenario, controller=controller, write=False, record=record, plant=plant)
     table = config.system.signals
     SCENARIOS[scenario].setup(config)  # untimed: the first build in a process also imports the libraries
     gc.collect()  # the previous run's garbage is not this one's cost
@@ -61,21 +86,27 @@ def _bench_once(scenario: str, controller: str, record: bool) -> dict:
         enable()
     profile: dict = {}
     qpos0 = setup.plant.data.qpos.copy()
-    t0 = time.perf_counter()
-    log = simulation.run(setup.duration_s, log_poses=record, profile=profile)
-    t_loop = time.perf_counter() - t0
-    series = table.series_from_log(log)
     with tempfile.TemporaryDirectory() as tmp:
         out = Path(tmp)
+        t_rec = 0.0
+        writer = None
+        if record:
+            t0 = time.perf_counter()
+            writer = open_run_recording(out / "recording.rrd", config, setup)
+            t_rec += time.perf_counter() - t0
         t0 = time.perf_counter()
+        log = simulation.run(setup.duration_s, profile=profile,
+                             pose_sink=writer.poses if writer is not None else None)
+        t_loop = time.perf_counter() - t0
+        t0 = time.perf_counter()
+        series = table.series_from_log(log)
         write_csv(out / "timeseries.csv", table.csv_columns(series), series)
         write_json(out / "metrics.json", run_metrics(config, setup, log, series))
         t_csv = time.perf_counter() - t0
-        t_rec = 0.0
         if record:
             t0 = time.perf_counter()
-            write_run_recording(out / "recording.rrd", config, setup, log, series)
-            t_rec = time.perf_counter() - t0
+            write_run_recording(out / "recording.rrd", config, setup, log, series, writer=writer)
+            t_rec += time.perf_counter() - t0
     n_steps = (len(series["t"]) - 1) * simulation.n_substeps
     model = setup.plant.model
     data = mujoco.MjData(model)
@@ -88,8 +119,12 @@ def _bench_once(scenario: str, controller: str, record: bool) -> dict:
     physics = profile.get("physics", profile["plant"])
     actuators = profile.get("hydraulics", 0.0)
     # Everything else in the loop (including the plant's glue between its two timers), so that
-    # the parts add up to the wall time.
-    loop_other = t_loop - (physics + actuators + profile["controller"] + profile["sensors"] + profile["logging"])
+    # the parts add up to the wall time; the poses streamed into the recording during the loop
+    # count as recording.
+    t_stream = profile.get("pose_sink", 0.0)  # the poses sent into the recording during the loop
+    t_rec += t_stream
+    loop_other = t_loop - (physics + actuators + profile["controller"] + profile["sensors"] + profile["logging"]
+                           + t_stream)
     breakdown = {
         "setup": t_setup,
         "physics": physics,
@@ -104,20 +139,25 @@ def _bench_once(scenario: str, controller: str, record: bool) -> dict:
     return {
         "breakdown": breakdown,
         "loop": t_loop,
-        "wall": t_setup + t_loop + t_csv + t_rec,
+        "wall": t_setup + t_loop - t_stream + t_csv + t_rec,
         "bare": t_bare,
         "sim_seconds": float(series["t"][-1] - series["t"][0]),
         "n_steps": n_steps,
         "n_samples": len(series["t"]),
+        "segments": getattr(config.plant, "segments", None),
     }
 
 
-def bench(scenario: str = "measurement2", controller: str = "vdc", *, record: bool = True, repeat: int = 1) -> dict:
+def bench(scenario: str = "measurement2", controller: str = "vdc", *, record: bool = True, repeat: int = 1,
+          segments: int | None = None) -> dict:
     """Time ``scenario`` with ``controller``; with ``repeat`` > 1 every time is the minimum over
-    that many runs (the usual estimate of a cost under interference from other processes)."""
+    that many runs (the usual estimate of a cost under interference from other processes).
+
+    ``segments``: the boom's hinges N (``--plant segments=N``); default the plant's own.
+    """
     if repeat < 1:
         raise ValueError(f"repeat must be >= 1, got {repeat!r}")
-    runs = [_bench_once(scenario, controller, record) for _ in range(repeat)]
+    runs = [_bench_once(scenario, controller, record, segments) for _ in range(repeat)]
     first = runs[0]
     breakdown = {key: min(r["breakdown"][key] for r in runs) for key in first["breakdown"]}
     t_loop, wall, t_bare = (min(r[k] for r in runs) for k in ("loop", "wall", "bare"))
@@ -129,6 +169,7 @@ def bench(scenario: str = "measurement2", controller: str = "vdc", *, record: bo
         "scenario": scenario,
         "controller": controller,
         "record": record,
+        "segments": first["segments"],
         "repeat": repeat,
         "sim_seconds": sim_seconds,
         "wall_seconds": wall,
@@ -146,9 +187,201 @@ def bench(scenario: str = "measurement2", controller: str = "vdc", *, record: bo
             "hydraulics_step": 1e6 * breakdown["hydraulics"] / n_steps,
             "controller_step": 1e6 * breakdown["controller"] / n_samples,
             "sensor_sample": 1e6 * breakdown["sensors"] / n_samples,
+            "logging_sample": 1e6 * breakdown["logging"] / n_samples,
             "recording_sample": 1e6 * breakdown["recording"] / n_samples,
         },
     }
+
+
+# ---------------------------------------------------------------- memory, start-up
+
+#: Run in a fresh interpreter by :func:`peak_rss`: one whole run (files written), then its peak RSS.
+_RSS_PROBE = """
+import json, resource, sys, tempfile
+from pathlib import Path
+from scenarios.runner import RunConfig, run
+a = json.loads(sys.argv[1])
+plant = {"segments": a["segments"]} if a["segments"] is not None else None
+with tempfile.TemporaryDirectory() as tmp:
+    config = RunConfig(a["scenario"], controller=a["controller"], duration_s=a["duration_s"], record=a["record"],
+                       out_dir=Path(tmp) / "run", plant=plant)
+    before = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+    run(config)
+    peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+print(json.dumps({"peak_rss_kb": peak, "before_run_kb": before}))
+"""
+
+
+#: The checkout this module belongs to.
+PROJECT_ROOT = Path(__file__).resolve().parents[1]
+
+
+def _python_env(pythonpath: str | None) -> dict:
+    """The environment of a probe: ``pythonpath`` (default: this checkout) first on the path.
+
+    Probes run in a neutral directory (:func:`_probe`): with ``-c``, the
+    current directory would come first on the path and shadow ``pythonpath``.
+    """
+    env = dict(os.environ)
+    root = os.fspath(pythonpath if pythonpath is not None else PROJECT_ROOT)
+    env["PYTHONPATH"] = root + (os.pathsep + env["PYTHONPATH"] if env.get("PYTHONPATH") else "")
+    env.setdefault("RUST_LOG", "off")
+    return env
+
+
+def _probe(argv: list[str], env: dict, *, text: bool = True) -> subprocess.CompletedProcess:
+    with tempfile.TemporaryDirectory() as cwd:
+        return subprocess.run(argv, capture_output=True, text=text, env=env, cwd=cwd, check=False)
+
+
+def peak_rss(scenario: str = "measurement2", controller: str | None = "vdc", duration_s: float = 20.0, *,
+             record: bool = True, segments: int | None = None, pythonpath: str | None = None) -> dict:
+    """Peak resident set size (MB) of a fresh interpreter that does one whole run (files written).
+
+    Returns ``peak_rss_mb`` and ``before_run_mb`` (after the imports, before
+    the run).  ``pythonpath``: put another checkout first on the path (for a
+    before/after comparison).
+    """
+    arg = json.dumps({"scenario": scenario, "controller": controller, "duration_s": duration_s,
+                      "record": record, "segments": segments})
+    out = _probe([sys.executable, "-c", _RSS_PROBE, arg], _python_env(pythonpath))
+    if out.returncode != 0:
+        raise RuntimeError(f"peak_rss probe failed: {out.stderr.strip().splitlines()[-1:]}")
+    got = json.loads(out.stdout.strip().splitlines()[-1])
+    return {"peak_rss_mb": got["peak_rss_kb"] / 1024.0, "before_run_mb": got["before_run_kb"] / 1024.0}
+
+
+#: Simulated times (s) of the memory probe: the growth is the peak's slope between them.
+RSS_DURATIONS_S = (20.0, 80.0)
+
+
+def memory_growth(scenario: str = "measurement2", controller: str | None = "vdc", *, record: bool = True,
+                  durations_s: tuple[float, float] = RSS_DURATIONS_S, pythonpath: str | None = None) -> dict:
+    """Peak RSS of whole runs of two durations and the growth per simulated second between them (MB/s)."""
+    a, b = (peak_rss(scenario, controller, d, record=record, pythonpath=pythonpath) for d in durations_s)
+    return {
+        "scenario": scenario, "controller": controller, "record": record,
+        "durations_s": list(durations_s),
+        "peak_rss_mb": [a["peak_rss_mb"], b["peak_rss_mb"]],
+        "growth_mb_per_sim_s": (b["peak_rss_mb"] - a["peak_rss_mb"]) / (durations_s[1] - durations_s[0]),
+    }
+
+
+def _wall(argv: list[str], env: dict) -> float:
+    t0 = time.perf_counter()
+    out = _probe(argv, env, text=False)
+    wall = time.perf_counter() - t0
+    if out.returncode != 0:
+        raise RuntimeError(f"{' '.join(argv[1:])} failed: {out.stderr.decode(errors='replace').strip()[-300:]}")
+    return wall
+
+
+def _importtime_total_us(argv_tail: list[str], env: dict) -> int:
+    """Sum of ``-X importtime``'s top-level cumulative times (µs), except what the interpreter
+    imports on its own (``site`` and what it pulls in, measured with ``-c pass``)."""
+
+    def top_level(tail):
+        err = _probe([sys.executable, "-X", "importtime", *tail], env).stderr
+        out = {}
+        for line in err.splitlines():
+            if not line.startswith("import time:") or "|" not in line:
+                continue
+            _, cumulative, name = line.split("|", 2)
+            if name.startswith(" ") and not name.startswith("  ") and cumulative.strip().isdigit():
+                out[name.strip()] = int(cumulative)
+        return out
+
+    own = top_level(["-c", "pass"])
+    return sum(v for k, v in top_level(argv_tail).items() if k not in own)
+
+
+def import_times(repeat: int = 5, *, pythonpath: str | None = None) -> dict:
+    """Start-up: wall time (s, the minimum over ``repeat`` fresh interpreters) of ``import
+    scenarios`` and of ``python -m scenarios list``, a bare interpreter's (``-c pass``) for
+    scale, and ``-X importtime``'s total of what each imports (s)."""
+    env = _python_env(pythonpath)
+    cases = {"python_startup": ["-c", "pass"], "import_scenarios": ["-c", "import scenarios"],
+             "scenarios_list": ["-m", "scenarios", "list"]}
+    out: dict = {}
+    for key, tail in cases.items():
+        out[f"{key}_s"] = min(_wall([sys.executable, *tail], env) for _ in range(repeat))
+    out["importtime_import_scenarios_s"] = 1e-6 * _importtime_total_us(cases["import_scenarios"], env)
+    out["importtime_scenarios_list_s"] = 1e-6 * _importtime_total_us(cases["scenarios_list"], env)
+    out["repeat"] = repeat
+    return out
+
+
+# ---------------------------------------------------------------- the suite
+
+#: The suite's cases: (label, scenario, controller, record, segments).
+SUITE = (
+    ("measurement2 vdc, recording", "measurement2", "vdc", True, None),
+    ("measurement2 vdc, no recording", "measurement2", "vdc", False, None),
+    ("measurement2 p, recording", "measurement2", "p", True, None),
+    ("measurement2 p, no recording", "measurement2", "p", False, None),
+    ("valve-step (open loop), recording", "valve-step", None, True, None),
+    ("free-vibration (open loop), recording", "free-vibration", None, True, None),
+    ("measurement2 vdc, N = 5", "measurement2", "vdc", True, 5),
+    ("measurement2 vdc, N = 9", "measurement2", "vdc", True, 9),
+    ("measurement2 vdc, N = 15", "measurement2", "vdc", True, 15),
+)
+
+
+def suite(repeat: int = 1, *, memory: bool = True, startup: bool = True) -> dict:
+    """Every case of :data:`SUITE` (one process), then the memory growth and the start-up."""
+    from scenarios.registry import system_of
+
+    cases = []
+    for label, scenario, controller, record, segments in SUITE:
+        controller = controller if controller is not None else system_of(scenario).default_controller
+        result = bench(scenario, controller, record=record, repeat=repeat, segments=segments)
+        result["label"] = label
+        cases.append(result)
+    out: dict = {"repeat": repeat, "cases": cases}
+    if memory:
+        out["memory"] = [memory_growth(record=True), memory_growth(record=False)]
+    if startup:
+        out["startup"] = import_times()
+    return out
+
+
+def suite_markdown(report: dict) -> str:
+    """The suite's tables (five or more columns each, so :func:`parse_markdown_ratios` skips them)."""
+    lines = [
+        "Each case in one process (each time "
+        + (f"the minimum of {report['repeat']} runs" if report["repeat"] > 1 else "one run")
+        + "): the whole run (setup, loop, CSV, metrics and, where on, the recording) and its parts over bare "
+          "`mj_step` for the same steps on the same model.",
+        "",
+        "| case | N | total / bare | loop / bare | controller / bare | physics / bare | hydraulics / bare "
+        "| sensors / bare | logging / bare | CSV + recording / bare | real time |",
+        "|---|---|---|---|---|---|---|---|---|---|---|",
+    ]
+    for r in report["cases"]:
+        q = r["ratios_to_bare_mj_step"]
+        lines.append(
+            f"| {r['label']} | {r['segments'] if r['segments'] is not None else '–'} | {q['total']:.2f} "
+            f"| {q['loop']:.2f} | {q['controller']:.2f} | {q['physics']:.2f} | {q['hydraulics']:.2f} "
+            f"| {q['sensors']:.2f} | {q['logging']:.2f} | {q['csv'] + q['recording']:.2f} "
+            f"| {r['real_time_factor']:.1f}× |")
+    if "memory" in report:
+        lines += ["", "| whole run (fresh interpreter) | peak RSS at {:.0f} s (MB) | peak RSS at {:.0f} s (MB) "
+                      "| growth (MB per simulated s) | target |".format(*report["memory"][0]["durations_s"]),
+                  "|---|---|---|---|---|"]
+        for m in report["memory"]:
+            lines.append(f"| {m['scenario']} {m['controller']}, recording {'on' if m['record'] else 'off'} "
+                         f"| {m['peak_rss_mb'][0]:.0f} | {m['peak_rss_mb'][1]:.0f} "
+                         f"| {m['growth_mb_per_sim_s']:.3f} | ≤ 0.5 |")
+    if "startup" in report:
+        st = report["startup"]
+        lines += ["", "| start-up (fresh interpreter, minimum of {}) | wall (s) | of which imports (s) "
+                      "| bare interpreter (s) | target |".format(st["repeat"]),
+                  "|---|---|---|---|---|",
+                  f"| `import scenarios` | {st['import_scenarios_s']:.2f} | {st['importtime_import_scenarios_s']:.2f} "
+                  f"| {st['python_startup_s']:.2f} | ≤ 0.5 |",
+                  f"| `python -m scenarios list` | {st['scenarios_list_s']:.2f} "
+                  f"| {st['importtime_scenarios_list_s']:.2f} | {st['python_startup_s']:.2f} | ≤ 0.5 |"]
+    return "\n".join(lines)
 
 
 #: Markdown rows: (breakdown key, label, per-call key, per-call unit).
@@ -229,32 +462,52 @@ def _positive_int(text: str) -> int:
 
 def main(argv: list[str] | None = None) -> int:
     from scenarios.cli import Parser
-    from scenarios.registry import system_of
+    from scenarios.output import dumps_json
+    from scenarios.registry import SCENARIOS, system_of
 
     parser = Parser(prog="python -m scenarios bench", description=__doc__.split("\n")[0])
-    parser.add_argument("--scenario", default="measurement2", choices=sorted(SCENARIOS))
+    parser.add_argument("--scenario", default=None, choices=sorted(SCENARIOS),
+                        help="one scenario (default measurement2; without it --json/--markdown run the suite)")
     parser.add_argument("--controller", default=None, help="a controller of the scenario's system (default: its first)")
     parser.add_argument("--no-record", action="store_true")
+    parser.add_argument("--segments", type=_positive_int, default=None, help="the boom's hinges N")
     parser.add_argument("--repeat", type=_positive_int, default=None,
-                        help="runs per controller, each time the minimum over them (default 1; 3 with --markdown)")
+                        help="runs per case, each time the minimum over them (default 1; 3 with --markdown)")
+    parser.add_argument("--suite", action="store_true", help="every case of the suite, memory and start-up")
     out_format = parser.add_mutually_exclusive_group()
     out_format.add_argument("--json", action="store_true")
     out_format.add_argument("--markdown", action="store_true",
-                            help="the README's speed table (runs every controller of the system)")
+                            help="the README's speed table (runs every controller of the system), then the suite's")
     args = parser.parse_args(argv)
-    controllers = system_of(args.scenario).controllers
+    single = (args.scenario is not None or args.controller is not None or args.no_record
+              or args.segments is not None)
+    if args.suite and single:
+        parser.error("--suite runs fixed cases: it takes no --scenario, --controller, --no-record or --segments")
+    run_suite = args.suite or (not single and (args.json or args.markdown))
+    scenario = args.scenario if args.scenario is not None else "measurement2"
+    controllers = system_of(scenario).controllers
     controller = args.controller if args.controller is not None else controllers[0]
     if controller not in controllers:
-        parser.error(f"--controller must be one of {', '.join(controllers)} for {args.scenario}, got {controller!r}")
+        parser.error(f"--controller must be one of {', '.join(controllers)} for {scenario}, got {controller!r}")
     record = not args.no_record
     if args.markdown:
         order = [controller] + [c for c in controllers if c != controller]
-        if not SCENARIOS[args.scenario].closed_loop:
+        if not SCENARIOS[scenario].closed_loop:
             order = [controller]
         repeat = MARKDOWN_REPEAT if args.repeat is None else args.repeat
-        print(markdown([bench(args.scenario, c, record=record, repeat=repeat) for c in order]))
+        text = markdown([bench(scenario, c, record=record, repeat=repeat, segments=args.segments) for c in order])
+        if run_suite:
+            text += "\n\n" + suite_markdown(suite(repeat=repeat))
+        print(text)
         return 0
-    result = bench(args.scenario, controller, record=record, repeat=args.repeat or 1)
+    if run_suite:
+        report = suite(repeat=args.repeat or 1)
+        if args.json:
+            print(dumps_json(report))
+        else:
+            print(suite_markdown(report))
+        return 0
+    result = bench(scenario, controller, record=record, repeat=args.repeat or 1, segments=args.segments)
     if args.json:
         print(dumps_json(result))
     else:

@@ -47,7 +47,6 @@ from __future__ import annotations
 import contextlib
 import ctypes
 import errno
-import io
 import json
 import math
 import os
@@ -446,11 +445,12 @@ def _umask() -> int:
     return mask
 
 
-def _atomic_write_text(path: Path, text: str) -> None:
+def _atomic_write(path: Path, write) -> None:
+    """``write(fh)`` into a temporary text file beside ``path``, then renamed to ``path``."""
     fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}-", suffix=".tmp")
     try:
         with os.fdopen(fd, "w", encoding="utf-8", newline="\n") as fh:
-            fh.write(text)
+            write(fh)
         os.chmod(tmp, 0o666 & ~_umask())  # mkstemp makes 0600; give the file normal permissions
         os.replace(tmp, path)
     except BaseException:
@@ -458,22 +458,50 @@ def _atomic_write_text(path: Path, text: str) -> None:
         raise
 
 
-def write_csv(path: Path, columns: Sequence[str], data: Mapping[str, np.ndarray]) -> None:
+def _atomic_write_text(path: Path, text: str) -> None:
+    _atomic_write(path, lambda fh: fh.write(text))
+
+
+#: Rows formatted at a time by :func:`write_csv` (a chunk of the boom's ~100 columns: ~2.5 MB of text).
+CSV_CHUNK_ROWS = 4096
+
+
+def write_csv(path: Path, columns: Sequence[str], data: Mapping[str, np.ndarray], *,
+              chunk_rows: int = CSV_CHUNK_ROWS) -> None:
     """CSV with a header row; every float with 12 significant digits.
 
     The file is a deterministic function of the run (same seed, same bytes).
     12 digits resolve far below any sensor or model precision here and
     format twice as fast as the 17 a bit-exact round trip would need.
+
+    Written atomically and streamed: ``chunk_rows`` rows at a time are
+    gathered and formatted into the temporary file (``np.savetxt`` row by
+    row, so the bytes do not depend on the chunking); the text of the table
+    is never in memory.
     """
+    if not (isinstance(chunk_rows, int) and chunk_rows >= 1):
+        raise ValueError(f"chunk_rows must be a positive integer, got {chunk_rows!r}")
     arrays = [np.asarray(data[c], dtype=float) for c in columns]
-    n = len(arrays[0])
+    n = len(arrays[0]) if arrays else 0
     if any(len(a) != n for a in arrays):
         raise ValueError("all CSV columns must have the same length")
-    table = np.column_stack(arrays) if arrays else np.empty((0, 0))
-    buf = io.StringIO()
-    buf.write(",".join(columns) + "\n")
-    np.savetxt(buf, table, fmt="%.12g", delimiter=",")
-    _atomic_write_text(path, buf.getvalue())
+
+    def write(fh) -> None:
+        fh.write(",".join(columns) + "\n")
+        if not arrays:
+            return
+        block = np.empty((min(chunk_rows, n), len(arrays)))
+        for start in range(0, n, chunk_rows):
+            stop = min(start + chunk_rows, n)
+            rows = block[: stop - start]
+            for j, a in enumerate(arrays):
+                rows[:, j] = a[start:stop]
+            # Straight into the file (row by row, through its buffer): formatting a chunk into a
+            # StringIO first leaves the C heap fragmented, so that the peak RSS grew by about the
+            # whole CSV's size however small the chunks.
+            np.savetxt(fh, rows, fmt="%.12g", delimiter=",")
+
+    _atomic_write(path, write)
 
 
 def json_safe(value):

@@ -193,13 +193,31 @@ def _rest_poses(model: mujoco.MjModel) -> np.ndarray:
 # ---------------------------------------------------------------- blueprint
 
 
-def _eye(poses: np.ndarray, camera: str) -> rrb.EyeControls3D:
-    """Camera along ``camera`` (``+y``: from -y at the x-z plane; ``-z``: from above) at the swept region."""
+def _extent(poses: np.ndarray) -> tuple[np.ndarray, np.ndarray] | None:
+    """Lowest and highest finite body position over ``poses`` (..., 7); None if none is finite."""
     pts = poses[..., :3].reshape(-1, 3)
     pts = pts[np.all(np.isfinite(pts), axis=1)]
     if len(pts) == 0:
-        pts = np.zeros((1, 3))
-    lo, hi = pts.min(axis=0), pts.max(axis=0)
+        return None
+    return pts.min(axis=0), pts.max(axis=0)
+
+
+def _merge_extent(a, b):
+    """The extent covering two extents (either may be None); min/max are exact, so merging
+    the extents of the chunks of a run gives the extent of the whole run."""
+    if a is None or b is None:
+        return b if a is None else a
+    return np.minimum(a[0], b[0]), np.maximum(a[1], b[1])
+
+
+def _eye(poses: np.ndarray, camera: str) -> rrb.EyeControls3D:
+    """Camera along ``camera`` (``+y``: from -y at the x-z plane; ``-z``: from above) at the swept region."""
+    return _eye_at(_extent(poses), camera)
+
+
+def _eye_at(extent, camera: str) -> rrb.EyeControls3D:
+    """:func:`_eye` of a region given by its extent (None: the origin)."""
+    lo, hi = extent if extent is not None else (np.zeros(3), np.zeros(3))
     center = 0.5 * (lo + hi)
     extent = max(float(np.max(hi - lo)), 1.0)
     if camera == "-z":
@@ -222,8 +240,13 @@ def build_blueprint(
     poses: np.ndarray | None = None,
     camera: str = "+y",
     scene_name: str = "Scene",
+    extent: tuple[np.ndarray, np.ndarray] | None = None,
 ) -> rrb.Blueprint:
-    """Default layout for the logged ``entity_paths`` (see the module docstring)."""
+    """Default layout for the logged ``entity_paths`` (see the module docstring).
+
+    The camera looks at the region the ``poses`` sweep, or at ``extent``
+    (lowest and highest body position) when the poses were streamed.
+    """
     present = set(entity_paths)
     tabs: list[rrb.Container | rrb.View] = []
     for tab_name, views in table.figures():
@@ -246,7 +269,8 @@ def build_blueprint(
     scene = rrb.Spatial3DView(
         origin="world",
         name=scene_name,
-        eye_controls=_eye(poses, camera) if poses is not None else None,
+        eye_controls=(_eye(poses, camera) if poses is not None
+                      else _eye_at(extent, camera) if extent is not None else None),
     )
     layout = rrb.Horizontal(scene, rrb.Tabs(*tabs), column_shares=[2, 3]) if tabs else scene
     return rrb.Blueprint(layout, rrb.TimePanel(timeline=TIMELINE), auto_views=False, collapse_panels=False)
@@ -281,6 +305,10 @@ def write_recording(
     blueprint: bool = True,
 ) -> Path:
     """Write a run to a headless Rerun recording ``path`` (``.rrd``), atomically.
+
+    The whole run at once; :class:`RecordingWriter` is the same written
+    while the run goes on (the body poses chunk by chunk), which this
+    function uses with one chunk.
 
     Parameters
     ----------
@@ -341,8 +369,31 @@ def write_recording(
     path = Path(path)
     if not path.parent.is_dir():
         raise FileNotFoundError(f"directory {path.parent} does not exist")
+    if camera not in CAMERAS:
+        raise ValueError(f"camera must be one of {CAMERAS}, got {camera!r}")
+    t_run = _checked_times(t, log)
+    poses = None if log is None else log.poses
+    if poses is not None:
+        poses = np.asarray(poses, dtype=float)
+        if poses.shape != (len(t_run), model.nbody, 7):
+            raise ValueError(f"log.poses has shape {poses.shape}, expected ({len(t_run)}, {model.nbody}, 7)")
+    # everything is checked before the file is opened
+    _columns(table, log, series, len(t_run))
+    _point_sets(points, len(t_run))
+    writer = RecordingWriter(path, model=model, recording_name=recording_name, table=table,
+                             body_entities=body_entities, body_patterns=body_patterns, camera=camera,
+                             scene_name=scene_name, application_id=application_id, recording_id=recording_id,
+                             blueprint=blueprint)
+    try:
+        if poses is not None:
+            writer.poses(t_run, poses)
+        return writer.finish(log=log, series=series, t=t_run, points=points)
+    except BaseException:
+        writer.abort()
+        raise
 
-    # ---- gather and check everything before touching the disk
+
+def _checked_times(t, log) -> np.ndarray:
     if t is None:
         if log is None:
             raise ValueError("t is required when no log is given")
@@ -354,10 +405,11 @@ def write_recording(
         raise ValueError("t must be finite")
     if np.any(np.diff(t) < 0.0):
         raise ValueError("t must be non-decreasing")
-    n = len(t)
+    return t
 
-    if camera not in CAMERAS:
-        raise ValueError(f"camera must be one of {CAMERAS}, got {camera!r}")
+
+def _columns(table: SignalTable, log, series, n: int) -> list[tuple[str, PlotSpec, np.ndarray]]:
+    """(name, plot spec, values) of every plotted series, checked (shapes, one entity each)."""
     merged: dict[str, np.ndarray] = plot_series(table, table.series_from_log(log)) if log is not None else {}
     for name, value in (series or {}).items():
         if value is None:
@@ -377,63 +429,193 @@ def write_recording(
     if len(set(paths)) != len(paths):
         dup = sorted({p for p in paths if paths.count(p) > 1})
         raise ValueError(f"several series map to the same entity: {dup}")
+    return columns
 
-    poses = None if log is None else log.poses
-    if poses is not None:
-        poses = np.asarray(poses, dtype=float)
-        if poses.shape != (n, model.nbody, 7):
-            raise ValueError(f"log.poses has shape {poses.shape}, expected ({n}, {model.nbody}, 7)")
-    point_sets = {entity: _as_points(entity, value, n) for entity, value in (points or {}).items()}
 
-    # ---- write to a temporary file, rename on success
-    # (a fresh name beside the target, created by the Rerun sink with the
-    # usual permissions, so the rename is atomic and keeps them)
-    tmp = path.with_name(f".{path.name}.{uuid.uuid4().hex}.tmp")
-    rec = rr.RecordingStream(application_id, recording_id=recording_id or uuid.uuid4().hex)
-    try:
-        if not rec.is_enabled():
-            raise RuntimeError("Rerun logging is disabled (RERUN=off?); no recording written")
+def _point_sets(points, n: int) -> dict[str, np.ndarray]:
+    return {entity: _as_points(entity, value, n) for entity, value in (points or {}).items()}
+
+
+class RecordingWriter:
+    """A recording written while the run goes on: the scene first, the body poses chunk by chunk
+    (:meth:`poses`, e.g. as the loop's ``pose_sink``), the series, points and blueprint at
+    :meth:`finish`.
+
+    The content is that of :func:`write_recording` on the whole run (which
+    is this writer with one chunk): a body whose pose never changes gets one
+    static transform; the others get every sample.  A body is "fixed so far"
+    until a chunk shows it moving, and the samples before are then sent with
+    its first pose, so nothing of a chunk is kept after it is sent (only the
+    sample times, 8 bytes each, while a body is still fixed).  The blueprint
+    (which needs the region the bodies swept and the series that have
+    values) is sent at the end, as the default blueprint like
+    ``save(default_blueprint=...)`` does at the start.
+
+    The file is written to a temporary name beside ``path`` and renamed in
+    place by :meth:`finish`; :meth:`abort` (or an error in :meth:`finish`)
+    removes it.  Parameters: as :func:`write_recording`, and ``chunk_rows``,
+    the samples per message of the series and points sent at the end
+    (each flushed to the file before the next, which keeps the memory flat).
+    """
+
+    def __init__(self, path: str | os.PathLike[str], *, model: mujoco.MjModel, recording_name: str,
+                 table: SignalTable, body_entities: Mapping[str, str] | None = None,
+                 body_patterns: tuple[tuple[str, str], ...] = (), camera: str = "+y", scene_name: str = "Scene",
+                 application_id: str = "flexboom", recording_id: str | None = None,
+                 blueprint: bool = True, chunk_rows: int = 2048) -> None:
+        path = Path(path)
+        if not (isinstance(chunk_rows, int) and chunk_rows >= 1):
+            raise ValueError(f"chunk_rows must be a positive integer, got {chunk_rows!r}")
+        self.chunk_rows = chunk_rows
+        if not path.parent.is_dir():
+            raise FileNotFoundError(f"directory {path.parent} does not exist")
+        if camera not in CAMERAS:
+            raise ValueError(f"camera must be one of {CAMERAS}, got {camera!r}")
+        self.path, self.model, self.table = path, model, table
+        self.camera, self.scene_name, self.blueprint = camera, scene_name, blueprint
+        self._entity = [body_entity_path(model, b, body_entities=body_entities, body_patterns=body_patterns)
+                        for b in range(model.nbody)]
+        self._first: np.ndarray | None = None  # (nbody, 7): sample 0's poses
+        self._moving = np.zeros(model.nbody, dtype=bool)
+        self._times: list[np.ndarray] = []  # sample times sent so far, while a body is still fixed
+        self._n_posed = 0
+        self._extent = None
+        # (a fresh name beside the target, created by the Rerun sink with the
+        # usual permissions, so the rename is atomic and keeps them)
+        self._tmp = path.with_name(f".{path.name}.{uuid.uuid4().hex}.tmp")
+        self._rec = rr.RecordingStream(application_id, recording_id=recording_id or uuid.uuid4().hex)
+        self._open = True
+        try:
+            if not self._rec.is_enabled():
+                raise RuntimeError("Rerun logging is disabled (RERUN=off?); no recording written")
+            with self._strict():
+                self._rec.save(self._tmp)
+                self._rec.send_recording_name(recording_name)
+                _log_static_scene(self._rec, model, self._entity)
+        except BaseException:
+            self.abort()
+            raise
+
+    def _strict(self):
         # Strict mode for this thread only: a bad argument raises instead of
         # being logged as a warning and silently dropped.
-        with catch_and_log_exceptions(context="write_recording", strict=True):
-            bp = None
-            if blueprint:
-                bp_paths = {spec.path for _, spec, arr in columns if np.isfinite(arr).any()}
-                bp = build_blueprint(bp_paths, table=table, camera=camera, scene_name=scene_name,
-                                     poses=poses if poses is not None else _rest_poses(model)[None])
-            rec.save(tmp, default_blueprint=bp)
-            rec.send_recording_name(recording_name)
-            time_index = rr.TimeColumn(TIMELINE, duration=t)
-            _log_scene(rec, model, poses, t, body_entities, body_patterns)
-            for k, (entity, xyz) in enumerate(point_sets.items()):
-                label = entity.rsplit("/", 1)[-1]
-                color = GREY if label == "ref" else PALETTE[k % len(PALETTE)]
-                _log_points(rec, entity, xyz, t, color, label)
-            for _, spec, arr in columns:
-                finite = np.isfinite(arr)
-                if not finite.any():
-                    continue
-                rec.log(spec.path, rr.SeriesLines(names=spec.label, colors=[spec.color]), static=True)
-                index = time_index if finite.all() else rr.TimeColumn(TIMELINE, duration=t[finite])
-                scalars = rr.Scalars.columns(scalars=arr[finite] * spec.scale)
-                rec.send_columns(spec.path, indexes=[index], columns=scalars)
-        rec.flush()
-        rec.disconnect()
-        os.replace(tmp, path)
-    except BaseException:
+        return catch_and_log_exceptions(context="write_recording", strict=True)
+
+    def poses(self, t: np.ndarray, poses: np.ndarray) -> None:
+        """The body poses (m, nbody, 7) at the times ``t`` (m,) following those already sent."""
+        t = np.asarray(t, dtype=float)
+        poses = np.asarray(poses, dtype=float)
+        if poses.shape != (len(t), self.model.nbody, 7):
+            raise ValueError(f"poses have shape {poses.shape}, expected ({len(t)}, {self.model.nbody}, 7)")
+        if len(t) == 0:
+            return
+        if self._first is None:
+            self._first = poses[0].copy()
+        with self._strict():
+            index = rr.TimeColumn(TIMELINE, duration=t)
+            for b in range(1, self.model.nbody):
+                body_poses = poses[:, b, :]
+                if not self._moving[b]:
+                    if np.all(body_poses == self._first[b]):
+                        continue  # still fixed: sent at the end, static, or with the samples before a move
+                    self._moving[b] = True
+                    if self._n_posed:
+                        before = np.concatenate(self._times)
+                        self._send_transforms(b, rr.TimeColumn(TIMELINE, duration=before),
+                                              np.broadcast_to(self._first[b], (len(before), 7)))
+                self._send_transforms(b, index, body_poses)
+            self._rec.flush()  # the chunk goes to the file now, not into Rerun's buffers
+        self._extent = _merge_extent(self._extent, _extent(poses))
+        self._n_posed += len(t)
+        if self._moving[1:].all():
+            self._times = []
+        else:
+            self._times.append(t.copy())
+
+    def _send_transforms(self, body: int, index, body_poses: np.ndarray) -> None:
+        self._rec.send_columns(
+            self._entity[body],
+            indexes=[index],
+            columns=rr.Transform3D.columns(translation=body_poses[:, :3],
+                                           quaternion=_wxyz_to_xyzw(body_poses[:, 3:])),
+        )
+
+    def finish(self, *, log: SimulationLog | None = None, series: Mapping[str, np.ndarray | None] | None = None,
+               t: np.ndarray | None = None, points: Mapping[str, np.ndarray] | None = None) -> Path:
+        """The series (from ``log`` and ``series``, as :func:`write_recording`), the points and the
+        blueprint; then the file is put in place.  Returns the path."""
         try:
+            t = _checked_times(t, log)
+            n = len(t)
+            if self._n_posed not in (0, n):
+                raise ValueError(f"{self._n_posed} pose samples were written for {n} sample times")
+            columns = _columns(self.table, log, series, n)
+            point_sets = _point_sets(points, n)
+            rec = self._rec
+            with self._strict():
+                model = self.model
+                if self._first is None:  # no poses: the bodies drawn still, at keyframe ``rest``
+                    rest = _rest_poses(model)
+                    statics, extent = range(1, model.nbody), _extent(rest[None])
+                else:
+                    rest = self._first
+                    statics, extent = np.flatnonzero(~self._moving[1:]) + 1, self._extent
+                for b in statics:
+                    pose = rest[b]
+                    rec.log(self._entity[b], rr.Transform3D(translation=pose[:3],
+                                                            quaternion=_wxyz_to_xyzw(pose[3:])), static=True)
+                # In chunks of rows, each column flushed to the file before the next: sent whole
+                # and unflushed, Rerun's buffers (and the allocator behind them) grew the peak
+                # RSS by about the series' size again, ~0.4 MB per simulated second.
+                step = self.chunk_rows
+                for k, (entity, xyz) in enumerate(point_sets.items()):
+                    label = entity.rsplit("/", 1)[-1]
+                    color = GREY if label == "ref" else PALETTE[k % len(PALETTE)]
+                    _log_points(rec, entity, xyz, t, color, label, chunk_rows=step)
+                    rec.flush()
+                for _, spec, arr in columns:
+                    finite = np.isfinite(arr)
+                    if not finite.any():
+                        continue
+                    rec.log(spec.path, rr.SeriesLines(names=spec.label, colors=[spec.color]), static=True)
+                    for start in range(0, n, step):
+                        part = slice(start, start + step)
+                        ok = finite[part]
+                        if not ok.any():
+                            continue
+                        times = t[part] if ok.all() else t[part][ok]
+                        scalars = rr.Scalars.columns(scalars=arr[part][ok] * spec.scale)
+                        rec.send_columns(spec.path, indexes=[rr.TimeColumn(TIMELINE, duration=times)],
+                                         columns=scalars)
+                    rec.flush()
+                if self.blueprint:
+                    bp_paths = {spec.path for _, spec, arr in columns if np.isfinite(arr).any()}
+                    if extent is None:  # no finite position: the origin, as _eye does
+                        extent = (np.zeros(3), np.zeros(3))
+                    bp = build_blueprint(bp_paths, table=self.table, camera=self.camera,
+                                         scene_name=self.scene_name, extent=extent)
+                    rec.send_blueprint(bp, make_active=False, make_default=True)
+            rec.flush()
             rec.disconnect()
+            self._open = False
+            os.replace(self._tmp, self.path)
+        except BaseException:
+            self.abort()
+            raise
+        return self.path
+
+    def abort(self) -> None:
+        """Close the stream and remove the temporary file (nothing is put in place)."""
+        try:
+            if self._open:
+                self._open = False
+                self._rec.disconnect()
         finally:
-            tmp.unlink(missing_ok=True)
-        raise
-    return path
+            self._tmp.unlink(missing_ok=True)
 
 
-def _log_scene(rec: rr.RecordingStream, model: mujoco.MjModel, poses: np.ndarray | None, t: np.ndarray,
-               body_entities: Mapping[str, str] | None, body_patterns: tuple[tuple[str, str], ...]) -> None:
-    def entity_of(body: int) -> str:
-        return body_entity_path(model, body, body_entities=body_entities, body_patterns=body_patterns)
-
+def _log_static_scene(rec: rr.RecordingStream, model: mujoco.MjModel, entity_of: list[str]) -> None:
+    """The world's view coordinates and every drawn geom, static, in its body's frame."""
     rec.log("world", rr.ViewCoordinates.RIGHT_HAND_Z_UP, static=True)
     used: set[str] = set()
     for g in range(model.ngeom):
@@ -441,35 +623,16 @@ def _log_scene(rec: rr.RecordingStream, model: mujoco.MjModel, poses: np.ndarray
         if archetype is None:
             continue
         body = int(model.geom_bodyid[g])
-        entity = f"{entity_of(body)}/{_geom_child_name(model, g)}"
+        entity = f"{entity_of[body]}/{_geom_child_name(model, g)}"
         if entity in used:
             entity = f"{entity}_{g}"
         used.add(entity)
         rec.log(entity, archetype, static=True)
-    time_index = rr.TimeColumn(TIMELINE, duration=t)
-    rest = _rest_poses(model) if poses is None else None
-    for b in range(1, model.nbody):
-        entity = entity_of(b)
-        if poses is None:
-            pose = rest[b]
-            rec.log(entity, rr.Transform3D(translation=pose[:3], quaternion=_wxyz_to_xyzw(pose[3:])), static=True)
-            continue
-        body_poses = poses[:, b, :]
-        if np.all(body_poses == body_poses[0]):  # fixed body (the base): one static pose
-            pose = body_poses[0]
-            rec.log(entity, rr.Transform3D(translation=pose[:3], quaternion=_wxyz_to_xyzw(pose[3:])), static=True)
-            continue
-        rec.send_columns(
-            entity,
-            indexes=[time_index],
-            columns=rr.Transform3D.columns(
-                translation=body_poses[:, :3], quaternion=_wxyz_to_xyzw(body_poses[:, 3:])
-            ),
-        )
 
 
 def _log_points(
-    rec: rr.RecordingStream, entity: str, xyz: np.ndarray, t: np.ndarray, color: tuple[int, int, int], label: str
+    rec: rr.RecordingStream, entity: str, xyz: np.ndarray, t: np.ndarray, color: tuple[int, int, int], label: str,
+    *, chunk_rows: int | None = None,
 ) -> None:
     finite = np.all(np.isfinite(xyz), axis=1)
     if not finite.any():
@@ -480,8 +643,12 @@ def _log_points(
         static=True,
     )
     # One point per finite row, an empty batch (no point) for the others.
-    rec.send_columns(
-        entity,
-        indexes=[rr.TimeColumn(TIMELINE, duration=t)],
-        columns=rr.Points3D.columns(positions=xyz[finite]).partition(finite.astype(np.int64)),
-    )
+    step = len(t) if chunk_rows is None else chunk_rows
+    for start in range(0, len(t), step):
+        part = slice(start, start + step)
+        ok = finite[part]
+        rec.send_columns(
+            entity,
+            indexes=[rr.TimeColumn(TIMELINE, duration=t[part])],
+            columns=rr.Points3D.columns(positions=xyz[part][ok]).partition(ok.astype(np.int64)),
+        )

@@ -12,9 +12,12 @@ refuses a second run into the same target.  Every file of a run carries
 the run's id (a UUID; ``run_id`` and ``seed`` in ``metrics.json``, the
 recording's Rerun recording id).
 
-Size of a run: the log is kept in memory (about 6 kB per control sample
-with the recording's body poses), so a run has at most
-:data:`MAX_SAMPLES` control samples (600 s at 500 Hz, about 2 GB) and
+Size of a run: the log is kept in memory, in arrays (about 8 bytes per
+logged value per control sample: ~0.9 kB for the boom at N = 9, ~0.45 MB
+per simulated second); the recording's body poses are not kept but streamed
+into the recording as the run goes (:class:`scenarios.recording.RecordingWriter`),
+and the CSV is written in chunks.  A run has at most
+:data:`MAX_SAMPLES` control samples (600 s at 500 Hz, about 300 MB) and
 :data:`MAX_PHYSICS_STEPS` physics steps; at least one control period.
 Both are checked after the scenario is built and before anything is
 simulated or written (:class:`RunConfigError`).
@@ -37,7 +40,7 @@ from typing import Any
 
 import numpy as np
 
-from scenarios.loop import Simulation, SimulationLog
+from scenarios.loop import CHUNK_SAMPLES, Simulation, SimulationLog
 from scenarios.output import (
     OutputError,
     RunDirectory,
@@ -222,8 +225,12 @@ def check_size(config: RunConfig, duration_s: float, control_period_s: float, n_
     return n
 
 
-def run(config: RunConfig, *, progress: Callable[[float], None] | None = None) -> RunResult:
+def run(config: RunConfig, *, progress: Callable[[float], None] | None = None,
+        chunk_samples: int = CHUNK_SAMPLES) -> RunResult:
     """Build the scenario, simulate it, compute its metrics and write its outputs.
+
+    ``chunk_samples``: control samples per chunk of the streamed outputs (the
+    recording's poses, the CSV's rows); the files do not depend on it.
 
     Raises :class:`RunConfigError` (a bad configuration, before simulating),
     :class:`scenarios.output.OutputError` (the output directory; its
@@ -250,20 +257,30 @@ def run(config: RunConfig, *, progress: Callable[[float], None] | None = None) -
         raise RunConfigError(str(exc)) from exc
     duration = config.duration_s if config.duration_s is not None else setup.duration_s
     check_size(config, duration, simulation.control_period_s, simulation.n_substeps)
-    log_poses = config.record and config.write
     if directory is None:
-        log = simulation.run(duration, log_poses=log_poses, progress=progress)
+        log = simulation.run(duration, progress=progress, chunk_samples=chunk_samples)
         series, metrics, wall = _measure(config, setup, log, run_id, start)
         return RunResult(config=config, metrics=metrics, series=series, log=log, out_dir=None, wall_s=wall,
                          run_id=run_id, notes=_notes(config, setup, metrics))
     log = None
+    writer = None
     with directory as tmp:
         try:
-            log = simulation.run(duration, log_poses=log_poses, progress=progress)
+            if config.record:
+                # Opened before the loop: the body poses go into it chunk by chunk instead of memory.
+                writer = open_run_recording(tmp / "recording.rrd", config, setup, recording_id=run_id,
+                                            shown=directory.target / "recording.rrd", chunk_rows=chunk_samples)
+            log = simulation.run(duration, progress=progress, chunk_samples=chunk_samples,
+                                 pose_sink=writer.poses if writer is not None else None)
             series, metrics, wall = _measure(config, setup, log, run_id, start)
-            _write_files(tmp, directory.target, _output_files(config, setup, log, series, metrics, run_id=run_id))
+            _write_files(tmp, directory.target, _output_files(config, setup, log, series, metrics, run_id=run_id,
+                                                              writer=writer, chunk_samples=chunk_samples))
             directory.commit()
-        except KeyboardInterrupt as exc:
+        except BaseException as exc:
+            if writer is not None:
+                writer.abort()  # the stream closed and its file gone before anything else touches tmp
+            if not isinstance(exc, KeyboardInterrupt):
+                raise
             signum = getattr(exc, "signum", 2)
             done = log if log is not None else _log_so_far(exc.__traceback__, simulation)
             simulated = float(done.t[-1] - done.t[0]) if done is not None and len(done.t) else 0.0
@@ -316,7 +333,7 @@ def _notes(config: RunConfig, setup: Setup, metrics: dict) -> tuple[str, ...]:
 def _log_so_far(tb, simulation: Simulation) -> SimulationLog | None:
     """The samples :meth:`Simulation.run` had logged when an interrupt unwound it.
 
-    Read from the interrupted frame's locals (the loop keeps its arrays
+    Read from the interrupted frame's locals (the loop keeps its log builder
     local): samples ``0 .. k-1`` are complete.  ``None`` if the loop had not
     started or its locals are not the expected ones.
     """
@@ -328,19 +345,8 @@ def _log_so_far(tb, simulation: Simulation) -> SimulationLog | None:
     f = dict(tb.tb_frame.f_locals)
     try:
         n = int(f["k"])
-        t_log, truth, commands, poses = f["t_log"], f["truth"], f["commands"], f["poses"]
-        rec_rows, rec_keys = f["rec_rows"][:n], tuple(f["rec_keys"])
-        table = np.asarray(rec_rows, dtype=float).reshape(len(rec_rows), len(rec_keys))
-        return SimulationLog(
-            t=t_log[:n].copy(), truth=truth[:n].copy(), truth_names=tuple(f["truth_names"]),
-            commands=commands[:n].copy(), command_names=tuple(f["command_names"]),
-            measurements=list(f["meas_log"][:n]),
-            controller={name: table[:, j].copy() for j, name in enumerate(rec_keys)},
-            poses=None if poses is None else poses[:n].copy(),
-            control_period_s=simulation.control_period_s,
-            timestep_s=float(simulation.plant.model.opt.timestep),
-        )
-    except (KeyError, TypeError, ValueError):
+        return f["builder"].log(n, copy=True)
+    except (KeyError, TypeError, ValueError, AttributeError):
         return None
 
 
@@ -402,24 +408,41 @@ def run_metrics(config: RunConfig, setup: Setup, log: SimulationLog, series: dic
 
 
 def _output_files(config: RunConfig, setup: Setup, log: SimulationLog, series: dict, metrics: dict, *,
-                  run_id: str | None = None) -> list[tuple[str, Callable[[Path], Any]]]:
-    """(file name, writer) of every file of a run, in writing order."""
+                  run_id: str | None = None, writer=None,
+                  chunk_samples: int = CHUNK_SAMPLES) -> list[tuple[str, Callable[[Path], Any]]]:
+    """(file name, writer) of every file of a run, in writing order.
+
+    ``writer``: the run's :class:`scenarios.recording.RecordingWriter` if the
+    recording was opened before the loop (its poses streamed), finished here.
+    """
     table = config.system.signals
     columns = table.csv_columns(series)
     files: list[tuple[str, Callable[[Path], Any]]] = [
-        ("timeseries.csv", lambda p: write_csv(p, columns, series)),
+        ("timeseries.csv", lambda p: write_csv(p, columns, series, chunk_rows=chunk_samples)),
         ("columns.json", lambda p: write_json(p, table.column_docs(columns))),
         ("metrics.json", lambda p: write_json(p, metrics)),
     ]
     if config.record:
         files.append(("recording.rrd",
-                      lambda p: write_run_recording(p, config, setup, log, series, recording_id=run_id)))
+                      lambda p: write_run_recording(p, config, setup, log, series, recording_id=run_id,
+                                                    writer=writer)))
     return files
 
 
 #: A recording is not started with less free space than this: Rerun's file
 #: sink can hang (rerun-sdk 0.41) when the disk is full as the file opens.
 MIN_FREE_FOR_RECORDING = 1 << 20
+
+
+def _output_error(exc: BaseException, directory: Path, shown: Path) -> OutputError | None:
+    """The :class:`OutputError` naming ``shown`` for an I/O failure writing into ``directory``, or None."""
+    if isinstance(exc, OSError):
+        return OutputError(f"cannot write {os_error_text(exc, shown)}{low_space_note(directory)}")
+    if isinstance(exc, RuntimeError):  # Rerun's file writer (e.g. "File-writer thread shut down prematurely")
+        first = " ".join(str(exc).split("\n", 1)[0].split()) or type(exc).__name__
+        return OutputError(f"cannot write {shown}: the Rerun file writer failed ({first})"
+                           f"{low_space_note(directory)}")
+    return None
 
 
 def _write_files(directory: Path, shown: Path, files) -> None:
@@ -429,12 +452,8 @@ def _write_files(directory: Path, shown: Path, files) -> None:
             if name.endswith(".rrd") and shutil.disk_usage(directory).free < MIN_FREE_FOR_RECORDING:
                 raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC))
             write(directory / name)
-        except OSError as exc:
-            raise OutputError(f"cannot write {os_error_text(exc, shown / name)}{low_space_note(directory)}") from None
-        except RuntimeError as exc:  # Rerun's file writer (e.g. "File-writer thread shut down prematurely")
-            first = " ".join(str(exc).split("\n", 1)[0].split()) or type(exc).__name__
-            raise OutputError(f"cannot write {shown / name}: the Rerun file writer failed ({first})"
-                              f"{low_space_note(directory)}") from None
+        except (OSError, RuntimeError) as exc:
+            raise _output_error(exc, directory, shown / name) from None
 
 
 def write_outputs(out_dir: Path, config: RunConfig, setup: Setup, log: SimulationLog, series: dict,
@@ -446,27 +465,53 @@ def write_outputs(out_dir: Path, config: RunConfig, setup: Setup, log: Simulatio
         write(Path(out_dir) / name)
 
 
+def _recording_keywords(config: RunConfig, setup: Setup) -> dict:
+    system = config.system
+    return dict(model=setup.plant.model, table=system.signals,
+                recording_name=f"{config.scenario}-{setup.controller_name}",
+                body_entities=system.body_entities, body_patterns=system.body_patterns,
+                camera=system.camera, scene_name=system.scene_name)
+
+
+def open_run_recording(path: Path, config: RunConfig, setup: Setup, *, recording_id: str | None = None,
+                       shown: Path | None = None, chunk_rows: int = CHUNK_SAMPLES):
+    """The run's recording opened before its loop (a :class:`scenarios.recording.RecordingWriter`:
+    pass its ``poses`` as the loop's ``pose_sink``, then :func:`write_run_recording` with it).
+
+    An I/O failure is an :class:`OutputError` naming ``shown`` (default ``path``).
+    """
+    from scenarios.recording import RecordingWriter
+
+    path = Path(path)
+    try:
+        if shutil.disk_usage(path.parent).free < MIN_FREE_FOR_RECORDING:
+            raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC))
+        return RecordingWriter(path, recording_id=recording_id, chunk_rows=chunk_rows,
+                               **_recording_keywords(config, setup))
+    except (OSError, RuntimeError) as exc:
+        raise _output_error(exc, path.parent, shown if shown is not None else path) from None
+
+
 def write_run_recording(path: Path, config: RunConfig, setup: Setup, log: SimulationLog, series: dict, *,
-                        recording_id: str | None = None) -> Path:
-    """The run's Rerun recording (scene, the table's plots, the system's points)."""
+                        recording_id: str | None = None, writer=None) -> Path:
+    """The run's Rerun recording (scene, the table's plots, the system's points).
+
+    With ``writer`` (from :func:`open_run_recording`, the poses already
+    streamed into it), the recording is finished; else written whole from
+    ``log`` (its poses, if it kept them).
+    """
     from scenarios.recording import plot_series, write_recording
 
     system = config.system
     extra = setup.scene(series) if setup.scene is not None else {}
-    return write_recording(
-        path,
-        model=setup.plant.model,
-        log=log,
-        table=system.signals,
-        series=plot_series(system.signals, series),
-        recording_name=f"{config.scenario}-{setup.controller_name}",
-        recording_id=recording_id,
-        body_entities=system.body_entities,
-        body_patterns=system.body_patterns,
-        camera=system.camera,
-        scene_name=system.scene_name,
-        **extra,
-    )
+    if writer is not None:
+        if Path(path) != writer.path:
+            raise ValueError(f"the recording was opened as {writer.path}, not {path}")
+        # The series are given, so the writer need not derive them from the log again (same content:
+        # the log's plotted series are these).
+        return writer.finish(t=log.t, series=plot_series(system.signals, series), **extra)
+    return write_recording(path, log=log, series=plot_series(system.signals, series), recording_id=recording_id,
+                           **_recording_keywords(config, setup), **extra)
 
 
 def replace(config: RunConfig, **changes) -> RunConfig:

@@ -16,6 +16,11 @@ component of the recording store, the static values and the
 the wall-clock timelines and how Rerun cut the data into chunks are not
 content.  The blueprint is compared by its view and container names and the
 3-D eye (view ids are fresh UUIDs in every run).
+
+The systems change too (a new signal adds an entity): the reference's
+entities must all be there with the same content, and its views; new
+ones are not compared.  The second test compares, in this tree, a
+streamed run with the same run kept whole and written at once.
 """
 
 from __future__ import annotations
@@ -50,9 +55,7 @@ def _run(scenario: str, controller: str | None, record: bool, out: Path, *, chun
 
     config = runner.RunConfig(scenario, controller=controller, duration_s=DURATION_S, out_dir=out, seed=0,
                               record=record)
-    kwargs = {}
-    if chunk is not None and "chunk_samples" in runner.run.__code__.co_varnames:
-        kwargs["chunk_samples"] = chunk
+    kwargs = {} if chunk is None else {"chunk_samples": chunk}  # None: the reference, written before chunking
     original = runner.uuid
     # The run id is the recording's id: fixed (in the runner only) so that recordings compare.
     runner.uuid = types.SimpleNamespace(uuid4=lambda: types.SimpleNamespace(hex=RUN_ID))
@@ -144,10 +147,40 @@ def test_same_csv_bytes_and_recording_as_the_reference(tmp_path, name, scenario,
     if record:
         want = json.loads((DATA / f"{name}.recording.json").read_text())
         have = recording_digest(out / "recording.rrd")
-        assert have["store"].keys() == want["store"].keys()
+        # Every entity of the reference with the same content; an entity added since (a new
+        # signal of a system) is not the logging's business and not compared.
+        missing = sorted(set(want["store"]) - set(have["store"]))
+        assert not missing, f"{name}: entities missing from the recording: {missing}"
         for entity in want["store"]:
-            assert have["store"][entity] == want["store"][entity], entity
-        assert have["blueprint"] == want["blueprint"]
+            assert have["store"][entity] == want["store"][entity], f"{name}: {entity} differs from the reference"
+        for key, names in want["blueprint"].items():
+            if "EyeControls3D" in key:
+                assert have["blueprint"].get(key) == names, f"{name}: the 3-D eye differs ({key})"
+            else:
+                assert set(names) <= set(have["blueprint"].get(key, ())), f"{name}: blueprint {key} lost views"
+
+
+@pytest.mark.parametrize("name, scenario, controller, record", CASES[:1] + CASES[3:], ids=["measurement2-vdc",
+                                                                                     "cart-arm-maneuver-fl"])
+def test_streamed_run_equals_the_whole_run_written_at_once(tmp_path, name, scenario, controller, record):
+    """In this tree, whatever the systems log: poses streamed in chunks of 64 and the CSV in chunks
+    give the recording content and CSV bytes of the log kept whole and written at once."""
+    from scenarios import runner
+    from scenarios.loop import Simulation
+    from scenarios.output import write_csv
+    from scenarios.registry import SCENARIOS
+
+    streamed = _run(scenario, controller, record, tmp_path / "streamed")
+    config = runner.RunConfig(scenario, controller=controller, duration_s=DURATION_S, seed=0, write=False)
+    setup = SCENARIOS[scenario].setup(config)
+    log = Simulation(setup.plant, setup.sensors, setup.controller).run(DURATION_S, log_poses=True)
+    series = config.system.signals.series_from_log(log)
+    whole = tmp_path / "whole"
+    whole.mkdir()
+    write_csv(whole / "timeseries.csv", config.system.signals.csv_columns(series), series, chunk_rows=10**6)
+    runner.write_run_recording(whole / "recording.rrd", config, setup, log, series, recording_id=RUN_ID)
+    assert (streamed / "timeseries.csv").read_bytes() == (whole / "timeseries.csv").read_bytes()
+    assert recording_digest(streamed / "recording.rrd") == recording_digest(whole / "recording.rrd")
 
 
 if __name__ == "__main__":

@@ -1,0 +1,48 @@
+"""Start-up (issue 12): importing the package and the CLI loads none of what only a run needs.
+
+Module-set checks in a fresh interpreter, not timings (the times are
+reported by ``python -m scenarios bench --json``, ``import_time``).
+"""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+
+import pytest
+
+#: What a run needs and a start-up must not pay for.
+HEAVY = ("mujoco", "scipy.signal", "scipy.optimize", "rerun", "dask", "distributed", "matplotlib", "cma")
+
+
+def _modules_after(code: str) -> set[str]:
+    """``sys.modules`` of a fresh interpreter after running ``code``."""
+    probe = f"{code}\nimport json, sys\nprint(json.dumps(sorted(sys.modules)))"
+    out = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True, check=True)
+    return set(json.loads(out.stdout.splitlines()[-1]))
+
+
+def _heavy(modules: set[str]) -> list[str]:
+    return sorted(m for m in modules if any(m == h or m.startswith(h + ".") for h in HEAVY))
+
+
+def test_import_scenarios_loads_nothing_heavy():
+    assert _heavy(_modules_after("import scenarios")) == []
+
+
+def test_import_the_cli_and_build_its_parser_loads_nothing_heavy():
+    """The CLI module and its whole parser (every sub-command's arguments)."""
+    assert _heavy(_modules_after("import scenarios.cli as c\nc.build_parser()")) == []
+
+
+def test_import_the_bench_module_loads_nothing_heavy():
+    assert _heavy(_modules_after("import scenarios.bench")) == []
+
+
+@pytest.mark.xfail(reason="systems/boom/options.py imports mjcf.model (mujoco, fem -> scipy.optimize) for four "
+                          "constants; not this change's files (issue 12)", strict=False)
+def test_list_command_loads_nothing_heavy():
+    code = ("import contextlib, io\nfrom scenarios.cli import main\n"
+            "with contextlib.redirect_stdout(io.StringIO()):\n    main(['list'])")
+    assert _heavy(_modules_after(code)) == []
