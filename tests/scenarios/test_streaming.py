@@ -25,6 +25,7 @@ streamed run with the same run kept whole and written at once.
 
 from __future__ import annotations
 
+import dataclasses
 import gzip
 import hashlib
 import json
@@ -181,6 +182,55 @@ def test_streamed_run_equals_the_whole_run_written_at_once(tmp_path, name, scena
     runner.write_run_recording(whole / "recording.rrd", config, setup, log, series, recording_id=RUN_ID)
     assert (streamed / "timeseries.csv").read_bytes() == (whole / "timeseries.csv").read_bytes()
     assert recording_digest(streamed / "recording.rrd") == recording_digest(whole / "recording.rrd")
+
+
+def test_writer_sends_a_body_that_starts_moving_late_like_the_whole_run(tmp_path):
+    """A body fixed for the first chunks, then moving: the streamed writer sends its earlier samples
+    (its first pose) when it first moves; a body fixed throughout gets one static pose."""
+    import mujoco
+    import numpy as np
+
+    from mjcf.model import build_plant
+    from scenarios.recording import RecordingWriter, write_recording
+    from systems.boom import SYSTEM
+    from systems.boom.signals import BODY_ENTITIES, BODY_PATTERNS, SIGNALS
+
+    plant = build_plant()
+    model = plant.model
+    data = mujoco.MjData(model)
+    data.qpos[:] = plant.rest_qpos
+    mujoco.mj_kinematics(model, data)
+    n = 150
+    t = np.arange(n) * 0.002
+    poses = np.empty((n, model.nbody, 7))
+    poses[:, :, :3], poses[:, :, 3:] = data.xpos, data.xquat
+    late, early = model.nbody - 1, model.nbody - 2
+    poses[100:, late, 0] += 0.001 * np.arange(n - 100)  # still until sample 100 (chunk 3 of 32)
+    poses[:, early, 2] += 0.002 * np.sin(20.0 * t)
+    keywords = dict(model=model, table=SIGNALS, recording_name="late", body_entities=BODY_ENTITIES,
+                    body_patterns=BODY_PATTERNS, camera=SYSTEM.camera, scene_name=SYSTEM.scene_name,
+                    recording_id=RUN_ID)
+    series = {"theta": np.sin(t), "u": np.where(t < 0.1, np.nan, t)}
+    write_recording(tmp_path / "whole.rrd", t=t, series=series, **keywords)  # no poses: bodies at rest
+    writer = RecordingWriter(tmp_path / "streamed.rrd", chunk_rows=32, **keywords)
+    for start in range(0, n, 32):
+        writer.poses(t[start:start + 32], poses[start:start + 32])
+    from scenarios.loop import SimulationLog
+    from systems.boom.signals import TRUTH_NAMES
+
+    log = SimulationLog(t=t, truth=np.zeros((n, len(TRUTH_NAMES))), truth_names=TRUTH_NAMES,
+                        commands=np.zeros((n, 1)), command_names=("u",), measurements=[], controller={},
+                        poses=poses, control_period_s=0.002, timestep_s=0.0005)
+    writer.finish(log=dataclasses.replace(log, poses=None), series=series)
+    write_recording(tmp_path / "whole_posed.rrd", log=log, series=series, **keywords)
+    streamed, whole = recording_digest(tmp_path / "streamed.rrd"), recording_digest(tmp_path / "whole_posed.rrd")
+    assert streamed == whole
+    assert recording_digest(tmp_path / "whole.rrd") != whole  # the poses are content
+    with pytest.raises(ValueError, match="pose samples"):
+        bad = RecordingWriter(tmp_path / "bad.rrd", **keywords)
+        bad.poses(t[:10], poses[:10])
+        bad.finish(t=t, series=series)
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["streamed.rrd", "whole.rrd", "whole_posed.rrd"]
 
 
 if __name__ == "__main__":
