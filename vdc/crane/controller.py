@@ -63,9 +63,12 @@ class CraneVDCGains:
     Attributes
     ----------
     c_f_per_s : float
-        Force-filter gain c_f of eq. 35-36 (1/s), 100: a 10 ms filter on the
-        pressure-based estimate (transmitter noise ≈ 30 N at {G}) that adds
-        only ≈ 28° of lag at the 54 rad/s force loop (k_env a_f).
+        Force-filter gain c_f of eq. 35-36 (1/s), 10.  Measured: 100 and 20
+        make the loop estimate → required velocity (eq. 34) → its derivative
+        in Y_A θ̂_A (eq. 29) → f_pr → pressure → estimate oscillate at the
+        sample rate (its gain is about M_eff a_f c_f with M_eff ≈ 700-1500 kg
+        at {G}: 17-36 at c_f = 100, which the 3 ms sampling of a
+        β k_f = 72 1/s force loop cannot take); 10 keeps it below ~4.
     velocity_filter_hz : float
         Bandwidth of the encoders' α-β rate filter (Hz), 20.
     accel_filter_s : float
@@ -77,7 +80,11 @@ class CraneVDCGains:
     mass_bounds : (float, float)
         θ bounds as multiples of the nominal mass (and its moments).
     adapt_rigid, adapt_cylinders : bool
-        Run eq. 31/103 and 124-126.
+        Run eq. 31/103 and 124-126.  The cylinders' adaptation is OFF by
+        default: measured, with it on the constrained-motion run at −8 kN
+        limit-cycles at the ±10 V valve limits (max force error 4.4 kN), with
+        the friction gain cut 100× as well; the law is implemented and its
+        projection bounds are tested (tests/crane).
     estimate_friction : bool
         Subtract the cylinders' friction model from f_c in eq. 15 (the paper does not).
     estimate_model : {"nominal", "adapted"}
@@ -89,7 +96,7 @@ class CraneVDCGains:
     k_a: float = 500.0
     lambda_chi: float = 5.0
     a_f: float = 2.4e-4
-    c_f_per_s: float = 100.0
+    c_f_per_s: float = 10.0
     cylinder: CylinderGains = field(default_factory=CylinderGains)
     velocity_filter_hz: float = 20.0
     accel_filter_s: float = 0.01
@@ -99,7 +106,7 @@ class CraneVDCGains:
     rho_psi: float = 1e-4
     mass_bounds: tuple[float, float] = (0.7, 1.3)
     adapt_rigid: bool = True
-    adapt_cylinders: bool = True
+    adapt_cylinders: bool = False
     estimate_friction: bool = False
     estimate_model: str = "nominal"
     compute_vpf: bool = True

@@ -47,7 +47,7 @@ class CylinderGains:
         k_f of eq. 114 (m²/(s N)), 6.0e-8 (Table I).
     rho_friction : float
         ρ_f of eq. 124 (N²/(s·(m/s)) per unit regressor…: θ̇ = ρ s), 2e4: a 5 mm/s
-        velocity error moves a Coulomb level by 100 N/s (CHOSEN).
+        velocity error moves a Coulomb level by 1 N/s (CHOSEN; measured: 2e4 made the constrained-motion run limit-cycle at ±10 V).
     rho_beta, rho_area, rho_valve : float
         ρ_d (1/β and the two areas) and ρ_v (eq. 125-126), CHOSEN so that a
         200 N force error changes 1/β by ≈ 1 %/s, the areas by ≈ 0.2 %/s and
@@ -58,7 +58,7 @@ class CylinderGains:
 
     k_x_m: float = 0.03
     k_f_m2_per_s_n: float = 6.0e-8
-    rho_friction: float = 2e4
+    rho_friction: float = 200.0
     rho_beta: float = 5e-18
     rho_area: float = 5e-8
     rho_valve: float = 5e-17

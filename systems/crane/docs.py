@@ -1,0 +1,78 @@
+"""README blocks of the crane (seed 001), generated from the code (``python -m scenarios.docs``)."""
+
+from __future__ import annotations
+
+import warnings
+
+#: Seed 001 Table II: max |f_ref − f| (N) per phase (down-ramp, constrained motion, up-ramp) by f_max.
+PAPER_TABLE2 = {-2000.0: (400.0, 178.0, 237.0), -4000.0: (454.0, 214.0, 352.0), -8000.0: (585.0, 331.0, 697.0)}
+PHASES = ("down_ramp", "constrained_motion", "up_ramp")
+
+
+def _run(scenario: str, **options) -> dict:
+    from scenarios.runner import RunConfig, run
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        return run(RunConfig(scenario, write=False, record=False, options=options)).metrics
+
+
+def table2_results() -> list[dict]:
+    """crane-constrained-motion at the three f_max of Table II (seed 0)."""
+    return [{"f_max_n": f, **_run("crane-constrained-motion", f_max_n=f)} for f in PAPER_TABLE2]
+
+
+def table2() -> str:
+    """Table II measured (true contact force and the estimate) beside the paper's numbers."""
+    lines = [
+        "| f_max | phase | paper (N) | measured, true force (N) | measured, estimate (N) | estimate error max / RMS (N) |",
+        "|---|---|---|---|---|---|",
+    ]
+    rows = table2_results()
+    for r in rows:
+        for k, (phase, paper) in enumerate(zip(PHASES, PAPER_TABLE2[r["f_max_n"]])):
+            lines.append(f"| {r['f_max_n']:.0f} N | {phase.replace('_', ' ')} | {paper:.0f} | "
+                         f"{r[f'max_force_error_true_{phase}_n']:.0f} | {r[f'max_force_error_est_{phase}_n']:.0f} | "
+                         f"{r[f'estimate_error_{phase}_max_n']:.0f} / {r[f'estimate_error_{phase}_rms_n']:.0f} |")
+    lines.append("")
+    lines.append("| f_max | max X error (mm) | paper | bounced | valve RMS > 30 Hz (V) | adapted outside bounds |")
+    lines.append("|---|---|---|---|---|---|")
+    for r in rows:
+        lines.append(f"| {r['f_max_n']:.0f} N | {r['max_x_error_mm']:.2f} | < 10 | {r['bounced']} | "
+                     f"{r['valve_rms_above_30hz_v']:.4f} | {r['adapted_outside_bounds']} of {r['adapted_parameters']} |")
+    return "\n".join(lines)
+
+
+def force_ramps() -> str:
+    """crane-force-ramp at 1, 2 and 4 s (Fig. 8)."""
+    lines = ["| ramp | max error down-ramp, true (N) | estimate (N) | first touch (s) | bounced | "
+             "least push after touch (N) | valve RMS > 30 Hz (V) |", "|---|---|---|---|---|---|---|"]
+    for ramp in (1.0, 2.0, 4.0):
+        r = _run("crane-force-ramp", ramp_s=ramp)
+        lines.append(f"| {ramp:.0f} s | {r['max_force_error_true_down_ramp_n']:.0f} | "
+                     f"{r['max_force_error_est_down_ramp_n']:.0f} | {r['first_touch_s']:.3f} | {r['bounced']} | "
+                     f"{r['min_force_after_touch_n']:.0f} | {r['valve_rms_above_30hz_v']:.4f} |")
+    return "\n".join(lines)
+
+
+SECTION = """\
+The crane (seed 001: Koivumäki & Mattila, IEEE T-RO 2015) is a 2-DOF
+heavy-duty manipulator — boom and jib of 1.6 m each, two 80/45×545
+cylinders each closing a triangle, a 475 kg payload — pushing a sprung plate
+(the paper's pallets on a rubber mat, ≈ 2.25e5 N/m, stiffening as Fig. 9)
+with no force sensor: the controller estimates the contact force from the
+four chamber pressures (eq. 15, the backward gravity recursion) and runs the
+paper's VDC equation by equation (`vdc/crane/`): rigid-body laws with
+projection adaptation (eq. 7, 29-31, 101-103), the hybrid motion/force
+required velocities with force filters and ψ adaptation (eq. 33-40), the
+closed-chain kinematics and internal forces (eq. 45-60, 87-112) and the
+cylinder law with hydraulic and friction adaptation (eq. 113-126), Table I
+gains.  Every reconstructed number (link lengths, pins, masses, supply
+pressure, friction, environment law) is in `params/crane.py` with its
+reasoning.  Scenarios: `crane-force-ramp` (`--option ramp_s=1|2|4`),
+`crane-constrained-motion` (`--option f_max_n=-2000|-4000|-8000`),
+`crane-free-motion`."""
+
+
+def section() -> str:
+    return SECTION

@@ -1,0 +1,96 @@
+"""Run options of the crane: the plant's and the scenarios' (frozen, validated)."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from mjcf.crane import DEFAULT_TIMESTEP_S
+from params.crane import CRANE_SAMPLE_TIME_S
+
+
+def _check(name: str, value, lo: float, hi: float) -> None:
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or not (math.isfinite(value) and lo <= value <= hi):
+        raise ValueError(f"{name} must be a number in [{lo}, {hi}], got {value!r}")
+
+
+@dataclass(frozen=True)
+class CranePlantOptions:
+    """Run options of the crane plant.
+
+    Attributes
+    ----------
+    timestep_s : float
+        Physics step (s); the 3 ms control period must be a whole number of steps.
+    """
+
+    timestep_s: float = DEFAULT_TIMESTEP_S
+
+    def __post_init__(self) -> None:
+        _check("timestep_s", self.timestep_s, 1e-5, CRANE_SAMPLE_TIME_S)
+        ratio = CRANE_SAMPLE_TIME_S / self.timestep_s
+        if abs(ratio - round(ratio)) > 1e-9 * ratio:
+            raise ValueError(f"timestep_s must divide the {CRANE_SAMPLE_TIME_S} s control period, got {self.timestep_s!r}")
+
+
+@dataclass(frozen=True)
+class ContactOptions:
+    """Options of the contact scenarios (seed 001 Sec. VI-B, VI-C).
+
+    Attributes
+    ----------
+    f_max_n : float
+        Desired contact force at the plateau (N, < 0 pushes down): −8000 (Fig. 8);
+        Figs. 10-12 use −2000, −4000, −8000.
+    ramp_s : float
+        Down-ramp time (s): 1, 2 or 4 in Fig. 8; 2 in Figs. 10-12.
+    gap_m : float
+        Start height of the foot above the plate (m): "just above the wooden palettes".
+    friction : float
+        Foot-on-plate sliding friction coefficient μ (-).
+    sensor_noise_scale : float
+        Multiplies the pressure transmitters' noise.
+    adapt : bool
+        Run the rigid-body and ψ adaptation (eq. 31, 40, 103; the cylinders' follows
+        ``CraneVDCGains.adapt_cylinders``).  Off by default in contact: measured at
+        −8 kN, the max X error grows from 7 mm to 12 mm and the down-ramp force
+        error from 1.2 kN to 4.2 kN with it on (the contact-force mismatch leaks
+        into the object-2 parameters); bounds are respected either way.
+    estimate_friction : bool
+        Subtract the friction model from the pressure forces in eq. 15.
+    """
+
+    f_max_n: float = -8000.0
+    ramp_s: float = 2.0
+    gap_m: float = 0.005
+    friction: float = 0.3
+    sensor_noise_scale: float = 1.0
+    adapt: bool = False
+    estimate_friction: bool = False
+
+    def __post_init__(self) -> None:
+        _check("f_max_n", self.f_max_n, -12000.0, 0.0)
+        _check("ramp_s", self.ramp_s, 0.2, 10.0)
+        _check("gap_m", self.gap_m, 0.0, 0.05)
+        _check("friction", self.friction, 0.0, 1.0)
+        _check("sensor_noise_scale", self.sensor_noise_scale, 0.0, 10.0)
+        for name in ("adapt", "estimate_friction"):
+            if not isinstance(getattr(self, name), bool):
+                raise ValueError(f"{name} must be true or false, got {getattr(self, name)!r}")
+
+
+@dataclass(frozen=True)
+class FreeMotionOptions:
+    """Free-space motion: the foot travels ``travel_m`` along X in ``travel_s`` (Y held)."""
+
+    travel_m: float = 0.5
+    travel_s: float = 5.0
+    sensor_noise_scale: float = 1.0
+    adapt: bool = True
+
+    def __post_init__(self) -> None:
+        _check("travel_m", self.travel_m, -0.6, 0.6)
+        _check("travel_s", self.travel_s, 0.5, 30.0)
+        _check("sensor_noise_scale", self.sensor_noise_scale, 0.0, 10.0)
+        if not isinstance(self.adapt, bool):
+            raise ValueError(f"adapt must be true or false, got {self.adapt!r}")
