@@ -35,11 +35,13 @@ def table2() -> str:
                          f"{r[f'max_force_error_true_{phase}_n']:.0f} | {r[f'max_force_error_est_{phase}_n']:.0f} | "
                          f"{r[f'estimate_error_{phase}_max_n']:.0f} / {r[f'estimate_error_{phase}_rms_n']:.0f} |")
     lines.append("")
-    lines.append("| f_max | max X error (mm) | paper | bounced | valve RMS > 30 Hz (V) | adapted outside bounds |")
-    lines.append("|---|---|---|---|---|---|")
+    lines.append("| f_max | max X error (mm) | paper | bounced | valve RMS > 30 Hz (V) | valve RMS > 10 Hz (V) "
+                 "| adapted outside bounds |")
+    lines.append("|---|---|---|---|---|---|---|")
     for r in rows:
         lines.append(f"| {r['f_max_n']:.0f} N | {r['max_x_error_mm']:.2f} | < 10 | {r['bounced']} | "
-                     f"{r['valve_rms_above_30hz_v']:.4f} | {r['adapted_outside_bounds']} of {r['adapted_parameters']} |")
+                     f"{r['valve_rms_above_30hz_v']:.4f} | {r['valve_rms_above_10hz_v']:.3f} | "
+                     f"{r['adapted_outside_bounds']} of {r['adapted_parameters']} |")
     return "\n".join(lines)
 
 

@@ -76,6 +76,8 @@ def crane_metrics(series: dict, *, phases: tuple, contact: bool, adapters=None) 
     rms = [high_frequency_rms(series[k], dt) for k in ("u1", "u2")]
     out["valve_rms_above_30hz_v"] = max(rms)
     out["valve_rms_above_30hz_u1_v"], out["valve_rms_above_30hz_u2_v"] = rms
+    # The 30 Hz measure misses a limit cycle just below it (measured: 17 Hz at f_max = −2 kN); 10 Hz shows it.
+    out["valve_rms_above_10hz_v"] = max(high_frequency_rms(series[k], dt, 10.0) for k in ("u1", "u2"))
     out["valve_peak_v"] = float(max(np.max(np.abs(series["u1"])), np.max(np.abs(series["u2"]))))
     out["max_loop_gap_mm"] = 1e3 * float(max(np.max(series["loop_gap1"]), np.max(series["loop_gap2"])))
     if "payload_mass_est" in series:
