@@ -51,11 +51,8 @@ class ContactOptions:
     sensor_noise_scale : float
         Multiplies the pressure transmitters' noise.
     adapt : bool
-        Run the rigid-body and ψ adaptation (eq. 31, 40, 103; the cylinders' follows
-        ``CraneVDCGains.adapt_cylinders``).  Off by default in contact: measured at
-        −8 kN, the max X error grows from 7 mm to 12 mm and the down-ramp force
-        error from 1.2 kN to 4.2 kN with it on (the contact-force mismatch leaks
-        into the object-2 parameters); bounds are respected either way.
+        Run the parameter adaptation (eq. 31, 40, 103, 124-126); false: the
+        fixed nominal controller.
     estimate_friction : bool
         Subtract the friction model from the pressure forces in eq. 15.
     """
@@ -65,7 +62,7 @@ class ContactOptions:
     gap_m: float = 0.005
     friction: float = 0.3
     sensor_noise_scale: float = 1.0
-    adapt: bool = False
+    adapt: bool = True
     estimate_friction: bool = False
 
     def __post_init__(self) -> None:

@@ -80,17 +80,23 @@ class CraneVDCGains:
     mass_bounds : (float, float)
         θ bounds as multiples of the nominal mass (and its moments).
     adapt_rigid, adapt_cylinders : bool
-        Run eq. 31/103 and 124-126.  The cylinders' adaptation is OFF by
-        default: measured, with it on the constrained-motion run at −8 kN
-        limit-cycles at the ±10 V valve limits (max force error 4.4 kN), with
-        the friction gain cut 100× as well; the law is implemented and its
-        projection bounds are tested (tests/crane).
+        Run eq. 31/103 and 124-126.
     estimate_friction : bool
         Subtract the cylinders' friction model from f_c in eq. 15 (the paper does not).
     estimate_model : {"nominal", "adapted"}
         Rigid-body parameters of G(x_c) in eq. 15.
     compute_vpf : bool
         Log the virtual power flows.
+    psi_mode : {"filtered", "raw", "off"}
+        What Y_s = ψ of eq. 27/38 is: the estimate's X component through the
+        same filter as φ (eq. 36 applied to ψ, default), the raw estimate (the
+        paper's letter), or 0.  Measured: with the raw estimate, ψ̂ in
+        ^G F_r (eq. 37) feeds the pressure force straight back into the
+        required piston force (an algebraic loop of gain θ_s ≈ 1 once the
+        inertial forces are in the pressures) and the crane limit-cycles at
+        17 Hz in contact (valve RMS above 10 Hz 2.1 V at f_max = −2 kN);
+        filtered: 0.017 V.  With a real force sensor ψ would carry no
+        actuator force and the raw form would be fine.
     """
 
     k_a: float = 500.0
@@ -106,16 +112,19 @@ class CraneVDCGains:
     rho_psi: float = 1e-4
     mass_bounds: tuple[float, float] = (0.7, 1.3)
     adapt_rigid: bool = True
-    adapt_cylinders: bool = False
+    adapt_cylinders: bool = True
     estimate_friction: bool = False
     estimate_model: str = "nominal"
     compute_vpf: bool = True
+    psi_mode: str = "filtered"
 
     def __post_init__(self) -> None:
         for name in ("k_a", "lambda_chi", "a_f", "c_f_per_s", "velocity_filter_hz", "accel_filter_s"):
             v = getattr(self, name)
             if not (math.isfinite(v) and v > 0.0):
                 raise ValueError(f"{name} must be a finite number > 0, got {v!r}")
+        if self.psi_mode not in ("filtered", "raw", "off"):
+            raise ValueError(f"psi_mode must be 'filtered', 'raw' or 'off', got {self.psi_mode!r}")
         if self.estimate_model not in ("nominal", "adapted"):
             raise ValueError(f"estimate_model must be 'nominal' or 'adapted', got {self.estimate_model!r}")
         lo, hi = self.mass_bounds
@@ -221,6 +230,7 @@ class CraneVDCController:
         self._dv: dict = {}
         self._phi_d_f = 0.0
         self._phi_f = 0.0
+        self._psi_f = 0.0
 
     # ------------------------------------------------------------------ protocol
     @property
@@ -241,6 +251,7 @@ class CraneVDCController:
         cfg = Configuration.at(self.kin, meas.q1_rad, meas.q2_rad)
         fee = self._estimate(cfg, meas, (meas.q1_rad, meas.q2_rad))
         self._phi_f = fee[1]
+        self._psi_f = fee[0]
         self._phi_d_f = self.task.at(0.0)[1]
 
     # ------------------------------------------------------------------ pieces
@@ -337,7 +348,9 @@ class CraneVDCController:
                 net_a[name] = pl.regressor_product(dva, v[key][2], v[key], ga, th)
         self._vr_prev, self._v_prev = vr, v
         # -- eq. 37-38: required contact force; eq. 32, 104-112: backward recursion ---------
-        psi_hat = psi_m * self.psi.values[0]  # eq. 27, 38: Y_s = ψ
+        self._psi_f = c * self._psi_f + (1.0 - c) * psi_m  # eq. 36 applied to ψ (see psi_mode)
+        y_s = {"raw": psi_m, "filtered": self._psi_f, "off": 0.0}[g.psi_mode]
+        psi_hat = y_s * self.psi.values[0]  # eq. 27, 38: Y_s = ψ
         contact_r = (psi_hat, phi_d, 0.0) if delta_f > 0.5 else (0.0, 0.0, 0.0)
         rec_r = backward(cfg, net_r, contact_r, delta_f)
         f_cr = rec_r["f_c"]

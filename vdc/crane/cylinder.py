@@ -46,8 +46,9 @@ class CylinderGains:
     k_f_m2_per_s_n : float
         k_f of eq. 114 (m²/(s N)), 6.0e-8 (Table I).
     rho_friction : float
-        ρ_f of eq. 124 (N²/(s·(m/s)) per unit regressor…: θ̇ = ρ s), 2e4: a 5 mm/s
-        velocity error moves a Coulomb level by 1 N/s (CHOSEN; measured: 2e4 made the constrained-motion run limit-cycle at ±10 V).
+        ρ_f of eq. 124 (N/m: θ̇ = ρ s_f with s_f = (ẋ_r − ẋ) Y_f, Y_f ≤ 1), 200: a
+        5 mm/s velocity error moves a Coulomb level by 1 N/s (CHOSEN: slow next to
+        the force loop; the viscous terms get 100× that, Y_f ∝ ẋ being ~100× smaller).
     rho_beta, rho_area, rho_valve : float
         ρ_d (1/β and the two areas) and ρ_v (eq. 125-126), CHOSEN so that a
         200 N force error changes 1/β by ≈ 1 %/s, the areas by ≈ 0.2 %/s and
