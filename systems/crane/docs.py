@@ -45,6 +45,20 @@ def table2() -> str:
     return "\n".join(lines)
 
 
+def friction_table() -> str:
+    """The estimate's error (eq. 15) with and without the sliding-friction model subtracted, f_max = −8 kN."""
+    lines = ["| eq. 15 with | phase | estimate error max / RMS / mean (N) | max \\|f_ref − f\\| true (N) |",
+             "|---|---|---|---|"]
+    for comp in (False, True):
+        r = _run("crane-constrained-motion", f_max_n=-8000.0, estimate_friction=comp)
+        label = "f_p − friction model (sliding part)" if comp else "f_p (the paper's)"
+        for phase in PHASES:
+            lines.append(f"| {label} | {phase.replace('_', ' ')} | {r[f'estimate_error_{phase}_max_n']:.0f} / "
+                         f"{r[f'estimate_error_{phase}_rms_n']:.0f} / {r[f'estimate_error_{phase}_mean_n']:+.0f} | "
+                         f"{r[f'max_force_error_true_{phase}_n']:.0f} |")
+    return "\n".join(lines)
+
+
 def force_ramps() -> str:
     """crane-force-ramp at 1, 2 and 4 s (Fig. 8)."""
     lines = ["| ramp | max error down-ramp, true (N) | estimate (N) | first touch (s) | bounced | "

@@ -112,11 +112,30 @@ def test_constrained_motion_8kN_x_error_and_bounds_with_adaptation():
     assert r.metrics["adapted_outside_bounds"] == 0
 
 
-def test_constrained_motion_8kN_meets_x_error_target():
+def test_constrained_motion_8kN_meets_targets():
+    """X error < 10 mm (paper: "well below"), no bounce, no chatter, estimate-based Table II within the paper's."""
     m = _metrics("crane-constrained-motion", f_max_n=-8000.0)
     assert m["finite"]
-    assert m["max_x_error_mm"] < 10.0, m["max_x_error_mm"]
+    assert m["max_x_error_mm"] < 10.0, m["max_x_error_mm"]  # measured 6.6 mm
     assert not m["bounced"]
+    assert m["valve_rms_above_10hz_v"] < 0.1  # measured 0.02 V
+    assert m["adapted_outside_bounds"] == 0
+    # Table II as the paper measured it (its "measured" force is the pressure estimate), −8 kN: 585/331/697 N
+    assert m["max_force_error_est_down_ramp_n"] < 585.0  # measured 340
+    assert m["max_force_error_est_up_ramp_n"] < 697.0  # measured 297
+
+
+@pytest.mark.slow
+def test_raw_psi_limit_cycles_and_filtered_does_not():
+    """The reason for psi_mode='filtered' (vdc.crane.controller.CraneVDCGains), measured at −2 kN."""
+    import dataclasses
+    from vdc.crane.controller import CraneVDCGains
+    out = {}
+    for mode in ("raw", "filtered"):
+        r = run(RunConfig("crane-constrained-motion", write=False, record=False, options={"f_max_n": -2000.0},
+                          settings=dataclasses.replace(CraneVDCGains(), psi_mode=mode)))
+        out[mode] = r.metrics["valve_rms_above_10hz_v"]
+    assert out["raw"] > 0.5 and out["filtered"] < 0.1, out
 
 
 def test_projection_identity_holds_on_a_controller_run():

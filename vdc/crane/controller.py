@@ -82,7 +82,9 @@ class CraneVDCGains:
     adapt_rigid, adapt_cylinders : bool
         Run eq. 31/103 and 124-126.
     estimate_friction : bool
-        Subtract the cylinders' friction model from f_c in eq. 15 (the paper does not).
+        Subtract the sliding part of the cylinders' friction model (Coulomb and
+        viscous, weighted by 1 − 𝓛 of the previous sample) from f_c in eq. 15
+        (the paper does not: "the piston friction ... comes into play").
     estimate_model : {"nominal", "adapted"}
         Rigid-body parameters of G(x_c) in eq. 15.
     compute_vpf : bool
@@ -277,8 +279,8 @@ class CraneVDCController:
         g1, g2 = self._gravity_forces(cfg, thetas)
         f1, f2 = self._pressure_forces(meas)
         if self.gains.estimate_friction:
-            f1 -= self.cylinders[0].last.get("f_fric_model", 0.0)
-            f2 -= self.cylinders[1].last.get("f_fric_model", 0.0)
+            f1 -= self.cylinders[0].last.get("f_fric_sliding", 0.0)
+            f2 -= self.cylinders[1].last.get("f_fric_sliding", 0.0)
         self._g = (g1, g2)
         (a, b), (c, d) = self.kin.jacobian_x(q[0], q[1])
         # J_x^T fee = f − G  →  fee = J_x^{-T} (f − G); J_x^T = [[a, c], [b, d]].

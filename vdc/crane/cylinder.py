@@ -149,6 +149,9 @@ class CylinderLaw:
         self.z, self.xf = advance_friction_state(self.z, self.xf, xdot, self.dt, fric)
         y_f = friction_regressor(self.z, xdot, self.xf, f_cr, fric)
         f_fric = sum(a * b for a, b in zip(y_f, th[0:7]))
+        # The sliding part only (Coulomb, offset, viscous: the first five terms, weighted by 1 − 𝓛): what
+        # the contact-force estimate may subtract; at standstill the friction is anywhere in ±k_f.
+        f_slide = sum(a * b for a, b in zip(y_f[:5], th[0:5]))
         f_pr = f_cr + f_fric  # eq. 113
         if self.f_pr_prev is None:
             self.f_pr_prev = f_pr
@@ -190,6 +193,6 @@ class CylinderLaw:
              + [e_f * y for y in y_d]  # eq. 122
              + [-e_f * y for y in minus_y_v])  # eq. 123 (s_v = e_f Y_vᵀ)
         self.adapter.update(s)
-        self.last = {"f_pr": f_pr, "f_p": f_p, "f_fric_model": f_fric, "u_fd": u_fd, "u": u_sat,
+        self.last = {"f_pr": f_pr, "f_p": f_p, "f_fric_model": f_fric, "f_fric_sliding": f_slide, "u_fd": u_fd, "u": u_sat,
                      "f_pr_dot": self.f_pr_dot}
         return u_sat
