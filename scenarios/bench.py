@@ -58,7 +58,8 @@ from pathlib import Path
 # and ``import scenarios.bench`` stay cheap; the benchmark imports them when it runs.
 
 
-def _bench_once(scenario: str, controller: str, record: bool, segments: int | None = None) -> dict:
+def _bench_once(scenario: str, controller: str, record: bool, segments: int | None = None,
+                duration_s: float | None = None) -> dict:
     """One timed run: (seconds per part, loop, wall, bare mj_step, counts).
 
     As :func:`scenarios.runner.run` does it: the recording opened before
@@ -95,7 +96,7 @@ def _bench_once(scenario: str, controller: str, record: bool, segments: int | No
             writer = open_run_recording(out / "recording.rrd", config, setup)
             t_rec += time.perf_counter() - t0
         t0 = time.perf_counter()
-        log = simulation.run(setup.duration_s, profile=profile,
+        log = simulation.run(duration_s if duration_s is not None else setup.duration_s, profile=profile,
                              pose_sink=writer.poses if writer is not None else None)
         t_loop = time.perf_counter() - t0
         t0 = time.perf_counter()
@@ -149,15 +150,16 @@ def _bench_once(scenario: str, controller: str, record: bool, segments: int | No
 
 
 def bench(scenario: str = "measurement2", controller: str = "vdc", *, record: bool = True, repeat: int = 1,
-          segments: int | None = None) -> dict:
+          segments: int | None = None, duration_s: float | None = None) -> dict:
     """Time ``scenario`` with ``controller``; with ``repeat`` > 1 every time is the minimum over
     that many runs (the usual estimate of a cost under interference from other processes).
 
     ``segments``: the boom's hinges N (``--plant segments=N``); default the plant's own.
+    ``duration_s``: simulated time; default the scenario's own.
     """
     if repeat < 1:
         raise ValueError(f"repeat must be >= 1, got {repeat!r}")
-    runs = [_bench_once(scenario, controller, record, segments) for _ in range(repeat)]
+    runs = [_bench_once(scenario, controller, record, segments, duration_s) for _ in range(repeat)]
     first = runs[0]
     breakdown = {key: min(r["breakdown"][key] for r in runs) for key in first["breakdown"]}
     t_loop, wall, t_bare = (min(r[k] for r in runs) for k in ("loop", "wall", "bare"))
@@ -196,18 +198,30 @@ def bench(scenario: str = "measurement2", controller: str = "vdc", *, record: bo
 # ---------------------------------------------------------------- memory, start-up
 
 #: Run in a fresh interpreter by :func:`peak_rss`: one whole run (files written), then its peak RSS.
+#: The peak is the process's own high-water mark, ``VmHWM`` (Linux): ``getrusage``'s ``ru_maxrss``
+#: keeps, across ``exec``, the peak of the forked parent, which after a few benchmark runs is
+#: larger than a whole run.
 _RSS_PROBE = """
 import json, resource, sys, tempfile
 from pathlib import Path
 from scenarios.runner import RunConfig, run
+def peak_kb():
+    try:
+        with open("/proc/self/status") as fh:
+            for line in fh:
+                if line.startswith("VmHWM:"):
+                    return int(line.split()[1])
+    except OSError:
+        pass
+    return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
 a = json.loads(sys.argv[1])
 plant = {"segments": a["segments"]} if a["segments"] is not None else None
 with tempfile.TemporaryDirectory() as tmp:
     config = RunConfig(a["scenario"], controller=a["controller"], duration_s=a["duration_s"], record=a["record"],
                        out_dir=Path(tmp) / "run", plant=plant)
-    before = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+    before = peak_kb()
     run(config)
-    peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+    peak = peak_kb()
 print(json.dumps({"peak_rss_kb": peak, "before_run_kb": before}))
 """
 

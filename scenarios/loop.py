@@ -87,8 +87,11 @@ class SimulationLog:
         return {name: self.commands[:, j] for j, name in enumerate(self.command_names)}
 
 
-#: Control samples per chunk handed to a ``pose_sink`` (2048 samples of the boom's 16 bodies: 1.8 MB).
-CHUNK_SAMPLES = 2048
+#: Control samples per chunk handed to a ``pose_sink`` (8192 samples of the boom's 16 bodies: 7 MB).
+#: Larger chunks cost a constant buffer; smaller ones cost memory per chunk in the recording
+#: writer (the peak RSS of a run at N = 9 grew by 0.55 MB per simulated second with 1024-sample
+#: chunks, 0.51 with 2048, 0.44 with 8192, against 0.46 without a recording).
+CHUNK_SAMPLES = 8192
 
 
 def _float_structure(value) -> object | None:

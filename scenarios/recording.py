@@ -462,7 +462,7 @@ class RecordingWriter:
                  table: SignalTable, body_entities: Mapping[str, str] | None = None,
                  body_patterns: tuple[tuple[str, str], ...] = (), camera: str = "+y", scene_name: str = "Scene",
                  application_id: str = "flexboom", recording_id: str | None = None,
-                 blueprint: bool = True, chunk_rows: int = 2048) -> None:
+                 blueprint: bool = True, chunk_rows: int = 8192) -> None:
         path = Path(path)
         if not (isinstance(chunk_rows, int) and chunk_rows >= 1):
             raise ValueError(f"chunk_rows must be a positive integer, got {chunk_rows!r}")
