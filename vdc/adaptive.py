@@ -73,8 +73,10 @@ from params.constants import GRAVITY_M_S2
 from params.rigid import ClosedChainBodies
 from vdc.adaptation import AdaptedParameter, ProjectionAdapter
 
-__all__ = ["BODY_NAMES", "S_REF", "AdaptationGains", "BoomAdaptation", "parameter_table", "reference_drive"]
+__all__ = ["BODY_NAMES", "GROUPS", "S_REF", "AdaptationGains", "BoomAdaptation", "parameter_table", "reference_drive"]
 
+#: Parameter groups (``AdaptedParameter.group``), ``AdaptationGains.groups``.
+GROUPS = ("rigid body b11", "rigid body b21", "rigid body b22", "tip load", "piston friction", "cylinder", "valve")
 #: Rigid bodies of the closed chain (ClosedChainModel attribute suffixes).
 BODY_NAMES = ("b11", "b21", "b22")
 _BODY_FIELDS = {"b1": "base", "b11": "boom_link", "b21": "cylinder", "b22": "piston"}
@@ -100,6 +102,7 @@ S_REF: dict[str, float] = {
 #: Groups of the slow rule, for the floor of ``s_ref`` (module docstring).
 _GROUP_OF = {**{f"{b}_{p}": b for b in BODY_NAMES for p in _BODY_PARAMS},
              **{f"friction_{n}": "friction" for n in _FRICTION},
+             "tip_inertia_kg_m2": "tip_inertia", "tip_mass_kg": "tip_mass",
              "inv_bulk_modulus_1_pa": "cylinder", "area_a_m2": "cylinder", "area_b_m2": "cylinder",
              "c_p1": "valve", "c_n1": "valve", "c_p2": "valve", "c_n2": "valve"}
 
@@ -119,11 +122,30 @@ def reference_drive(name: str, s_ref: dict[str, float] | None = None) -> float:
 
 @dataclass(frozen=True)
 class AdaptationGains:
-    """The time constants of the gain rules (module docstring), s."""
+    """The time constants of the gain rules (module docstring), s.
 
-    tau_load_s: float = 0.7
+    ``tau_composite_s``: time constant with which the prediction-error term
+    of the composite tip-mass law pulls m̂_L to the observer's estimate
+    (:meth:`BoomAdaptation.drive_tip`).  ``groups``: the groups that adapt
+    (:data:`GROUPS`; default the tip load only, see "Which groups adapt" in
+    the module docstring); the others keep their nominal values but their
+    drives are still computed and recorded.
+    """
+
+    tau_load_s: float = 5.0
     tau_slow_s: float = 600.0
     reference_angle_rad: float = math.radians(50.0)
+    tau_composite_s: float = 0.15
+    groups: tuple[str, ...] = ("tip load",)
+
+    def __post_init__(self) -> None:
+        for name in ("tau_load_s", "tau_slow_s", "tau_composite_s"):
+            v = getattr(self, name)
+            if not (isinstance(v, (int, float)) and math.isfinite(v) and v > 0.0):
+                raise ValueError(f"{name} must be a finite number > 0, got {v!r}")
+        unknown = [g for g in self.groups if g not in GROUPS]
+        if unknown:
+            raise ValueError(f"unknown adaptation groups {unknown}; known: {', '.join(GROUPS)}")
 
 
 def _body(name: str, group_field: str, bodies: ClosedChainBodies, rule) -> list[AdaptedParameter]:
@@ -169,13 +191,13 @@ def parameter_table(boom: BoomParams, bodies: ClosedChainBodies, hp: HydraulicsP
     i0 = boom.tip.rotary_inertia_kg_m2
     yg = GRAVITY_M_S2 * math.cos(gains.reference_angle_rad)
     rho_m = 1.0 / (gains.tau_load_s * yg * lambda_f * static_sag_per_kg_m)
-    gyr2 = i0 / m0 if m0 > 0.0 else 0.01
     rows += [
         AdaptedParameter("tip_mass_kg", "kg", m0, 0.0, 250.0, rho_m,
                          "0 (no load) to 250 kg (the cylinder's holding limit at full reach with margin); "
                          f"gain: τ = {gains.tau_load_s:g} s at 50°", "tip load"),
-        AdaptedParameter("tip_inertia_kg_m2", "kg m²", i0, 0.0, max(5.0 * i0, 1e-3), rho_m * gyr2,
-                         "0 to 5 × the nominal cube's; gain: the mass's times its radius of gyration²", "tip load"),
+        AdaptedParameter("tip_inertia_kg_m2", "kg m²", i0, 0.0, max(5.0 * i0, 1e-3),
+                         slow("tip_inertia_kg_m2", 0.0, max(5.0 * i0, 1e-3)),
+                         "0 to 5 × the nominal cube's; gain: the slow rule", "tip load"),
     ]
     f = hp.friction
     th_f = f.theta
@@ -219,8 +241,12 @@ class BoomAdaptation:
         controller with the bookkeeping, for the gain rule's ``s_ref``).
     """
 
-    def __init__(self, table: tuple[AdaptedParameter, ...], *, sample_time_s: float, enabled: bool = True) -> None:
+    def __init__(self, table: tuple[AdaptedParameter, ...], *, sample_time_s: float, enabled: bool = True,
+                 composite_time_s: float = AdaptationGains.tau_composite_s,
+                 groups: tuple[str, ...] = GROUPS) -> None:
         self.adapter = ProjectionAdapter(table, sample_time_s=sample_time_s, enabled=enabled)
+        self.groups = tuple(groups)
+        self._active = [q.group in self.groups for q in table]
         idx = self.adapter.index
         self._i_body = {b: [idx(f"{b}_{p}") for p in _BODY_PARAMS] for b in BODY_NAMES}
         self.i_tip_m = idx("tip_mass_kg")
@@ -231,6 +257,11 @@ class BoomAdaptation:
         self.i_ab = idx("area_b_m2")
         self.i_valve = [idx(n) for n in ("c_p1", "c_n1", "c_p2", "c_n2")]
         self._s = [0.0] * len(table)
+        #: |s| limits of the rate-limited drives (module docstring, "Robustness").
+        self._s_lim = [reference_drive(q.name) for q in table]
+        rho_m = table[self.i_tip_m].gain
+        #: γ_c of the composite law: ρ_m γ_c = 1/τ_composite.
+        self.composite_gain = 1.0 / (rho_m * composite_time_s)
 
     @property
     def names(self) -> tuple[str, ...]:
@@ -250,25 +281,39 @@ class BoomAdaptation:
         m, mrx, mry, io = (p[i] for i in self._i_body[body])
         return (m, mrx, mry, io, 0.0, 0.0)
 
+    def _limited(self, i: int, s: float) -> float:
+        """``s / (1 + |s|/s_ref)``: proportional for small drives, at most ``s_ref`` (rate ≤ range/τ)."""
+        lim = self._s_lim[i]
+        return s / (1.0 + abs(s) / lim)
+
+    def freeze(self) -> None:
+        """Zero every tracking-error drive this sample (the valve saturates: the errors are not the model's)."""
+        self._s = [0.0] * len(self._s)
+
     def drive_body(self, body: str, rows, err) -> None:
         """``s = Y_Aᵀ (V_r − V)`` for one body; ``rows`` = :func:`vdc.planar.regressor`, ``err`` = V_r − V."""
         r0, r1, r2 = rows
         ex, ey, ew = err
         i_m, i_x, i_y, i_o = self._i_body[body]
-        s = self._s
-        s[i_m] = r0[0] * ex + r1[0] * ey + r2[0] * ew
-        s[i_x] = r0[1] * ex + r1[1] * ey + r2[1] * ew
-        s[i_y] = r0[2] * ex + r1[2] * ey + r2[2] * ew
-        s[i_o] = r2[3] * ew
+        s, lim = self._s, self._limited
+        s[i_m] = lim(i_m, r0[0] * ex + r1[0] * ey + r2[0] * ew)
+        s[i_x] = lim(i_x, r0[1] * ex + r1[1] * ey + r2[1] * ew)
+        s[i_y] = lim(i_y, r0[2] * ex + r1[2] * ey + r2[2] * ew)
+        s[i_o] = lim(i_o, r2[3] * ew)
 
-    def drive_tip(self, y_force: float, e_v: float, y_moment: float, e_w: float) -> None:
-        self._s[self.i_tip_m] = y_force * e_v
-        self._s[self.i_tip_i] = y_moment * e_w
+    def drive_tip(self, y_force: float, e_v: float, y_moment: float, e_w: float,
+                  observed_mass_kg: float | None = None) -> None:
+        """Tip-load drives; with ``observed_mass_kg`` the composite law (module docstring)."""
+        s_m = self._limited(self.i_tip_m, y_force * e_v)
+        if observed_mass_kg is not None:
+            s_m += self.composite_gain * (observed_mass_kg - self.adapter._p[self.i_tip_m])
+        self._s[self.i_tip_m] = s_m
+        self._s[self.i_tip_i] = self._limited(self.i_tip_i, y_moment * e_w)
 
     def drive_friction(self, regressor, e_x: float) -> None:
         s = self._s
         for i, y in zip(self.i_fric, regressor):
-            s[i] = y * e_x
+            s[i] = self._limited(i, y * e_x)
 
     def drive_cylinder(self, y_d, y_v, e_f: float, saturated: bool) -> None:
         s = self._s
@@ -276,16 +321,17 @@ class BoomAdaptation:
             for i in (self.i_beta, self.i_aa, self.i_ab, *self.i_valve):
                 s[i] = 0.0
             return
-        s[self.i_beta] = e_f * y_d[0]
-        s[self.i_aa] = e_f * y_d[1]
-        s[self.i_ab] = e_f * y_d[2]
+        lim = self._limited
+        s[self.i_beta] = lim(self.i_beta, e_f * y_d[0])
+        s[self.i_aa] = lim(self.i_aa, e_f * y_d[1])
+        s[self.i_ab] = lim(self.i_ab, e_f * y_d[2])
         for i, y in zip(self.i_valve, y_v):
-            s[i] = -e_f * y
+            s[i] = lim(i, -e_f * y)
 
     @property
     def drives(self) -> tuple[float, ...]:
         return tuple(self._s)
 
     def update(self) -> tuple[float, ...]:
-        """One projection step of every estimate with the drives set this sample."""
-        return self.adapter.update(self._s)
+        """One projection step of every estimate of the active groups with the drives set this sample."""
+        return self.adapter.update([si if a else 0.0 for si, a in zip(self._s, self._active)])

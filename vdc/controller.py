@@ -242,6 +242,7 @@ class VDCController:
         adapt: bool = False,
         adaptation_gains: "AdaptationGains | None" = None,
         adaptation_tracking: bool = False,
+        regovern=None,
     ) -> None:
         if not isinstance(boom, BoomParams):
             raise ValueError(f"boom must be a BoomParams, got {boom!r}")
@@ -296,8 +297,14 @@ class VDCController:
             sag_per_kg = abs(self.flex.table_dm.lookup(ag.reference_angle_rad)[0])
             table = parameter_table(boom, bodies, hydraulics_params, lambda_f=g.lambda_f,
                                     static_sag_per_kg_m=sag_per_kg, gains=ag)
-            self.adaptation = BoomAdaptation(table, sample_time_s=h, enabled=bool(adapt))
+            self.adaptation = BoomAdaptation(table, sample_time_s=h, enabled=bool(adapt),
+                                             composite_time_s=ag.tau_composite_s, groups=ag.groups)
             self.actuator.track_regressors = True
+        self._reference_mass = boom.tip.mass_kg
+        self._reference0 = self.reference
+        self._trajectory0 = trajectory
+        self._regovern = regovern
+        self.reference_retunes = 0
         self._requested = getattr(trajectory, "requested_position", None)
         self._ix = 0.0
         self._d_theta = DerivativeFilter(h)
@@ -327,7 +334,11 @@ class VDCController:
         y_t, phi_t, _, _, _, _ = tip_from_estimate(self.observer.reset(meas))
         self.flex.reset(th, y_t, phi_t)
         self.actuator.reset()
-        if self.reference is not None:
+        if self._reference0 is not None:
+            self.trajectory = self._trajectory0
+            self.reference = self._reference0
+            self._reference_mass = self.boom.tip.mass_kg
+            self.reference_retunes = 0
             self.reference.reset()
         if self.adaptation is not None:
             self.adaptation.reset()
@@ -350,7 +361,7 @@ class VDCController:
         self.actuator.set_parameters([p[i] for i in ad.i_fric], p[ad.i_beta], p[ad.i_aa], p[ad.i_ab],
                                      [p[i] for i in ad.i_valve])
 
-    def _adapt(self, st, thd: float, qd_r: float, qdd_r: float, ang, v_r, v, fl, act) -> None:
+    def _adapt(self, t_s: float, st, thd: float, qd_r: float, qdd_r: float, ang, v_r, v, fl, act) -> None:
         """Drives of every adapted parameter (seed 001 eq. 102, 121-123) and one projection step (eq. 8)."""
         from vdc.planar import gravity_in_frame, regressor
 
@@ -360,14 +371,52 @@ class VDCController:
             a_r, a = getattr(v_r, name), getattr(v, name)
             rows = regressor(getattr(dv_r, name), a[2], a_r, gravity_in_frame(getattr(ang, name)))
             ad.drive_body(name, rows, (a_r[0] - a[0], a_r[1] - a[1], a_r[2] - a[2]))
+        obs = self.observer
+        m_obs = obs.tip_mass_kg if getattr(getattr(obs, "estimator", None), "observable", False) else None
         ad.drive_tip(fl.tip_accel_req + GRAVITY_M_S2 * math.cos(fl.slope_est), fl.tip_rate_req - fl.tip_rate_est,
-                     fl.slope_accel_req, fl.slope_rate_req - fl.slope_rate_est)
+                     fl.slope_accel_req, fl.slope_rate_req - fl.slope_rate_est, m_obs)
         y_f, y_d, y_v, e_f, sat = self.actuator.regressors
         ad.drive_friction(y_f, act.xdot_r - act.xdot)
         ad.drive_cylinder(y_d, y_v, e_f, sat)
+        if sat:  # saturated valve: no tracking-error drive, only the composite term of the load
+            ad.freeze()
+            ad.drive_tip(0.0, 0.0, 0.0, 0.0, m_obs)
         if ad.adapter.enabled:
             ad.update()
             self._apply_estimates()
+            if self.reference is not None and m_obs is not None:
+                m_hat = ad.values[ad.i_tip_m]
+                if abs(m_hat - self._reference_mass) >= 3.0 and abs(m_hat - m_obs) <= 1.0:
+                    self._retune_reference(m_hat, t_s)
+
+    def _retune_reference(self, mass_kg: float, t_s: float) -> None:
+        """Certainty equivalence: the first-mode reference model (:mod:`vdc.reference`) for the adapted load.
+
+        The mode's frequency and compliance move with the load (1.16 Hz at
+        60 kg, 0.98 Hz at 90 kg); the generator's state (the mode's response)
+        carries over.  Called once the adapted mass has settled on the
+        observer's, i.e. at a quasi-static moment, so the path-inversion
+        gains change where the path's accelerations are zero.
+        """
+        import dataclasses
+
+        from vdc.reference import FirstModeModel, ReferenceGenerator
+
+        old = self.reference
+        trajectory = old.trajectory
+        sine = getattr(trajectory, "sine", None)
+        if self._regovern is not None and sine is not None and t_s < sine.start_s:
+            # the sine has not started: let the governor size it for the adapted load
+            trajectory = self._regovern(mass_kg)
+            self.trajectory = trajectory
+        boom = dataclasses.replace(self.boom, tip=dataclasses.replace(self.boom.tip, mass_kg=float(mass_kg)))
+        mode = FirstModeModel.from_boom(boom, self.geometry, damping_ratio=self.gains.tip_reference_zeta,
+                                        n_elements=self.options.fe_elements)
+        new = ReferenceGenerator(trajectory, mode, sample_time_s=self.sample_time_s, invert_path=old.invert)
+        new._z, new._zd, new._u_prev = old._z, old._zd, old._u_prev
+        self.reference = new
+        self._reference_mass = float(mass_kg)
+        self.reference_retunes += 1
 
     def step(self, t_s: float, meas: Measurements) -> tuple[float]:
         """One control period; returns ``(u,)``, the valve voltage (V), saturated to ±10 V."""
@@ -434,7 +483,7 @@ class VDCController:
         self._u_last = act.u
         # 6b. parameter adaptation (option; the estimates take effect from the next sample)
         if self.adaptation is not None:
-            self._adapt(st, thd, qd_r, qdd_r, ang, v_r, v, fl, act)
+            self._adapt(t_s, st, thd, qd_r, qdd_r, ang, v_r, v, fl, act)
         # 7. virtual power flows (record only)
         if self.options.compute_vpf:
             f_tcc = transform_force(tcc_b3, (0.0, fl.f_b_est, fl.m_b_est))  # 5.30, estimated

@@ -67,6 +67,7 @@ SYSTEM = System(
     docs={"boom:results": lazy("systems.boom.docs", "results_table"),
           "boom:derivatives": lazy("systems.boom.docs", "derivatives_table"),
           "boom:feasibility": lazy("systems.boom.docs", "feasibility_table"),
+          "boom:payload": lazy("systems.boom.docs", "payload_table"),
           "boom:modes": lazy("systems.boom.docs", "modes_table"),
           "boom:convergence": lazy("systems.boom.docs", "convergence_table")},
     body_entities=BODY_ENTITIES,

@@ -46,6 +46,9 @@ class VDCSettings:
         Parameter adaptation with projection (``--adapt``,
         :mod:`vdc.adaptive`) and the accelerometer tip-load observer
         (:mod:`vdc.observer.load`); False: the fixed controller.
+    adapt_groups : tuple of str or None
+        The parameter groups that adapt (:data:`vdc.adaptive.GROUPS`); None:
+        the default of :class:`vdc.adaptive.AdaptationGains` (the tip load).
     """
 
     gains: VDCGains = field(default_factory=lambda: GAIN_SETS["tuned"])
@@ -53,6 +56,7 @@ class VDCSettings:
     name: str = "tuned"
     derivatives: str = "regularised"
     adapt: bool = False
+    adapt_groups: tuple[str, ...] | None = None
 
     def __post_init__(self) -> None:
         if not isinstance(self.gains, VDCGains):

@@ -148,3 +148,46 @@ def convergence_table() -> str:
     from scenarios.boom_modes import convergence_markdown
 
     return convergence_markdown()
+
+
+#: The payload sweep (issue: adaptation): plant tip loads, the controller's model always 60 kg.
+PAYLOAD_LOADS_KG = (30.0, 60.0, 90.0, 120.0)
+PAYLOAD_SCENARIOS = (("measurement1", "measurement 1"), ("measurement2", "measurement 2 (path + 1 Hz sine)"))
+
+
+def payload_rows() -> list[dict]:
+    """VDC fixed and ``--adapt`` on measurements 1 and 2 for every :data:`PAYLOAD_LOADS_KG` (seed 0)."""
+    from systems.boom.controllers import default_settings
+
+    rows = []
+    for scenario, label in PAYLOAD_SCENARIOS:
+        for load in PAYLOAD_LOADS_KG:
+            for adapt in (False, True):
+                m = _run(scenario, "vdc", {}, {"tip_mass_kg": load}, default_settings("vdc", adapt=adapt)).metrics
+                rows.append({"scenario": scenario, "label": label, "load_kg": load, "variant":
+                             "adaptive" if adapt else "fixed", **m})
+    return rows
+
+
+def payload_table() -> str:
+    """Markdown of :func:`payload_rows` (the ``payload-sweep`` table of the README)."""
+    out = ["| path | plant load (kg) | VDC | tip estimate RMS err, last 5 s (mm) | m̂_L 10 s after path (kg) "
+           "| observer mass (kg) | final angle err (°) | residual tip vib. p-p (mm) | valve saturated (frac.) "
+           "| tip err on path RMS (mm) | sine ratio to governed | governed sine (°) |",
+           "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    for r in payload_rows():
+        adaptive = r["variant"] == "adaptive"
+        gov = r.get("regoverned_amplitude_deg", r.get("governed_amplitude_deg"))
+        out.append(" | ".join([
+            f"| {r['label']}", f"{r['load_kg']:g}", r["variant"],
+            _fmt(r.get("tip_estimate_rms_error_last5_mm"), "{:.2f}"),
+            (_fmt(r.get("tip_mass_at_10s_kg"), "{:.1f}") if adaptive else "60 (fixed)"),
+            _fmt(r.get("observer_tip_mass_kg") if adaptive else None, "{:.1f}"),
+            _fmt(r.get("final_boom_angle_error_deg"), "{:+.4f}"),
+            _fmt(r.get("residual_tip_vibration_p2p_mm"), "{:.2f}"),
+            _fmt(r.get("valve_saturation_fraction"), "{:.3f}"),
+            _fmt(r.get("tip_rms_error_mm"), "{:.1f}"),
+            _fmt(r.get("sine_amplitude_ratio_gov"), "{:.2f}"),
+            _fmt(gov, "{:.2f}"),
+        ]) + " |")
+    return "\n".join(out)

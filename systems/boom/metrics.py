@@ -168,6 +168,7 @@ def adaptation_metrics(series: dict[str, np.ndarray], parameters, *, path_end_s:
     return {
         "tip_mass_estimate_kg": float(m_hat[-1]),
         "observer_tip_mass_kg": float(obs[-1]) if obs is not None and np.isfinite(obs[-1]) else None,
+        "tip_mass_at_10s_kg": float(m_hat[i]),
         "tip_mass_error_10s_pct": 100.0 * abs(float(m_hat[i]) - true_tip_mass_kg) / true_tip_mass_kg,
         "tip_mass_error_at_s": float(t[i]),
         "adaptation_outside_bounds": outside,

@@ -273,13 +273,19 @@ def _closed_loop(config, spec: PathSpec, *, plant_tip_mass_kg: float | None = No
         observer = BoomObserver.from_params(boom, geometry, sample_time_s=SAMPLE_TIME_S)
     opts: PathOptions = config.options
     info_gov: dict = {}
+    regovern = None
     if spec.has_sine:
+        requested_trajectory = trajectory
         trajectory, info_gov = _governed(trajectory, spec, opts, hyd_params, geometry, boom, bodies, settings)
+        if adapt and opts.governor:
+            regovern = _regovernor(requested_trajectory, spec, opts, hyd_params, geometry, boom, bodies, settings,
+                                   info_gov)
     info: dict = {}
     if config.controller == "vdc":
         assert isinstance(settings, VDCSettings)
         controller = VDCController(boom, geometry, bodies, hyd_params, settings.gains, trajectory, observer,
-                                   conditioning=settings.conditioning, adapt=adapt)
+                                   conditioning=settings.conditioning, adapt=adapt,
+                                   adaptation_gains=_adaptation_gains(settings), regovern=regovern)
         info["gains"] = settings.name
         info["derivatives"] = settings.derivatives
     else:
@@ -327,6 +333,15 @@ def _closed_loop(config, spec: PathSpec, *, plant_tip_mass_kg: float | None = No
     return Setup(plant, sensors, controller, spec.duration_s, config.controller, metrics, info=info, scene=scene)
 
 
+def _adaptation_gains(settings):
+    groups = getattr(settings, "adapt_groups", None)
+    if groups is None:
+        return None
+    from vdc.adaptive import AdaptationGains
+
+    return AdaptationGains(groups=tuple(groups))
+
+
 def _governed(trajectory, spec: PathSpec, opts: PathOptions, hyd_params, geometry, boom, bodies, settings):
     """The sine scaled to what the actuator can deliver (:mod:`vdc.feasibility`), and its metrics entries."""
     from vdc.reference import GovernedTrajectory
@@ -350,6 +365,24 @@ def _governed(trajectory, spec: PathSpec, opts: PathOptions, hyd_params, geometr
     info["feasible_amplitude_deg"] = math.degrees(feasible)
     info["governed_amplitude_deg"] = math.degrees(governed)
     return GovernedTrajectory(trajectory, trajectory.with_sine_amplitude(governed)), info
+
+
+def _regovernor(trajectory, spec: PathSpec, opts: PathOptions, hyd_params, geometry, boom, bodies, settings, info):
+    """``mass_kg -> governed trajectory`` for an adaptive VDC (the governor re-run for the adapted load).
+
+    The chosen amplitudes land in ``info`` (``regoverned_*``) for ``metrics.json``.
+    """
+    import dataclasses
+
+    def regovern(mass_kg: float):
+        b = dataclasses.replace(boom, tip=dataclasses.replace(boom.tip, mass_kg=float(mass_kg)))
+        traj, inf = _governed(trajectory, spec, opts, hyd_params, geometry, b, bodies, settings)
+        info["regoverned_tip_mass_kg"] = float(mass_kg)
+        info["regoverned_feasible_amplitude_deg"] = inf.get("feasible_amplitude_deg")
+        info["regoverned_amplitude_deg"] = inf.get("governed_amplitude_deg")
+        return traj
+
+    return regovern
 
 
 def tip_points(built: Plant, series: dict) -> dict:

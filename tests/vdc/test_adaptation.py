@@ -64,8 +64,11 @@ def test_boom_table_bounds_gains_and_reasons():
     for q in table:
         assert q.lower <= q.nominal <= q.upper and q.gain > 0.0 and q.reason
     tip = next(q for q in table if q.name == "tip_mass_kg")
-    # the gain rule: τ = 0.7 s at 50°
+    # the gain rule: the hold dynamics of m̂_L has the time constant τ_load at 50°
     from params.constants import GRAVITY_M_S2
+    from vdc.adaptive import AdaptationGains
 
     tau = 1.0 / (tip.gain * GRAVITY_M_S2 * math.cos(math.radians(50.0)) * 180.0 * 2.5e-3)
-    assert tau == pytest.approx(0.7, rel=1e-12)
+    assert tau == pytest.approx(AdaptationGains().tau_load_s, rel=1e-12)
+    with pytest.raises(ValueError, match="unknown adaptation groups"):
+        AdaptationGains(groups=("tip mass",))

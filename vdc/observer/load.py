@@ -113,7 +113,7 @@ class LoadEstimatorConfig:
     gate_rate_rad_s: float = 0.02
     gate_slope_rate_rad_s: float = 0.003
     accel_noise_std_m_s2: float = 0.047
-    model_floor_m_s2: float = 0.002
+    model_floor_m_s2: tuple[float, ...] = (0.002, 0.002, 0.002)
     bias_prior_std_m_s2: float = 0.098
     mass_prior_std_kg: float = 100.0
     mass_bounds_kg: tuple[float, float] = (0.0, 300.0)
@@ -127,7 +127,7 @@ class LoadEstimatorConfig:
             if not (isinstance(v, int) and v >= 1):
                 raise ValueError(f"{name} must be an integer >= 1, got {v!r}")
         for name in ("bin_width_rad", "gate_rate_rad_s", "gate_slope_rate_rad_s", "accel_noise_std_m_s2",
-                     "model_floor_m_s2", "bias_prior_std_m_s2", "mass_prior_std_kg"):
+                     "bias_prior_std_m_s2", "mass_prior_std_kg"):
             v = getattr(self, name)
             if not (isinstance(v, (int, float)) and math.isfinite(v) and v > 0.0):
                 raise ValueError(f"{name} must be a finite number > 0, got {v!r}")
@@ -262,6 +262,7 @@ class TipLoadEstimator:
         self.mass_kg = self.nominal_mass_kg
         self.fit_mass_kg = self.nominal_mass_kg
         self._observable = False
+        self.n_fits = 0
         self.bias_m_s2 = np.zeros(n)
         self._bins: dict[int, list] = {}  # bin -> [count_blocks, Σθ, Σθ̇², Σa (n)]
         self._acc = np.zeros(n)
@@ -272,6 +273,11 @@ class TipLoadEstimator:
         self._count = 0
         self._blocks = 0
         self.n_blocks_used = 0
+
+    @property
+    def observable(self) -> bool:
+        """Whether the quasi-static data span ``min_pose_span_rad`` (the mass is then reported)."""
+        return self._observable
 
     @property
     def n_poses(self) -> int:
@@ -330,24 +336,25 @@ class TipLoadEstimator:
         prior_w = np.concatenate([[1.0 / cfg.mass_prior_std_kg ** 2], np.full(n, 1.0 / cfg.bias_prior_std_m_s2 ** 2)])
         lo, hi = cfg.mass_bounds_kg
         bins = list(self._bins.values())
+        floor2 = np.asarray(cfg.model_floor_m_s2, dtype=float) ** 2
         for _ in range(iterations):
             jtj = np.diag(prior_w)
             jtr = -prior_w * (p - prior_mean)
             for cnt, s_th, s_thd2, s_a in bins:
                 th = s_th / cnt
                 a_mean = s_a / cnt
-                w = 1.0 / (var_sample / cnt + cfg.model_floor_m_s2 ** 2)
+                w = 1.0 / (var_sample / cnt + floor2)
                 phi, dphi = self.table.imu_slopes(th, p[0])
                 psi = th + phi
                 pred = g * np.sin(psi) - radius * (s_thd2 / cnt) + p[1:]
                 r = a_mean - pred
                 jm = g * np.cos(psi) * dphi
-                # rows: [jm_k, e_k]
-                jtj[0, 0] += w * float(jm @ jm)
+                # rows k: d a_k / d(m, b) = [jm_k, e_k], weights w_k
+                jtj[0, 0] += float(np.sum(w * jm * jm))
                 jtj[0, 1:] += w * jm
                 jtj[1:, 0] += w * jm
-                jtj[1:, 1:] += w * np.eye(n)
-                jtr[0] += w * float(jm @ r)
+                jtj[1:, 1:] += np.diag(w)
+                jtr[0] += float(np.sum(w * jm * r))
                 jtr[1:] += w * r
             step = np.linalg.solve(jtj, jtr)
             p = p + step
@@ -356,6 +363,7 @@ class TipLoadEstimator:
         self.bias_m_s2 = p[1:].copy()
         keys = self._bins.keys()
         span = (max(keys) - min(keys) + 1) * cfg.bin_width_rad
+        self.n_fits += 1
         if span >= cfg.min_pose_span_rad:
             self._observable = True
 
@@ -372,31 +380,54 @@ class LoadAwareObserver:
     :meth:`reset` / :meth:`update` return the gyro observer's
     :class:`~vdc.observer.runtime.ObserverEstimate` with the tip deflection
     and slope corrected by the static deflection of the estimated tip mass
-    (relative to the nominal one the gyro observer carries).  The rates and
-    every other field are the gyro observer's.  ``tip_mass_kg`` and
-    ``accel_bias_m_s2`` expose the estimate.
+    relative to the mass the gyro observer is designed for.  The rates and
+    every other field are the gyro observer's.
+
+    Re-design.  A heavier or lighter load also moves the first mode (1.16 Hz
+    at 60 kg, 0.98 Hz at 90 kg), which the static correction cannot repair:
+    near resonance (the 1 Hz sine) the mismatched observer's error grows to
+    tens of mm.  Once the load is observable, and whenever the estimate has
+    settled at least ``redesign_kg`` away from the design mass, the gyro
+    observer is designed anew for the estimated mass (Riccati and
+    discretisation, ~30 ms, once or twice a run) and started at rest at the
+    present sample with the old gyro-bias estimates: it only happens right
+    after a quasi-static block, when the at-rest start is exact to the
+    block's residual motion.  ``tip_mass_kg`` and ``accel_bias_m_s2`` expose
+    the estimate, ``design_mass_kg`` the gyro observer's present mass,
+    ``redesigns`` how often it changed.
 
     Build with :meth:`from_params`.
     """
 
-    def __init__(self, observer: "BoomObserver", estimator: TipLoadEstimator) -> None:
+    def __init__(self, observer: "BoomObserver", estimator: TipLoadEstimator, *, rebuild=None,
+                 redesign_kg: float = 3.0) -> None:
         self.observer = observer
         self.estimator = estimator
         self.sample_time_s = observer.sample_time_s
+        self.design_mass_kg = estimator.nominal_mass_kg
+        self._initial = observer
+        self._rebuild = rebuild
+        self.redesign_kg = float(redesign_kg)
+        self.redesigns = 0
+        self._fits_seen = 0
 
     @classmethod
     def from_params(cls, boom: "BoomParams", geometry: "ClosedChainGeometry", *, sample_time_s: float,
                     config: LoadEstimatorConfig | None = None, observer_config=None,
-                    theta_range_rad: tuple[float, float] = (math.radians(-5.0), math.radians(95.0))
-                    ) -> "LoadAwareObserver":
+                    theta_range_rad: tuple[float, float] = (math.radians(-5.0), math.radians(95.0)),
+                    redesign: bool = True) -> "LoadAwareObserver":
         from vdc.observer.runtime import BoomObserver
+
+        def build(mass_kg: float) -> "BoomObserver":
+            b = dataclasses.replace(boom, tip=dataclasses.replace(boom.tip, mass_kg=float(mass_kg)))
+            return BoomObserver.from_params(b, geometry, sample_time_s=sample_time_s, config=observer_config)
 
         obs = BoomObserver.from_params(boom, geometry, sample_time_s=sample_time_s, config=observer_config)
         table = StaticShapeTable(boom, geometry, obs.design.config.imu_fractions,
                                  theta_min_rad=theta_range_rad[0], theta_max_rad=theta_range_rad[1])
         est = TipLoadEstimator(table, boom.tip.mass_kg, config=config, gravity_m_s2=obs.design.config.gravity_m_s2,
                                sample_time_s=sample_time_s)
-        return cls(obs, est)
+        return cls(obs, est, rebuild=build if redesign else None)
 
     @property
     def tip_mass_kg(self) -> float:
@@ -408,15 +439,29 @@ class LoadAwareObserver:
 
     def _corrected(self, est: "ObserverEstimate", meas: Measurements) -> "ObserverEstimate":
         e = self.estimator
-        th = est.theta_rad
         slope_rates = [gk - est.theta_rate_rad_s for gk in est.gyro_rad_s]
         e.update(meas.theta_rad, est.theta_rate_rad_s, slope_rates, np.array([a[0] for a in meas.accel_m_s2]))
-        dy, dp = e.tip_correction(th)
-        return dataclasses.replace(est, tip_deflection_m=est.tip_deflection_m + dy,
-                                   tip_slope_rad=est.tip_slope_rad + dp)
+        if self._rebuild is not None and e.n_fits != self._fits_seen:
+            self._fits_seen = e.n_fits
+            m = e.fit_mass_kg
+            if (e.observable and abs(m - self.design_mass_kg) >= self.redesign_kg
+                    and abs(e.mass_kg - m) <= 0.25 * self.redesign_kg):
+                self.observer = self._rebuild(m)
+                est = self.observer.reset(meas, gyro_bias_rad_s=est.gyro_bias_rad_s)
+                self.design_mass_kg = m
+                self.redesigns += 1
+        th = est.theta_rad
+        y1, p1 = e.table.tip(th, e.mass_kg)
+        y0, p0 = e.table.tip(th, self.design_mass_kg)
+        return dataclasses.replace(est, tip_deflection_m=est.tip_deflection_m + (y1 - y0),
+                                   tip_slope_rad=est.tip_slope_rad + (p1 - p0))
 
     def reset(self, meas: Measurements):
         self.estimator.reset()
+        self.observer = self._initial
+        self.design_mass_kg = self.estimator.nominal_mass_kg
+        self.redesigns = 0
+        self._fits_seen = 0
         return self._corrected(self.observer.reset(meas), meas)
 
     def update(self, meas: Measurements):

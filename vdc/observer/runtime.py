@@ -234,6 +234,7 @@ class BoomObserver:
         *,
         at_rest: bool = True,
         state: np.ndarray | None = None,
+        gyro_bias_rad_s=None,
     ) -> ObserverEstimate:
         """Initialise from the first sample and return its estimate.
 
@@ -241,7 +242,9 @@ class BoomObserver:
         deflection under the known gravity inputs and, if estimated, the
         biases set to the gyro readings (at rest a gyro reads its bias plus
         noise).  ``at_rest=False``: undeformed beam, zero biases.  ``state``:
-        x̂ given explicitly (order ``design.state_names``).
+        x̂ given explicitly (order ``design.state_names``).  ``gyro_bias_rad_s``
+        (with ``at_rest``): start the biases there instead (e.g. a previous
+        observer's estimates, :class:`vdc.observer.load.LoadAwareObserver`).
         """
         d = self.design
         nx, nw = self._nx, self._nw
@@ -257,7 +260,7 @@ class BoomObserver:
             x += d.static_state_per_input @ w[: self._nu]
             if d.config.gyro_bias:
                 i_b = d.state_names.index("gyro_bias_1")
-                x[i_b : i_b + self._n_imu] = meas.gyro_rad_s
+                x[i_b : i_b + self._n_imu] = meas.gyro_rad_s if gyro_bias_rad_s is None else gyro_bias_rad_s
         self._fill(w, 0, meas, x)
         self._v[:nx] = x
         self._v[nx : nx + nw] = w
