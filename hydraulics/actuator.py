@@ -4,8 +4,10 @@
 position and velocity, bristle deflection z, filtered speed x̃) in
 ``__slots__`` and advances it with :meth:`HydraulicActuator.step`; the same
 update is available as a pure function on a tuple from
-:func:`make_step_function`.  Both run the same compiled closure
-(:func:`_build_core`), plain floats and :mod:`math` only.
+:func:`make_step_function`.  Both run the same closure
+(:func:`_build_core`), plain floats and :mod:`math` only, or its numba
+copy (:mod:`hydraulics.compiled`, the same floats bit for bit) where numba
+is installed.
 
 Integration inside one physics step ``dt`` (x linear in time, ẋ constant):
 
@@ -365,6 +367,27 @@ def _build_core(params: HydraulicsParams, spool_substep_v: float, max_substeps: 
     return core
 
 
+def _select_core(params: HydraulicsParams, spool_substep_v: float, max_substeps: int, min_substeps: int,
+                 compiled: bool | None):
+    """The step closure: the pure-Python one, or the compiled replacement (see ``compiled``)."""
+    if compiled not in (None, True, False):
+        raise ValueError(f"compiled must be None, True or False, got {compiled!r}")
+    core = _build_core(params, spool_substep_v, max_substeps, min_substeps)
+    if compiled is False:
+        return core
+    from hydraulics.compiled import available, make_compiled_core  # imports numba, on demand
+
+    fast = make_compiled_core(params, spool_substep_v, max_substeps, min_substeps, core)
+    if fast is None:
+        if compiled:
+            why = ("numba is not installed" if not available()
+                   else "the entrained-air model (entrained_air_fraction > 0) has no compiled kernel")
+            raise ValueError(f"compiled=True: {why}")
+        return core
+    fast.compiled = True
+    return fast
+
+
 def _check_options(spool_substep_v: float, max_substeps: int, min_substeps: int) -> None:
     if not (isinstance(spool_substep_v, (int, float)) and math.isfinite(spool_substep_v)
             and spool_substep_v > 0.0):
@@ -395,6 +418,13 @@ class HydraulicActuator:
         mean of a predicted interval (predictor-corrector); raising
         ``min_substeps`` to 4 tightens it further (bang-bang near both ends:
         0.15 % of p_s with 1, 0.006 % with 4, for α₀ = 0.5 %).
+    compiled : bool or None
+        Run each step with the numba kernel of :mod:`hydraulics.compiled`
+        (the same floats bit for bit, ~2.5× faster per step) instead of the
+        pure-Python closure.  ``None`` (default): where numba is installed
+        and the model allows it (not with the entrained-air model); ``True``:
+        required (``ValueError`` otherwise); ``False``: pure Python, the
+        reference.
 
     Attributes
     ----------
@@ -440,6 +470,7 @@ class HydraulicActuator:
         spool_substep_v: float = 1.0,
         max_substeps: int = 8,
         min_substeps: int = 1,
+        compiled: bool | None = None,
     ) -> None:
         if params is None:
             params = HydraulicsParams()
@@ -447,8 +478,13 @@ class HydraulicActuator:
             raise ValueError(f"params must be a HydraulicsParams, got {params!r}")
         _check_options(spool_substep_v, max_substeps, min_substeps)
         self.params = params
-        self._core = _build_core(params, float(spool_substep_v), max_substeps, min_substeps)
+        self._core = _select_core(params, float(spool_substep_v), max_substeps, min_substeps, compiled)
         self.reset(p_a_pa=p_a_pa, p_b_pa=p_b_pa)
+
+    @property
+    def compiled(self) -> bool:
+        """Whether the steps run the compiled kernel (see the ``compiled`` parameter)."""
+        return getattr(self._core, "compiled", False)
 
     def reset(
         self,
@@ -609,19 +645,21 @@ def make_step_function(
     spool_substep_v: float = 1.0,
     max_substeps: int = 8,
     min_substeps: int = 1,
+    compiled: bool | None = None,
 ):
     """Pure-function form of :meth:`HydraulicActuator.step`.
 
     Returns ``step(state, u, x, xdot, dt) -> (new_state, f_c)`` where
     ``state`` is a tuple in :data:`STATE_FIELDS` order.  Same closure, same
-    results as the class; no volume bookkeeping is kept.
+    results as the class (``compiled`` as there); no volume bookkeeping is
+    kept.
     """
     if params is None:
         params = HydraulicsParams()
     if not isinstance(params, HydraulicsParams):
         raise ValueError(f"params must be a HydraulicsParams, got {params!r}")
     _check_options(spool_substep_v, max_substeps, min_substeps)
-    core = _build_core(params, float(spool_substep_v), max_substeps, min_substeps)
+    core = _select_core(params, float(spool_substep_v), max_substeps, min_substeps, compiled)
 
     def step(state, u, x, xdot, dt):
         r = core(state[0], state[1], state[2], state[3], state[4], state[5], state[6], u, x,
