@@ -87,7 +87,23 @@ gains.  Every reconstructed number (link lengths, pins, masses, supply
 pressure, friction, environment law) is in `params/crane.py` with its
 reasoning.  Scenarios: `crane-force-ramp` (`--option ramp_s=1|2|4`),
 `crane-constrained-motion` (`--option f_max_n=-2000|-4000|-8000`),
-`crane-free-motion`."""
+`crane-free-motion`.
+
+Departures from the paper, each measured (see the docstrings): ψ of eq. 38
+is the estimate's X component through the same force filter as φ (the raw
+pressure estimate fed straight back through ^G F_r closes an algebraic loop
+and the crane limit-cycles at 17 Hz in contact); c_f = 10 1/s (faster force
+filters make the estimate → d/dt V_r → pressure loop oscillate at the 3 ms
+sampling); the foot-plate contact is frictionless in MuJoCo and the plant
+applies a regularised Coulomb friction (a stiff frictional MuJoCo contact
+chattered at the physics step); the chamber volumes include the hoses.
+Table II is given both with the true contact force (which the paper could
+not measure) and with the pressure-based estimate (what the paper's
+"measured contact force" is).  The estimate's error is mostly piston
+friction: at the start pose 1 N of lift-cylinder friction is 0.26 N at the
+foot (the paper's crane: "10 times, for example"), and a stuck piston can
+hold up to its 1.6 kN break-away; the transmitters' 0.1 % FS white noise
+adds about 40 N RMS to it.
 
 
 def section() -> str:

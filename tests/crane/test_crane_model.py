@@ -160,3 +160,27 @@ def test_plate_force_deflection_in_mujoco_follows_the_law():
     assert settled.sum() >= 5
     # quasi-static: the contact force is the spring force (plate mass and damper negligible)
     np.testing.assert_allclose(-fc[settled], law[settled], rtol=0.03, atol=30.0)
+
+
+def test_piston_friction_reflected_at_the_foot():
+    """The docs' claim: at the start pose 1 N at the lift piston is ≈ 0.26 N along Y at {G}, the jib's ≈ 0.07 N."""
+    q = KIN.inverse(*START_XY_M)
+    (a, b), (c, d) = KIN.jacobian_x(*q)
+    det = a * d - b * c
+    # fee = J_x^{-T} f: column k = the foot force per 1 N at piston k
+    y_per_1 = -b / det
+    y_per_2 = a / det
+    assert abs(y_per_1) == pytest.approx(0.257, abs=0.01)
+    assert abs(y_per_2) == pytest.approx(0.0715, abs=0.005)
+
+
+def test_transmitter_noise_at_the_foot_is_about_40_n():
+    """The docs' claim: 0.1 % FS of 25 MPa on p_a and p_b of both cylinders is ≈ 40 N RMS along Y at {G}."""
+    sigma = P.sensors.pressure.noise_std_pa
+    cyl = P.hydraulics.cylinder
+    per_cylinder = sigma * math.hypot(cyl.piston_area_a_m2, cyl.piston_area_b_m2)
+    q = KIN.inverse(*START_XY_M)
+    (a, b), (c, d) = KIN.jacobian_x(*q)
+    det = a * d - b * c
+    y_noise = per_cylinder * math.hypot(b / det, a / det)
+    assert y_noise == pytest.approx(40.0, abs=3.0)
