@@ -59,6 +59,19 @@ def friction_table() -> str:
     return "\n".join(lines)
 
 
+def noise_table() -> str:
+    """Table II with the estimate, transmitter noise on (0.1 % FS) and off: how much of it is noise."""
+    lines = ["| f_max | transmitter noise | down-ramp (N) | constrained motion (N) | up-ramp (N) | paper (N) |",
+             "|---|---|---|---|---|---|"]
+    for f, paper in PAPER_TABLE2.items():
+        for scale in (1.0, 0.0):
+            r = _run("crane-constrained-motion", f_max_n=f, sensor_noise_scale=scale)
+            vals = " | ".join(f"{r[f'max_force_error_est_{p}_n']:.0f}" for p in PHASES)
+            lines.append(f"| {f:.0f} N | {'0.1 % FS' if scale else 'off'} | {vals} | "
+                         f"{' / '.join(f'{v:.0f}' for v in paper)} |")
+    return "\n".join(lines)
+
+
 def force_ramps() -> str:
     """crane-force-ramp at 1, 2 and 4 s (Fig. 8)."""
     lines = ["| ramp | max error down-ramp, true (N) | estimate (N) | first touch (s) | bounced | "
@@ -103,7 +116,7 @@ not measure) and with the pressure-based estimate (what the paper's
 friction: at the start pose 1 N of lift-cylinder friction is 0.26 N at the
 foot (the paper's crane: "10 times, for example"), and a stuck piston can
 hold up to its 1.6 kN break-away; the transmitters' 0.1 % FS white noise
-adds about 40 N RMS to it.
+adds about 40 N RMS to it."""
 
 
 def section() -> str:
