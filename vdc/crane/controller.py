@@ -74,11 +74,17 @@ class CraneVDCGains:
     accel_filter_s : float
         Time constant of the filtered d/dt V_r (s), 0.01.
     rho_mass, rho_moment, rho_inertia : float
-        Update gains of the rigid bodies' (m, m r, m r² + I) (eq. 31, 103).
+        Update gains of the rigid bodies' (m, m r, m r² + I) (eq. 31, 103), 20:
+        with gravity in the regressor (≈ 10 m/s²) and a 5 mm/s velocity error,
+        s ≈ 0.05 and the payload's mass moves by ≈ 1 kg/s (0.2 %/s of 585 kg),
+        slow next to λ_χ = 5 1/s (CHOSEN).
     rho_psi : float
-        ρ_s of eq. 40.
+        ρ_s of eq. 40, 1e-4: s_s = ψ (χ̇_r − χ̇) ≈ 2 kN × 5 mm/s = 10 W moves θ_s
+        by 0.1 %/s (CHOSEN); bounds [0, 2] around θ_s = 1 (eq. 27).
     mass_bounds : (float, float)
-        θ bounds as multiples of the nominal mass (and its moments).
+        θ bounds as multiples of the nominal mass (and its moments), (0.7, 1.3):
+        the payload is known to ±30 %; first moments get a CoM shift of ±5 %
+        of the body's length on top (:func:`rigid_parameters`).
     adapt_rigid, adapt_cylinders : bool
         Run eq. 31/103 and 124-126.
     estimate_friction : bool

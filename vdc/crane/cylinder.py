@@ -51,8 +51,9 @@ class CylinderGains:
         the force loop; the viscous terms get 100× that, Y_f ∝ ẋ being ~100× smaller).
     rho_beta, rho_area, rho_valve : float
         ρ_d (1/β and the two areas) and ρ_v (eq. 125-126), CHOSEN so that a
-        200 N force error changes 1/β by ≈ 1 %/s, the areas by ≈ 0.2 %/s and
-        the flow coefficients by ≈ 1 %/s at the run's typical regressors.
+        200 N force error changes 1/β by ≈ 1 %/s (ḟ_pr ≈ 1e4 N/s), the areas
+        by ≈ 0.03 %/s (ẋ/x̄ ≈ 0.2 1/s) and the flow coefficients by ≈ 0.1 %/s
+        (υ(Δp) u / x̄ ≈ 1e4 Pa^½ V/m): slow next to the force loop (β k_f = 72 1/s).
     f_dot_filter_s : float
         Time constant of the filtered derivative ḟ_pr (s), 0.01 (CHOSEN).
     """
