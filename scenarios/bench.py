@@ -38,13 +38,18 @@ is given) runs in one process: the table above, then every case of
 P, the open-loop scenarios, VDC at N = 5, 9, 15 segments), then, each in a
 fresh interpreter, the peak RSS of whole runs of 20 s and 80 s simulated
 (:func:`memory_growth`: the growth per simulated second is the difference
-over the 60 s between them) and the start-up (:func:`import_times`:
-``import scenarios`` and ``python -m scenarios list``).  ``--markdown``
-prints the README's speed table followed by the suite's tables.
+over the 60 s between them), the start-up (:func:`import_times`:
+``import scenarios`` and ``python -m scenarios list``) and the compiled
+hydraulics' cost at start (:func:`hydraulics_compile_times`: numba's first
+compilation, then a cached start).  The measurement 2 VDC cases run a
+second time with the pure-Python hydraulics (:data:`SUITE_PYTHON_HYDRAULICS`).
+``--markdown`` prints the README's speed table followed by the suite's
+tables.
 """
 
 from __future__ import annotations
 
+import contextlib
 import gc
 import json
 import os
@@ -59,7 +64,7 @@ from pathlib import Path
 
 
 def _bench_once(scenario: str, controller: str, record: bool, segments: int | None = None,
-                duration_s: float | None = None) -> dict:
+                duration_s: float | None = None, hydraulics: str = "default") -> dict:
     """One timed run: (seconds per part, loop, wall, bare mj_step, counts).
 
     As :func:`scenarios.runner.run` does it: the recording opened before
@@ -79,7 +84,8 @@ def _bench_once(scenario: str, controller: str, record: bool, segments: int | No
     SCENARIOS[scenario].setup(config)  # untimed: the first build in a process also imports the libraries
     gc.collect()  # the previous run's garbage is not this one's cost
     t_start = time.perf_counter()
-    setup = SCENARIOS[scenario].setup(config)
+    with _hydraulics_core(hydraulics):
+        setup = SCENARIOS[scenario].setup(config)
     simulation = Simulation(setup.plant, setup.sensors, setup.controller)
     t_setup = time.perf_counter() - t_start
     enable = getattr(setup.plant, "enable_profiling", None)
@@ -149,17 +155,43 @@ def _bench_once(scenario: str, controller: str, record: bool, segments: int | No
     }
 
 
+@contextlib.contextmanager
+def _hydraulics_core(which: str):
+    """While building a plant: its actuators' step as ``which`` chooses.
+
+    The systems build their :class:`hydraulics.HydraulicActuator` with the
+    default core; for the comparison the benchmark replaces, inside this
+    block only, the choice the actuator makes (``compiled=`` of
+    :func:`hydraulics.actuator._select_core`).
+    """
+    if which == "default":
+        yield
+        return
+    if which not in ("python", "compiled"):
+        raise ValueError(f"hydraulics must be 'default', 'python' or 'compiled', got {which!r}")
+    from unittest import mock
+
+    import hydraulics.actuator as actuator
+
+    select = actuator._select_core
+    with mock.patch.object(actuator, "_select_core",
+                           lambda p, v, n_max, n_min, compiled: select(p, v, n_max, n_min, which == "compiled")):
+        yield
+
+
 def bench(scenario: str = "measurement2", controller: str = "vdc", *, record: bool = True, repeat: int = 1,
-          segments: int | None = None, duration_s: float | None = None) -> dict:
+          segments: int | None = None, duration_s: float | None = None, hydraulics: str = "default") -> dict:
     """Time ``scenario`` with ``controller``; with ``repeat`` > 1 every time is the minimum over
     that many runs (the usual estimate of a cost under interference from other processes).
 
     ``segments``: the boom's hinges N (``--plant segments=N``); default the plant's own.
-    ``duration_s``: simulated time; default the scenario's own.
+    ``duration_s``: simulated time; default the scenario's own.  ``hydraulics``:
+    ``"default"`` (the compiled step where numba is installed), ``"python"``
+    (the pure-Python reference) or ``"compiled"`` (see :func:`_hydraulics_core`).
     """
     if repeat < 1:
         raise ValueError(f"repeat must be >= 1, got {repeat!r}")
-    runs = [_bench_once(scenario, controller, record, segments, duration_s) for _ in range(repeat)]
+    runs = [_bench_once(scenario, controller, record, segments, duration_s, hydraulics) for _ in range(repeat)]
     first = runs[0]
     breakdown = {key: min(r["breakdown"][key] for r in runs) for key in first["breakdown"]}
     t_loop, wall, t_bare = (min(r[k] for r in runs) for k in ("loop", "wall", "bare"))
@@ -172,6 +204,7 @@ def bench(scenario: str = "measurement2", controller: str = "vdc", *, record: bo
         "controller": controller,
         "record": record,
         "segments": first["segments"],
+        "hydraulics": hydraulics,
         "repeat": repeat,
         "sim_seconds": sim_seconds,
         "wall_seconds": wall,
@@ -327,7 +360,8 @@ def import_times(repeat: int = 5, *, pythonpath: str | None = None) -> dict:
 
 # ---------------------------------------------------------------- the suite
 
-#: The suite's cases: (label, scenario, controller, record, segments).
+#: The suite's cases: (label, scenario, controller, record, segments); :data:`SUITE_PYTHON_HYDRAULICS`
+#: are run again with the pure-Python hydraulics.
 SUITE = (
     ("measurement2 vdc, recording", "measurement2", "vdc", True, None),
     ("measurement2 vdc, no recording", "measurement2", "vdc", False, None),
@@ -341,21 +375,58 @@ SUITE = (
 )
 
 
+#: Labels of the :data:`SUITE` cases that are run a second time with the pure-Python hydraulics.
+SUITE_PYTHON_HYDRAULICS = ("measurement2 vdc, recording", "measurement2 vdc, no recording")
+
+
 def suite(repeat: int = 1, *, memory: bool = True, startup: bool = True) -> dict:
-    """Every case of :data:`SUITE` (one process), then the memory growth and the start-up."""
+    """Every case of :data:`SUITE` (one process), then the memory growth, the start-up and the
+    compiled hydraulics' first-run compilation."""
     from scenarios.registry import system_of
 
     cases = []
-    for label, scenario, controller, record, segments in SUITE:
+    runs = [(case, "default") for case in SUITE]
+    runs += [(case, "python") for case in SUITE if case[0] in SUITE_PYTHON_HYDRAULICS]
+    for (label, scenario, controller, record, segments), hydraulics in runs:
         controller = controller if controller is not None else system_of(scenario).default_controller
-        result = bench(scenario, controller, record=record, repeat=repeat, segments=segments)
-        result["label"] = label
+        result = bench(scenario, controller, record=record, repeat=repeat, segments=segments, hydraulics=hydraulics)
+        result["label"] = label + (", Python hydraulics" if hydraulics == "python" else "")
         cases.append(result)
     out: dict = {"repeat": repeat, "cases": cases}
     if memory:
         out["memory"] = [memory_growth(record=True), memory_growth(record=False)]
     if startup:
         out["startup"] = import_times()
+        out["hydraulics_compile"] = hydraulics_compile_times()
+    return out
+
+
+#: Run by :func:`hydraulics_compile_times` in a fresh interpreter: the first compiled step.
+_COMPILE_PROBE = """
+import json, time
+t0 = time.perf_counter()
+import hydraulics
+act = hydraulics.HydraulicActuator()
+t1 = time.perf_counter()
+act.step(1.0, 0.1, 0.0, 0.0005)
+t2 = time.perf_counter()
+print(json.dumps({"compiled": act.compiled, "import_and_build_s": t1 - t0, "first_step_s": t2 - t1}))
+"""
+
+
+def hydraulics_compile_times() -> dict:
+    """The compiled hydraulics' cost at start: a fresh interpreter's first actuator and step with
+    an empty numba cache (``first_run``: numba compiles the kernel and stores it), then again with
+    that cache (``cached``: every later run).  ``compiled`` is False where numba is missing."""
+    out: dict = {}
+    with tempfile.TemporaryDirectory() as cache:
+        env = _python_env(None)
+        env["NUMBA_CACHE_DIR"] = cache  # an empty cache of its own: the first run as on a fresh machine
+        for key in ("first_run", "cached"):
+            got = _probe([sys.executable, "-c", _COMPILE_PROBE], env)
+            if got.returncode != 0:
+                raise RuntimeError(f"compile probe failed: {got.stderr.strip().splitlines()[-1:]}")
+            out[key] = json.loads(got.stdout.strip().splitlines()[-1])
     return out
 
 
@@ -395,6 +466,14 @@ def suite_markdown(report: dict) -> str:
                   f"| {st['python_startup_s']:.2f} | ≤ 0.5 |",
                   f"| `python -m scenarios list` | {st['scenarios_list_s']:.2f} "
                   f"| {st['importtime_scenarios_list_s']:.2f} | {st['python_startup_s']:.2f} | ≤ 0.5 |"]
+    if "hydraulics_compile" in report:
+        hc = report["hydraulics_compile"]
+        if hc["first_run"]["compiled"]:
+            lines += ["", "| compiled hydraulics (fresh interpreter) | import + first actuator (s) | first step (s) |",
+                      "|---|---|---|"]
+            for key, label in (("first_run", "first run (empty numba cache: compiles)"),
+                               ("cached", "later runs (cached)")):
+                lines.append(f"| {label} | {hc[key]['import_and_build_s']:.2f} | {hc[key]['first_step_s']:.3f} |")
     return "\n".join(lines)
 
 
