@@ -50,16 +50,53 @@ Bounds are physical ranges around the nominal model, with the reason on
 each row (e.g. CAD masses ± 50 %, the tip load 0-250 kg, bulk modulus
 0.5-1.8 GPa).  Gains follow one rule per group, not a sweep:
 
-* tip load: the linearised hold dynamics of the mass estimate is
+* tip mass: the linearised hold dynamics of the VDC law is
   ``ṁ_L = −ρ_m g cos θ λ_f (∂y_s/∂m) (m̂_L − m_L)``; ``ρ_m`` gives it the
-  time constant ``τ_load`` = 1.5 s at 50° (converged within 10 % in ~3.5 s);
-  ``ρ_I`` scales with the load's radius of gyration squared;
-* every other group: ``ρ_i = range_i / (τ_group · s_ref,i)``: a drive of the
-  size ``s_ref,i`` (the RMS of ``s_i`` measured on the nominal measurement 1
-  with adaptation off, :data:`S_REF`) moves the estimate across its whole
-  range in ``τ_group`` = 600 s.  Those parameters are nominally right and
-  weakly excited by a point-to-point path; a slow gain lets them follow a
-  real mismatch without letting noise-driven drives move them.
+  time constant ``τ_load`` = 5 s at 50°;
+* every other parameter: ``ρ_i = range_i / (τ_slow · s_ref,i)``: a drive of
+  the size ``s_ref,i`` (the RMS of ``s_i`` measured on the nominal
+  measurement 1 with adaptation off, :data:`S_REF`, floored at 1 % of its
+  group's largest, :func:`reference_drive`) moves the estimate across its
+  whole range in ``τ_slow`` = 600 s.
+
+Composite tip-mass law (a departure from the seeds)
+---------------------------------------------------
+The tracking-error drive of the tip mass is informative at a hold but not
+on a sine: there the tip's velocity error is dominated by the first mode's
+phase: on the plant, before the rate limit below, it drove m̂_L to 235 kg
+for a 90 kg load during the sine.  The observer's accelerometer estimate
+(:mod:`vdc.observer.load`) is a direct measurement of the load, so the
+drive is the composite one of Slotine & Li (composite adaptation):
+``s_m = Y e_v + γ_c (m_obs − m̂_L)``, with ``ρ_m γ_c = 1/τ_composite``
+(0.15 s) once the observer's load is observable.  In the accompanying
+function the extra term adds ``−γ_c (m − m̂)²`` plus a cross term bounded
+by the observer's error, so virtual stability is kept with a residual set
+the size of that error.
+
+Robustness (measured)
+---------------------
+* Every tracking-error drive passes ``s / (1 + |s|/s_ref)``: proportional
+  for small drives, never faster than ``range/τ`` — so a limit cycle cannot
+  carry a parameter across its range in seconds.
+* While the valve saturates the tracking-error drives are zero (the
+  errors are then the actuator's limit, not a model error).
+* Which groups adapt (:class:`AdaptationGains` ``groups``): by default the
+  tip load only.  The other groups are implemented, bounded and their
+  drives recorded, but on this plant their tracking-error drives are
+  dominated by what the rigid model leaves out (the GMA filter lags, the
+  flexible mode) and, switched on, they tipped the 120 kg measurement 2
+  into a 0.3° limit cycle in the hold (rigid bodies alone: 6.0 mm residual
+  vibration; friction: 3.4 mm; cylinder and valve: 6.0 mm; tip load only:
+  0.3 mm).  ``adapt_groups`` in the run settings switches them on.
+
+Certainty equivalence (:class:`vdc.controller.VDCController`)
+------------------------------------------------------------
+Where the load enters a model, the adapted value replaces the nominal:
+the flexible link's feed-forward and desired static sag (every sample), the
+first-mode reference model of :mod:`vdc.reference` and, before a sine has
+started, the governor's amplitude (once m̂_L has settled ≥ 3 kg from the
+value they were built for), and the observer's modal model
+(:class:`vdc.observer.load.LoadAwareObserver`).
 """
 
 from __future__ import annotations

@@ -10,6 +10,8 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
+
 from scenarios.signals import BLUE, GREEN, GREY, ORANGE, RED, Metric, Signal, SignalTable
 
 _DEG = 180.0 / math.pi
@@ -102,8 +104,11 @@ SIGNALS = SignalTable(
            csv=False, tab=_ADAPT, view=_MASS, entity="adaptation/tip_mass/lower", label="lower bound", color=GREY),
         _s("tip_mass_upper", "kg", "upper bound of m̂_L", "controller", key="bound_hi_tip_mass_kg", optional=True,
            csv=False, tab=_ADAPT, view=_MASS, entity="adaptation/tip_mass/upper", label="upper bound", color=GREY),
-        _s("tip_mass_true", "kg", "the plant's tip mass (truth)", csv=False, tab=_ADAPT, view=_MASS,
-           entity="adaptation/tip_mass/true", label="true", color=GREEN),
+        _s("plant_tip_mass", "kg", "the plant's tip mass (truth, constant)", csv=False),
+        _s("tip_mass_true", "kg", "the plant's tip mass beside the estimates (only in an adaptive run)", "derived",
+           csv=False, optional=True, tab=_ADAPT, view=_MASS, entity="adaptation/tip_mass/true", label="true",
+           color=GREEN,
+           formula=lambda s: s["plant_tip_mass"] if "tip_mass_est" in s else np.full(len(s["t"]), np.nan)),
         _s("adapt_*", "-", "every adapted parameter (SI unit of its row in vdc.adaptive.parameter_table)",
            "controller", tab=_ADAPT, view="Adapted parameters", entity="adaptation/estimates"),
         _s("bound_*", "-", "lower/upper bounds of every adapted parameter (constant)", "controller", csv=False,

@@ -70,4 +70,4 @@ def test_every_system_follows_the_folder_pattern():
         folder = ROOT / package.replace(".", "/")
         for module in ("__init__", "signals", "plant", "sensors", "options", "controllers", "scenarios", "linear"):
             assert (folder / f"{module}.py").is_file(), f"{package} lacks {module}.py"
-    assert set(SYSTEMS) == {"boom", "cart-arm"}
+    assert set(SYSTEMS) == {"boom", "cart-arm", "crane"}

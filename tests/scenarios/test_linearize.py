@@ -91,6 +91,6 @@ def test_eig_json_is_sorted_oscillatory_modes(capsys):
 
 def test_eig_unknown_case_is_a_one_line_error(capsys):
     with pytest.raises(SystemExit) as exc:
-        main(["eig", "crane"])
+        main(["eig", "excavator"])
     assert exc.value.code == 2
-    assert "unknown eig case 'crane'" in capsys.readouterr().err
+    assert "unknown eig case 'excavator'" in capsys.readouterr().err

@@ -76,3 +76,24 @@ def test_deterministic_for_a_seed(result):
     again = _run()
     for key in ("adapt_tip_mass_kg", "tip_est", "u"):
         assert np.array_equal(result.series[key], again.series[key]), key
+
+
+def test_recording_shows_the_estimates_beside_bounds_and_truth(tmp_path):
+    from rerun.chunk import RrdReader
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        run(RunConfig("measurement1", controller="vdc", settings=default_settings("vdc", adapt=True),
+                      duration_s=0.4, out_dir=tmp_path, record=True))
+    text = str(RrdReader(tmp_path / "recording.rrd").store().schema())
+    for entity in ("/adaptation/tip_mass/vdc", "/adaptation/tip_mass/observer", "/adaptation/tip_mass/lower",
+                   "/adaptation/tip_mass/upper", "/adaptation/tip_mass/true", "/adaptation/estimates"):
+        assert entity in text, entity
+    header = (tmp_path / "timeseries.csv").read_text().splitlines()[0].split(",")
+    assert "tip_mass_est" in header and "adapt_friction_k_cp" in header and "tip_mass_true" not in header
+
+
+def test_fixed_controller_has_no_adaptation_columns(tmp_path):
+    run(RunConfig("measurement1", controller="vdc", duration_s=0.2, out_dir=tmp_path, record=False))
+    header = (tmp_path / "timeseries.csv").read_text().splitlines()[0]
+    assert "adapt_" not in header and "tip_mass" not in header
