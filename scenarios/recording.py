@@ -57,6 +57,7 @@ import mujoco
 import numpy as np
 import rerun as rr
 import rerun.blueprint as rrb
+from rerun.chunk import RrdReader
 from rerun.error_utils import catch_and_log_exceptions
 
 from scenarios.signals import GREY, PALETTE, PlotSpec, SignalTable
@@ -446,14 +447,20 @@ class RecordingWriter:
     static transform; the others get every sample.  A body is "fixed so far"
     until a chunk shows it moving, and the samples before are then sent with
     its first pose, so nothing of a chunk is kept after it is sent (only the
-    sample times, 8 bytes each, while a body is still fixed).  The blueprint
-    (which needs the region the bodies swept and the series that have
-    values) is sent at the end, as the default blueprint like
-    ``save(default_blueprint=...)`` does at the start.
+    sample times, 8 bytes each, while a body is still fixed).
 
-    The file is written to a temporary name beside ``path`` and renamed in
-    place by :meth:`finish`; :meth:`abort` (or an error in :meth:`finish`)
-    removes it.  Parameters: as :func:`write_recording`, and ``chunk_rows``,
+    The poses go to a side file beside ``path`` while the run goes on.  The
+    blueprint needs the region the bodies swept and which series have
+    values, so it is known only at the end, and it must come first in the
+    file: a viewer that has already made up a layout from the data ignores
+    a default blueprint that arrives after it.  :meth:`finish` therefore
+    opens the recording with the blueprint (``save(default_blueprint=...)``),
+    forwards the side file's chunks one by one (read lazily, so the poses
+    are never all in memory) and adds the series and points.
+
+    The files are written under temporary names beside ``path``; the
+    recording is renamed in place by :meth:`finish`; :meth:`abort` (or an
+    error in :meth:`finish`) removes them.  Parameters: as :func:`write_recording`, and ``chunk_rows``,
     the samples per message of the series and points sent at the end
     (each flushed to the file before the next, which keeps the memory flat).
     """
@@ -480,18 +487,21 @@ class RecordingWriter:
         self._times: list[np.ndarray] = []  # sample times sent so far, while a body is still fixed
         self._n_posed = 0
         self._extent = None
-        # (a fresh name beside the target, created by the Rerun sink with the
+        # (fresh names beside the target, created by the Rerun sink with the
         # usual permissions, so the rename is atomic and keeps them)
-        self._tmp = path.with_name(f".{path.name}.{uuid.uuid4().hex}.tmp")
-        self._rec = rr.RecordingStream(application_id, recording_id=recording_id or uuid.uuid4().hex)
-        self._open = True
+        tag = uuid.uuid4().hex
+        self._tmp = path.with_name(f".{path.name}.{tag}.tmp")
+        self._side = path.with_name(f".{path.name}.{tag}.poses.tmp")
+        self.application_id = application_id
+        self.recording_id = recording_id or uuid.uuid4().hex
+        self.recording_name = recording_name
+        self._rec: rr.RecordingStream | None = None  # the recording itself, opened by finish()
+        self._poses_rec: rr.RecordingStream | None = rr.RecordingStream(application_id, recording_id=self.recording_id)
         try:
-            if not self._rec.is_enabled():
+            if not self._poses_rec.is_enabled():
                 raise RuntimeError("Rerun logging is disabled (RERUN=off?); no recording written")
             with self._strict():
-                self._rec.save(self._tmp)
-                self._rec.send_recording_name(recording_name)
-                _log_static_scene(self._rec, model, self._entity)
+                self._poses_rec.save(self._side)
         except BaseException:
             self.abort()
             raise
@@ -524,7 +534,7 @@ class RecordingWriter:
                         self._send_transforms(b, rr.TimeColumn(TIMELINE, duration=before),
                                               np.broadcast_to(self._first[b], (len(before), 7)))
                 self._send_transforms(b, index, body_poses)
-            self._rec.flush()  # the chunk goes to the file now, not into Rerun's buffers
+            self._poses_rec.flush()  # the chunk goes to the file now, not into Rerun's buffers
         self._extent = _merge_extent(self._extent, _extent(poses))
         self._n_posed += len(t)
         if self._moving[1:].all():
@@ -533,7 +543,7 @@ class RecordingWriter:
             self._times.append(t.copy())
 
     def _send_transforms(self, body: int, index, body_poses: np.ndarray) -> None:
-        self._rec.send_columns(
+        self._poses_rec.send_columns(
             self._entity[body],
             indexes=[index],
             columns=rr.Transform3D.columns(translation=body_poses[:, :3],
@@ -551,15 +561,36 @@ class RecordingWriter:
                 raise ValueError(f"{self._n_posed} pose samples were written for {n} sample times")
             columns = _columns(self.table, log, series, n)
             point_sets = _point_sets(points, n)
-            rec = self._rec
+            model = self.model
+            if self._first is None:  # no poses: the bodies drawn still, at keyframe ``rest``
+                rest = _rest_poses(model)
+                statics, extent = range(1, model.nbody), _extent(rest[None])
+            else:
+                rest = self._first
+                statics, extent = np.flatnonzero(~self._moving[1:]) + 1, self._extent
+            bp = None
+            if self.blueprint:
+                bp_paths = {spec.path for _, spec, arr in columns if np.isfinite(arr).any()}
+                if extent is None:  # no finite position: the origin, as _eye does
+                    extent = (np.zeros(3), np.zeros(3))
+                bp = build_blueprint(bp_paths, table=self.table, camera=self.camera,
+                                     scene_name=self.scene_name, extent=extent)
+            side, self._poses_rec = self._poses_rec, None
+            side.flush()
+            side.disconnect()
+            rec = self._rec = rr.RecordingStream(self.application_id, recording_id=self.recording_id)
             with self._strict():
-                model = self.model
-                if self._first is None:  # no poses: the bodies drawn still, at keyframe ``rest``
-                    rest = _rest_poses(model)
-                    statics, extent = range(1, model.nbody), _extent(rest[None])
-                else:
-                    rest = self._first
-                    statics, extent = np.flatnonzero(~self._moving[1:]) + 1, self._extent
+                rec.save(self._tmp, default_blueprint=bp)
+                rec.send_recording_name(self.recording_name)
+                _log_static_scene(rec, model, self._entity)
+                if self._n_posed:
+                    # One chunk at a time, each flushed to the file (given the whole stream, Rerun
+                    # holds every chunk before writing); the side file's own recording properties
+                    # (its start time) are not the run's.
+                    for ch in RrdReader(self._side).stream():
+                        if not ch.entity_path.startswith("/__properties"):
+                            rec.send_chunks(ch)
+                            rec.flush()
                 for b in statics:
                     pose = rest[b]
                     rec.log(self._entity[b], rr.Transform3D(translation=pose[:3],
@@ -588,30 +619,27 @@ class RecordingWriter:
                         rec.send_columns(spec.path, indexes=[rr.TimeColumn(TIMELINE, duration=times)],
                                          columns=scalars)
                     rec.flush()
-                if self.blueprint:
-                    bp_paths = {spec.path for _, spec, arr in columns if np.isfinite(arr).any()}
-                    if extent is None:  # no finite position: the origin, as _eye does
-                        extent = (np.zeros(3), np.zeros(3))
-                    bp = build_blueprint(bp_paths, table=self.table, camera=self.camera,
-                                         scene_name=self.scene_name, extent=extent)
-                    rec.send_blueprint(bp, make_active=False, make_default=True)
             rec.flush()
             rec.disconnect()
-            self._open = False
+            self._rec = None
             os.replace(self._tmp, self.path)
+            self._side.unlink(missing_ok=True)
         except BaseException:
             self.abort()
             raise
         return self.path
 
     def abort(self) -> None:
-        """Close the stream and remove the temporary file (nothing is put in place)."""
+        """Close the streams and remove the temporary files (nothing is put in place)."""
         try:
-            if self._open:
-                self._open = False
-                self._rec.disconnect()
+            for name in ("_poses_rec", "_rec"):
+                stream = getattr(self, name, None)
+                setattr(self, name, None)
+                if stream is not None:
+                    stream.disconnect()
         finally:
             self._tmp.unlink(missing_ok=True)
+            self._side.unlink(missing_ok=True)
 
 
 def _log_static_scene(rec: rr.RecordingStream, model: mujoco.MjModel, entity_of: list[str]) -> None:

@@ -233,6 +233,29 @@ def test_writer_sends_a_body_that_starts_moving_late_like_the_whole_run(tmp_path
     assert sorted(p.name for p in tmp_path.iterdir()) == ["streamed.rrd", "whole.rrd", "whole_posed.rrd"]
 
 
+def test_the_blueprint_comes_first_in_the_streamed_recording(tmp_path, monkeypatch):
+    """A viewer applies a default blueprint only if it comes before the data (one that arrives
+    after the viewer made up its own layout is ignored): the recording must be opened with it."""
+    import rerun as rr
+
+    calls: list[tuple[int, str, bool]] = []
+    for name in ("save", "send_columns", "send_chunks", "log", "send_blueprint"):
+        real = getattr(rr.RecordingStream, name)
+
+        def spy(self, *args, _real=real, _name=name, **kwargs):
+            calls.append((id(self), _name, kwargs.get("default_blueprint") is not None))
+            return _real(self, *args, **kwargs)
+
+        monkeypatch.setattr(rr.RecordingStream, name, spy)
+    _run("measurement1", "vdc", True, tmp_path / "run")
+    final = calls[-1][0]  # the stream that wrote the recording (the poses went to a side file first)
+    mine = [(name, bp) for stream, name, bp in calls if stream == final]
+    assert mine[0] == ("save", True)
+    assert "send_blueprint" not in [name for name, _ in mine]
+    assert sorted(p.name for p in (tmp_path / "run").iterdir()) == ["columns.json", "metrics.json", "recording.rrd",
+                                                                    "timeseries.csv"]
+
+
 if __name__ == "__main__":
     if sys.argv[1:] != ["--write"]:
         raise SystemExit("usage: python tests/scenarios/test_streaming.py --write  (regenerates the reference)")
