@@ -10,10 +10,13 @@ with it; the gyro observer keeps the dynamics.
 
 Model (quasi-static, along axis of IMU k at radius X_k from the pivot)
 ---------------------------------------------------------------------
-``a_k = g sin(θ + φ_k(θ, m)) − X_k θ̇² + b_k``, with ``φ_k(θ, m)`` the static
+``a_k = g sin(θ + φ_k(θ, m) + c_k(θ, m) θ̈) − X_k θ̇² + b_k``, with ``φ_k(θ, m)`` the static
 slope of the controller's FE beam (12 Hermite elements, with the P-δ
 softening of the axial weight, :func:`vdc.observer.geometric_stiffness`)
-carrying a tip mass m, tabulated over θ and m (:class:`StaticShapeTable`).
+carrying a tip mass m and ``c_k`` its quasi-static slope per unit base
+acceleration (``K_eff⁻¹(−M_qθ)``; 0.01 rad/s² is ~0.3 mrad at the tip),
+tabulated over θ and m (:class:`StaticShapeTable`); θ̈ is the change of the
+block means of θ̇.
 Only the along axis is used: a transverse vibration acceleration enters the
 transverse axis at first order but the along axis only at second order, so
 the along axis is the clean inclinometer.
@@ -78,6 +81,13 @@ class LoadEstimatorConfig:
     gate_rate_rad_s : float
         Largest |θ̇| of a quasi-static block (0.02 rad/s: centripetal
         ``X θ̇²`` < 2 mm/s², and the sine tests are excluded).
+    gate_accel_rad_s2 : float
+        Largest |θ̈| of a quasi-static block, from the change of the block
+        means of θ̇ (0.02 rad/s²).  Its quasi-static bending is in the model
+        (``c_k θ̈``); the gate keeps out what that model misses (the modes'
+        dynamic response): measured on the payload sweep, 0.01 loses the
+        measurement-1 holds' data, 0.05 lets the path's ends bias the mass by
+        ~0.5 kg.
     gate_slope_rate_rad_s : float
         Largest vibration slope rate |φ̇_k| at any IMU (0.003 rad/s: a 1.2 Hz
         vibration of < 0.4 mrad slope amplitude).
@@ -112,6 +122,7 @@ class LoadEstimatorConfig:
     bin_width_rad: float = math.radians(0.25)
     gate_rate_rad_s: float = 0.02
     gate_slope_rate_rad_s: float = 0.003
+    gate_accel_rad_s2: float = 0.02
     accel_noise_std_m_s2: float = 0.047
     model_floor_m_s2: tuple[float, ...] = (0.002, 0.002, 0.002)
     bias_prior_std_m_s2: float = 0.098
@@ -158,7 +169,7 @@ class StaticShapeTable:
         Hermite elements (12).
     """
 
-    __slots__ = ("theta0", "inv_step", "n_theta", "masses", "phi_imu", "y_tip", "phi_tip", "radius_m")
+    __slots__ = ("theta0", "inv_step", "n_theta", "masses", "phi_imu", "phi_acc", "y_tip", "phi_tip", "radius_m")
 
     def __init__(self, boom: "BoomParams", geometry: "ClosedChainGeometry", imu_fractions: tuple[float, ...], *,
                  theta_min_rad: float, theta_max_rad: float, step_rad: float = math.radians(0.5),
@@ -178,6 +189,7 @@ class StaticShapeTable:
         thetas = theta_min_rad + step_rad * np.arange(n_th)
         g = DEFAULT_GRAVITY_M_S2
         phi = np.empty((masses.size, n_th, len(nodes)))
+        phi_acc = np.empty((masses.size, n_th, len(nodes)))
         y_tip = np.empty((masses.size, n_th))
         p_tip = np.empty((masses.size, n_th))
         radius = None
@@ -187,10 +199,14 @@ class StaticShapeTable:
             if radius is None:
                 radius = tuple(float(model.node_radius_m[n]) for n in nodes)
             k_g = geometric_stiffness(model)
+            m_qt = np.asarray(model.mass)[1:, 0]
             for j, th in enumerate(thetas):
                 rhs = -gravity_load(model, float(th), gravity_m_s2=g)[1:]
-                q = scipy.linalg.solve(model.k_qq - g * math.sin(float(th)) * k_g, rhs, assume_a="sym")
+                k_eff = model.k_qq - g * math.sin(float(th)) * k_g
+                q = scipy.linalg.solve(k_eff, rhs, assume_a="sym")
+                qa = scipy.linalg.solve(k_eff, -m_qt, assume_a="sym")  # quasi-static bending per unit θ̈
                 phi[i, j] = [q[2 * (n - 1) + 1] for n in nodes]
+                phi_acc[i, j] = [qa[2 * (n - 1) + 1] for n in nodes]
                 y_tip[i, j] = q[model.tip_deflection_index]
                 p_tip[i, j] = q[model.tip_slope_index]
         self.theta0 = float(theta_min_rad)
@@ -198,6 +214,7 @@ class StaticShapeTable:
         self.n_theta = n_th
         self.masses = masses
         self.phi_imu = phi
+        self.phi_acc = phi_acc
         self.y_tip = y_tip
         self.phi_tip = p_tip
         self.radius_m = radius
@@ -225,6 +242,12 @@ class StaticShapeTable:
         i, j, ft, fm, inv_dm = self._cell(theta, mass_kg)
         v, d = self._bilinear(self.phi_imu, i, j, ft, fm)
         return v, d * inv_dm
+
+    def imu_slopes_per_accel(self, theta: float, mass_kg: float) -> np.ndarray:
+        """Quasi-static slope at every IMU per unit base acceleration θ̈ (rad per rad/s²)."""
+        i, j, ft, fm, _ = self._cell(theta, mass_kg)
+        v, _ = self._bilinear(self.phi_acc, i, j, ft, fm)
+        return v
 
     def tip(self, theta: float, mass_kg: float) -> tuple[float, float]:
         """Static tip deflection and slope relative to the rigid line (m, rad)."""
@@ -255,6 +278,7 @@ class TipLoadEstimator:
         self.g = float(gravity_m_s2)
         self.n_imu = len(table.radius_m)
         self._smooth = 1.0 - math.exp(-sample_time_s / self.config.smoothing_s)
+        self.dt = float(sample_time_s)
         self.reset()
 
     def reset(self) -> None:
@@ -263,6 +287,7 @@ class TipLoadEstimator:
         self.fit_mass_kg = self.nominal_mass_kg
         self._observable = False
         self.n_fits = 0
+        self._last_rate = None
         self.bias_m_s2 = np.zeros(n)
         self._bins: dict[int, list] = {}  # bin -> [count_blocks, Σθ, Σθ̇², Σa (n)]
         self._acc = np.zeros(n)
@@ -300,19 +325,26 @@ class TipLoadEstimator:
         n = self._count
         # Gates on the block means: a vibration (e.g. the 17 Hz second mode) averages out of the
         # along axis and of its own rates; a slow drift of the pose does not.
-        quasi_static = (abs(self._sum_thd / n) <= cfg.gate_rate_rad_s
+        rate = self._sum_thd / n
+        # θ̈ from successive block means of θ̇ (the observer's own θ̈ state carries the model error
+        # of an unknown load, ~0.05 rad/s² at rest)
+        accel = (rate - self._last_rate) / (n * self.dt) if self._last_rate is not None else 0.0
+        self._last_rate = rate
+        quasi_static = (abs(rate) <= cfg.gate_rate_rad_s
+                        and abs(accel) <= cfg.gate_accel_rad_s2
                         and float(np.max(np.abs(self._rates))) / n <= cfg.gate_slope_rate_rad_s)
         if quasi_static and np.all(np.isfinite(self._acc)):
             th = self._sum_th / n
             key = int(math.floor(th / cfg.bin_width_rad))
             b = self._bins.get(key)
             if b is None:
-                self._bins[key] = [1, th, self._sum_thd2 / n, self._acc / n]
+                self._bins[key] = [1, th, self._sum_thd2 / n, self._acc / n, accel]
             else:
                 b[0] += 1
                 b[1] += th
                 b[2] += self._sum_thd2 / n
                 b[3] = b[3] + self._acc / n
+                b[4] += accel
             self.n_blocks_used += 1
             self._blocks += 1
             if self._blocks >= cfg.update_every_blocks:
@@ -340,12 +372,12 @@ class TipLoadEstimator:
         for _ in range(iterations):
             jtj = np.diag(prior_w)
             jtr = -prior_w * (p - prior_mean)
-            for cnt, s_th, s_thd2, s_a in bins:
+            for cnt, s_th, s_thd2, s_a, s_thdd in bins:
                 th = s_th / cnt
                 a_mean = s_a / cnt
                 w = 1.0 / (var_sample / cnt + floor2)
                 phi, dphi = self.table.imu_slopes(th, p[0])
-                psi = th + phi
+                psi = th + phi + self.table.imu_slopes_per_accel(th, p[0]) * (s_thdd / cnt)
                 pred = g * np.sin(psi) - radius * (s_thd2 / cnt) + p[1:]
                 r = a_mean - pred
                 jm = g * np.cos(psi) * dphi
