@@ -404,20 +404,28 @@ def suite(repeat: int = 1, *, memory: bool = True, startup: bool = True) -> dict
 #: Run by :func:`hydraulics_compile_times` in a fresh interpreter: the first compiled step.
 _COMPILE_PROBE = """
 import json, time
+def rss_mb():
+    with open("/proc/self/statm") as fh:
+        return int(fh.read().split()[1]) * 4096 / 2**20
+import numpy
+rss0 = rss_mb()
 t0 = time.perf_counter()
 import hydraulics
 act = hydraulics.HydraulicActuator()
 t1 = time.perf_counter()
 act.step(1.0, 0.1, 0.0, 0.0005)
 t2 = time.perf_counter()
-print(json.dumps({"compiled": act.compiled, "import_and_build_s": t1 - t0, "first_step_s": t2 - t1}))
+print(json.dumps({"compiled": act.compiled, "import_and_build_s": t1 - t0, "first_step_s": t2 - t1,
+                  "rss_added_mb": rss_mb() - rss0}))
 """
 
 
 def hydraulics_compile_times() -> dict:
     """The compiled hydraulics' cost at start: a fresh interpreter's first actuator and step with
     an empty numba cache (``first_run``: numba compiles the kernel and stores it), then again with
-    that cache (``cached``: every later run).  ``compiled`` is False where numba is missing."""
+    that cache (``cached``: every later run).  ``compiled`` is False where numba is missing;
+    ``rss_added_mb``: the resident memory that importing :mod:`hydraulics`, building the actuator
+    and its first step add (numba and LLVM, Linux only)."""
     out: dict = {}
     with tempfile.TemporaryDirectory() as cache:
         env = _python_env(None)
@@ -469,11 +477,13 @@ def suite_markdown(report: dict) -> str:
     if "hydraulics_compile" in report:
         hc = report["hydraulics_compile"]
         if hc["first_run"]["compiled"]:
-            lines += ["", "| compiled hydraulics (fresh interpreter) | import + first actuator (s) | first step (s) |",
-                      "|---|---|---|"]
+            lines += ["", "| compiled hydraulics (fresh interpreter) | import + first actuator (s) | first step (s) "
+                          "| memory added (MB) |",
+                      "|---|---|---|---|"]
             for key, label in (("first_run", "first run (empty numba cache: compiles)"),
                                ("cached", "later runs (cached)")):
-                lines.append(f"| {label} | {hc[key]['import_and_build_s']:.2f} | {hc[key]['first_step_s']:.3f} |")
+                lines.append(f"| {label} | {hc[key]['import_and_build_s']:.2f} | {hc[key]['first_step_s']:.3f} "
+                             f"| {hc[key].get('rss_added_mb', float('nan')):.0f} |")
     return "\n".join(lines)
 
 
