@@ -421,10 +421,9 @@ class LoadAwareObserver:
     tens of mm.  Once the load is observable, and whenever the estimate has
     settled at least ``redesign_kg`` away from the design mass, the gyro
     observer is designed anew for the estimated mass (Riccati and
-    discretisation, ~30 ms, once or twice a run) and started at rest at the
-    present sample with the old gyro-bias estimates: it only happens right
-    after a quasi-static block, when the at-rest start is exact to the
-    block's residual motion.  ``tip_mass_kg`` and ``accel_bias_m_s2`` expose
+    discretisation, ~30 ms, once or twice a run) and takes over the old
+    one's rigid-body states, gyro biases and vibration (:meth:`_transfer`);
+    it only happens right after a quasi-static block.  ``tip_mass_kg`` and ``accel_bias_m_s2`` expose
     the estimate, ``design_mass_kg`` the gyro observer's present mass,
     ``redesigns`` how often it changed.
 
@@ -478,8 +477,10 @@ class LoadAwareObserver:
             m = e.fit_mass_kg
             if (e.observable and abs(m - self.design_mass_kg) >= self.redesign_kg
                     and abs(e.mass_kg - m) <= 0.25 * self.redesign_kg):
-                self.observer = self._rebuild(m)
-                est = self.observer.reset(meas, gyro_bias_rad_s=est.gyro_bias_rad_s)
+                old = self.observer
+                new = self._rebuild(m)
+                self.observer = new
+                est = new.reset(meas, state=self._transfer(old, new, meas))
                 self.design_mass_kg = m
                 self.redesigns += 1
         th = est.theta_rad
@@ -487,6 +488,32 @@ class LoadAwareObserver:
         y0, p0 = e.table.tip(th, self.design_mass_kg)
         return dataclasses.replace(est, tip_deflection_m=est.tip_deflection_m + (y1 - y0),
                                    tip_slope_rad=est.tip_slope_rad + (p1 - p0))
+
+    @staticmethod
+    def _transfer(old: "BoomObserver", new: "BoomObserver", meas: Measurements) -> np.ndarray:
+        """The new design's state: its own static shape plus the old one's vibration, mode by mode.
+
+        θ, θ̇, θ̈ and the gyro biases carry over; each mode's deviation from
+        the old static shape (position and rate) is scaled by the ratio of
+        the two designs' tip deflection per modal coordinate, so the
+        estimated tip vibration is continuous across the re-design.
+        """
+        names = old.design.state_names
+        if names != new.design.state_names:
+            raise ValueError("observer designs with different state layouts")
+        x_old = old.state
+        x = new.static_state(meas)
+        dyn = x_old - old.static_state(meas)
+        h_old, h_new = old.design.h[0], new.design.h[0]  # tip deflection per state
+        for i, name in enumerate(names):
+            if name.startswith(("eta_rate_", "eta_")):
+                mode = name.rsplit("_", 1)[1]
+                j = names.index(f"eta_{mode}")
+                scale = h_old[j] / h_new[j] if h_new[j] != 0.0 else 1.0
+                x[i] += scale * dyn[i]
+            elif name.startswith(("theta", "gyro_bias")):
+                x[i] = x_old[i]
+        return x
 
     def reset(self, meas: Measurements):
         self.estimator.reset()

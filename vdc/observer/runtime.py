@@ -267,6 +267,15 @@ class BoomObserver:
         self._last = self._make(meas.t_s, (d.h @ x).tolist())
         return self._last
 
+    def static_state(self, meas: Measurements) -> np.ndarray:
+        """x̂ of the boom at rest at ``meas``'s encoder angle: θ, zero rates, the static modes, zero biases."""
+        d = self.design
+        w = np.zeros(self._nw)
+        x = np.zeros(self._nx)
+        x[0] = meas.theta_rad
+        self._fill(w, 0, meas, x)
+        return x + d.static_state_per_input @ w[: self._nu]
+
     def update(self, meas: Measurements) -> ObserverEstimate:
         """Advance one sample with ``meas`` and return the new estimate."""
         if self._last is None:
