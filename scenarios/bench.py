@@ -81,7 +81,10 @@ def _bench_once(scenario: str, controller: str, record: bool, segments: int | No
     plant = {"segments": segments} if segments is not None else None
     config = RunConfig(scenario, controller=controller, write=False, record=record, plant=plant)
     table = config.system.signals
-    SCENARIOS[scenario].setup(config)  # untimed: the first build in a process also imports the libraries
+    warm = SCENARIOS[scenario].setup(config)  # untimed: the first build in a process also imports the libraries
+    # and one untimed step: the first also loads the compiled hydraulics kernel (numba's cache)
+    warm.plant.start()
+    warm.plant.step([0.0] * len(warm.plant.command_names))
     gc.collect()  # the previous run's garbage is not this one's cost
     t_start = time.perf_counter()
     with _hydraulics_core(hydraulics):
@@ -384,6 +387,9 @@ def suite(repeat: int = 1, *, memory: bool = True, startup: bool = True) -> dict
     compiled hydraulics' first-run compilation."""
     from scenarios.registry import system_of
 
+    # Untimed: a short run first, so that no case pays what a process does once (Rerun's
+    # recording machinery, numba loading the compiled hydraulics, the libraries' imports).
+    bench("measurement2", "vdc", record=True, duration_s=0.05)
     cases = []
     runs = [(case, "default") for case in SUITE]
     runs += [(case, "python") for case in SUITE if case[0] in SUITE_PYTHON_HYDRAULICS]
