@@ -28,6 +28,7 @@ anything runs):
 ``geometry.l1_m``, ``geometry.l2_m``           arms of the reconstructed base, the chain re-solved
 ``options.<field>``                            the scenario's options, e.g. ``options.sensor_noise_scale``
 ``run.duration_s``                             simulated time (s)
+``run.adapt``                                  the controller's parameter adaptation (``--adapt``), bool
 ``vdc.<field>``                                :class:`vdc.gains.VDCGains` or :class:`vdc.gains.SignalConditioning`
 ``p.kp_v_per_m``                               :class:`control.boom_p.PGains`
 ``debug.fail``                                 a truthy value makes the variant raise (tests)
@@ -379,6 +380,8 @@ def known_names(scenario: str) -> list[str]:
     if opts is not None and dataclasses.is_dataclass(opts):
         names += [f"options.{f.name}" for f in dataclasses.fields(opts)]
     names.append("run.duration_s")
+    if system.adaptive_controllers:
+        names.append("run.adapt")
     if system.name == "boom":
         from control.boom_p import PGains
         from vdc.gains import SignalConditioning, VDCGains
@@ -493,6 +496,7 @@ def _run_config(task: dict):
     options: dict = {}
     gains_vdc: dict = {}
     gains_p: dict = {}
+    adapt = False
     duration = task["duration_s"]
     for name, value in task["parameters"].items():
         if name in _PLANT_ALIASES:
@@ -503,14 +507,20 @@ def _run_config(task: dict):
             options[name[8:]] = value
         elif name == "run.duration_s":
             duration = value
+        elif name == "run.adapt":
+            if not isinstance(value, bool):
+                raise ValueError(f"run.adapt must be true or false, got {value!r}")
+            adapt = value
         elif name.startswith("vdc."):
             gains_vdc[name[4:]] = value
         elif name.startswith("p."):
             gains_p[name[2:]] = value
     controller = task["controller"]
     settings = None
-    if system.settings is not None and (task["gains"] is not None or gains_vdc or gains_p):
-        settings = system.settings(controller, task["gains"])
+    if adapt and controller not in system.adaptive_controllers:
+        adapt = False  # the other controllers of the sweep have no adaptive variant: run them as they are
+    if system.settings is not None and (task["gains"] is not None or gains_vdc or gains_p or adapt):
+        settings = system.settings(controller, task["gains"], **({"adapt": True} if adapt else {}))
         changes = gains_vdc if controller == "vdc" else gains_p if controller == "p" else {}
         if changes:
             settings = _with_gains(settings, changes)

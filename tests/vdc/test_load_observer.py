@@ -48,7 +48,13 @@ def test_mass_and_biases_from_two_poses(table):
     est = TipLoadEstimator(table, 60.0)
     _feed(est, table, math.radians(22.68), 105.0, bias, rng, 1.0)
     assert est.mass_kg == 60.0  # one pose: mass and biases are not separable, the nominal is kept
-    _feed(est, table, math.radians(50.0), 105.0, bias, rng, 8.0)
+    # the move between the poses (1 s at constant rate: gated out as not quasi-static)
+    th0, th1 = math.radians(22.68), math.radians(50.0)
+    for i in range(500):
+        th = th0 + (th1 - th0) * i / 500
+        phi, _ = table.imu_slopes(th, 105.0)
+        est.update(th, (th1 - th0) / 1.0, (0.0, 0.0, 0.0), GRAVITY_M_S2 * np.sin(th + phi) + bias)
+    _feed(est, table, th1, 105.0, bias, rng, 8.0)
     assert est.fit_mass_kg == pytest.approx(105.0, abs=1.0)
     assert est.bias_m_s2 == pytest.approx(bias, abs=0.004)
     assert est.mass_kg == pytest.approx(105.0, abs=1.0)  # smoothed report has converged

@@ -46,7 +46,7 @@ def test_measurement1_final_error_and_no_saturation(rows, load):
     assert r["valve_saturation_fraction"] == 0.0
 
 
-@pytest.mark.parametrize("scenario,load", [_case("measurement1", m, fails=(90.0, 120.0)) for m in LOADS])
+@pytest.mark.parametrize("scenario,load", [_case("measurement1", m, fails=(120.0,)) for m in LOADS])
 def test_measurement1_residual_vibration(rows, scenario, load):
     assert rows[(scenario, load, "adaptive")]["residual_tip_vibration_p2p_mm"] <= 0.5
 

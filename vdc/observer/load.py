@@ -112,6 +112,12 @@ class LoadEstimatorConfig:
         the mass and the biases cannot be told apart (module docstring) and
         the fit would hand the controller a bias-sized load error (±7 kg,
         ~17 mm at the tip).
+    warmup_samples : int
+        Samples ignored after :meth:`TipLoadEstimator.reset` (50 = 0.1 s): the
+        first accelerometer readings of a run are the start transient, not
+        the rest state (on the plant the first two read 15 m/s² instead of
+        3.3 m/s², which biased the first block by 20 mrad and the load by
+        up to 15 kg depending on the seed).
     smoothing_s : float
         Time constant (s) with which the reported mass follows the fit (0.5 s):
         a step of the tip estimate by the whole load error (up to 150 mm)
@@ -130,13 +136,14 @@ class LoadEstimatorConfig:
     mass_bounds_kg: tuple[float, float] = (0.0, 300.0)
     update_every_blocks: int = 1
     min_pose_span_rad: float = math.radians(10.0)
+    warmup_samples: int = 50
     smoothing_s: float = 0.3
 
     def __post_init__(self) -> None:
-        for name in ("block_samples", "update_every_blocks"):
+        for name in ("block_samples", "update_every_blocks", "warmup_samples"):
             v = getattr(self, name)
-            if not (isinstance(v, int) and v >= 1):
-                raise ValueError(f"{name} must be an integer >= 1, got {v!r}")
+            if not (isinstance(v, int) and v >= (0 if name == "warmup_samples" else 1)):
+                raise ValueError(f"{name} must be an integer >= {0 if name == 'warmup_samples' else 1}, got {v!r}")
         for name in ("bin_width_rad", "gate_rate_rad_s", "gate_slope_rate_rad_s", "accel_noise_std_m_s2",
                      "bias_prior_std_m_s2", "mass_prior_std_kg"):
             v = getattr(self, name)
@@ -288,6 +295,7 @@ class TipLoadEstimator:
         self._observable = False
         self.n_fits = 0
         self._last_rate = None
+        self._warmup = self.config.warmup_samples
         self.bias_m_s2 = np.zeros(n)
         self._bins: dict[int, list] = {}  # bin -> [count_blocks, Σθ, Σθ̇², Σa (n)]
         self._acc = np.zeros(n)
@@ -314,6 +322,9 @@ class TipLoadEstimator:
         cfg = self.config
         if self._observable:  # first-order approach to the fit: no step in the tip estimate
             self.mass_kg += self._smooth * (self.fit_mass_kg - self.mass_kg)
+        if self._warmup > 0:
+            self._warmup -= 1
+            return
         self._acc += accel_along
         self._rates += slope_rates
         self._sum_th += theta
@@ -516,12 +527,13 @@ class LoadAwareObserver:
         return x
 
     def reset(self, meas: Measurements):
+        """Start from the first sample (it reaches the load estimate with the first :meth:`update`)."""
         self.estimator.reset()
         self.observer = self._initial
         self.design_mass_kg = self.estimator.nominal_mass_kg
         self.redesigns = 0
         self._fits_seen = 0
-        return self._corrected(self.observer.reset(meas), meas)
+        return self.observer.reset(meas)
 
     def update(self, meas: Measurements):
         return self._corrected(self.observer.update(meas), meas)
