@@ -50,7 +50,8 @@ def test_projection_identity_eq9_with_the_true_load(result):
     gain = np.median(steps[ok] / (SAMPLE_TIME_S * drive[1:][ok]))
     assert gain > 0.0
     lhs = projection_identity(90.0, m_hat[:-1], m_hat[1:], drive[1:], gain, SAMPLE_TIME_S)
-    assert np.max(lhs) <= 1e-9 * (1.0 + np.max(np.abs(lhs)))
+    scale = np.abs(90.0 - m_hat[1:]) * np.abs(drive[1:])  # the size of the identity's two products
+    assert np.all(lhs <= 1e-8 * (1.0 + scale))  # ≤ 0 up to round-off
     nu = (90.0 - m_hat) ** 2 / (2.0 * gain)  # the load's parameter-error term of the accompanying function
     assert nu[-1] < 0.01 * nu[0]  # not vacuous: the estimate moved from 60 kg to the load
 
