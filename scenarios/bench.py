@@ -483,13 +483,13 @@ def suite_markdown(report: dict) -> str:
     if "hydraulics_compile" in report:
         hc = report["hydraulics_compile"]
         if hc["first_run"]["compiled"]:
-            lines += ["", "| compiled hydraulics (fresh interpreter) | import + first actuator (s) | first step (s) "
-                          "| memory added (MB) |",
-                      "|---|---|---|---|"]
-            for key, label in (("first_run", "first run (empty numba cache: compiles)"),
-                               ("cached", "later runs (cached)")):
-                lines.append(f"| {label} | {hc[key]['import_and_build_s']:.2f} | {hc[key]['first_step_s']:.3f} "
-                             f"| {hc[key].get('rss_added_mb', float('nan')):.0f} |")
+            lines += ["", "| compiled hydraulics (fresh interpreter) | numba cache | import + first actuator (s) "
+                          "| first step (s) | memory added (MB) |",
+                      "|---|---|---|---|---|"]
+            for key, label, cache in (("first_run", "first run on a machine", "empty: compiles"),
+                                      ("cached", "every later run", "filled")):
+                lines.append(f"| {label} | {cache} | {hc[key]['import_and_build_s']:.2f} "
+                             f"| {hc[key]['first_step_s']:.3f} | {hc[key].get('rss_added_mb', float('nan')):.0f} |")
     return "\n".join(lines)
 
 

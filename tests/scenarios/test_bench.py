@@ -54,9 +54,12 @@ def test_suite_tables_are_not_read_as_the_speed_table():
                     "peak_rss_mb": [200.0, 226.0], "growth_mb_per_sim_s": 26.0 / 60.0}],
         "startup": {"repeat": 5, "import_scenarios_s": 0.02, "importtime_import_scenarios_s": 0.001,
                     "python_startup_s": 0.02, "scenarios_list_s": 0.3, "importtime_scenarios_list_s": 0.2},
+        "hydraulics_compile": {key: {"compiled": True, "import_and_build_s": 0.2, "first_step_s": 1.2,
+                                     "rss_added_mb": 130.0} for key in ("first_run", "cached")},
     }
     text = bench.suite_markdown(report)
     assert "| measurement2 vdc, recording | 9 | 3.00 |" in text and "| 0.433 | ≤ 0.5 |" in text
+    assert "| first run on a machine | empty: compiles | 0.20 | 1.200 | 130 |" in text
     assert bench.parse_markdown_ratios(text) == {}
     assert [label for label, *_ in bench.SUITE][:2] == ["measurement2 vdc, recording",
                                                         "measurement2 vdc, no recording"]
