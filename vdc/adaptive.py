@@ -81,13 +81,14 @@ Robustness (measured)
 * While the valve saturates the tracking-error drives are zero (the
   errors are then the actuator's limit, not a model error).
 * Which groups adapt (:class:`AdaptationGains` ``groups``): by default the
-  tip load only.  The other groups are implemented, bounded and their
+  tip mass only.  The other groups are implemented, bounded and their
   drives recorded, but on this plant their tracking-error drives are
   dominated by what the rigid model leaves out (the GMA filter lags, the
-  flexible mode) and, switched on, they tipped the 120 kg measurement 2
-  into a 0.3° limit cycle in the hold (rigid bodies alone: 6.0 mm residual
-  vibration; friction: 3.4 mm; cylinder and valve: 6.0 mm; tip load only:
-  0.3 mm).  ``adapt_groups`` in the run settings switches them on.
+  flexible modes) and, switched on, they tipped the 120 kg measurement 2
+  into a limit cycle in the hold (residual vibration with the rigid bodies:
+  6.0 mm, friction: 3.4 mm, cylinder and valve: 6.0 mm, the load's rotary
+  inertia: 5.9 mm, against 0.45 mm with nothing adapting).
+  ``adapt_groups`` in the run settings switches them on.
 
 Certainty equivalence (:class:`vdc.controller.VDCController`)
 ------------------------------------------------------------
@@ -113,27 +114,26 @@ from vdc.adaptation import AdaptedParameter, ProjectionAdapter
 __all__ = ["BODY_NAMES", "GROUPS", "S_REF", "AdaptationGains", "BoomAdaptation", "parameter_table", "reference_drive"]
 
 #: Parameter groups (``AdaptedParameter.group``), ``AdaptationGains.groups``.
-GROUPS = ("rigid body b11", "rigid body b21", "rigid body b22", "tip load", "piston friction", "cylinder", "valve")
+GROUPS = ("rigid body b11", "rigid body b21", "rigid body b22", "tip mass", "tip inertia", "piston friction",
+          "cylinder", "valve")
 #: Rigid bodies of the closed chain (ClosedChainModel attribute suffixes).
 BODY_NAMES = ("b11", "b21", "b22")
 _BODY_FIELDS = {"b1": "base", "b11": "boom_link", "b21": "cylinder", "b22": "piston"}
 _BODY_PARAMS = ("m", "mrx", "mry", "io")
 _FRICTION = ("k_cp", "k_cn", "k_0", "k_vp", "k_vn", "k_fp", "k_fn")
 
-#: RMS of every drive ``s_i`` on the nominal measurement 1 (adaptation off,
-#: seed 0), the ``s_ref`` of the gain rule; measured by
-#: ``python -m vdc.adaptive`` (a slow test re-measures them).  Units: those
-#: of ``s`` (parameter unit / (s ρ)).
+#: RMS of every drive ``s_i`` (before the rate limit) on the nominal
+#: measurement 1 (adaptation off, seed 0), the ``s_ref`` of the gain rule;
+#: measured by ``python -m systems.boom.adaptation`` (a slow test re-measures
+#: them).  Units: those of ``s`` (parameter unit / (s ρ)).
 S_REF: dict[str, float] = {
-    "b11_m": 0.0, "b11_mrx": 0.08731, "b11_mry": 0.01581, "b11_io": 0.001799,
-    "b21_m": 0.0, "b21_mrx": 0.02396, "b21_mry": 0.03734, "b21_io": 0.0004499,
-    "b22_m": 0.05422, "b22_mrx": 0.02402, "b22_mry": 0.03741, "b22_io": 0.0004499,
-    "tip_mass_kg": 12.26, "tip_inertia_kg_m2": 0.07015,
-    "friction_k_cp": 0.001191, "friction_k_cn": 6.394e-07, "friction_k_0": 0.001192,
-    "friction_k_vp": 0.0001088, "friction_k_vn": 4.449e-08, "friction_k_fp": 0.0005952,
-    "friction_k_fn": 5.713e-17,
-    "inv_bulk_modulus_1_pa": 7.62e+06, "area_a_m2": 588.7, "area_b_m2": 326.4,
-    "c_p1": 2.787e+07, "c_n1": 1.929e+05, "c_p2": 1.136e+05, "c_n2": 7.2e+06,
+    "b11_m": 0, "b11_mrx": 0.08717, "b11_mry": 0.01559, "b11_io": 0.001779, "b21_m": 0, "b21_mrx": 0.02376,
+    "b21_mry": 0.03736, "b21_io": 0.0004446, "b22_m": 0.0541, "b22_mrx": 0.0238, "b22_mry": 0.03739,
+    "b22_io": 0.0004446, "tip_mass_kg": 1.977, "tip_inertia_kg_m2": 0.06304, "friction_k_cp": 0.001059,
+    "friction_k_cn": 6.115e-07, "friction_k_0": 0.001059, "friction_k_vp": 9.674e-05,
+    "friction_k_vn": 2.582e-08, "friction_k_fp": 0.0005548, "friction_k_fn": 0,
+    "inv_bulk_modulus_1_pa": 2.851e+06, "area_a_m2": 155.5, "area_b_m2": 77.66, "c_p1": 7.458e+06,
+    "c_n1": 4.094e+04, "c_p2": 5.985e+04, "c_n2": 1.748e+06,
 }
 
 #: Groups of the slow rule, for the floor of ``s_ref`` (module docstring).
@@ -164,7 +164,7 @@ class AdaptationGains:
     ``tau_composite_s``: time constant with which the prediction-error term
     of the composite tip-mass law pulls m̂_L to the observer's estimate
     (:meth:`BoomAdaptation.drive_tip`).  ``groups``: the groups that adapt
-    (:data:`GROUPS`; default the tip load only, see "Which groups adapt" in
+    (:data:`GROUPS`; default the tip mass only, see "Which groups adapt" in
     the module docstring); the others keep their nominal values but their
     drives are still computed and recorded.
     """
@@ -173,7 +173,7 @@ class AdaptationGains:
     tau_slow_s: float = 600.0
     reference_angle_rad: float = math.radians(50.0)
     tau_composite_s: float = 0.15
-    groups: tuple[str, ...] = ("tip load",)
+    groups: tuple[str, ...] = ("tip mass",)
 
     def __post_init__(self) -> None:
         for name in ("tau_load_s", "tau_slow_s", "tau_composite_s"):
@@ -231,10 +231,10 @@ def parameter_table(boom: BoomParams, bodies: ClosedChainBodies, hp: HydraulicsP
     rows += [
         AdaptedParameter("tip_mass_kg", "kg", m0, 0.0, 250.0, rho_m,
                          "0 (no load) to 250 kg (the cylinder's holding limit at full reach with margin); "
-                         f"gain: τ = {gains.tau_load_s:g} s at 50°", "tip load"),
+                         f"gain: τ = {gains.tau_load_s:g} s at 50°", "tip mass"),
         AdaptedParameter("tip_inertia_kg_m2", "kg m²", i0, 0.0, max(5.0 * i0, 1e-3),
                          slow("tip_inertia_kg_m2", 0.0, max(5.0 * i0, 1e-3)),
-                         "0 to 5 × the nominal cube's; gain: the slow rule", "tip load"),
+                         "0 to 5 × the nominal cube's; gain: the slow rule", "tip inertia"),
     ]
     f = hp.friction
     th_f = f.theta
@@ -294,6 +294,7 @@ class BoomAdaptation:
         self.i_ab = idx("area_b_m2")
         self.i_valve = [idx(n) for n in ("c_p1", "c_n1", "c_p2", "c_n2")]
         self._s = [0.0] * len(table)
+        self._raw = [0.0] * len(table)
         #: |s| limits of the rate-limited drives (module docstring, "Robustness").
         self._s_lim = [reference_drive(q.name) for q in table]
         rho_m = table[self.i_tip_m].gain
@@ -320,12 +321,14 @@ class BoomAdaptation:
 
     def _limited(self, i: int, s: float) -> float:
         """``s / (1 + |s|/s_ref)``: proportional for small drives, at most ``s_ref`` (rate ≤ range/τ)."""
+        self._raw[i] = s
         lim = self._s_lim[i]
         return s / (1.0 + abs(s) / lim)
 
     def freeze(self) -> None:
         """Zero every tracking-error drive this sample (the valve saturates: the errors are not the model's)."""
         self._s = [0.0] * len(self._s)
+        self._raw = [0.0] * len(self._raw)
 
     def drive_body(self, body: str, rows, err) -> None:
         """``s = Y_Aᵀ (V_r − V)`` for one body; ``rows`` = :func:`vdc.planar.regressor`, ``err`` = V_r − V."""
@@ -367,7 +370,13 @@ class BoomAdaptation:
 
     @property
     def drives(self) -> tuple[float, ...]:
+        """The drives ``s`` of the last sample as integrated (rate-limited, composite term included)."""
         return tuple(self._s)
+
+    @property
+    def raw_drives(self) -> tuple[float, ...]:
+        """The tracking-error drives ``Yᵀ e`` of the last sample before the rate limit (what :data:`S_REF` measures)."""
+        return tuple(self._raw)
 
     def update(self) -> tuple[float, ...]:
         """One projection step of every estimate of the active groups with the drives set this sample."""

@@ -224,6 +224,24 @@ class VDCController:
         Filter switches (default ``"thesis"`` = Table 2).
     options : VDCOptions or str, keyword-only
         Model options (default ``"default"``).
+    adapt : bool, keyword-only
+        Parameter adaptation with projection (:mod:`vdc.adaptive`); False
+        (default) is the fixed controller, unchanged.  With an observer that
+        estimates the load (:class:`vdc.observer.load.LoadAwareObserver`) the
+        tip mass follows the composite law and, once the load has settled,
+        the reference model (and a sine still to come, see ``regovern``) is
+        re-tuned for it.
+    adaptation_gains : vdc.adaptive.AdaptationGains or None, keyword-only
+        Time constants and the groups that adapt (default
+        :class:`~vdc.adaptive.AdaptationGains`).
+    adaptation_tracking : bool, keyword-only
+        Compute and record the drives ``s`` without adapting (the fixed
+        controller with the bookkeeping; how :data:`vdc.adaptive.S_REF` is
+        measured).
+    regovern : callable or None, keyword-only
+        ``mass_kg -> trajectory``: the scenario's reference governor for a
+        given tip load; called when the load has been identified before a
+        sine starts.
     """
 
     def __init__(
@@ -373,8 +391,14 @@ class VDCController:
             ad.drive_body(name, rows, (a_r[0] - a[0], a_r[1] - a[1], a_r[2] - a[2]))
         obs = self.observer
         m_obs = obs.tip_mass_kg if getattr(getattr(obs, "estimator", None), "observable", False) else None
-        ad.drive_tip(fl.tip_accel_req + GRAVITY_M_S2 * math.cos(fl.slope_est), fl.tip_rate_req - fl.tip_rate_est,
-                     fl.slope_accel_req, fl.slope_rate_req - fl.slope_rate_est, m_obs)
+        if m_obs is None and hasattr(obs, "estimator"):
+            # the load is not observable yet: the tip estimate carries the nominal sag, so the tracking-error
+            # drive would only see noise and dynamics (held at zero until the observer knows the load)
+            ad.drive_tip(0.0, 0.0, fl.slope_accel_req, fl.slope_rate_req - fl.slope_rate_est, None)
+        else:
+            ad.drive_tip(fl.tip_accel_req + GRAVITY_M_S2 * math.cos(fl.slope_est),
+                         fl.tip_rate_req - fl.tip_rate_est, fl.slope_accel_req,
+                         fl.slope_rate_req - fl.slope_rate_est, m_obs)
         y_f, y_d, y_v, e_f, sat = self.actuator.regressors
         ad.drive_friction(y_f, act.xdot_r - act.xdot)
         ad.drive_cylinder(y_d, y_v, e_f, sat)

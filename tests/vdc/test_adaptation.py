@@ -60,7 +60,7 @@ def test_boom_table_bounds_gains_and_reasons():
     table = parameter_table(BoomParams(), ClosedChainBodies(), HydraulicsParams(), lambda_f=180.0,
                             static_sag_per_kg_m=2.5e-3)
     assert len(table) == 28
-    assert len({q.group for q in table}) == 7  # three bodies, tip load, friction, cylinder, valve
+    assert len({q.group for q in table}) == 8  # three bodies, tip mass, tip inertia, friction, cylinder, valve
     for q in table:
         assert q.lower <= q.nominal <= q.upper and q.gain > 0.0 and q.reason
     tip = next(q for q in table if q.name == "tip_mass_kg")
