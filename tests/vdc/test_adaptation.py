@@ -71,4 +71,4 @@ def test_boom_table_bounds_gains_and_reasons():
     tau = 1.0 / (tip.gain * GRAVITY_M_S2 * math.cos(math.radians(50.0)) * 180.0 * 2.5e-3)
     assert tau == pytest.approx(AdaptationGains().tau_load_s, rel=1e-12)
     with pytest.raises(ValueError, match="unknown adaptation groups"):
-        AdaptationGains(groups=("tip mass",))
+        AdaptationGains(groups=("tip load",))
