@@ -100,10 +100,10 @@ from mjcf.flexible_link import (
 )
 from params.cart_arm import CartArmParams, FlexibleArmParams
 
-DEFAULT_SEGMENTS = 10
-DEFAULT_TIMESTEP_S = 0.0005
-MIN_SEGMENTS = 4
-MAX_SEGMENTS = 40
+from mjcf.limits import CART_ARM_DEFAULT_SEGMENTS as DEFAULT_SEGMENTS  # noqa: E402
+from mjcf.limits import CART_ARM_DEFAULT_TIMESTEP_S as DEFAULT_TIMESTEP_S  # noqa: E402
+from mjcf.limits import CART_ARM_MAX_SEGMENTS as MAX_SEGMENTS  # noqa: E402
+from mjcf.limits import CART_ARM_MIN_SEGMENTS as MIN_SEGMENTS  # noqa: E402
 
 # Names the rest of the project relies on.
 CART_SLIDE = "cart_slide"

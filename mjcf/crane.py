@@ -51,7 +51,7 @@ FOOT_GEOM, PLATE_GEOM = "foot", "plate"
 ENCODER_SENSORS = ("boom_encoder", "jib_encoder")
 
 #: Physics time step (s): 0.5 ms, six per 3 ms control period.
-DEFAULT_TIMESTEP_S = 0.0005
+from mjcf.limits import CRANE_DEFAULT_TIMESTEP_S as DEFAULT_TIMESTEP_S  # noqa: E402
 
 _AXIS = [0.0, -1.0, 0.0]  # hinge axis: world −y, so +angle turns x toward +z
 

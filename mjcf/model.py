@@ -67,10 +67,10 @@ from params.constants import GRAVITY_M_S2
 #: whenever N is a multiple of 3; 9 keeps modes 4-5 within 0.5 % of the FE
 #: beam (modes 1-3 and the static deflection are matched exactly) at a cost
 #: of ~10 µs per mj_step (see README, "Boom discretisation").
-DEFAULT_SEGMENTS = 9
-DEFAULT_TIMESTEP_S = 0.0005
-MIN_SEGMENTS = 2
-MAX_SEGMENTS = 48
+from mjcf.limits import BOOM_DEFAULT_SEGMENTS as DEFAULT_SEGMENTS  # noqa: E402
+from mjcf.limits import BOOM_DEFAULT_TIMESTEP_S as DEFAULT_TIMESTEP_S  # noqa: E402
+from mjcf.limits import BOOM_MAX_SEGMENTS as MAX_SEGMENTS  # noqa: E402
+from mjcf.limits import BOOM_MIN_SEGMENTS as MIN_SEGMENTS  # noqa: E402
 
 # Names the rest of the project relies on.
 BOOM_PIVOT = "boom_pivot"

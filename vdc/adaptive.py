@@ -84,10 +84,13 @@ Robustness (measured)
   tip mass only.  The other groups are implemented, bounded and their
   drives recorded, but on this plant their tracking-error drives are
   dominated by what the rigid model leaves out (the GMA filter lags, the
-  flexible modes) and, switched on, they tipped the 120 kg measurement 2
-  into a limit cycle in the hold (residual vibration with the rigid bodies:
-  6.0 mm, friction: 3.4 mm, cylinder and valve: 6.0 mm, the load's rotary
-  inertia: 5.9 mm, against 0.45 mm with nothing adapting).
+  flexible modes).  Measured (README table ``boom:adaptation-groups``,
+  :func:`systems.boom.docs.adaptation_groups_rows`): adding the rigid
+  bodies, the friction or the cylinder parameters tips the 120 kg
+  measurement 2 into a 0.28° limit cycle in the hold (6 mm residual
+  vibration, and the load never becomes observable); the load's rotary
+  inertia raises measurement 1's residual vibration at 90 kg from 0.35 to
+  1.2 mm; the valve coefficients change little (0.35 → 0.47 mm).
   ``adapt_groups`` in the run settings switches them on.
 
 Certainty equivalence (:class:`vdc.controller.VDCController`)

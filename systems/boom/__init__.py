@@ -68,6 +68,7 @@ SYSTEM = System(
           "boom:derivatives": lazy("systems.boom.docs", "derivatives_table"),
           "boom:feasibility": lazy("systems.boom.docs", "feasibility_table"),
           "boom:payload": lazy("systems.boom.docs", "payload_table"),
+          "boom:adaptation-groups": lazy("systems.boom.docs", "adaptation_groups_table"),
           "boom:modes": lazy("systems.boom.docs", "modes_table"),
           "boom:convergence": lazy("systems.boom.docs", "convergence_table")},
     body_entities=BODY_ENTITIES,

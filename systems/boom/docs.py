@@ -191,3 +191,36 @@ def payload_table() -> str:
             _fmt(gov, "{:.2f}"),
         ]) + " |")
     return "\n".join(out)
+
+
+def adaptation_groups_rows() -> list[dict]:
+    """The adaptive VDC with each parameter group added to the default: measurement 1 at 90 kg, measurement 2 at 120 kg."""
+    import dataclasses
+
+    from systems.boom.controllers import default_settings
+    from vdc.adaptive import GROUPS, AdaptationGains
+
+    default = AdaptationGains().groups
+    cases = [("nothing adapts", ())] + [("default (" + ", ".join(default) + ")", default)]
+    cases += [(f"default + {g}", default + (g,)) for g in GROUPS if g not in default]
+    rows = []
+    for label, groups in cases:
+        settings = dataclasses.replace(default_settings("vdc", adapt=True), adapt_groups=tuple(groups))
+        m1 = _run("measurement1", "vdc", {}, {"tip_mass_kg": 90.0}, settings).metrics
+        m2 = _run("measurement2", "vdc", {}, {"tip_mass_kg": 120.0}, settings).metrics
+        rows.append({"case": label, "m1": m1, "m2": m2})
+    return rows
+
+
+def adaptation_groups_table() -> str:
+    """Markdown of :func:`adaptation_groups_rows` (why only the tip mass adapts by default)."""
+    out = ["| groups that adapt | m1 90 kg: residual tip vib. p-p (mm) | m1 90 kg: tip estimate, last 5 s (mm) "
+           "| m2 120 kg: residual tip vib. p-p (mm) | m2 120 kg: angle err in hold RMS (°) "
+           "| m2 120 kg: tip estimate, last 5 s (mm) |",
+           "|---|---|---|---|---|---|"]
+    for r in adaptation_groups_rows():
+        a, b = r["m1"], r["m2"]
+        out.append(f"| {r['case']} | {a['residual_tip_vibration_p2p_mm']:.2f} "
+                   f"| {a['tip_estimate_rms_error_last5_mm']:.1f} | {b['residual_tip_vibration_p2p_mm']:.2f} "
+                   f"| {b['hold_boom_angle_rms_error_deg']:.4f} | {b['tip_estimate_rms_error_last5_mm']:.1f} |")
+    return "\n".join(out)

@@ -5,7 +5,10 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from mjcf.cart_arm import DEFAULT_SEGMENTS, DEFAULT_TIMESTEP_S, MAX_SEGMENTS, MIN_SEGMENTS
+from mjcf.limits import CART_ARM_DEFAULT_SEGMENTS as DEFAULT_SEGMENTS
+from mjcf.limits import CART_ARM_DEFAULT_TIMESTEP_S as DEFAULT_TIMESTEP_S
+from mjcf.limits import CART_ARM_MAX_SEGMENTS as MAX_SEGMENTS
+from mjcf.limits import CART_ARM_MIN_SEGMENTS as MIN_SEGMENTS
 from params.constants import SAMPLE_TIME_S
 
 

@@ -5,7 +5,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from mjcf.crane import DEFAULT_TIMESTEP_S
+from mjcf.limits import CRANE_DEFAULT_TIMESTEP_S as DEFAULT_TIMESTEP_S
 from params.crane import CRANE_SAMPLE_TIME_S
 
 

@@ -40,8 +40,6 @@ def test_import_the_bench_module_loads_nothing_heavy():
     assert _heavy(_modules_after("import scenarios.bench")) == []
 
 
-@pytest.mark.xfail(reason="systems/boom/options.py imports mjcf.model (mujoco, fem -> scipy.optimize) for four "
-                          "constants; not this change's files (issue 12)", strict=False)
 def test_list_command_loads_nothing_heavy():
     code = ("import contextlib, io\nfrom scenarios.cli import main\n"
             "with contextlib.redirect_stdout(io.StringIO()):\n    main(['list'])")
