@@ -48,14 +48,22 @@ CHECKED_ELSEWHERE = {
 }
 
 
-def render(text: str) -> tuple[str, list[str]]:
-    """``text`` with every generated block regenerated, and the keys that changed."""
+#: Blocks ``python -m scenarios.docs`` regenerates but the default README test
+#: leaves to a slow test (each costs a minute or more of simulation).
+SLOW_BLOCKS = {
+    "boom:payload": "tests/vdc/test_payload_sweep.py (slow)",
+    "boom:adaptation-groups": "tests/vdc/test_payload_sweep.py (slow)",
+}
+
+
+def render(text: str, *, skip=()) -> tuple[str, list[str]]:
+    """``text`` with every generated block regenerated (but those in ``skip``), and the keys that changed."""
     changed: list[str] = []
     gens = generators()
 
     def repl(m: re.Match) -> str:
         key = m.group("key")
-        if key in CHECKED_ELSEWHERE:
+        if key in CHECKED_ELSEWHERE or key in skip:
             return m.group(0)
         if key not in gens:
             raise ValueError(f"README block {key!r} has no generator; known: {', '.join(gens)}")

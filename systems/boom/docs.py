@@ -169,13 +169,14 @@ def payload_rows() -> list[dict]:
     return rows
 
 
-def payload_table() -> str:
+def payload_table(rows: list[dict] | None = None) -> str:
     """Markdown of :func:`payload_rows` (the ``payload-sweep`` table of the README)."""
+    rows = payload_rows() if rows is None else rows
     out = ["| path | plant load (kg) | VDC | tip estimate RMS err, last 5 s (mm) | m̂_L 10 s after path (kg) "
            "| observer mass (kg) | final angle err (°) | residual tip vib. p-p (mm) | valve saturated (frac.) "
            "| tip err on path RMS (mm) | sine ratio to governed | governed sine (°) |",
            "|---|---|---|---|---|---|---|---|---|---|---|---|"]
-    for r in payload_rows():
+    for r in rows:
         adaptive = r["variant"] == "adaptive"
         gov = r.get("regoverned_amplitude_deg", r.get("governed_amplitude_deg"))
         out.append(" | ".join([

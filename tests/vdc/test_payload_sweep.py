@@ -58,3 +58,26 @@ def test_nominal_measurement1_no_worse_than_fixed(rows):
     assert a["residual_tip_vibration_p2p_mm"] <= 1.1 * f["residual_tip_vibration_p2p_mm"]
     assert abs(a["final_boom_angle_error_deg"]) <= 0.01
     assert a["tip_estimate_rms_error_last5_mm"] <= 2.0
+
+
+def _readme_block(key: str) -> str:
+    import re
+
+    from scenarios.docs import README
+
+    m = re.search(rf"<!-- generated:{re.escape(key)} -->\n(.*?)<!-- /generated:{re.escape(key)} -->",
+                  README.read_text(encoding="utf-8"), re.S)
+    assert m is not None, key
+    return m.group(1).strip()
+
+
+def test_readme_payload_table_is_current(rows):
+    from systems.boom.docs import payload_table
+
+    assert _readme_block("boom:payload") == payload_table(list(rows.values())).strip()
+
+
+def test_readme_adaptation_groups_table_is_current():
+    from systems.boom.docs import adaptation_groups_table
+
+    assert _readme_block("boom:adaptation-groups") == adaptation_groups_table().strip()
