@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 from params.geometry import ClosedChainGeometry
 
@@ -119,6 +119,10 @@ class BoomParams:
     def mass_per_length_kg_m(self) -> float:
         """ρ of the thesis' Ch. 4 notation: mass per unit length (kg/m)."""
         return self.material.density_kg_m3 * self.section.area_m2
+
+    def with_tip_mass(self, mass_kg: float) -> "BoomParams":
+        """The same boom carrying a tip load of ``mass_kg`` (its cube, and so I_t, follow the mass)."""
+        return replace(self, tip=replace(self.tip, mass_kg=float(mass_kg)))
 
     def clamp_offset_m(self, geometry: ClosedChainGeometry) -> float:
         """Distance from the pivot to the clamped section, along the boom (m)."""

@@ -184,7 +184,7 @@ def _built_plant(tip_mass_kg: float | None):
 
     pc = PlantConfig()
     if tip_mass_kg is not None:
-        boom = dataclasses.replace(pc.boom, tip=dataclasses.replace(pc.boom.tip, mass_kg=float(tip_mass_kg)))
+        boom = pc.boom.with_tip_mass(tip_mass_kg)
         pc = dataclasses.replace(pc, boom=boom)
     return build_plant(pc)
 

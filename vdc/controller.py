@@ -114,7 +114,7 @@ from vdc.gains import (
 )
 from vdc.kinematics import ClosedChainKinematics
 from vdc.measurements import Measurements
-from vdc.planar import transform_force
+from vdc.planar import gravity_in_frame, regressor, transform_force
 from vdc.trajectory import Trajectory
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -367,22 +367,29 @@ class VDCController:
         self._started = True
 
     def _apply_estimates(self) -> None:
-        """Put the adapted parameters (:mod:`vdc.adaptive`) into the chain, the link and the actuator."""
+        """Put the adapted parameters (:mod:`vdc.adaptive`) into the chain, the link and the actuator.
+
+        Only the groups that adapt are written each sample (the others keep
+        the nominal values set at reset).
+        """
         ad = self.adaptation
+        groups = ad.groups
         chain = self.chain
-        chain.theta_b11 = ad.body_theta("b11")
-        chain.theta_b21 = ad.body_theta("b21")
-        chain.theta_b22 = ad.body_theta("b22")
+        if "rigid body b11" in groups:
+            chain.theta_b11 = ad.body_theta("b11")
+        if "rigid body b21" in groups:
+            chain.theta_b21 = ad.body_theta("b21")
+        if "rigid body b22" in groups:
+            chain.theta_b22 = ad.body_theta("b22")
         p = ad.values
         self.flex.m_tip = p[ad.i_tip_m]
         self.flex.i_tip = p[ad.i_tip_i]
-        self.actuator.set_parameters([p[i] for i in ad.i_fric], p[ad.i_beta], p[ad.i_aa], p[ad.i_ab],
-                                     [p[i] for i in ad.i_valve])
+        if any(g in groups for g in ("piston friction", "cylinder", "valve")):
+            self.actuator.set_parameters([p[i] for i in ad.i_fric], p[ad.i_beta], p[ad.i_aa], p[ad.i_ab],
+                                         [p[i] for i in ad.i_valve])
 
     def _adapt(self, t_s: float, st, thd: float, qd_r: float, qdd_r: float, ang, v_r, v, fl, act) -> None:
         """Drives of every adapted parameter (seed 001 eq. 102, 121-123) and one projection step (eq. 8)."""
-        from vdc.planar import gravity_in_frame, regressor
-
         ad = self.adaptation
         dv_r = self.kin.frame_accelerations(st, thd, qd_r, qdd_r)
         for name in ("b11", "b21", "b22"):
@@ -422,8 +429,6 @@ class VDCController:
         observer's, i.e. at a quasi-static moment, so the path-inversion
         gains change where the path's accelerations are zero.
         """
-        import dataclasses
-
         from vdc.reference import FirstModeModel, ReferenceGenerator
 
         old = self.reference
@@ -433,8 +438,8 @@ class VDCController:
             # the sine has not started: let the governor size it for the adapted load
             trajectory = self._regovern(mass_kg)
             self.trajectory = trajectory
-        boom = dataclasses.replace(self.boom, tip=dataclasses.replace(self.boom.tip, mass_kg=float(mass_kg)))
-        mode = FirstModeModel.from_boom(boom, self.geometry, damping_ratio=self.gains.tip_reference_zeta,
+        mode = FirstModeModel.from_boom(self.boom.with_tip_mass(mass_kg), self.geometry,
+                                        damping_ratio=self.gains.tip_reference_zeta,
                                         n_elements=self.options.fe_elements)
         new = ReferenceGenerator(trajectory, mode, sample_time_s=self.sample_time_s, invert_path=old.invert)
         new._z, new._zd, new._u_prev = old._z, old._zd, old._u_prev

@@ -678,9 +678,7 @@ class FlexibleLinkController:
         sag is then ``sag(m₀) + (m_tip − m₀) ∂sag/∂m`` (the residual
         curvature in m, from the P-δ term, is < 1 % of the change).
         """
-        import dataclasses
-
-        heavy = dataclasses.replace(boom, tip=dataclasses.replace(boom.tip, mass_kg=boom.tip.mass_kg + delta_kg))
+        heavy = boom.with_tip_mass(boom.tip.mass_kg + delta_kg)
         t0 = self.table
         t1 = StaticDeflectionTable(heavy, geometry, theta_min_rad=t0.theta0,
                                    theta_max_rad=t0.theta0 + t0.step * (t0.n - 1) + 1e-12, step_rad=t0.step,

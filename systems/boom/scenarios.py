@@ -53,7 +53,7 @@ def _plant(config, *, tip_mass_kg: float | None = None) -> Plant:
                      tuning_timestep_s=None if opts.retune_for_timestep else DEFAULT_TIMESTEP_S)
     mass = opts.tip_mass_kg if opts.tip_mass_kg is not None else tip_mass_kg
     if mass is not None:
-        boom = dataclasses.replace(pc.boom, tip=dataclasses.replace(pc.boom.tip, mass_kg=mass))
+        boom = pc.boom.with_tip_mass(mass)
         pc = dataclasses.replace(pc, boom=boom)
     if opts.damping_scale != 1.0:
         ratios = tuple(float(z) * float(opts.damping_scale) for z in pc.boom.damping_ratios)
@@ -372,11 +372,10 @@ def _regovernor(trajectory, spec: PathSpec, opts: PathOptions, hyd_params, geome
 
     The chosen amplitudes land in ``info`` (``regoverned_*``) for ``metrics.json``.
     """
-    import dataclasses
 
     def regovern(mass_kg: float):
-        b = dataclasses.replace(boom, tip=dataclasses.replace(boom.tip, mass_kg=float(mass_kg)))
-        traj, inf = _governed(trajectory, spec, opts, hyd_params, geometry, b, bodies, settings)
+        traj, inf = _governed(trajectory, spec, opts, hyd_params, geometry, boom.with_tip_mass(mass_kg), bodies,
+                              settings)
         info["regoverned_tip_mass_kg"] = float(mass_kg)
         info["regoverned_feasible_amplitude_deg"] = inf.get("feasible_amplitude_deg")
         info["regoverned_amplitude_deg"] = inf.get("governed_amplitude_deg")

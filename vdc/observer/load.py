@@ -201,8 +201,7 @@ class StaticShapeTable:
         p_tip = np.empty((masses.size, n_th))
         radius = None
         for i, m in enumerate(masses):
-            b = dataclasses.replace(boom, tip=dataclasses.replace(boom.tip, mass_kg=float(m)))
-            model = fem.assemble(fem.BeamFE.from_boom(b, geometry), n_elements)
+            model = fem.assemble(fem.BeamFE.from_boom(boom.with_tip_mass(m), geometry), n_elements)
             if radius is None:
                 radius = tuple(float(model.node_radius_m[n]) for n in nodes)
             k_g = geometric_stiffness(model)
@@ -461,8 +460,7 @@ class LoadAwareObserver:
         from vdc.observer.runtime import BoomObserver
 
         def build(mass_kg: float) -> "BoomObserver":
-            b = dataclasses.replace(boom, tip=dataclasses.replace(boom.tip, mass_kg=float(mass_kg)))
-            return BoomObserver.from_params(b, geometry, sample_time_s=sample_time_s, config=observer_config)
+            return BoomObserver.from_params(boom.with_tip_mass(mass_kg), geometry, sample_time_s=sample_time_s, config=observer_config)
 
         obs = BoomObserver.from_params(boom, geometry, sample_time_s=sample_time_s, config=observer_config)
         table = StaticShapeTable(boom, geometry, obs.design.config.imu_fractions,
@@ -494,6 +492,8 @@ class LoadAwareObserver:
                 est = new.reset(meas, state=self._transfer(old, new, meas))
                 self.design_mass_kg = m
                 self.redesigns += 1
+        if e.mass_kg == self.design_mass_kg:  # nothing to correct (e.g. before the load is observable)
+            return est
         th = est.theta_rad
         y1, p1 = e.table.tip(th, e.mass_kg)
         y0, p0 = e.table.tip(th, self.design_mass_kg)
