@@ -1,4 +1,4 @@
-"""Packing of :class:`vdc.actuator.ActuatorController` for the numba kernel :func:`vdc.compiled._actuator.actuator_step`.
+"""Packing of :class:`vdc.actuator.ActuatorController` for the kernel :func:`vdc.compiled._actuator.actuator_step`.
 
 Pure Python (no numba).  :func:`pack_actuator` turns a controller, in
 whatever state it is (fresh, reset, mid-run, after ``set_parameters``),
