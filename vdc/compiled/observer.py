@@ -12,15 +12,17 @@ Python) into two float64 vectors:
     ``P_AUX_COLS`` at ``P_AUX_OFF``; 0 × 0 without accelerometers) and the
     IMU constants ``(radius, dz, g cos θ_d, g sin θ_d)`` per IMU (at
     ``P_IMU_OFF``, 4 × n_imu).  Length ``P_HDR + rows·cols(_m) +
-    rows·cols(_aux) + 4 n_imu``: 16 + 26·24 + 0 + 12 = 652 for the default
-    observer, 16 + 26·36 + 20·14 + 12 = 1244 with the accelerometers.
+    rows·cols(_aux) + 4 n_imu``: 18 + 26·24 + 0 + 12 = 654 for the default
+    observer, 18 + 26·36 + 20·14 + 12 = 1246 with the accelerometers (1329
+    with the tip-force state too).
 ``s`` (state and scratch)
     ``s[0:nv]`` is a copy of ``_v`` = ``[x̂_{k-1}; ŵ_{k-1}; ŵ_k]``
     (nv = nx + 2 nw: 24 default, 36 with the accelerometers); the rest is
     work space the kernel overwrites each call (so that it allocates
     nothing): the accelerometer model's input (nx + nu, at ``p[P_S_AV]``),
     its output (``P_AUX_ROWS``, at ``p[P_S_AUXOUT]``) and ``M v``
-    (``P_M_ROWS``, at ``p[P_S_MOUT]``).  Length ``p[P_S_LEN]``.
+    (``P_M_ROWS``, at ``p[P_S_MOUT]``).  Length ``p[P_S_LEN]``: 64 default,
+    96 with the accelerometers (99 with the tip-force state).
 
 The kernel writes the estimate's floats (:data:`OBS_OUT`, the
 :class:`vdc.observer.ObserverEstimate` fields after ``t_s``, the tuples
