@@ -242,6 +242,15 @@ class VDCController:
         ``mass_kg -> trajectory``: the scenario's reference governor for a
         given tip load; called when the load has been identified before a
         sine starts.
+    compiled : bool or "auto", keyword-only
+        Run each sample as one numba kernel (:mod:`vdc.compiled`, the same
+        arithmetic as :meth:`step`'s Python, tested against it): True
+        requires it (``ValueError`` at reset where it cannot run), "auto"
+        uses it where it can (:func:`vdc.compiled.step.unsupported` says
+        why not: adaptation, other observers, no numba), False (default)
+        runs the Python step.  While compiled, ``flex``, ``actuator`` and
+        ``observer`` keep the state of the last reset; :attr:`record`
+        is built from :attr:`record_array` on access.
     """
 
     def __init__(
@@ -261,7 +270,13 @@ class VDCController:
         adaptation_gains: "AdaptationGains | None" = None,
         adaptation_tracking: bool = False,
         regovern=None,
+        compiled: bool | str = False,
     ) -> None:
+        if compiled not in (True, False, "auto"):
+            raise ValueError(f"compiled must be True, False or 'auto', got {compiled!r}")
+        self._compiled_request = compiled
+        self._compiled = None
+        self.compiled_reason: str | None = None
         if not isinstance(boom, BoomParams):
             raise ValueError(f"boom must be a BoomParams, got {boom!r}")
         if not isinstance(geometry, ClosedChainGeometry):
@@ -334,7 +349,25 @@ class VDCController:
     @property
     def record(self) -> dict[str, float]:
         """Internal signals of the last step (see :data:`RECORD_KEYS`), SI units."""
+        if self._compiled is not None:
+            return dict(zip(RECORD_KEYS, self._compiled.record.tolist())) if self._stepped else {}
         return self._record
+
+    @property
+    def record_array(self):
+        """The compiled step's record as a float vector in :data:`RECORD_KEYS` order (updated in place
+        each sample; see :attr:`record_keys`), or None when the step runs in Python."""
+        return self._compiled.record if self._compiled is not None else None
+
+    @property
+    def record_keys(self) -> tuple[str, ...]:
+        """The names of :attr:`record_array`'s entries."""
+        return RECORD_KEYS
+
+    @property
+    def compiled(self) -> bool:
+        """Whether the samples run as the compiled kernel (decided at reset)."""
+        return self._compiled is not None
 
     def _clamp(self, th: float) -> float:
         lo, hi = self._th_lo, self._th_hi
@@ -365,6 +398,16 @@ class VDCController:
         self._u_last = 0.0
         self._record = {}
         self._started = True
+        self._stepped = False
+        self._compiled = None
+        if self._compiled_request:
+            from vdc.compiled.step import CompiledStep, unsupported
+
+            self.compiled_reason = unsupported(self)
+            if self.compiled_reason is None:
+                self._compiled = CompiledStep.from_controller(self)
+            elif self._compiled_request is True:
+                raise ValueError(f"compiled=True, but the compiled step cannot run: {self.compiled_reason}")
 
     def _apply_estimates(self) -> None:
         """Put the adapted parameters (:mod:`vdc.adaptive`) into the chain, the link and the actuator.
@@ -451,6 +494,9 @@ class VDCController:
         """One control period; returns ``(u,)``, the valve voltage (V), saturated to ±10 V."""
         if not self._started:
             self.reset(meas)
+        if self._compiled is not None:
+            self._stepped = True
+            return (self._compiled.step(t_s, meas),)
         kin = self.kin
         g = self.gains
         # 1.-2. boom angle, rate, closed-chain configuration

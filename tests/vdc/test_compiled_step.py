@@ -1,0 +1,175 @@
+"""The compiled VDC step (:mod:`vdc.compiled`) against the Python step it copies.
+
+The kernel is the Python arithmetic operation by operation (the subsystem
+kernels have their own tests, ``test_compiled_*.py``), so the check is
+equality of every recorded float and of the valve command (``==``,
+NaN = NaN), sample by sample:
+
+* open loop, on the synthetic measurements of :mod:`vdc.bench_controller`
+  (a path with a sine, a lagging quantised encoder, noisy gyros and
+  pressures), for the gain sets × conditionings × option sets × observers
+  × tip-reference modes;
+* closed loop, on the boom scenarios (the plant then sees the commands,
+  so any difference would grow).
+
+The observer's matrix-vector product is BLAS in both (numpy's ``matmul``
+and numba's ``np.dot``); ``test_compiled_observer.py`` checks that they
+agree on this machine.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import numpy as np
+import pytest
+
+pytest.importorskip("numba")
+
+from hydraulics.params import HydraulicsParams  # noqa: E402
+from params import BoomParams, ClosedChainBodies, ClosedChainGeometry  # noqa: E402
+from vdc.bench_controller import _measurements  # noqa: E402
+from vdc.compiled import step as compiled_step  # noqa: E402
+from vdc.controller import RECORD_KEYS, VDCController  # noqa: E402
+from vdc.gains import get_gains  # noqa: E402
+from vdc.observer import BoomObserver  # noqa: E402
+from vdc.reference import GovernedTrajectory  # noqa: E402
+from vdc.trajectory import CubicPath, Sine, SmoothPath, Trajectory  # noqa: E402
+
+H = 0.002
+TRAJ = Trajectory(CubicPath.from_degrees(22.68, 50.0, 0.5, 3.0), Sine(math.radians(2.0), 1.0, 3.2))
+
+
+def _pair(*, gains="thesis", conditioning="thesis", options="default", observer="boom", trajectory=TRAJ):
+    boom, geom = BoomParams(), ClosedChainGeometry()
+
+    def make(compiled):
+        obs = BoomObserver.from_params(boom, geom) if observer == "boom" else None
+        return VDCController(boom, geom, ClosedChainBodies(), HydraulicsParams(), gains, trajectory, obs,
+                             sample_time_s=H, conditioning=conditioning, options=options, compiled=compiled)
+
+    return make(False), make(True)
+
+
+def _same(a: float, b: float) -> bool:
+    return a == b or (a != a and b != b)
+
+
+def _run_side_by_side(py, cc, n=2500, seed=1):
+    meas = _measurements(n, TRAJ, H, seed=seed)
+    py.reset(meas[0])
+    cc.reset(meas[0])
+    assert cc.compiled and not py.compiled
+    for m in meas:
+        (u_py,) = py.step(m.t_s, m)
+        (u_cc,) = cc.step(m.t_s, m)
+        assert u_py == u_cc, m.t_s
+        rp, rc = py.record, cc.record
+        bad = [k for k in RECORD_KEYS if not _same(float(rp[k]), rc[k])]
+        assert not bad, (m.t_s, bad[:5])
+    return py, cc
+
+
+@pytest.mark.parametrize("observer", ["boom", "rigid"])
+@pytest.mark.parametrize("options", ["default", "literal"])
+@pytest.mark.parametrize("conditioning", ["thesis", "regularised"])
+@pytest.mark.parametrize("gains", ["thesis", "tuned"])
+def test_open_loop_bit_identical(gains, conditioning, options, observer):
+    _run_side_by_side(*_pair(gains=gains, conditioning=conditioning, options=options, observer=observer))
+
+
+def test_variants_bit_identical():
+    """No VPFs; the static tip reference with integral action; the modal one without path inversion;
+    a governed trajectory (theta_ref from the request) on a smooth path."""
+    from vdc.gains import VDCOptions
+
+    _run_side_by_side(*_pair(gains="tuned", conditioning="regularised", options=VDCOptions(compute_vpf=False)))
+    static_ix = dataclasses.replace(get_gains("tuned"), tip_reference="static", path_feedforward=False)
+    _run_side_by_side(*_pair(gains=static_ix, conditioning="regularised"), n=1500)
+    no_invert = dataclasses.replace(get_gains("tuned"), path_feedforward=False)
+    _run_side_by_side(*_pair(gains=no_invert, conditioning="regularised"), n=1500)
+    requested = Trajectory(SmoothPath(0.4, 0.85, 0.5, 3.0, order=5), Sine(math.radians(3.0), 1.0, 3.2))
+    governed = GovernedTrajectory(requested, requested.with_sine_amplitude(math.radians(1.5)))
+    for gains in ("thesis", "tuned"):
+        _run_side_by_side(*_pair(gains=gains, conditioning="regularised", trajectory=governed), n=2000)
+
+
+def test_record_array_is_the_record():
+    py, cc = _pair(gains="tuned", conditioning="regularised")
+    meas = _measurements(50, TRAJ, H)
+    cc.reset(meas[0])
+    assert cc.record == {}  # nothing stepped yet, as the Python step
+    for m in meas:
+        cc.step(m.t_s, m)
+    assert cc.record_keys == RECORD_KEYS
+    assert cc.record_array.tolist() == [cc.record[k] for k in RECORD_KEYS]
+    assert py.record_array is None
+
+
+def test_a_second_reset_starts_over():
+    py, cc = _pair(gains="tuned", conditioning="regularised")
+    meas = _measurements(300, TRAJ, H)
+    cc.reset(meas[0])
+    first = [cc.step(m.t_s, m)[0] for m in meas]
+    cc.reset(meas[0])
+    assert [cc.step(m.t_s, m)[0] for m in meas] == first
+
+
+def test_unsupported_configurations():
+    boom, geom = BoomParams(), ClosedChainGeometry()
+    meas = _measurements(5, TRAJ, H)
+
+    def ctrl(compiled, **kw):
+        return VDCController(boom, geom, ClosedChainBodies(), HydraulicsParams(), "tuned", TRAJ,
+                             BoomObserver.from_params(boom, geom), conditioning="regularised", compiled=compiled,
+                             **kw)
+
+    auto = ctrl("auto", adapt=True)
+    auto.reset(meas[0])
+    assert not auto.compiled and "adaptive" in auto.compiled_reason
+    with pytest.raises(ValueError, match="adaptive"):
+        ctrl(True, adapt=True).reset(meas[0])
+    with pytest.raises(ValueError, match="compiled must be"):
+        ctrl("yes")
+
+    class OtherObserver(BoomObserver):
+        pass
+
+    other = VDCController(boom, geom, ClosedChainBodies(), HydraulicsParams(), "tuned", TRAJ,
+                          OtherObserver(BoomObserver.from_params(boom, geom).design), compiled="auto")
+    other.reset(meas[0])
+    assert not other.compiled and "OtherObserver" in other.compiled_reason
+    assert other.step(meas[1].t_s, meas[1])  # and the Python step runs
+
+
+def test_sources_digest_is_current():
+    """A changed subsystem kernel must come with a new digest in vdc/compiled/_step.py (numba's cache does
+    not see changes in the files a cached function calls into)."""
+    from vdc.compiled import _step
+
+    assert _step.SOURCES_DIGEST == compiled_step.sources_digest(), (
+        "update SOURCES_DIGEST in vdc/compiled/_step.py to `python -m vdc.compiled.step --digest`")
+
+
+@pytest.mark.parametrize("scenario,duration_s", [("measurement1", 6.0), ("measurement2", 14.0)])
+def test_closed_loop_bit_identical(scenario, duration_s):
+    from scenarios.loop import Simulation
+    from scenarios.registry import SCENARIOS
+    from scenarios.runner import RunConfig
+    from systems.boom.controllers import VDCSettings
+
+    logs = []
+    for compiled in (False, "auto"):
+        config = RunConfig(scenario, controller="vdc", write=False, record=False,
+                           settings=VDCSettings(compiled=compiled))
+        setup = SCENARIOS[scenario].setup(config)
+        log = Simulation(setup.plant, setup.sensors, setup.controller).run(duration_s)
+        assert setup.controller.compiled is (compiled == "auto")
+        logs.append(log)
+    a, b = logs
+    assert np.array_equal(a.commands, b.commands)
+    assert np.array_equal(a.truth, b.truth)
+    assert list(a.controller) == list(b.controller)
+    for key in a.controller:
+        assert np.array_equal(a.controller[key], b.controller[key], equal_nan=True), key
