@@ -146,4 +146,11 @@ def make_compiled_core(params: HydraulicsParams, spool_substep_v: float, max_sub
             return python_core(p_a, p_b, xv, vv, z, xf, y, u, x, xdot, dt)
         return r
 
+    def kernel_inputs(dt: float) -> tuple[np.ndarray, np.ndarray]:
+        """``(prm, table)``: what :func:`hydraulics._kernel.hydraulic_step` reads for a step of ``dt``
+        (for a caller's own compiled loop, e.g. a plant's sub-steps)."""
+        table = tables.get(dt)
+        return prm, (table_for(dt) if table is None else table)
+
+    core.kernel_inputs = kernel_inputs
     return core

@@ -128,6 +128,8 @@ def _bench_once(scenario: str, controller: str, record: bool, segments: int | No
     t_bare = time.perf_counter() - t0
     physics = profile.get("physics", profile["plant"])
     actuators = profile.get("hydraulics", 0.0)
+    substeps = profile.get("substeps", 0.0)  # a plant's compiled sub-steps: hydraulics and physics in one kernel
+    physics += substeps
     # Everything else in the loop (including the plant's glue between its two timers), so that
     # the parts add up to the wall time; the poses streamed into the recording during the loop
     # count as recording.
@@ -155,6 +157,8 @@ def _bench_once(scenario: str, controller: str, record: bool, segments: int | No
         "n_steps": n_steps,
         "n_samples": len(series["t"]),
         "segments": getattr(config.plant, "segments", None),
+        "substeps_compiled": substeps > 0.0,
+        "controller_compiled": bool(getattr(setup.controller, "compiled", False)),
     }
 
 
@@ -208,6 +212,8 @@ def bench(scenario: str = "measurement2", controller: str = "vdc", *, record: bo
         "record": record,
         "segments": first["segments"],
         "hydraulics": hydraulics,
+        "substeps_compiled": first["substeps_compiled"],
+        "controller_compiled": first["controller_compiled"],
         "repeat": repeat,
         "sim_seconds": sim_seconds,
         "wall_seconds": wall,

@@ -336,10 +336,11 @@ class Simulation:
         pose_buf = np.empty((chunk, model.nbody, 7)) if pose_sink is not None else None
         chunk_start = 0
         rec_keys: tuple = ()
-        records = meas_rows = flatten = meas_list = None
+        records = meas_rows = flatten = meas_list = row = None
 
         n_sub = self.n_substeps
         plant_step, plant_truth, sample = plant.step, plant.truth, sensors.sample
+        advance = getattr(plant, "advance", None)  # Plant.advance(command, n): the sub-steps at once (optional)
         prof = profile is not None
         clock = time.perf_counter
         acc = {"sensors": 0.0, "controller": 0.0, "plant": 0.0, "logging": 0.0, "pose_sink": 0.0}
@@ -367,12 +368,15 @@ class Simulation:
                 raise FloatingPointError(
                     f"controller returned {command!r} at t={t:.4f} s; expected {n_cmd} finite values {command_names}"
                 )
-            rec = controller.record
             if k == 0:
+                rec = controller.record
                 builder.start_records(rec)
                 builder.start_measurements(meas)
                 rec_keys, records = builder.rec_keys, builder.records
                 meas_rows, flatten, meas_list = builder.meas_rows, builder.flatten, builder.meas_list
+                row = getattr(controller, "record_array", None)
+                if row is not None and tuple(getattr(controller, "record_keys", ())) != rec_keys:
+                    row = None  # the vector does not hold the record's keys in order: log by name
             if meas_rows is not None:
                 # The record's leaves as one float row; a record of another shape (a different
                 # length fails the assignment, a different structure the periodic check) is kept
@@ -388,10 +392,15 @@ class Simulation:
                 meas_list.append(meas)
             # One row per sample (the record's keys keep their order); a record with other keys
             # is looked up by name.
-            values = tuple(rec.values())
-            if len(values) != len(rec_keys) or (k % 1000 == 0 and tuple(rec) != rec_keys):
-                values = tuple(rec.get(name, math.nan) for name in rec_keys)
-            records[k] = values
+            if row is not None:  # Controller.record_array (the protocol's fast path)
+                records[k] = row
+            else:
+                if k > 0:
+                    rec = controller.record
+                values = tuple(rec.values())
+                if len(values) != len(rec_keys) or (k % 1000 == 0 and tuple(rec) != rec_keys):
+                    values = tuple(rec.get(name, math.nan) for name in rec_keys)
+                records[k] = values
             t_log[k] = t
             truth[k] = plant_truth()
             commands[k] = command
@@ -414,8 +423,11 @@ class Simulation:
                 acc["logging"] += c3 - c2
             if k == n_samples - 1:
                 break
-            for _ in range(n_sub):
-                plant_step(command)
+            if advance is not None:
+                advance(command, n_sub)
+            else:
+                for _ in range(n_sub):
+                    plant_step(command)
             if prof:
                 acc["plant"] += clock() - c3
             plant.check(t)

@@ -39,6 +39,10 @@ class Plant(Protocol):
     truth_names : tuple of str
         Names of :meth:`truth`'s values, in order (signals of the system's
         table with ``source="truth"``).
+
+    Optional: ``advance(command, n)``, the same as ``n`` calls of
+    :meth:`step` (e.g. all the sub-steps of a control period in one
+    compiled kernel); the loop calls it instead when a plant has it.
     """
 
     model: Any
@@ -76,6 +80,12 @@ class Controller(Protocol):
     per plant actuator, already saturated to the actuators' ranges);
     ``record`` holds the internal signals of the last step by name, in SI
     units (logging only).
+
+    Optional fast path: a controller whose ``record_array`` is a float
+    vector (not None) holding the same values in the order of its
+    ``record_keys`` (e.g. a compiled step writing its record in place) is
+    logged by copying that vector; ``record`` is then read only at the
+    first sample, for the keys.
     """
 
     sample_time_s: float

@@ -49,6 +49,10 @@ class VDCSettings:
     adapt_groups : tuple of str or None
         The parameter groups that adapt (:data:`vdc.adaptive.GROUPS`); None:
         the default of :class:`vdc.adaptive.AdaptationGains` (the tip load).
+    compiled : bool or "auto"
+        The controller's step as one numba kernel (``VDCController(compiled=)``,
+        :mod:`vdc.compiled`): "auto" (default) where it can run, False the
+        Python step (the reference), True required.
     """
 
     gains: VDCGains = field(default_factory=lambda: GAIN_SETS["tuned"])
@@ -57,12 +61,15 @@ class VDCSettings:
     derivatives: str = "regularised"
     adapt: bool = False
     adapt_groups: tuple[str, ...] | None = None
+    compiled: bool | str = "auto"
 
     def __post_init__(self) -> None:
         if not isinstance(self.gains, VDCGains):
             raise ValueError(f"gains must be a VDCGains, got {type(self.gains).__name__}")
         if not isinstance(self.conditioning, SignalConditioning):
             raise ValueError(f"conditioning must be a SignalConditioning, got {type(self.conditioning).__name__}")
+        if self.compiled not in (True, False, "auto"):
+            raise ValueError(f"compiled must be True, False or 'auto', got {self.compiled!r}")
 
     @classmethod
     def named(cls, name: str, *, conditioning: str | None = None,

@@ -78,13 +78,17 @@ class BoomPlant:
         self._dt = float(model.opt.timestep)
         self._hyd_step = actuator.step
         self._profile: dict[str, float] | None = None
+        self._fast = None  # advance()'s kernel and buffers, decided at its first call
+        self._truth_valid = False  # whether _truth_buf (from advance's kernel) is the present state's truth
 
     # -- the protocol -------------------------------------------------------
 
     def start(self) -> None:
+        self._truth_valid = False
         mujoco.mj_step1(self.model, self.data)
 
     def step(self, command: Sequence[float]) -> None:
+        self._truth_valid = False
         data = self.data
         self.last_command = command
         data.ctrl[self._act] = self._hyd_step(
@@ -93,11 +97,81 @@ class BoomPlant:
         mujoco.mj_step2(self.model, data)
         mujoco.mj_step1(self.model, data)
 
+    def advance(self, command: Sequence[float], n: int) -> None:
+        """``n`` calls of :meth:`step` with ``command``, as one compiled kernel where it can run.
+
+        The kernel (:func:`systems.boom._substeps.boom_substeps`) is
+        :meth:`step` line by line (the compiled hydraulic step, then
+        MuJoCo's ``mj_step2``, ``mj_step1`` through the C library), so the
+        state is the same, bit for bit.  It runs when the actuator's core
+        is the compiled one and numba can reach the MuJoCo library
+        (:mod:`scenarios.mjc`); otherwise, and for a sub-step the kernel
+        hands back (a non-finite input, the pump limit), :meth:`step` runs.
+        """
+        fast = self._fast_substeps()
+        if fast is False:
+            for _ in range(n):
+                self.step(command)
+            return
+        kernel, hs, prm, table, dt = fast
+        act = self.actuator
+        hs[:] = (act.p_a_pa, act.p_b_pa, act.spool_position_v, act.spool_velocity_v_per_s, act.bristle_z_m,
+                 act.xdot_filtered_m_s, act.presliding_deflection_m, act.force_output_n, act.force_pressure_n,
+                 act.force_friction_n, act.volume_orifice_a_m3, act.volume_orifice_b_m3, act.volume_leakage_a_m3,
+                 act.volume_leakage_b_m3, act.volume_limit_a_m3, act.volume_limit_b_m3,
+                 act.supply_pressure_effective_pa, act.substeps)
+        data = self.data
+        self.last_command = command
+        prof = self._profile
+        if prof is not None:
+            c0 = time.perf_counter()
+        self._truth_valid = False
+        done = kernel(self._model_address, self._data_address, n, float(command[0]), prm, table, hs, data.qpos,
+                      data.qvel, data.ctrl, self._x_adr, self._v_adr, self._act, dt, data.site_xpos, data.xmat,
+                      data.sensordata, self._truth_ia, self._boom_length, self._tip_mass, self._truth_buf)
+        if done:
+            (act.p_a_pa, act.p_b_pa, act.spool_position_v, act.spool_velocity_v_per_s, act.bristle_z_m,
+             act.xdot_filtered_m_s, act.presliding_deflection_m, act.force_output_n, act.force_pressure_n,
+             act.force_friction_n, act.volume_orifice_a_m3, act.volume_orifice_b_m3, act.volume_leakage_a_m3,
+             act.volume_leakage_b_m3, act.volume_limit_a_m3, act.volume_limit_b_m3,
+             act.supply_pressure_effective_pa) = hs[:17].tolist()
+            act.substeps = int(hs[17])
+        if prof is not None:
+            prof["substeps"] = prof.get("substeps", 0.0) + time.perf_counter() - c0
+        for _ in range(n - done):
+            self.step(command)
+        self._truth_valid = done == n
+
+    def _fast_substeps(self):
+        """``(kernel, hs, prm, table, dt)`` for :meth:`advance`, or False (decided once)."""
+        fast = self._fast
+        if fast is None:
+            fast = False
+            inputs = getattr(self.actuator._core, "kernel_inputs", None)
+            if inputs is not None:
+                try:
+                    from systems.boom._substeps import HS_SLOTS, boom_substeps
+                except ImportError:
+                    pass
+                else:
+                    prm, table = inputs(self._dt)
+                    fast = (boom_substeps, np.zeros(HS_SLOTS), prm, table, self._dt)
+                    self._model_address = self.model._address
+                    self._data_address = self.data._address
+                    self._truth_ia = np.array([self._theta_adr, self._x_adr, self._v_adr, self._theta_dot_adr,
+                                               self._tip, self._pivot, self._eye, self._pin, self._tip_body,
+                                               self._stop_adr], dtype=np.int64)
+                    self._truth_buf = np.zeros(len(TRUTH_NAMES))
+            self._fast = fast
+        return fast
+
     def check(self, t_s: float) -> None:
         if not (math.isfinite(self.data.qpos[self._x_adr]) and math.isfinite(self.actuator.p_a_pa)):
             raise FloatingPointError(f"simulation diverged at t={t_s:.4f} s")
 
-    def truth(self) -> tuple[float, ...]:
+    def truth(self) -> tuple[float, ...] | np.ndarray:
+        if self._truth_valid:  # computed by the compiled sub-steps of advance() for this state
+            return self._truth_buf.copy()
         data = self.data
         hyd = self.actuator
         theta = float(data.qpos[self._theta_adr])
@@ -109,7 +183,8 @@ class BoomPlant:
         w = -s * dx + c * dz
         slope = _tip_slope(data, self._tip_body) - theta
         eye, pin = data.site_xpos[self._eye], data.site_xpos[self._pin]
-        gap = math.sqrt((eye[0] - pin[0]) ** 2 + (eye[1] - pin[1]) ** 2 + (eye[2] - pin[2]) ** 2)
+        gx, gy, gz = eye[0] - pin[0], eye[1] - pin[1], eye[2] - pin[2]
+        gap = math.sqrt(gx * gx + gy * gy + gz * gz)  # products, not ** 2 (libm's pow), as the compiled truth
         return (
             theta, self._boom_length * theta + w, tip[0], tip[2], data.qpos[self._x_adr], data.qvel[self._v_adr],
             hyd.force_pressure_n, hyd.p_a_pa, hyd.p_b_pa, hyd.supply_pressure_effective_pa,
@@ -126,6 +201,7 @@ class BoomPlant:
     def set_state(self, x: np.ndarray) -> None:
         nq, nv = self.model.nq, self.model.nv
         x = np.asarray(x, dtype=float)
+        self._truth_valid = False
         self.data.qpos[:] = x[:nq]
         self.data.qvel[:] = x[nq:nq + nv]
         for name, value in zip(STATE_FIELDS, x[nq + nv:]):
@@ -133,11 +209,13 @@ class BoomPlant:
         mujoco.mj_forward(self.model, self.data)
 
     def enable_profiling(self) -> None:
-        """Time the hydraulics and the physics of every sub-step separately."""
+        """Time the hydraulics and the physics of every sub-step separately; the compiled
+        sub-steps of :meth:`advance` as one (``substeps``: hydraulics and physics together)."""
         self._profile = {"hydraulics": 0.0, "physics": 0.0}
         self.step = self._step_profiled
 
     def _step_profiled(self, command: Sequence[float]) -> None:
+        self._truth_valid = False
         clock = time.perf_counter
         data = self.data
         self.last_command = command

@@ -285,9 +285,17 @@ def _closed_loop(config, spec: PathSpec, *, plant_tip_mass_kg: float | None = No
         assert isinstance(settings, VDCSettings)
         controller = VDCController(boom, geometry, bodies, hyd_params, settings.gains, trajectory, observer,
                                    conditioning=settings.conditioning, adapt=adapt,
-                                   adaptation_gains=_adaptation_gains(settings), regovern=regovern)
+                                   adaptation_gains=_adaptation_gains(settings), regovern=regovern,
+                                   compiled=settings.compiled)
         info["gains"] = settings.name
         info["derivatives"] = settings.derivatives
+        if settings.compiled:
+            from vdc.compiled.step import unsupported
+
+            why = unsupported(controller)
+            info["controller_step"] = "compiled" if why is None else f"python ({why})"
+        else:
+            info["controller_step"] = "python"
     else:
         assert isinstance(settings, PSettings)
         from vdc.flexible_link import StaticDeflectionTable
