@@ -475,9 +475,13 @@ def write_csv(path: Path, columns: Sequence[str], data: Mapping[str, np.ndarray]
     format twice as fast as the 17 a bit-exact round trip would need.
 
     Written atomically and streamed: ``chunk_rows`` rows at a time are
-    gathered and formatted into the temporary file (``np.savetxt`` row by
-    row, so the bytes do not depend on the chunking); the text of the table
-    is never in memory.
+    gathered and formatted into the temporary file (row by row, so the
+    bytes do not depend on the chunking); the text of the table is never
+    in memory.  Where numba is installed a chunk is formatted by
+    :func:`scenarios._csvformat.format_rows` (the same bytes as
+    ``'%.12g' % x``, about 4× faster); a chunk it leaves to Python (an
+    exact tie, a subnormal) and every chunk without numba go through
+    ``np.savetxt``.
     """
     if not (isinstance(chunk_rows, int) and chunk_rows >= 1):
         raise ValueError(f"chunk_rows must be a positive integer, got {chunk_rows!r}")
@@ -491,17 +495,33 @@ def write_csv(path: Path, columns: Sequence[str], data: Mapping[str, np.ndarray]
         if not arrays:
             return
         block = np.empty((min(chunk_rows, n), len(arrays)))
+        fast = _csv_formatter()
+        buf = None if fast is None else np.empty(block.shape[0] * fast.max_row_bytes(len(arrays)), dtype=np.uint8)
         for start in range(0, n, chunk_rows):
             stop = min(start + chunk_rows, n)
             rows = block[: stop - start]
             for j, a in enumerate(arrays):
                 rows[:, j] = a[start:stop]
+            text = None if fast is None else fast.format_rows(rows, buf)
+            if text is not None:
+                fh.flush()  # the header and earlier chunks first: the bytes go to the binary buffer below
+                fh.buffer.write(text)
+                continue
             # Straight into the file (row by row, through its buffer): formatting a chunk into a
             # StringIO first leaves the C heap fragmented, so that the peak RSS grew by about the
             # whole CSV's size however small the chunks.
             np.savetxt(fh, rows, fmt="%.12g", delimiter=",")
 
     _atomic_write(path, write)
+
+
+def _csv_formatter():
+    """:mod:`scenarios._csvformat` (imports numba), or None where numba is not installed."""
+    try:
+        from scenarios import _csvformat
+    except ImportError:
+        return None
+    return _csvformat
 
 
 def json_safe(value):
