@@ -201,12 +201,13 @@ def _format_rows(block, buf, pow10):
     return pos
 
 
-def format_rows(block: np.ndarray, buf: np.ndarray | None = None) -> bytes | None:
-    """The CSV text (bytes) of ``block`` (shape (rows, columns), float64), or None where some value must be
-    formatted by Python (the caller then formats the whole block with ``'%.12g'``)."""
+def format_rows(block: np.ndarray, buf: np.ndarray | None = None) -> memoryview | None:
+    """The CSV text of ``block`` (shape (rows, columns), float64) as bytes in a view of ``buf`` (allocated
+    if None or too small), or None where some value must be formatted by Python (the caller then formats
+    the whole block with ``'%.12g'``)."""
     block = np.ascontiguousarray(block, dtype=np.float64)
     need = block.shape[0] * max_row_bytes(block.shape[1])
     if buf is None or len(buf) < need:
         buf = np.empty(need, dtype=np.uint8)
     end = _format_rows(block, buf, _POW10)
-    return None if end < 0 else buf[:end].tobytes()
+    return None if end < 0 else memoryview(buf[:end])

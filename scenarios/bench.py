@@ -1,10 +1,15 @@
 """``python -m scenarios bench [--json | --markdown] [--repeat N]``: how fast the simulation loop runs.
 
 Runs a fixed scenario (measurement 2, VDC, recording on: 41 s simulated)
-once with per-component timers and reports ``sim_seconds``,
-``wall_seconds`` (setup + loop + writing the CSV, metrics and recording),
+twice: once plain, for ``wall_seconds`` (setup + loop + writing the CSV,
+metrics and recording) and ``loop_seconds``, and once with per-component
+timers (which cost about 2.5 µs per control sample: that run's totals are
+``wall_seconds_profiled``, ``loop_seconds_profiled``), and reports ``sim_seconds``,
 ``real_time_factor`` and a breakdown in seconds: the loop's ``physics``
-(``mj_step1``/``mj_step2``), ``hydraulics``, ``controller``, ``sensors``
+(``mj_step1``/``mj_step2``; where the plant runs its sub-steps as one
+compiled kernel, :meth:`systems.boom.plant.BoomPlant.advance`, that kernel,
+hydraulics included, and ``hydraulics`` is 0: ``substeps_compiled``),
+``hydraulics``, ``controller``, ``sensors``
 and ``logging`` (``loop_overhead`` is the rest of the loop); ``setup`` (tuning + compiling the plant, observer design;
 timed on a second build, since the first one in a process also imports
 and initialises the libraries, about 0.4 s more);
@@ -12,9 +17,11 @@ and initialises the libraries, about 0.4 s more);
 recording, every body animated at every control sample); and
 ``bare_mj_step``, the time plain ``mj_step`` takes for the same number of
 physics steps on the same model (the floor any loop could reach).  The
-parts add up to ``wall_seconds``.
-Single-threaded; the seconds depend on the machine (and on whatever else
-it is doing).
+parts add up to ``wall_seconds_profiled``.
+The loop is single-threaded; with a recording the CSV is written by a
+second thread beside it (:func:`scenarios.runner._write_files`), and the
+CSV's chunks are formatted by two.  The seconds depend on the machine
+(and on whatever else it is doing).
 
 ``ratios_to_bare_mj_step`` divides every part (and ``loop``, ``total`` =
 ``wall_seconds``) by ``bare_mj_step_s`` measured in the same process: the
@@ -23,7 +30,7 @@ costs per physics step or per control sample.
 
 ``--repeat N`` runs it N times and reports for every part the minimum over
 the runs (the usual estimate of a cost while other processes interfere;
-the parts then add up to about ``wall_seconds``, the minimum total).
+the parts then add up to about ``wall_seconds_profiled``, the minimum total).
 
 ``--markdown`` runs the scenario with each controller of its system
 (``--repeat`` 3 unless given) and prints the README's speed table: the
@@ -41,8 +48,11 @@ fresh interpreter, the peak RSS of whole runs of 20 s and 80 s simulated
 over the 60 s between them), the start-up (:func:`import_times`:
 ``import scenarios`` and ``python -m scenarios list``) and the compiled
 hydraulics' cost at start (:func:`hydraulics_compile_times`: numba's first
-compilation, then a cached start).  The measurement 2 VDC cases run a
-second time with the pure-Python hydraulics (:data:`SUITE_PYTHON_HYDRAULICS`).
+compilation, then a cached start) and a short whole run's
+(:func:`compile_times`: every kernel compiled, then cached).  The measurement 2 VDC cases run a
+second time as the pure-Python reference (:data:`SUITE_PYTHON_HYDRAULICS`:
+the Python hydraulics, hence the sub-steps one by one from Python, and the
+controller's Python step).
 ``--markdown`` prints the README's speed table followed by the suite's
 tables.
 """
@@ -65,59 +75,33 @@ from pathlib import Path
 
 def _bench_once(scenario: str, controller: str, record: bool, segments: int | None = None,
                 duration_s: float | None = None, hydraulics: str = "default") -> dict:
-    """One timed run: (seconds per part, loop, wall, bare mj_step, counts).
+    """One benchmark: an instrumented run for the breakdown, a plain one for the totals, bare mj_step.
 
-    As :func:`scenarios.runner.run` does it: the recording opened before
-    the loop and the body poses streamed into it, then the CSV, the metrics
-    and the recording's series.
+    Each run as :func:`scenarios.runner.run` does it: the recording opened
+    before the loop and the body poses streamed into it, then the CSV, the
+    metrics and the recording's series.  The instrumented run's timers
+    (about 2.5 µs per control sample) are not in ``wall``/``loop``: those
+    come from the same run without them (``wall_profiled``, ``loop_profiled``
+    are the instrumented run's, which its parts add up to).
     """
     import mujoco
 
     from scenarios.loop import Simulation
-    from scenarios.output import write_csv, write_json
     from scenarios.registry import SCENARIOS
-    from scenarios.runner import RunConfig, open_run_recording, run_metrics, write_run_recording
+    from scenarios.runner import RunConfig
 
     plant = {"segments": segments} if segments is not None else None
     config = RunConfig(scenario, controller=controller, write=False, record=record, plant=plant)
-    table = config.system.signals
-    warm = SCENARIOS[scenario].setup(config)  # untimed: the first build in a process also imports the libraries
-    # and one untimed step: the first also loads the compiled hydraulics kernel (numba's cache)
-    warm.plant.start()
-    warm.plant.step([0.0] * len(warm.plant.command_names))
-    gc.collect()  # the previous run's garbage is not this one's cost
-    t_start = time.perf_counter()
-    with _hydraulics_core(hydraulics):
-        setup = SCENARIOS[scenario].setup(config)
-    simulation = Simulation(setup.plant, setup.sensors, setup.controller)
-    t_setup = time.perf_counter() - t_start
-    enable = getattr(setup.plant, "enable_profiling", None)
-    if callable(enable):
-        enable()
-    profile: dict = {}
-    qpos0 = setup.plant.data.qpos.copy()
-    with tempfile.TemporaryDirectory() as tmp:
-        out = Path(tmp)
-        t_rec = 0.0
-        writer = None
-        if record:
-            t0 = time.perf_counter()
-            writer = open_run_recording(out / "recording.rrd", config, setup)
-            t_rec += time.perf_counter() - t0
-        t0 = time.perf_counter()
-        log = simulation.run(duration_s if duration_s is not None else setup.duration_s, profile=profile,
-                             pose_sink=writer.poses if writer is not None else None)
-        t_loop = time.perf_counter() - t0
-        t0 = time.perf_counter()
-        series = table.series_from_log(log)
-        write_csv(out / "timeseries.csv", table.csv_columns(series), series)
-        write_json(out / "metrics.json", run_metrics(config, setup, log, series))
-        t_csv = time.perf_counter() - t0
-        if record:
-            t0 = time.perf_counter()
-            write_run_recording(out / "recording.rrd", config, setup, log, series, writer=writer)
-            t_rec += time.perf_counter() - t0
-    n_steps = (len(series["t"]) - 1) * simulation.n_substeps
+    # Untimed: the first build in a process also imports the libraries, and a few samples load the
+    # compiled kernels from numba's cache (hydraulics, sub-steps, controller).
+    warm = SCENARIOS[scenario].setup(config)
+    Simulation(warm.plant, warm.sensors, warm.controller).run(0.01)
+    parts, t_setup, t_loop, t_csv, t_rec, log, setup, qpos0 = _timed_run(config, scenario, hydraulics, duration_s,
+                                                                         profile=True)
+    plain = _timed_run(config, scenario, hydraulics, duration_s, profile=False)
+    wall_plain = plain[1] + plain[2] + plain[3] + plain[4]
+    profile = parts
+    n_steps = (len(log.t) - 1) * Simulation(setup.plant, setup.sensors, setup.controller).n_substeps
     model = setup.plant.model
     data = mujoco.MjData(model)
     data.qpos[:] = qpos0
@@ -150,16 +134,73 @@ def _bench_once(scenario: str, controller: str, record: bool, segments: int | No
     }
     return {
         "breakdown": breakdown,
-        "loop": t_loop,
-        "wall": t_setup + t_loop - t_stream + t_csv + t_rec,
+        "loop": plain[2],
+        "wall": wall_plain,
+        "loop_profiled": t_loop,
+        "wall_profiled": t_setup + t_loop - t_stream + t_csv + t_rec,
         "bare": t_bare,
-        "sim_seconds": float(series["t"][-1] - series["t"][0]),
+        "sim_seconds": float(log.t[-1] - log.t[0]),
         "n_steps": n_steps,
-        "n_samples": len(series["t"]),
+        "n_samples": len(log.t),
         "segments": getattr(config.plant, "segments", None),
         "substeps_compiled": substeps > 0.0,
         "controller_compiled": bool(getattr(setup.controller, "compiled", False)),
     }
+
+
+def _timed_run(config, scenario: str, hydraulics: str, duration_s: float | None, *, profile: bool):
+    """One whole run, timed: (profile parts, setup, loop, CSV + metrics, recording, log, setup, initial qpos)."""
+    from scenarios.loop import Simulation
+    from scenarios.output import write_csv, write_json
+    from scenarios.registry import SCENARIOS
+    from scenarios.runner import _output_files, _write_files, open_run_recording, run_metrics, write_run_recording
+
+    table = config.system.signals
+    record = config.record
+    gc.collect()  # the previous run's garbage is not this one's cost
+    t_start = time.perf_counter()
+    with _hydraulics_core(hydraulics):
+        setup = SCENARIOS[scenario].setup(config)
+    if hydraulics == "python" and hasattr(setup.controller, "compiled_request"):
+        setup.controller.compiled_request = False  # the pure-Python reference: the controller's Python step too
+    simulation = Simulation(setup.plant, setup.sensors, setup.controller)
+    t_setup = time.perf_counter() - t_start
+    parts: dict | None = None
+    if profile:
+        parts = {}
+        enable = getattr(setup.plant, "enable_profiling", None)
+        if callable(enable):
+            enable()
+    qpos0 = setup.plant.data.qpos.copy()
+    with tempfile.TemporaryDirectory() as tmp:
+        out = Path(tmp)
+        t_rec = 0.0
+        writer = None
+        if record:
+            t0 = time.perf_counter()
+            writer = open_run_recording(out / "recording.rrd", config, setup)
+            t_rec += time.perf_counter() - t0
+        t0 = time.perf_counter()
+        log = simulation.run(duration_s if duration_s is not None else setup.duration_s, profile=parts,
+                             pose_sink=writer.poses if writer is not None else None)
+        t_loop = time.perf_counter() - t0
+        if not profile:  # the files as a run writes them (the CSV beside the recording, columns.json)
+            t0 = time.perf_counter()
+            series = table.series_from_log(log)
+            files = _output_files(config, setup, log, series, run_metrics(config, setup, log, series),
+                                  writer=writer)
+            _write_files(out, out, files)
+            return parts, t_setup, t_loop, time.perf_counter() - t0, t_rec, log, setup, qpos0
+        t0 = time.perf_counter()
+        series = table.series_from_log(log)
+        write_csv(out / "timeseries.csv", table.csv_columns(series), series)
+        write_json(out / "metrics.json", run_metrics(config, setup, log, series))
+        t_csv = time.perf_counter() - t0
+        if record:
+            t0 = time.perf_counter()
+            write_run_recording(out / "recording.rrd", config, setup, log, series, writer=writer)
+            t_rec += time.perf_counter() - t0
+    return parts, t_setup, t_loop, t_csv, t_rec, log, setup, qpos0
 
 
 @contextlib.contextmanager
@@ -194,18 +235,23 @@ def bench(scenario: str = "measurement2", controller: str = "vdc", *, record: bo
     ``segments``: the boom's hinges N (``--plant segments=N``); default the plant's own.
     ``duration_s``: simulated time; default the scenario's own.  ``hydraulics``:
     ``"default"`` (the compiled step where numba is installed), ``"python"``
-    (the pure-Python reference) or ``"compiled"`` (see :func:`_hydraulics_core`).
+    (the pure-Python reference: the hydraulics, so the plant's sub-steps one
+    by one, and a controller with ``compiled_request`` runs its Python step)
+    or ``"compiled"`` (see :func:`_hydraulics_core`).
     """
     if repeat < 1:
         raise ValueError(f"repeat must be >= 1, got {repeat!r}")
     runs = [_bench_once(scenario, controller, record, segments, duration_s, hydraulics) for _ in range(repeat)]
     first = runs[0]
     breakdown = {key: min(r["breakdown"][key] for r in runs) for key in first["breakdown"]}
-    t_loop, wall, t_bare = (min(r[k] for r in runs) for k in ("loop", "wall", "bare"))
+    t_loop, wall, t_bare, loop_prof, wall_prof = (min(r[k] for r in runs) for k in (
+        "loop", "wall", "bare", "loop_profiled", "wall_profiled"))
     n_steps, n_samples, sim_seconds = first["n_steps"], first["n_samples"], first["sim_seconds"]
     ratios = {key: value / t_bare for key, value in breakdown.items()}
     ratios["loop"] = t_loop / t_bare
     ratios["total"] = wall / t_bare
+    ratios["loop_profiled"] = loop_prof / t_bare
+    ratios["total_profiled"] = wall_prof / t_bare
     return {
         "scenario": scenario,
         "controller": controller,
@@ -218,6 +264,8 @@ def bench(scenario: str = "measurement2", controller: str = "vdc", *, record: bo
         "sim_seconds": sim_seconds,
         "wall_seconds": wall,
         "loop_seconds": t_loop,
+        "wall_seconds_profiled": wall_prof,
+        "loop_seconds_profiled": loop_prof,
         "real_time_factor": sim_seconds / wall,
         "loop_real_time_factor": sim_seconds / t_loop,
         "physics_steps": n_steps,
@@ -402,7 +450,8 @@ def suite(repeat: int = 1, *, memory: bool = True, startup: bool = True) -> dict
     for (label, scenario, controller, record, segments), hydraulics in runs:
         controller = controller if controller is not None else system_of(scenario).default_controller
         result = bench(scenario, controller, record=record, repeat=repeat, segments=segments, hydraulics=hydraulics)
-        result["label"] = label + (", Python hydraulics" if hydraulics == "python" else "")
+        result["label"] = label + (", pure Python (hydraulics, sub-steps, controller)" if hydraulics == "python"
+                                   else "")
         cases.append(result)
     out: dict = {"repeat": repeat, "cases": cases}
     if memory:
@@ -410,6 +459,7 @@ def suite(repeat: int = 1, *, memory: bool = True, startup: bool = True) -> dict
     if startup:
         out["startup"] = import_times()
         out["hydraulics_compile"] = hydraulics_compile_times()
+        out["compile"] = compile_times()
     return out
 
 
@@ -450,13 +500,52 @@ def hydraulics_compile_times() -> dict:
     return out
 
 
+#: Run by :func:`compile_times` in a fresh interpreter: a short whole run, then what it cost.
+_RUN_PROBE = """
+import json, sys, tempfile, time
+t0 = time.perf_counter()
+from pathlib import Path
+from scenarios.runner import RunConfig, run
+with tempfile.TemporaryDirectory() as tmp:
+    result = run(RunConfig("measurement2", controller="vdc", duration_s=0.1, out_dir=Path(tmp) / "r",
+                           record=False, progress=False))
+wall = time.perf_counter() - t0
+peak = 0.0
+with open("/proc/self/status") as fh:
+    for line in fh:
+        if line.startswith("VmHWM:"):
+            peak = int(line.split()[1]) / 1024.0
+print(json.dumps({"wall_s": wall, "peak_rss_mb": peak,
+                  "controller_step": result.metrics.get("controller_step")}))
+"""
+
+
+def compile_times() -> dict:
+    """What the compiled kernels cost at start: a fresh interpreter's short run (measurement 2, VDC, 0.1 s
+    simulated, files written) with an empty numba cache (``first_run``: numba compiles the hydraulics, the
+    plant's sub-steps, the controller and the CSV formatter and stores them), then with that cache
+    (``cached``: every later run); ``wall_s`` from the interpreter's start of the script, ``peak_rss_mb``
+    the process's peak (Linux)."""
+    out: dict = {}
+    with tempfile.TemporaryDirectory() as cache:
+        env = _python_env(None)
+        env["NUMBA_CACHE_DIR"] = cache
+        for key in ("first_run", "cached"):
+            got = _probe([sys.executable, "-c", _RUN_PROBE], env)
+            if got.returncode != 0:
+                raise RuntimeError(f"run probe failed: {got.stderr.strip().splitlines()[-1:]}")
+            out[key] = json.loads(got.stdout.strip().splitlines()[-1])
+    return out
+
+
 def suite_markdown(report: dict) -> str:
     """The suite's tables (five or more columns each, so :func:`parse_markdown_ratios` skips them)."""
     lines = [
         "Each case in one process (each time "
         + (f"the minimum of {report['repeat']} runs" if report["repeat"] > 1 else "one run")
         + "): the whole run (setup, loop, CSV, metrics and, where on, the recording) and its parts over bare "
-          "`mj_step` for the same steps on the same model.",
+          "`mj_step` for the same steps on the same model. Totals from plain runs, parts from instrumented ones; "
+          "\"in physics\": the plant's sub-steps ran as one compiled kernel (hydraulics, `mj_step2`, `mj_step1`).",
         "",
         "| case | N | total / bare | loop / bare | controller / bare | physics / bare | hydraulics / bare "
         "| sensors / bare | logging / bare | CSV + recording / bare | real time |",
@@ -466,7 +555,8 @@ def suite_markdown(report: dict) -> str:
         q = r["ratios_to_bare_mj_step"]
         lines.append(
             f"| {r['label']} | {r['segments'] if r['segments'] is not None else '–'} | {q['total']:.2f} "
-            f"| {q['loop']:.2f} | {q['controller']:.2f} | {q['physics']:.2f} | {q['hydraulics']:.2f} "
+            f"| {q['loop']:.2f} | {q['controller']:.2f} | {q['physics']:.2f} "
+            f"| {'in physics' if r.get('substeps_compiled') else format(q['hydraulics'], '.2f')} "
             f"| {q['sensors']:.2f} | {q['logging']:.2f} | {q['csv'] + q['recording']:.2f} "
             f"| {r['real_time_factor']:.1f}× |")
     if "memory" in report:
@@ -496,6 +586,13 @@ def suite_markdown(report: dict) -> str:
                                       ("cached", "every later run", "filled")):
                 lines.append(f"| {label} | {cache} | {hc[key]['import_and_build_s']:.2f} "
                              f"| {hc[key]['first_step_s']:.3f} | {hc[key].get('rss_added_mb', float('nan')):.0f} |")
+    if "compile" in report:
+        cp = report["compile"]
+        lines += ["", "| a 0.1 s `measurement2` VDC run (fresh interpreter) | numba cache | wall (s) | peak RSS (MB) |",
+                  "|---|---|---|---|"]
+        for key, label, cache in (("first_run", "first run on a machine", "empty: compiles every kernel"),
+                                  ("cached", "every later run", "filled")):
+            lines.append(f"| {label} | {cache} | {cp[key]['wall_s']:.1f} | {cp[key]['peak_rss_mb']:.0f} |")
     return "\n".join(lines)
 
 
@@ -521,11 +618,16 @@ def markdown(results: list[dict]) -> str:
     steps, samples = (f"{main[k]:,}".replace(",", " ") for k in ("physics_steps", "control_steps"))
     others = "".join(f"; `{r['controller']}` for its total row" for r in results[1:])
     runs = f"the minimum of {main['repeat']} runs" if main.get("repeat", 1) > 1 else "one run"
+    fused = main.get("substeps_compiled", False)
     lines = [
         f"`{main['scenario']}` with `{main['controller']}`{others}, recording {'on' if main['record'] else 'off'}: "
         f"{main['sim_seconds']:.0f} s simulated = {steps} physics steps and {samples} control samples, one process, "
         f"each time {runs}. Ratio: the part's time over bare `mj_step` for the same steps on the same model in the "
-        "same process, which takes out the machine's speed; the seconds and µs are this machine's.",
+        "same process, which takes out the machine's speed; the seconds and µs are this machine's. The totals are "
+        "plain runs; the parts come from a second, instrumented run (its timers cost "
+        f"{ratio.get('total_profiled', ratio['total']) - ratio['total']:+.2f} of the ratio)"
+        + (", in which the plant's sub-steps (hydraulics, `mj_step2`, `mj_step1`) and the controller "
+           "each run as one compiled kernel per control period" if fused else "") + ".",
         "",
         "| part | ratio to bare `mj_step` | seconds | µs per call |",
         "|---|---|---|---|",
@@ -533,6 +635,10 @@ def markdown(results: list[dict]) -> str:
     for key, label, call, unit in _ROWS:
         if key == "recording" and not main["record"]:
             continue
+        if fused and key == "hydraulics":
+            continue  # in the physics row: one kernel per control period
+        if fused and key == "physics":
+            label = "physics + hydraulics (one compiled kernel)"
         cost = f"{per[call]:.1f} / {unit}" if call else "–"
         lines.append(f"| {label} | {ratio[key]:.2f} | {main['breakdown_s'][key]:.2f} | {cost} |")
     lines.append(f"| bare `mj_step` (same steps) | 1 | {main['bare_mj_step_s']:.2f} | "

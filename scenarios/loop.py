@@ -364,7 +364,8 @@ class Simulation:
                 c2 = clock()
                 acc["sensors"] += c1 - c0
                 acc["controller"] += c2 - c1
-            if len(command) != n_cmd or not all(isfinite(c) for c in command):
+            if len(command) != n_cmd or not (isfinite(command[0]) if n_cmd == 1
+                                             else all(isfinite(c) for c in command)):
                 raise FloatingPointError(
                     f"controller returned {command!r} at t={t:.4f} s; expected {n_cmd} finite values {command_names}"
                 )

@@ -479,9 +479,9 @@ def write_csv(path: Path, columns: Sequence[str], data: Mapping[str, np.ndarray]
     bytes do not depend on the chunking); the text of the table is never
     in memory.  Where numba is installed a chunk is formatted by
     :func:`scenarios._csvformat.format_rows` (the same bytes as
-    ``'%.12g' % x``, about 4× faster); a chunk it leaves to Python (an
-    exact tie, a subnormal) and every chunk without numba go through
-    ``np.savetxt``.
+    ``'%.12g' % x``, about 4× faster; two threads format while this one
+    writes); a chunk it leaves to Python (an exact tie, a subnormal) and
+    every chunk without numba go through ``np.savetxt``.
     """
     if not (isinstance(chunk_rows, int) and chunk_rows >= 1):
         raise ValueError(f"chunk_rows must be a positive integer, got {chunk_rows!r}")
@@ -494,23 +494,51 @@ def write_csv(path: Path, columns: Sequence[str], data: Mapping[str, np.ndarray]
         fh.write(",".join(columns) + "\n")
         if not arrays:
             return
-        block = np.empty((min(chunk_rows, n), len(arrays)))
         fast = _csv_formatter()
-        buf = None if fast is None else np.empty(block.shape[0] * fast.max_row_bytes(len(arrays)), dtype=np.uint8)
-        for start in range(0, n, chunk_rows):
+        starts = range(0, n, chunk_rows)
+
+        def gather(start):
             stop = min(start + chunk_rows, n)
-            rows = block[: stop - start]
+            rows = np.empty((stop - start, len(arrays)))
             for j, a in enumerate(arrays):
                 rows[:, j] = a[start:stop]
-            text = None if fast is None else fast.format_rows(rows, buf)
+            return rows
+
+        def put(rows, text):
             if text is not None:
                 fh.flush()  # the header and earlier chunks first: the bytes go to the binary buffer below
                 fh.buffer.write(text)
-                continue
+                return
             # Straight into the file (row by row, through its buffer): formatting a chunk into a
             # StringIO first leaves the C heap fragmented, so that the peak RSS grew by about the
             # whole CSV's size however small the chunks.
             np.savetxt(fh, rows, fmt="%.12g", delimiter=",")
+
+        if fast is None:
+            for start in starts:
+                put(gather(start), None)
+            return
+
+        def format_chunk(start):
+            rows = gather(start)
+            return rows, fast.format_rows(rows)
+
+        if len(starts) == 1:
+            put(*format_chunk(0))
+            return
+        # Two threads format the chunks (the kernel runs without the GIL), this one writes them in
+        # order; at most three chunks are in memory at a time.
+        import collections
+        import concurrent.futures
+
+        with concurrent.futures.ThreadPoolExecutor(2, thread_name_prefix="csv-format") as pool:
+            pending: collections.deque = collections.deque()
+            for start in starts:
+                pending.append(pool.submit(format_chunk, start))
+                if len(pending) >= 3:
+                    put(*pending.popleft().result())
+            while pending:
+                put(*pending.popleft().result())
 
     _atomic_write(path, write)
 

@@ -30,6 +30,7 @@ import errno
 import math
 import os
 import shutil
+import threading
 import time
 import uuid
 import warnings
@@ -446,14 +447,47 @@ def _output_error(exc: BaseException, directory: Path, shown: Path) -> OutputErr
 
 
 def _write_files(directory: Path, shown: Path, files) -> None:
-    """Write ``files`` into ``directory``; an I/O failure is an :class:`OutputError` naming ``shown/<file>``."""
-    for name, write in files:
+    """Write ``files`` into ``directory``; an I/O failure is an :class:`OutputError` naming ``shown/<file>``.
+
+    With a recording among them, the CSV is written by a second thread
+    meanwhile: its formatting (:mod:`scenarios._csvformat`) and Rerun's
+    writer both run without the GIL, so the two overlap on two cores (the
+    bytes of each file are the same either way).  Every file is written
+    (or has failed) before this returns; the first failure is raised.
+    """
+
+    def write_one(name, write):
         try:
             if name.endswith(".rrd") and shutil.disk_usage(directory).free < MIN_FREE_FOR_RECORDING:
                 raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC))
             write(directory / name)
         except (OSError, RuntimeError) as exc:
             raise _output_error(exc, directory, shown / name) from None
+
+    files = list(files)
+    names = [name for name, _ in files]
+    if "timeseries.csv" not in names or not any(n.endswith(".rrd") for n in names):
+        for name, write in files:
+            write_one(name, write)
+        return
+    csv = files.pop(names.index("timeseries.csv"))
+    failed: list[BaseException] = []
+
+    def background() -> None:
+        try:
+            write_one(*csv)
+        except BaseException as exc:  # re-raised by the caller's thread below
+            failed.append(exc)
+
+    thread = threading.Thread(target=background, name="write-csv")
+    thread.start()
+    try:
+        for name, write in files:
+            write_one(name, write)
+    finally:
+        thread.join()
+    if failed:
+        raise failed[0]
 
 
 def write_outputs(out_dir: Path, config: RunConfig, setup: Setup, log: SimulationLog, series: dict,

@@ -248,9 +248,10 @@ class VDCController:
         requires it (``ValueError`` at reset where it cannot run), "auto"
         uses it where it can (:func:`vdc.compiled.step.unsupported` says
         why not: adaptation, other observers, no numba), False (default)
-        runs the Python step.  While compiled, ``flex``, ``actuator`` and
-        ``observer`` keep the state of the last reset; :attr:`record`
-        is built from :attr:`record_array` on access.
+        runs the Python step.  Kept as ``compiled_request`` and read at each
+        reset.  While compiled, ``flex``, ``actuator`` and ``observer`` keep
+        the state of the last reset; :attr:`record` is built from
+        :attr:`record_array` on access.
     """
 
     def __init__(
@@ -274,7 +275,7 @@ class VDCController:
     ) -> None:
         if compiled not in (True, False, "auto"):
             raise ValueError(f"compiled must be True, False or 'auto', got {compiled!r}")
-        self._compiled_request = compiled
+        self.compiled_request = compiled
         self._compiled = None
         self.compiled_reason: str | None = None
         if not isinstance(boom, BoomParams):
@@ -400,13 +401,13 @@ class VDCController:
         self._started = True
         self._stepped = False
         self._compiled = None
-        if self._compiled_request:
+        if self.compiled_request:
             from vdc.compiled.step import CompiledStep, unsupported
 
             self.compiled_reason = unsupported(self)
             if self.compiled_reason is None:
                 self._compiled = CompiledStep.from_controller(self)
-            elif self._compiled_request is True:
+            elif self.compiled_request is True:
                 raise ValueError(f"compiled=True, but the compiled step cannot run: {self.compiled_reason}")
 
     def _apply_estimates(self) -> None:

@@ -3,16 +3,55 @@
 Importing this module imports numba and makes MuJoCo's step functions
 visible to it (:mod:`scenarios.mjc`); it raises ImportError where either
 is missing, and the plant then steps from Python.
+
+Two digests keep the kernel honest (``python -m systems.boom._substeps``
+prints both):
+
+* :data:`SOURCES_DIGEST`, of the kernel sources compiled into
+  :func:`boom_substeps` from other files (numba's cache checks only this
+  file): a test requires it current, so a change there changes this file
+  and numba recompiles;
+* :data:`REFERENCE_DIGEST`, of the Python step the kernel copies
+  (:meth:`BoomPlant.step`, :meth:`BoomPlant.truth`, the actuator's step):
+  where those sources differ, :func:`reference_current` is False and the
+  plant steps from Python until the equality test
+  (``tests/scenarios/test_compiled_substeps.py``) has been rerun and the
+  digest updated.
 """
 
 from __future__ import annotations
 
+import functools
+import hashlib
 import math
+from pathlib import Path
 
 import numba
 
 from hydraulics._kernel import hydraulic_step
 from scenarios.mjc import load
+
+_ROOT = Path(__file__).resolve().parent.parent.parent
+#: Compiled into boom_substeps from other files (see the module docstring).
+KERNEL_SOURCES = ("hydraulics/_kernel.py", "hydraulics/chamber.py", "scenarios/mjc.py")
+SOURCES_DIGEST = "7e8b27bb5bb1de4a"
+#: The Python step the kernel copies.
+REFERENCE_SOURCES = ("systems/boom/plant.py", "hydraulics/actuator.py")
+REFERENCE_DIGEST = "a1deb1bb1530b478"
+
+
+def _digest(names) -> str:
+    h = hashlib.sha256()
+    for name in names:
+        h.update((_ROOT / name).read_bytes())
+    return h.hexdigest()[:16]
+
+
+@functools.cache
+def reference_current() -> bool:
+    """Whether the Python step's sources are those the kernel was checked against (once per process)."""
+    return _digest(REFERENCE_SOURCES) == REFERENCE_DIGEST
+
 
 _FNS = load()
 if _FNS is None:
@@ -115,3 +154,8 @@ def boom_substeps(model, data, n, u, prm, table, hs, qpos, qvel, ctrl, x_adr, v_
         mj_step1(model, data)
     boom_truth(hs, qpos, qvel, site_xpos, xmat, sensordata, ia, boom_length, tip_mass, truth)
     return n
+
+
+if __name__ == "__main__":
+    print(f"SOURCES_DIGEST = {_digest(KERNEL_SOURCES)!r}")
+    print(f"REFERENCE_DIGEST = {_digest(REFERENCE_SOURCES)!r}")

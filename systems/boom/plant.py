@@ -105,30 +105,35 @@ class BoomPlant:
         MuJoCo's ``mj_step2``, ``mj_step1`` through the C library), so the
         state is the same, bit for bit.  It runs when the actuator's core
         is the compiled one and numba can reach the MuJoCo library
-        (:mod:`scenarios.mjc`); otherwise, and for a sub-step the kernel
-        hands back (a non-finite input, the pump limit), :meth:`step` runs.
+        (:mod:`scenarios.mjc`) and this file's Python step is the one the
+        kernel was checked against (:data:`systems.boom._substeps.REFERENCE_DIGEST`:
+        an edit here runs in Python at once); otherwise, and for a sub-step
+        the kernel hands back (a non-finite input, the pump limit),
+        :meth:`step` runs.
         """
         fast = self._fast_substeps()
+        if fast is not False and fast[6] is not self.data:  # a new MjData: new views, new addresses
+            self._fast = None
+            fast = self._fast_substeps()
         if fast is False:
             for _ in range(n):
                 self.step(command)
             return
-        kernel, hs, prm, table, dt = fast
+        kernel, hs, prm, table, dt, (qpos, qvel, ctrl, site_xpos, xmat, sensordata), _ = fast
         act = self.actuator
         hs[:] = (act.p_a_pa, act.p_b_pa, act.spool_position_v, act.spool_velocity_v_per_s, act.bristle_z_m,
                  act.xdot_filtered_m_s, act.presliding_deflection_m, act.force_output_n, act.force_pressure_n,
                  act.force_friction_n, act.volume_orifice_a_m3, act.volume_orifice_b_m3, act.volume_leakage_a_m3,
                  act.volume_leakage_b_m3, act.volume_limit_a_m3, act.volume_limit_b_m3,
                  act.supply_pressure_effective_pa, act.substeps)
-        data = self.data
         self.last_command = command
         prof = self._profile
         if prof is not None:
             c0 = time.perf_counter()
         self._truth_valid = False
-        done = kernel(self._model_address, self._data_address, n, float(command[0]), prm, table, hs, data.qpos,
-                      data.qvel, data.ctrl, self._x_adr, self._v_adr, self._act, dt, data.site_xpos, data.xmat,
-                      data.sensordata, self._truth_ia, self._boom_length, self._tip_mass, self._truth_buf)
+        done = kernel(self._model_address, self._data_address, n, float(command[0]), prm, table, hs, qpos, qvel,
+                      ctrl, self._x_adr, self._v_adr, self._act, dt, site_xpos, xmat, sensordata, self._truth_ia,
+                      self._boom_length, self._tip_mass, self._truth_buf)
         if done:
             (act.p_a_pa, act.p_b_pa, act.spool_position_v, act.spool_velocity_v_per_s, act.bristle_z_m,
              act.xdot_filtered_m_s, act.presliding_deflection_m, act.force_output_n, act.force_pressure_n,
@@ -143,19 +148,23 @@ class BoomPlant:
         self._truth_valid = done == n
 
     def _fast_substeps(self):
-        """``(kernel, hs, prm, table, dt)`` for :meth:`advance`, or False (decided once)."""
+        """``(kernel, hs, prm, table, dt, data views, data)`` for :meth:`advance`, or False (decided once)."""
         fast = self._fast
         if fast is None:
             fast = False
             inputs = getattr(self.actuator._core, "kernel_inputs", None)
             if inputs is not None:
                 try:
-                    from systems.boom._substeps import HS_SLOTS, boom_substeps
+                    from systems.boom._substeps import HS_SLOTS, boom_substeps, reference_current
                 except ImportError:
-                    pass
-                else:
+                    reference_current = None
+                if reference_current is not None and reference_current():
                     prm, table = inputs(self._dt)
-                    fast = (boom_substeps, np.zeros(HS_SLOTS), prm, table, self._dt)
+                    data = self.data
+                    # Views of mjData's arrays, which stay where they are for the life of ``data``
+                    # (each attribute access builds a new view: ~0.07 µs).
+                    views = (data.qpos, data.qvel, data.ctrl, data.site_xpos, data.xmat, data.sensordata)
+                    fast = (boom_substeps, np.zeros(HS_SLOTS), prm, table, self._dt, views, data)
                     self._model_address = self.model._address
                     self._data_address = self.data._address
                     self._truth_ia = np.array([self._theta_adr, self._x_adr, self._v_adr, self._theta_dot_adr,

@@ -122,7 +122,7 @@ class SensorSuite:
 
     __slots__ = (
         "params", "_rng", "_enc_adr", "_gyro_adr", "_acc_adr", "_q", "_gyro_bias", "_acc_bias",
-        "_gyro_std", "_acc_std", "_transducers", "n_imu", "_noise", "_next", "_plant",
+        "_gyro_std", "_acc_std", "_transducers", "n_imu", "_noise", "_next", "_plant", "_imu",
     )
 
     def __init__(self, plant, params: SensorParams, rng: np.random.Generator, transducers) -> None:
@@ -145,6 +145,13 @@ class SensorSuite:
             (float(a), float(b)) for a, b in rng.normal(0.0, s * imu.accel_bias_std_m_s2, (self.n_imu, 2))
         )
         self._transducers = transducers
+        # Per IMU, what sample() reads: (gyro's in-plane component, its bias, its noise column, accelerometer
+        # x and z, their biases, their noise columns).
+        self._imu = tuple(
+            (g + 1, self._gyro_bias[k], 3 * k, a, self._acc_bias[k][0], 3 * k + 1, a + 2, self._acc_bias[k][1],
+             3 * k + 2)
+            for k, (g, a) in enumerate(zip(self._gyro_adr, self._acc_adr))
+        )
         self._noise: list = []
         self._next = _BLOCK
 
@@ -160,15 +167,11 @@ class SensorSuite:
         noise = self._noise[i]
         self._next = i + 1
         gs, as_ = self._gyro_std, self._acc_std
-        gyro = []
-        acc = []
-        for k in range(self.n_imu):
-            g = self._gyro_adr[k]
-            a = self._acc_adr[k]
-            # In-plane rate: rotation about the site's -y axis (positive lifts).
-            gyro.append(-sd[g + 1] + self._gyro_bias[k] + gs * noise[3 * k])
-            bx, bz = self._acc_bias[k]
-            acc.append((sd[a] + bx + as_ * noise[3 * k + 1], sd[a + 2] + bz + as_ * noise[3 * k + 2]))
+        imu = self._imu
+        # In-plane rate: rotation about the site's -y axis (positive lifts).
+        gyro = tuple([-sd[g] + gb + gs * noise[jg] for g, gb, jg, _, _, _, _, _, _ in imu])
+        acc = tuple([(sd[ax] + bx + as_ * noise[jx], sd[az] + bz + as_ * noise[jz])
+                     for _, _, _, ax, bx, jx, az, bz, jz in imu])
         plant = self._plant
         p_a, p_b, p_s = self._transducers.read(plant.actuator)
-        return Measurements(t_s, theta, tuple(gyro), tuple(acc), p_a, p_b, p_s, plant.last_command[0])
+        return Measurements(t_s, theta, gyro, acc, p_a, p_b, p_s, plant.last_command[0])

@@ -17,8 +17,13 @@ def test_a_short_case_reports_every_part_and_the_ratio_to_bare_mj_step():
     assert set(parts) == {"setup", "physics", "hydraulics", "controller", "sensors", "logging", "loop_overhead",
                           "csv", "recording"}
     assert all(v >= 0.0 for k, v in parts.items() if k != "loop_overhead")
-    assert sum(parts.values()) == pytest.approx(r["wall_seconds"], rel=1e-9)
+    assert sum(parts.values()) == pytest.approx(r["wall_seconds_profiled"], rel=1e-9)
     assert r["ratios_to_bare_mj_step"]["total"] == pytest.approx(r["wall_seconds"] / r["bare_mj_step_s"])
+    assert r["ratios_to_bare_mj_step"]["total_profiled"] == pytest.approx(r["wall_seconds_profiled"]
+                                                                          / r["bare_mj_step_s"])
+    # the boom's compiled paths ran (numba is a dependency): one kernel per control period for the sub-steps
+    # (physics and hydraulics together) and one for the controller
+    assert r["substeps_compiled"] and r["controller_compiled"] and parts["hydraulics"] == 0.0
 
 
 def test_open_loop_case_without_recording():

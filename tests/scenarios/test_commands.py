@@ -129,17 +129,21 @@ def test_bench_json_reports_its_documented_fields(capsys):
     for key in ("sim_seconds", "wall_seconds", "loop_seconds", "real_time_factor", "bare_mj_step_s"):
         assert math.isfinite(r[key]) and r[key] > 0.0, key
     for key in BENCH_PARTS:
+        if key == "hydraulics" and r["substeps_compiled"]:  # inside the physics kernel
+            assert r["breakdown_s"][key] == 0.0
+            continue
         assert math.isfinite(r["breakdown_s"][key]) and r["breakdown_s"][key] > 0.0, key
     assert r["breakdown_s"]["recording"] == 0.0  # --no-record
     for key, value in r["per_call_us"].items():
-        assert math.isfinite(value) and (value > 0.0 or key == "recording_sample"), key
+        assert math.isfinite(value) and (value > 0.0 or key == "recording_sample"
+                                         or (key == "hydraulics_step" and r["substeps_compiled"])), key
     # valve-step: 5.5 s at 2 ms = 2751 samples, 4 physics steps of 0.5 ms per sample.
     assert r["sim_seconds"] == pytest.approx(5.5) and r["control_steps"] == 2751
     assert r["physics_steps"] == 2750 * 4
     # The parts and the ratios are consistent with the totals they claim.
     assert r["real_time_factor"] == pytest.approx(r["sim_seconds"] / r["wall_seconds"])
     parts = r["breakdown_s"]
-    assert sum(parts.values()) == pytest.approx(r["wall_seconds"], rel=1e-9)
+    assert sum(parts.values()) == pytest.approx(r["wall_seconds_profiled"], rel=1e-9)
     assert r["ratios_to_bare_mj_step"]["total"] == pytest.approx(r["wall_seconds"] / r["bare_mj_step_s"])
     assert r["per_call_us"]["mj_step_bare"] == pytest.approx(1e6 * r["bare_mj_step_s"] / r["physics_steps"])
     # The loop's own MuJoCo steps cannot be much cheaper than bare mj_step on the same model.

@@ -55,7 +55,7 @@ def _check(values: np.ndarray, cols: int = 7, rows_per_block: int = 64) -> list[
             refused += [v for v in blk.ravel().tolist() if format_rows(np.array([[v]])) is None]
             assert refused, "a block was refused but none of its values alone"
             continue
-        assert got == _reference(blk), next((a, b) for a, b in zip(got.decode().split("\n"),
+        assert bytes(got) == _reference(blk), next((a, b) for a, b in zip(bytes(got).decode().split("\n"),
                                                                    _reference(blk).decode().split("\n")) if a != b)
     return refused
 

@@ -30,16 +30,28 @@ def _traced_peak(fn) -> int:
         tracemalloc.stop()
 
 
-def test_csv_is_written_in_chunks_not_built_whole(tmp_path):
-    n, m = 20_000, 40
-    table = np.random.default_rng(0).standard_normal((n, m))
-    data = {f"c{j}": table[:, j] for j in range(m)}
-    path = tmp_path / "a.csv"
-    peak = _traced_peak(lambda: write_csv(path, list(data), data, chunk_rows=1024))
-    size = path.stat().st_size
-    assert size > 10_000_000
-    # One chunk of rows (1024 x 40 floats: 0.3 MB) and the file's buffers, not the text (~15 MB).
-    assert peak < size / 10, (peak, size)
+@pytest.mark.parametrize("compiled", [True, False])
+def test_csv_is_written_in_chunks_not_built_whole(tmp_path, monkeypatch, compiled):
+    """The peak is a few chunks (rows, their text, the formatter's buffer; with the compiled formatter up to
+    three chunks in flight between its two threads and the writer), the same for a file twice as long."""
+    if not compiled:
+        import scenarios.output as output
+
+        monkeypatch.setattr(output, "_csv_formatter", lambda: None)
+    m = 40
+    write_csv(tmp_path / "warm.csv", ["a"], {"a": np.zeros(3)})  # the formatter's import and kernel load
+    peaks, sizes = [], []
+    for n in (20_000, 40_000):
+        table = np.random.default_rng(0).standard_normal((n, m))
+        data = {f"c{j}": table[:, j] for j in range(m)}
+        path = tmp_path / f"{n}.csv"
+        peaks.append(_traced_peak(lambda: write_csv(path, list(data), data, chunk_rows=1024)))
+        sizes.append(path.stat().st_size)
+    assert sizes[0] > 10_000_000
+    # A chunk: 1024 x 40 floats = 0.33 MB and a formatter buffer of 1 MB (25 bytes per value at most), three
+    # in flight: ~4 MB (measured 4.1 MB; Python's savetxt 0.5 MB), not the text (12-24 MB).
+    assert peaks[1] < 1.25 * peaks[0] + 100_000, peaks
+    assert peaks[1] < 6_000_000, (peaks, sizes)
 
 
 def test_csv_bytes_do_not_depend_on_the_chunking(tmp_path):

@@ -24,8 +24,7 @@ from scenarios import bench
 from scenarios.docs import README
 
 BAND = 0.20
-CHECKED = ("physics (`mj_step1`/`mj_step2`)", "hydraulics", "controller", "sensors", "logging",
-           "total, vdc", "total, p")
+CHECKED = ("physics + hydraulics (one compiled kernel)", "controller", "sensors", "logging", "total, vdc", "total, p")
 _BLOCK = re.compile(r"<!-- generated:speed\b[^>]*-->\n(?P<body>.*?)<!-- /generated:speed -->", re.S)
 
 

@@ -52,8 +52,36 @@ def _pair(*, gains="thesis", conditioning="thesis", options="default", observer=
     return make(False), make(True)
 
 
-def _same(a: float, b: float) -> bool:
-    return a == b or (a != a and b != b)
+def _blas_agrees() -> bool:
+    """Whether numba's ``np.dot`` (scipy's OpenBLAS) and numpy's ``matmul`` agree bit for bit on the observer's
+    matrices here (test_compiled_observer.py checks the same).  They do with the pinned builds
+    (constraints.txt) on the development CPU; where they do not (another BLAS build, e.g. .ci/lowest), the
+    observer differs at round-off and the open-loop records are compared to 1e-9 of each signal's scale
+    instead, and the closed loop (where a round-off can flip an encoder count) is not compared."""
+    import numba
+
+    @numba.njit
+    def dot(m, v, o):
+        np.dot(m, v, o)
+
+    obs = BoomObserver.from_params(BoomParams(), ClosedChainGeometry())
+    rng = np.random.default_rng(0)
+    o = np.empty(obs._m.shape[0])
+    for _ in range(20):
+        v = rng.standard_normal(obs._m.shape[1])
+        dot(obs._m, v, o)
+        if not np.array_equal(o, obs._m @ v):
+            return False
+    return True
+
+
+EXACT = _blas_agrees()
+
+
+def _same(a: float, b: float, scale: float = 0.0) -> bool:
+    if a == b or (a != a and b != b):
+        return True
+    return not EXACT and abs(a - b) <= 1e-9 * max(scale, abs(a), abs(b), 1e-300)
 
 
 def _run_side_by_side(py, cc, n=2500, seed=1):
@@ -61,12 +89,15 @@ def _run_side_by_side(py, cc, n=2500, seed=1):
     py.reset(meas[0])
     cc.reset(meas[0])
     assert cc.compiled and not py.compiled
+    scale = dict.fromkeys(RECORD_KEYS, 0.0)
     for m in meas:
         (u_py,) = py.step(m.t_s, m)
         (u_cc,) = cc.step(m.t_s, m)
-        assert u_py == u_cc, m.t_s
         rp, rc = py.record, cc.record
-        bad = [k for k in RECORD_KEYS if not _same(float(rp[k]), rc[k])]
+        for k in RECORD_KEYS:
+            scale[k] = max(scale[k], abs(float(rp[k])) if rp[k] == rp[k] else 0.0)
+        assert _same(u_py, u_cc, 10.0), m.t_s
+        bad = [k for k in RECORD_KEYS if not _same(float(rp[k]), rc[k], scale[k])]
         assert not bad, (m.t_s, bad[:5])
     return py, cc
 
@@ -152,8 +183,26 @@ def test_sources_digest_is_current():
         "update SOURCES_DIGEST in vdc/compiled/_step.py to `python -m vdc.compiled.step --digest`")
 
 
+def test_reference_digest_is_current():
+    """The Python step's sources are those this file's equality tests checked the kernel against: after an
+    edit to one of them, rerun these tests and put `python -m vdc.compiled.step --digest` in
+    vdc/compiled/step.py (until then "auto" runs the Python step, see the next test)."""
+    assert compiled_step.REFERENCE_DIGEST == compiled_step.reference_digest()
+
+
+def test_an_edited_python_step_runs_in_python(monkeypatch):
+    monkeypatch.setattr(compiled_step, "REFERENCE_DIGEST", "not the sources")
+    py, cc = _pair(gains="tuned", conditioning="regularised")
+    meas = _measurements(5, TRAJ, H)
+    cc.compiled_request = "auto"
+    cc.reset(meas[0])
+    assert not cc.compiled and "sources differ" in cc.compiled_reason
+
+
 @pytest.mark.parametrize("scenario,duration_s", [("measurement1", 6.0), ("measurement2", 14.0)])
 def test_closed_loop_bit_identical(scenario, duration_s):
+    if not EXACT:
+        pytest.skip("the two BLAS builds sum differently here: the observer differs at round-off (see _blas_agrees)")
     from scenarios.loop import Simulation
     from scenarios.registry import SCENARIOS
     from scenarios.runner import RunConfig

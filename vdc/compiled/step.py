@@ -15,7 +15,11 @@ fallback, used
   its parameters change the model every sample);
 * for observers other than :class:`vdc.observer.BoomObserver` and
   :class:`vdc.controller.RigidTipObserver`, trajectories other than the
-  shipped paths and sine, and a velocity gain ``k_v > 0`` of the link.
+  shipped paths and sine, and a velocity gain ``k_v > 0`` of the link;
+* where the Python step's sources (:data:`REFERENCE_SOURCES`) are not the
+  ones the kernel was checked against (:data:`REFERENCE_DIGEST`): an edit
+  to the Python controller takes effect at once, in Python, instead of
+  being silently ignored by a stale kernel.
 
 :func:`unsupported` says which of these applies.
 
@@ -50,12 +54,33 @@ KERNEL_SOURCES = ("_actuator.py", "_closed_chain.py", "_filters.py", "_flexible_
                   "_traj_kernel.py", "actuator.py", "closed_chain.py")
 
 
+#: The Python step the kernel copies (relative to the repository root): where one of them changes,
+#: "auto" runs the Python step until the kernel is checked again (tests/vdc/test_compiled_*.py) and
+#: :data:`REFERENCE_DIGEST` is updated (``python -m vdc.compiled.step --digest``).
+REFERENCE_SOURCES = ("vdc/controller.py", "vdc/flexible_link.py", "vdc/actuator.py", "vdc/closed_chain.py",
+                     "vdc/kinematics.py", "vdc/planar.py", "vdc/filters.py", "vdc/observer/runtime.py",
+                     "vdc/trajectory.py", "vdc/reference.py")
+#: :func:`reference_digest` of the sources the kernel was last checked against.
+REFERENCE_DIGEST = "216d123c05cc3769"
+
+
+def _digest(paths) -> str:
+    h = hashlib.sha256()
+    for path in paths:
+        h.update(Path(path).read_bytes())
+    return h.hexdigest()[:16]
+
+
 def sources_digest() -> str:
     """sha256 (16 hex digits) of :data:`KERNEL_SOURCES`, in order."""
-    h = hashlib.sha256()
-    for name in KERNEL_SOURCES:
-        h.update((_HERE / name).read_bytes())
-    return h.hexdigest()[:16]
+    return _digest(_HERE / name for name in KERNEL_SOURCES)
+
+
+@functools.cache
+def reference_digest() -> str:
+    """sha256 (16 hex digits) of :data:`REFERENCE_SOURCES`, in order (once per process)."""
+    root = _HERE.parent.parent
+    return _digest(root / name for name in REFERENCE_SOURCES)
 
 
 @functools.cache
@@ -86,6 +111,9 @@ def unsupported(ctrl) -> str | None:
         return "the link's velocity gain k_v > 0 has no compiled recursion"
     if not available():
         return "numba is not installed"
+    if reference_digest() != REFERENCE_DIGEST:
+        return ("the Python controller's sources differ from those the compiled step was checked against "
+                "(vdc.compiled.step.REFERENCE_SOURCES; see REFERENCE_DIGEST)")
     from vdc.compiled.trajectory import pack_trajectory
 
     for traj in (ctrl.trajectory, getattr(ctrl.trajectory, "requested", None)):
@@ -182,13 +210,15 @@ class CompiledStep:
 
 
 def main(argv: list[str] | None = None) -> None:
-    """``python -m vdc.compiled.step --digest``: print :func:`sources_digest`."""
+    """``python -m vdc.compiled.step --digest``: print the digests to put in the code after checking the kernel
+    (``SOURCES_DIGEST`` of :mod:`vdc.compiled._step`, :data:`REFERENCE_DIGEST`)."""
     import argparse
 
     p = argparse.ArgumentParser(description=main.__doc__)
     p.add_argument("--digest", action="store_true")
     p.parse_args(argv)
-    print(sources_digest())
+    print(f"SOURCES_DIGEST = {sources_digest()!r}  # vdc/compiled/_step.py")
+    print(f"REFERENCE_DIGEST = {reference_digest()!r}  # vdc/compiled/step.py")
 
 
 if __name__ == "__main__":
