@@ -30,7 +30,10 @@ costs per physics step or per control sample.
 
 ``--repeat N`` runs it N times and reports for every part the minimum over
 the runs (the usual estimate of a cost while other processes interfere;
-the parts then add up to about ``wall_seconds_profiled``, the minimum total).
+the parts then add up to about ``wall_seconds_profiled``, the minimum total),
+and for every ratio the minimum over the runs of that run's own ratio (its
+part over the bare ``mj_step`` timed right after it, so that the machine's
+speed, which drifts between runs, cancels within each).
 
 ``--markdown`` runs the scenario with each controller of its system
 (``--repeat`` 3 unless given) and prints the README's speed table: the
@@ -98,18 +101,24 @@ def _bench_once(scenario: str, controller: str, record: bool, segments: int | No
     Simulation(warm.plant, warm.sensors, warm.controller).run(0.01)
     parts, t_setup, t_loop, t_csv, t_rec, log, setup, qpos0 = _timed_run(config, scenario, hydraulics, duration_s,
                                                                          profile=True)
+    n_steps = (len(log.t) - 1) * Simulation(setup.plant, setup.sensors, setup.controller).n_substeps
+    model = setup.plant.model
+
+    def bare() -> float:
+        data = mujoco.MjData(model)
+        data.qpos[:] = qpos0
+        data.ctrl[:] = 5400.0
+        t0 = time.perf_counter()
+        for _ in range(n_steps):
+            mujoco.mj_step(model, data)
+        return time.perf_counter() - t0
+
+    t_bare_before = bare()
     plain = _timed_run(config, scenario, hydraulics, duration_s, profile=False)
     wall_plain = plain[1] + plain[2] + plain[3] + plain[4]
     profile = parts
-    n_steps = (len(log.t) - 1) * Simulation(setup.plant, setup.sensors, setup.controller).n_substeps
-    model = setup.plant.model
-    data = mujoco.MjData(model)
-    data.qpos[:] = qpos0
-    data.ctrl[:] = 5400.0
-    t0 = time.perf_counter()
-    for _ in range(n_steps):
-        mujoco.mj_step(model, data)
-    t_bare = time.perf_counter() - t0
+    # bare mj_step between and after the two runs; the faster (the other may have been disturbed)
+    t_bare = min(t_bare_before, bare())
     physics = profile.get("physics", profile["plant"])
     actuators = profile.get("hydraulics", 0.0)
     substeps = profile.get("substeps", 0.0)  # a plant's compiled sub-steps: hydraulics and physics in one kernel
@@ -247,11 +256,12 @@ def bench(scenario: str = "measurement2", controller: str = "vdc", *, record: bo
     t_loop, wall, t_bare, loop_prof, wall_prof = (min(r[k] for r in runs) for k in (
         "loop", "wall", "bare", "loop_profiled", "wall_profiled"))
     n_steps, n_samples, sim_seconds = first["n_steps"], first["n_samples"], first["sim_seconds"]
-    ratios = {key: value / t_bare for key, value in breakdown.items()}
-    ratios["loop"] = t_loop / t_bare
-    ratios["total"] = wall / t_bare
-    ratios["loop_profiled"] = loop_prof / t_bare
-    ratios["total_profiled"] = wall_prof / t_bare
+    # Each ratio within one run (its parts over the bare mj_step timed right after it: the machine's speed
+    # of those seconds), then the minimum over the runs; the machine's speed drifts between runs.
+    ratios = {key: min(r["breakdown"][key] / r["bare"] for r in runs) for key in first["breakdown"]}
+    for key, part in (("loop", "loop"), ("total", "wall"), ("loop_profiled", "loop_profiled"),
+                      ("total_profiled", "wall_profiled")):
+        ratios[key] = min(r[part] / r["bare"] for r in runs)
     return {
         "scenario": scenario,
         "controller": controller,

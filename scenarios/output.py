@@ -464,6 +464,8 @@ def _atomic_write_text(path: Path, text: str) -> None:
 
 #: Rows formatted at a time by :func:`write_csv` (a chunk of the boom's ~100 columns: ~2.5 MB of text).
 CSV_CHUNK_ROWS = 4096
+#: At most this many rows at a time through the compiled formatter (its buffer: 25 bytes per value).
+FAST_CSV_ROWS = 1024
 
 
 def write_csv(path: Path, columns: Sequence[str], data: Mapping[str, np.ndarray], *,
@@ -495,11 +497,25 @@ def write_csv(path: Path, columns: Sequence[str], data: Mapping[str, np.ndarray]
         if not arrays:
             return
         fast = _csv_formatter()
-        starts = range(0, n, chunk_rows)
+        if fast is not None:
+            # The compiled formatter's text buffer holds the longest possible text of its rows
+            # (25 bytes per value): pieces of at most FAST_CSV_ROWS rows keep it near 1 MB.
+            chunk = min(chunk_rows, FAST_CSV_ROWS)
+        else:
+            chunk = chunk_rows
+        starts = range(0, n, chunk)
+        # Fixed buffers, reused chunk after chunk (a fresh buffer per chunk, freed by another thread,
+        # can leave glibc's heaps fragmented), three chunks in flight between the two formatting
+        # threads and this one.
+        depth = 1 if fast is None or len(starts) == 1 else 3
+        width = len(arrays)
+        rows_of = [np.empty((min(chunk, n), width)) for _ in range(depth)]
+        text_of = [None if fast is None else np.empty(len(rows_of[0]) * fast.max_row_bytes(width), dtype=np.uint8)
+                   for _ in range(depth)]
 
-        def gather(start):
-            stop = min(start + chunk_rows, n)
-            rows = np.empty((stop - start, len(arrays)))
+        def gather(k, start):
+            stop = min(start + chunk, n)
+            rows = rows_of[k % depth][: stop - start]
             for j, a in enumerate(arrays):
                 rows[:, j] = a[start:stop]
             return rows
@@ -515,28 +531,28 @@ def write_csv(path: Path, columns: Sequence[str], data: Mapping[str, np.ndarray]
             np.savetxt(fh, rows, fmt="%.12g", delimiter=",")
 
         if fast is None:
-            for start in starts:
-                put(gather(start), None)
+            for k, start in enumerate(starts):
+                put(gather(k, start), None)
             return
 
-        def format_chunk(start):
-            rows = gather(start)
-            return rows, fast.format_rows(rows)
+        def format_chunk(k, start):
+            rows = gather(k, start)
+            return rows, fast.format_rows(rows, text_of[k % depth])
 
-        if len(starts) == 1:
-            put(*format_chunk(0))
+        if depth == 1:
+            put(*format_chunk(0, 0))
             return
         # Two threads format the chunks (the kernel runs without the GIL), this one writes them in
-        # order; at most three chunks are in memory at a time.
+        # order; chunk k uses buffer k % 3, free again once chunk k - 3 is written.
         import collections
         import concurrent.futures
 
         with concurrent.futures.ThreadPoolExecutor(2, thread_name_prefix="csv-format") as pool:
             pending: collections.deque = collections.deque()
-            for start in starts:
-                pending.append(pool.submit(format_chunk, start))
-                if len(pending) >= 3:
+            for k, start in enumerate(starts):
+                if len(pending) == depth:
                     put(*pending.popleft().result())
+                pending.append(pool.submit(format_chunk, k, start))
             while pending:
                 put(*pending.popleft().result())
 

@@ -6,12 +6,14 @@ VDC and P, recording on, each time the minimum of 3 runs) and checks the
 README's *ratios to bare* ``mj_step`` (same steps, same model, same process),
 which carry over between machines, within ±20 %.
 
-Band: four regenerations on the 2-core development machine while other
-processes kept it loaded (load average 2.6) spread by at most 8 % on the
-checked rows (physics 5.5 %, hydraulics 7 %, controller 7.4 %, sensors
-10 %, logging 7.8 %, totals 7.6 / 8 %); ±20 % is about 2.5 times that.
-Setup (~0.06 s), loop overhead, CSV and recording spread by 14-200 % and
-are printed for information only.
+Band: three regenerations on the 2-core development machine (idle, after
+the compiled controller and sub-steps; each ratio the minimum over 3 runs
+of that run's own part over bare ``mj_step``) spread by up to 21 % on
+physics + hydraulics, 18 % on sensors, 10-13 % on the totals, and by
+0.02-0.04 absolute on the small parts (controller 0.07-0.09, logging
+0.08-0.12; the table prints two decimals).  A row passes within ±25 % or
+±0.04, whichever is wider.  Setup (~0.05 s), loop overhead, CSV and
+recording are printed for information only.
 """
 
 from __future__ import annotations
@@ -23,7 +25,8 @@ import pytest
 from scenarios import bench
 from scenarios.docs import README
 
-BAND = 0.20
+BAND = 0.25
+BAND_ABS = 0.04
 CHECKED = ("physics + hydraulics (one compiled kernel)", "controller", "sensors", "logging", "total, vdc", "total, p")
 _BLOCK = re.compile(r"<!-- generated:speed\b[^>]*-->\n(?P<body>.*?)<!-- /generated:speed -->", re.S)
 
@@ -73,5 +76,6 @@ def test_readme_speed_ratios_hold_on_this_machine():
     assert set(fresh) == set(readme)
     off = {label: fresh[label] / readme[label] - 1.0 for label in CHECKED}
     bad = {label: f"{err:+.0%} (README {readme[label]}, now {fresh[label]:.2f})"
-           for label, err in off.items() if abs(err) > BAND}
-    assert not bad, f"README speed ratios off by more than ±{BAND:.0%}: {bad}; run `python -m scenarios bench --markdown`"
+           for label, err in off.items() if abs(err) > BAND and abs(fresh[label] - readme[label]) > BAND_ABS}
+    assert not bad, (f"README speed ratios off by more than ±{BAND:.0%} and ±{BAND_ABS}: {bad}; "
+                     "run `python -m scenarios bench --markdown`")
