@@ -405,9 +405,14 @@ class VDCController:
             from vdc.compiled.step import CompiledStep, unsupported
 
             self.compiled_reason = unsupported(self)
+            if self.compiled_reason is None and not (len(meas.gyro_rad_s) == 3 and len(meas.accel_m_s2) == 3):
+                self.compiled_reason = "the compiled step reads three IMUs"
             if self.compiled_reason is None:
-                self._compiled = CompiledStep.from_controller(self)
-            elif self.compiled_request is True:
+                try:
+                    self._compiled = CompiledStep.from_controller(self)
+                except NotImplementedError as exc:  # a configuration a subsystem kernel does not cover
+                    self.compiled_reason = str(exc)
+            if self.compiled_reason is not None and self.compiled_request is True:
                 raise ValueError(f"compiled=True, but the compiled step cannot run: {self.compiled_reason}")
 
     def _apply_estimates(self) -> None:

@@ -174,6 +174,18 @@ def test_unsupported_configurations():
     assert other.step(meas[1].t_s, meas[1])  # and the Python step runs
 
 
+def test_other_measurement_shapes_run_in_python():
+    from vdc.measurements import Measurements
+
+    py, cc = _pair(gains="tuned", conditioning="regularised", observer="rigid")
+    m = _measurements(3, TRAJ, H)[0]
+    two = Measurements(m.t_s, m.theta_rad, m.gyro_rad_s[:2], m.accel_m_s2[:2], m.p_a_pa, m.p_b_pa, m.p_s_pa)
+    cc.compiled_request = "auto"
+    cc.reset(two)
+    assert not cc.compiled and "three IMUs" in cc.compiled_reason
+    assert cc.step(two.t_s, two)
+
+
 def test_sources_digest_is_current():
     """A changed subsystem kernel must come with a new digest in vdc/compiled/_step.py (numba's cache does
     not see changes in the files a cached function calls into)."""

@@ -61,7 +61,7 @@ REFERENCE_SOURCES = ("vdc/controller.py", "vdc/flexible_link.py", "vdc/actuator.
                      "vdc/kinematics.py", "vdc/planar.py", "vdc/filters.py", "vdc/observer/runtime.py",
                      "vdc/trajectory.py", "vdc/reference.py")
 #: :func:`reference_digest` of the sources the kernel was last checked against.
-REFERENCE_DIGEST = "216d123c05cc3769"
+REFERENCE_DIGEST = "a1328bdb0a3eeb23"
 
 
 def _digest(paths) -> str:
