@@ -50,6 +50,9 @@ def load():
         from numba.core import types
     except ImportError:
         return None
-    llvm.load_library_permanently(path)
+    try:
+        llvm.load_library_permanently(path)
+    except (OSError, RuntimeError):  # llvmlite reports a failed dlopen as RuntimeError
+        return None
     sig = types.void(types.intp, types.intp)
     return types.ExternalFunction("mj_step1", sig), types.ExternalFunction("mj_step2", sig)

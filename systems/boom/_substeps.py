@@ -34,7 +34,7 @@ from scenarios.mjc import load
 _ROOT = Path(__file__).resolve().parent.parent.parent
 #: Compiled into boom_substeps from other files (see the module docstring).
 KERNEL_SOURCES = ("hydraulics/_kernel.py", "hydraulics/chamber.py", "scenarios/mjc.py")
-SOURCES_DIGEST = "7e8b27bb5bb1de4a"
+SOURCES_DIGEST = "f0b8983811805609"
 #: The Python step the kernel copies.
 REFERENCE_SOURCES = ("systems/boom/plant.py", "hydraulics/actuator.py")
 REFERENCE_DIGEST = "a1deb1bb1530b478"
