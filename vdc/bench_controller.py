@@ -1,14 +1,16 @@
 """Per-step timing of :meth:`vdc.controller.VDCController.step` (µs), printed as JSON.
 
 Run ``python -m vdc.bench_controller [--steps N] [--conditioning thesis|regularised]
-[--observer rigid|boom] [--gains thesis|tuned]``.  The controller follows a cubic path with a sine on
+[--observer rigid|boom] [--gains thesis|tuned] [--compiled]``.  The controller follows a cubic path with a sine on
 top, on synthetic measurements (quantised encoder following the reference with
 a lag, noisy gyros and pressures), so every branch of the hot path runs.  Each
 ``step`` call is timed with ``time.perf_counter_ns``; the report gives the
 mean, median, 99th percentile and maximum after a warm-up.  With
 ``--observer rigid`` (default) the tip observer is the zero stand-in, i.e. the
 figure is the controller's own cost; ``--observer boom`` includes
-:class:`vdc.observer.BoomObserver`.
+:class:`vdc.observer.BoomObserver`.  ``--compiled`` times the numba step
+(:mod:`vdc.compiled`, ``VDCController(compiled=True)``) instead of the
+Python one.
 """
 
 from __future__ import annotations
@@ -46,7 +48,7 @@ def _measurements(n: int, traj: Trajectory, h: float, seed: int = 1) -> list[Mea
 
 
 def run(*, steps: int = 20000, warmup: int = 1000, conditioning: str = "thesis",
-        observer: str = "rigid", gains: str = "thesis") -> dict[str, object]:
+        observer: str = "rigid", gains: str = "thesis", compiled: bool = False) -> dict[str, object]:
     """Time ``steps`` controller steps; returns the statistics (µs) and the setup."""
     if steps < 10 or warmup < 0:
         raise ValueError(f"need steps >= 10 and warmup >= 0, got {steps!r}, {warmup!r}")
@@ -62,7 +64,7 @@ def run(*, steps: int = 20000, warmup: int = 1000, conditioning: str = "thesis",
     else:
         raise ValueError(f"observer must be 'rigid' or 'boom', got {observer!r}")
     ctrl = VDCController(boom, geom, ClosedChainBodies(), HydraulicsParams(), gains, traj, obs,
-                         sample_time_s=h, conditioning=conditioning)
+                         sample_time_s=h, conditioning=conditioning, compiled=compiled)
     meas = _measurements(steps + warmup, traj, h)
     ctrl.reset(meas[0])
     clock = time.perf_counter_ns
@@ -89,6 +91,7 @@ def run(*, steps: int = 20000, warmup: int = 1000, conditioning: str = "thesis",
         "conditioning": conditioning,
         "observer": observer,
         "gains": gains,
+        "compiled": ctrl.compiled,
         "u_range_v": [round(u_min, 3), round(u_max, 3)],
         "record_keys": len(ctrl.record),
         "python": sys.version.split()[0],
@@ -104,9 +107,10 @@ def main(argv: list[str] | None = None) -> None:
     p.add_argument("--conditioning", default="thesis")
     p.add_argument("--observer", default="rigid", choices=("rigid", "boom"))
     p.add_argument("--gains", default="thesis", choices=("thesis", "tuned"))
+    p.add_argument("--compiled", action="store_true", help="time the compiled step (vdc.compiled)")
     a = p.parse_args(argv)
     print(json.dumps(run(steps=a.steps, warmup=a.warmup, conditioning=a.conditioning, observer=a.observer,
-                         gains=a.gains), indent=2))
+                         gains=a.gains, compiled=a.compiled), indent=2))
 
 
 if __name__ == "__main__":
