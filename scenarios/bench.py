@@ -498,16 +498,7 @@ def hydraulics_compile_times() -> dict:
     that cache (``cached``: every later run).  ``compiled`` is False where numba is missing;
     ``rss_added_mb``: the resident memory that importing :mod:`hydraulics`, building the actuator
     and its first step add (numba and LLVM, Linux only)."""
-    out: dict = {}
-    with tempfile.TemporaryDirectory() as cache:
-        env = _python_env(None)
-        env["NUMBA_CACHE_DIR"] = cache  # an empty cache of its own: the first run as on a fresh machine
-        for key in ("first_run", "cached"):
-            got = _probe([sys.executable, "-c", _COMPILE_PROBE], env)
-            if got.returncode != 0:
-                raise RuntimeError(f"compile probe failed: {got.stderr.strip().splitlines()[-1:]}")
-            out[key] = json.loads(got.stdout.strip().splitlines()[-1])
-    return out
+    return _fresh_then_cached(_COMPILE_PROBE)
 
 
 #: Run by :func:`compile_times` in a fresh interpreter: a short whole run, then what it cost.
@@ -536,14 +527,20 @@ def compile_times() -> dict:
     plant's sub-steps, the controller and the CSV formatter and stores them), then with that cache
     (``cached``: every later run); ``wall_s`` from the interpreter's start of the script, ``peak_rss_mb``
     the process's peak (Linux)."""
+    return _fresh_then_cached(_RUN_PROBE)
+
+
+def _fresh_then_cached(script: str) -> dict:
+    """``script`` in a fresh interpreter twice with a numba cache of its own: empty (``first_run``, as on a
+    fresh machine), then filled by that run (``cached``); each returns the JSON its last line prints."""
     out: dict = {}
     with tempfile.TemporaryDirectory() as cache:
         env = _python_env(None)
         env["NUMBA_CACHE_DIR"] = cache
         for key in ("first_run", "cached"):
-            got = _probe([sys.executable, "-c", _RUN_PROBE], env)
+            got = _probe([sys.executable, "-c", script], env)
             if got.returncode != 0:
-                raise RuntimeError(f"run probe failed: {got.stderr.strip().splitlines()[-1:]}")
+                raise RuntimeError(f"probe failed: {got.stderr.strip().splitlines()[-1:]}")
             out[key] = json.loads(got.stdout.strip().splitlines()[-1])
     return out
 

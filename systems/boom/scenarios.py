@@ -289,13 +289,6 @@ def _closed_loop(config, spec: PathSpec, *, plant_tip_mass_kg: float | None = No
                                    compiled=settings.compiled)
         info["gains"] = settings.name
         info["derivatives"] = settings.derivatives
-        if settings.compiled:
-            from vdc.compiled.step import unsupported
-
-            why = unsupported(controller)
-            info["controller_step"] = "compiled" if why is None else f"python ({why})"
-        else:
-            info["controller_step"] = "python"
     else:
         assert isinstance(settings, PSettings)
         from vdc.flexible_link import StaticDeflectionTable
@@ -329,6 +322,10 @@ def _closed_loop(config, spec: PathSpec, *, plant_tip_mass_kg: float | None = No
         out.update(info_gov)
         if config.controller == "vdc":
             out["adapt"] = adapt
+            # what ran (decided at the controller's reset), with the reason where it was not compiled
+            why = controller.compiled_reason
+            out["controller_step"] = "compiled" if controller.compiled else ("python" if why is None
+                                                                            else f"python ({why})")
             if adapt:
                 out.update(adaptation_metrics(series, controller.adaptation.adapter.parameters,
                                               path_end_s=spec.path_end_s,

@@ -234,3 +234,13 @@ def test_closed_loop_bit_identical(scenario, duration_s):
     assert list(a.controller) == list(b.controller)
     for key in a.controller:
         assert np.array_equal(a.controller[key], b.controller[key], equal_nan=True), key
+
+
+@pytest.mark.parametrize("adapt,expected", [(False, "compiled"), (True, "python (the adaptive controller")])
+def test_metrics_say_which_step_ran(tmp_path, adapt, expected):
+    from scenarios.runner import RunConfig, run
+    from systems.boom.controllers import VDCSettings
+
+    result = run(RunConfig("measurement1", controller="vdc", duration_s=0.05, out_dir=tmp_path / "r", record=False,
+                           progress=False, settings=VDCSettings(adapt=adapt)))
+    assert result.metrics["controller_step"].startswith(expected)

@@ -86,7 +86,8 @@ def vdc_step(P, S, off, W, rec, t_s, theta_meas, g0, g1, g2, a0, a1, a2, a3, a4,
     th = _clamp(theta_meas, lo, hi)
     thd = deriv_update(cs, CS_D_THETA, dinv, th)  # eq. 6.2
     thdd = deriv_update(cs, CS_D_THETA_DOT, dinv, thd)
-    st = kin_state(P[off[O_CHAIN_P]:off[O_ACT_P]], th)  # 5.32-5.36
+    chain_p = P[off[O_CHAIN_P]:off[O_ACT_P]]
+    st = kin_state(chain_p, th)  # 5.32-5.36
     x = st[0]
     kx = st[1]
     d2x = st[2]
@@ -104,7 +105,6 @@ def vdc_step(P, S, off, W, rec, t_s, theta_meas, g0, g1, g2, a0, a1, a2, a3, a4,
         th_req = trajectory_evaluate(P[off[O_REQ]:off[O_REF_P]], t_s)[0]
     else:
         th_req = th_gov
-    chain_p = P[off[O_CHAIN_P]:off[O_ACT_P]]
     std = kin_state(chain_p, _clamp(th_d, lo, hi))
     x_d = std[0]
     xdot_d = std[1] * thd_d

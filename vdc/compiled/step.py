@@ -168,7 +168,8 @@ class CompiledStep:
         deriv_pack(ctrl._d_theta, cs, 0)
         deriv_pack(ctrl._d_theta_dot, cs, 7)
         cs[14], cs[15] = ctrl._ix, ctrl._u_last
-        traj = pack_trajectory(ctrl.trajectory)
+        # the trajectory followed: the reference generator's where there is one (the same object after reset)
+        traj = pack_trajectory(ctrl.reference.trajectory if ctrl.reference is not None else ctrl.trajectory)
         if ctrl._requested is not None:  # GovernedTrajectory.requested_position: theta_ref of the record
             if requested is None:
                 raise NotImplementedError("a requested_position without a requested trajectory")
@@ -177,7 +178,6 @@ class CompiledStep:
             req = np.zeros(0)
         if ctrl.reference is not None:
             ref_p, ref_s = pack_reference(ctrl.reference)
-            traj = pack_trajectory(ctrl.reference.trajectory)
         else:
             ref_p, ref_s = np.zeros(REF_P_SLOTS), np.zeros(REF_S_SLOTS)
         flex_p, flex_s = pack_flex(ctrl.flex)
