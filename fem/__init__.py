@@ -7,7 +7,8 @@ numpy/scipy: this package never imports mujoco.
 
 Typical use::
 
-    import params, fem
+    import fem
+    from systems.boom import params
     beam = fem.BeamFE.from_boom(params.BoomParams(), params.ClosedChainGeometry())
     model = fem.assemble(beam, 20)
     modes = fem.modal_analysis(model, n_modes=5)

@@ -24,7 +24,7 @@ import numpy as np
 import scipy.optimize
 
 from fem._validate import check_count, check_real
-from params.constants import GRAVITY_M_S2
+from fem.constants import GRAVITY_M_S2
 
 __all__ = [
     "clamped_free_beta",

@@ -10,12 +10,10 @@ inertia ``I_t`` at its free end, and rotating with a hub of inertia ``I_c``.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import TYPE_CHECKING
+from typing import Any
 
 from fem._validate import check_real as _check_real
 
-if TYPE_CHECKING:  # pragma: no cover - typing only
-    from params import BoomParams, ClosedChainGeometry
 
 
 @dataclass(frozen=True)
@@ -73,8 +71,8 @@ class BeamFE:
     @classmethod
     def from_boom(
         cls,
-        boom: "BoomParams",
-        geometry: "ClosedChainGeometry",
+        boom: Any,
+        geometry: Any,
         *,
         point_tip: bool = False,
         hub_inertia_kg_m2: float = 0.0,
@@ -83,16 +81,16 @@ class BeamFE:
 
         Parameters
         ----------
-        boom : params.BoomParams
+        boom : systems.boom.params.BoomParams (or any object with its fields)
             Section, material, total length and tip load.
-        geometry : params.ClosedChainGeometry
+        geometry : systems.boom.params.ClosedChainGeometry (likewise)
             Fixes the clamped section (the rod-eye pin, thesis Sec. 4.6).
         point_tip : bool, optional
             If True the tip load is a point mass (``I_t = 0``); otherwise its
             rotary inertia ``boom.tip.rotary_inertia_kg_m2`` is kept.
         hub_inertia_kg_m2 : float, optional
             ``I_c`` (kg m²).  Default 0: the rigid root and the closed chain
-            are modelled elsewhere (params.rigid / mjcf).
+            are modelled elsewhere (systems.boom.params.rigid / mjcf).
 
         Returns
         -------

@@ -20,11 +20,11 @@ import numpy as np
 
 from fem._validate import check_finite
 from fem.assembly import FEModel
-from params.constants import GRAVITY_M_S2
+from fem.constants import GRAVITY_M_S2
 
 __all__ = ["gravity_load", "gravity_potential_j", "tip_force_load", "DEFAULT_GRAVITY_M_S2"]
 
-#: Default gravity (m/s²): the project constant :data:`params.constants.GRAVITY_M_S2`,
+#: Default gravity (m/s²): the project constant :data:`fem.constants.GRAVITY_M_S2`,
 #: kept under this name because fem exports it.
 DEFAULT_GRAVITY_M_S2 = GRAVITY_M_S2
 

@@ -15,7 +15,7 @@ and ``u = [θ̈, f_tip, g_n]``:
   and add it as a known constant term if preferred).
 
 The observer itself (Riccati gains, Appendix B eq. 7-11) lives in
-:mod:`vdc.observer` (package); this module only provides plain matrices.
+:mod:`systems.boom.controllers.vdc.observer` (package); this module only provides plain matrices.
 """
 
 from __future__ import annotations

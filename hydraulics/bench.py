@@ -30,7 +30,9 @@ import time
 
 from hydraulics.actuator import HydraulicActuator, make_step_function
 from hydraulics.params import HydraulicsParams, ValveParams
-from params.constants import SAMPLE_TIME_S
+
+#: The control period the actuator is stepped at (s): 500 Hz, the thesis' dSPACE rate.
+SAMPLE_TIME_S = 0.002
 
 
 def _profile(kind: str, n: int, dt: float) -> tuple[list[float], list[float], list[float]]:

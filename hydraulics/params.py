@@ -3,7 +3,7 @@
 Each default is the thesis value (Mäkinen 2016) with its table or equation,
 or a documented choice where the thesis gives no number.  The cylinder's own
 dimensions (bore, rod, stroke, hence the areas) live in :class:`CylinderParams`;
-the closed chain it sits in (:class:`params.geometry.ClosedChainGeometry`)
+the closed chain it sits in (:class:`systems.boom.params.geometry.ClosedChainGeometry`)
 only holds the pin positions and takes the stroke from here where it needs it.
 
 Pressures are **gauge** (relative to the atmosphere, ``p_atm`` = 101 325 Pa)
@@ -235,7 +235,7 @@ class CylinderParams:
 
     The single source of the cylinder's dimensions: the plant (``mjcf``),
     the hydraulics and the controller's kinematics
-    (:class:`vdc.kinematics.ClosedChainKinematics`) all read bore, rod and
+    (:class:`systems.boom.controllers.vdc.kinematics.ClosedChainKinematics`) all read bore, rod and
     stroke from here.
 
     Attributes

@@ -15,8 +15,8 @@ quadrature of ∫ M(s)(l - s)/EI ds, so even untuned (k = EI/h) the static
 deflection error is -1/(4N²); hinges at the segment roots give a first-order
 error instead.
 
-What is generic here (and used by the boom, :mod:`mjcf.boom`, and the cart
-arm, :mod:`mjcf.cart_arm`):
+What is generic here (and used by the boom, :mod:`systems.boom.model_link`, and the cart
+arm, :mod:`systems.cart_arm.model`):
 
 * :class:`SegmentLayout`, :class:`HingeParams` - geometry and hinge data;
 * :class:`LinkNames` - every MuJoCo name of a link from a ``prefix``;
@@ -67,7 +67,7 @@ from typing import Protocol
 import mujoco
 import numpy as np
 
-from params.constants import GRAVITY_M_S2
+from fem.constants import GRAVITY_M_S2
 import scipy.linalg
 import scipy.optimize
 

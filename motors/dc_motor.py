@@ -33,7 +33,7 @@ from typing import NamedTuple, Protocol
 
 
 class DCMotorConstants(Protocol):
-    """What :class:`DCMotor` reads (e.g. :class:`params.cart_arm.DCMotorParams`)."""
+    """What :class:`DCMotor` reads (e.g. :class:`systems.cart_arm.params.DCMotorParams`)."""
 
     torque_constant_n_m_a: float
     back_emf_v_s_rad: float

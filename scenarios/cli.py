@@ -123,12 +123,12 @@ class _Signals:
         raise Interrupted(signum)
 
 
-def _argument(parse, check, requirement):
+def argument_type(parse, check, requirement):
     """An argparse ``type``: ``parse`` the text, then require ``check(value)``.
 
     ``requirement`` is the message's text, or a function giving it (called
     only for the message, so that a bound read from a heavy module, e.g. the
-    segment range of :mod:`mjcf.model`, costs nothing at import).
+    segment range of :mod:`systems.boom.model`, costs nothing at import).
     """
 
     def convert(text: str):
@@ -145,50 +145,32 @@ def _argument(parse, check, requirement):
     return convert
 
 
-def _segments_range():
-    from mjcf.model import MAX_SEGMENTS, MIN_SEGMENTS
-
-    return MIN_SEGMENTS, MAX_SEGMENTS
-
-
 def _path(text: str) -> Path:
     if not text.strip():
         raise argparse.ArgumentTypeError("must not be empty")
     return Path(text)
 
 
-_positive_float = _argument(float, lambda v: math.isfinite(v) and v > 0.0, "must be > 0 and finite")
-_nonnegative_float = _argument(float, lambda v: math.isfinite(v) and v >= 0.0, "must be >= 0 and finite")
-_duration = _argument(float, lambda v: math.isfinite(v) and v > 0.0, "must be > 0 s and finite")
-_transition = _argument(
+positive_float = argument_type(float, lambda v: math.isfinite(v) and v > 0.0, "must be > 0 and finite")
+nonnegative_float = argument_type(float, lambda v: math.isfinite(v) and v >= 0.0, "must be >= 0 and finite")
+_duration = argument_type(float, lambda v: math.isfinite(v) and v > 0.0, "must be > 0 s and finite")
+_transition = argument_type(
     float, lambda v: MIN_TRANSITION_S <= v <= MAX_TRANSITION_S,
     f"must be a time in [{MIN_TRANSITION_S:g}, {MAX_TRANSITION_S:g}] s",
 )
-_seed = _argument(int, lambda v: v >= 0, "must be >= 0")
-_elements = _argument(int, lambda v: 1 <= v <= 400, "must be in [1, 400]")
-_segments = _argument(
-    int,
-    lambda v: _segments_range()[0] <= v <= _segments_range()[1],
-    lambda: "must be in [{}, {}]".format(*_segments_range()),
-)
+_seed = argument_type(int, lambda v: v >= 0, "must be >= 0")
+_segments = argument_type(int, lambda v: v >= 1, "must be >= 1 (the plant checks its own range)")
 
 
 def build_parser() -> argparse.ArgumentParser:
     parser = Parser(prog="python -m scenarios", description=__doc__.split("\n")[0])
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
 
-    p = sub.add_parser("boom-modes", help="FEM vs MuJoCo on the textbook clamped-free beam")
-    p.add_argument("--length", type=_positive_float, default=None, help="flexible length (m); default: the boom's span")
-    p.add_argument("--tip-mass", type=_nonnegative_float, default=None, help="point tip mass (kg); default 60")
-    p.add_argument("--segments", type=_segments, default=None, help="MuJoCo hinges N")
-    p.add_argument("--elements", type=_elements, default=None, help="FE elements")
-    p.add_argument("--timestep", type=_positive_float, default=None,
-                   help="physics step (s); only the integration step changes (model tuned for 0.0005 s)")
-    p.add_argument("--retune", action="store_true", help="re-derive the modal armature for --timestep (up to 0.002 s)")
-    p.add_argument("--json", action="store_true", help="print JSON")
+    from scenarios.registry import SYSTEMS
 
-    p = sub.add_parser("describe", help="describe the default model as built")
-    p.add_argument("--json", action="store_true", help="print JSON")
+    for system in SYSTEMS.values():
+        for command in system.commands:
+            command.add_arguments(sub.add_parser(command.name, help=command.help))
 
     sub.add_parser("list", help="list the scenarios")
     sub.add_parser("bench", help="time the simulation loop (see scenarios.bench)", add_help=False)
@@ -209,8 +191,8 @@ def build_parser() -> argparse.ArgumentParser:
                    help="output directory, replaced as a whole (default runs/NAME-CONTROLLER)")
     p.add_argument("--duration", type=_duration, default=None,
                    help="simulated time (s; at least one control period, at most 600 s at 500 Hz)")
-    p.add_argument("--segments", type=_segments, default=None, help="boom hinges N of the plant")
-    p.add_argument("--timestep", type=_positive_float, default=None,
+    p.add_argument("--segments", type=_segments, default=None, help="rigid segments N of the plant's flexible link(s)")
+    p.add_argument("--timestep", type=positive_float, default=None,
                    help="physics step (s) = --plant timestep_s=S (the plant's own model is kept)")
     p.add_argument("--seed", type=_seed, default=0, help="random seed (sensor noise)")
     p.add_argument("--gains", default=None, help="named gain set of the controller (boom VDC: thesis, tuned)")
@@ -280,16 +262,12 @@ def _main(argv: list[str]) -> int:
         return bench_main(argv[1:])
     parser = build_parser()
     args = parser.parse_args(argv)
-    if args.command == "boom-modes":
-        from scenarios.boom_modes import command
+    from scenarios.registry import SYSTEMS
 
-        return command(args)
-    if args.command == "describe":
-        from scenarios.describe import describe, format_table
-
-        desc = describe()
-        print(dumps_json(desc) if args.json else format_table(desc))
-        return 0
+    for system in SYSTEMS.values():
+        for command in system.commands:
+            if args.command == command.name:
+                return command.run(args)
     if args.command == "list":
         from scenarios.registry import SCENARIOS, SYSTEMS, linearizations
 

@@ -51,8 +51,8 @@ CHECKED_ELSEWHERE = {
 #: Blocks ``python -m scenarios.docs`` regenerates but the default README test
 #: leaves to a slow test (each costs a minute or more of simulation).
 SLOW_BLOCKS = {
-    "boom:payload": "tests/vdc/test_payload_sweep.py (slow)",
-    "boom:adaptation-groups": "tests/vdc/test_payload_sweep.py (slow)",
+    "boom:payload": "tests/systems/boom/vdc/test_payload_sweep.py (slow)",
+    "boom:adaptation-groups": "tests/systems/boom/vdc/test_payload_sweep.py (slow)",
 }
 
 

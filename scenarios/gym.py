@@ -22,7 +22,7 @@ boom's; the cart-arm's is on :class:`CartArmEnv`.
 Spaces and signals (SI units)
 -----------------------------
 *Observation* — what the boom's controllers read, the sensors'
-:class:`vdc.measurements.Measurements` record flattened, ``float64``
+:class:`systems.boom.measurements.Measurements` record flattened, ``float64``
 (:data:`OBS_NAMES` names the entries, :meth:`BoomEnv.measurements`
 turns a vector back into the record):
 
@@ -111,7 +111,7 @@ OBS_NAMES = _obs_names(3)
 
 
 def flatten(meas, n_imu: int) -> np.ndarray:
-    """A :class:`vdc.measurements.Measurements` as the env's observation vector."""
+    """A :class:`systems.boom.measurements.Measurements` as the env's observation vector."""
     out = np.empty(2 + 3 * n_imu + 4)
     out[0], out[1] = meas.t_s, meas.theta_rad
     out[2:2 + n_imu] = meas.gyro_rad_s
@@ -121,8 +121,8 @@ def flatten(meas, n_imu: int) -> np.ndarray:
 
 
 def unflatten(obs, n_imu: int):
-    """The observation vector back as the :class:`vdc.measurements.Measurements` record."""
-    from vdc.measurements import Measurements
+    """The observation vector back as the :class:`systems.boom.measurements.Measurements` record."""
+    from systems.boom.measurements import Measurements
 
     v = [float(x) for x in obs]
     acc = v[2 + n_imu:2 + 3 * n_imu]
@@ -332,7 +332,7 @@ class CartArmEnv(_ScenarioEnv):
     the default, or ``cart-arm-articulated-pm`` / ``-mp``), built from the
     same :class:`scenarios.system.Setup`.
 
-    *Observation* — the sensors' :class:`control.cart_arm_measurements.CartArmMeasurements`
+    *Observation* — the sensors' :class:`systems.cart_arm.measurements.CartArmMeasurements`
     flattened, ``float64``: ``t_s``; the potentiometers (cart y in m, θ1,
     θ2 in rad; θ2 = 0 for one arm); the tachometers (m/s, rad/s); the strain
     gauges of arm 1 and of the forearm (-); the motor voltages applied last
@@ -341,7 +341,7 @@ class CartArmEnv(_ScenarioEnv):
     voltage limit.
 
     *Action* — the motor voltages (V), ``Box(-V, V, (n_motors,))`` with V
-    the amplifier limit (10 V, :class:`params.cart_arm.CartArmParams`).
+    the amplifier limit (10 V, :class:`systems.cart_arm.params.CartArmParams`).
 
     *Reward* — the regulation to the origin (the maneuvers' goal) on the
     **true** state, and the effort::
@@ -421,7 +421,7 @@ class CartArmEnv(_ScenarioEnv):
         """The observation (default: the last one) as the controllers' measurement record."""
         if obs is None:
             return self._meas
-        from control.cart_arm_measurements import CartArmMeasurements
+        from systems.cart_arm.measurements import CartArmMeasurements
 
         v = [float(x) for x in obs]
         n1, n2 = self._shape

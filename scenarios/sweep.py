@@ -29,8 +29,8 @@ anything runs):
 ``options.<field>``                            the scenario's options, e.g. ``options.sensor_noise_scale``
 ``run.duration_s``                             simulated time (s)
 ``run.adapt``                                  the controller's parameter adaptation (``--adapt``), bool
-``vdc.<field>``                                :class:`vdc.gains.VDCGains` or :class:`vdc.gains.SignalConditioning`
-``p.kp_v_per_m``                               :class:`control.boom_p.PGains`
+``vdc.<field>``                                :class:`systems.boom.controllers.vdc.gains.VDCGains` or :class:`systems.boom.controllers.vdc.gains.SignalConditioning`
+``p.kp_v_per_m``                               :class:`systems.boom.controllers.p.PGains`
 ``debug.fail``                                 a truthy value makes the variant raise (tests)
 =============================================  ===============================================================
 
@@ -86,7 +86,7 @@ import numpy as np
 #: Directory of the shipped specs (``python -m scenarios sweep robustness``).
 SPECS_DIR = Path(__file__).resolve().parent / "specs"
 
-#: Measurement goals (thesis measurement 1, as ``scenarios.tune_vdc`` checks them):
+#: Measurement goals (thesis measurement 1, as ``systems.boom.studies.tune_vdc`` checks them):
 #: metric -> bounds.  ``abs_max``: |value| <= bound; ``max``/``min``: value <= / >= bound; ``equals``.
 DEFAULT_GOALS: dict[str, dict[str, Any]] = {
     "final_boom_angle_error_deg": {"abs_max": 0.1},
@@ -383,8 +383,8 @@ def known_names(scenario: str) -> list[str]:
     if system.adaptive_controllers:
         names.append("run.adapt")
     if system.name == "boom":
-        from control.boom_p import PGains
-        from vdc.gains import SignalConditioning, VDCGains
+        from systems.boom.controllers.p import PGains
+        from systems.boom.controllers.vdc.gains import SignalConditioning, VDCGains
 
         names += [f"vdc.{f.name}" for f in dataclasses.fields(VDCGains)]
         names += [f"vdc.{f.name}" for f in dataclasses.fields(SignalConditioning)

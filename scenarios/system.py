@@ -142,6 +142,29 @@ class Linearization:
 
 
 @dataclass(frozen=True)
+class Command:
+    """A command of one system's own: ``python -m scenarios NAME ...``.
+
+    Attributes
+    ----------
+    name : str
+        The sub-command (unique over all systems and the framework's own).
+    help : str
+        One line for ``--help``.
+    add_arguments : callable
+        ``add_arguments(parser)`` declares its options (keep it light: it
+        runs whenever the CLI builds its parser).
+    run : callable
+        ``run(args) -> int``: the exit status.
+    """
+
+    name: str
+    help: str
+    add_arguments: Callable[[Any], None]
+    run: Callable[[Any], int]
+
+
+@dataclass(frozen=True)
 class System:
     """One system of the project.
 
@@ -183,6 +206,8 @@ class System:
         Recording: title of the 3-D view.
     docs : dict
         README block key → generator of its Markdown (``python -m scenarios.docs``).
+    commands : tuple of Command
+        The system's own CLI commands (studies, model descriptions).
     """
 
     name: str
@@ -202,6 +227,7 @@ class System:
     camera: str = "+y"
     scene_name: str = "Scene"
     docs: Mapping[str, Callable[[], str]] = field(default_factory=dict)
+    commands: tuple[Command, ...] = ()
 
     def __post_init__(self) -> None:
         tagged = tuple(dataclasses.replace(s, system=self.name) for s in self.scenarios)

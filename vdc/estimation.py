@@ -3,7 +3,7 @@
 Nothing here knows about the boom: every function works on plain matrices of
 a continuous model ``ẋ = A x + B u + G w``, ``y = C x + D u + v`` with white
 process noise of intensity ``W`` (``Q = G W Gᵀ``) and white measurement noise
-of intensity ``R``.  :mod:`vdc.observer` assembles the boom's modal model and
+of intensity ``R``.  :mod:`systems.boom.controllers.vdc.observer` assembles the boom's modal model and
 uses these steps for its gain design and discretisation; any other estimator
 (another flexible link, a cart-arm) can reuse them.
 

@@ -13,7 +13,7 @@ planar 3×3 matrix (:func:`as_matrix`) is the (1, 2, 6)×(1, 2, 6) sub-block of
 the 6×6 ``U``; the other rows/columns only couple out-of-plane components.
 
 Everything works on plain Python floats and tuples (no numpy): each call costs
-about a microsecond, see ``python -m vdc.bench_foundations``.  The functions do
+about a microsecond, see ``python -m systems.boom.controllers.vdc.bench_foundations``.  The functions do
 not validate their inputs (hot path); the tests check every function against
 :mod:`vdc.spatial` to 1e-12.
 """
@@ -23,12 +23,12 @@ from __future__ import annotations
 import math
 from typing import TYPE_CHECKING, NamedTuple
 
-from params.constants import GRAVITY_M_S2
+from fem.constants import GRAVITY_M_S2
 
 if TYPE_CHECKING:  # pragma: no cover - typing only
     # Annotation only: any object with mass_kg, com_x_m, com_y_m, izz_kg_m2
     # will do, so the frame algebra does not depend on the boom's parameters.
-    from params.rigid import RigidBodyParams
+    from vdc.rigid import RigidBodyParams
 
 __all__ = [
     "G_MAGNITUDE",

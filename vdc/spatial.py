@@ -36,12 +36,12 @@ from typing import TYPE_CHECKING
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from params.constants import GRAVITY_M_S2
+from fem.constants import GRAVITY_M_S2
 
 if TYPE_CHECKING:  # pragma: no cover - typing only
     # Annotation only: any object with mass_kg, com_x_m, com_y_m, izz_kg_m2
     # will do, so the frame algebra does not depend on the boom's parameters.
-    from params.rigid import RigidBodyParams
+    from vdc.rigid import RigidBodyParams
 
 __all__ = [
     "GRAVITY",

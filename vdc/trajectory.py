@@ -29,7 +29,7 @@
   ends) and ``35s⁴ - 84s⁵ + 70s⁶ - 20s⁷`` (septic: jerk continuous, zero at
   both ends).  Not in the thesis; a flexible boom's tip can follow the path
   only where the joint reference that bends the beam as the path needs is
-  smooth, and the first-mode inversion of :mod:`vdc.reference` takes two
+  smooth, and the first-mode inversion of :mod:`systems.boom.controllers.vdc.reference` takes two
   more derivatives of the path than the path itself: the cubic's
   acceleration steps (``±6Δ/T²``) become steps of the joint reference.
 * :class:`Trajectory` — a path plus an optional :class:`Sine`.

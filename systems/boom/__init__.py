@@ -1,9 +1,9 @@
 """The thesis boom (Mäkinen 2016): hydraulic cylinder, closed chain, flexible boom, VDC.
 
 The system's folder holds its wiring; its components live in the project's
-component packages: the MuJoCo model in :mod:`mjcf.model`, the hydraulics in
+component packages: the MuJoCo model in :mod:`systems.boom.model`, the hydraulics in
 :mod:`hydraulics`, the controller in :mod:`vdc`, the P baseline in
-:mod:`control.boom_p`, the parameters in :mod:`params`.
+:mod:`systems.boom.controllers.p`, the parameters in :mod:`params`.
 
 ========================  ============================================
 module                    what
@@ -20,7 +20,7 @@ module                    what
 
 from __future__ import annotations
 
-from scenarios.system import Linearization, Scenario, System, lazy
+from scenarios.system import Command, Linearization, Scenario, System, lazy
 from systems.boom.signals import BODY_ENTITIES, BODY_PATTERNS, METRICS, SIGNALS
 
 
@@ -75,6 +75,10 @@ SYSTEM = System(
     body_patterns=BODY_PATTERNS,
     camera="+y",
     scene_name="Boom (x-z plane)",
+    commands=(Command("boom-modes", "FEM vs MuJoCo on the textbook clamped-free beam",
+                      lazy("systems.boom.commands", "modes_arguments"), lazy("systems.boom.commands", "modes")),
+              Command("describe", "describe the default model as built",
+                      lazy("systems.boom.commands", "describe_arguments"), lazy("systems.boom.commands", "describe"))),
     linearizations=(Linearization("boom", "the boom held at mid-stroke, valve at null (P baseline closed loop)",
                                   lazy("systems.boom.linear", "build")),),
 )

@@ -4,7 +4,7 @@
   shipped settings): :func:`results_table`.
 * ``boom:derivatives`` — the 2×2 of gain set × derivative scheme on
   measurement 1, with the root-force magnitudes: :func:`derivatives_table`.
-* ``boom:modes``, ``boom:convergence`` — :mod:`scenarios.boom_modes`.
+* ``boom:modes``, ``boom:convergence`` — :mod:`systems.boom.studies.modes`.
 
 Each generator runs the simulations it reports (no cached numbers), so the
 README test fails when a change moves a number.
@@ -116,12 +116,12 @@ def derivatives_table() -> str:
 
 
 def feasibility_table() -> str:
-    """Markdown: the largest sine amplitude the actuator can deliver at 50° (:mod:`vdc.feasibility`)."""
+    """Markdown: the largest sine amplitude the actuator can deliver at 50° (:mod:`systems.boom.studies.feasibility`)."""
     from hydraulics.params import HydraulicsParams
-    from params import BoomParams, ClosedChainBodies, ClosedChainGeometry
+    from systems.boom.params import BoomParams, ClosedChainBodies, ClosedChainGeometry
     from systems.boom.options import PathOptions
-    from vdc.feasibility import SineFeasibility
-    from vdc.gains import TUNED_GAINS
+    from systems.boom.studies.feasibility import SineFeasibility
+    from systems.boom.controllers.vdc.gains import TUNED_GAINS
 
     margin = PathOptions().governor_margin
     full = SineFeasibility.from_params(HydraulicsParams(), ClosedChainGeometry(), BoomParams(), ClosedChainBodies(),
@@ -139,13 +139,13 @@ def feasibility_table() -> str:
 
 
 def modes_table() -> str:
-    from scenarios.boom_modes import modes_markdown
+    from systems.boom.studies.modes import modes_markdown
 
     return modes_markdown()
 
 
 def convergence_table() -> str:
-    from scenarios.boom_modes import convergence_markdown
+    from systems.boom.studies.modes import convergence_markdown
 
     return convergence_markdown()
 
@@ -199,7 +199,7 @@ def adaptation_groups_rows() -> list[dict]:
     import dataclasses
 
     from systems.boom.controllers import default_settings
-    from vdc.adaptive import GROUPS, AdaptationGains
+    from systems.boom.controllers.vdc.adaptive import GROUPS, AdaptationGains
 
     default = AdaptationGains().groups
     cases = [("nothing adapts", ())] + [("default (" + ", ".join(default) + ")", default)]

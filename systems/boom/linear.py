@@ -1,6 +1,6 @@
 """The boom's ``eig`` case: held at mid-stroke, valve at null; closed loop with the P baseline.
 
-The closed loop uses the P law of :mod:`control.boom_p` (its command depends
+The closed loop uses the P law of :mod:`systems.boom.controllers.p` (its command depends
 on the encoder angle only) with an ideal encoder (resolution 1e-9°, no
 noise): the quantiser is not differentiable.  The state is MuJoCo's qpos and
 qvel plus the hydraulic state (pressures, spool, friction), see
@@ -10,13 +10,13 @@ qvel plus the hydraulic state (pressures, spool, friction), see
 from __future__ import annotations
 
 import hydraulics
-from params.constants import SAMPLE_TIME_S
+from systems.boom.params.constants import SAMPLE_TIME_S
 
 MID_STROKE_M = 0.15
 
 
 def build(closed_loop: bool) -> dict:
-    from mjcf.model import PlantConfig, build_plant
+    from systems.boom.model import PlantConfig, build_plant
     from systems.boom.plant import BoomPlant
     from systems.boom.scenarios import held_state
 
@@ -32,8 +32,8 @@ def build(closed_loop: bool) -> dict:
         return out
     import numpy as np
 
-    from control.boom_p import PController
-    from params import ClosedChainGeometry
+    from systems.boom.controllers.p import PController
+    from systems.boom.params import ClosedChainGeometry
     from systems.boom.controllers import PSettings
     from systems.boom.sensors import EncoderParams, SensorParams, SensorSuite
     from vdc.trajectory import CubicPath, Trajectory

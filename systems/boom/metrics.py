@@ -143,7 +143,7 @@ MASS_SETTLE_S = 10.0
 
 def adaptation_metrics(series: dict[str, np.ndarray], parameters, *, path_end_s: float,
                        true_tip_mass_kg: float) -> dict:
-    """Metrics of a ``--adapt`` run (:mod:`vdc.adaptive`, :mod:`vdc.observer.load`).
+    """Metrics of a ``--adapt`` run (:mod:`systems.boom.controllers.vdc.adaptive`, :mod:`systems.boom.controllers.vdc.observer.load`).
 
     ``tip_mass_estimate_kg`` is the VDC's adapted m̂_L at the end of the run,
     ``observer_tip_mass_kg`` the observer's accelerometer estimate;

@@ -5,11 +5,11 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from mjcf.limits import BOOM_DEFAULT_SEGMENTS as DEFAULT_SEGMENTS
-from mjcf.limits import BOOM_DEFAULT_TIMESTEP_S as DEFAULT_TIMESTEP_S
-from mjcf.limits import BOOM_MAX_SEGMENTS as MAX_SEGMENTS
-from mjcf.limits import BOOM_MIN_SEGMENTS as MIN_SEGMENTS
-from params.constants import SAMPLE_TIME_S
+from systems.boom.params.constants import BOOM_DEFAULT_SEGMENTS as DEFAULT_SEGMENTS
+from systems.boom.params.constants import BOOM_DEFAULT_TIMESTEP_S as DEFAULT_TIMESTEP_S
+from systems.boom.params.constants import BOOM_MAX_SEGMENTS as MAX_SEGMENTS
+from systems.boom.params.constants import BOOM_MIN_SEGMENTS as MIN_SEGMENTS
+from systems.boom.params.constants import SAMPLE_TIME_S
 
 
 @dataclass(frozen=True)
@@ -102,7 +102,7 @@ class BoomPlantOptions:
     def chain_geometry(self):
         """The closed chain of the plant (:class:`params.ClosedChainGeometry`), re-solved for ``l1_m``/``l2_m``."""
         from hydraulics.params import CylinderParams
-        from params import ClosedChainGeometry
+        from systems.boom.params import ClosedChainGeometry
 
         nominal = ClosedChainGeometry()
         if self.l1_m is None and self.l2_m is None:
@@ -189,7 +189,7 @@ class PathOptions:
         needs for the tip to follow the path.
     governor : bool
         Scale a requested sine to the amplitude the actuator can deliver
-        (:mod:`vdc.feasibility`, :class:`vdc.reference.GovernedTrajectory`);
+        (:mod:`systems.boom.studies.feasibility`, :class:`systems.boom.controllers.vdc.reference.GovernedTrajectory`);
         ``theta_ref`` stays the request, ``theta_gov`` is followed.  False:
         the request as it is (the thesis' 2°).
     governor_margin : float

@@ -34,7 +34,7 @@ import numpy as np
 
 from hydraulics import HydraulicActuator
 from hydraulics.actuator import STATE_FIELDS
-from mjcf.model import BOOM_PIVOT, CYLINDER_ACTUATOR, PISTON_STROKE, Plant
+from systems.boom.model import BOOM_PIVOT, CYLINDER_ACTUATOR, PISTON_STROKE, Plant
 from systems.boom.signals import TRUTH_NAMES
 
 
@@ -43,7 +43,7 @@ class BoomPlant:
 
     Parameters
     ----------
-    built : mjcf.model.Plant
+    built : systems.boom.model.Plant
         The compiled MuJoCo model and its configuration.
     actuator : hydraulics.HydraulicActuator
         The cylinder's hydraulics, state already set.

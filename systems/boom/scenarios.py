@@ -9,7 +9,7 @@ Each setup function takes a :class:`scenarios.runner.RunConfig` (its
   chambers at the valve's null pressure p_s/2 (a critically lapped servo
   valve at null holds both control ports near half supply); the hydraulic
   force is then below the holding force and the stop carries the rest;
-* held at a stroke (open-loop scenarios): :func:`mjcf.model.static_state`
+* held at a stroke (open-loop scenarios): :func:`systems.boom.model.static_state`
   gives the configuration and the cylinder force that holds it; the rod-side
   pressure is set to p_s/2 and the piston-side pressure balances the force.
 """
@@ -25,10 +25,10 @@ import mujoco
 import numpy as np
 
 import hydraulics
-from control.open_loop import CommandSchedule
+from systems.boom.controllers.open_loop import CommandSchedule
 from mjcf.analysis import solve_static_hinges
-from mjcf.model import Plant, PlantConfig, build_plant, static_state
-from params.constants import SAMPLE_TIME_S
+from systems.boom.model import Plant, PlantConfig, build_plant, static_state
+from systems.boom.params.constants import SAMPLE_TIME_S
 from scenarios.metrics import mean
 from scenarios.system import Setup
 from systems.boom.options import BoomPlantOptions, FreeVibrationOptions, PathOptions, ValveStepOptions
@@ -46,7 +46,7 @@ def _plant(config, *, tip_mass_kg: float | None = None) -> Plant:
     cylinder's dead volumes) are applied here; without them the model is
     built exactly as before.
     """
-    from mjcf.model import DEFAULT_TIMESTEP_S
+    from systems.boom.model import DEFAULT_TIMESTEP_S
 
     opts: BoomPlantOptions = config.plant
     pc = PlantConfig(segments=opts.segments, timestep_s=float(opts.timestep_s),
@@ -250,12 +250,12 @@ class PathSpec:
 
 
 def _closed_loop(config, spec: PathSpec, *, plant_tip_mass_kg: float | None = None) -> Setup:
-    from control.boom_p import PController
-    from params import BoomParams, ClosedChainBodies, ClosedChainGeometry
+    from systems.boom.controllers.p import PController
+    from systems.boom.params import BoomParams, ClosedChainBodies, ClosedChainGeometry
     from systems.boom.controllers import PSettings, VDCSettings
     from systems.boom.metrics import adaptation_metrics, tracking_metrics
-    from vdc.controller import VDCController
-    from vdc.observer import BoomObserver
+    from systems.boom.controllers.vdc.controller import VDCController
+    from systems.boom.controllers.vdc.observer import BoomObserver
 
     built = _plant(config, tip_mass_kg=plant_tip_mass_kg)
     plant_hyd = _hydraulics(built, config.plant)
@@ -266,7 +266,7 @@ def _closed_loop(config, spec: PathSpec, *, plant_tip_mass_kg: float | None = No
     settings = config.resolved_settings
     adapt = bool(getattr(settings, "adapt", False))
     if adapt:
-        from vdc.observer.load import LoadAwareObserver
+        from systems.boom.controllers.vdc.observer.load import LoadAwareObserver
 
         observer = LoadAwareObserver.from_params(boom, geometry, sample_time_s=SAMPLE_TIME_S)
     else:
@@ -291,8 +291,8 @@ def _closed_loop(config, spec: PathSpec, *, plant_tip_mass_kg: float | None = No
         info["derivatives"] = settings.derivatives
     else:
         assert isinstance(settings, PSettings)
-        from vdc.flexible_link import StaticDeflectionTable
-        from vdc.kinematics import ClosedChainKinematics
+        from systems.boom.controllers.vdc.flexible_link import StaticDeflectionTable
+        from systems.boom.controllers.vdc.kinematics import ClosedChainKinematics
 
         kin = ClosedChainKinematics(geometry, hyd_params.cylinder)
         table = StaticDeflectionTable(boom, geometry, theta_min_rad=kin.theta_min - 0.05,
@@ -342,26 +342,26 @@ def _adaptation_gains(settings):
     groups = getattr(settings, "adapt_groups", None)
     if groups is None:
         return None
-    from vdc.adaptive import AdaptationGains
+    from systems.boom.controllers.vdc.adaptive import AdaptationGains
 
     return AdaptationGains(groups=tuple(groups))
 
 
 def _governed(trajectory, spec: PathSpec, opts: PathOptions, hyd_params, geometry, boom, bodies, settings):
-    """The sine scaled to what the actuator can deliver (:mod:`vdc.feasibility`), and its metrics entries."""
-    from vdc.reference import GovernedTrajectory
+    """The sine scaled to what the actuator can deliver (:mod:`systems.boom.studies.feasibility`), and its metrics entries."""
+    from systems.boom.controllers.vdc.reference import GovernedTrajectory
 
     requested = math.radians(spec.sine_amplitude_deg)
     info = {"governor": bool(opts.governor), "governor_margin": opts.governor_margin}
     if not opts.governor:
         info["governed_amplitude_deg"] = spec.sine_amplitude_deg
         return GovernedTrajectory(trajectory, trajectory), info
-    from vdc.feasibility import SineFeasibility
+    from systems.boom.studies.feasibility import SineFeasibility
 
     # The first mode's damping the governor assumes: the VDC's reference model's (its tip target is the
     # mode's response to the joint command, so the closed loop leaves the mode about that damped); a
     # controller without one (P) tracks the joint and damps the mode no more: the tuned set's value.
-    from vdc.gains import TUNED_GAINS
+    from systems.boom.controllers.vdc.gains import TUNED_GAINS
 
     zeta = getattr(getattr(settings, "gains", None), "tip_reference_zeta", TUNED_GAINS.tip_reference_zeta)
     feas = SineFeasibility.from_params(hyd_params, geometry, boom, bodies, mode1_damping_ratio=zeta, margin=1.0)
@@ -445,6 +445,6 @@ def measurement4(config) -> Setup:
 
 def payload(config) -> Setup:
     """Measurement 2 with the plant's tip load 50 % above the controller's model."""
-    from params import BoomParams
+    from systems.boom.params import BoomParams
 
     return _sine_measurement(config, 1.0, plant_tip_mass_kg=1.5 * BoomParams().tip.mass_kg)

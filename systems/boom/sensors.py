@@ -37,9 +37,9 @@ from dataclasses import dataclass, field
 import mujoco
 import numpy as np
 
-from mjcf.model import ENCODER_SENSOR, imu_accel_sensor, imu_gyro_sensor
-from params.constants import ENCODER_RESOLUTION_RAD
-from vdc.measurements import Measurements
+from systems.boom.model import ENCODER_SENSOR, imu_accel_sensor, imu_gyro_sensor
+from systems.boom.params.constants import ENCODER_RESOLUTION_RAD
+from systems.boom.measurements import Measurements
 
 _BLOCK = 1024
 

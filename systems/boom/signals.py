@@ -93,7 +93,7 @@ SIGNALS = SignalTable(
            optional=True),
         _s("ctrl_saturated", "-", "1 where the valve command saturated", "controller", key="saturated",
            optional=True),
-        # --adapt (vdc.adaptive, vdc.observer.load): estimates beside their bounds and the truth
+        # --adapt (systems.boom.controllers.vdc.adaptive, systems.boom.controllers.vdc.observer.load): estimates beside their bounds and the truth
         _s("tip_mass_est", "kg", "VDC's adapted tip mass m̂_L (projection, seed 001 eq. 8)", "controller",
            key="adapt_tip_mass_kg", optional=True, tab=_ADAPT, view=_MASS, entity="adaptation/tip_mass/vdc",
            label="VDC m̂_L", color=BLUE),
@@ -109,7 +109,7 @@ SIGNALS = SignalTable(
            csv=False, optional=True, tab=_ADAPT, view=_MASS, entity="adaptation/tip_mass/true", label="true",
            color=GREEN,
            formula=lambda s: s["plant_tip_mass"] if "tip_mass_est" in s else np.full(len(s["t"]), np.nan)),
-        _s("adapt_*", "-", "every adapted parameter (SI unit of its row in vdc.adaptive.parameter_table)",
+        _s("adapt_*", "-", "every adapted parameter (SI unit of its row in systems.boom.controllers.vdc.adaptive.parameter_table)",
            "controller", tab=_ADAPT, view="Adapted parameters", entity="adaptation/estimates"),
         _s("bound_*", "-", "lower/upper bounds of every adapted parameter (constant)", "controller", csv=False,
            tab=_ADAPT, view="Adapted parameters", entity="adaptation/bounds"),

@@ -1,11 +1,11 @@
 """Seed 004: a flexible arm (or arm + forearm) on a cart, driven by DC motors.
 
 The system's folder holds its wiring; its components live in the project's
-component packages: the parameters in :mod:`params.cart_arm` (Table 4 and
-the reconstructions, fitted by ``python -m params.cart_arm_fit``), the MuJoCo
-model in :mod:`mjcf.cart_arm` (the FE-tuned flexible link of
+component packages: the parameters in :mod:`systems.cart_arm.params` (Table 4 and
+the reconstructions, fitted by ``python -m systems.cart_arm.studies.fit``), the MuJoCo
+model in :mod:`systems.cart_arm.model` (the FE-tuned flexible link of
 :mod:`mjcf.flexible_link`), the motors in :mod:`motors`, the controllers in
-:mod:`control.cart_arm_fl` (feedback linearisation, eigenstructure
+:mod:`systems.cart_arm.controllers.fl` (feedback linearisation, eigenstructure
 assignment, PD).
 
 ========================  ============================================

@@ -10,7 +10,7 @@ import numpy as np
 
 def paper_tables() -> str:
     """Open-loop eigenvalues of the linearised MuJoCo cart-arms vs seed 004 Tables 1-2."""
-    from params.cart_arm_fit import TABLE1, TABLE2, match
+    from systems.cart_arm.studies.fit import TABLE1, TABLE2, match
     from scenarios.linearize import eigen_of_case
 
     lines = ["| system | eigenvalue | MuJoCo (FD) | paper | error | ζ MuJoCo | ζ paper |",
@@ -28,9 +28,9 @@ def paper_tables() -> str:
 
 def closed_loop(articulated: bool):
     """(MuJoCo closed-loop eigenvalues (1/s), the FL design) at the origin, noise-free sensors."""
-    from mjcf.cart_arm import CartArmPlantConfig, build_cart_arm
-    from params.cart_arm import CartArmParams
-    from params.constants import SAMPLE_TIME_S
+    from systems.cart_arm.model import CartArmPlantConfig, build_cart_arm
+    from systems.cart_arm.params import CartArmParams
+    from systems.cart_arm.params import SAMPLE_TIME_S
     from scenarios.linearize import continuous_eigen, transition_jacobian
     from scenarios.loop import substeps
     from systems.cart_arm.controllers import default_settings, make_controller
@@ -52,7 +52,7 @@ def closed_loop(articulated: bool):
 
 def closed_loop_table() -> str:
     """The FL design's target poles vs the MuJoCo closed loop (matched one to one)."""
-    from control.eigenstructure import matched_poles
+    from systems.cart_arm.controllers.eigenstructure import matched_poles
 
     lines = ["| system | target | MuJoCo closed loop | error |", "|---|---|---|---|"]
     for articulated, name in ((False, "cart-arm"), (True, "cart-arm-articulated")):

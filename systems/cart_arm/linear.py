@@ -12,14 +12,14 @@ from __future__ import annotations
 
 from dataclasses import replace
 
-from params.constants import SAMPLE_TIME_S
+from systems.cart_arm.params import SAMPLE_TIME_S
 
 
 def build(closed_loop: bool, *, articulated: bool) -> dict:
     import numpy as np
 
-    from mjcf.cart_arm import CartArmPlantConfig, build_cart_arm
-    from params.cart_arm import CartArmParams
+    from systems.cart_arm.model import CartArmPlantConfig, build_cart_arm
+    from systems.cart_arm.params import CartArmParams
     from systems.cart_arm.plant import CartArmPlant
 
     params = replace(CartArmParams(), articulated=articulated)

@@ -5,11 +5,11 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from mjcf.limits import CART_ARM_DEFAULT_SEGMENTS as DEFAULT_SEGMENTS
-from mjcf.limits import CART_ARM_DEFAULT_TIMESTEP_S as DEFAULT_TIMESTEP_S
-from mjcf.limits import CART_ARM_MAX_SEGMENTS as MAX_SEGMENTS
-from mjcf.limits import CART_ARM_MIN_SEGMENTS as MIN_SEGMENTS
-from params.constants import SAMPLE_TIME_S
+from systems.cart_arm.params import CART_ARM_DEFAULT_SEGMENTS as DEFAULT_SEGMENTS
+from systems.cart_arm.params import CART_ARM_DEFAULT_TIMESTEP_S as DEFAULT_TIMESTEP_S
+from systems.cart_arm.params import CART_ARM_MAX_SEGMENTS as MAX_SEGMENTS
+from systems.cart_arm.params import CART_ARM_MIN_SEGMENTS as MIN_SEGMENTS
+from systems.cart_arm.params import SAMPLE_TIME_S
 
 
 @dataclass(frozen=True)

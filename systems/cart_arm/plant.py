@@ -10,11 +10,11 @@ Implements :class:`scenarios.protocols.Plant`.  Every physics step::
 ``mj_step1``, then ``mj_step2`` integrates, then ``mj_step1`` computes
 positions and velocities at t + Δt).  The motors' back-EMF and gear drag
 (the C̄ of eq. 9/16) are thus applied explicitly, with the velocity at the
-start of the step (see :mod:`mjcf.cart_arm` on the time step).  The
+start of the step (see :mod:`systems.cart_arm.model` on the time step).  The
 forearm motor drives the forearm's absolute angle through the wire: it reads
 the speed of the tendon ``forearm_drive`` (φ̇2 = θ̇1 + tip-slope rate + θ̇2)
-and its force acts along that tendon (:mod:`mjcf.cart_arm`).  The rotor inertias are joint armature in the model
-(:mod:`mjcf.cart_arm`).
+and its force acts along that tendon (:mod:`systems.cart_arm.model`).  The rotor inertias are joint armature in the model
+(:mod:`systems.cart_arm.model`).
 
 Ground truth (:attr:`CartArmPlant.truth_names`, SI):
 
@@ -43,7 +43,7 @@ from collections.abc import Sequence
 import mujoco
 import numpy as np
 
-from mjcf.cart_arm import (
+from systems.cart_arm.model import (
     ARM_MOTOR,
     CART_MOTOR,
     CART_SLIDE,
@@ -115,9 +115,9 @@ class CartArmPlant:
 
     Parameters
     ----------
-    built : mjcf.cart_arm.CartArmModel, optional
+    built : systems.cart_arm.model.CartArmModel, optional
         A compiled model; default ``build_cart_arm(config)``.
-    config : mjcf.cart_arm.CartArmPlantConfig, optional
+    config : systems.cart_arm.model.CartArmPlantConfig, optional
         Used when ``built`` is not given.
 
     Attributes

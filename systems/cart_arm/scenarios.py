@@ -18,8 +18,8 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from params.cart_arm import CartArmParams
-from params.constants import SAMPLE_TIME_S
+from systems.cart_arm.params import CartArmParams
+from systems.cart_arm.params import SAMPLE_TIME_S
 from scenarios.system import Setup
 from systems.cart_arm.metrics import maneuver_metrics
 from systems.cart_arm.options import CartArmPlantOptions, ManeuverOptions
@@ -36,7 +36,7 @@ class Start:
 
 
 def _build(config, *, articulated: bool, start: Start) -> Setup:
-    from mjcf.cart_arm import CartArmPlantConfig, build_cart_arm
+    from systems.cart_arm.model import CartArmPlantConfig, build_cart_arm
     from systems.cart_arm.controllers import make_controller
     from systems.cart_arm.plant import CartArmPlant
     from systems.cart_arm.sensors import CartArmSensors

@@ -1,6 +1,6 @@
 """Simulated sensors of the cart arm (seed 004 eq. 8 and 15).
 
-What the controller may read, as :class:`control.cart_arm_measurements.CartArmMeasurements`:
+What the controller may read, as :class:`systems.cart_arm.measurements.CartArmMeasurements`:
 
 * **Potentiometers** - 10-turn rotary pots on the hub, the elbow drive and
   the cart's pulley shaft.  RECONSTRUCTED (seed 004 gives only the type and
@@ -11,7 +11,7 @@ What the controller may read, as :class:`control.cart_arm_measurements.CartArmMe
   r·0.959 mrad (0.57 mm at the default r), noise r·0.5 mrad.
 * **Tachometers** - on the same shafts: white noise σ = 5 mrad/s (cart:
   r × that), no quantisation (analogue).  RECONSTRUCTED.
-* **Strain gauges** - two per arm (:attr:`params.cart_arm.FlexibleArmParams.gauge_positions_m`),
+* **Strain gauges** - two per arm (:attr:`systems.cart_arm.params.FlexibleArmParams.gauge_positions_m`),
   reading the surface strain ε = h κ(s) (eq. 8: ε = h ψ''(x) q), with h the
   strip's half-thickness and κ the curvature, positive when the arm bends
   toward +θ.  The curvature of the segmented link is read from its hinge
@@ -28,7 +28,7 @@ What the controller may read, as :class:`control.cart_arm_measurements.CartArmMe
   motors, what the amplifier was told).
 
 The sensors read the MuJoCo ``sensordata`` (joint position and velocity
-sensors of :mod:`mjcf.cart_arm`) and the hinges' ``qpos``, as a physical
+sensors of :mod:`systems.cart_arm.model`) and the hinges' ``qpos``, as a physical
 sensor would see them; nothing else of the state.  Noise comes from the
 seeded :class:`numpy.random.Generator` passed in; ``noise_scale`` multiplies
 every σ (0: noise-free, quantisation kept unless ``quantize=False``).
@@ -41,7 +41,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from mjcf.cart_arm import (
+from systems.cart_arm.model import (
     CART_POS_SENSOR,
     CART_VEL_SENSOR,
     ELBOW_POS_SENSOR,
@@ -49,7 +49,7 @@ from mjcf.cart_arm import (
     HUB_POS_SENSOR,
     HUB_VEL_SENSOR,
 )
-from control.cart_arm_measurements import CartArmMeasurements
+from systems.cart_arm.measurements import CartArmMeasurements
 
 
 @dataclass(frozen=True)

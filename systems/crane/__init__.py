@@ -1,11 +1,11 @@
 """Seed 001: the two-cylinder heavy-duty hydraulic crane with force-sensorless contact force/motion VDC.
 
 The system's folder holds its wiring; its components live in the
-project's component packages: the parameters in :mod:`params.crane` (what
+project's component packages: the parameters in :mod:`systems.crane.params` (what
 the paper gives and the documented reconstruction), the MuJoCo model in
-:mod:`mjcf.crane` (two triangles closed by equalities, a sprung plate), the
+:mod:`systems.crane.model` (two triangles closed by equalities, a sprung plate), the
 hydraulics in :mod:`hydraulics` (one actuator per cylinder), the controller
-in :mod:`vdc.crane` (seed 001's VDC equation by equation).
+in :mod:`systems.crane.controllers.vdc` (seed 001's VDC equation by equation).
 
 ========================  ============================================
 module                    what

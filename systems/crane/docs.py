@@ -97,7 +97,7 @@ required velocities with force filters and ψ adaptation (eq. 33-40), the
 closed-chain kinematics and internal forces (eq. 45-60, 87-112) and the
 cylinder law with hydraulic and friction adaptation (eq. 113-126), Table I
 gains.  Every reconstructed number (link lengths, pins, masses, supply
-pressure, friction, environment law) is in `params/crane.py` with its
+pressure, friction, environment law) is in `systems/crane/params.py` with its
 reasoning.  Scenarios: `crane-force-ramp` (`--option ramp_s=1|2|4`),
 `crane-constrained-motion` (`--option f_max_n=-2000|-4000|-8000`),
 `crane-free-motion`.

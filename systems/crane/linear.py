@@ -13,14 +13,14 @@ def open_loop(closed_loop: bool) -> dict:
     if closed_loop:
         raise ValueError("the crane offers only the open-loop linearisation (valves at 0 V)")
     from hydraulics import HydraulicActuator
-    from mjcf.crane import CranePlantConfig, build_crane
-    from params.crane import CRANE_SAMPLE_TIME_S, CraneParams
+    from systems.crane.model import CranePlantConfig, build_crane
+    from systems.crane.params import CRANE_SAMPLE_TIME_S, CraneParams
     from systems.crane.plant import CranePlant
     from systems.crane.scenarios import START_XY_M
-    from vdc.crane.kinematics import CraneKinematics
+    from systems.crane.controllers.vdc.kinematics import CraneKinematics
 
     params = CraneParams()
-    q0 = CraneKinematics(params.geometry).inverse(*START_XY_M)
+    q0 = CraneKinematics(systems.boom.params.geometry).inverse(*START_XY_M)
     plant = CranePlant(build_crane(CranePlantConfig(params=params, q_build_rad=q0)),
                        (HydraulicActuator(params.hydraulics), HydraulicActuator(params.hydraulics)))
     plant.reset_at(*q0)

@@ -5,8 +5,8 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from mjcf.limits import CRANE_DEFAULT_TIMESTEP_S as DEFAULT_TIMESTEP_S
-from params.crane import CRANE_SAMPLE_TIME_S
+from systems.crane.params import CRANE_DEFAULT_TIMESTEP_S as DEFAULT_TIMESTEP_S
+from systems.crane.params import CRANE_SAMPLE_TIME_S
 
 
 def _check(name: str, value, lo: float, hi: float) -> None:

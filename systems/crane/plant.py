@@ -1,14 +1,14 @@
-"""The crane plant: the MuJoCo model of :mod:`mjcf.crane` plus one hydraulic actuator per cylinder.
+"""The crane plant: the MuJoCo model of :mod:`systems.crane.model` plus one hydraulic actuator per cylinder.
 
 One physics sub-step (:meth:`CranePlant.step`), as the boom's
 (:mod:`systems.boom.plant`): for each cylinder k, read the stroke x_k and
 rate ẋ_k of slide ``piston{k}``, advance its own
 :class:`hydraulics.HydraulicActuator` over [t, t + Δt] with the held valve
 voltage u_k (it returns f_c,k), apply f_c,k to actuator ``cylinder{k}``;
-apply the environment's sprung law (:class:`params.crane.EnvironmentParams`)
+apply the environment's sprung law (:class:`systems.crane.params.EnvironmentParams`)
 to the plate's slide joint; then ``mj_step2`` and ``mj_step1``.
 
-Ground truth (:data:`TRUTH_NAMES`, SI, planar frame of :mod:`params.crane`:
+Ground truth (:data:`TRUTH_NAMES`, SI, planar frame of :mod:`systems.crane.params`:
 X outward, Y up, origin joint 1):
 
 * ``q1``, ``q2`` (rad), ``q1_dot``, ``q2_dot`` (rad/s); ``x1``, ``x2`` (m),
@@ -20,7 +20,7 @@ X outward, Y up, origin joint 1):
   exerts on the plate (negative: pushing down), from MuJoCo's contact
   forces; ``f_contact_x_true`` (N) its X component; never given to the controller;
   its X component ``f_contact_x_true`` is the sliding friction the plant
-  applies (regularised Coulomb, μ of :class:`params.crane.EnvironmentParams`);
+  applies (regularised Coulomb, μ of :class:`systems.crane.params.EnvironmentParams`);
 * ``plate_deflection`` (m, ≥ 0 down), ``plate_spring_force`` (N, upward);
 * ``loop_gap1``, ``loop_gap2`` (m): the two triangles' closure gaps.
 """
@@ -35,7 +35,7 @@ import numpy as np
 
 from hydraulics import HydraulicActuator
 from hydraulics.actuator import STATE_FIELDS
-from mjcf.crane import ACTUATORS, BOOM_JOINT, FOOT_GEOM, JIB_JOINT, PISTONS, PLATE_GEOM, PLATE_SLIDE, CraneModel
+from systems.crane.model import ACTUATORS, BOOM_JOINT, FOOT_GEOM, JIB_JOINT, PISTONS, PLATE_GEOM, PLATE_SLIDE, CraneModel
 
 #: Speed of the regularised Coulomb friction foot-on-plate (m/s): 95 % of μN at 9 mm/s.
 FRICTION_SPEED_M_S = 0.005
@@ -52,7 +52,7 @@ class CranePlant:
 
     Parameters
     ----------
-    built : mjcf.crane.CraneModel
+    built : systems.crane.model.CraneModel
     actuators : (HydraulicActuator, HydraulicActuator)
         One per cylinder, state already set.
     """

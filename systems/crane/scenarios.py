@@ -19,10 +19,10 @@ import dataclasses
 
 import numpy as np
 
-from params.crane import CRANE_SAMPLE_TIME_S, CraneParams, EnvironmentParams
+from systems.crane.params import CRANE_SAMPLE_TIME_S, CraneParams, EnvironmentParams
 from scenarios.system import Setup
 from systems.crane.metrics import crane_metrics
-from vdc.crane.reference import CraneTask
+from systems.crane.controllers.vdc.reference import CraneTask
 
 #: Start of the foot {G} in the planar frame (m) and the plate's centre X (m).
 START_XY_M = (2.5, -0.55)
@@ -33,19 +33,19 @@ def _build(config, task: CraneTask, duration_s: float, *, plate: bool, gap_m: fl
            friction: float | None = None, noise: float = 1.0, adapt: bool = True,
            estimate_friction: bool = False) -> Setup:
     from hydraulics import HydraulicActuator
-    from mjcf.crane import CranePlantConfig, build_crane
+    from systems.crane.model import CranePlantConfig, build_crane
     from systems.crane.controllers import make_controller
     from systems.crane.plant import CranePlant
     from systems.crane.sensors import CraneSensors
-    from vdc.crane.kinematics import CraneKinematics
+    from systems.crane.controllers.vdc.kinematics import CraneKinematics
 
     params = CraneParams()
     if friction is not None:
         params = dataclasses.replace(params, environment=dataclasses.replace(EnvironmentParams(),
                                                                               friction_coefficient=friction))
-    kin = CraneKinematics(params.geometry)
+    kin = CraneKinematics(systems.boom.params.geometry)
     q0 = kin.inverse(*START_XY_M)
-    top = START_XY_M[1] - params.geometry.foot_radius_m - gap_m if plate else None
+    top = START_XY_M[1] - systems.boom.params.geometry.foot_radius_m - gap_m if plate else None
     built = build_crane(CranePlantConfig(params=params, q_build_rad=q0, plate_x_m=PLATE_X_M, plate_top_y_m=top,
                                          timestep_s=config.plant.timestep_s))
     plant = CranePlant(built, (HydraulicActuator(params.hydraulics), HydraulicActuator(params.hydraulics)))

@@ -1,7 +1,7 @@
 """Simulated sensors of the crane (seed 001 Sec. VI-A).
 
 * **Encoders** on joints 1 and 2: Heidenhain ROD 456, 5000 inc/rev with IVB
-  interpolation (×512, :class:`params.crane.CraneSensorParams`): the joint
+  interpolation (×512, :class:`systems.crane.params.CraneSensorParams`): the joint
   angle quantised to 2π/(5000·512) = 2.45 µrad (≈ 1.2 µm of piston), read
   from MuJoCo's joint-position sensors ``boom_encoder``/``jib_encoder``.
 * **Pressure transmitters** (Druck PTX1400, 25 MPa): p_a, p_b and p_s of
@@ -18,9 +18,9 @@ import math
 import numpy as np
 
 from hydraulics import PressureTransducers
-from mjcf.crane import ENCODER_SENSORS
-from params.crane import CraneSensorParams
-from vdc.crane.measurements import CraneMeasurements
+from systems.crane.model import ENCODER_SENSORS
+from systems.crane.params import CraneSensorParams
+from systems.crane.measurements import CraneMeasurements
 
 
 class CraneSensors:
@@ -30,7 +30,7 @@ class CraneSensors:
     ----------
     plant : systems.crane.plant.CranePlant
     rng : numpy.random.Generator
-    params : params.crane.CraneSensorParams, optional
+    params : systems.crane.params.CraneSensorParams, optional
     noise_scale : float
         Multiplies the transmitter noise (0: noise-free, still quantised).
     """

@@ -1,7 +1,7 @@
 """The crane's signal table (seed 001): CSV columns, Rerun entities, CLI summary.
 
 Ground truth from :meth:`systems.crane.plant.CranePlant.truth`; references,
-estimates and the VDC's internals from :class:`vdc.crane.controller.CraneVDCController`'s
+estimates and the VDC's internals from :class:`systems.crane.controllers.vdc.controller.CraneVDCController`'s
 ``record``.  Positions are the end effector {G} in the crane's planar frame
 (X outward, Y up, origin joint 1; {C} has the same axes).  Plots follow
 seed 001 Figs. 8, 11-15: forces in kN, position error in mm, pressures in MPa.
@@ -82,7 +82,7 @@ SIGNALS = SignalTable(
         _s("f_pr1", "N", "required pressure force, cylinder 1 (eq. 113)", "controller"),
         _s("f_pr2", "N", "required pressure force, cylinder 2 (eq. 113)", "controller"),
         _s("plate_deflection", "m", "environment plate deflection (≥ 0 down)"),
-        _s("plate_spring_force", "N", "environment spring force F(d) (params.crane.EnvironmentParams)"),
+        _s("plate_spring_force", "N", "environment spring force F(d) (systems.crane.params.EnvironmentParams)"),
         _s("loop_gap1", "m", "closure gap of the lift-cylinder triangle"),
         _s("loop_gap2", "m", "closure gap of the jib-cylinder triangle"),
         _s("payload_mass_est", "kg", "adapted mass of object 2 (jib + payload; eq. 31)", "controller",

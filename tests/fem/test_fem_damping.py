@@ -8,7 +8,7 @@ free-vibration decay rate matches ζω within 2 %.
 import numpy as np
 import pytest
 
-import params
+from systems.boom import params
 import fem
 
 

@@ -7,7 +7,7 @@ import sys
 import numpy as np
 import pytest
 
-import params
+from systems.boom import params
 import fem
 
 EI, RHO = 7.8e4, 5.37

@@ -8,7 +8,7 @@ global matrices against closed-form rigid-body quantities.
 import numpy as np
 import pytest
 
-import params
+from systems.boom import params
 import fem
 
 RTOL = 1e-12

@@ -12,7 +12,7 @@ import math
 import numpy as np
 import pytest
 
-import params
+from systems.boom import params
 import fem
 from fem import analytic
 

@@ -13,7 +13,7 @@ import math
 import numpy as np
 import pytest
 
-import params
+from systems.boom import params
 import fem
 
 

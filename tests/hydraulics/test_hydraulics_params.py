@@ -17,7 +17,7 @@ from hydraulics import (
     ValveParams,
     describe,
 )
-from params.geometry import ClosedChainGeometry
+from systems.boom.params.geometry import ClosedChainGeometry
 
 PAR = HydraulicsParams()
 

@@ -6,7 +6,7 @@ import mujoco
 import numpy as np
 import pytest
 
-from mjcf.model import (
+from systems.boom.model import (
     BOOM_PIVOT,
     CYLINDER_ACTUATOR,
     CYLINDER_PIVOT,
@@ -15,7 +15,7 @@ from mjcf.model import (
     build_plant,
 )
 from hydraulics.params import CylinderParams
-from vdc.kinematics import ClosedChainKinematics
+from systems.boom.controllers.vdc.kinematics import ClosedChainKinematics
 
 
 @pytest.fixture(scope="module")
@@ -160,12 +160,12 @@ def test_bad_config_is_rejected():
 
 
 def test_committed_mjcf_matches_the_builder():
-    """mjcf/plant_default.xml is generated (``python -m mjcf export --out ...``); keep it current."""
+    """systems/boom/plant_default.xml is generated (``python -m systems.boom.export --out ...``); keep it current."""
     from pathlib import Path
 
-    from mjcf.model import to_xml
+    from systems.boom.model import to_xml
 
     committed = (Path(__file__).resolve().parents[2] / "mjcf" / "plant_default.xml").read_text()
-    assert committed == to_xml(), "regenerate with: python -m mjcf export --out mjcf/plant_default.xml"
+    assert committed == to_xml(), "regenerate with: python -m systems.boom.export --out systems/boom/plant_default.xml"
     model = mujoco.MjModel.from_xml_string(committed)
     assert model.nkey == 1 and model.key("rest").id == 0

@@ -124,15 +124,15 @@ def test_every_subcommand_reports_argument_errors_in_one_line(argv, text, capsys
 
 
 @pytest.mark.parametrize("argv, code, text", [
-    ([], EXIT_USAGE, "python -m mjcf: error: the following arguments are required: command"),
-    (["export", "--segments", "1"], EXIT_USAGE, "python -m mjcf export: error: argument --segments: must be in [2, 48], got 1"),
+    ([], EXIT_USAGE, "python -m systems.boom.export: error: the following arguments are required: command"),
+    (["export", "--segments", "1"], EXIT_USAGE, "python -m systems.boom.export: error: argument --segments: must be in [2, 48], got 1"),
     (["export", "--segments", "x"], EXIT_USAGE, "not an integer: 'x'"),
     (["export", "--out", ""], EXIT_USAGE, "argument --out: must not be empty"),
     (["export", "--out", "{missing}/plant.xml"], 3, "error: cannot write {missing}/plant.xml: {missing} is not a directory"),
     (["export", "--out", "{tmp}"], 3, "error: cannot write {tmp}: Is a directory"),
 ])
 def test_mjcf_export_errors_are_one_line(argv, code, text, tmp_path, capsys):
-    from mjcf.__main__ import main as mjcf_main
+    from systems.boom.export import main as mjcf_main
 
     fill = {"missing": str(tmp_path / "missing"), "tmp": str(tmp_path)}
     argv = [a.format(**fill) for a in argv]
@@ -142,7 +142,7 @@ def test_mjcf_export_errors_are_one_line(argv, code, text, tmp_path, capsys):
 
 
 def test_mjcf_export_writes_the_file(tmp_path, capsys):
-    from mjcf.__main__ import main as mjcf_main
+    from systems.boom.export import main as mjcf_main
 
     code, _, err = _call(mjcf_main, ["export", "--segments", "3", "--out", str(tmp_path / "p.xml")], capsys)
     assert code == 0 and err == "" and (tmp_path / "p.xml").read_text().startswith("<mujoco")

@@ -6,9 +6,9 @@ same answer, or the physics.  Other commands are tested where their code
 is: ``run`` / ``list`` / ``describe`` / ``boom-modes`` in
 ``test_scenarios_run.py`` and ``tests/mjcf``, ``eig`` in
 ``test_linearize.py``, ``signals`` and ``scenarios.docs`` in
-``tests/layout``, ``scenarios.tune_p`` in ``tests/control/test_boom_p_baseline.py``
-(slow), ``params.cart_arm_fit`` in ``tests/cart_arm``.  The full
-``scenarios.report`` and the ``--quick`` tuning scripts (about a minute
+``tests/layout``, ``systems.boom.studies.tune_p`` in ``tests/systems/boom/test_boom_p_baseline.py``
+(slow), ``systems.cart_arm.studies.fit`` in ``tests/cart_arm``.  The full
+``systems.boom.studies.report`` and the ``--quick`` tuning scripts (about a minute
 each) are slow-marked.
 """
 
@@ -36,7 +36,7 @@ def _python(*args: str, cwd: Path | None = None, timeout: float = 600) -> subpro
                           timeout=timeout)
 
 
-# -- python -m mjcf export -----------------------------------------------------------------------
+# -- python -m systems.boom.export -----------------------------------------------------------------------
 
 
 @pytest.mark.parametrize("segments", [6, 9])
@@ -65,7 +65,7 @@ def test_mjcf_export_writes_a_model_mujoco_loads(segments, tmp_path):
     mujoco.mj_forward(model, data)
     assert np.max(np.abs(data.efc_pos[:3])) < 1e-6
     # The file is the tuned plant: the same hinge stiffnesses as the model built in code.
-    from mjcf.model import PlantConfig, build_plant
+    from systems.boom.model import PlantConfig, build_plant
 
     built = build_plant(PlantConfig(segments=segments)).model
     # (The XML carries 6 significant digits: measured up to 4.5e-6 relative, the rounding's 5e-6.)
@@ -161,12 +161,12 @@ def test_bench_markdown_prints_the_readme_table(capsys):
     assert "11 000 physics steps" in text and "one run" in text
 
 
-# -- python -m scenarios.report ------------------------------------------------------------------
+# -- python -m systems.boom.studies.report ------------------------------------------------------------------
 
 
 def test_report_json_has_a_row_per_case_and_controller(capsys, monkeypatch):
     """The command on one case (measurement 1; the full set is the slow test below)."""
-    from scenarios import report
+    from systems.boom.studies import report
 
     monkeypatch.setattr(report, "CASES", (("measurement1", {}, {}),))
     assert report.main(["--json"]) == 0
@@ -186,10 +186,10 @@ def test_report_json_has_a_row_per_case_and_controller(capsys, monkeypatch):
 
 @pytest.mark.slow
 def test_report_command_covers_every_case():
-    """``python -m scenarios.report --json``: 7 cases × 2 controllers (about 1 min)."""
-    from scenarios import report
+    """``python -m systems.boom.studies.report --json``: 7 cases × 2 controllers (about 1 min)."""
+    from systems.boom.studies import report
 
-    done = _python("-m", "scenarios.report", "--json")
+    done = _python("-m", "systems.boom.studies.report", "--json")
     assert done.returncode == 0, done.stderr
     rows = json.loads(done.stdout)
     assert len(rows) == 2 * len(report.CASES) == 14
@@ -224,11 +224,11 @@ def test_flexboom_console_script_is_python_m_scenarios():
 
 @pytest.mark.slow
 def test_tune_tracking_quick_meets_the_stated_targets_on_measurement1():
-    """``python -m scenarios.tune_tracking --quick --json``: the shipped gains on the tuning's scenario set.
+    """``python -m systems.boom.studies.tune_tracking --quick --json``: the shipped gains on the tuning's scenario set.
     The README's targets for measurement 1: tip error on the path ≤ 5 mm RMS, residual vibration ≤ 0.3 mm."""
-    from scenarios import tune_tracking
+    from systems.boom.studies import tune_tracking
 
-    done = _python("-m", "scenarios.tune_tracking", "--quick", "--json", "--workers", "1")
+    done = _python("-m", "systems.boom.studies.tune_tracking", "--quick", "--json", "--workers", "1")
     assert done.returncode == 0, done.stderr
     res = json.loads(done.stdout)
     assert set(res) == set(tune_tracking.SCENARIOS)
@@ -239,8 +239,8 @@ def test_tune_tracking_quick_meets_the_stated_targets_on_measurement1():
 
 @pytest.fixture(scope="module")
 def tune_vdc_quick():
-    """``python -m scenarios.tune_vdc --quick --json`` (about 1 min), once for the tests below."""
-    done = _python("-m", "scenarios.tune_vdc", "--quick", "--json", "--jobs", "1")
+    """``python -m systems.boom.studies.tune_vdc --quick --json`` (about 1 min), once for the tests below."""
+    done = _python("-m", "systems.boom.studies.tune_vdc", "--quick", "--json", "--jobs", "1")
     assert done.returncode == 0, done.stderr
     out = json.loads(done.stdout)
     assert out["selected"] is None  # --quick selects nothing

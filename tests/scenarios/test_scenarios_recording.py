@@ -11,7 +11,7 @@ import pytest
 import rerun as rr
 from rerun.chunk import RrdReader
 
-from mjcf.model import BOOM_PIVOT, PISTON_STROKE, build_plant
+from systems.boom.model import BOOM_PIVOT, PISTON_STROKE, build_plant
 from scenarios import recording
 from scenarios.loop import SimulationLog
 from scenarios.recording import TIMELINE, body_entity_path, plot_series

@@ -190,7 +190,7 @@ def test_writer_sends_a_body_that_starts_moving_late_like_the_whole_run(tmp_path
     import mujoco
     import numpy as np
 
-    from mjcf.model import build_plant
+    from systems.boom.model import build_plant
     from scenarios.recording import RecordingWriter, write_recording
     from systems.boom import SYSTEM
     from systems.boom.signals import BODY_ENTITIES, BODY_PATTERNS, SIGNALS

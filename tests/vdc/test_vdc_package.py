@@ -10,7 +10,7 @@ import vdc
 
 
 def test_vdc_does_not_import_mujoco():
-    code = "import sys, vdc, vdc.bench_foundations; assert 'mujoco' not in sys.modules, 'mujoco imported'"
+    code = "import sys, vdc, systems.boom.controllers.vdc.bench_foundations; assert 'mujoco' not in sys.modules, 'mujoco imported'"
     subprocess.run([sys.executable, "-c", code], check=True)
     root = pathlib.Path(vdc.__file__).parent
     for path in root.glob("*.py"):
@@ -21,7 +21,7 @@ def test_vdc_does_not_import_mujoco():
 def test_bench_reports_the_time_it_measured():
     import time
 
-    from vdc import bench_foundations
+    from systems.boom.controllers.vdc import bench_foundations
 
     t0 = time.perf_counter()
     out = bench_foundations.run(repeat=3, number=2000)

@@ -7,7 +7,8 @@ import math
 import numpy as np
 import pytest
 
-from params.rigid import ClosedChainBodies, RigidBodyParams
+from systems.boom.params.rigid import ClosedChainBodies
+from vdc.rigid import RigidBodyParams
 from vdc import planar as pl
 from vdc import spatial as sp
 

@@ -1,0 +1,386 @@
+"""The boom VDC's adapted parameters: table, regressors and drives (``--adapt``).
+
+Parameter adaptation is the step the thesis leaves to "future research"
+(Ch. 7-8).  It is done here as in seed 001 (eq. 8, 30-31, 101-103, 121-126)
+and seed 002 (eq. 10-14, 18-21): every parameter that enters the control law
+linearly, through a regressor ``Y``, is updated by the projection function of
+:mod:`vdc.adaptation` with the scalar ``s`` that makes its error a term of
+the subsystem's accompanying function:
+
+==================  ===  ===========================================  ===================================
+group               n    parameters (θ)                               drive s (seed 001 eq.)
+==================  ===  ===========================================  ===================================
+rigid bodies        12   per body {B11, B21, B22}: m, m r_x,      ``Y_Aᵀ (V_r − V)`` (102)
+                         m r_y, I_O = I_zz + m(r_x² + r_y²)
+tip load             2   m_L, I_L (the load the flexible link         ``[ÿ_r(l) + g cos y'(l)] e_v``,
+                         drives, Sec. 5.2 / 5.162-5.163)             ``ÿ'_r(l) e_w`` (102 for the load)
+piston friction      7   θ_f of eq. 5.131                             ``(ẋ_r − ẋ) Y_fᵀ`` (121)
+cylinder             3   θ_d = (1/β, A_a, A_b) of 5.152-5.153         ``(f_pr − f_p) Y_dᵀ`` (122)
+valve                4   θ_v = (c_p1, c_n1, c_p2, c_n2) of 5.142      ``−(f_pr − f_p) Y_vᵀ`` (123)
+==================  ===  ===========================================  ===================================
+
+28 parameters (the thesis guessed "about 40" bounds and gains).  The base
+{B1} is fixed (``^B1 V = 0``): its drive is identically zero and it is left
+out.
+
+Planar reduction of the 13-parameter vector.  In the plane of motion only
+rows (1, 2, 6) of ``Y_A`` are non-zero and its last three columns
+(``m r_x², m r_y², I_zz``) all multiply the angular acceleration
+(:func:`vdc.planar.regressor`), so only their sum ``I_O`` (the inertia about
+the frame origin) is identifiable: 4 parameters per body, mapped back to the
+6-vector of eq. 5.103 as ``(m, m r_x, m r_y, I_O, 0, 0)``.
+
+Tip load.  ``e_v = ẏ_r(l) − ẏ(l)`` and ``e_w = ẏ'_r(l) − ẏ'(l)`` are the tip
+velocity errors of eq. 5.25-5.26; the regressor is that of the load
+feed-forward ``f_T = m_L (ÿ_r(l) + g cos y'(l))``, ``m_T = I_L ÿ'_r(l)``.
+The load also sets the desired static sag (:class:`systems.boom.controllers.vdc.flexible_link.FlexibleLinkController`
+with ``tip_mass_kg``): at a hold ``e_v = λ_f (y_d(l) − y(l))``, so the mass
+stops only where the desired sag of ``m̂_L`` is the observed one.
+
+Valve sign.  The plant's flow balance is ``ḟ_p/β = Y_v(u) θ_v − (A_a/x_a +
+A_b/x_b) ẋ`` and the valve inverse sets ``Y_v(u) θ̂_v = u_fd``; subtracting
+gives ``(ḟ_pr − ḟ_p)/β = Y_d (θ_d − θ̂_d) − Y_v (θ_v − θ̂_v) − K_Fp e_f −
+K_x e_x``, hence ``s_v = −e_f Y_vᵀ`` (seed 001 writes ``u_fd = −Y_v θ̂_v``
+and has ``+``).  While the valve saturates the inverse does not hold, so
+``s_d`` and ``s_v`` are held at 0.
+
+Bounds and gains (:func:`parameter_table`)
+-----------------------------------------
+Bounds are physical ranges around the nominal model, with the reason on
+each row (e.g. CAD masses ± 50 %, the tip load 0-250 kg, bulk modulus
+0.5-1.8 GPa).  Gains follow one rule per group, not a sweep:
+
+* tip mass: the linearised hold dynamics of the VDC law is
+  ``ṁ_L = −ρ_m g cos θ λ_f (∂y_s/∂m) (m̂_L − m_L)``; ``ρ_m`` gives it the
+  time constant ``τ_load`` = 5 s at 50°;
+* every other parameter: ``ρ_i = range_i / (τ_slow · s_ref,i)``: a drive of
+  the size ``s_ref,i`` (the RMS of ``s_i`` measured on the nominal
+  measurement 1 with adaptation off, :data:`S_REF`, floored at 1 % of its
+  group's largest, :func:`reference_drive`) moves the estimate across its
+  whole range in ``τ_slow`` = 600 s.
+
+Composite tip-mass law (a departure from the seeds)
+---------------------------------------------------
+The tracking-error drive of the tip mass is informative at a hold but not
+on a sine: there the tip's velocity error is dominated by the first mode's
+phase: on the plant, before the rate limit below, it drove m̂_L to 235 kg
+for a 90 kg load during the sine.  The observer's accelerometer estimate
+(:mod:`systems.boom.controllers.vdc.observer.load`) is a direct measurement of the load, so the
+drive is the composite one of Slotine & Li (composite adaptation):
+``s_m = Y e_v + γ_c (m_obs − m̂_L)``, with ``ρ_m γ_c = 1/τ_composite``
+(0.15 s) once the observer's load is observable.  In the accompanying
+function the extra term adds ``−γ_c (m − m̂)²`` plus a cross term bounded
+by the observer's error, so virtual stability is kept with a residual set
+the size of that error.
+
+Robustness (measured)
+---------------------
+* Every tracking-error drive passes ``s / (1 + |s|/s_ref)``: proportional
+  for small drives, never faster than ``range/τ`` — so a limit cycle cannot
+  carry a parameter across its range in seconds.
+* While the valve saturates the tracking-error drives are zero (the
+  errors are then the actuator's limit, not a model error).
+* Which groups adapt (:class:`AdaptationGains` ``groups``): by default the
+  tip mass only.  The other groups are implemented, bounded and their
+  drives recorded, but on this plant their tracking-error drives are
+  dominated by what the rigid model leaves out (the GMA filter lags, the
+  flexible modes).  Measured (README table ``boom:adaptation-groups``,
+  :func:`systems.boom.docs.adaptation_groups_rows`): adding the rigid
+  bodies, the friction or the cylinder parameters tips the 120 kg
+  measurement 2 into a 0.28° limit cycle in the hold (6 mm residual
+  vibration, and the load never becomes observable); the load's rotary
+  inertia raises measurement 1's residual vibration at 90 kg from 0.35 to
+  1.2 mm; the valve coefficients change little (0.35 → 0.47 mm).
+  ``adapt_groups`` in the run settings switches them on.
+
+Certainty equivalence (:class:`systems.boom.controllers.vdc.controller.VDCController`)
+------------------------------------------------------------
+Where the load enters a model, the adapted value replaces the nominal:
+the flexible link's feed-forward and desired static sag (every sample), the
+first-mode reference model of :mod:`systems.boom.controllers.vdc.reference` and, before a sine has
+started, the governor's amplitude (once m̂_L has settled ≥ 3 kg from the
+value they were built for), and the observer's modal model
+(:class:`systems.boom.controllers.vdc.observer.load.LoadAwareObserver`).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from hydraulics.params import HydraulicsParams
+from systems.boom.params.beam import BoomParams
+from fem.constants import GRAVITY_M_S2
+from systems.boom.params.rigid import ClosedChainBodies
+from vdc.adaptation import AdaptedParameter, ProjectionAdapter
+
+__all__ = ["BODY_NAMES", "GROUPS", "S_REF", "AdaptationGains", "BoomAdaptation", "parameter_table", "reference_drive"]
+
+#: Parameter groups (``AdaptedParameter.group``), ``AdaptationGains.groups``.
+GROUPS = ("rigid body b11", "rigid body b21", "rigid body b22", "tip mass", "tip inertia", "piston friction",
+          "cylinder", "valve")
+#: Rigid bodies of the closed chain (ClosedChainModel attribute suffixes).
+BODY_NAMES = ("b11", "b21", "b22")
+_BODY_FIELDS = {"b1": "base", "b11": "boom_link", "b21": "cylinder", "b22": "piston"}
+_BODY_PARAMS = ("m", "mrx", "mry", "io")
+_FRICTION = ("k_cp", "k_cn", "k_0", "k_vp", "k_vn", "k_fp", "k_fn")
+
+#: RMS of every drive ``s_i`` (before the rate limit) on the nominal
+#: measurement 1 (adaptation off, seed 0), the ``s_ref`` of the gain rule;
+#: measured by ``python -m systems.boom.studies.adaptation`` (a slow test re-measures
+#: them).  Units: those of ``s`` (parameter unit / (s ρ)).
+S_REF: dict[str, float] = {
+    "b11_m": 0, "b11_mrx": 0.08717, "b11_mry": 0.01559, "b11_io": 0.001779, "b21_m": 0, "b21_mrx": 0.02376,
+    "b21_mry": 0.03736, "b21_io": 0.0004446, "b22_m": 0.0541, "b22_mrx": 0.0238, "b22_mry": 0.03739,
+    "b22_io": 0.0004446, "tip_mass_kg": 1.977, "tip_inertia_kg_m2": 0.06304, "friction_k_cp": 0.001059,
+    "friction_k_cn": 6.115e-07, "friction_k_0": 0.001059, "friction_k_vp": 9.674e-05,
+    "friction_k_vn": 2.582e-08, "friction_k_fp": 0.0005548, "friction_k_fn": 0,
+    "inv_bulk_modulus_1_pa": 2.851e+06, "area_a_m2": 155.5, "area_b_m2": 77.66, "c_p1": 7.458e+06,
+    "c_n1": 4.094e+04, "c_p2": 5.985e+04, "c_n2": 1.748e+06,
+}
+
+#: Groups of the slow rule, for the floor of ``s_ref`` (module docstring).
+_GROUP_OF = {**{f"{b}_{p}": b for b in BODY_NAMES for p in _BODY_PARAMS},
+             **{f"friction_{n}": "friction" for n in _FRICTION},
+             "tip_inertia_kg_m2": "tip_inertia", "tip_mass_kg": "tip_mass",
+             "inv_bulk_modulus_1_pa": "cylinder", "area_a_m2": "cylinder", "area_b_m2": "cylinder",
+             "c_p1": "valve", "c_n1": "valve", "c_p2": "valve", "c_n2": "valve"}
+
+
+def reference_drive(name: str, s_ref: dict[str, float] | None = None) -> float:
+    """``s_ref`` of the slow gain rule: the measured RMS, floored at 1 % of its group's largest.
+
+    The floor keeps a parameter the nominal path hardly excites (e.g. the
+    negative-direction friction terms, a body's mass whose regressor is
+    zero in the plane) from getting an unbounded gain.
+    """
+    table = S_REF if s_ref is None else s_ref
+    group = _GROUP_OF[name]
+    peak = max(v for k, v in table.items() if _GROUP_OF.get(k) == group)
+    return max(table.get(name, 0.0), 0.01 * peak)
+
+
+@dataclass(frozen=True)
+class AdaptationGains:
+    """The time constants of the gain rules (module docstring), s.
+
+    ``tau_composite_s``: time constant with which the prediction-error term
+    of the composite tip-mass law pulls m̂_L to the observer's estimate
+    (:meth:`BoomAdaptation.drive_tip`).  ``groups``: the groups that adapt
+    (:data:`GROUPS`; default the tip mass only, see "Which groups adapt" in
+    the module docstring); the others keep their nominal values but their
+    drives are still computed and recorded.
+    """
+
+    tau_load_s: float = 5.0
+    tau_slow_s: float = 600.0
+    reference_angle_rad: float = math.radians(50.0)
+    tau_composite_s: float = 0.15
+    groups: tuple[str, ...] = ("tip mass",)
+
+    def __post_init__(self) -> None:
+        for name in ("tau_load_s", "tau_slow_s", "tau_composite_s"):
+            v = getattr(self, name)
+            if not (isinstance(v, (int, float)) and math.isfinite(v) and v > 0.0):
+                raise ValueError(f"{name} must be a finite number > 0, got {v!r}")
+        unknown = [g for g in self.groups if g not in GROUPS]
+        if unknown:
+            raise ValueError(f"unknown adaptation groups {unknown}; known: {', '.join(GROUPS)}")
+
+
+def _body(name: str, group_field: str, bodies: ClosedChainBodies, rule) -> list[AdaptedParameter]:
+    b = getattr(bodies, group_field)
+    m, rx, ry, izz = b.mass_kg, b.com_x_m, b.com_y_m, b.izz_kg_m2
+    io = izz + m * (rx * rx + ry * ry)
+    r_max = max(abs(rx), abs(ry), 0.05) * 1.5
+    rows = [
+        (f"{name}_m", "kg", m, 0.5 * m, 1.5 * m, "CAD mass (Table 6.1) ± 50 %"),
+        (f"{name}_mrx", "kg m", m * rx, m * rx - 1.5 * m * r_max, m * rx + 1.5 * m * r_max,
+         "first moment: mass ± 50 % times the centre of mass moved by up to 1.5 × its offset"),
+        (f"{name}_mry", "kg m", m * ry, m * ry - 1.5 * m * r_max, m * ry + 1.5 * m * r_max,
+         "first moment, as m r_x"),
+        (f"{name}_io", "kg m²", io, 0.25 * io, 2.5 * io, "inertia about the frame origin: ×0.25 to ×2.5"),
+    ]
+    return [AdaptedParameter(n, u, v, lo, hi, rule(n, lo, hi), why, f"rigid body {name}") for n, u, v, lo, hi, why in rows]
+
+
+def parameter_table(boom: BoomParams, bodies: ClosedChainBodies, hp: HydraulicsParams, *, lambda_f: float,
+                    static_sag_per_kg_m: float, gains: AdaptationGains = AdaptationGains()
+                    ) -> tuple[AdaptedParameter, ...]:
+    """The 28 adapted parameters with bounds, gains and reasons (module docstring).
+
+    Parameters
+    ----------
+    boom, bodies, hp
+        The controller's nominal model (the starting values).
+    lambda_f : float
+        λ_f of eq. 5.23 (1/s), for the tip-load gain rule.
+    static_sag_per_kg_m : float
+        |∂y_s/∂m| of the desired static tip sag at the reference angle (m/kg).
+    gains : AdaptationGains
+        Time constants of the rules.
+    """
+
+    def slow(name: str, lo: float, hi: float) -> float:
+        return (hi - lo) / (gains.tau_slow_s * reference_drive(name))
+
+    rows: list[AdaptedParameter] = []
+    for name in BODY_NAMES:
+        rows += _body(name, _BODY_FIELDS[name], bodies, slow)
+    m0 = boom.tip.mass_kg
+    i0 = boom.tip.rotary_inertia_kg_m2
+    yg = GRAVITY_M_S2 * math.cos(gains.reference_angle_rad)
+    rho_m = 1.0 / (gains.tau_load_s * yg * lambda_f * static_sag_per_kg_m)
+    rows += [
+        AdaptedParameter("tip_mass_kg", "kg", m0, 0.0, 250.0, rho_m,
+                         "0 (no load) to 250 kg (the cylinder's holding limit at full reach with margin); "
+                         f"gain: τ = {gains.tau_load_s:g} s at 50°", "tip mass"),
+        AdaptedParameter("tip_inertia_kg_m2", "kg m²", i0, 0.0, max(5.0 * i0, 1e-3),
+                         slow("tip_inertia_kg_m2", 0.0, max(5.0 * i0, 1e-3)),
+                         "0 to 5 × the nominal cube's; gain: the slow rule", "tip inertia"),
+    ]
+    f = hp.friction
+    th_f = f.theta
+    fric = [
+        ("k_cp", "N", th_f[0], 0.0, 3.0 * max(th_f[0], 1.0), "Coulomb level, 0 to 3 × Table 6.3"),
+        ("k_cn", "N", th_f[1], 0.0, 3.0 * max(th_f[1], 1.0), "Coulomb level, 0 to 3 × Table 6.3"),
+        ("k_0", "N", th_f[2], -500.0, 500.0, "constant offset (nominal 0): ±500 N"),
+        ("k_vp", "N s/m", th_f[3], 3.0 * min(th_f[3], -1.0), 0.0, "viscous (sign of Table 6.3, φ = −1): 0 to 3 ×"),
+        ("k_vn", "N s/m", th_f[4], 3.0 * min(th_f[4], -1.0), 0.0, "viscous, as k_vp"),
+        ("k_fp", "N", th_f[5], 0.0, 3.0 * max(th_f[5], 1.0), "load-dependent level, 0 to 3 ×"),
+        ("k_fn", "N", th_f[6], 0.0, 3.0 * max(th_f[6], 1.0), "load-dependent level, 0 to 3 ×"),
+    ]
+    rows += [AdaptedParameter(f"friction_{n}", u, v, lo, hi, slow(f"friction_{n}", lo, hi), why, "piston friction")
+             for n, u, v, lo, hi, why in fric]
+    beta = hp.fluid.bulk_modulus_pa
+    cyl = hp.cylinder
+    a_a, a_b = cyl.piston_area_a_m2, cyl.piston_area_b_m2
+    cyl_rows = [
+        ("inv_bulk_modulus_1_pa", "1/Pa", 1.0 / beta, 1.0 / 1.8e9, 1.0 / 0.5e9,
+         "1/β for β in 0.5-1.8 GPa (entrained air to stiff mineral oil)"),
+        ("area_a_m2", "m²", a_a, 0.9 * a_a, 1.1 * a_a, "flow area A_a ± 10 % (seal, dead-volume model error)"),
+        ("area_b_m2", "m²", a_b, 0.9 * a_b, 1.1 * a_b, "flow area A_b ± 10 %"),
+    ]
+    rows += [AdaptedParameter(n, u, v, lo, hi, slow(n, lo, hi), why, "cylinder") for n, u, v, lo, hi, why in cyl_rows]
+    v = hp.valve
+    rows += [AdaptedParameter(n, "m³/(s V √Pa)", c, 0.5 * c, 1.5 * c, slow(n, 0.5 * c, 1.5 * c),
+                              "flow coefficient ± 50 % (Table 6.2 is one operating point)", "valve")
+             for n, c in (("c_p1", v.c_p1), ("c_n1", v.c_n1), ("c_p2", v.c_p2), ("c_n2", v.c_n2))]
+    return tuple(rows)
+
+
+class BoomAdaptation:
+    """The running estimates of :func:`parameter_table` and the drives of the boom VDC.
+
+    Parameters
+    ----------
+    table : tuple of AdaptedParameter
+    sample_time_s : float
+    enabled : bool
+        False: estimates stay nominal, drives are still computed (the fixed
+        controller with the bookkeeping, for the gain rule's ``s_ref``).
+    """
+
+    def __init__(self, table: tuple[AdaptedParameter, ...], *, sample_time_s: float, enabled: bool = True,
+                 composite_time_s: float = AdaptationGains.tau_composite_s,
+                 groups: tuple[str, ...] = GROUPS) -> None:
+        self.adapter = ProjectionAdapter(table, sample_time_s=sample_time_s, enabled=enabled)
+        self.groups = tuple(groups)
+        self._active = [q.group in self.groups for q in table]
+        idx = self.adapter.index
+        self._i_body = {b: [idx(f"{b}_{p}") for p in _BODY_PARAMS] for b in BODY_NAMES}
+        self.i_tip_m = idx("tip_mass_kg")
+        self.i_tip_i = idx("tip_inertia_kg_m2")
+        self.i_fric = [idx(f"friction_{n}") for n in _FRICTION]
+        self.i_beta = idx("inv_bulk_modulus_1_pa")
+        self.i_aa = idx("area_a_m2")
+        self.i_ab = idx("area_b_m2")
+        self.i_valve = [idx(n) for n in ("c_p1", "c_n1", "c_p2", "c_n2")]
+        self._s = [0.0] * len(table)
+        self._raw = [0.0] * len(table)
+        #: |s| limits of the rate-limited drives (module docstring, "Robustness").
+        self._s_lim = [reference_drive(q.name) for q in table]
+        rho_m = table[self.i_tip_m].gain
+        #: γ_c of the composite law: ρ_m γ_c = 1/τ_composite.
+        self.composite_gain = 1.0 / (rho_m * composite_time_s)
+
+    @property
+    def names(self) -> tuple[str, ...]:
+        return self.adapter.names
+
+    @property
+    def values(self) -> tuple[float, ...]:
+        return self.adapter.values
+
+    def reset(self) -> None:
+        self.adapter.reset()
+        self._s = [0.0] * len(self.adapter)
+
+    def body_theta(self, body: str) -> tuple[float, float, float, float, float, float]:
+        """Θ_A of eq. 5.103 for ``body`` from the estimates (planar reduction, module docstring)."""
+        p = self.adapter._p
+        m, mrx, mry, io = (p[i] for i in self._i_body[body])
+        return (m, mrx, mry, io, 0.0, 0.0)
+
+    def _limited(self, i: int, s: float) -> float:
+        """``s / (1 + |s|/s_ref)``: proportional for small drives, at most ``s_ref`` (rate ≤ range/τ)."""
+        self._raw[i] = s
+        lim = self._s_lim[i]
+        return s / (1.0 + abs(s) / lim)
+
+    def freeze(self) -> None:
+        """Zero every tracking-error drive this sample (the valve saturates: the errors are not the model's)."""
+        self._s = [0.0] * len(self._s)
+        self._raw = [0.0] * len(self._raw)
+
+    def drive_body(self, body: str, rows, err) -> None:
+        """``s = Y_Aᵀ (V_r − V)`` for one body; ``rows`` = :func:`vdc.planar.regressor`, ``err`` = V_r − V."""
+        r0, r1, r2 = rows
+        ex, ey, ew = err
+        i_m, i_x, i_y, i_o = self._i_body[body]
+        s, lim = self._s, self._limited
+        s[i_m] = lim(i_m, r0[0] * ex + r1[0] * ey + r2[0] * ew)
+        s[i_x] = lim(i_x, r0[1] * ex + r1[1] * ey + r2[1] * ew)
+        s[i_y] = lim(i_y, r0[2] * ex + r1[2] * ey + r2[2] * ew)
+        s[i_o] = lim(i_o, r2[3] * ew)
+
+    def drive_tip(self, y_force: float, e_v: float, y_moment: float, e_w: float,
+                  observed_mass_kg: float | None = None) -> None:
+        """Tip-load drives; with ``observed_mass_kg`` the composite law (module docstring)."""
+        s_m = self._limited(self.i_tip_m, y_force * e_v)
+        if observed_mass_kg is not None:
+            s_m += self.composite_gain * (observed_mass_kg - self.adapter._p[self.i_tip_m])
+        self._s[self.i_tip_m] = s_m
+        self._s[self.i_tip_i] = self._limited(self.i_tip_i, y_moment * e_w)
+
+    def drive_friction(self, regressor, e_x: float) -> None:
+        s = self._s
+        for i, y in zip(self.i_fric, regressor):
+            s[i] = self._limited(i, y * e_x)
+
+    def drive_cylinder(self, y_d, y_v, e_f: float, saturated: bool) -> None:
+        s = self._s
+        if saturated:
+            for i in (self.i_beta, self.i_aa, self.i_ab, *self.i_valve):
+                s[i] = 0.0
+            return
+        lim = self._limited
+        s[self.i_beta] = lim(self.i_beta, e_f * y_d[0])
+        s[self.i_aa] = lim(self.i_aa, e_f * y_d[1])
+        s[self.i_ab] = lim(self.i_ab, e_f * y_d[2])
+        for i, y in zip(self.i_valve, y_v):
+            s[i] = lim(i, -e_f * y)
+
+    @property
+    def drives(self) -> tuple[float, ...]:
+        """The drives ``s`` of the last sample as integrated (rate-limited, composite term included)."""
+        return tuple(self._s)
+
+    @property
+    def raw_drives(self) -> tuple[float, ...]:
+        """The tracking-error drives ``Yᵀ e`` of the last sample before the rate limit (what :data:`S_REF` measures)."""
+        return tuple(self._raw)
+
+    def update(self) -> tuple[float, ...]:
+        """One projection step of every estimate of the active groups with the drives set this sample."""
+        return self.adapter.update([si if a else 0.0 for si, a in zip(self._s, self._active)])

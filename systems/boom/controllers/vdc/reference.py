@@ -1,0 +1,257 @@
+"""The controller's reference generator: first-mode feed-forward and a governed sine.
+
+Not in the thesis (its VDC asks the tip to follow the rigid line ``L θ_d`` plus
+the static sag, Sec. 5.2.4, whatever the path's accelerations).  Two facts of a
+flexible boom make that reference inconsistent with the beam's physics:
+
+* **On the path** the tip lags: a base angular acceleration θ̈ bends the
+  clamped beam by ``y_t ≈ -C_y θ̈`` (quasi-static), with ``C_y`` the tip
+  compliance to the inertial load ``-M_qθ θ̈`` of the controller's FE model
+  (:attr:`FirstModeModel.tip_compliance_m`, 83 mm per rad/s² for the thesis
+  boom).  At the cubic's end accelerations (±0.32 rad/s² for measurement 1)
+  that is ±27 mm.  The inversion below leads the joint by
+  ``e = (C_y/L) (θ̈_d - (2ζ/ω₁) θ⃛_d)`` so that the tip, not only the joint,
+  follows ``L θ_d``: the joint command is ``θ_c = θ_d + e`` and the beam's
+  predicted deflection is ``-L e``.  It needs θ̈_d and θ⃛_d continuous, hence
+  the smooth paths of :class:`vdc.trajectory.SmoothPath` (septic: jerk
+  continuous).  The correction is the first two terms of the series of the
+  exact inversion of one mode, ``(L - ω₁² C_y) ë + 2ζω₁ L ė + ω₁² L e =
+  ω₁² C_y θ̈_d``; the exact ODE is not usable as it stands because for the
+  one-mode truncation ``ω₁² C_y`` (4.57 m) exceeds L (4.5 m): its leading
+  coefficient is negative and the truncated model's zero is unstable, an
+  artefact of dropping the higher modes.
+* **On a sine** (measurements 2-4) the joint is what is asked to follow, and
+  the beam answers with its own dynamics: near the 1.18 Hz first mode a 2°
+  joint sine bends the tip by tens of centimetres, above it the tip moves
+  against the joint.  A tip objective of ``L θ_d`` there either pins the
+  joint (1 Hz: the VDC's joint amplitude fell to a third) or is chased into
+  saturation (3 Hz).  The generator therefore gives the flexible link the
+  *model-consistent* tip target: the first mode's response to the joint
+  command, ``z̈ + 2ζω₁ ż + ω₁² z = -ω₁² C_y θ̈_c`` (static limit
+  ``z = -C_y θ̈_c``), integrated online (Tustin, the sample time of the
+  controller), with the tip slope ``(C_φ/C_y) z``.  ζ is the damping the
+  reference asks of the closed loop; the tip loop damps the plant's mode
+  towards it instead of pulling the tip onto the rigid line.
+
+The path's share of the joint command is inverted, the sine's passes through
+unchanged; both drive the mode model, so the tip target is the same
+function of the joint command whatever its origin.
+
+:class:`GovernedTrajectory` carries a requested trajectory and the one the
+controller actually follows (a sine scaled to what the actuator can deliver,
+:mod:`systems.boom.studies.feasibility`), so both can be logged.
+
+Units: SI (rad, m, s).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import NamedTuple
+
+from systems.boom.params.beam import BoomParams
+from systems.boom.params.geometry import ClosedChainGeometry
+from vdc.trajectory import Trajectory
+
+__all__ = ["FirstModeModel", "GovernedTrajectory", "ReferenceGenerator", "ReferenceSample"]
+
+
+@dataclass(frozen=True)
+class FirstModeModel:
+    """The first bending mode of the controller's beam model, as the reference sees it.
+
+    Attributes
+    ----------
+    omega_rad_s : float
+        ω₁, first natural frequency of the clamped beam with its tip load (rad/s).
+    damping_ratio : float
+        ζ of the reference model (-): the damping the tip target asks of the
+        closed loop (not the structure's ~1 %).
+    tip_compliance_m : float
+        C_y: quasi-static tip deflection per unit base angular acceleration,
+        ``y_t = -C_y θ̈`` (m per rad/s², i.e. m s²/rad).
+    slope_compliance_rad : float
+        C_φ: the same for the tip slope (rad per rad/s²).
+    boom_length_m : float
+        L of eq. 5.22 (pivot to tip, m).
+    """
+
+    omega_rad_s: float
+    damping_ratio: float
+    tip_compliance_m: float
+    slope_compliance_rad: float
+    boom_length_m: float
+
+    def __post_init__(self) -> None:
+        for name in ("omega_rad_s", "tip_compliance_m", "boom_length_m"):
+            v = getattr(self, name)
+            if not (math.isfinite(v) and v > 0.0):
+                raise ValueError(f"{name} must be finite and > 0, got {v!r}")
+        if not (math.isfinite(self.damping_ratio) and 0.0 <= self.damping_ratio <= 2.0):
+            raise ValueError(f"damping_ratio must be in [0, 2], got {self.damping_ratio!r}")
+        if not math.isfinite(self.slope_compliance_rad):
+            raise ValueError(f"slope_compliance_rad must be finite, got {self.slope_compliance_rad!r}")
+
+    @classmethod
+    def from_boom(cls, boom: BoomParams, geometry: ClosedChainGeometry, *, damping_ratio: float,
+                  n_elements: int = 20) -> "FirstModeModel":
+        """From the controller's FE model (:mod:`fem`, thesis Ch. 4): ω₁ by
+        :func:`fem.modal_analysis`, ``C = K_qq⁻¹ M_qθ`` at the tip DOFs (all
+        modes' static share, so the quasi-static limit is exact)."""
+        import numpy as np
+
+        import fem
+
+        model = fem.assemble(fem.BeamFE.from_boom(boom, geometry), n_elements)
+        modes = fem.modal_analysis(model, n_modes=1)
+        comp = np.linalg.solve(model.k_qq, model.m_qtheta)
+        return cls(
+            omega_rad_s=float(modes.omega_rad_s[0]),
+            damping_ratio=float(damping_ratio),
+            tip_compliance_m=float(comp[model.tip_deflection_index]),
+            slope_compliance_rad=float(comp[model.tip_slope_index]),
+            boom_length_m=boom.total_length_m,
+        )
+
+
+class GovernedTrajectory:
+    """A requested trajectory and the governed one the controller follows.
+
+    ``evaluate`` (and every other :class:`vdc.trajectory.Trajectory` method)
+    is the governed trajectory's; :meth:`requested_position` the requested
+    θ for the record (``theta_ref`` stays the request, ``theta_gov`` is
+    what was followed).
+
+    Parameters
+    ----------
+    requested, governed : vdc.trajectory.Trajectory
+    """
+
+    __slots__ = ("requested", "governed", "path", "sine")
+
+    def __init__(self, requested: Trajectory, governed: Trajectory) -> None:
+        self.requested = requested
+        self.governed = governed
+        self.path = governed.path
+        self.sine = governed.sine
+
+    @property
+    def amplitude_scale(self) -> float:
+        """Governed / requested sine amplitude (1 without a sine)."""
+        if self.requested.sine is None or self.requested.sine.amplitude_rad == 0.0:
+            return 1.0
+        return self.governed.sine.amplitude_rad / self.requested.sine.amplitude_rad
+
+    def requested_position(self, t_s: float) -> float:
+        return self.requested.evaluate(t_s)[0]
+
+    def evaluate(self, t_s: float):
+        return self.governed.evaluate(t_s)
+
+    def evaluate_array(self, t_s):
+        return self.governed.evaluate_array(t_s)
+
+
+class ReferenceSample(NamedTuple):
+    """One sample of the reference generator (rad, rad/s, rad/s²; m, m/s, m/s²)."""
+
+    theta: float          # joint command θ_c (what the closed chain follows)
+    theta_dot: float
+    theta_ddot: float
+    theta_path: float     # the (governed) trajectory's θ_d, before the inversion
+    y_dyn: float          # tip deflection target relative to the rigid line at θ_c (m)
+    y_dyn_dot: float
+    y_dyn_ddot: float
+    phi_dyn: float        # tip slope target relative to the rigid line (rad)
+    phi_dyn_dot: float
+    phi_dyn_ddot: float
+
+
+class ReferenceGenerator:
+    """Joint command and model-consistent tip target (see the module docstring).
+
+    Parameters
+    ----------
+    trajectory : vdc.trajectory.Trajectory or GovernedTrajectory
+        θ_d(t): a path (whose share is inverted) plus an optional sine.
+    model : FirstModeModel
+    sample_time_s : float, keyword-only
+        The controller's period (s): the mode model is advanced once per call.
+    invert_path : bool, keyword-only
+        Lead the joint on the path (default True).  False: the joint follows
+        θ_d, the tip target is still the mode's response.
+    """
+
+    __slots__ = ("trajectory", "model", "h", "invert", "_k1", "_k2", "_z", "_zd", "_u_prev", "_ratio",
+                 "_a11", "_a12", "_a21", "_a22", "_b1", "_b2")
+
+    def __init__(self, trajectory, model: FirstModeModel, *, sample_time_s: float, invert_path: bool = True) -> None:
+        h = float(sample_time_s)
+        if not (math.isfinite(h) and h > 0.0):
+            raise ValueError(f"sample_time_s must be finite and > 0, got {sample_time_s!r}")
+        self.trajectory = trajectory
+        self.model = model
+        self.h = h
+        self.invert = bool(invert_path)
+        w, z, c, L = model.omega_rad_s, model.damping_ratio, model.tip_compliance_m, model.boom_length_m
+        self._k1 = c / L
+        self._k2 = c / L * 2.0 * z / w
+        self._ratio = model.slope_compliance_rad / c
+        # Tustin discretisation of x' = A x + B u, x = (z, ż), u = θ̈_c:
+        # A = [[0, 1], [-w², -2ζw]], B = [0, -w² C].
+        a = ((0.0, 1.0), (-w * w, -2.0 * z * w))
+        hh = 0.5 * h
+        m11, m12, m21, m22 = 1.0 - hh * a[0][0], -hh * a[0][1], -hh * a[1][0], 1.0 - hh * a[1][1]
+        det = m11 * m22 - m12 * m21
+        i11, i12, i21, i22 = m22 / det, -m12 / det, -m21 / det, m11 / det
+        p11, p12, p21, p22 = 1.0 + hh * a[0][0], hh * a[0][1], hh * a[1][0], 1.0 + hh * a[1][1]
+        self._a11 = i11 * p11 + i12 * p21
+        self._a12 = i11 * p12 + i12 * p22
+        self._a21 = i21 * p11 + i22 * p21
+        self._a22 = i21 * p12 + i22 * p22
+        b = -w * w * c * hh  # h B / 2 (second entry; the first is 0)
+        self._b1 = i12 * b
+        self._b2 = i22 * b
+        self.reset()
+
+    def reset(self) -> None:
+        """Beam at rest (the scenarios start from rest)."""
+        self._z = 0.0
+        self._zd = 0.0
+        self._u_prev: float | None = None
+
+    def _command(self, t_s: float) -> tuple[float, float, float, float]:
+        traj = self.trajectory
+        path = traj.path
+        if self.invert and hasattr(path, "derivatives"):
+            q, v, a, j, s, c = path.derivatives(t_s, 5)
+            k1, k2 = self._k1, self._k2
+            th, thd, thdd = q + k1 * a - k2 * j, v + k1 * j - k2 * s, a + k1 * s - k2 * c
+        else:
+            q, v, a = path.evaluate(t_s)
+            th, thd, thdd = q, v, a
+        sine = traj.sine
+        if sine is not None:
+            sq, sv, sa = sine.evaluate(t_s)
+            th, thd, thdd, q = th + sq, thd + sv, thdd + sa, q + sq
+        return th, thd, thdd, q
+
+    def step(self, t_s: float) -> ReferenceSample:
+        """Advance the mode model to ``t_s`` (one period after the last call) and sample."""
+        th, thd, thdd, th_path = self._command(t_s)
+        m = self.model
+        w, zeta, c = m.omega_rad_s, m.damping_ratio, m.tip_compliance_m
+        if self._u_prev is None:
+            # start quasi-statically on the present acceleration
+            self._z, self._zd = -c * thdd, 0.0
+        else:
+            u2 = self._u_prev + thdd
+            z, zd = self._z, self._zd
+            self._z = self._a11 * z + self._a12 * zd + self._b1 * u2
+            self._zd = self._a21 * z + self._a22 * zd + self._b2 * u2
+        self._u_prev = thdd
+        z, zd = self._z, self._zd
+        zdd = -2.0 * zeta * w * zd - w * w * z - w * w * c * thdd
+        r = self._ratio
+        return ReferenceSample(th, thd, thdd, th_path, z, zd, zdd, r * z, r * zd, r * zdd)

@@ -1,0 +1,114 @@
+"""The cart-arm's controllers as run settings: feedback linearisation (``fl``) and PD (``pd``).
+
+``fl`` is seed 004's controller: the feedback linearisation of eq. 17-24
+with the robust eigenstructure-assigned output feedback of eq. 26
+(:mod:`systems.cart_arm.controllers.fl`, designed by :func:`systems.cart_arm.controllers.design.design_fl`
+to the pole targets of Table 1/2, modal-velocity gains zeroed).  ``pd`` is
+the baseline: a decoupled PD per motor on the potentiometers and
+tachometers.  The settings are values, so a sweep passes its own targets.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+from systems.cart_arm.controllers.eigenstructure import PoleTargets
+from systems.cart_arm.params import CartArmParams
+
+
+@dataclass(frozen=True)
+class FLSettings:
+    """Design and options of the FL controller.
+
+    Attributes
+    ----------
+    targets : systems.cart_arm.controllers.eigenstructure.PoleTargets or None
+        Closed-loop pole targets; ``None``: the paper's (Table 1/2).
+    modal_rate : {"none", "filtered"}
+        Modal rates for the FL terms: zero (default), or a filtered
+        derivative of the strain-gauge estimate — that derivative feeds the
+        higher modes the gauges see back through the FL terms and makes the
+        articulated loop limit-cycle at the voltage limits.
+    saturation : {"clip", "scale"}
+        Keep E_a inside the voltage limits by clipping each motor (default)
+        or by shrinking U along its direction (measured: one-arm maneuver
+        settles later, 13.8 s vs 11.5 s; the articulated ones fail either way).
+    feedback_linearization : bool
+        False: the output feedback alone (E_a = U), for comparison.
+    name : str
+        Label in ``metrics.json``.
+    """
+
+    targets: PoleTargets | None = None
+    modal_rate: str = "none"
+    feedback_linearization: bool = True
+    saturation: str = "clip"
+    name: str = "paper"
+
+
+@dataclass(frozen=True)
+class PDSettings:
+    """The PD baseline: slow rigid poles at the targets' (``None``: the paper's)."""
+
+    targets: PoleTargets | None = None
+    name: str = "paper"
+
+
+def _reference(start: tuple[float, ...] | None, reference_s: float):
+    """The reference: a rest-to-rest trajectory from ``start`` to the origin over ``reference_s``,
+    or the origin itself (the paper's step regulation) when ``reference_s`` is 0 or there is no start."""
+    from systems.cart_arm.controllers.fl import ReferenceTrajectory
+
+    if start is None or reference_s == 0.0:
+        return (0.0, 0.0, 0.0)
+    if not reference_s > 0.0:
+        raise ValueError(f"reference_s must be >= 0 s, got {reference_s!r}")
+    return ReferenceTrajectory(float(reference_s), target=(0.0, 0.0, 0.0), start=tuple(float(v) for v in start))
+
+
+def default_settings(controller: str, gains: str | None = None):
+    """Settings of ``controller`` (``fl`` or ``pd``); ``gains`` may only be ``paper``."""
+    if gains not in (None, "paper"):
+        raise ValueError(f"the cart-arm controllers have one gain set, 'paper'; got {gains!r}")
+    if controller == "fl":
+        return FLSettings()
+    if controller == "pd":
+        return PDSettings()
+    raise ValueError(f"the cart-arm has no controller {controller!r}; known: fl, pd")
+
+
+def make_controller(controller: str, params: CartArmParams, settings: Any, *, sample_time_s: float,
+                    start: tuple[float, ...] | None = None, reference_s: float = 0.0):
+    """(controller, info for metrics.json) of ``controller`` designed for ``params``.
+
+    ``start``: the maneuver's (y m, θ1 rad[, θ2 rad]) at rest, where the
+    reference trajectory begins; ``reference_s``: its length (s), 0 for the
+    paper's step regulation to the origin (:class:`systems.cart_arm.controllers.fl.ReferenceTrajectory`:
+    7th-order rest-to-rest, the arms' quasi-static deflection in the
+    reference, the eq. 22 rigid feed-forward for ``fl``).
+    """
+    reference = _reference(start, reference_s)
+    t_ref = None if isinstance(reference, tuple) else float(reference.duration_s)
+    from systems.cart_arm.controllers.fl import CartArmFLController, CartArmPDController
+
+    if controller == "fl":
+        if not isinstance(settings, FLSettings):
+            raise ValueError(f"the fl controller takes FLSettings, got {type(settings).__name__}")
+        ctrl = CartArmFLController.from_params(
+            params, sample_time_s=sample_time_s, targets=settings.targets, modal_rate=settings.modal_rate,
+            feedback_linearization=settings.feedback_linearization, saturation=settings.saturation,
+            reference=reference,
+        )
+        d = ctrl.design
+        info = {"gains": settings.name, "design_frequency_error": float(d.frequency_error),
+                "design_damping_error": float(d.damping_error), "reference_s": t_ref}
+        return ctrl, info
+    if controller == "pd":
+        if not isinstance(settings, PDSettings):
+            raise ValueError(f"the pd controller takes PDSettings, got {type(settings).__name__}")
+        ctrl = CartArmPDController.from_params(params, sample_time_s=sample_time_s, targets=settings.targets,
+                                               reference=reference)
+        return ctrl, {"gains": settings.name, "reference_s": t_ref}
+    raise ValueError(f"the cart-arm has no controller {controller!r}; known: fl, pd")
+

@@ -1,0 +1,1 @@
+"""systems.cart_arm.studies."""

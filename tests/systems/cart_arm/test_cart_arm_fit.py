@@ -1,0 +1,83 @@
+"""The shipped reconstructed values are what ``python -m systems.cart_arm.studies.fit`` prints.
+
+The fit takes ~1 s (one model build per variant, then small eigenproblems),
+so it runs in the normal suite.
+"""
+
+import json
+from dataclasses import replace
+
+import numpy as np
+import pytest
+
+from systems.cart_arm.params import CartArmParams
+from systems.cart_arm.studies.fit import (
+    TABLE1,
+    TABLE2,
+    FitParameters,
+    drive_hypotheses,
+    evaluate,
+    fit,
+    linear_pieces,
+    main,
+    match,
+    residuals,
+)
+
+
+@pytest.fixture(scope="module")
+def result():
+    return fit()
+
+
+def test_defaults_equal_the_fit(result):
+    shipped = FitParameters.from_params(CartArmParams())
+    for name, value in vars(result.values).items():
+        assert getattr(shipped, name) == pytest.approx(value, rel=1e-5, abs=1e-12), name
+    assert CartArmParams().arm.damping_ratios == pytest.approx(result.params_one_arm.arm.damping_ratios, rel=1e-5)
+
+
+def test_residual_at_the_shipped_values_is_the_minimum():
+    """Residual norms at the defaults (Table 1: 0.0285, Table 2: 0.762 incl. damping) and no better neighbour."""
+    p1, p2 = linear_pieces(False), linear_pieces(True)
+    x = FitParameters.from_params(CartArmParams())
+    m1, m2 = evaluate(x, p1, p2)
+    r1 = np.linalg.norm(residuals(m1, TABLE1))
+    assert r1 == pytest.approx(0.02854, abs=2e-4)
+    assert np.linalg.norm(residuals(m2, TABLE2)) == pytest.approx(0.7623, abs=5e-3)
+    for name in ("pulley_radius_m", "extra_cart_mass_kg", "arm_viscous_drag_n_m_s_rad", "rayleigh_alpha_1_s"):
+        for f in (0.99, 1.01):
+            y = replace(x, **{name: getattr(x, name) * f})
+            assert np.linalg.norm(residuals(evaluate(y, p1, p2)[0], TABLE1)) >= r1 - 1e-9, name
+
+
+def test_units_rad_s_the_motor_pole_is_independent_of_the_reconstruction():
+    """K_t K_b/(R_a I_m) of the arm motor is 33.82 1/s: Table 1's 33.79 and Table 2's 33.71/34.14 in rad/s."""
+    m = CartArmParams().arm_motor
+    pole = m.torque_constant_n_m_a * m.back_emf_v_s_rad / (m.resistance_ohm * m.rotor_inertia_kg_m2)
+    assert pole == pytest.approx(33.82, abs=0.01)
+    for value in (TABLE1["real"][1], *TABLE2["real"][1:]):
+        assert abs(value / pole - 1.0) < 0.02
+
+
+def test_command_line_json(capsys):
+    assert main(["--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["table1"]["zeros"] == 2 and out["table2"]["zeros"] == 3
+    assert out["values"]["pulley_radius_m"] == pytest.approx(CartArmParams().pulley_radius_m, rel=1e-5)
+
+
+def test_table2_needs_the_absolute_wire_drive():
+    """Pinned numbers of the module docstring's table: only the drive of φ2 = θ1 + ψ1'(L) q1 + θ2 fits Table 2."""
+    x = FitParameters.from_params(CartArmParams())
+    tf = np.asarray(TABLE2["flexible"])[:, 0]
+    err = {}
+    for name, pieces in drive_hypotheses(linear_pieces(True)).items():
+        for me in (0.0, 0.92):
+            m = match(pieces.eigenvalues(replace(x, elbow_mass_kg=me)), TABLE2)
+            err[name, me] = 100 * (m.frequencies_rad_s / tf - 1.0)
+    np.testing.assert_allclose(err["absolute", 0.0], [-2.6, -2.2, -2.3, -2.5], atol=0.15)
+    np.testing.assert_allclose(err["relative", 0.0], [-43.2, 6.2, -13.3, 3.5], atol=0.15)
+    np.testing.assert_allclose(err["absolute_rigid", 0.0], [-43.3, 7.3, -13.2, 3.2], atol=0.15)
+    np.testing.assert_allclose(err["absolute", 0.92], [-36.6, -24.2, -6.9, -20.2], atol=0.15)
+    assert np.max(np.abs(err["absolute", 0.0])) < 5.0
