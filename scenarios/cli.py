@@ -128,7 +128,7 @@ def argument_type(parse, check, requirement):
 
     ``requirement`` is the message's text, or a function giving it (called
     only for the message, so that a bound read from a heavy module, e.g. the
-    segment range of :mod:`systems.boom.model`, costs nothing at import).
+    range of a heavy module, costs nothing at import).
     """
 
     def convert(text: str):
@@ -195,13 +195,15 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--timestep", type=positive_float, default=None,
                    help="physics step (s) = --plant timestep_s=S (the plant's own model is kept)")
     p.add_argument("--seed", type=_seed, default=0, help="random seed (sensor noise)")
-    p.add_argument("--gains", default=None, help="named gain set of the controller (boom VDC: thesis, tuned)")
+    def per_system(attr):
+        return "; ".join(f"{s.name}: {', '.join(getattr(s, attr))}" for s in SYSTEMS.values() if getattr(s, attr))
+
+    p.add_argument("--gains", default=None, help=f"named gain set of the controller ({per_system('gain_sets')})")
     p.add_argument("--adapt", action="store_true",
-                   help="parameter adaptation with projection (boom VDC: tip load, rigid bodies, friction, "
-                        "hydraulics; and the accelerometer tip-load observer)")
+                   help=f"parameter adaptation with projection (controllers: {per_system('adaptive_controllers')})")
     p.add_argument("--derivatives", default=None,
-                   help="how the controller forms its derivatives (boom VDC: printed = the thesis' backward "
-                        "differences, eq. 5.13, 5.20-5.21; regularised; default: the gain set's own)")
+                   help=f"how the controller forms its derivatives ({per_system('derivative_schemes')}; "
+                        "default: the gain set's own)")
     p.add_argument("--transition", type=_transition, default=None,
                    help="path transition time (s); measurement1 default 3 (Fig. 6.1; Ch. 7 says 5)")
     p.add_argument("--option", action="append", default=[], metavar="KEY=VALUE",

@@ -19,11 +19,25 @@ measurement records.
 
 from __future__ import annotations
 
-from vdc import filters, planar, spatial, trajectory
-from vdc.filters import DerivativeFilter, GMAFilter, derivative_fir6, gma
-from vdc.planar import PlanarTransform
-from vdc.rigid import RigidBodyParams
-from vdc.trajectory import CubicPath, Sine, Trajectory
+import importlib
+
+#: Public name → the submodule that defines it.  Loaded on first use, so that
+#: ``import vdc.rigid`` (a parameter record) does not pay for SciPy.
+_LAZY = {
+    "filters": None, "planar": None, "spatial": None, "trajectory": None, "estimation": None,
+    "adaptation": None, "rigid": None,
+    "DerivativeFilter": "filters", "GMAFilter": "filters", "derivative_fir6": "filters", "gma": "filters",
+    "PlanarTransform": "planar", "RigidBodyParams": "rigid",
+    "CubicPath": "trajectory", "Sine": "trajectory", "Trajectory": "trajectory",
+}
+
+
+def __getattr__(name: str):
+    if name not in _LAZY:
+        raise AttributeError(f"module 'vdc' has no attribute {name!r}")
+    module = importlib.import_module(f"vdc.{_LAZY[name] or name}")
+    return module if _LAZY[name] is None else getattr(module, name)
+
 
 __all__ = [
     "CubicPath",

@@ -37,7 +37,7 @@ KERNEL_SOURCES = ("hydraulics/_kernel.py", "hydraulics/chamber.py", "scenarios/m
 SOURCES_DIGEST = "f0b8983811805609"
 #: The Python step the kernel copies.
 REFERENCE_SOURCES = ("systems/boom/plant.py", "hydraulics/actuator.py")
-REFERENCE_DIGEST = "a1deb1bb1530b478"
+REFERENCE_DIGEST = "c0a0d2c0bafebac3"
 
 
 def _digest(names) -> str:

@@ -154,7 +154,9 @@ def test_no_import_cycle_at_module_level():
 
 @pytest.mark.parametrize("module", GENERIC)
 def test_generic_scenarios_modules_name_no_system(module):
-    code = _code_without_docs(ROOT / "scenarios" / f"{module}.py").lower()
+    code = _code_without_docs(ROOT / "scenarios" / f"{module}.py")
+    # the registry's one line per system is its job
+    code = re.sub(r"SYSTEM_PACKAGES = \([^)]*\)", "", code).lower()
     for word in SYSTEM_WORDS:
         assert not re.search(rf"(?<![a-z]){word}", code), f"scenarios/{module}.py names {word!r}"
 

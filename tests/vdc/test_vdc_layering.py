@@ -17,7 +17,7 @@ import pytest
 VDC = Path(__file__).resolve().parents[2] / "vdc"
 GENERIC = ("spatial", "planar", "filters", "trajectory", "estimation")
 ALLOWED = {"math", "dataclasses", "typing", "numpy", "numpy.typing", "scipy.linalg", "scipy.signal",
-           "systems.boom.params.constants"} | {f"vdc.{m}" for m in GENERIC}
+           "fem.constants", "vdc.rigid"} | {f"vdc.{m}" for m in GENERIC}
 
 
 def _runtime_imports(tree: ast.Module) -> set[str]:

@@ -31,7 +31,7 @@ from systems.boom.controllers.vdc.compiled.closed_chain import CHAIN_OUT
 
 #: sha256 (first 16 hex digits) of the other kernel sources, see the module docstring
 #: (``python -m systems.boom.controllers.vdc.compiled.step --digest`` prints the present one).
-SOURCES_DIGEST = "b409b1066df52f3d"
+SOURCES_DIGEST = "c0e88c6ec8335d05"
 
 # Controller constants (P[0:C_SLOTS]) and state (S[0:CS_SLOTS]); see systems.boom.controllers.vdc.compiled.step.
 C_TH_LO, C_TH_HI, C_LAMBDA_X, C_K_IX, C_IX_LIMIT, C_DT, C_U_MAX, C_TIP_FROM_OBS, C_HAS_REF, C_HAS_REQ, \

@@ -61,7 +61,7 @@ REFERENCE_SOURCES = ("systems/boom/controllers/vdc/controller.py", "systems/boom
                      "systems/boom/controllers/vdc/kinematics.py", "vdc/planar.py", "vdc/filters.py", "systems/boom/controllers/vdc/observer/runtime.py",
                      "vdc/trajectory.py", "systems/boom/controllers/vdc/reference.py")
 #: :func:`reference_digest` of the sources the kernel was last checked against.
-REFERENCE_DIGEST = "a1328bdb0a3eeb23"
+REFERENCE_DIGEST = "1bae2f03057d1f39"
 
 
 def _digest(paths) -> str:
@@ -79,7 +79,7 @@ def sources_digest() -> str:
 @functools.cache
 def reference_digest() -> str:
     """sha256 (16 hex digits) of :data:`REFERENCE_SOURCES`, in order (once per process)."""
-    root = _HERE.parent.parent
+    root = _HERE.parents[4]
     return _digest(root / name for name in REFERENCE_SOURCES)
 
 
