@@ -1,84 +1,142 @@
 """Gymnasium environments of the project's systems (``pip install -e '.[gym]'``).
 
-Importing this module registers, under the namespace ``flexboom``:
+Importing this module registers one env per system of
+:data:`scenarios.registry.SYSTEMS`, under the namespace ``flexboom``, with
+the id made from the system's name in CamelCase (:func:`env_id`):
+``flexboom/Boom-v0``, ``flexboom/CartArm-v0``, ``flexboom/Crane-v0``, and
+any system added to the registry.  Each is the one class :class:`ScenarioEnv`
+built from the system's declaration alone (its scenarios and its
+:class:`scenarios.system.GymSpec`, ``System.gym``)::
 
-``flexboom/Boom-v0``
-    The thesis boom (:mod:`systems.boom`) on any of its closed-loop
-    scenarios (``scenario="measurement1"`` — the default —, ``measurement2``
-    ... ``payload``): the reference trajectory, the plant, its initial state
-    and its sensors are the ones ``python -m scenarios run SCENARIO`` builds
-    (the env is made from the same :class:`scenarios.system.Setup`).
+    gymnasium.make("scenarios.gym:flexboom/Boom-v0", scenario="measurement2")
 
-``flexboom/CartArm-v0``
-    Seed 004's cart-arm (:mod:`systems.cart_arm`) on its scenarios
-    (``cart-arm-maneuver`` — the default —, ``cart-arm-articulated-pm``,
-    ``-mp``): :class:`CartArmEnv` (motor voltages in, the potentiometer /
-    tachometer / strain-gauge record out, a regulation cost to the origin).
+imports the module and makes the env on that scenario (default: the
+system's first closed-loop scenario).  The plant, its initial state and its
+sensors are the ones ``python -m scenarios run SCENARIO --seed K`` builds:
+the env is made from the same :class:`scenarios.system.Setup`.
 
-``gymnasium.make("scenarios.gym:flexboom/Boom-v0", scenario="measurement2")``
-imports the module and makes the env.  The rest of this docstring is the
-boom's; the cart-arm's is on :class:`CartArmEnv`.
+Spaces and signals
+------------------
+*Observation* — ``Box(-100, 100, (n,), float64)``: what the system's
+controllers read, the sensors' measurement record (a NamedTuple or frozen
+dataclass of floats and tuples of floats) flattened field by field, then
+the scenario's reference at the sample time (``GymSpec.reference``).
+:attr:`ScenarioEnv.obs_names` names the entries (a field ``f`` holding a
+tuple gives ``f_1``, ``f_2``, ...; a nested one ``f_1_1``, ...),
+:attr:`ScenarioEnv.obs_units` their units and :attr:`ScenarioEnv.obs_scales`
+the scales: entry = value / scale, clipped to ±100.  A scale is the one the
+system declares (``GymSpec.scales``, by record field or entry name; 1 if
+undeclared) rounded to the nearest power of two, so that
+:meth:`ScenarioEnv.measurements` gives the controllers' record back bit for
+bit; the sample time's scale is the episode's duration (rounded likewise).
+Examples of entries (the boom):
 
-Spaces and signals (SI units)
------------------------------
-*Observation* — what the boom's controllers read, the sensors'
-:class:`vdc.measurements.Measurements` record flattened, ``float64``
-(:data:`OBS_NAMES` names the entries, :meth:`BoomEnv.measurements`
-turns a vector back into the record):
+=================  =========  =======  =========================================
+entry              unit       scale    observation entry
+=================  =========  =======  =========================================
+``t_s``            (s)        16       sample time / 16 s (a 13 s episode)
+``theta_rad``      (rad)      1        encoder angle
+``gyro_rad_s_1``   (rad/s)    1        IMU 1 rate
+``accel_m_s2_1_1`` (m/s²)     8        IMU 1 specific force, axial / 8 m/s²
+``p_a_pa``         (Pa)       2^23     chamber pressure / 8.39 MPa
+``tip_ref``        (m)        1        reference tip arc
+=================  =========  =======  =========================================
 
-=====================  =================  ====================================
-entry                  Box range          what
-=====================  =================  ====================================
-``t_s``                [0, duration + 1]  sample time (s)
-``theta_rad``          [-π, π]            quantised encoder boom angle (rad)
-``gyro_k_rad_s``       [-35, 35]          in-plane rate of IMU k (rad/s, ±2000°/s)
-``accel_k_axial``      [-160, 160]        IMU k specific force along the beam (m/s², ±16 g)
-``accel_k_transverse`` [-160, 160]        IMU k specific force across the beam (m/s², ±16 g)
-``p_a_pa``, ``p_b_pa`` [-1e7, 6e7]        chamber pressure transducers (Pa; range ± noise)
-``p_s_pa``             [-1e7, 6e7]        supply pressure transducer (Pa)
-``u_applied_v``        [-10, 10]          the valve voltage applied last (V)
-=====================  =================  ====================================
+Other systems' entries have their own units, e.g. a joint torque in
+(N m), a force in (N), a voltage in (V).  ``python -m scenarios.gym
+SYSTEM`` prints a system's whole table (:func:`describe`).
 
-*Action* — the valve voltage, ``Box(-10, 10, (1,))`` V (clipped to it).
+*Action* — ``Box(-1, 1, (n_commands,), float32)``, one entry per command of
+the plant (``Plant.command_names``), mapped linearly onto the command's
+physical range ``GymSpec.command_range`` (``low + (a + 1)/2 (high - low)``:
+``a = 0`` is the middle of the range, ``a = ±1`` its ends; ±1 in the
+command's unit where undeclared); :attr:`ScenarioEnv.command_ranges` lists
+them, :meth:`ScenarioEnv.command_of` / :meth:`ScenarioEnv.action_of`
+convert, :meth:`ScenarioEnv.step_command` steps with a physical command.
 
-*Step* — one control period (2 ms): the action is held over the plant's
-physics sub-steps (hydraulics, then MuJoCo), exactly like the loop of
-:mod:`scenarios.loop`; the observation is then sampled.
+*Step* — one control period of the scenario's controller
+(``controller.sample_time_s``): the command is held over the plant's
+physics sub-steps (its compiled ``advance(command, n)`` where it has one,
+else ``n`` calls of ``step``), exactly like :mod:`scenarios.loop`; then the
+sensors are sampled.
 
-*Reward* — a tracking cost on the **true** tip and the valve effort, at the
-state the step reaches::
+*Reward* — ``r = -log(1 + cost)`` of the system's ``GymSpec.cost(row,
+action)`` at the state the step reaches, ``row`` the ground truth and the
+reference by name, ``action`` the normalised command.  A cost is a sum of
+squared errors over their tolerances (1 at the tolerance), so ``r`` is 0 on
+target, -0.69 at the tolerance, -4.6 at ten times it and -9.2 at a hundred:
+O(1) per step whatever the error, in the order of the quadratic cost
+(``info["cost"]`` holds that cost).  A non-finite state gives
+``-log(1 + 1e12) = -27.6``.  Without a declared cost the reward is 0.
 
-    r = -[ ((tip_ref - tip_true) / 10 mm)^2 + 0.01 (u / 10 V)^2 ]
+*terminated* — the plant left its safe range (``GymSpec.safety``, the
+reason in ``info["termination"]``) or its state is not finite.
+*truncated* — the scenario's duration (or ``duration_s``) is reached: an
+episode has ``round(duration / period)`` steps (``spec.max_episode_steps``),
+the ``round(duration / period) + 1`` samples of ``scenarios run``.  Note
+that the reward is negative, so an agent may learn to end a bad episode
+early; wrap the env with a termination penalty where that matters.
 
-``tip_ref = L θ_ref + w_static(θ_ref)`` is the requested tip (the run's
-``tip_ref`` series: the reference of the requested, ungoverned path), and
-``tip_true = L θ + w`` the true tip arc (``tip_true`` series).
-
-*terminated* — the plant left its safe range: the end stops hit hard
-(end-stop force above :attr:`BoomEnv.endstop_limit_n`, twice the cylinder's
-stall force at the relief pressure), a chamber pressure below -1 bar or
-above 1.5 × relief, or a state that is not finite.  *truncated* — the
-scenario's duration (or ``duration_s``) is reached: an episode has the
-``round(duration / 2 ms)`` steps of ``scenarios run``'s
-``round(duration / 2 ms) + 1`` samples.
-
-*info* — the ground truth (every :class:`systems.boom.plant.BoomPlant`
-truth value by name, plus ``tip_ref`` and ``theta_ref``) and ``t_s``; it
-never enters the observation.
+*info* — the ground truth (every ``Plant.truth_names`` value), the
+reference, ``t_s`` and ``cost`` (``seed`` at reset); it never enters the
+observation.
 
 Seeding — ``reset(seed=K)`` builds the run with seed ``K``: the sensor
 noise and biases are those of ``python -m scenarios run SCENARIO --seed K``.
 ``reset()`` without a seed draws the next run's seed from the env's
-``np_random``.
+``np_random``.  Each reset builds the scenario anew (its setup's cost).
 
 Rendering — ``render_mode="rgb_array"``: an RGB frame of the MuJoCo scene
 (:mod:`scenarios.render`, headless; ``MUJOCO_GL=egl`` is set if unset).
+
+Registered systems
+------------------
+The tables as :func:`describe` gives them today (units SI; *scale* as used).
+
+``flexboom/Boom-v0`` (default ``measurement1``, 2 ms steps, 6500 steps):
+
+====================  ======  =======  ===================================================
+observation           unit    scale    notes
+====================  ======  =======  ===================================================
+``t_s``               (s)     16       sample time
+``theta_rad``         (rad)   1        encoder boom angle
+``gyro_rad_s_1..3``   (rad/s) 1        IMU rates
+``accel_m_s2_k_j``    (m/s²)  8        IMU k specific force, j = 1 axial, 2 transverse
+``p_a_pa``, ``p_b_pa``, ``p_s_pa``     (Pa)    2^23     pressure transducers
+``u_applied_v``       (V)     8        valve voltage applied last
+``theta_ref``         (rad)   1        requested boom angle
+``tip_ref``           (m)     1        requested tip arc
+====================  ======  =======  ===================================================
+
+Action ``u`` (V) in [-10, 10].  Cost ``((tip_ref - tip_true)/10 mm)^2 +
+0.01 a^2``; safe: end stops not hit hard, chamber pressures in [-1 bar,
+1.5 × relief].
+
+``flexboom/CartArm-v0`` (default ``cart-arm-maneuver``, 2 ms steps, 7500 steps):
+observation ``t_s`` (s, 16), ``cart_x_m`` (m, 1), ``theta1_rad``,
+``theta2_rad`` (rad, 1), ``cart_v_m_s`` (m/s, 1), ``theta1_dot_rad_s``,
+``theta2_dot_rad_s`` (rad/s, 1), ``strain1_k``, ``strain2_k`` (-, 2^-13),
+``v_applied_k`` (V, 8), ``cart_x_ref`` (m, 1), ``theta1_ref``
+[, ``theta2_ref``] (rad, 1); actions ``v0``, ``v1`` [, ``v2``] (V) in
+[-10, 10].  Cost: reference tracking of the true cart (0.1 m) and angles
+(0.1 rad), tip deflections (10 mm), effort; safe: the cart within ±3 m.
+
+``flexboom/Crane-v0`` (default ``crane-force-ramp``, 3 ms steps):
+observation ``t_s`` (s), ``q1_rad``, ``q2_rad`` (rad, 1), ``p_a_pa_k``,
+``p_b_pa_k``, ``p_s_pa_k`` (Pa, 2^23), ``u_applied_v_k`` (V, 8), ``f_ref``
+(N, 2^13), ``x_ref``, ``y_ref`` (m, 1), ``contact`` (-, 1); actions ``u1``,
+``u2`` (V) in [-10, 10].  Cost: the true contact force (1 kN, in contact),
+X and free-space Y of the end effector (10 mm), effort; safe: chamber
+pressures in [-1 bar, 1.5 × relief], closed chains shut.
 """
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import os
+import re
+from collections.abc import Mapping, Sequence
 from typing import Any
 
 import gymnasium as gym
@@ -86,76 +144,143 @@ import numpy as np
 from gymnasium import spaces
 
 NAMESPACE = "flexboom"
-BOOM_ID = f"{NAMESPACE}/Boom-v0"
-
-#: Reward scales (see the module docstring).
-TIP_SCALE_M = 0.01
-EFFORT_WEIGHT = 0.01
-VALVE_LIMIT_V = 10.0
-
-_GYRO_RANGE = 35.0
-_ACCEL_RANGE = 160.0
-_P_RANGE = (-1e7, 6e7)
+#: Bound of the observation Box (scaled entries are clipped to it).
+OBS_BOUND = 100.0
+#: The cost of a step that reaches a non-finite state (reward -log(1 + 1e12) = -27.6).
+NONFINITE_COST = 1e12
+#: System name -> env id, filled by :func:`register`.
+ENV_IDS: dict[str, str] = {}
 
 
-def _obs_names(n_imu: int) -> tuple[str, ...]:
-    names = ["t_s", "theta_rad"]
-    names += [f"gyro_{k + 1}_rad_s" for k in range(n_imu)]
-    for k in range(n_imu):
-        names += [f"accel_{k + 1}_axial_m_s2", f"accel_{k + 1}_transverse_m_s2"]
-    return tuple(names + ["p_a_pa", "p_b_pa", "p_s_pa", "u_applied_v"])
+def env_id(system_name: str) -> str:
+    """The env id of a system: ``flexboom/<name in CamelCase>-v0`` (``cart-arm`` → ``flexboom/CartArm-v0``)."""
+    parts = [p for p in re.split(r"[^0-9A-Za-z]+", system_name) if p]
+    if not parts:
+        raise ValueError(f"system name {system_name!r} gives no env id")
+    return f"{NAMESPACE}/{''.join(p[:1].upper() + p[1:] for p in parts)}-v0"
 
 
-#: Names of the observation entries (the boom's three IMUs).
-OBS_NAMES = _obs_names(3)
+def power_of_two(scale: float) -> float:
+    """``scale`` rounded to the nearest power of two (in log2): division by it is exact."""
+    if not (math.isfinite(scale) and scale > 0.0):
+        raise ValueError(f"a scale must be finite and > 0, got {scale!r}")
+    return math.ldexp(1.0, round(math.log2(scale)))
 
 
-def flatten(meas, n_imu: int) -> np.ndarray:
-    """A :class:`vdc.measurements.Measurements` as the env's observation vector."""
-    out = np.empty(2 + 3 * n_imu + 4)
-    out[0], out[1] = meas.t_s, meas.theta_rad
-    out[2:2 + n_imu] = meas.gyro_rad_s
-    out[2 + n_imu:2 + 3 * n_imu] = np.asarray(meas.accel_m_s2, dtype=float).reshape(-1)
-    out[2 + 3 * n_imu:] = (meas.p_a_pa, meas.p_b_pa, meas.p_s_pa, meas.u_applied_v)
-    return out
+# -- the measurement record as a vector --------------------------------------------------------
 
 
-def unflatten(obs, n_imu: int):
-    """The observation vector back as the :class:`vdc.measurements.Measurements` record."""
-    from vdc.measurements import Measurements
-
-    v = [float(x) for x in obs]
-    acc = v[2 + n_imu:2 + 3 * n_imu]
-    return Measurements(
-        v[0], v[1], tuple(v[2:2 + n_imu]), tuple((acc[2 * k], acc[2 * k + 1]) for k in range(n_imu)),
-        v[2 + 3 * n_imu], v[3 + 3 * n_imu], v[4 + 3 * n_imu], v[5 + 3 * n_imu],
-    )
-
-
-class _ScenarioEnv(gym.Env):
-    """What the project's envs share: the run configuration of a scenario (no files)."""
-
-    def config(self, seed: int):
-        """The :class:`scenarios.runner.RunConfig` the env's run is built from (no files)."""
-        from scenarios.runner import RunConfig
-
-        return RunConfig(self.scenario, controller=self.controller_name, duration_s=self._duration, seed=int(seed),
-                         record=False, write=False, plant=self._plant_opts, options=self._options,
-                         settings=self._settings)
+def _shape(value: Any, where: str):
+    """None for a number, a tuple of the children's shapes for a sequence."""
+    if isinstance(value, np.ndarray):
+        value = value.tolist()
+    if isinstance(value, (tuple, list)):
+        return tuple(_shape(v, f"{where}[{i}]") for i, v in enumerate(value))
+    if isinstance(value, (bool, int, float, np.floating, np.integer)):
+        return None
+    raise TypeError(f"measurement entry {where} is a {type(value).__name__}, not a number or a tuple of them")
 
 
-class BoomEnv(_ScenarioEnv):
-    """The thesis boom as a Gymnasium env (see the module docstring).
+def _names(name: str, shape) -> list[str]:
+    if shape is None:
+        return [name]
+    return [n for i, s in enumerate(shape) for n in _names(f"{name}_{i + 1}", s)]
+
+
+def _leaves(value, shape, out: list) -> None:
+    if shape is None:
+        out.append(value)
+        return
+    if len(value) != len(shape):
+        raise ValueError("a measurement record of another shape")
+    for v, s in zip(value, shape):
+        _leaves(v, s, out)
+
+
+def _rebuild(shape, values, i: int):
+    if shape is None:
+        return values[i], i + 1
+    items = []
+    for s in shape:
+        item, i = _rebuild(s, values, i)
+        items.append(item)
+    return tuple(items), i
+
+
+class RecordLayout:
+    """Entry names, flattening and rebuilding of one sensor-record type.
 
     Parameters
     ----------
-    scenario : str
-        A closed-loop boom scenario (``python -m scenarios list``).
-    controller : str
-        Which of the system's controllers the underlying :class:`Setup` builds
-        (``vdc`` or ``p``).  The env never runs it; it is there as a reference
-        policy (``env.unwrapped.setup.controller``) and it carries the
-        scenario's reference trajectory.
+    sample
+        One record (a NamedTuple or a dataclass whose fields are numbers
+        and (nested) tuples of numbers).
+    """
+
+    def __init__(self, sample: Any) -> None:
+        if hasattr(sample, "_fields"):
+            fields = tuple(sample._fields)
+        elif dataclasses.is_dataclass(sample) and not isinstance(sample, type):
+            fields = tuple(f.name for f in dataclasses.fields(sample))
+        else:
+            raise TypeError(f"the sensors' record must be a NamedTuple or a dataclass, got {type(sample).__name__}")
+        self.type = type(sample)
+        self.fields = fields
+        self.shapes = tuple(_shape(getattr(sample, f), f) for f in fields)
+        names: list[str] = []
+        owner: list[str] = []
+        for f, s in zip(fields, self.shapes):
+            entries = _names(f, s)
+            names += entries
+            owner += [f] * len(entries)
+        self.names = tuple(names)
+        #: The record field of each entry.
+        self.field_of = tuple(owner)
+
+    def __len__(self) -> int:
+        return len(self.names)
+
+    def flatten(self, record: Any) -> list[float]:
+        """The record's entries in :attr:`names` order."""
+        out: list = []
+        for f, s in zip(self.fields, self.shapes):
+            _leaves(getattr(record, f), s, out)
+        if len(out) != len(self.names):
+            raise ValueError("a measurement record of another shape")
+        return out
+
+    def rebuild(self, values: Sequence[float]) -> Any:
+        """The record of ``values`` (in :attr:`names` order; floats)."""
+        values = [float(v) for v in values]
+        if len(values) != len(self.names):
+            raise ValueError(f"expected {len(self.names)} values, got {len(values)}")
+        kwargs = {}
+        i = 0
+        for f, s in zip(self.fields, self.shapes):
+            kwargs[f], i = _rebuild(s, values, i)
+        return self.type(**kwargs)
+
+
+# -- the env ----------------------------------------------------------------------------------
+
+
+class ScenarioEnv(gym.Env):
+    """One scenario of one system as a Gymnasium env (see the module docstring).
+
+    Parameters
+    ----------
+    system : str, optional
+        The system's name (``python -m scenarios list``); default: the
+        scenario's system.
+    scenario : str, optional
+        One of the system's closed-loop scenarios (any of its scenarios if
+        it has none closed-loop); default ``GymSpec.default_scenario``,
+        else the first.
+    controller : str, optional
+        Which of the system's controllers the underlying :class:`Setup`
+        builds (default: the system's first).  The env never runs it: it
+        holds the scenario's reference and is there as a reference policy
+        (``env.unwrapped.setup.controller``, fed :meth:`measurements`).
     duration_s : float, optional
         Episode length (s); default the scenario's own.
     options, plant : mapping or frozen dataclass, optional
@@ -165,43 +290,110 @@ class BoomEnv(_ScenarioEnv):
         Controller settings (as ``RunConfig.settings``).
     render_mode : ``"rgb_array"`` or None
     render_width, render_height : int
+        Frame size (pixels).
     magnify : float
         Deflection magnification of the rendered frames (1: true shape).
+
+    Attributes
+    ----------
+    system : scenarios.system.System
+    gym_spec : scenarios.system.GymSpec
+    scenario : str
+    setup : scenarios.system.Setup
+        The current episode's (rebuilt at each reset).
+    obs_names, obs_units : tuple of str
+        Observation entries and their units (SI, e.g. ``rad/s``, ``N m``).
+    obs_scales : ndarray
+        Observation entry = value / scale (powers of two).
+    command_names : tuple of str
+    command_ranges : tuple of (float, float)
+        Physical range of each command (its unit: the signal table's).
+    control_period_s : float
+        One step (s).
+    n_substeps : int
+        Physics steps per env step.
+    duration_s : float
+        Episode length (s).
+    max_steps : int
+        Steps per episode (``spec.max_episode_steps``).
     """
 
     metadata = {"render_modes": ["rgb_array"], "render_fps": 30}
 
-    def __init__(self, scenario: str = "measurement1", controller: str = "vdc", *, duration_s: float | None = None,
-                 options: Any = None, plant: Any = None, settings: Any = None, render_mode: str | None = None,
-                 render_width: int = 480, render_height: int = 320, magnify: float = 1.0) -> None:
-        from scenarios.registry import SCENARIOS, system_of
+    def __init__(self, system: str | None = None, scenario: str | None = None, controller: str | None = None, *,
+                 duration_s: float | None = None, options: Any = None, plant: Any = None, settings: Any = None,
+                 render_mode: str | None = None, render_width: int = 480, render_height: int = 320,
+                 magnify: float = 1.0) -> None:
+        from scenarios.registry import SCENARIOS, SYSTEMS, system_of
+        from scenarios.system import GymSpec
 
-        if scenario not in SCENARIOS or system_of(scenario).name != "boom" or not SCENARIOS[scenario].closed_loop:
-            boom = [s.name for s in SCENARIOS.values() if s.closed_loop and system_of(s.name).name == "boom"]
-            raise ValueError(f"scenario must be a closed-loop boom scenario ({', '.join(boom)}), got {scenario!r}")
+        if system is None and scenario is None:
+            raise ValueError(f"give a system ({', '.join(SYSTEMS)}) or a scenario")
+        if system is not None and system not in SYSTEMS:
+            raise ValueError(f"unknown system {system!r}; known: {', '.join(SYSTEMS)}")
+        sys_ = SYSTEMS[system] if system is not None else system_of(scenario)
+        spec = sys_.gym() if sys_.gym is not None else GymSpec()
+        if not isinstance(spec, GymSpec):
+            raise TypeError(f"system {sys_.name!r}: gym() must return a GymSpec, got {type(spec).__name__}")
+        allowed = [s.name for s in sys_.scenarios if s.closed_loop] or [s.name for s in sys_.scenarios]
+        if scenario is None:
+            scenario = spec.default_scenario if spec.default_scenario is not None else allowed[0]
+        if scenario not in allowed:
+            kind = "closed-loop " if any(s.closed_loop for s in sys_.scenarios) else ""
+            raise ValueError(f"scenario must be a {kind}{sys_.name} scenario ({', '.join(allowed)}), got {scenario!r}")
+        assert SCENARIOS[scenario].system == sys_.name
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise ValueError(f"render_mode must be one of {self.metadata['render_modes']} or None, got {render_mode!r}")
+        self.system = sys_
+        self.gym_spec = spec
         self.scenario = scenario
         self.controller_name = controller
-        self._duration = duration_s
-        self._options, self._plant_opts, self._settings = options, plant, settings
+        self._duration, self._options, self._plant_opts, self._settings = duration_s, options, plant, settings
         self.render_mode = render_mode
         self._render_size = (int(render_height), int(render_width))
         self._magnify = float(magnify)
         self._renderer = None
-        self._seed: int = 0
+        self._spec = None
+        self._k: int | None = None
+
         self._build(0)
-        n = self.n_imu
-        duration = self.duration_s
-        low = [0.0, -math.pi] + [-_GYRO_RANGE] * n + [-_ACCEL_RANGE] * (2 * n) + [_P_RANGE[0]] * 3 + [-VALVE_LIMIT_V]
-        high = [duration + 1.0, math.pi] + [_GYRO_RANGE] * n + [_ACCEL_RANGE] * (2 * n) + [_P_RANGE[1]] * 3 + [
-            VALVE_LIMIT_V]
-        self.observation_space = spaces.Box(np.array(low), np.array(high), dtype=np.float64)
-        self.action_space = spaces.Box(-VALVE_LIMIT_V, VALVE_LIMIT_V, shape=(1,), dtype=np.float32)
-        self.obs_names = _obs_names(n)
+        self.plant.start()
+        t0 = float(self.plant.data.time)
+        self.layout = RecordLayout(self.sensors.sample(t0, self.plant.data))
+        ref = self._reference_at(t0)
+        self.reference_names = tuple(ref)
+        self.obs_names = self.layout.names + self.reference_names
+        dup = sorted({n for n in self.obs_names if self.obs_names.count(n) > 1})
+        if dup:
+            raise ValueError(f"system {sys_.name!r}: observation entries named twice: {dup}")
+        clash = sorted(set(self.reference_names) & set(self.plant.truth_names))
+        if clash:
+            raise ValueError(f"system {sys_.name!r}: reference names that are truth names too: {clash}")
+        scales, units = [], []
+        for name, owner in zip(self.obs_names, self.layout.field_of + self.reference_names):
+            if owner == spec.time_field:
+                scale, unit = self.duration_s, "s"
+            else:
+                scale, unit = spec.scales.get(name) or spec.scales.get(owner) or (1.0, "")
+            scales.append(power_of_two(float(scale)))
+            units.append(unit)
+        self.obs_scales = np.array(scales)
+        self._inv_scales = 1.0 / self.obs_scales
+        self.obs_units = tuple(units)
+        self._n_record = len(self.layout)
+        self.observation_space = spaces.Box(-OBS_BOUND, OBS_BOUND, shape=(len(self.obs_names),), dtype=np.float64)
+        self.action_space = spaces.Box(-1.0, 1.0, shape=(len(self.command_names),), dtype=np.float32)
+        self._spec = self._env_spec()
 
     # -- building --------------------------------------------------------
 
+    def config(self, seed: int):
+        """The :class:`scenarios.runner.RunConfig` the env's run is built from (no files)."""
+        from scenarios.runner import RunConfig
+
+        return RunConfig(self.scenario, controller=self.controller_name, duration_s=self._duration, seed=int(seed),
+                         record=False, write=False, plant=self._plant_opts, options=self._options,
+                         settings=self._settings)
 
     def _build(self, seed: int) -> None:
         from scenarios.loop import substeps
@@ -209,104 +401,184 @@ class BoomEnv(_ScenarioEnv):
 
         cfg = self.config(seed)
         setup = SCENARIOS[self.scenario].setup(cfg)
-        self.run_config = cfg
-        self.setup = setup
+        spec = self.gym_spec
+        self.run_config, self.setup = cfg, setup
         self.plant, self.sensors = setup.plant, setup.sensors
-        self.n_imu = int(self.sensors.n_imu)
         self.control_period_s = float(setup.controller.sample_time_s)
         self.n_substeps = substeps(self.control_period_s, float(self.plant.model.opt.timestep))
         self.duration_s = float(cfg.duration_s if cfg.duration_s is not None else setup.duration_s)
-        self.max_steps = int(round(self.duration_s / self.control_period_s))
-        ctrl = setup.controller
-        traj = ctrl.trajectory
-        self._theta_req = getattr(traj, "requested_position", None) or traj.position
-        if hasattr(ctrl, "flex"):
-            self._tip_of = lambda th: ctrl.flex.desired_tip(th)[0]
-        else:
-            L = float(ctrl.boom_length_m) if hasattr(ctrl, "boom_length_m") else float(
-                self.plant.built.config.boom.total_length_m)
-            static = getattr(ctrl, "static_tip", None)
-            self._tip_of = lambda th: L * th + (0.0 if static is None else static(th))
-        hyd = self.plant.actuator.params
-        self._relief = float(hyd.supply.relief_pressure_pa)
-        self.endstop_limit_n = 2.0 * self._relief * float(hyd.cylinder.piston_area_a_m2)
+        self.max_steps = max(1, int(round(self.duration_s / self.control_period_s)))
+        self._advance_fn = getattr(self.plant, "advance", None)
         self._truth_names = tuple(self.plant.truth_names)
-        self._i_tip = self._truth_names.index("tip_true")
-        self._i_pa, self._i_pb = self._truth_names.index("p_a"), self._truth_names.index("p_b")
-        self._i_stop = self._truth_names.index("endstop_force")
+        self.command_names = tuple(self.plant.command_names)
+        declared = dict(spec.command_range(setup)) if spec.command_range is not None else {}
+        unknown = sorted(set(declared) - set(self.command_names))
+        if unknown:
+            raise ValueError(f"system {self.system.name!r}: command ranges of unknown commands {unknown}; "
+                             f"the plant's: {self.command_names}")
+        ranges = tuple((float(lo), float(hi)) for lo, hi in (declared.get(n, (-1.0, 1.0)) for n in self.command_names))
+        for name, (lo, hi) in zip(self.command_names, ranges):
+            if not (math.isfinite(lo) and math.isfinite(hi) and lo < hi):
+                raise ValueError(f"system {self.system.name!r}: command {name!r} range must be finite low < high, "
+                                 f"got {(lo, hi)}")
+        self.command_ranges = ranges
+        low, high = np.array([r[0] for r in ranges]), np.array([r[1] for r in ranges])
+        self._low, self._high = low, high
+        self._mid, self._half = 0.5 * (low + high), 0.5 * (high - low)
+        self._reference = spec.reference(setup) if spec.reference is not None else None
+        self._safety = spec.safety(setup) if spec.safety is not None else None
+        self._cost = spec.cost
         if self._renderer is not None:
             self._renderer.close()
             self._renderer = None
 
+    def _env_spec(self):
+        from gymnasium.envs.registration import EnvSpec
+
+        kwargs = {"system": self.system.name, "scenario": self.scenario}
+        for key, value in (("controller", self.controller_name), ("duration_s", self._duration),
+                           ("options", self._options), ("plant", self._plant_opts), ("settings", self._settings)):
+            if value is not None:
+                kwargs[key] = value
+        return EnvSpec(id=env_id(self.system.name), entry_point="scenarios.gym:ScenarioEnv", kwargs=kwargs,
+                       max_episode_steps=self.max_steps)
+
+    @property
+    def spec(self):
+        """The env's :class:`gymnasium.envs.registration.EnvSpec`; ``max_episode_steps`` is the episode's steps."""
+        return self._spec
+
+    @spec.setter
+    def spec(self, value) -> None:
+        # gymnasium.make sets a spec without max_episode_steps: the episode's length is the env's to say.
+        if value is not None and getattr(self, "max_steps", None) is not None:
+            if value.max_episode_steps != self.max_steps:
+                value = dataclasses.replace(value, max_episode_steps=self.max_steps)
+        self._spec = value
+
+    # -- conversions -------------------------------------------------------
+
+    def command_of(self, action) -> tuple[float, ...]:
+        """The physical command of a normalised action (clipped to [-1, 1])."""
+        a = np.clip(np.asarray(action, dtype=float).reshape(-1), -1.0, 1.0)
+        return tuple(float(v) for v in self._mid + self._half * a)
+
+    def action_of(self, command) -> np.ndarray:
+        """The normalised action (float32, clipped to [-1, 1]) of a physical command."""
+        c = np.asarray(command, dtype=float).reshape(-1)
+        return np.clip((c - self._mid) / self._half, -1.0, 1.0).astype(np.float32)
+
+    def measurements(self, obs=None):
+        """The observation (default: the last one) as the controllers' measurement record.
+
+        Exact (the scales are powers of two) unless an entry was clipped.
+        """
+        if obs is None:
+            return self._meas
+        values = np.asarray(obs, dtype=float)[:self._n_record] * self.obs_scales[:self._n_record]
+        return self.layout.rebuild(values.tolist())
+
+    def reference(self, obs=None) -> dict[str, float]:
+        """The reference entries of the observation (default: the last one), in SI units."""
+        if obs is None:
+            obs = self._obs
+        values = np.asarray(obs, dtype=float)[self._n_record:] * self.obs_scales[self._n_record:]
+        return dict(zip(self.reference_names, values.tolist()))
+
     # -- the API ---------------------------------------------------------
+
+    def _reference_at(self, t_s: float) -> dict[str, float]:
+        return {} if self._reference is None else {k: float(v) for k, v in self._reference(t_s).items()}
+
+    def _observe(self, meas, ref: Mapping[str, float]) -> np.ndarray:
+        values = self.layout.flatten(meas)
+        values += [ref[name] for name in self.reference_names]
+        obs = np.array(values, dtype=np.float64) * self._inv_scales
+        return np.clip(obs, -OBS_BOUND, OBS_BOUND, out=obs)
+
+    def _row(self, truth, ref: Mapping[str, float]) -> dict[str, float]:
+        row = dict(zip(self._truth_names, (float(v) for v in truth)))
+        row.update(ref)
+        return row
 
     def reset(self, *, seed: int | None = None, options: dict | None = None):
         super().reset(seed=seed)
         run_seed = int(seed) if seed is not None else int(self.np_random.integers(0, 2**31 - 1))
-        self._seed = run_seed
         self._build(run_seed)
-        self.plant.start()
-        self._t0 = float(self.plant.data.time)
+        plant = self.plant
+        plant.start()
+        self._t0 = self._t = float(plant.data.time)
         self._k = 0
-        self._t = self._t0
-        meas = self.sensors.sample(self._t, self.plant.data)
-        self._meas = meas
-        info = self._info(self.plant.truth())
+        ref = self._reference_at(self._t)
+        self._meas = self.sensors.sample(self._t, plant.data)
+        self._obs = self._observe(self._meas, ref)
+        info = self._row(plant.truth(), ref)
+        info["t_s"] = self._t
         info["seed"] = run_seed
-        return flatten(meas, self.n_imu), info
+        return self._obs.copy(), info
 
     def step(self, action):
-        if not hasattr(self, "_k"):
+        a = np.asarray(action, dtype=float).reshape(-1)
+        if a.shape != (len(self.command_names),) or not np.all(np.isfinite(a)):
+            raise ValueError(f"action must be {len(self.command_names)} finite values {self.command_names}, "
+                             f"got {action!r}")
+        a = np.clip(a, -1.0, 1.0)
+        return self._advance(tuple(float(v) for v in self._mid + self._half * a), a)
+
+    def step_command(self, command: Sequence[float]):
+        """:meth:`step` with the physical command (clipped to :attr:`command_ranges`), e.g. a controller's."""
+        c = np.asarray(command, dtype=float).reshape(-1)
+        if c.shape != (len(self.command_names),) or not np.all(np.isfinite(c)):
+            raise ValueError(f"command must be {len(self.command_names)} finite values {self.command_names}, "
+                             f"got {command!r}")
+        c = np.clip(c, self._low, self._high)
+        return self._advance(tuple(float(v) for v in c), (c - self._mid) / self._half)
+
+    def _advance(self, command: tuple[float, ...], action: np.ndarray):
+        if self._k is None:
             raise RuntimeError("call reset() before step()")
-        u = float(np.clip(np.asarray(action, dtype=float).reshape(-1)[0], -VALVE_LIMIT_V, VALVE_LIMIT_V))
-        if not math.isfinite(u):
-            raise ValueError(f"action must be finite, got {action!r}")
-        command = (u,)
         plant = self.plant
-        for _ in range(self.n_substeps):
-            plant.step(command)
-        self._k += 1
-        self._t = self._t0 + self._k * self.control_period_s
-        truth = plant.truth()
-        finite = all(math.isfinite(v) for v in truth)
-        terminated = not finite
-        if finite:
-            meas = self.sensors.sample(self._t, plant.data)
-            obs = flatten(meas, self.n_imu)
-            if not np.all(np.isfinite(obs)):
-                terminated, obs = True, flatten(self._meas, self.n_imu)
-            else:
-                self._meas = meas
+        if self._advance_fn is not None:
+            self._advance_fn(command, self.n_substeps)
         else:
-            obs = flatten(self._meas, self.n_imu)
-        info = self._info(truth)
+            for _ in range(self.n_substeps):
+                plant.step(command)
+        self._k += 1
+        t = self._t = self._t0 + self._k * self.control_period_s
         reason = None
-        if terminated:
+        try:
+            plant.check(t)
+        except FloatingPointError:
             reason = "non-finite state"
-        elif abs(truth[self._i_stop]) > self.endstop_limit_n:
-            reason = "end stop hit hard"
-        elif not all(-1e5 <= truth[i] <= 1.5 * self._relief for i in (self._i_pa, self._i_pb)):
-            reason = "chamber pressure out of range"
+        truth = plant.truth()
+        ref = self._reference_at(t)
+        row = self._row(truth, ref)
+        if reason is None and not all(math.isfinite(v) for v in row.values()):
+            reason = "non-finite state"
+        obs = None
+        if reason is None:
+            meas = self.sensors.sample(t, plant.data)
+            obs = self._observe(meas, ref)
+            if np.all(np.isfinite(obs)):
+                self._meas, self._obs = meas, obs
+            else:
+                reason = "non-finite state"
+        if reason is None:
+            cost = float(self._cost(row, action)) if self._cost is not None else 0.0
+            if not (cost >= 0.0 and math.isfinite(cost)):
+                raise ValueError(f"system {self.system.name!r}: cost must be finite and >= 0, got {cost!r}")
+            reason = self._safety(row) if self._safety is not None else None
+        else:
+            cost = NONFINITE_COST
+        reward = -math.log1p(cost)
         terminated = reason is not None
+        truncated = (not terminated) and self._k >= self.max_steps
+        info = row
+        info["t_s"] = t
+        info["cost"] = cost
         if reason is not None:
             info["termination"] = reason
-        e = info["tip_ref"] - truth[self._i_tip] if finite else math.inf
-        reward = -((e / TIP_SCALE_M) ** 2 + EFFORT_WEIGHT * (u / VALVE_LIMIT_V) ** 2) if finite else -1e6
-        truncated = (not terminated) and self._k >= self.max_steps
-        obs = np.clip(obs, self.observation_space.low, self.observation_space.high)
-        return obs, float(reward), bool(terminated), bool(truncated), info
-
-    def _info(self, truth) -> dict:
-        info = {name: float(v) for name, v in zip(self._truth_names, truth)}
-        th = float(self._theta_req(self._t))
-        info["theta_ref"] = th
-        info["tip_ref"] = float(self._tip_of(th))
-        info["t_s"] = self._t
-        return info
-
-    def measurements(self, obs=None):
-        """The observation (default: the last one) as the controllers' :class:`Measurements` record."""
-        return self._meas if obs is None else unflatten(obs, self.n_imu)
+        return self._obs.copy(), float(reward), bool(terminated), bool(truncated), info
 
     def render(self):
         if self.render_mode != "rgb_array":
@@ -324,186 +596,63 @@ class BoomEnv(_ScenarioEnv):
             self._renderer = None
 
 
-class CartArmEnv(_ScenarioEnv):
-    """Seed 004's cart-arm (:mod:`systems.cart_arm`) as a Gymnasium env.
-
-    Same construction as :class:`BoomEnv`: the plant, initial state and
-    sensors of ``python -m scenarios run SCENARIO`` (``cart-arm-maneuver``,
-    the default, or ``cart-arm-articulated-pm`` / ``-mp``), built from the
-    same :class:`scenarios.system.Setup`.
-
-    *Observation* — the sensors' :class:`control.cart_arm_measurements.CartArmMeasurements`
-    flattened, ``float64``: ``t_s``; the potentiometers (cart y in m, θ1,
-    θ2 in rad; θ2 = 0 for one arm); the tachometers (m/s, rad/s); the strain
-    gauges of arm 1 and of the forearm (-); the motor voltages applied last
-    (V).  :attr:`obs_names` names them; :meth:`measurements` rebuilds the
-    record.  Box: ±3 m, ±π rad, ±10 m/s and rad/s, ±0.01 strain, ± the
-    voltage limit.
-
-    *Action* — the motor voltages (V), ``Box(-V, V, (n_motors,))`` with V
-    the amplifier limit (10 V, :class:`params.cart_arm.CartArmParams`).
-
-    *Reward* — the regulation to the origin (the maneuvers' goal) on the
-    **true** state, and the effort::
-
-        r = -[ (cart_x / 0.1 m)^2 + Σ (θ_i / 0.1 rad)^2 + Σ (tip_deflection_i / 10 mm)^2
-               + 0.01 Σ (v_k / V)^2 ]
-
-    *terminated* — a non-finite state or the cart beyond ±3 m;
-    *truncated* — the scenario's duration.  *info* — the ground truth.
-    ``reset(seed=K)`` gives the sensor noise of ``scenarios run --seed K``.
-    """
-
-    metadata = {"render_modes": ["rgb_array"], "render_fps": 30}
-    CART_LIMIT_M = 3.0
-
-    def __init__(self, scenario: str = "cart-arm-maneuver", controller: str = "fl", *,
-                 duration_s: float | None = None, options: Any = None, plant: Any = None, settings: Any = None,
-                 render_mode: str | None = None, render_width: int = 480, render_height: int = 320) -> None:
-        from scenarios.registry import SCENARIOS, system_of
-
-        if scenario not in SCENARIOS or system_of(scenario).name != "cart-arm":
-            arms = [s.name for s in SCENARIOS.values() if system_of(s.name).name == "cart-arm"]
-            raise ValueError(f"scenario must be a cart-arm scenario ({', '.join(arms)}), got {scenario!r}")
-        if render_mode is not None and render_mode not in self.metadata["render_modes"]:
-            raise ValueError(f"render_mode must be one of {self.metadata['render_modes']} or None, got {render_mode!r}")
-        self.scenario, self.controller_name = scenario, controller
-        self._duration, self._options, self._plant_opts, self._settings = duration_s, options, plant, settings
-        self.render_mode = render_mode
-        self._render_size = (int(render_height), int(render_width))
-        self._renderer = None
-        self._build(0)
-        meas = self.sensors.sample(0.0, self.plant.data)
-        self._shape = (len(meas.strain1), len(meas.strain2))
-        self.obs_names = ("t_s", "cart_x_m", "theta1_rad", "theta2_rad", "cart_v_m_s", "theta1_dot_rad_s",
-                          "theta2_dot_rad_s", *(f"strain1_{k + 1}" for k in range(self._shape[0])),
-                          *(f"strain2_{k + 1}" for k in range(self._shape[1])),
-                          *(f"v{k}_applied_v" for k in range(self.n_motors)))
-        vmax = self.voltage_limit_v
-        low = [0.0, -self.CART_LIMIT_M, -math.pi, -math.pi, -10.0, -10.0, -10.0] + [-0.01] * sum(self._shape) + [
-            -vmax] * self.n_motors
-        high = [self.duration_s + 1.0, self.CART_LIMIT_M, math.pi, math.pi, 10.0, 10.0, 10.0] + [0.01] * sum(
-            self._shape) + [vmax] * self.n_motors
-        self.observation_space = spaces.Box(np.array(low), np.array(high), dtype=np.float64)
-        self.action_space = spaces.Box(-vmax, vmax, shape=(self.n_motors,), dtype=np.float32)
-
-
-    def _build(self, seed: int) -> None:
-        from scenarios.loop import substeps
-        from scenarios.registry import SCENARIOS
-
-        cfg = self.config(seed)
-        setup = SCENARIOS[self.scenario].setup(cfg)
-        self.run_config, self.setup = cfg, setup
-        self.plant, self.sensors = setup.plant, setup.sensors
-        self.n_motors = len(self.plant.command_names)
-        self.voltage_limit_v = float(min(m.voltage_limit_v for m in self.plant.motors))
-        self.control_period_s = float(setup.controller.sample_time_s)
-        self.n_substeps = substeps(self.control_period_s, float(self.plant.model.opt.timestep))
-        self.duration_s = float(cfg.duration_s if cfg.duration_s is not None else setup.duration_s)
-        self.max_steps = int(round(self.duration_s / self.control_period_s))
-        self._truth_names = tuple(self.plant.truth_names)
-        names = self._truth_names
-        self._i_cost = [(names.index("cart_x"), 0.1)]
-        self._i_cost += [(names.index(n), 0.1) for n in ("theta1", "theta2") if n in names]
-        self._i_cost += [(names.index(n), 0.01) for n in ("tip_deflection1", "tip_deflection2") if n in names]
-        self._i_cart = names.index("cart_x")
-        if self._renderer is not None:
-            self._renderer.close()
-            self._renderer = None
-
-    def _flatten(self, meas) -> np.ndarray:
-        return np.array([meas.t_s, meas.cart_x_m, meas.theta1_rad, meas.theta2_rad, meas.cart_v_m_s,
-                         meas.theta1_dot_rad_s, meas.theta2_dot_rad_s, *meas.strain1, *meas.strain2,
-                         *meas.v_applied], dtype=float)
-
-    def measurements(self, obs=None):
-        """The observation (default: the last one) as the controllers' measurement record."""
-        if obs is None:
-            return self._meas
-        from control.cart_arm_measurements import CartArmMeasurements
-
-        v = [float(x) for x in obs]
-        n1, n2 = self._shape
-        return CartArmMeasurements(v[0], v[1], v[2], v[3], v[4], v[5], v[6], tuple(v[7:7 + n1]),
-                                   tuple(v[7 + n1:7 + n1 + n2]), tuple(v[7 + n1 + n2:]))
-
-    def reset(self, *, seed: int | None = None, options: dict | None = None):
-        super().reset(seed=seed)
-        run_seed = int(seed) if seed is not None else int(self.np_random.integers(0, 2**31 - 1))
-        self._build(run_seed)
-        self.plant.start()
-        self._t0 = self._t = float(self.plant.data.time)
-        self._k = 0
-        self._meas = self.sensors.sample(self._t, self.plant.data)
-        info = self._info(self.plant.truth())
-        info["seed"] = run_seed
-        return self._flatten(self._meas), info
-
-    def _info(self, truth) -> dict:
-        info = {name: float(v) for name, v in zip(self._truth_names, truth)}
-        info["t_s"] = self._t
-        return info
-
-    def step(self, action):
-        if not hasattr(self, "_k"):
-            raise RuntimeError("call reset() before step()")
-        vmax = self.voltage_limit_v
-        v = np.clip(np.asarray(action, dtype=float).reshape(-1), -vmax, vmax)
-        if v.shape != (self.n_motors,) or not np.all(np.isfinite(v)):
-            raise ValueError(f"action must be {self.n_motors} finite voltages, got {action!r}")
-        command = tuple(float(x) for x in v)
-        for _ in range(self.n_substeps):
-            self.plant.step(command)
-        self._k += 1
-        self._t = self._t0 + self._k * self.control_period_s
-        truth = self.plant.truth()
-        finite = all(math.isfinite(x) for x in truth)
-        if finite:
-            self._meas = self.sensors.sample(self._t, self.plant.data)
-        info = self._info(truth)
-        reason = None
-        if not finite:
-            reason = "non-finite state"
-        elif abs(truth[self._i_cart]) > self.CART_LIMIT_M:
-            reason = "cart beyond its rail"
-        if reason is not None:
-            info["termination"] = reason
-        if finite:
-            cost = sum((truth[i] / s) ** 2 for i, s in self._i_cost) + EFFORT_WEIGHT * float(np.sum((v / vmax) ** 2))
-            reward = -cost
-        else:
-            reward = -1e6
-        terminated = reason is not None
-        truncated = (not terminated) and self._k >= self.max_steps
-        obs = np.clip(self._flatten(self._meas), self.observation_space.low, self.observation_space.high)
-        return obs, float(reward), bool(terminated), bool(truncated), info
-
-    def render(self):
-        if self.render_mode != "rgb_array":
-            return None
-        from scenarios.render import SceneRenderer
-
-        if self._renderer is None:
-            self._renderer = SceneRenderer(self.plant.model, height=self._render_size[0], width=self._render_size[1])
-        return self._renderer.render(self.plant.data)
-
-    def close(self) -> None:
-        if self._renderer is not None:
-            self._renderer.close()
-            self._renderer = None
-
-
-CART_ARM_ID = f"{NAMESPACE}/CartArm-v0"
+# -- registration and documentation ------------------------------------------------------------
 
 
 def register() -> None:
-    """Register the project's envs under :data:`NAMESPACE` (done on import; idempotent)."""
-    if BOOM_ID not in gym.registry:
-        gym.register(id=BOOM_ID, entry_point="scenarios.gym:BoomEnv", disable_env_checker=False)
-    if CART_ARM_ID not in gym.registry:
-        gym.register(id=CART_ARM_ID, entry_point="scenarios.gym:CartArmEnv", disable_env_checker=False)
+    """Register one env per system of the registry under :data:`NAMESPACE` (done on import; idempotent)."""
+    from scenarios.registry import SYSTEMS
+
+    for name in SYSTEMS:
+        eid = env_id(name)
+        other = next((s for s, i in ENV_IDS.items() if i == eid and s != name), None)
+        if other is not None:
+            raise RuntimeError(f"systems {other!r} and {name!r} give the same env id {eid!r}")
+        ENV_IDS[name] = eid
+        if eid not in gym.registry:
+            gym.register(id=eid, entry_point="scenarios.gym:ScenarioEnv", kwargs={"system": name},
+                         disable_env_checker=False)
+
+
+def _first_line(fn) -> str:
+    """The first paragraph of ``fn``'s docstring on one line, without a leading ````signature``: ````."""
+    doc = (getattr(fn, "__doc__", None) or "").strip()
+    line = " ".join(doc.split("\n\n", 1)[0].split()) if doc else ""
+    return re.sub(r"^``[^`]*``:\s*", "", line)
+
+
+def describe(system: str, scenario: str | None = None) -> str:
+    """Markdown tables of a system's env: observation (unit, scale), action (physical range), reward, safety.
+
+    Builds the env (seed 0), so the entries are the ones a run has.
+    """
+    env = ScenarioEnv(system, scenario)
+    lines = [f"`{env_id(env.system.name)}` on `{env.scenario}`: {env.max_steps} steps of "
+             f"{env.control_period_s * 1e3:g} ms ({env.duration_s:g} s), {env.n_substeps} physics sub-steps each.",
+             "", "| observation | unit | scale | from |", "|---|---|---|---|"]
+    for i, name in enumerate(env.obs_names):
+        src = "reference" if i >= env._n_record else "sensors"
+        lines.append(f"| `{name}` | {env.obs_units[i] or '?'} | {env.obs_scales[i]:.6g} | {src} |")
+    lines += ["", "| action | unit | physical range (a = -1 .. 1) |", "|---|---|---|"]
+    table = env.system.signals
+    for name, (lo, hi) in zip(env.command_names, env.command_ranges):
+        unit = table.unit(name) if name in table else ""
+        lines.append(f"| `{name}` | {unit or '?'} | [{lo:g}, {hi:g}] |")
+    spec = env.gym_spec
+    lines += ["", f"reward = -log(1 + cost); cost: {_first_line(spec.cost) or 'none (reward 0)'}",
+              f"terminated: non-finite state; {_first_line(spec.safety) or 'no safety check'}"]
+    env.close()
+    return "\n".join(lines)
 
 
 os.environ.setdefault("MUJOCO_GL", "egl")
 register()
+
+if __name__ == "__main__":
+    import sys
+
+    from scenarios.registry import SYSTEMS
+
+    for _name in sys.argv[1:] or list(SYSTEMS):
+        print(describe(_name))
+        print()

@@ -183,6 +183,10 @@ class System:
         Recording: title of the 3-D view.
     docs : dict
         README block key → generator of its Markdown (``python -m scenarios.docs``).
+    gym : callable, optional
+        ``gym() -> GymSpec`` (declare it with :func:`lazy`): the system as a
+        reinforcement-learning environment (:mod:`scenarios.gym`); without
+        it the env still works (no reference, zero reward, ±1 commands).
     """
 
     name: str
@@ -202,6 +206,8 @@ class System:
     camera: str = "+y"
     scene_name: str = "Scene"
     docs: Mapping[str, Callable[[], str]] = field(default_factory=dict)
+    # -- reinforcement learning (scenarios.gym) --
+    gym: Callable[[], GymSpec] | None = None
 
     def __post_init__(self) -> None:
         tagged = tuple(dataclasses.replace(s, system=self.name) for s in self.scenarios)
@@ -212,3 +218,64 @@ class System:
     @property
     def default_controller(self) -> str:
         return self.controllers[0]
+
+
+# -- reinforcement learning (scenarios.gym) ---------------------------------------
+
+
+@dataclass(frozen=True)
+class GymSpec:
+    """What :mod:`scenarios.gym` needs of a system beyond its scenarios (every entry optional).
+
+    The env's observation is the sensor record plus :attr:`reference`, each
+    entry divided by its scale; its action is every command scaled from
+    [-1, 1] to :attr:`command_range`; its reward is ``-log(1 + cost)``.
+
+    Attributes
+    ----------
+    scales : mapping of str to (float, str)
+        Observation entry → (scale, unit): a field of the sensor record
+        (all its entries) or a reference name; the observation holds
+        ``value / scale`` (the scale rounded to a power of two).  Unlisted
+        entries: scale 1, unit unknown.
+    reference : callable, optional
+        ``reference(setup) -> f`` with ``f(t_s) -> dict[str, float]``: the
+        scenario's reference signals at sample time ``t_s`` (SI; the signal
+        table's names where it has them), read from the :class:`Setup` (its
+        controller's trajectory, its ``info``); bound once per episode.
+    cost : callable, optional
+        ``cost(row, action) -> float >= 0`` of the state a step reaches:
+        ``row`` maps the plant's truth names and the reference names to
+        their values, ``action`` is the normalised command (ndarray in
+        [-1, 1]).  A sum of squared errors over their tolerances (1 at the
+        tolerance) keeps the reward O(1).  None: reward 0.
+    safety : callable, optional
+        ``safety(setup) -> f`` with ``f(row) -> str or None``: why the plant
+        left its safe range (the episode terminates), or None; bound once
+        per episode.  A non-finite state always terminates.
+    command_range : callable, optional
+        ``command_range(setup) -> dict[str, (low, high)]``: the physical
+        range of each command (its unit: the signal table's).  Unlisted
+        commands: (-1, 1).
+    time_field : str
+        The record's sample-time field: scaled by the episode's duration.
+    default_scenario : str, optional
+        The env's scenario when none is given (default: the system's first
+        closed-loop scenario).
+    """
+
+    scales: Mapping[str, tuple[float, str]] = field(default_factory=dict)
+    reference: Callable[[Any], Callable[[float], Mapping[str, float]]] | None = None
+    cost: Callable[[Mapping[str, float], Any], float] | None = None
+    safety: Callable[[Any], Callable[[Mapping[str, float]], str | None]] | None = None
+    command_range: Callable[[Any], Mapping[str, tuple[float, float]]] | None = None
+    time_field: str = "t_s"
+    default_scenario: str | None = None
+
+    def __post_init__(self) -> None:
+        for name, value in self.scales.items():
+            scale, unit = value
+            if not (isinstance(scale, (int, float)) and scale > 0.0 and scale < float("inf")):
+                raise ValueError(f"scale of {name!r} must be a finite number > 0, got {scale!r}")
+            if not isinstance(unit, str):
+                raise ValueError(f"unit of {name!r} must be a string, got {unit!r}")

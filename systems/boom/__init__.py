@@ -77,4 +77,5 @@ SYSTEM = System(
     scene_name="Boom (x-z plane)",
     linearizations=(Linearization("boom", "the boom held at mid-stroke, valve at null (P baseline closed loop)",
                                   lazy("systems.boom.linear", "build")),),
+    gym=lazy("systems.boom.metrics", "gym_spec"),
 )

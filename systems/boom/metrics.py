@@ -174,3 +174,104 @@ def adaptation_metrics(series: dict[str, np.ndarray], parameters, *, path_end_s:
         "adaptation_outside_bounds": outside,
         "adapted_final": final,
     }
+
+
+# -- reinforcement learning (scenarios.gym: flexboom/Boom-v0) ---------------------------------
+
+#: Tolerances of the env's cost: the true tip's tracking error (m) and the effort weight.
+GYM_TIP_TOLERANCE_M = 0.01
+GYM_EFFORT_WEIGHT = 0.01
+
+
+def gym_spec():
+    """The boom as a Gymnasium env (:class:`scenarios.system.GymSpec`).
+
+    Observation: the sensors' :class:`vdc.measurements.Measurements`
+    record and the reference, each entry over its scale (rounded to a power
+    of two by the env):
+
+    =====================  ==========  ===========  ==============================================
+    entry                  unit        scale        what
+    =====================  ==========  ===========  ==============================================
+    ``t_s``                (s)         duration     sample time
+    ``theta_rad``          (rad)       1            quantised encoder boom angle
+    ``gyro_rad_s_k``       (rad/s)     1            in-plane rate of IMU k
+    ``accel_m_s2_k_j``     (m/s²)      10           IMU k specific force, j = 1 axial, 2 transverse
+    ``p_a_pa``, ``p_b_pa`` (Pa)        1e7          chamber pressure transducers
+    ``p_s_pa``             (Pa)        1e7          supply pressure transducer
+    ``u_applied_v``        (V)         10           valve voltage applied last
+    ``theta_ref``          (rad)       1            requested boom angle θ_d (ungoverned path)
+    ``tip_ref``            (m)         1            requested tip arc L θ_d + w_static(θ_d)
+    =====================  ==========  ===========  ==============================================
+
+    Action: the valve voltage ``u`` (V), ±``command_limit_v`` of the plant's
+    valve (10 V).  Cost (true tip, valve effort)::
+
+        cost = ((tip_ref - tip_true) / 10 mm)^2 + 0.01 (u / 10 V)^2
+
+    Safe range: the end stops not hit hard (end-stop force at most twice
+    the cylinder's stall force at the relief pressure) and both chamber
+    pressures within [-1 bar, 1.5 × relief].
+    """
+    from scenarios.system import GymSpec
+
+    return GymSpec(
+        scales={"theta_rad": (1.0, "rad"), "gyro_rad_s": (1.0, "rad/s"), "accel_m_s2": (10.0, "m/s²"),
+                "p_a_pa": (1e7, "Pa"), "p_b_pa": (1e7, "Pa"), "p_s_pa": (1e7, "Pa"), "u_applied_v": (10.0, "V"),
+                "theta_ref": (1.0, "rad"), "tip_ref": (1.0, "m")},
+        reference=gym_reference, cost=gym_cost, safety=gym_safety, command_range=gym_command_range,
+    )
+
+
+def gym_reference(setup):
+    """``t_s -> {theta_ref (rad), tip_ref (m)}``: the requested boom angle θ_d and tip arc y_d (ungoverned path)."""
+    ctrl = setup.controller
+    traj = ctrl.trajectory
+    position = getattr(traj, "requested_position", None) or traj.position
+    if hasattr(ctrl, "flex"):
+        flex = ctrl.flex
+
+        def tip_of(theta: float) -> float:
+            return float(flex.desired_tip(theta)[0])
+    else:
+        length = float(ctrl.boom_length_m) if hasattr(ctrl, "boom_length_m") else float(
+            setup.plant.built.config.boom.total_length_m)
+        static = getattr(ctrl, "static_tip", None)
+
+        def tip_of(theta: float) -> float:
+            return length * theta + (0.0 if static is None else float(static(theta)))
+
+    def reference(t_s: float) -> dict[str, float]:
+        theta = float(position(t_s))
+        return {"theta_ref": theta, "tip_ref": tip_of(theta)}
+
+    return reference
+
+
+def gym_cost(row, action) -> float:
+    """``((tip_ref - tip_true) / 10 mm)^2 + 0.01 Σ a^2`` (a: the normalised valve command)."""
+    e = (row["tip_ref"] - row["tip_true"]) / GYM_TIP_TOLERANCE_M
+    return e * e + GYM_EFFORT_WEIGHT * float(np.dot(action, action))
+
+
+def gym_safety(setup):
+    """``row -> reason or None``: the end stops hit hard, or a chamber pressure outside [-1 bar, 1.5 × relief]."""
+    hyd = setup.plant.actuator.params
+    relief = float(hyd.supply.relief_pressure_pa)
+    endstop_limit_n = 2.0 * relief * float(hyd.cylinder.piston_area_a_m2)
+    p_low, p_high = -1e5, 1.5 * relief
+
+    def safety(row) -> str | None:
+        if abs(row["endstop_force"]) > endstop_limit_n:
+            return "end stop hit hard"
+        if not (p_low <= row["p_a"] <= p_high and p_low <= row["p_b"] <= p_high):
+            return "chamber pressure out of range"
+        return None
+
+    return safety
+
+
+def gym_command_range(setup) -> dict[str, tuple[float, float]]:
+    """The valve voltage ``u``: ± the plant valve's ``command_limit_v`` (V)."""
+    limit = float(setup.plant.actuator.params.valve.command_limit_v)
+    return {"u": (-limit, limit)}

@@ -62,4 +62,5 @@ SYSTEM = System(
         Linearization("cart-arm-articulated", "arm + forearm at the origin (closed loop: fl)",
                       lazy(_LINEAR, "articulated")),
     ),
+    gym=lazy("systems.cart_arm.metrics", "gym_spec"),
 )

@@ -67,3 +67,104 @@ def maneuver_metrics(series: dict, *, voltage_limits_v: tuple[float, ...]) -> di
         out["final_theta2_error_deg"] = math.degrees(float(angles[1][-1]))
     out["finite"] = bool(np.all(np.isfinite(cart)) and all(np.all(np.isfinite(a)) for a in angles))
     return out
+
+
+# -- reinforcement learning (scenarios.gym: flexboom/CartArm-v0) ------------------------------
+
+#: Tolerances of the env's cost: cart (m), arm angles (rad), tip deflections (m); effort weight.
+GYM_CART_TOLERANCE_M = 0.1
+GYM_ANGLE_TOLERANCE_RAD = 0.1
+GYM_TIP_TOLERANCE_M = 0.01
+GYM_EFFORT_WEIGHT = 0.01
+#: Half length of the cart's rail (m): beyond it the episode terminates.
+GYM_RAIL_M = 3.0
+
+
+def gym_spec():
+    """The cart-arm as a Gymnasium env (:class:`scenarios.system.GymSpec`).
+
+    Observation: the sensors' :class:`control.cart_arm_measurements.CartArmMeasurements`
+    record and the reference, each entry over its scale (rounded to a power
+    of two by the env):
+
+    ==============================  ==========  ========  ==========================================
+    entry                           unit        scale     what
+    ==============================  ==========  ========  ==========================================
+    ``t_s``                         (s)         duration  sample time
+    ``cart_x_m``                    (m)         1         cart potentiometer (the paper's y)
+    ``theta1_rad``, ``theta2_rad``  (rad)       1         hub / elbow potentiometers (θ2 = 0: one arm)
+    ``cart_v_m_s``                  (m/s)       1         cart tachometer
+    ``theta1_dot_rad_s``, ...2...   (rad/s)     1         hub / elbow tachometers
+    ``strain1_k``, ``strain2_k``    (-)         1e-4      strain gauges of arm 1 / the forearm
+    ``v_applied_k``                 (V)         10        motor voltages applied last
+    ``cart_x_ref``                  (m)         1         cart reference (rest-to-rest to the origin)
+    ``theta1_ref``, ``theta2_ref``  (rad)       1         arm-angle references (θ2: articulated only)
+    ==============================  ==========  ========  ==========================================
+
+    Action: the motor voltages ``v0`` (cart), ``v1`` (arm)[, ``v2``
+    (forearm)] (V), ± each amplifier's ``voltage_limit_v`` (10 V).  Cost
+    (the reference tracked on the **true** state, the arms' vibration, the
+    effort)::
+
+        cost = ((cart_x_ref - cart_x) / 0.1 m)^2 + Σ_i ((θi_ref - θi) / 0.1 rad)^2
+               + Σ_i (tip_deflection_i / 10 mm)^2 + 0.01 Σ_k (v_k / 10 V)^2
+
+    (with the option ``reference_s=0`` the reference is the origin: the
+    paper's regulation).  Safe range: the cart within ±3 m.
+    """
+    from scenarios.system import GymSpec
+
+    return GymSpec(
+        scales={"cart_x_m": (1.0, "m"), "theta1_rad": (1.0, "rad"), "theta2_rad": (1.0, "rad"),
+                "cart_v_m_s": (1.0, "m/s"), "theta1_dot_rad_s": (1.0, "rad/s"), "theta2_dot_rad_s": (1.0, "rad/s"),
+                "strain1": (1e-4, "-"), "strain2": (1e-4, "-"), "v_applied": (10.0, "V"),
+                "cart_x_ref": (1.0, "m"), "theta1_ref": (1.0, "rad"), "theta2_ref": (1.0, "rad")},
+        reference=gym_reference, cost=gym_cost, safety=gym_safety, command_range=gym_command_range,
+    )
+
+
+def gym_reference(setup):
+    """``t_s -> {cart_x_ref (m), theta1_ref [, theta2_ref] (rad)}``: the controllers' rigid reference.
+
+    Rebuilt from the setup's ``info`` (the maneuver's start and
+    ``reference_s``) as :mod:`systems.cart_arm.controllers` builds it.
+    """
+    from systems.cart_arm.controllers import _reference
+
+    info = setup.info
+    start = (float(info["cart_x0_m"]), math.radians(float(info["theta1_0_deg"])))
+    if "theta2_0_deg" in info:
+        start += (math.radians(float(info["theta2_0_deg"])),)
+    names = ("cart_x_ref", "theta1_ref", "theta2_ref")[:len(start)]
+    ref = _reference(start, float(info.get("reference_s") or 0.0))
+    if isinstance(ref, tuple):
+        constant = {name: float(v) for name, v in zip(names, ref)}
+        return lambda t_s: dict(constant)
+
+    def reference(t_s: float) -> dict[str, float]:
+        return {name: float(v) for name, v in zip(names, ref(float(t_s))[0])}
+
+    return reference
+
+
+def gym_cost(row, action) -> float:
+    """Reference tracking of the true cart and arm angles, the tip deflections and the effort (see :func:`gym_spec`)."""
+    c = ((row["cart_x_ref"] - row["cart_x"]) / GYM_CART_TOLERANCE_M) ** 2
+    for k in ("1", "2"):
+        if "theta" + k + "_ref" in row:
+            c += ((row["theta" + k + "_ref"] - row["theta" + k]) / GYM_ANGLE_TOLERANCE_RAD) ** 2
+        if "tip_deflection" + k in row:
+            c += (row["tip_deflection" + k] / GYM_TIP_TOLERANCE_M) ** 2
+    return c + GYM_EFFORT_WEIGHT * float(np.dot(action, action))
+
+
+def gym_safety(setup):
+    """``row -> reason or None``: the cart beyond ±3 m."""
+    return lambda row: "cart beyond its rail" if abs(row["cart_x"]) > GYM_RAIL_M else None
+
+
+def gym_command_range(setup) -> dict[str, tuple[float, float]]:
+    """Motor k's voltage ``v{k}``: ± its amplifier's ``voltage_limit_v`` (V)."""
+    plant = setup.plant
+    return {name: (-float(m.voltage_limit_v), float(m.voltage_limit_v))
+            for name, m in zip(plant.command_names, plant.motors)}

@@ -59,4 +59,5 @@ SYSTEM = System(
         Linearization("crane", "the crane at the contact start pose, valves at 0 V (open loop)",
                       lazy("systems.crane.linear", "open_loop")),
     ),
+    gym=lazy("systems.crane.metrics", "gym_spec"),
 )

@@ -94,3 +94,102 @@ def crane_metrics(series: dict, *, phases: tuple, contact: bool, adapters=None) 
     if not math.isfinite(out["max_x_error_mm"]):
         out["finite"] = False
     return out
+
+
+# -- reinforcement learning (scenarios.gym: flexboom/Crane-v0) --------------------------------
+
+#: Tolerances of the env's cost: contact force (N), end-effector position (m); effort weight.
+GYM_FORCE_TOLERANCE_N = 1000.0
+GYM_POSITION_TOLERANCE_M = 0.01
+GYM_EFFORT_WEIGHT = 0.01
+#: A closed-chain gap above this (m) means the chain came apart: the episode terminates.
+GYM_LOOP_GAP_M = 0.005
+
+
+def gym_spec():
+    """The crane as a Gymnasium env (:class:`scenarios.system.GymSpec`).
+
+    Observation: the sensors' :class:`vdc.crane.measurements.CraneMeasurements`
+    record and the reference, each entry over its scale (rounded to a power
+    of two by the env):
+
+    ==========================  ==========  ========  =================================================
+    entry                       unit        scale     what
+    ==========================  ==========  ========  =================================================
+    ``t_s``                     (s)         duration  sample time
+    ``q1_rad``, ``q2_rad``      (rad)       1         encoders: boom angle, jib angle relative to the boom
+    ``p_a_pa_k``, ``p_b_pa_k``  (Pa)        1e7       chamber pressure transmitters of cylinder k
+    ``p_s_pa_k``                (Pa)        1e7       supply pressure at valve k
+    ``u_applied_v_k``           (V)         10        valve voltages applied last
+    ``f_ref``                   (N)         1e4       desired contact force φ_d along Y of {C} (< 0: down)
+    ``x_ref``, ``y_ref``        (m)         1         desired end-effector X, Y (planar frame)
+    ``contact``                 (-)         1         δ_f: 1 force/motion task, 0 free space
+    ==========================  ==========  ========  =================================================
+
+    Action: the valve voltages ``u1`` (lift), ``u2`` (jib) (V), ± each
+    plant valve's ``command_limit_v`` (10 V).  Cost (the task on the
+    **true** contact force and end effector, the effort)::
+
+        cost = δ_f ((f_ref - f_contact_true) / 1 kN)^2 + ((x_ref - x) / 10 mm)^2
+               + (1 - δ_f) ((y_ref - y) / 10 mm)^2 + 0.01 Σ_k (u_k / 10 V)^2
+
+    Safe range: every chamber pressure within [-1 bar, 1.5 × relief] and
+    both closed chains shut (gap below 5 mm).
+    """
+    from scenarios.system import GymSpec
+
+    return GymSpec(
+        scales={"q1_rad": (1.0, "rad"), "q2_rad": (1.0, "rad"), "p_a_pa": (1e7, "Pa"), "p_b_pa": (1e7, "Pa"),
+                "p_s_pa": (1e7, "Pa"), "u_applied_v": (10.0, "V"), "f_ref": (1e4, "N"), "x_ref": (1.0, "m"),
+                "y_ref": (1.0, "m"), "contact": (1.0, "-")},
+        reference=gym_reference, cost=gym_cost, safety=gym_safety, command_range=gym_command_range,
+    )
+
+
+def gym_reference(setup):
+    """``t_s -> {f_ref (N), x_ref (m), y_ref (m), contact (-)}``: the task (:class:`vdc.crane.reference.CraneTask`).
+
+    X and Y from the scenario's nominal start (``info["start_xy_m"]``;
+    the controller's own start is the encoders' reading of it, within µm).
+    """
+    task = setup.controller.task
+    x0, y0 = (float(v) for v in setup.info["start_xy_m"])
+
+    def reference(t_s: float) -> dict[str, float]:
+        delta_f, phi, chi, _, y_d, _ = task.at(float(t_s))
+        return {"f_ref": float(phi), "x_ref": x0 + chi, "y_ref": y0 + (y_d if delta_f < 0.5 else 0.0),
+                "contact": float(delta_f)}
+
+    return reference
+
+
+def gym_cost(row, action) -> float:
+    """Force (in contact) or Y (free space) and X tracking of the true end effector, and the effort."""
+    contact = row["contact"]
+    c = ((row["x_ref"] - row["x"]) / GYM_POSITION_TOLERANCE_M) ** 2
+    c += contact * ((row["f_ref"] - row["f_contact_true"]) / GYM_FORCE_TOLERANCE_N) ** 2
+    c += (1.0 - contact) * ((row["y_ref"] - row["y"]) / GYM_POSITION_TOLERANCE_M) ** 2
+    return c + GYM_EFFORT_WEIGHT * float(np.dot(action, action))
+
+
+def gym_safety(setup):
+    """``row -> reason or None``: a chamber pressure outside [-1 bar, 1.5 × relief], or a closed chain open."""
+    relief = min(float(a.params.supply.relief_pressure_pa) for a in setup.plant.actuators)
+    p_low, p_high = -1e5, 1.5 * relief
+    pressures = ("p_a1", "p_b1", "p_a2", "p_b2")
+
+    def safety(row) -> str | None:
+        if not all(p_low <= row[k] <= p_high for k in pressures):
+            return "chamber pressure out of range"
+        if max(row["loop_gap1"], row["loop_gap2"]) > GYM_LOOP_GAP_M:
+            return "closed chain opened"
+        return None
+
+    return safety
+
+
+def gym_command_range(setup) -> dict[str, tuple[float, float]]:
+    """Valve k's voltage ``u{k}``: ± the plant valve's ``command_limit_v`` (V)."""
+    plant = setup.plant
+    return {name: (-float(a.params.valve.command_limit_v), float(a.params.valve.command_limit_v))
+            for name, a in zip(plant.command_names, plant.actuators)}
