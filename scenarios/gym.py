@@ -29,18 +29,16 @@ system declares (``GymSpec.scales``, by record field or entry name; 1 if
 undeclared) rounded to the nearest power of two, so that
 :meth:`ScenarioEnv.measurements` gives the controllers' record back bit for
 bit; the sample time's scale is the episode's duration (rounded likewise).
-Examples of entries (the boom):
+How an entry reads:
 
-=================  =========  =======  =========================================
+=================  =========  =======  =============================================
 entry              unit       scale    observation entry
-=================  =========  =======  =========================================
+=================  =========  =======  =============================================
 ``t_s``            (s)        16       sample time / 16 s (a 13 s episode)
-``theta_rad``      (rad)      1        encoder angle
-``gyro_rad_s_1``   (rad/s)    1        IMU 1 rate
-``accel_m_s2_1_1`` (m/s²)     8        IMU 1 specific force, axial / 8 m/s²
-``p_a_pa``         (Pa)       2^23     chamber pressure / 8.39 MPa
-``tip_ref``        (m)        1        reference tip arc
-=================  =========  =======  =========================================
+``gyro_rad_s_1``   (rad/s)    1        first entry of the record's field ``gyro_rad_s``
+``p_a_pa``         (Pa)       2^23     pressure / 8.39 MPa (declared 1e7 Pa)
+``tip_ref``        (m)        1        a reference entry
+=================  =========  =======  =============================================
 
 Other systems' entries have their own units, e.g. a joint torque in
 (N m), a force in (N), a voltage in (V).  ``python -m scenarios.gym
@@ -95,39 +93,63 @@ The tables as :func:`describe` gives them today (units SI; *scale* as used).
 
 ``flexboom/Boom-v0`` (default ``measurement1``, 2 ms steps, 6500 steps):
 
-====================  ======  =======  ===================================================
-observation           unit    scale    notes
-====================  ======  =======  ===================================================
-``t_s``               (s)     16       sample time
-``theta_rad``         (rad)   1        encoder boom angle
-``gyro_rad_s_1..3``   (rad/s) 1        IMU rates
-``accel_m_s2_k_j``    (m/s²)  8        IMU k specific force, j = 1 axial, 2 transverse
-``p_a_pa``, ``p_b_pa``, ``p_s_pa``     (Pa)    2^23     pressure transducers
-``u_applied_v``       (V)     8        valve voltage applied last
-``theta_ref``         (rad)   1        requested boom angle
-``tip_ref``           (m)     1        requested tip arc
-====================  ======  =======  ===================================================
+=======================  =======  =====  ===============================================
+observation              unit     scale  what
+=======================  =======  =====  ===============================================
+``t_s``                  (s)      16     sample time
+``theta_rad``            (rad)    1      encoder boom angle
+``gyro_rad_s_k``         (rad/s)  1      rate of IMU k = 1, 2, 3
+``accel_m_s2_k_j``       (m/s²)   8      IMU k specific force, j = 1 axial, 2 transverse
+``p_a_pa``, ``p_b_pa``   (Pa)     2^23   chamber pressure transducers
+``p_s_pa``               (Pa)     2^23   supply pressure transducer
+``u_applied_v``          (V)      8      valve voltage applied last
+``theta_ref``            (rad)    1      requested boom angle
+``tip_ref``              (m)      1      requested tip arc
+=======================  =======  =====  ===============================================
 
 Action ``u`` (V) in [-10, 10].  Cost ``((tip_ref - tip_true)/10 mm)^2 +
 0.01 a^2``; safe: end stops not hit hard, chamber pressures in [-1 bar,
 1.5 × relief].
 
 ``flexboom/CartArm-v0`` (default ``cart-arm-maneuver``, 2 ms steps, 7500 steps):
-observation ``t_s`` (s, 16), ``cart_x_m`` (m, 1), ``theta1_rad``,
-``theta2_rad`` (rad, 1), ``cart_v_m_s`` (m/s, 1), ``theta1_dot_rad_s``,
-``theta2_dot_rad_s`` (rad/s, 1), ``strain1_k``, ``strain2_k`` (-, 2^-13),
-``v_applied_k`` (V, 8), ``cart_x_ref`` (m, 1), ``theta1_ref``
-[, ``theta2_ref``] (rad, 1); actions ``v0``, ``v1`` [, ``v2``] (V) in
-[-10, 10].  Cost: reference tracking of the true cart (0.1 m) and angles
-(0.1 rad), tip deflections (10 mm), effort; safe: the cart within ±3 m.
 
-``flexboom/Crane-v0`` (default ``crane-force-ramp``, 3 ms steps):
-observation ``t_s`` (s), ``q1_rad``, ``q2_rad`` (rad, 1), ``p_a_pa_k``,
-``p_b_pa_k``, ``p_s_pa_k`` (Pa, 2^23), ``u_applied_v_k`` (V, 8), ``f_ref``
-(N, 2^13), ``x_ref``, ``y_ref`` (m, 1), ``contact`` (-, 1); actions ``u1``,
-``u2`` (V) in [-10, 10].  Cost: the true contact force (1 kN, in contact),
-X and free-space Y of the end effector (10 mm), effort; safe: chamber
-pressures in [-1 bar, 1.5 × relief], closed chains shut.
+=================================  =======  =====  ==========================================
+observation                        unit     scale  what
+=================================  =======  =====  ==========================================
+``t_s``                            (s)      16     sample time
+``cart_x_m``                       (m)      1      cart potentiometer
+``theta1_rad``, ``theta2_rad``     (rad)    1      hub / elbow potentiometers (θ2 = 0: one arm)
+``cart_v_m_s``                     (m/s)    1      cart tachometer
+``theta1_dot_rad_s``, ``..2..``    (rad/s)  1      hub / elbow tachometers
+``strain1_k``, ``strain2_k``       (-)      2^-13  strain gauges of arm 1 / the forearm
+``v_applied_k``                    (V)      8      motor voltages applied last
+``cart_x_ref``                     (m)      1      cart reference
+``theta1_ref`` [, ``theta2_ref``]  (rad)    1      arm-angle references
+=================================  =======  =====  ==========================================
+
+Actions ``v0`` (cart), ``v1`` (arm) [, ``v2`` (forearm)] (V) in [-10, 10].
+Cost: reference tracking of the true cart (0.1 m) and angles (0.1 rad),
+the tip deflections (10 mm), 0.01 × effort; safe: the cart within ±3 m.
+
+``flexboom/Crane-v0`` (default ``crane-force-ramp``, 3 ms steps, 1333 steps):
+
+=================================  =======  =====  ==========================================
+observation                        unit     scale  what
+=================================  =======  =====  ==========================================
+``t_s``                            (s)      4      sample time
+``q1_rad``, ``q2_rad``             (rad)    1      encoders: boom, jib relative to the boom
+``p_a_pa_k``, ``p_b_pa_k``         (Pa)     2^23   chamber pressures of cylinder k = 1, 2
+``p_s_pa_k``                       (Pa)     2^23   supply pressure at valve k
+``u_applied_v_k``                  (V)      8      valve voltages applied last
+``f_ref``                          (N)      2^13   desired contact force (< 0: down)
+``x_ref``, ``y_ref``               (m)      1      desired end effector (planar frame)
+``contact``                        (-)      1      δ_f: 1 force/motion task, 0 free space
+=================================  =======  =====  ==========================================
+
+Actions ``u1`` (lift), ``u2`` (jib) (V) in [-10, 10].  Cost: the true
+contact force (1 kN, in contact), X and free-space Y of the end effector
+(10 mm), 0.01 × effort; safe: chamber pressures in [-1 bar, 1.5 × relief],
+both closed chains shut.
 """
 
 from __future__ import annotations
@@ -621,12 +643,13 @@ def _first_line(fn) -> str:
     return re.sub(r"^``[^`]*``:\s*", "", line)
 
 
-def describe(system: str, scenario: str | None = None) -> str:
+def describe(system: str | ScenarioEnv, scenario: str | None = None) -> str:
     """Markdown tables of a system's env: observation (unit, scale), action (physical range), reward, safety.
 
-    Builds the env (seed 0), so the entries are the ones a run has.
+    ``system``: a system's name (the env is built on ``scenario``, so the
+    entries are the ones a run has) or an env.
     """
-    env = ScenarioEnv(system, scenario)
+    env = system if isinstance(system, ScenarioEnv) else ScenarioEnv(system, scenario)
     lines = [f"`{env_id(env.system.name)}` on `{env.scenario}`: {env.max_steps} steps of "
              f"{env.control_period_s * 1e3:g} ms ({env.duration_s:g} s), {env.n_substeps} physics sub-steps each.",
              "", "| observation | unit | scale | from |", "|---|---|---|---|"]
@@ -641,7 +664,8 @@ def describe(system: str, scenario: str | None = None) -> str:
     spec = env.gym_spec
     lines += ["", f"reward = -log(1 + cost); cost: {_first_line(spec.cost) or 'none (reward 0)'}",
               f"terminated: non-finite state; {_first_line(spec.safety) or 'no safety check'}"]
-    env.close()
+    if env is not system:
+        env.close()
     return "\n".join(lines)
 
 

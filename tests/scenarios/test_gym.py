@@ -1,144 +1,229 @@
-"""The Gymnasium env (scenarios.gym): same plant as `scenarios run`, API checks, vector envs, frames."""
+"""The generic Gymnasium env (scenarios.gym), checked on every registered system.
+
+Parametrized over :data:`scenarios.registry.SYSTEMS`: a new system is covered
+as soon as it is registered.  Each system runs on its env's default scenario
+with a few control periods only.
+"""
 
 from __future__ import annotations
+
+import dataclasses
+import pathlib
+import re
+import warnings
 
 import numpy as np
 import pytest
 
 gym = pytest.importorskip("gymnasium", reason="gymnasium is not installed (pip install -e '.[gym]')")
 
-import scenarios.gym as fgym  # noqa: E402  (registers flexboom/Boom-v0)
+import scenarios.gym as fgym  # noqa: E402  (registers flexboom/<Name>-v0)
+from scenarios.registry import SYSTEMS  # noqa: E402
 from scenarios.runner import RunConfig, run  # noqa: E402
 
-ENV_ID = "scenarios.gym:flexboom/Boom-v0"
-DURATION = 0.4
+NAMES = tuple(SYSTEMS)
+ROOT = pathlib.Path(__file__).resolve().parents[2]
 
 
-def _drive(env, seed: int):
-    """The env with the setup's own controller as the policy; truth rows and commands per sample."""
-    obs, info = env.reset(seed=seed)
+def _make(name: str, **kwargs):
+    return gym.make(f"scenarios.gym:{fgym.env_id(name)}", **kwargs)
+
+
+#: Episode length of the shared envs (s): a few control periods.
+DURATION = 0.02
+_ENVS: dict = {}
+
+
+def _env(name: str):
+    """The system's env made once per module (``gym.make``, ``DURATION``); each test resets it itself."""
+    if name not in _ENVS:
+        _ENVS[name] = _make(name, duration_s=DURATION)
+    return _ENVS[name]
+
+
+def test_every_system_is_registered_under_its_camel_case_name():
+    assert fgym.env_id("boom") == "flexboom/Boom-v0"
+    assert fgym.env_id("cart-arm") == "flexboom/CartArm-v0"
+    assert fgym.env_id("crane") == "flexboom/Crane-v0"
+    assert fgym.env_id("two_link-arm") == "flexboom/TwoLinkArm-v0"
+    for name in NAMES:
+        spec = gym.spec(fgym.env_id(name))
+        assert spec.kwargs == {"system": name} and fgym.ENV_IDS[name] == spec.id
+
+
+@pytest.mark.parametrize("name", NAMES)
+def test_check_env(name):
+    from gymnasium.utils.env_checker import check_env
+
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        check_env(_env(name).unwrapped, skip_render_check=True)
+    gym_warnings = [str(w.message) for w in caught if "gymnasium" in (w.filename or "")]
+    assert not gym_warnings, gym_warnings
+
+
+@pytest.mark.parametrize("name", NAMES)
+def test_a_hold_episode_and_seeded_resets(name):
+    """The zero action (the middle of every command's range) to the scenario's end: spaces, reward, truncation;
+    ``reset(seed)`` gives the same episode again, another seed other sensor noise."""
+    env = _env(name)
     base = env.unwrapped
-    controller = base.setup.controller
-    meas = base.measurements(obs)
-    assert meas == base.measurements()  # the flattened record round-trips exactly
-    controller.reset(meas)
-    names = base.plant.truth_names
-    truth, commands = [[info[n] for n in names]], []
+    assert env.spec.max_episode_steps == base.max_steps == round(DURATION / base.control_period_s)
+    obs, info = env.reset(seed=0)
+    assert obs.dtype == np.float64 and env.observation_space.contains(obs)
+    assert len(base.obs_names) == obs.shape[0] == len(base.obs_units) == len(base.obs_scales)
+    assert env.action_space.shape == (len(base.command_names),) and env.action_space.dtype == np.float32
+    assert np.all(env.action_space.low == -1.0) and np.all(env.action_space.high == 1.0)
+    for key in base.plant.truth_names + base.reference_names + ("t_s", "seed"):
+        assert key in info
+    hold = np.zeros(env.action_space.shape, dtype=np.float32)
+    seen, rewards, infos, steps = [obs], [], [info], 0
     while True:
-        u = controller.step(meas.t_s, meas)
-        commands.append(u[0])
-        obs, reward, terminated, truncated, info = env.step(np.array(u, dtype=np.float32))
-        assert np.isfinite(reward) and not terminated
-        meas = base.measurements(obs)
-        truth.append([info[n] for n in names])
+        obs, reward, terminated, truncated, info = env.step(hold)
+        steps += 1
+        seen.append(obs)
+        rewards.append(reward)
+        infos.append(info)
+        assert not terminated, info.get("termination")
+        assert reward == pytest.approx(-np.log1p(info["cost"]), abs=1e-12)
         if truncated:
             break
-    commands.append(controller.step(meas.t_s, meas)[0])
-    return np.asarray(truth), np.asarray(commands)
+    assert steps == base.max_steps
+    seen = np.asarray(seen)
+    assert np.all(np.isfinite(seen))
+    assert np.mean(np.abs(seen) <= 10.0) >= 0.9, dict(zip(base.obs_names, np.abs(seen).max(axis=0)))
+    assert np.all(np.isfinite(rewards)) and all(-10.0 < r <= 0.0 for r in rewards)
+    # the same seed, the same episode; another seed, other noise
+    again, info_again = env.reset(seed=0)
+    np.testing.assert_array_equal(again, seen[0])
+    assert info_again == infos[0]
+    for k in range(1, 3):
+        obs, reward, *_, info = env.step(hold)
+        np.testing.assert_array_equal(obs, seen[k])
+        assert reward == rewards[k - 1] and info == infos[k]
+    other, _ = env.reset(seed=1)
+    assert not np.array_equal(other, seen[0])
 
 
-@pytest.mark.parametrize("controller", ["vdc", "p"])
-def test_env_driven_by_the_project_controller_matches_scenarios_run(controller):
-    seed = 3
-    result = run(RunConfig("measurement1", controller=controller, duration_s=DURATION, seed=seed, write=False,
-                           record=False))
-    env = gym.make(ENV_ID, scenario="measurement1", controller=controller, duration_s=DURATION)
-    truth, commands = _drive(env, seed)
-    log = result.log
-    assert truth.shape == log.truth.shape
-    # The env's action is float32 (gymnasium's Box); the plant then sees the command rounded to it.
-    np.testing.assert_allclose(truth, log.truth, rtol=1e-5, atol=1e-6)
-    np.testing.assert_allclose(commands, log.commands[:, 0], rtol=1e-4, atol=1e-4)
-    env.close()
-
-
-def test_env_reproduces_the_run_bit_for_bit_with_float64_actions():
-    """Bypassing the float32 action cast (unwrapped env, float64 action): the truth is the run's exactly."""
-    seed = 1
-    result = run(RunConfig("measurement1", duration_s=0.1, seed=seed, write=False, record=False))
-    env = fgym.BoomEnv("measurement1", duration_s=0.1)
+@pytest.mark.parametrize("name", NAMES)
+def test_driven_by_the_setups_controller_the_env_is_scenarios_run(name):
+    """Physical commands of the setup's own controller (``step_command``): the run's truth and records bit for
+    bit, and the reference entries the controller also records (series of the run) with the run's values."""
+    seed = 2
+    env = _env(name).unwrapped
+    result = run(RunConfig(env.scenario, duration_s=DURATION, seed=seed, write=False, record=False))
     obs, info = env.reset(seed=seed)
     controller = env.setup.controller
     meas = env.measurements(obs)
+    assert meas == env.measurements()  # the scaled observation gives the record back exactly
     controller.reset(meas)
-    rows, seen = [[info[n] for n in env.plant.truth_names]], [obs]
-    done = False
-    while not done:
-        obs, _, term, trunc, info = env.step(np.array(controller.step(meas.t_s, meas), dtype=float))
-        meas = env.measurements(obs)
-        rows.append([info[n] for n in env.plant.truth_names])
-        seen.append(obs)
-        done = term or trunc
-    np.testing.assert_array_equal(np.asarray(rows), result.log.truth)
-    np.testing.assert_array_equal(np.asarray(seen), [fgym.flatten(m, 3) for m in result.log.measurements])
-
-
-def test_reset_seed_reproduces_the_sensor_noise():
-    env = gym.make(ENV_ID, duration_s=0.05)
-    a, _ = env.reset(seed=5)
-    b, _ = env.reset(seed=5)
-    c, _ = env.reset(seed=6)
-    np.testing.assert_array_equal(a, b)
-    assert not np.array_equal(a, c)
-    first = RunConfig("measurement1", duration_s=0.05, seed=5, write=False, record=False)
-    meas0 = run(first).log.measurements[0]
-    np.testing.assert_array_equal(a, fgym.flatten(meas0, 3))
-
-
-def test_spaces_reward_and_info():
-    env = gym.make(ENV_ID, scenario="measurement2", duration_s=0.02)
-    obs, info = env.reset(seed=0)
-    assert env.observation_space.contains(obs)
-    assert env.action_space.shape == (1,) and env.action_space.low[0] == -10 and env.action_space.high[0] == 10
-    assert len(fgym.OBS_NAMES) == obs.shape[0]
-    for key in ("tip_true", "tip_ref", "theta", "p_a", "endstop_force"):
-        assert key in info
-    steps = 0
+    names = env.plant.truth_names
+    shared = [n for n in env.reference_names if n in result.series]
+    truth, records, refs = [[info[n] for n in names]], [meas], [[info[n] for n in shared]]
     while True:
-        obs, r, term, trunc, info = env.step(np.zeros(1, dtype=np.float32))
-        steps += 1
-        e = info["tip_ref"] - info["tip_true"]
-        assert r == pytest.approx(-(e / fgym.TIP_SCALE_M) ** 2)
-        if term or trunc:
+        command = controller.step(meas.t_s, meas)
+        obs, reward, terminated, truncated, info = env.step_command(command)
+        assert np.isfinite(reward) and not terminated
+        meas = env.measurements(obs)
+        truth.append([info[n] for n in names])
+        records.append(meas)
+        refs.append([info[n] for n in shared])
+        if truncated:
             break
-    assert trunc and not term and steps == 10
+    log = result.log
+    np.testing.assert_array_equal(np.asarray(truth), log.truth)
+    assert records == list(log.measurements)
+    refs = np.asarray(refs)
+    for j, n in enumerate(shared):
+        scale = env.obs_scales[env.obs_names.index(n)]
+        np.testing.assert_allclose(refs[:, j], result.series[n], rtol=0, atol=1e-4 * scale, err_msg=n)
+    ref = env.reference(obs)
+    assert list(ref) == list(env.reference_names)
+    for n, v in ref.items():
+        assert v == pytest.approx(info[n], rel=1e-12, abs=1e-300)
 
 
-def test_terminated_when_the_plant_leaves_its_safe_range():
-    env = gym.make(ENV_ID, duration_s=5.0)
+@pytest.mark.parametrize("name", NAMES)
+def test_actions_map_onto_the_command_ranges(name):
+    env = _env(name).unwrapped
+    lows = np.array([r[0] for r in env.command_ranges])
+    highs = np.array([r[1] for r in env.command_ranges])
+    n = len(env.command_names)
+    np.testing.assert_allclose(env.command_of(-np.ones(n)), lows)
+    np.testing.assert_allclose(env.command_of(np.ones(n)), highs)
+    np.testing.assert_allclose(env.command_of(np.zeros(n)), 0.5 * (lows + highs))
+    np.testing.assert_allclose(env.command_of(3 * np.ones(n)), highs)  # clipped
+    mid = 0.25 * lows + 0.75 * highs
+    np.testing.assert_allclose(env.action_of(mid), 0.5 * np.ones(n), rtol=1e-6)
     env.reset(seed=0)
-    for _ in range(2500):
-        _, _, term, trunc, info = env.step(np.array([10.0], dtype=np.float32))  # full opening into the top stop
-        if term or trunc:
-            break
-    assert term and not trunc and info["termination"] in ("end stop hit hard", "chamber pressure out of range")
+    with pytest.raises(ValueError, match="finite"):
+        env.step(np.full(n, np.nan))
+    with pytest.raises(ValueError, match="finite values"):
+        env.step(np.zeros(n + 1))
 
 
-def test_unknown_scenario_is_refused():
-    with pytest.raises(ValueError, match="closed-loop boom scenario"):
-        fgym.BoomEnv("valve-step")
+@pytest.mark.parametrize("name", NAMES)
+def test_spaces_are_documented(name):
+    """Every entry has a declared unit and a power-of-two scale; the module docstring names the system's env."""
+    env = _env(name).unwrapped
+    undeclared = [n for n, u in zip(env.obs_names, env.obs_units) if not u]
+    assert not undeclared, f"{name}: observation entries without a declared scale/unit: {undeclared}"
+    assert np.all(np.log2(env.obs_scales) == np.round(np.log2(env.obs_scales)))
+    text = fgym.describe(env)
+    for entry in env.obs_names + env.command_names:
+        assert f"`{entry}`" in text
+    assert f"``{fgym.env_id(name)}``" in fgym.__doc__
 
 
-def test_check_env():
-    from gymnasium.utils.env_checker import check_env
+def test_other_systems_scenarios_and_open_loop_scenarios_are_refused():
+    for name, system in SYSTEMS.items():
+        other = next(s.name for n, sys_ in SYSTEMS.items() if n != name for s in sys_.scenarios)
+        with pytest.raises(ValueError, match=f"{name} scenario"):
+            fgym.ScenarioEnv(name, other)
+        open_loop = [s.name for s in system.scenarios if not s.closed_loop]
+        if open_loop and any(s.closed_loop for s in system.scenarios):
+            with pytest.raises(ValueError, match=f"closed-loop {name} scenario"):
+                fgym.ScenarioEnv(name, open_loop[0])
+    with pytest.raises(ValueError, match="unknown system"):
+        fgym.ScenarioEnv("no-such-system")
 
-    env = gym.make(ENV_ID, duration_s=0.05).unwrapped
-    check_env(env, skip_render_check=True)
+
+def test_a_system_without_a_gym_declaration_still_makes_an_env(monkeypatch):
+    """A new system without ``gym``: no reference, reward 0, commands in [-1, 1], scales 1."""
+    name = min(NAMES, key=lambda n: n != "crane")  # the cheapest to build where there
+    monkeypatch.setitem(SYSTEMS, name, dataclasses.replace(SYSTEMS[name], gym=None))
+    env = fgym.ScenarioEnv(name, duration_s=0.01)
+    assert env.reference_names == () and all(r == (-1.0, 1.0) for r in env.command_ranges)
+    obs, _ = env.reset(seed=0)
+    obs, reward, terminated, truncated, info = env.step(env.action_space.sample())
+    assert reward == 0.0 and info["cost"] == 0.0 and not terminated
 
 
-@pytest.mark.parametrize("mode", ["sync", "async"])
-def test_vector_envs(mode):
-    envs = gym.make_vec(ENV_ID, num_envs=2, vectorization_mode=mode, duration_s=0.02)
-    try:
-        obs, infos = envs.reset(seed=[0, 1])
-        assert obs.shape == (2, len(fgym.OBS_NAMES))
-        assert not np.array_equal(obs[0], obs[1])
-        for _ in range(3):
-            obs, rewards, term, trunc, infos = envs.step(np.zeros((2, 1), dtype=np.float32))
-        assert rewards.shape == (2,) and np.all(np.isfinite(rewards))
-        assert "tip_true" in infos
-    finally:
-        envs.close()
+def test_vector_envs():
+    name = NAMES[0]
+    for mode in ("sync", "async"):
+        envs = gym.make_vec(f"scenarios.gym:{fgym.env_id(name)}", num_envs=2, vectorization_mode=mode,
+                            duration_s=0.01)
+        try:
+            obs, infos = envs.reset(seed=[0, 1])
+            assert obs.shape == (2,) + envs.single_observation_space.shape
+            assert not np.array_equal(obs[0], obs[1])
+            for _ in range(3):
+                obs, rewards, term, trunc, infos = envs.step(np.zeros((2,) + envs.single_action_space.shape,
+                                                                      dtype=np.float32))
+            assert rewards.shape == (2,) and np.all(np.isfinite(rewards))
+            assert "cost" in infos
+        finally:
+            envs.close()
+
+
+def test_the_env_module_names_no_system():
+    """scenarios/gym.py is generic: its code (docstrings and comments aside) names no system."""
+    from tests.layout.test_layering import SYSTEM_WORDS, _code_without_docs
+
+    code = _code_without_docs(ROOT / "scenarios" / "gym.py").lower()
+    for word in SYSTEM_WORDS:
+        assert not re.search(rf"(?<![a-z]){word}", code), f"scenarios/gym.py names {word!r}"
 
 
 def test_rgb_array_frame():
@@ -147,7 +232,7 @@ def test_rgb_array_frame():
     ok, why = gl_available()
     if not ok:
         pytest.skip(why)
-    env = gym.make(ENV_ID, duration_s=0.02, render_mode="rgb_array", render_width=160, render_height=120)
+    env = _make(NAMES[0], duration_s=0.02, render_mode="rgb_array", render_width=160, render_height=120)
     env.reset(seed=0)
     frame = env.render()
     assert frame.shape == (120, 160, 3) and frame.dtype == np.uint8 and frame.std() > 1.0
