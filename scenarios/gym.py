@@ -235,20 +235,26 @@ class RecordLayout:
     Parameters
     ----------
     sample
-        One record (a NamedTuple or a dataclass whose fields are numbers
-        and (nested) tuples of numbers).
+        One record: a NamedTuple or a dataclass whose fields are numbers
+        and (nested) tuples of numbers (entries named after the fields), or
+        a bare number, tuple or 1-D array (entries ``meas``, ``meas_k``).
     """
 
+    #: The field name of a bare record.
+    BARE = "meas"
+
     def __init__(self, sample: Any) -> None:
+        self.type = type(sample)
+        self.bare = False
         if hasattr(sample, "_fields"):
             fields = tuple(sample._fields)
         elif dataclasses.is_dataclass(sample) and not isinstance(sample, type):
             fields = tuple(f.name for f in dataclasses.fields(sample))
         else:
-            raise TypeError(f"the sensors' record must be a NamedTuple or a dataclass, got {type(sample).__name__}")
-        self.type = type(sample)
+            self.bare = True
+            fields = (self.BARE,)
         self.fields = fields
-        self.shapes = tuple(_shape(getattr(sample, f), f) for f in fields)
+        self.shapes = tuple(_shape(self._get(sample, f), f) for f in fields)
         names: list[str] = []
         owner: list[str] = []
         for f, s in zip(fields, self.shapes):
@@ -262,11 +268,16 @@ class RecordLayout:
     def __len__(self) -> int:
         return len(self.names)
 
+    def _get(self, record: Any, field: str):
+        if self.bare:
+            return record.tolist() if isinstance(record, np.ndarray) else record
+        return getattr(record, field)
+
     def flatten(self, record: Any) -> list[float]:
         """The record's entries in :attr:`names` order."""
         out: list = []
         for f, s in zip(self.fields, self.shapes):
-            _leaves(getattr(record, f), s, out)
+            _leaves(self._get(record, f), s, out)
         if len(out) != len(self.names):
             raise ValueError("a measurement record of another shape")
         return out
@@ -280,6 +291,9 @@ class RecordLayout:
         i = 0
         for f, s in zip(self.fields, self.shapes):
             kwargs[f], i = _rebuild(s, values, i)
+        if self.bare:
+            value = kwargs[self.BARE]
+            return np.array(value) if issubclass(self.type, np.ndarray) else value
         return self.type(**kwargs)
 
 

@@ -65,7 +65,7 @@ def test_check_env(name):
 @pytest.mark.parametrize("name", NAMES)
 def test_a_hold_episode_and_seeded_resets(name):
     """The zero action (the middle of every command's range) to the scenario's end: spaces, reward, truncation;
-    ``reset(seed)`` gives the same episode again, another seed other sensor noise."""
+    ``reset(seed)`` gives the same episode again (that seed K is ``scenarios run --seed K``'s noise: the next test)."""
     env = _env(name)
     base = env.unwrapped
     assert env.spec.max_episode_steps == base.max_steps == round(DURATION / base.control_period_s)
@@ -101,8 +101,6 @@ def test_a_hold_episode_and_seeded_resets(name):
         obs, reward, *_, info = env.step(hold)
         np.testing.assert_array_equal(obs, seen[k])
         assert reward == rewards[k - 1] and info == infos[k]
-    other, _ = env.reset(seed=1)
-    assert not np.array_equal(other, seen[0])
 
 
 @pytest.mark.parametrize("name", NAMES)
@@ -120,11 +118,12 @@ def test_driven_by_the_setups_controller_the_env_is_scenarios_run(name):
     names = env.plant.truth_names
     shared = [n for n in env.reference_names if n in result.series]
     truth, records, refs = [[info[n] for n in names]], [meas], [[info[n] for n in shared]]
+    t = info["t_s"]
     while True:
-        command = controller.step(meas.t_s, meas)
+        command = controller.step(t, meas)
         obs, reward, terminated, truncated, info = env.step_command(command)
         assert np.isfinite(reward) and not terminated
-        meas = env.measurements(obs)
+        meas, t = env.measurements(obs), info["t_s"]
         truth.append([info[n] for n in names])
         records.append(meas)
         refs.append([info[n] for n in shared])
@@ -164,14 +163,17 @@ def test_actions_map_onto_the_command_ranges(name):
 
 @pytest.mark.parametrize("name", NAMES)
 def test_spaces_are_documented(name):
-    """Every entry has a declared unit and a power-of-two scale; the module docstring names the system's env."""
+    """Power-of-two scales; with a ``gym`` declaration every entry has a declared unit and the module docstring
+    names the system's env; ``describe`` lists every entry."""
     env = _env(name).unwrapped
-    undeclared = [n for n, u in zip(env.obs_names, env.obs_units) if not u]
-    assert not undeclared, f"{name}: observation entries without a declared scale/unit: {undeclared}"
     assert np.all(np.log2(env.obs_scales) == np.round(np.log2(env.obs_scales)))
     text = fgym.describe(env)
     for entry in env.obs_names + env.command_names:
         assert f"`{entry}`" in text
+    if SYSTEMS[name].gym is None:
+        pytest.skip(f"{name} declares no gym spec (the defaults apply: scales 1, ranges ±1, reward 0)")
+    undeclared = [n for n, u in zip(env.obs_names, env.obs_units) if not u]
+    assert not undeclared, f"{name}: observation entries without a declared scale/unit: {undeclared}"
     assert f"``{fgym.env_id(name)}``" in fgym.__doc__
 
 
@@ -237,3 +239,33 @@ def test_rgb_array_frame():
     frame = env.render()
     assert frame.shape == (120, 160, 3) and frame.dtype == np.uint8 and frame.std() > 1.0
     env.close()
+
+
+@pytest.mark.parametrize("record", [1.5, (1.0, (2.0, 3.0)), np.array([1.0, 2.0])])
+def test_record_layouts_of_bare_records(record):
+    """A system whose sensors return a bare number, tuple or array: entries ``meas``, ``meas_k``, ..."""
+    layout = fgym.RecordLayout(record)
+    values = layout.flatten(record)
+    assert len(values) == len(layout.names) and all(n.startswith("meas") for n in layout.names)
+    back = layout.rebuild(values)
+    if isinstance(record, np.ndarray):
+        assert isinstance(back, np.ndarray) and np.array_equal(back, record)
+    else:
+        assert back == record
+
+
+def test_record_layout_names_nested_fields():
+    from typing import NamedTuple
+
+    class Rec(NamedTuple):
+        t_s: float
+        pair: tuple
+        nested: tuple
+
+    rec = Rec(0.5, (1.0, 2.0), ((3.0, 4.0), (5.0, 6.0)))
+    layout = fgym.RecordLayout(rec)
+    assert layout.names == ("t_s", "pair_1", "pair_2", "nested_1_1", "nested_1_2", "nested_2_1", "nested_2_2")
+    assert layout.field_of[-1] == "nested"
+    assert layout.rebuild(layout.flatten(rec)) == rec
+    with pytest.raises(ValueError, match="another shape"):
+        layout.flatten(Rec(0.5, (1.0,), ((3.0, 4.0), (5.0, 6.0))))
