@@ -81,4 +81,5 @@ SYSTEM = System(
                       lazy("systems.boom.commands", "describe_arguments"), lazy("systems.boom.commands", "describe"))),
     linearizations=(Linearization("boom", "the boom held at mid-stroke, valve at null (P baseline closed loop)",
                                   lazy("systems.boom.linear", "build")),),
+    gym=lazy("systems.boom.metrics", "gym_spec"),
 )
