@@ -15,24 +15,25 @@ seed (sensor noise and biases), from child ``k`` of
 ``numpy.random.SeedSequence(spec.seed).spawn(K)``: a variant's values do not
 depend on how many workers run it, or in which order.
 
-Parameter names (stable; an unknown name is a one-line error before
-anything runs):
+Parameter names (stable; an unknown name is a one-line error, listing the known ones, before anything
+runs): every field of the system's plant options, of the scenario's options and of each controller's
+settings, found in the system's declaration alone (:mod:`scenarios.parameters`):
 
 =============================================  ===============================================================
-``plant.segments``, ``plant.tip_mass_kg``,     :class:`systems.boom.options.BoomPlantOptions` fields
-``plant.timestep_s``, ``plant.damping_scale``  (``damping_scale``: structural damping ×)
-``hydraulics.supply_pressure_pa``,             the plant's circuit (the controller keeps the nominal one)
-``hydraulics.bulk_modulus_pa``,
-``hydraulics.friction_scale``,
-``hydraulics.dead_volume_scale``
-``geometry.l1_m``, ``geometry.l2_m``           arms of the reconstructed base, the chain re-solved
+``plant.<field>``                              a field of the system's plant options, e.g. ``plant.tip_mass_kg``
 ``options.<field>``                            the scenario's options, e.g. ``options.sensor_noise_scale``
+``<controller>.<path>``                        a field of the controller's settings, nested dataclasses
+                                               walked: ``vdc.gains.k_mb``, ``p.gains.kp_v_per_m``; the short
+                                               ``vdc.k_mb`` where the leaf's name is unique in the settings
 ``run.duration_s``                             simulated time (s)
 ``run.adapt``                                  the controller's parameter adaptation (``--adapt``), bool
-``vdc.<field>``                                :class:`vdc.gains.VDCGains` or :class:`vdc.gains.SignalConditioning`
-``p.kp_v_per_m``                               :class:`control.boom_p.PGains`
 ``debug.fail``                                 a truthy value makes the variant raise (tests)
 =============================================  ===============================================================
+
+and the aliases a system declares (``System.sweep.aliases``; the boom's ``hydraulics.*`` and
+``geometry.*`` for its plant perturbations, ``plant.structural_damping_scale``).  A controller's parameters
+apply to its own rows only.  Values are coerced to the field's type (an integral float to an integer
+field; a distribution's draw for an integer field is rounded); the dataclasses check the ranges.
 
 Spec file (TOML)::
 
@@ -51,15 +52,20 @@ Spec file (TOML)::
     "plant.segments" = [6, 9]   # a grid
     "options.path_order" = 7    # a constant
 
-    [goals]                     # optional; measurement-like scenarios have the default goals below
+    [goals]                     # optional; default: the system's (System.sweep.goals), else finite = true
     final_boom_angle_error_deg = { abs_max = 0.1 }
 
-A normal distribution with bounds is clipped to them.
+``controllers`` defaults to the system's default controller.  A normal
+distribution with bounds is clipped to them.
 
 Outputs in ``--out DIR``: ``results.csv`` (one row per variant, sorted by
 variant: its index, controller, plant variant, seed, status, ``pass``, the
 goals it missed, the error if it raised, its wall time, its parameters, its
-metrics), ``results.jsonl`` (the rows in the order they finished, appended as
+metrics; one column per parameter, named as the spec names it: a metric that
+only repeats a parameter's value in every row, the run's echo of its
+configuration such as ``tip_mass_kg`` and ``plant_tip_mass_kg`` for
+``plant.tip_mass_kg``, is left out; a missing value — not reported, null or
+NaN — is an empty cell), ``results.jsonl`` (the rows in the order they finished, appended as
 they finish; ``--resume`` reads it), ``spec.json``, ``summary.json`` (pass
 rates per controller and goal, metric quantiles, the worst variants) and
 ``summary.png`` (needs the ``plot`` extra).
@@ -86,20 +92,9 @@ import numpy as np
 #: Directory of the shipped specs (``python -m scenarios sweep robustness``).
 SPECS_DIR = Path(__file__).resolve().parent / "specs"
 
-#: Measurement goals (thesis measurement 1, as ``scenarios.tune_vdc`` checks them):
+#: Goals of a spec that gives none, for a system that declares none (``System.sweep.goals``):
 #: metric -> bounds.  ``abs_max``: |value| <= bound; ``max``/``min``: value <= / >= bound; ``equals``.
-DEFAULT_GOALS: dict[str, dict[str, Any]] = {
-    "final_boom_angle_error_deg": {"abs_max": 0.1},
-    "residual_tip_vibration_p2p_mm": {"max": 3.5},
-    "valve_saturation_fraction": {"max": 0.0},
-    "finite": {"equals": True},
-    "x_min_m": {"min": -0.001},
-    "x_max_m": {"max": 0.301},
-    "min_p_a_bar": {"min": 0.0},
-    "min_p_b_bar": {"min": 0.0},
-    "peak_p_a_bar": {"max": 230.0},
-    "peak_p_b_bar": {"max": 230.0},
-}
+DEFAULT_GOALS: dict[str, dict[str, Any]] = {"finite": {"equals": True}}
 
 #: Run metrics that depend on the wall clock or the run's identity, left out of the rows (only ``wall_s``,
 #: the variant's own, is kept) so that the same spec gives the same table.
@@ -108,19 +103,13 @@ WALL_CLOCK_METRICS = frozenset({"run_id", "wall_s", "real_time_factor"})
 FIRST_COLUMNS = ("variant", "controller", "plant_variant", "sample", "seed", "status", "pass", "failed_goals",
                  "error", "wall_s")
 
-_PLANT_ALIASES = {
-    "plant.segments": "segments",
-    "plant.tip_mass_kg": "tip_mass_kg",
-    "plant.timestep_s": "timestep_s",
-    "plant.damping_scale": "damping_scale",
-    "plant.structural_damping_scale": "damping_scale",
-    "hydraulics.supply_pressure_pa": "supply_pressure_pa",
-    "hydraulics.bulk_modulus_pa": "bulk_modulus_pa",
-    "hydraulics.friction_scale": "friction_scale",
-    "hydraulics.dead_volume_scale": "dead_volume_scale",
-    "geometry.l1_m": "l1_m",
-    "geometry.l2_m": "l2_m",
-}
+
+def default_goals(scenario: str) -> dict[str, dict[str, Any]]:
+    """The goals of a spec of ``scenario`` that gives none: its system's, else :data:`DEFAULT_GOALS`."""
+    from scenarios.registry import system_of
+
+    declared = system_of(scenario).sweep.goals
+    return {k: dict(v) for k, v in (declared or DEFAULT_GOALS).items()}
 
 
 class SpecError(ValueError):
@@ -189,14 +178,15 @@ class Distribution:
 class SweepSpec:
     """A sweep: scenario, controllers, parameters (name → :class:`Grid` or :class:`Distribution`), samples, seed.
 
-    ``gains`` maps a controller to a gain-set name or gain-set file; ``goals``
-    maps a metric to its bounds (default: :data:`DEFAULT_GOALS` for closed-loop
-    measurements).  Validated on construction (names, distributions, every
-    variant's values; :class:`SpecError`, one line).
+    ``controllers`` defaults to the system's default controller; ``gains``
+    maps a controller to a gain-set name or gain-set file; ``goals`` maps a
+    metric to its bounds (default: :func:`default_goals`, the system's).
+    Validated on construction (names, distributions, every variant's values;
+    :class:`SpecError`, one line).
     """
 
     scenario: str
-    controllers: tuple[str, ...] = ("vdc",)
+    controllers: tuple[str, ...] | None = None
     parameters: tuple[tuple[str, Any], ...] = ()
     samples: int = 1
     seed: int = 0
@@ -210,6 +200,11 @@ class SweepSpec:
 
         if self.scenario not in SCENARIOS:
             raise SpecError(f"unknown scenario {self.scenario!r}; known: {', '.join(SCENARIOS)}")
+        from scenarios.registry import system_of
+
+        system = system_of(self.scenario)
+        if self.controllers is None:
+            object.__setattr__(self, "controllers", (system.default_controller,))
         if isinstance(self.controllers, str):
             object.__setattr__(self, "controllers", (self.controllers,))
         object.__setattr__(self, "controllers", tuple(self.controllers))
@@ -234,9 +229,6 @@ class SweepSpec:
         dupes = sorted({n for n in names if names.count(n) > 1})
         if dupes:
             raise SpecError(f"parameter(s) given twice: {', '.join(dupes)}")
-        from scenarios.registry import system_of
-
-        system = system_of(self.scenario)
         if not self.controllers:
             raise SpecError("controllers must name at least one controller")
         for c in self.controllers:
@@ -245,8 +237,17 @@ class SweepSpec:
         for c, _ in self.gains:
             if c not in self.controllers:
                 raise SpecError(f"gains given for {c!r}, which the sweep does not run")
-        for name in names:
-            _check_name(name, self.scenario)
+        resolved = {name: _check_name(name, self.scenario) for name in names}
+        by_canonical: dict[str, list[str]] = {}
+        for name, par in resolved.items():
+            by_canonical.setdefault(par.name, []).append(name)
+        twice = [" and ".join(v) for v in by_canonical.values() if len(v) > 1]
+        if twice:
+            raise SpecError(f"parameter given twice under two names: {'; '.join(twice)}")
+        for name, par in resolved.items():
+            if par.controller is not None and par.controller not in self.controllers:
+                raise SpecError(f"parameter {name} is the {par.controller} controller's, which the sweep does not "
+                                f"run (controllers: {', '.join(self.controllers)})")
         for metric, bounds in self.goal_items():
             for kind, _ in bounds:
                 if kind not in ("abs_max", "max", "min", "equals"):
@@ -278,7 +279,7 @@ class SweepSpec:
     def goal_items(self) -> tuple:
         if self.goals is not None:
             return self.goals
-        return tuple((k, tuple(v.items())) for k, v in DEFAULT_GOALS.items())
+        return tuple((k, tuple(v.items())) for k, v in default_goals(self.scenario).items())
 
     def plant_variants(self) -> list[tuple[dict, int]]:
         """``(parameter values, run seed)`` of every plant variant, in order."""
@@ -291,8 +292,8 @@ class SweepSpec:
             run_seed = int(child.generate_state(1, dtype=np.uint32)[0])
             values = {}
             for name, par in self.parameters:
-                values[name] = point[name] if isinstance(par, Grid) else par.draw(rng)
-                values[name] = _typed(name, values[name], self.scenario)
+                drawn = not isinstance(par, Grid)
+                values[name] = _typed(name, point[name] if not drawn else par.draw(rng), self.scenario, drawn=drawn)
             out.append((values, run_seed))
         return out
 
@@ -366,48 +367,28 @@ def _as_parameter(key, value):
 
 
 def known_names(scenario: str) -> list[str]:
-    """Every parameter name a sweep of ``scenario`` may use."""
-    from scenarios.registry import SCENARIOS, system_of
+    """Every parameter name a sweep of ``scenario`` may use (canonical names, then the accepted aliases)."""
+    from scenarios.parameters import known_names as names
 
-    system = system_of(scenario)
-    names = []
-    plant_fields = [f.name for f in dataclasses.fields(system.plant_options)]
-    if system.name == "boom":
-        names += [n for n, f in _PLANT_ALIASES.items() if f in plant_fields]
-    else:
-        names += [f"plant.{f}" for f in plant_fields]
-    opts = SCENARIOS[scenario].options
-    if opts is not None and dataclasses.is_dataclass(opts):
-        names += [f"options.{f.name}" for f in dataclasses.fields(opts)]
-    names.append("run.duration_s")
-    if system.adaptive_controllers:
-        names.append("run.adapt")
-    if system.name == "boom":
-        from control.boom_p import PGains
-        from vdc.gains import SignalConditioning, VDCGains
-
-        names += [f"vdc.{f.name}" for f in dataclasses.fields(VDCGains)]
-        names += [f"vdc.{f.name}" for f in dataclasses.fields(SignalConditioning)
-                  if f.name not in {g.name for g in dataclasses.fields(VDCGains)}]
-        names += [f"p.{f.name}" for f in dataclasses.fields(PGains)]
-    names.append("debug.fail")
-    return names
+    return names(scenario)
 
 
-def _check_name(name: str, scenario: str) -> None:
-    known = known_names(scenario)
-    if name not in known:
-        groups = sorted({n.split(".")[0] + ".*" if n.startswith(("vdc.", "options.")) else n for n in known})
-        raise SpecError(f"unknown parameter {name!r} for {scenario}; known: {', '.join(groups)} "
-                        f"(vdc.* = VDCGains/SignalConditioning fields, options.* = the scenario's options)")
+def _check_name(name: str, scenario: str):
+    """The :class:`scenarios.parameters.Parameter` called ``name``, or a one-line :class:`SpecError`."""
+    from scenarios.parameters import UnknownParameter, resolve
+
+    try:
+        return resolve(name, scenario)
+    except UnknownParameter as exc:
+        raise SpecError(str(exc)) from None
 
 
-def _typed(name: str, value, scenario: str):
-    """Integers where the field is an integer (``plant.segments`` drawn from a distribution is rounded)."""
-    if name in ("plant.segments", "vdc.n_sections", "options.path_order") and isinstance(value, float):
-        return int(round(value))
+def _typed(name: str, value, scenario: str, *, drawn: bool = False):
+    """``value`` as a plain Python value; a distribution's draw for an integer parameter rounded."""
     if isinstance(value, np.generic):
-        return value.item()
+        value = value.item()
+    if drawn and isinstance(value, float) and _check_name(name, scenario).integer:
+        return int(round(value))
     return value
 
 
@@ -487,59 +468,58 @@ def spec_from_dict(data: Mapping) -> SweepSpec:
 
 
 def _run_config(task: dict):
-    """The :class:`scenarios.runner.RunConfig` of a task (validates; ``ValueError`` on a bad value)."""
+    """The :class:`scenarios.runner.RunConfig` of a task (validates; ``ValueError`` on a bad value).
+
+    Each parameter goes where :mod:`scenarios.parameters` says: a plant or scenario option (coerced to the
+    field's type), the run's duration or adaptation, or a field of the controller's settings (only for
+    that controller's rows).
+    """
+    from scenarios.parameters import OPTIONS, PLANT, RUN, SETTINGS, coerce, resolve
     from scenarios.registry import system_of
     from scenarios.runner import RunConfig
 
     system = system_of(task["scenario"])
+    controller = task["controller"]
     plant: dict = {}
     options: dict = {}
-    gains_vdc: dict = {}
-    gains_p: dict = {}
+    changes: dict = {}
     adapt = False
     duration = task["duration_s"]
     for name, value in task["parameters"].items():
-        if name in _PLANT_ALIASES:
-            plant[_PLANT_ALIASES[name]] = value
-        elif name.startswith("plant."):
-            plant[name[6:]] = value
-        elif name.startswith("options."):
-            options[name[8:]] = value
-        elif name == "run.duration_s":
-            duration = value
-        elif name == "run.adapt":
-            if not isinstance(value, bool):
-                raise ValueError(f"run.adapt must be true or false, got {value!r}")
-            adapt = value
-        elif name.startswith("vdc."):
-            gains_vdc[name[4:]] = value
-        elif name.startswith("p."):
-            gains_p[name[2:]] = value
-    controller = task["controller"]
+        par = resolve(name, task["scenario"])
+        if par.group == PLANT:
+            plant[par.path[0]] = coerce(value, par.types, par.default, where=name)
+        elif par.group == OPTIONS:
+            options[par.path[0]] = coerce(value, par.types, par.default, where=name)
+        elif par.group == RUN and par.path == ("duration_s",):
+            duration = coerce(value, par.types, where=name)
+        elif par.group == RUN and par.path == ("adapt",):
+            if not isinstance(value, (bool, np.bool_)):
+                raise ValueError(f"{name} must be true or false, got {value!r}")
+            adapt = bool(value)
+        elif par.group == SETTINGS and par.controller == controller:
+            changes[".".join(par.path)] = value
     settings = None
     if adapt and controller not in system.adaptive_controllers:
         adapt = False  # the other controllers of the sweep have no adaptive variant: run them as they are
-    if system.settings is not None and (task["gains"] is not None or gains_vdc or gains_p or adapt):
+    if system.settings is not None and (task["gains"] is not None or changes or adapt):
         settings = system.settings(controller, task["gains"], **({"adapt": True} if adapt else {}))
-        changes = gains_vdc if controller == "vdc" else gains_p if controller == "p" else {}
         if changes:
-            settings = _with_gains(settings, changes)
+            settings = with_settings(settings, changes, controller)
     return RunConfig(task["scenario"], controller=controller, seed=task["seed"], write=False, record=False,
                      progress=False, duration_s=duration, plant=plant or None, options=options or None,
                      settings=settings)
 
 
-def _with_gains(settings, changes: dict):
-    from systems.boom.controllers import _replace_fields
+def with_settings(settings, changes: Mapping[str, Any], controller: str = "settings", *, label: str = "+sweep"):
+    """``settings`` with the fields at the dotted paths ``changes`` replaced
+    (:func:`scenarios.parameters.replace_paths`); a ``name`` label field, unless set, gets ``label`` appended."""
+    from scenarios.parameters import replace_paths
 
-    gain_fields = {f.name for f in dataclasses.fields(settings.gains)}
-    g = {k: v for k, v in changes.items() if k in gain_fields}
-    c = {k: v for k, v in changes.items() if k not in gain_fields}
-    new = dataclasses.replace(settings, gains=_replace_fields(settings.gains, g, "gains"),
-                              name=f"{settings.name}+sweep")
-    if c:
-        new = dataclasses.replace(new, conditioning=_replace_fields(settings.conditioning, c, "conditioning"),
-                                  derivatives="custom")
+    new = replace_paths(settings, dict(changes), what=controller)
+    names = {f.name for f in dataclasses.fields(new)}
+    if label and "name" in names and "name" not in changes and isinstance(new.name, str):
+        new = dataclasses.replace(new, name=f"{new.name}{label}")
     return new
 
 
@@ -661,24 +641,58 @@ def _read_jsonl(path: Path) -> list[dict]:
 
 
 def write_results_csv(path: Path, rows: list[dict], spec: SweepSpec) -> None:
+    """``results.csv``: one row per variant, one column per parameter (echoes left out), empty = missing."""
     rows = sorted(rows, key=lambda r: r["variant"])
     params = [k for k, _ in spec.parameters]
-    metric_keys = sorted({k for r in rows for k in r} - set(FIRST_COLUMNS) - set(params) - {"worst_goal_ratio"})
+    echoes = echo_columns(rows, spec)
+    metric_keys = sorted({k for r in rows for k in r} - set(FIRST_COLUMNS) - set(params) - {"worst_goal_ratio"}
+                         - echoes)
     columns = list(FIRST_COLUMNS) + ["worst_goal_ratio"] + params + metric_keys
     tmp = path.with_suffix(".csv.tmp")
     with tmp.open("w", newline="") as fh:
         w = csv.writer(fh)
         w.writerow(columns)
         for r in rows:
-            w.writerow([_cell(r.get(c, "")) for c in columns])
+            w.writerow([_cell(r.get(c)) for c in columns])
     os.replace(tmp, path)
 
 
+def echo_columns(rows: list[dict], spec: SweepSpec) -> set[str]:
+    """The metric keys that only repeat a parameter's value: the run's echo of its configuration.
+
+    A candidate for parameter ``P`` (canonical name ``group.path.leaf``) is
+    the metric ``leaf`` or ``P``/the canonical name with ``_`` for ``.``
+    (``tip_mass_kg``, ``plant_tip_mass_kg`` for ``plant.tip_mass_kg``); it is
+    an echo if, in every row that has it, it equals the parameter's value.
+    """
+    out = set()
+    params = {k for k, _ in spec.parameters}
+    for name, _ in spec.parameters:
+        canonical = _check_name(name, spec.scenario).name
+        candidates = {canonical.rsplit(".", 1)[-1], canonical.replace(".", "_"), name.replace(".", "_")}
+        for key in candidates - params - set(FIRST_COLUMNS) - {"worst_goal_ratio"}:
+            seen = [r for r in rows if key in r]
+            if seen and all(_same(r[key], r.get(name)) for r in seen):
+                out.add(key)
+    return out
+
+
+def _same(a, b) -> bool:
+    if isinstance(a, bool) or isinstance(b, bool):
+        return a is b or (isinstance(a, bool) and isinstance(b, bool) and a == b)
+    if isinstance(a, (int, float)) and isinstance(b, (int, float)):
+        return float(a) == float(b)
+    return a == b
+
+
 def _cell(v):
+    """A CSV cell: missing, None and NaN are all the empty cell; floats in full precision."""
     if v is None:
         return ""
-    if isinstance(v, float):
-        return repr(v)
+    if isinstance(v, (float, np.floating)):
+        return "" if math.isnan(v) else repr(float(v))
+    if isinstance(v, np.generic):
+        return v.item()
     return v
 
 
@@ -815,6 +829,8 @@ def summarize(rows: list[dict], spec: SweepSpec) -> dict:
                  "n_variants": spec.n_variants, "n_rows": len(rows),
                  "goals": {k: dict(b) for k, b in spec.goal_items()}, "controllers": {}}
     params = [k for k, _ in spec.parameters]
+    shown = [g for g, _ in spec.goal_items()]
+    shown += [m for m, _ in _table_metrics(spec.scenario) if m not in shown]
     for c in spec.controllers:
         rs = sorted((r for r in rows if r["controller"] == c), key=lambda r: r["variant"])
         if not rs:
@@ -841,9 +857,15 @@ def summarize(rows: list[dict], spec: SweepSpec) -> dict:
                            "worst_goal_ratio": _finite_or_none(r["worst_goal_ratio"]),
                            "parameters": {p: r.get(p) for p in params},
                            "metrics": {g: _finite_or_none(r.get(g)) if not isinstance(r.get(g), bool) else r.get(g)
-                                       for g, _ in spec.goal_items()}} for r in worst]
+                                       for g in shown}} for r in worst]
         out["controllers"][c] = entry
     return out
+
+
+def _table_metrics(scenario: str) -> tuple[tuple[str, str], ...]:
+    from scenarios.registry import system_of
+
+    return tuple(system_of(scenario).sweep.table_metrics)
 
 
 def write_figure(path: Path, rows: list[dict], spec: SweepSpec) -> tuple[Path | None, str | None]:
@@ -855,10 +877,9 @@ def write_figure(path: Path, rows: list[dict], spec: SweepSpec) -> tuple[Path | 
         import matplotlib.pyplot as plt
     except ImportError:
         return None, "summary.png skipped: matplotlib is missing (pip install -e '.[plot]')"
-    metrics = [m for m in ("final_boom_angle_error_deg", "residual_tip_vibration_p2p_mm", "tip_rms_error_mm",
-                           "valve_saturation_fraction") if any(isinstance(r.get(m), float) for r in rows)]
-    if not metrics:
-        metrics = [k for k, _ in spec.goal_items() if any(isinstance(r.get(k), float) for r in rows)][:4]
+    first = [m for m, _ in _table_metrics(spec.scenario)]
+    first += [k for k, _ in spec.goal_items() if k not in first]
+    metrics = [m for m in first if any(isinstance(r.get(m), float) for r in rows)][:4]
     params = [k for k, v in spec.parameters if not (isinstance(v, Grid) and len(v.values) == 1)][:8]
     if not metrics:
         return None, "summary.png skipped: no numeric metrics"
@@ -899,7 +920,9 @@ def format_summary(summary: dict) -> str:
 
 
 def summary_markdown(summary: dict, *, worst: int = 3) -> str:
-    """The README's table of a sweep: pass rates per controller and goal, then the worst variants."""
+    """The README's table of a sweep: pass rates per controller and goal, then the worst variants (with the
+    metrics of the system's ``sweep.table_metrics``)."""
+    table = _table_metrics(summary["scenario"])
     goals = None
     lines = []
     for c, e in summary["controllers"].items():
@@ -917,12 +940,12 @@ def summary_markdown(summary: dict, *, worst: int = 3) -> str:
                 continue
             if params is None:
                 params = list(w["parameters"])
-                lines.append("| ctrl | plant variant | missed | final err (°) | residual vib. (mm) | "
+                lines.append("| ctrl | plant variant | missed | " + "".join(f"{h} | " for _, h in table)
                              + " | ".join(f"`{p}`" for p in params) + " |")
-                lines.append("|---|---|---|---|---|" + "---|" * len(params))
+                lines.append("|---|---|---|" + "---|" * len(table) + "---|" * len(params))
             m = w["metrics"]
-            cells = [("–" if v is None else f"{v:.4g}") for v in (m.get("final_boom_angle_error_deg"),
-                                                                  m.get("residual_tip_vibration_p2p_mm"))]
+            cells = [("–" if not isinstance(m.get(k), (int, float)) or isinstance(m.get(k), bool)
+                      else f"{m[k]:.4g}") for k, _ in table]
             cells += [("–" if w["parameters"][p] is None else f"{w['parameters'][p]:.3g}") for p in params]
             missed = (w["failed_goals"].replace(";", ", ") or w["status"]).replace("_", " ")
             lines.append(f"| {c} | {w['plant_variant']} | {missed} | " + " | ".join(cells) + " |")
@@ -982,7 +1005,7 @@ def command(args, parser) -> int:
 
 
 def throughput(workers: Sequence[int] = (1, 2), variants: int = 16, spec: str = "robustness",
-               controller: str = "vdc") -> dict:
+               controller: str | None = None) -> dict:
     """Simulated seconds per wall second of a ``variants``-variant sweep of ``spec`` (one controller) on a
     LocalCluster of each worker count (cluster start-up excluded: the clock runs from submission to the
     last row).  The rows must be identical whatever the workers; that is checked too."""
@@ -991,6 +1014,7 @@ def throughput(workers: Sequence[int] = (1, 2), variants: int = 16, spec: str = 
     from distributed import Client, LocalCluster
 
     base = load_spec(spec)
+    controller = controller or base.controllers[0]
     s = dataclasses.replace(base, controllers=(controller,), samples=variants, name=f"{base.name}-throughput")
     out: dict = {"spec": s.name, "scenario": s.scenario, "controller": controller, "variants": s.n_variants,
                  "cpus": os.cpu_count(), "runs": []}
@@ -1022,7 +1046,7 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--workers", default="1,2", help="comma-separated worker counts")
     p.add_argument("--variants", type=int, default=16)
     p.add_argument("--spec", default="robustness")
-    p.add_argument("--controller", default="vdc")
+    p.add_argument("--controller", default=None, help="default: the spec's first controller")
     args = p.parse_args(argv)
     if not args.throughput:
         p.error("nothing to do (give --throughput); sweeps run with python -m scenarios sweep")

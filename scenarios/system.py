@@ -141,6 +141,38 @@ class Linearization:
     build: Callable
 
 
+# -- sweeps and tuning (scenarios.sweep, scenarios.tune, scenarios.parameters) ---------------------------
+
+
+@dataclass(frozen=True)
+class SweepDefaults:
+    """A system's defaults for :mod:`scenarios.sweep` and :mod:`scenarios.tune` (all optional).
+
+    The parameters themselves need no declaration: :mod:`scenarios.parameters`
+    finds them in the plant options, the scenario options and the controllers'
+    settings.
+
+    Attributes
+    ----------
+    aliases : dict
+        Alias → parameter name (:mod:`scenarios.parameters`), e.g. a system's
+        older or grouped names for some plant options.
+    goals : dict
+        Metric → bounds (``abs_max``, ``max``, ``min``, ``equals``) of a sweep
+        or tune spec that gives no goals; empty: ``finite`` equals true.
+    objective : str or None
+        The metric a tune spec minimises when it names none.
+    table_metrics : tuple of (metric, header)
+        The metrics the worst-variant table of ``sweep --markdown`` shows
+        (with their column headers), and the summary figure plots first.
+    """
+
+    aliases: Mapping[str, str] = field(default_factory=dict)
+    goals: Mapping[str, Mapping[str, Any]] = field(default_factory=dict)
+    objective: str | None = None
+    table_metrics: tuple[tuple[str, str], ...] = ()
+
+
 @dataclass(frozen=True)
 class System:
     """One system of the project.
@@ -183,6 +215,9 @@ class System:
         Recording: title of the 3-D view.
     docs : dict
         README block key → generator of its Markdown (``python -m scenarios.docs``).
+    sweep : SweepDefaults
+        What sweeps and tunes of this system assume when a spec does not say
+        (:class:`SweepDefaults`).
     """
 
     name: str
@@ -202,6 +237,7 @@ class System:
     camera: str = "+y"
     scene_name: str = "Scene"
     docs: Mapping[str, Callable[[], str]] = field(default_factory=dict)
+    sweep: SweepDefaults = field(default_factory=SweepDefaults)
 
     def __post_init__(self) -> None:
         tagged = tuple(dataclasses.replace(s, system=self.name) for s in self.scenarios)

@@ -7,11 +7,12 @@ with the sweep's seed rule, so every generation meets the same plants).
 
 Objective and constraints
 -------------------------
-For a candidate, each run gives the ``objective`` metric (default
-``tip_rms_error_mm``, the tip error on the path) and the goals of the spec
-(default: :data:`scenarios.sweep.DEFAULT_GOALS`, the measurement-1 goals —
-final angle error, residual vibration, no saturation, finite, in the stroke,
-pressures within [0, 230] bar).  The fitness (minimised) is
+For a candidate, each run gives the ``objective`` metric (default: the
+system's ``sweep.objective``; the boom's is ``tip_rms_error_mm``, the tip
+error on the path) and the goals of the spec (default: the system's, see
+:func:`scenarios.sweep.default_goals`; the boom's are the measurement-1
+goals — final angle error, residual vibration, no saturation, finite, in the
+stroke, pressures within [0, 230] bar).  The fitness (minimised) is
 
     f = max over runs of the objective  +  PENALTY × (number of runs that miss a goal or fail)
 
@@ -22,14 +23,26 @@ every goal on every run beats any candidate that misses one (PENALTY is far
 above any objective value of a working controller), and among candidates
 that miss, fewer misses win: an additive static penalty.
 
+Variables: any numeric field of the controller's settings, by its sweep
+name (:mod:`scenarios.parameters`: ``<controller>.<path>`` or the short
+``<controller>.<leaf>``, e.g. ``vdc.k_mb``, ``p.kp_v_per_m``,
+``vdc.cylinder.k_x_m``, ``fl.rigid_pole_scale``), of any system: the
+system is the scenarios' (all of one system), ``controller`` defaults to its
+default controller, ``scenarios`` to the first closed-loop scenario of the
+first system (in the registry's order) that has ``controller``, ``base`` (the
+gain set the search starts from) to the controller's default settings.
+
 Search space: each ``[variables]`` entry ``{ low, high }`` is searched on
 [0, 1] (log scale when low > 0, linear otherwise) with CMA's box bounds;
 the start is the base gain set's value, σ0 = ``sigma0`` of that unit box.
 
 Result: the best candidate seen (lowest f over all generations; the base
-set is evaluated in generation 0) as a gain-set file
-(:func:`systems.boom.controllers.write_gain_file`) that ``scenarios run
---gains FILE`` and sweep specs (``gains = { vdc = "FILE" }``) accept.
+set is evaluated in generation 0) as a settings file
+(:func:`scenarios.parameters.write_settings_file`: the controller, the base,
+the fields that differ from the base, ``[tuning]``) that the system's
+``settings(controller, FILE)`` reads, so ``scenarios run --gains FILE`` and
+sweep specs (``gains = { vdc = "FILE" }``) accept it; its ``name`` label
+field, where the settings have one, is the spec's name.
 
 Spec (TOML)::
 
@@ -52,6 +65,7 @@ Spec (TOML)::
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import math
 import os
@@ -68,13 +82,13 @@ from scenarios.sweep import (
     SpecError,
     SweepSpec,
     _check_name,
-    _run_config,
-    _with_gains,
-    evaluate_goals,
     _ignore_sigint,
+    _run_config,
+    evaluate_goals,
     local_cluster,
     read_spec_file,
     run_variant,
+    with_settings,
 )
 
 #: Added to the fitness for every run that misses a goal or fails.
@@ -83,20 +97,36 @@ PENALTY = 1.0e4
 FAILED_OBJECTIVE = 1.0e4
 
 
+def _default_scenario(controller: str | None) -> str:
+    """The first closed-loop scenario of the first system (registry order) that has ``controller``."""
+    from scenarios.registry import SYSTEMS
+
+    for system in SYSTEMS.values():
+        if controller is None or controller in system.controllers:
+            for sc in system.scenarios:
+                if sc.closed_loop:
+                    return sc.name
+    known = sorted({c for s in SYSTEMS.values() for c in s.controllers})
+    raise SpecError(f"no system has a controller {controller!r} and a closed-loop scenario; known: {', '.join(known)}")
+
+
 @dataclass(frozen=True)
 class TuneSpec:
-    """What ``scenarios tune`` optimises (validated on construction, :class:`SpecError`)."""
+    """What ``scenarios tune`` optimises (validated on construction, :class:`SpecError`).
+
+    ``controller``, ``scenarios``, ``base`` and ``objective`` default as the module docstring says.
+    """
 
     variables: tuple[tuple[str, float, float], ...]
-    controller: str = "vdc"
-    base: str = "tuned"
-    scenarios: tuple[str, ...] = ("measurement1",)
+    controller: str | None = None
+    base: str | None = None
+    scenarios: tuple[str, ...] | None = None
     generations: int = 6
     population: int = 8
     plants: int = 3
     seed: int = 1
     sigma0: float = 0.25
-    objective: str = "tip_rms_error_mm"
+    objective: str | None = None
     reduce: str = "max"
     duration_s: float | None = None
     perturbations: tuple = ()
@@ -104,26 +134,59 @@ class TuneSpec:
     name: str = "tune"
 
     def __post_init__(self) -> None:
+        from scenarios.registry import SCENARIOS, system_of
+
         if isinstance(self.variables, Mapping):
             vs = []
             for k, v in self.variables.items():
                 if not isinstance(v, Mapping) or set(v) != {"low", "high"}:
                     raise SpecError(f"variable {k}: give {{ low = ..., high = ... }}")
-                vs.append((k, float(v["low"]), float(v["high"])))
+                try:
+                    vs.append((k, float(v["low"]), float(v["high"])))
+                except (TypeError, ValueError):
+                    raise SpecError(f"variable {k}: low and high must be numbers, got {v['low']!r}, {v['high']!r}") \
+                        from None
             object.__setattr__(self, "variables", tuple(vs))
         if not self.variables:
             raise SpecError("tune needs at least one variable")
-        if self.controller not in ("vdc", "p"):
-            raise SpecError(f"controller must be vdc or p, got {self.controller!r}")
+        scenarios = self.scenarios
+        if scenarios is None:
+            scenarios = (_default_scenario(self.controller),)
+        object.__setattr__(self, "scenarios", tuple([scenarios] if isinstance(scenarios, str) else scenarios))
+        if not self.scenarios:
+            raise SpecError("scenarios must name at least one scenario")
+        for s in self.scenarios:
+            if s not in SCENARIOS:
+                raise SpecError(f"unknown scenario {s!r}; known: {', '.join(SCENARIOS)}")
+        system = system_of(self.scenarios[0])
+        others = sorted({system_of(s).name for s in self.scenarios} - {system.name})
+        if others:
+            raise SpecError(f"the scenarios of a tune must be of one system, got {system.name} and {', '.join(others)}")
+        if self.controller is None:
+            object.__setattr__(self, "controller", system.default_controller)
+        if self.controller not in system.controllers:
+            raise SpecError(f"controller must be one of {', '.join(system.controllers)} for {system.name}, "
+                            f"got {self.controller!r}")
+        for s in self.scenarios:
+            if not SCENARIOS[s].closed_loop:
+                raise SpecError(f"scenario {s} is open loop: no controller to tune")
+        if self.objective is None:
+            if system.sweep.objective is None:
+                raise SpecError(f"give an objective (a metric to minimise): the {system.name} system declares none")
+            object.__setattr__(self, "objective", system.sweep.objective)
         prefix = f"{self.controller}."
         for name, low, high in self.variables:
             if not name.startswith(prefix):
                 raise SpecError(f"variable {name!r}: the {self.controller} controller's variables are {prefix}*")
-            _check_name(name, self.scenarios[0] if self.scenarios else "measurement1")
+            par = _check_name(name, self.scenarios[0])
+            if par.controller != self.controller or not par.numeric:
+                raise SpecError(f"variable {name!r}: not a numeric field of the {self.controller} controller's "
+                                f"settings (it is {par.type_name()})")
             if not (math.isfinite(low) and math.isfinite(high) and low < high):
                 raise SpecError(f"variable {name}: needs finite low < high, got {low!r}, {high!r}")
-        object.__setattr__(self, "scenarios", tuple([self.scenarios] if isinstance(self.scenarios, str)
-                                                    else self.scenarios))
+        canon = [_check_name(n, self.scenarios[0]).name for n, _, _ in self.variables]
+        if len(set(canon)) != len(canon):
+            raise SpecError(f"a variable is given twice: {', '.join(n for n, _, _ in self.variables)}")
         for label, value, lo in (("generations", self.generations, 1), ("population", self.population, 2),
                                  ("plants", self.plants, 0)):
             if isinstance(value, bool) or not isinstance(value, int) or value < lo:
@@ -134,11 +197,6 @@ class TuneSpec:
             raise SpecError(f"reduce must be max or mean, got {self.reduce!r}")
         # The perturbed plants and goals are a sweep spec's; it validates names and distributions.
         self.plant_spec()
-        from scenarios.registry import SCENARIOS
-
-        for s in self.scenarios:
-            if s not in SCENARIOS:
-                raise SpecError(f"unknown scenario {s!r}; known: {', '.join(SCENARIOS)}")
 
     def plant_spec(self) -> SweepSpec:
         pert = dict(self.perturbations) if not isinstance(self.perturbations, Mapping) else self.perturbations
@@ -157,7 +215,9 @@ class TuneSpec:
         out = {}
         for (name, low, high), u in zip(self.variables, np.clip(np.asarray(x, float), 0.0, 1.0)):
             value = math.exp(math.log(low) + u * (math.log(high) - math.log(low))) if low > 0 else low + u * (high - low)
-            out[name] = float(value)
+            if _check_name(name, self.scenarios[0]).integer:
+                value = round(value)
+            out[name] = float(value) if not isinstance(value, int) else value
         return out
 
     def encode(self, values: dict) -> list[float]:
@@ -168,16 +228,30 @@ class TuneSpec:
                       else (v - low) / (high - low))
         return xs
 
-    def base_values(self) -> dict:
-        from systems.boom.controllers import default_settings
+    # -- the controller's settings -------------------------------------------------------------------------
+    def base_settings(self):
+        """The settings the search starts from: the system's ``settings(controller, base)``."""
+        from scenarios.registry import system_of
 
-        settings = default_settings(self.controller, self.base if self.controller == "vdc" else None)
-        out = {}
-        for name, _, _ in self.variables:
-            key = name.split(".", 1)[1]
-            obj = settings.gains if hasattr(settings.gains, key) else settings.conditioning
-            out[name] = float(getattr(obj, key))
-        return out
+        return system_of(self.scenarios[0]).settings(self.controller, self.base)
+
+    def paths(self) -> dict[str, str]:
+        """Variable name → dotted field path in the settings."""
+        return {name: ".".join(_check_name(name, self.scenarios[0]).path) for name, _, _ in self.variables}
+
+    def base_values(self) -> dict:
+        from scenarios.parameters import get_path
+
+        settings = self.base_settings()
+        return {name: float(get_path(settings, path)) for name, path in self.paths().items()}
+
+    def settings_of(self, values: dict):
+        """The base settings with the variables ``values``; its ``name`` label (if any) the spec's name."""
+        paths = self.paths()
+        changes = {paths[k]: v for k, v in values.items()}
+        if "name" in {f.name for f in dataclasses.fields(self.base_settings())}:
+            changes["name"] = self.name
+        return with_settings(self.base_settings(), changes, self.controller, label="")
 
 
 def load_tune_spec(source) -> TuneSpec:
@@ -221,8 +295,7 @@ def _tasks(spec: TuneSpec, candidates: list[dict], start: int) -> list[dict]:
             for k, (pvals, seed) in enumerate(plants):
                 tasks.append({"variant": i, "candidate": ci, "controller": spec.controller, "plant_variant": k,
                               "sample": 0, "seed": seed, "scenario": s, "duration_s": spec.duration_s,
-                              "gains": spec.base if spec.controller == "vdc" else None,
-                              "parameters": {**pvals, **cand}})
+                              "gains": spec.base, "parameters": {**pvals, **cand}})
                 i += 1
     return tasks
 
@@ -252,15 +325,17 @@ def run_tune(spec: TuneSpec, out_file: str | os.PathLike, *, workers: int | None
     import cma
     from distributed import Client
 
-    from systems.boom.controllers import default_settings, write_gain_file
+    from scenarios.parameters import write_settings_file
 
     # Validate every run configuration before anything runs.
-    base = spec.base_values()
-    for t in _tasks(spec, [base], 0):
-        try:
+    try:
+        base = spec.base_values()
+        for t in _tasks(spec, [base], 0):
             _run_config(t)
-        except ValueError as exc:
-            raise SpecError(" ".join(str(exc).split())) from None
+    except SpecError:
+        raise
+    except ValueError as exc:
+        raise SpecError(" ".join(str(exc).split())) from None
     gens = generations or spec.generations
     out = Path(out_file)
     own_cluster = own_client = None
@@ -314,18 +389,14 @@ def run_tune(spec: TuneSpec, out_file: str | os.PathLike, *, workers: int | None
             own_client.close()
         if own_cluster is not None:
             own_cluster.close()
-    settings = default_settings(spec.controller, spec.base if spec.controller == "vdc" else None)
-    tuned = _with_gains(settings, {k.split(".", 1)[1]: v for k, v in best[1].items()})
-    import dataclasses
-
-    tuned = dataclasses.replace(tuned, name=spec.name)
+    tuned = spec.settings_of(best[1])
     wall = time.perf_counter() - t0
     meta = {"spec": spec.name, "objective": spec.objective, "reduce": spec.reduce, "penalty": PENALTY,
             "best_fitness": float(best[0]), "base_fitness": float(base_f), "generations": gens,
             "population": spec.population, "evaluations": n_eval, "scenarios": list(spec.scenarios),
             "plants": len(spec.plants_list()), "seed": spec.seed}
     out.parent.mkdir(parents=True, exist_ok=True)
-    write_gain_file(out, tuned, base=spec.base if spec.controller == "vdc" else "tuned", tuning=meta)
+    write_settings_file(out, tuned, spec.base_settings(), controller=spec.controller, base=spec.base, tuning=meta)
     return TuneResult(best[1], float(best[0]), float(base_f), history, out, n_eval, wall)
 
 

@@ -20,7 +20,7 @@ module                    what
 
 from __future__ import annotations
 
-from scenarios.system import Linearization, Scenario, System, lazy
+from scenarios.system import Linearization, Scenario, SweepDefaults, System, lazy
 from systems.boom.signals import BODY_ENTITIES, BODY_PATTERNS, METRICS, SIGNALS
 
 
@@ -52,6 +52,32 @@ def _scenarios() -> tuple[Scenario, ...]:
 
 _SCENARIOS, _PLANT_OPTIONS = _scenarios()
 
+#: Measurement goals of a sweep or tune spec that gives none (thesis measurement 1, as
+#: ``scenarios.tune_vdc`` checks them): metric -> bounds.
+SWEEP_GOALS = {
+    "final_boom_angle_error_deg": {"abs_max": 0.1},
+    "residual_tip_vibration_p2p_mm": {"max": 3.5},
+    "valve_saturation_fraction": {"max": 0.0},
+    "finite": {"equals": True},
+    "x_min_m": {"min": -0.001},
+    "x_max_m": {"max": 0.301},
+    "min_p_a_bar": {"min": 0.0},
+    "min_p_b_bar": {"min": 0.0},
+    "peak_p_a_bar": {"max": 230.0},
+    "peak_p_b_bar": {"max": 230.0},
+}
+
+#: The sweep's names of the plant perturbations (BoomPlantOptions fields) by what they perturb.
+SWEEP_ALIASES = {
+    "plant.structural_damping_scale": "plant.damping_scale",
+    "hydraulics.supply_pressure_pa": "plant.supply_pressure_pa",
+    "hydraulics.bulk_modulus_pa": "plant.bulk_modulus_pa",
+    "hydraulics.friction_scale": "plant.friction_scale",
+    "hydraulics.dead_volume_scale": "plant.dead_volume_scale",
+    "geometry.l1_m": "plant.l1_m",
+    "geometry.l2_m": "plant.l2_m",
+}
+
 SYSTEM = System(
     name="boom",
     summary="hydraulic flexible boom with a closed-chain cylinder drive (thesis, Mäkinen 2016)",
@@ -77,4 +103,7 @@ SYSTEM = System(
     scene_name="Boom (x-z plane)",
     linearizations=(Linearization("boom", "the boom held at mid-stroke, valve at null (P baseline closed loop)",
                                   lazy("systems.boom.linear", "build")),),
+    sweep=SweepDefaults(aliases=SWEEP_ALIASES, goals=SWEEP_GOALS, objective="tip_rms_error_mm",
+                        table_metrics=(("final_boom_angle_error_deg", "final err (°)"),
+                                       ("residual_tip_vibration_p2p_mm", "residual vib. (mm)"))),
 )

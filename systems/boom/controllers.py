@@ -13,6 +13,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from control.boom_p import PGains, get_p_gains
+from scenarios.parameters import replace_fields as _replace_fields
 from vdc.gains import CONDITIONING_SETS, GAIN_SETS, SignalConditioning, VDCGains
 
 #: Gain-set name → the signal conditioning it comes with by default.  The
@@ -70,6 +71,12 @@ class VDCSettings:
             raise ValueError(f"conditioning must be a SignalConditioning, got {type(self.conditioning).__name__}")
         if self.compiled not in (True, False, "auto"):
             raise ValueError(f"compiled must be True, False or 'auto', got {self.compiled!r}")
+
+    def after_replace(self, changed: frozenset[str]) -> "VDCSettings":
+        """After :func:`scenarios.parameters.replace_paths`: a changed conditioning is labelled ``custom``."""
+        if "derivatives" not in changed and any(p.startswith("conditioning.") for p in changed):
+            return dataclasses.replace(self, derivatives="custom")
+        return self
 
     @classmethod
     def named(cls, name: str, *, conditioning: str | None = None,
@@ -173,7 +180,10 @@ def load_gain_file(path: str | os.PathLike):
     if not isinstance(gains, dict):
         raise ValueError(f"gain-set file {p}: [gains] must be a table")
     if controller == "vdc":
-        base = VDCSettings.named(str(data.get("base", "tuned")), derivatives=data.get("derivatives"))
+        derivatives = data.get("derivatives")
+        if derivatives == "custom":  # the label of a changed [conditioning] (scenarios.parameters writes it)
+            derivatives = None
+        base = VDCSettings.named(str(data.get("base", "tuned")), derivatives=derivatives)
         cond = data.get("conditioning", {})
         try:
             new_gains = _replace_fields(base.gains, gains, "gains")
@@ -183,7 +193,10 @@ def load_gain_file(path: str | os.PathLike):
         derivatives = base.derivatives if not cond else "custom"
         return VDCSettings(new_gains, new_cond, label, derivatives)
     if controller == "p":
-        extra = sorted(set(data) - {"controller", "name", "gains", "tuning"})
+        if data.get("base", "default") != "default":
+            raise ValueError(f"gain-set file {p}: the P baseline has one gain set, 'default'; got base "
+                             f"{data['base']!r}")
+        extra = sorted(set(data) - {"controller", "name", "base", "gains", "tuning"})
         if extra:
             raise ValueError(f"gain-set file {p}: {', '.join(extra)} do(es) not apply to the P baseline")
         try:
@@ -191,31 +204,6 @@ def load_gain_file(path: str | os.PathLike):
         except ValueError as exc:
             raise ValueError(f"gain-set file {p}: {exc}") from None
     raise ValueError(f"gain-set file {p}: controller must be \"vdc\" or \"p\", got {controller!r}")
-
-
-def _replace_fields(obj, values: dict, what: str):
-    if not isinstance(values, dict):
-        raise ValueError(f"[{what}] must be a table")
-    known = {f.name: f for f in dataclasses.fields(obj)}
-    unknown = sorted(set(values) - set(known))
-    if unknown:
-        raise ValueError(f"unknown {what} field(s) {', '.join(unknown)}; known: {', '.join(known)}")
-    changes = {}
-    for key, value in values.items():
-        current = getattr(obj, key)
-        if isinstance(current, bool) or isinstance(value, bool):
-            if not (isinstance(current, bool) and isinstance(value, bool)):
-                raise ValueError(f"{what}.{key} must be {type(current).__name__}, got {value!r}")
-        elif isinstance(current, int) and isinstance(value, float) and value.is_integer():
-            value = int(value)
-        elif isinstance(current, float) and isinstance(value, int):
-            value = float(value)
-        elif isinstance(current, tuple) and isinstance(value, list):
-            value = tuple(float(v) for v in value)
-        if type(value) is not type(current):
-            raise ValueError(f"{what}.{key} must be {type(current).__name__}, got {value!r}")
-        changes[key] = value
-    return dataclasses.replace(obj, **changes)
 
 
 def write_gain_file(path: str | os.PathLike, settings, *, base: str = "tuned", tuning: dict | None = None) -> Path:

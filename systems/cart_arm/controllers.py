@@ -10,6 +10,8 @@ tachometers.  The settings are values, so a sweep passes its own targets.
 
 from __future__ import annotations
 
+import dataclasses
+import math
 from dataclasses import dataclass
 from typing import Any
 
@@ -38,6 +40,10 @@ class FLSettings:
         False: the output feedback alone (E_a = U), for comparison.
     name : str
         Label in ``metrics.json``.
+    rigid_pole_scale : float
+        Multiplies the rigid closed-loop pole targets (``targets``', or the
+        paper's): one scalar gain a sweep or a tune can vary; 1 leaves the
+        design as it is.
     """
 
     targets: PoleTargets | None = None
@@ -45,14 +51,37 @@ class FLSettings:
     feedback_linearization: bool = True
     saturation: str = "clip"
     name: str = "paper"
+    rigid_pole_scale: float = 1.0
+
+    def __post_init__(self) -> None:
+        _check_scale(self.rigid_pole_scale)
 
 
 @dataclass(frozen=True)
 class PDSettings:
-    """The PD baseline: slow rigid poles at the targets' (``None``: the paper's)."""
+    """The PD baseline: slow rigid poles at the targets' (``None``: the paper's) × ``rigid_pole_scale``."""
 
     targets: PoleTargets | None = None
     name: str = "paper"
+    rigid_pole_scale: float = 1.0
+
+    def __post_init__(self) -> None:
+        _check_scale(self.rigid_pole_scale)
+
+
+def _check_scale(scale) -> None:
+    if isinstance(scale, bool) or not isinstance(scale, (int, float)) or not (math.isfinite(scale) and scale > 0.0):
+        raise ValueError(f"rigid_pole_scale must be a finite number > 0, got {scale!r}")
+
+
+def _targets(settings, params: CartArmParams) -> PoleTargets | None:
+    """The settings' pole targets with the rigid poles scaled (``None``, the paper's, when unscaled)."""
+    if settings.rigid_pole_scale == 1.0:
+        return settings.targets
+    from control.eigenstructure import paper_targets
+
+    t = settings.targets if settings.targets is not None else paper_targets(articulated=params.articulated)
+    return dataclasses.replace(t, rigid_poles_rad_s=tuple(p * settings.rigid_pole_scale for p in t.rigid_poles_rad_s))
 
 
 def _reference(start: tuple[float, ...] | None, reference_s: float):
@@ -68,9 +97,14 @@ def _reference(start: tuple[float, ...] | None, reference_s: float):
 
 
 def default_settings(controller: str, gains: str | None = None):
-    """Settings of ``controller`` (``fl`` or ``pd``); ``gains`` may only be ``paper``."""
+    """Settings of ``controller`` (``fl`` or ``pd``); ``gains`` may only be ``paper``, or a settings file
+    (:func:`scenarios.parameters.load_settings_file`, as ``scenarios tune`` writes)."""
+    from scenarios.parameters import is_settings_file, load_settings_file
+
+    if gains not in (None, "paper") and is_settings_file(gains):
+        return load_settings_file(gains, controller, default_settings)
     if gains not in (None, "paper"):
-        raise ValueError(f"the cart-arm controllers have one gain set, 'paper'; got {gains!r}")
+        raise ValueError(f"the cart-arm controllers have one gain set, 'paper' (or a settings file); got {gains!r}")
     if controller == "fl":
         return FLSettings()
     if controller == "pd":
@@ -96,7 +130,7 @@ def make_controller(controller: str, params: CartArmParams, settings: Any, *, sa
         if not isinstance(settings, FLSettings):
             raise ValueError(f"the fl controller takes FLSettings, got {type(settings).__name__}")
         ctrl = CartArmFLController.from_params(
-            params, sample_time_s=sample_time_s, targets=settings.targets, modal_rate=settings.modal_rate,
+            params, sample_time_s=sample_time_s, targets=_targets(settings, params), modal_rate=settings.modal_rate,
             feedback_linearization=settings.feedback_linearization, saturation=settings.saturation,
             reference=reference,
         )
@@ -107,7 +141,7 @@ def make_controller(controller: str, params: CartArmParams, settings: Any, *, sa
     if controller == "pd":
         if not isinstance(settings, PDSettings):
             raise ValueError(f"the pd controller takes PDSettings, got {type(settings).__name__}")
-        ctrl = CartArmPDController.from_params(params, sample_time_s=sample_time_s, targets=settings.targets,
+        ctrl = CartArmPDController.from_params(params, sample_time_s=sample_time_s, targets=_targets(settings, params),
                                                reference=reference)
         return ctrl, {"gains": settings.name, "reference_s": t_ref}
     raise ValueError(f"the cart-arm has no controller {controller!r}; known: fl, pd")

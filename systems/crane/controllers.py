@@ -6,9 +6,14 @@ from vdc.crane.controller import CraneVDCController, CraneVDCGains
 
 
 def default_settings(controller: str, gains: str | None = None):
-    """Settings of ``controller`` (only ``vdc``); ``gains`` may only be ``paper`` (Table I + the chosen rest)."""
+    """Settings of ``controller`` (only ``vdc``); ``gains`` may only be ``paper`` (Table I + the chosen rest),
+    or a settings file (:func:`scenarios.parameters.load_settings_file`, as ``scenarios tune`` writes)."""
+    from scenarios.parameters import is_settings_file, load_settings_file
+
+    if gains not in (None, "paper") and is_settings_file(gains):
+        return load_settings_file(gains, controller, default_settings)
     if gains not in (None, "paper"):
-        raise ValueError(f"the crane's VDC has one gain set, 'paper'; got {gains!r}")
+        raise ValueError(f"the crane's VDC has one gain set, 'paper' (or a settings file); got {gains!r}")
     if controller != "vdc":
         raise ValueError(f"the crane has no controller {controller!r}; known: vdc")
     return CraneVDCGains()
