@@ -271,14 +271,16 @@ def replace_paths(obj, values: Mapping[str, Any], what: str = "settings"):
     return new
 
 
-def _replace_nested(obj, values: dict[tuple[str, ...], Any], what: str):
+def _replace_nested(obj, values: dict[tuple[str, ...], Any], what: str, prefix: tuple[str, ...] = ()):
     known = [f.name for f in dataclasses.fields(obj)]
     top: dict[str, Any] = {}
     nested: dict[str, dict[tuple[str, ...], Any]] = {}
     for path, value in values.items():
         head = path[0]
         if head not in known:
-            raise ValueError(f"unknown {what} field {'.'.join(path)!r}; known: {', '.join(known)}")
+            full = ".".join(prefix + path)
+            listed = ", ".join(".".join(prefix + (k,)) for k in known)
+            raise ValueError(f"unknown {what} field {full!r}; known: {listed}")
         if len(path) == 1:
             top[head] = value
         else:
@@ -286,15 +288,17 @@ def _replace_nested(obj, values: dict[tuple[str, ...], Any], what: str):
     changes = {}
     for head, sub in nested.items():
         current = getattr(obj, head)
+        where = ".".join((what,) + prefix + (head,))
         if head in top or not _is_instance(current):
-            raise ValueError(f"{what}.{head} has no fields to set (it is {type(current).__name__})")
-        changes[head] = _replace_nested(current, sub, f"{what}.{head}")
+            raise ValueError(f"{where} has no fields to set (it is {type(current).__name__})")
+        changes[head] = _replace_nested(current, sub, what, prefix + (head,))
     for head, value in top.items():
         current = getattr(obj, head)
+        where = ".".join((what,) + prefix + (head,))
         if _is_instance(current) and not _is_instance(value):
-            sub = [".".join((head,) + p) for p, _, _ in leaves(current)]
-            raise ValueError(f"{what}.{head} is a group; set its fields: {', '.join(sub)}")
-        changes[head] = coerce(value, field_types(obj, head), current, where=f"{what}.{head}")
+            sub = [".".join(prefix + (head,) + p) for p, _, _ in leaves(current)]
+            raise ValueError(f"{where} is a group; set its fields: {', '.join(sub)}")
+        changes[head] = coerce(value, field_types(obj, head), current, where=where)
     return dataclasses.replace(obj, **changes)
 
 
@@ -490,7 +494,8 @@ def _flatten(data: Mapping, prefix: str = "") -> dict[str, Any]:
 def load_settings_file(path: str | os.PathLike, controller: str, settings: Callable[[str, str | None], Any]):
     """The settings a :func:`write_settings_file` file describes: ``settings(controller, base)`` changed.
 
-    ``controller`` must be the file's; unknown fields are one-line errors naming the known ones.
+    ``controller`` must be the file's; unknown fields are one-line errors naming the known ones.  A
+    ``name`` label field the file does not set is the file's stem.
     """
     import json
     import tomllib
@@ -513,6 +518,11 @@ def load_settings_file(path: str | os.PathLike, controller: str, settings: Calla
         raise ValueError(f"settings file {p} is not for the {controller} controller")
     base = data.pop("base", None)
     try:
-        return replace_paths(settings(controller, base), _flatten(data), what=controller)
+        start = settings(controller, base)
+        changes = _flatten(data)
+        names = {f.name: getattr(start, f.name) for f in dataclasses.fields(start)}
+        if "name" not in changes and isinstance(names.get("name"), str):
+            changes["name"] = p.stem  # the label of the run: the file's stem unless it names itself
+        return replace_paths(start, changes, what=controller)
     except ValueError as exc:
         raise ValueError(f"settings file {p}: {' '.join(str(exc).split())}") from None

@@ -24,7 +24,7 @@ module                    what
 
 from __future__ import annotations
 
-from scenarios.system import Linearization, Scenario, System, lazy
+from scenarios.system import Linearization, Scenario, SweepDefaults, System, lazy
 from systems.cart_arm.options import CartArmPlantOptions, ManeuverOptions
 from systems.cart_arm.signals import BODY_ENTITIES, BODY_PATTERNS, METRICS, SIGNALS
 
@@ -62,4 +62,5 @@ SYSTEM = System(
         Linearization("cart-arm-articulated", "arm + forearm at the origin (closed loop: fl)",
                       lazy(_LINEAR, "articulated")),
     ),
+    sweep=SweepDefaults(objective="settling_time_s"),
 )

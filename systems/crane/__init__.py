@@ -24,7 +24,7 @@ module                    what
 
 from __future__ import annotations
 
-from scenarios.system import Linearization, Scenario, System, lazy
+from scenarios.system import Linearization, Scenario, SweepDefaults, System, lazy
 from systems.crane.options import ContactOptions, CranePlantOptions, FreeMotionOptions
 from systems.crane.signals import BODY_ENTITIES, METRICS, SIGNALS
 
@@ -59,4 +59,5 @@ SYSTEM = System(
         Linearization("crane", "the crane at the contact start pose, valves at 0 V (open loop)",
                       lazy("systems.crane.linear", "open_loop")),
     ),
+    sweep=SweepDefaults(objective="rms_x_error_mm"),
 )
