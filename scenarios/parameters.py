@@ -340,7 +340,10 @@ def _parameters(scenario: str) -> dict[str, Parameter]:
         for controller in system.controllers:
             if controller in _RESERVED:
                 raise ValueError(f"system {system.name!r}: a controller may not be named {controller!r}")
-            settings = system.settings(controller, None)
+            try:
+                settings = system.settings(controller, None)
+            except ValueError:  # a controller without default settings has no settings parameters
+                continue
             if settings is None or not _is_instance(settings):
                 continue
             items = leaves(settings)
@@ -409,7 +412,8 @@ def describe_known(scenario: str) -> str:
     for name in table:
         head, _, leaf = name.rpartition(".")
         groups.setdefault(head, []).append(leaf)
-    parts = [f"{head}.{leaf[0]}" if len(leaf) == 1 else f"{head}.{{{', '.join(leaf)}}}" for head, leaf in groups.items()]
+    parts = [f"{head}.{leaf[0]}" if len(leaf) == 1 else f"{head}.{{{', '.join(leaf)}}}"
+             for head, leaf in groups.items()]
     text = ", ".join(parts)
     short = list(dict.fromkeys(p.controller for p in table.values()
                                if p.controller is not None and f"{p.controller}.{p.path[-1]}" in p.aliases))
