@@ -159,6 +159,21 @@ def test_settings_file_round_trip(name, tmp_path):
         system.settings(system.default_controller, str(bad))
 
 
+def test_boom_settings_file_with_a_changed_conditioning(tmp_path):
+    from scenarios.tune import TuneSpec
+    from systems.boom.controllers import default_settings
+
+    spec = TuneSpec(variables={"vdc.root_filter_hz": {"low": 3.0, "high": 9.0}, "vdc.k_mb": {"low": 1e3, "high": 9e3}},
+                    base="tuned", scenarios=["measurement1"], name="cond")
+    tuned = spec.settings_of({"vdc.root_filter_hz": 5.0, "vdc.k_mb": 3000.0})
+    assert (tuned.name, tuned.derivatives, tuned.conditioning.root_filter_hz) == ("cond", "custom", 5.0)
+    f = P.write_settings_file(tmp_path / "c.toml", tuned, spec.base_settings(), controller="vdc", base="tuned")
+    assert default_settings("vdc", str(f)) == tuned
+    p = P.write_settings_file(tmp_path / "p.toml", dataclasses.replace(default_settings("p"), name="x"),
+                              default_settings("p"), controller="p", base="default")
+    assert default_settings("p", str(p)).name == "x"
+
+
 # -- results.csv ------------------------------------------------------------------------------------------
 
 
