@@ -24,7 +24,7 @@ module                    what
 
 from __future__ import annotations
 
-from scenarios.system import Linearization, Scenario, System, lazy
+from scenarios.system import Linearization, Scenario, SweepDefaults, System, lazy
 from systems.cart_arm.options import CartArmPlantOptions, ManeuverOptions
 from systems.cart_arm.signals import BODY_ENTITIES, BODY_PATTERNS, METRICS, SIGNALS
 
@@ -63,4 +63,5 @@ SYSTEM = System(
                       lazy(_LINEAR, "articulated")),
     ),
     gym=lazy("systems.cart_arm.metrics", "gym_spec"),
+    sweep=SweepDefaults(objective="settling_time_s"),
 )

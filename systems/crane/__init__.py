@@ -24,7 +24,7 @@ module                    what
 
 from __future__ import annotations
 
-from scenarios.system import Linearization, Scenario, System, lazy
+from scenarios.system import Linearization, Scenario, SweepDefaults, System, lazy
 from systems.crane.options import ContactOptions, CranePlantOptions, FreeMotionOptions
 from systems.crane.signals import BODY_ENTITIES, METRICS, SIGNALS
 
@@ -60,4 +60,5 @@ SYSTEM = System(
                       lazy("systems.crane.linear", "open_loop")),
     ),
     gym=lazy("systems.crane.metrics", "gym_spec"),
+    sweep=SweepDefaults(objective="rms_x_error_mm"),
 )
