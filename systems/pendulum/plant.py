@@ -7,7 +7,8 @@ Implements :class:`scenarios.protocols.Plant`.  Every physics step::
 
 Ground truth (:data:`TRUTH_NAMES`, SI): ``theta`` (rad, from hanging down),
 ``theta_dot`` (rad/s), ``tip_x``, ``tip_z`` (m, world), and the motor's
-``voltage`` (V, applied), ``current`` (A) and ``torque`` (N m) of the last step.
+``current`` (A) and ``torque`` (N m, on the hinge) of the last physics step
+before the sample.  The applied voltage is the command (``voltage``).
 """
 
 from __future__ import annotations
@@ -21,7 +22,7 @@ from motors import DCMotor
 from systems.pendulum.model import build_model
 from systems.pendulum.params import TIMESTEP_S, PendulumParams
 
-TRUTH_NAMES = ("theta", "theta_dot", "tip_x", "tip_z", "voltage", "current", "torque")
+TRUTH_NAMES = ("theta", "theta_dot", "tip_x", "tip_z", "current", "torque")
 
 
 class PendulumPlant:
@@ -63,8 +64,7 @@ class PendulumPlant:
     def truth(self) -> tuple[float, ...]:
         d, m = self.data, self.motor
         tip = d.site_xpos[self._tip]
-        return (d.qpos.item(0), d.qvel.item(0), float(tip[0]), float(tip[2]), m.voltage_v, m.current_a,
-                m.torque_n_m)
+        return d.qpos.item(0), d.qvel.item(0), float(tip[0]), float(tip[2]), m.current_a, m.torque_n_m
 
     def check(self, t_s: float) -> None:
         if not (np.all(np.isfinite(self.data.qpos)) and np.all(np.isfinite(self.data.qvel))):

@@ -8,6 +8,7 @@ from t = 0 (6 s, three periods).  Both options are in :mod:`systems.pendulum.opt
 from __future__ import annotations
 
 import math
+from functools import partial
 
 import numpy as np
 
@@ -21,6 +22,7 @@ SWING_PERIODS = 3
 
 
 def _setup(config, reference, duration_s: float, metrics) -> Setup:
+    """Plant at rest hanging down, seeded sensors, the PD controller following ``reference``."""
     from systems.pendulum.controllers import PDController
     from systems.pendulum.plant import PendulumPlant
     from systems.pendulum.sensors import PendulumSensors
@@ -31,32 +33,28 @@ def _setup(config, reference, duration_s: float, metrics) -> Setup:
     target = config.resolved_settings
     controller = PDController(params, target, reference)
     info = {"gains": target.name, "kp_v_rad": controller.kp, "kd_v_s_rad": controller.kd}
-    limit = params.motor.voltage_limit_v
-    return Setup(plant, sensors, controller, duration_s, config.controller,
-                 lambda series: metrics(series, voltage_limit_v=limit), info=info)
+    return Setup(plant, sensors, controller, duration_s, config.controller, metrics, info=info)
 
 
 def step(config) -> Setup:
+    """``pendulum-step`` (:class:`systems.pendulum.options.StepOptions`)."""
     o = config.options
     amplitude = math.radians(o.amplitude_deg)
 
     def reference(t_s: float) -> tuple[float, float]:
         return (amplitude if t_s >= o.step_time_s else 0.0), 0.0
 
-    def metrics(series, **kw):
-        return step_metrics(series, amplitude_rad=amplitude, step_time_s=o.step_time_s, **kw)
-
+    metrics = partial(step_metrics, amplitude_rad=amplitude, step_time_s=o.step_time_s)
     return _setup(config, reference, o.step_time_s + STEP_HOLD_S, metrics)
 
 
 def swing(config) -> Setup:
+    """``pendulum-swing`` (:class:`systems.pendulum.options.SwingOptions`)."""
     o = config.options
     amplitude, w = math.radians(o.amplitude_deg), 2 * math.pi * o.frequency_hz
 
     def reference(t_s: float) -> tuple[float, float]:
         return amplitude * math.sin(w * t_s), amplitude * w * math.cos(w * t_s)
 
-    def metrics(series, **kw):
-        return swing_metrics(series, period_s=1 / o.frequency_hz, **kw)
-
+    metrics = partial(swing_metrics, period_s=1 / o.frequency_hz)
     return _setup(config, reference, SWING_PERIODS / o.frequency_hz, metrics)

@@ -1,7 +1,8 @@
 """The pendulum's signal table (CSV columns, Rerun plots) and the CLI's run summary.
 
-Truth rows come from :meth:`systems.pendulum.plant.PendulumPlant.truth`,
-controller rows from :attr:`systems.pendulum.controllers.PDController.record`.
+Truth rows come from :meth:`systems.pendulum.plant.PendulumPlant.truth`, the
+command row from the controller's return value, controller rows from
+:attr:`systems.pendulum.controllers.PDController.record`.
 """
 
 from __future__ import annotations
@@ -27,11 +28,14 @@ SIGNALS = SignalTable(
                plot_unit="deg/s", plot_scale=_DEG, color=GREY),
         Signal("tip_x", "m", "tip position, world x"),
         Signal("tip_z", "m", "tip position, world z (height)"),
-        Signal("voltage", "V", "motor voltage applied (within ±V_max)", tab=_MOTOR, view=_V, label="applied"),
+        Signal("voltage", "V", "motor voltage commanded and applied (within ±V_max)", "command", tab=_MOTOR, view=_V,
+               label="applied"),
         Signal("voltage_pd", "V", "PD law before the ±V_max clip", "controller", tab=_MOTOR, view=_V, label="PD law",
                color=ORANGE),
-        Signal("current", "A", "armature current", tab=_MOTOR, view=_I, label="current"),
-        Signal("torque", "N m", "motor torque on the hinge (after the gear)", tab=_MOTOR, view=_TAU, label="torque"),
+        Signal("current", "A", "armature current (last physics step before the sample)", tab=_MOTOR, view=_I,
+               label="current"),
+        Signal("torque", "N m", "motor torque on the hinge, after the gear (last physics step)", tab=_MOTOR, view=_TAU,
+               label="torque"),
     ),
     layout=((_MOTION, (_ANGLE, _RATE)), (_MOTOR, (_V, _I, _TAU))),
 )
