@@ -9,9 +9,12 @@ from scenarios.loop import substeps
 from systems.pendulum.params import CONTROL_PERIOD_S, TIMESTEP_S
 
 
-def _check_range(name: str, value: float, low: float, high: float) -> None:
-    if not (isinstance(value, (int, float)) and math.isfinite(value) and low <= value <= high):
-        raise ValueError(f"{name} must be in [{low:g}, {high:g}], got {value!r}")
+def _check_range(name: str, value: float, low: float, high: float, *, either_sign: bool = False) -> None:
+    """``ValueError`` naming ``name`` unless ``value`` (or ``|value|``) is a finite number in [low, high]."""
+    number = isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value)
+    if not (number and low <= (abs(value) if either_sign else value) <= high):
+        size = " in magnitude" if either_sign else ""
+        raise ValueError(f"{name} must be in [{low:g}, {high:g}]{size}, got {value!r}")
 
 
 @dataclass(frozen=True)
@@ -39,7 +42,7 @@ class StepOptions:
     step_time_s: float = 0.5
 
     def __post_init__(self) -> None:
-        _check_range("|amplitude_deg|", abs(self.amplitude_deg), 1.0, 90.0)
+        _check_range("amplitude_deg", self.amplitude_deg, 1.0, 90.0, either_sign=True)
         _check_range("step_time_s", self.step_time_s, 0.0, 10.0)
 
 
@@ -51,5 +54,5 @@ class SwingOptions:
     frequency_hz: float = 0.5
 
     def __post_init__(self) -> None:
-        _check_range("|amplitude_deg|", abs(self.amplitude_deg), 0.0, 90.0)
+        _check_range("amplitude_deg", self.amplitude_deg, 0.0, 90.0, either_sign=True)
         _check_range("frequency_hz", self.frequency_hz, 0.01, 5.0)

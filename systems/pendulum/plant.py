@@ -53,6 +53,7 @@ class PendulumPlant:
 
     # -- the Plant protocol ------------------------------------------------
     def start(self) -> None:
+        """Positions and velocities of the current state (``mj_step1``), before the first step."""
         mujoco.mj_step1(self.model, self.data)
 
     def step(self, command: Sequence[float]) -> None:
@@ -62,11 +63,13 @@ class PendulumPlant:
         mujoco.mj_step1(self.model, self.data)
 
     def truth(self) -> tuple[float, ...]:
+        """Ground truth now, in the order of :data:`TRUTH_NAMES` (never shown to the controller)."""
         d, m = self.data, self.motor
         tip = d.site_xpos[self._tip]
         return d.qpos.item(0), d.qvel.item(0), float(tip[0]), float(tip[2]), m.current_a, m.torque_n_m
 
     def check(self, t_s: float) -> None:
+        """Raise ``FloatingPointError`` naming ``t_s`` if the state is not finite."""
         if not (np.all(np.isfinite(self.data.qpos)) and np.all(np.isfinite(self.data.qvel))):
             raise FloatingPointError(f"pendulum simulation diverged at t={t_s:.4f} s")
 
@@ -76,6 +79,7 @@ class PendulumPlant:
         return np.concatenate((self.data.qpos, self.data.qvel))
 
     def set_state(self, x: Sequence[float], *, time_s: float | None = None) -> None:
+        """Set (θ rad, θ̇ rad/s) and recompute everything that follows from it (``mj_forward``)."""
         self.data.qpos[0], self.data.qvel[0] = x
         if time_s is not None:
             self.data.time = float(time_s)
