@@ -66,7 +66,7 @@ from params.constants import GRAVITY_M_S2
 #: three IMUs (at 1/3, 2/3 and the end of the span) sit at segment centres
 #: whenever N is a multiple of 3; 9 keeps modes 4-5 within 0.5 % of the FE
 #: beam (modes 1-3 and the static deflection are matched exactly) at a cost
-#: of ~10 µs per mj_step (see README, "Boom discretisation").
+#: of ~10 µs per mj_step (see docs/boom.md, "Boom discretisation").
 from mjcf.limits import BOOM_DEFAULT_SEGMENTS as DEFAULT_SEGMENTS  # noqa: E402
 from mjcf.limits import BOOM_DEFAULT_TIMESTEP_S as DEFAULT_TIMESTEP_S  # noqa: E402
 from mjcf.limits import BOOM_MAX_SEGMENTS as MAX_SEGMENTS  # noqa: E402

@@ -36,7 +36,7 @@ part over the bare ``mj_step`` timed right after it, so that the machine's
 speed, which drifts between runs, cancels within each).
 
 ``--markdown`` runs the scenario with each controller of its system
-(``--repeat`` 3 unless given) and prints the README's speed table: the
+(``--repeat`` 3 unless given) and prints docs/speed.md's speed table: the
 breakdown of the selected (first) controller with the ratio to bare
 ``mj_step``, seconds and µs per call, and a total row for every other
 controller.
@@ -56,7 +56,7 @@ compilation, then a cached start) and a short whole run's
 second time as the pure-Python reference (:data:`SUITE_PYTHON_HYDRAULICS`:
 the Python hydraulics, hence the sub-steps one by one from Python, and the
 controller's Python step).
-``--markdown`` prints the README's speed table followed by the suite's
+``--markdown`` prints docs/speed.md's speed table followed by the suite's
 tables.
 """
 
@@ -618,7 +618,7 @@ _ROWS = (
 
 
 def markdown(results: list[dict]) -> str:
-    """The README's speed table: the first result's breakdown, a total row per further result."""
+    """The speed table of docs/speed.md: the first result's breakdown, a total row per further result."""
     main = results[0]
     ratio = main["ratios_to_bare_mj_step"]
     per = main["per_call_us"]
@@ -672,7 +672,7 @@ def parse_markdown_ratios(text: str) -> dict[str, float]:
     return out
 
 
-#: Runs per controller behind the README's table (each time the minimum over them).
+#: Runs per controller behind docs/speed.md's table (each time the minimum over them).
 MARKDOWN_REPEAT = 3
 
 
@@ -705,7 +705,7 @@ def main(argv: list[str] | None = None) -> int:
     out_format = parser.add_mutually_exclusive_group()
     out_format.add_argument("--json", action="store_true")
     out_format.add_argument("--markdown", action="store_true",
-                            help="the README's speed table (runs every controller of the system), then the suite's")
+                            help="docs/speed.md's speed table (runs every controller of the system), then the suite's")
     args = parser.parse_args(argv)
     single = (args.scenario is not None or args.controller is not None or args.no_record
               or args.segments is not None)

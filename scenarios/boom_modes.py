@@ -38,7 +38,7 @@ What is compared, and how honest each number is:
   plant's 0.5 ms.  ``--retune`` re-derives the armature for the new step
   (the behaviour of ``PlantConfig(tuning_timestep_s=None)``).
 
-:func:`modes_markdown` and :func:`convergence_markdown` return the README
+:func:`modes_markdown` and :func:`convergence_markdown` return the docs'
 tables (the latter also runs the open-loop scenarios at Δt = 0.5, 0.25,
 0.125 ms).
 """
@@ -489,7 +489,7 @@ def format_table(result: dict) -> str:
 
 
 def modes_markdown(case: TextbookCase | None = None) -> str:
-    """The README's boom-modes table (Markdown) for ``case`` (default: the thesis beam)."""
+    """The boom-modes table of docs/boom.md (Markdown) for ``case`` (default: the thesis beam)."""
     case = TextbookCase.default() if case is None else case
     r = compare(case)
     fe, mj, err = r["fem"], r["mujoco"], r["errors"]
@@ -591,7 +591,7 @@ def scenario_convergence(timesteps_s: tuple[float, ...] = CONVERGENCE_TIMESTEPS_
 
 def convergence_markdown(case: TextbookCase | None = None,
                          timesteps_s: tuple[float, ...] = CONVERGENCE_TIMESTEPS_S) -> str:
-    """The README's time-step convergence tables (Markdown).
+    """The time-step convergence tables of docs/boom.md (Markdown).
 
     1. The cantilever (``case``, default the thesis beam): the integrator's
        frequency shift (step vs continuous) and damping-ratio shift per mode
@@ -709,7 +709,7 @@ class _OneLineParser(argparse.ArgumentParser):
 def main(argv: list[str] | None = None) -> int:
     parser = _OneLineParser(prog="python -m scenarios.boom_modes", description=__doc__.split("\n")[0])
     add_arguments(parser)
-    parser.add_argument("--markdown", action="store_true", help="the README's Markdown tables")
+    parser.add_argument("--markdown", action="store_true", help="the Markdown tables of docs/boom.md")
     parser.add_argument("--convergence", action="store_true",
                         help="time-step convergence tables (runs valve-step and free-vibration at 3 steps)")
     return command(parser.parse_args(argv))

@@ -200,7 +200,7 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser("signals", help="a system's signal table")
     p.add_argument("name", metavar="SYSTEM", help="system name (see `list`)")
-    p.add_argument("--markdown", action="store_true", help="the README's Markdown table")
+    p.add_argument("--markdown", action="store_true", help="the Markdown tables of the docs (pass rates, worst variants)")
 
     p = sub.add_parser("run", help="run a scenario")
     p.add_argument("name", help="scenario name (see `list`)")

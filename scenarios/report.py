@@ -3,7 +3,7 @@
 Runs measurements 1-4, the payload scenario and the two measurement-1
 robustness variants (20 % heavier tip load, doubled sensor noise) with both
 controllers (no files written) and prints a Markdown table of the main
-metrics, the table the README quotes.  About a minute on one core.
+metrics, the table docs/boom.md quotes.  About a minute on one core.
 """
 
 from __future__ import annotations

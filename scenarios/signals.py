@@ -9,7 +9,7 @@ comes from and how it is shown.  Everything downstream is generated from it:
 * the Rerun entity tree, legends, scales and the blueprint tabs
   (:meth:`SignalTable.plot_specs`, :meth:`SignalTable.figures`),
 * the summary the CLI prints (:class:`Metric` rows) and
-* the README's column table (:meth:`SignalTable.markdown`,
+* the column table of the system's page (:meth:`SignalTable.markdown`,
   ``python -m scenarios signals SYSTEM``).
 
 Adding a signal is one line in one table.
@@ -48,7 +48,7 @@ class Signal:
     unit : str
         SI unit of the value in the series and the CSV (``-`` for none).
     description : str
-        One line for the README's column table.
+        One line for the column table of the system's page.
     source : str
         ``time`` (the sample time), ``truth`` (the plant's ground truth,
         :meth:`scenarios.protocols.Plant.truth`), ``command`` (the command
@@ -338,7 +338,7 @@ class SignalTable:
     # ------------------------------------------------------------ docs
 
     def markdown(self) -> str:
-        """The README's column table: CSV columns with unit and description."""
+        """The column table of the system's page: CSV columns with unit and description."""
         lines = ["| column | unit | description |", "|---|---|---|"]
         for s in self.signals:
             if s.csv:

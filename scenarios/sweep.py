@@ -899,7 +899,7 @@ def format_summary(summary: dict) -> str:
 
 
 def summary_markdown(summary: dict, *, worst: int = 3) -> str:
-    """The README's table of a sweep: pass rates per controller and goal, then the worst variants."""
+    """The docs' table of a sweep: pass rates per controller and goal, then the worst variants."""
     goals = None
     lines = []
     for c, e in summary["controllers"].items():
@@ -941,7 +941,7 @@ def add_arguments(p) -> None:
     p.add_argument("--resume", action="store_true", help="keep the rows already in --out and run the rest")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     p.add_argument("--json", action="store_true", help="print summary.json instead of a table")
-    p.add_argument("--markdown", action="store_true", help="print the README's pass-rate and worst-variant tables")
+    p.add_argument("--markdown", action="store_true", help="print the docs' pass-rate and worst-variant tables")
 
 
 def command(args, parser) -> int:

@@ -182,7 +182,8 @@ class System:
     scene_name : str
         Recording: title of the 3-D view.
     docs : dict
-        README block key → generator of its Markdown (``python -m scenarios.docs``).
+        Generated block key → generator of its Markdown (``python -m scenarios.docs``; the blocks
+        live on ``docs/<package>.md`` unless moved to another page).
     """
 
     name: str

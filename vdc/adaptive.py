@@ -84,7 +84,7 @@ Robustness (measured)
   tip mass only.  The other groups are implemented, bounded and their
   drives recorded, but on this plant their tracking-error drives are
   dominated by what the rigid model leaves out (the GMA filter lags, the
-  flexible modes).  Measured (README table ``boom:adaptation-groups``,
+  flexible modes).  Measured (docs/boom.md table ``boom:adaptation-groups``,
   :func:`systems.boom.docs.adaptation_groups_rows`): adding the rigid
   bodies, the friction or the cylinder parameters tips the 120 kg
   measurement 2 into a 0.28° limit cycle in the hold (6 mm residual

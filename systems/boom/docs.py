@@ -1,4 +1,4 @@
-"""README tables of the boom, generated from runs (``python -m scenarios.docs``).
+"""The tables of docs/boom.md, generated from runs (``python -m scenarios.docs``).
 
 * ``boom:results`` — VDC and P on every closed-loop scenario (seed 0, the
   shipped settings): :func:`results_table`.
@@ -7,7 +7,7 @@
 * ``boom:modes``, ``boom:convergence`` — :mod:`scenarios.boom_modes`.
 
 Each generator runs the simulations it reports (no cached numbers), so the
-README test fails when a change moves a number.
+docs test fails when a change moves a number.
 """
 
 from __future__ import annotations
@@ -170,7 +170,7 @@ def payload_rows() -> list[dict]:
 
 
 def payload_table(rows: list[dict] | None = None) -> str:
-    """Markdown of :func:`payload_rows` (the ``payload-sweep`` table of the README)."""
+    """Markdown of :func:`payload_rows` (the ``payload-sweep`` table of docs/boom.md)."""
     rows = payload_rows() if rows is None else rows
     out = ["| path | plant load (kg) | VDC | tip estimate RMS err, last 5 s (mm) | m̂_L 10 s after path (kg) "
            "| observer mass (kg) | final angle err (°) | residual tip vib. p-p (mm) | valve saturated (frac.) "

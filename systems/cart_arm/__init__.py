@@ -18,7 +18,7 @@ module                    what
 ``options``               the plant's and the maneuvers' run options
 ``scenarios``             the maneuvers of Figs. 4-5 and their metrics (``metrics``)
 ``linear``                the ``eig`` cases ``cart-arm`` and ``cart-arm-articulated``
-``docs``                  its README tables (paper tables, closed loop vs targets)
+``docs``                  its page's tables (paper tables, closed loop vs targets)
 ========================  ============================================
 """
 

@@ -1,4 +1,4 @@
-"""README tables of the cart-arm, generated from the code (``python -m scenarios.docs``)."""
+"""The tables of docs/cart_arm.md, generated from the code (``python -m scenarios.docs``)."""
 
 from __future__ import annotations
 
@@ -113,6 +113,6 @@ def maneuver_table() -> str:
     return "\n".join(lines)
 
 
-#: README blocks of this system (key → generator).
+#: Generated blocks of this system (docs/cart_arm.md) (key → generator).
 DOCS = {"cart-arm:paper-tables": paper_tables, "cart-arm:closed-loop": closed_loop_table,
         "cart-arm:maneuvers": maneuver_table}

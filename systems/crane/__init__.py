@@ -18,7 +18,7 @@ module                    what
 ``scenarios``             the experiments of Sec. VI (Figs. 8, 10-12) and free motion
 ``metrics``               Table II quantities, X error, estimate error, bounce, chatter
 ``linear``                the ``eig`` case ``crane`` (open loop)
-``docs``                  its README tables (Table II measured vs paper, force ramps)
+``docs``                  its page's tables (Table II measured vs paper, force ramps)
 ========================  ============================================
 """
 

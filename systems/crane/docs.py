@@ -1,4 +1,4 @@
-"""README blocks of the crane (seed 001), generated from the code (``python -m scenarios.docs``)."""
+"""The blocks of docs/crane.md (seed 001), generated from the code (``python -m scenarios.docs``)."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""The crane's README generators (registered in SYSTEM.docs) run and carry the paper's Table II."""
+"""The crane's docs generators (registered in SYSTEM.docs) run and carry the paper's Table II."""
 
 from __future__ import annotations
 

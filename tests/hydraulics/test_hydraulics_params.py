@@ -62,7 +62,7 @@ def test_supply_pressure_is_sufficient_with_margin():
     assert sup.relief_pressure_pa <= PAR.transducer.range_max_pa  # the controller sees it all
 
 
-#: Dead volume per side, by hand (the README's parameter table: 80.9 cm³): 1 m of 9.5 mm ID
+#: Dead volume per side, by hand (docs/boom.md's parameter table: 80.9 cm³): 1 m of 9.5 mm ID
 #: hose, π/4 · 9.5² mm² · 1000 mm = 70 882.2 mm³, plus 10 cm³ of ports and end cap = 80 882.2 mm³.
 DEAD_VOLUME_M3 = 80.8822e-6
 

@@ -2,7 +2,7 @@
 
 The thesis beam's modes and statics (and a 3 m / 20 kg beam's) are checked
 independently of the tuning in ``test_boom_modes_independent.py``; here the
-README's other two beams, 2.5 m / 20 kg and 5 m / 40 kg (N = 9, Δt = 0.5 ms,
+docs/boom.md's other two beams, 2.5 m / 20 kg and 5 m / 40 kg (N = 9, Δt = 0.5 ms,
 40 FE elements), and the free vibration.  Measured (MuJoCo 4.0) and the
 tolerances (about 3× the measured):
 

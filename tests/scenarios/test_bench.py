@@ -51,7 +51,7 @@ def _case(label: str, segments=None) -> dict:
 
 
 def test_suite_tables_are_not_read_as_the_speed_table():
-    """The suite's tables have more than four columns: the README speed block's parser skips them."""
+    """The suite's tables have more than four columns: the speed block's parser skips them."""
     report = {
         "repeat": 1,
         "cases": [_case("measurement2 vdc, recording", 9), _case("valve-step (open loop), recording")],

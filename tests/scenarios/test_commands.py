@@ -1,4 +1,4 @@
-"""One test per documented command that had none (README "Scenarios and command line").
+"""One test per documented command that had none (README "Command line", the systems' pages).
 
 Each runs the command on small inputs and checks what it writes or prints
 against something that can fail: counts by hand, a second way to get the
@@ -177,7 +177,7 @@ def test_report_json_has_a_row_per_case_and_controller(capsys, monkeypatch):
         for key, _, _ in report.COLUMNS:
             assert key in row or key.startswith("sine_"), key
     vdc, p = rows
-    # The README's claim: the VDC damps the first mode (residual tip vibration), P rings on.
+    # docs/boom.md's claim: the VDC damps the first mode (residual tip vibration), P rings on.
     assert vdc["residual_tip_vibration_p2p_mm"] < 0.5 * p["residual_tip_vibration_p2p_mm"]
     # The Markdown form: a header, a separator and one line per row.
     table = report.markdown(rows).splitlines()
@@ -225,7 +225,7 @@ def test_flexboom_console_script_is_python_m_scenarios():
 @pytest.mark.slow
 def test_tune_tracking_quick_meets_the_stated_targets_on_measurement1():
     """``python -m scenarios.tune_tracking --quick --json``: the shipped gains on the tuning's scenario set.
-    The README's targets for measurement 1: tip error on the path ≤ 5 mm RMS, residual vibration ≤ 0.3 mm."""
+    docs/boom.md's targets for measurement 1: tip error on the path ≤ 5 mm RMS, residual vibration ≤ 0.3 mm."""
     from scenarios import tune_tracking
 
     done = _python("-m", "scenarios.tune_tracking", "--quick", "--json", "--workers", "1")
@@ -252,7 +252,7 @@ def test_tune_vdc_quick_passes_measurement1_and_fails_the_printed_derivatives(tu
     tuned = next(c for c in tune_vdc_quick["candidates"] if c["role"] == "tuned")
     for label in ("m1", "m1_72kg", "m1_noise2"):
         assert tuned["results"][label]["failed"] == [], (label, tuned["results"][label]["failed"])
-    # The README: the thesis' printed derivative scheme fails on this plant.
+    # docs/boom.md: the thesis' printed derivative scheme fails on this plant.
     printed = next(c for c in tune_vdc_quick["candidates"] if c["name"] == "Table 6.4, thesis cond.")
     assert any(r["failed"] for r in printed["results"].values())
 

@@ -1,9 +1,9 @@
-"""The README's speed table (``python -m scenarios bench --markdown``) against a fresh benchmark.
+"""The speed table of docs/speed.md (``python -m scenarios bench --markdown``) against a fresh benchmark.
 
 Timings are not reproducible bit for bit, so ``scenarios.docs`` does not check
 this block; this slow test does.  It regenerates the table (measurement 2,
 VDC and P, recording on, each time the minimum of 3 runs) and checks the
-README's *ratios to bare* ``mj_step`` (same steps, same model, same process),
+table's *ratios to bare* ``mj_step`` (same steps, same model, same process),
 which carry over between machines, within ±20 %.
 
 Band: three regenerations on the 2-core development machine (idle, after
@@ -18,23 +18,18 @@ recording are printed for information only.
 
 from __future__ import annotations
 
-import re
-
 import pytest
 
-from scenarios import bench
-from scenarios.docs import README
+from scenarios import bench, docs
 
 BAND = 0.25
 BAND_ABS = 0.04
 CHECKED = ("physics + hydraulics (one compiled kernel)", "controller", "sensors", "logging", "total, vdc", "total, p")
-_BLOCK = re.compile(r"<!-- generated:speed\b[^>]*-->\n(?P<body>.*?)<!-- /generated:speed -->", re.S)
 
 
 def readme_speed_block() -> str:
-    match = _BLOCK.search(README.read_text(encoding="utf-8"))
-    assert match, "README has no speed block (<!-- generated:speed ... --> ... <!-- /generated:speed -->)"
-    return match.group("body")
+    """The ``speed`` block, wherever it is (docs/speed.md)."""
+    return docs.block("speed")
 
 
 def test_readme_speed_block_is_a_bench_table():
@@ -75,7 +70,7 @@ def test_readme_speed_ratios_hold_on_this_machine():
     fresh = bench.parse_markdown_ratios(bench.markdown(results))
     assert set(fresh) == set(readme)
     off = {label: fresh[label] / readme[label] - 1.0 for label in CHECKED}
-    bad = {label: f"{err:+.0%} (README {readme[label]}, now {fresh[label]:.2f})"
+    bad = {label: f"{err:+.0%} (docs/speed.md {readme[label]}, now {fresh[label]:.2f})"
            for label, err in off.items() if abs(err) > BAND and abs(fresh[label] - readme[label]) > BAND_ABS}
-    assert not bad, (f"README speed ratios off by more than ±{BAND:.0%} and ±{BAND_ABS}: {bad}; "
+    assert not bad, (f"docs/speed.md's speed ratios off by more than ±{BAND:.0%} and ±{BAND_ABS}: {bad}; "
                      "run `python -m scenarios bench --markdown`")

@@ -24,7 +24,7 @@ def test_mujoco_closed_loop_reaches_targets(articulated):
     assert max(z.real for z in lam if abs(z.imag) <= 1e-6) < 0.0
 
 
-#: The design's slowest flexible mode, ζω (1/s), from its targets (README "Controllers of the cart-arm"):
+#: The design's slowest flexible mode, ζω (1/s), from its targets (docs/cart_arm.md "Controllers of the cart-arm"):
 #: one arm ζ 15 % at 4.3440 rad/s, articulated ζ 17 % at 1.8251 rad/s.
 DESIGN_DECAY_1_S = {False: 0.15 * 4.3440, True: 0.17 * 1.8251}
 REFERENCE_S = 6.0  # the default rest-to-rest reference

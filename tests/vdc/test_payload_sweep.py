@@ -1,4 +1,4 @@
-"""The payload sweep (README table `boom:payload`) against the adaptation issue's targets.
+"""The payload sweep (docs/boom.md table `boom:payload`) against the adaptation issue's targets.
 
 Slow: 16 closed-loop runs (~1 min).  Cases the project does not meet are
 strict xfails carrying the measured value, so a fix shows up as an XPASS.
@@ -61,14 +61,10 @@ def test_nominal_measurement1_no_worse_than_fixed(rows):
 
 
 def _readme_block(key: str) -> str:
-    import re
+    """The generated block ``key``, wherever it is (docs/boom.md)."""
+    from scenarios import docs
 
-    from scenarios.docs import README
-
-    m = re.search(rf"<!-- generated:{re.escape(key)} -->\n(.*?)<!-- /generated:{re.escape(key)} -->",
-                  README.read_text(encoding="utf-8"), re.S)
-    assert m is not None, key
-    return m.group(1).strip()
+    return docs.block(key).strip()
 
 
 def test_readme_payload_table_is_current(rows):
