@@ -920,7 +920,7 @@ def format_summary(summary: dict) -> str:
 
 
 def summary_markdown(summary: dict, *, worst: int = 3) -> str:
-    """The README's table of a sweep: pass rates per controller and goal, then the worst variants (with the
+    """The docs' table of a sweep: pass rates per controller and goal, then the worst variants (with the
     metrics of the system's ``sweep.table_metrics``)."""
     table = _table_metrics(summary["scenario"])
     goals = None

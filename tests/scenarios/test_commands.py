@@ -225,7 +225,7 @@ def test_flexboom_console_script_is_python_m_scenarios():
 @pytest.mark.slow
 def test_tune_tracking_quick_meets_the_stated_targets_on_measurement1():
     """``python -m systems.boom.studies.tune_tracking --quick --json``: the shipped gains on the tuning's scenario set.
-    The README's targets for measurement 1: tip error on the path ≤ 5 mm RMS, residual vibration ≤ 0.3 mm."""
+    docs/boom.md's targets for measurement 1: tip error on the path ≤ 5 mm RMS, residual vibration ≤ 0.3 mm."""
     from systems.boom.studies import tune_tracking
 
     done = _python("-m", "systems.boom.studies.tune_tracking", "--quick", "--json", "--workers", "1")
