@@ -125,10 +125,13 @@ CHECKED_ELSEWHERE = {
 
 #: Blocks ``python -m scenarios.docs`` regenerates but the default docs test
 #: leaves to a slow test (each costs a minute or more of simulation).
-SLOW_BLOCKS = {
-    "boom:payload": "tests/systems/boom/vdc/test_payload_sweep.py (slow)",
-    "boom:adaptation-groups": "tests/systems/boom/vdc/test_payload_sweep.py (slow)",
-}
+def _slow_blocks() -> dict[str, str]:
+    from scenarios.registry import SYSTEMS
+
+    return {key: check for system in SYSTEMS.values() for key, check in system.slow_docs.items()}
+
+
+SLOW_BLOCKS = _slow_blocks()
 
 
 def render(text: str, *, skip: Iterable[str] = (), gens: Mapping[str, Callable[[], str]] | None = None

@@ -239,6 +239,9 @@ class System:
     docs : dict
         Generated block key → generator of its Markdown (``python -m scenarios.docs``; the blocks
         live on ``docs/<package>.md`` unless moved to another page).
+    slow_docs : dict
+        Keys of ``docs`` whose generator is too slow for the default docs
+        test → the slow test that checks the block instead.
     commands : tuple of Command
         The system's own CLI commands (studies, model descriptions).
     gym : callable, optional
@@ -267,6 +270,7 @@ class System:
     camera: str = "+y"
     scene_name: str = "Scene"
     docs: Mapping[str, Callable[[], str]] = field(default_factory=dict)
+    slow_docs: Mapping[str, str] = field(default_factory=dict)
     commands: tuple[Command, ...] = ()
     # -- reinforcement learning (scenarios.gym) --
     gym: Callable[[], GymSpec] | None = None

@@ -101,6 +101,8 @@ SYSTEM = System(
     body_patterns=BODY_PATTERNS,
     camera="+y",
     scene_name="Boom (x-z plane)",
+    slow_docs={"boom:payload": "tests/systems/boom/vdc/test_payload_sweep.py (slow)",
+               "boom:adaptation-groups": "tests/systems/boom/vdc/test_payload_sweep.py (slow)"},
     commands=(Command("boom-modes", "FEM vs MuJoCo on the textbook clamped-free beam",
                       lazy("systems.boom.commands", "modes_arguments"), lazy("systems.boom.commands", "modes")),
               Command("describe", "describe the default model as built",

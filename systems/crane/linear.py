@@ -20,7 +20,7 @@ def open_loop(closed_loop: bool) -> dict:
     from systems.crane.controllers.vdc.kinematics import CraneKinematics
 
     params = CraneParams()
-    q0 = CraneKinematics(systems.boom.params.geometry).inverse(*START_XY_M)
+    q0 = CraneKinematics(params.geometry).inverse(*START_XY_M)
     plant = CranePlant(build_crane(CranePlantConfig(params=params, q_build_rad=q0)),
                        (HydraulicActuator(params.hydraulics), HydraulicActuator(params.hydraulics)))
     plant.reset_at(*q0)

@@ -43,9 +43,9 @@ def _build(config, task: CraneTask, duration_s: float, *, plate: bool, gap_m: fl
     if friction is not None:
         params = dataclasses.replace(params, environment=dataclasses.replace(EnvironmentParams(),
                                                                               friction_coefficient=friction))
-    kin = CraneKinematics(systems.boom.params.geometry)
+    kin = CraneKinematics(params.geometry)
     q0 = kin.inverse(*START_XY_M)
-    top = START_XY_M[1] - systems.boom.params.geometry.foot_radius_m - gap_m if plate else None
+    top = START_XY_M[1] - params.geometry.foot_radius_m - gap_m if plate else None
     built = build_crane(CranePlantConfig(params=params, q_build_rad=q0, plate_x_m=PLATE_X_M, plate_top_y_m=top,
                                          timestep_s=config.plant.timestep_s))
     plant = CranePlant(built, (HydraulicActuator(params.hydraulics), HydraulicActuator(params.hydraulics)))

@@ -31,7 +31,7 @@ SYSTEMS = sorted(p.parent.name for p in (ROOT / "systems").glob("*/__init__.py")
 SYSTEM_WORDS = ("boom", "piston", "valve", "hydraulic", "cart", "arm", "theta", "tip_", "vdc", "crane", "jib")
 #: The generic framework modules checked for system words (front ends a helper is making generic join as they are).
 GENERIC = ("protocols", "loop", "signals", "system", "recording", "runner", "output", "linearize", "registry", "cli",
-           "docs", "metrics", "mjc", "_csvformat")
+           "docs", "metrics", "mjc", "_csvformat", "gym", "sweep", "tune", "parameters")
 
 MAX_LINES = 500
 #: Modules allowed over MAX_LINES, with the reason.
@@ -44,6 +44,7 @@ LONG_MODULES = {
     "scenarios/runner.py": "one run from options to the committed directory",
     "scenarios/cli.py": "the argument parser and its one-line errors",
     "scenarios/gym.py": "the Gymnasium env",
+    "scenarios/parameters.py": "the names, types and replacement of every system's options and gains",
     "systems/boom/controllers/vdc/flexible_link.py": "thesis Sec. 5.5 as one subsystem (the VDC library issue splits it)",
     "systems/boom/controllers/vdc/controller.py": "the boom's VDC assembly (the VDC library issue replaces it by a graph)",
     "systems/boom/controllers/vdc/kinematics.py": "the closed chain's kinematics, eq. 5.30-5.90",

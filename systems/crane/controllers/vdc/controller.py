@@ -211,9 +211,9 @@ class CraneVDCController:
         self.sample_time_s = float(sample_time_s)
         dt = self.sample_time_s
         g = self.gains
-        self.kin = CraneKinematics(systems.boom.params.geometry)
+        self.kin = CraneKinematics(params.geometry)
         b = params.bodies
-        geo = systems.boom.params.geometry
+        geo = params.geometry
         self.nominal_bodies = {
             "object2": combine(b.jib, b.payload), "barrel2": b.barrel2, "rod2": b.rod2,
             "object1": b.boom, "barrel1": b.barrel1, "rod1": b.rod1,
