@@ -96,13 +96,13 @@ COLUMNS = ("t", "theta_ref", "theta", "tip_ref", "tip_est", "tip_true", "x_ref",
 
 
 def main(argv: list[str] | None = None) -> int:
-    from scenarios.cli import EXIT_MISSING_EXTRA, EXIT_OUTPUT, Parser, _argument, _path, one_line
+    from scenarios.cli import EXIT_MISSING_EXTRA, EXIT_OUTPUT, Parser, _path, argument_type, one_line
     from scenarios.output import os_error_text
 
     parser = Parser(prog="python -m scenarios.plot", description=__doc__.split("\n")[0])
     parser.add_argument("runs", nargs="+", type=_path, help="run directories (with timeseries.csv)")
     parser.add_argument("--out", type=_path, required=True, help="PNG file to write")
-    parser.add_argument("--t-max", type=_argument(float, lambda v: math.isfinite(v) and v > 0.0, "must be > 0 s"),
+    parser.add_argument("--t-max", type=argument_type(float, lambda v: math.isfinite(v) and v > 0.0, "must be > 0 s"),
                         default=None, help="plot up to this time (s)")
     args = parser.parse_args(argv)
     try:

@@ -60,8 +60,7 @@ def _write(path: Path, text: str) -> None:
 
 def main(argv: list[str] | None = None) -> int:
     parser = _Parser(prog="python -m systems.boom.export", description=__doc__.split("\n")[0])
-    sub = parser.add_subparsers(dest="command", required=True)
-    p = sub.add_parser("export", help="write the plant's MJCF")
+    p = parser
     p.add_argument("--segments", type=_segments, default=DEFAULT_SEGMENTS,
                    help=f"boom hinges N, in [{MIN_SEGMENTS}, {MAX_SEGMENTS}] (default {DEFAULT_SEGMENTS})")
     p.add_argument("--out", type=_path, default=None, help="file to write (default: stdout)")

@@ -64,7 +64,7 @@ RUN_REFUSALS = [
     (["cart-arm-maneuver", "--derivatives", "printed"], EXIT_USAGE, "--derivatives does not apply to the cart-arm system"),
     (["measurement1", "--out", ""], EXIT_USAGE, "argument --out: must not be empty"),
     (["measurement1", "--out", "   "], EXIT_USAGE, "argument --out: must not be empty"),
-    (["measurement1", "--segments", "1"], EXIT_USAGE, "argument --segments: must be in"),
+    (["measurement1", "--segments", "1"], EXIT_USAGE, "segments must be an integer in [2, 48], got 1"),
     (["measurement1", "--controller", "pid"], EXIT_USAGE, "must be one of"),
     (["measurement1", "--option", "transiton_s=3"], EXIT_USAGE, "unknown option of measurement1 'transiton_s'"),
     (["measurement1", "--option", "=3"], EXIT_USAGE, "--option must be KEY=VALUE"),
@@ -124,12 +124,12 @@ def test_every_subcommand_reports_argument_errors_in_one_line(argv, text, capsys
 
 
 @pytest.mark.parametrize("argv, code, text", [
-    ([], EXIT_USAGE, "python -m systems.boom.export: error: the following arguments are required: command"),
-    (["export", "--segments", "1"], EXIT_USAGE, "python -m systems.boom.export: error: argument --segments: must be in [2, 48], got 1"),
-    (["export", "--segments", "x"], EXIT_USAGE, "not an integer: 'x'"),
-    (["export", "--out", ""], EXIT_USAGE, "argument --out: must not be empty"),
-    (["export", "--out", "{missing}/plant.xml"], 3, "error: cannot write {missing}/plant.xml: {missing} is not a directory"),
-    (["export", "--out", "{tmp}"], 3, "error: cannot write {tmp}: Is a directory"),
+    (["export"], EXIT_USAGE, "python -m systems.boom.export: error: unrecognized arguments: export"),
+    (["--segments", "1"], EXIT_USAGE, "python -m systems.boom.export: error: argument --segments: must be in [2, 48], got 1"),
+    (["--segments", "x"], EXIT_USAGE, "not an integer: 'x'"),
+    (["--out", ""], EXIT_USAGE, "argument --out: must not be empty"),
+    (["--out", "{missing}/plant.xml"], 3, "error: cannot write {missing}/plant.xml: {missing} is not a directory"),
+    (["--out", "{tmp}"], 3, "error: cannot write {tmp}: Is a directory"),
 ])
 def test_mjcf_export_errors_are_one_line(argv, code, text, tmp_path, capsys):
     from systems.boom.export import main as mjcf_main
@@ -144,7 +144,7 @@ def test_mjcf_export_errors_are_one_line(argv, code, text, tmp_path, capsys):
 def test_mjcf_export_writes_the_file(tmp_path, capsys):
     from systems.boom.export import main as mjcf_main
 
-    code, _, err = _call(mjcf_main, ["export", "--segments", "3", "--out", str(tmp_path / "p.xml")], capsys)
+    code, _, err = _call(mjcf_main, ["--segments", "3", "--out", str(tmp_path / "p.xml")], capsys)
     assert code == 0 and err == "" and (tmp_path / "p.xml").read_text().startswith("<mujoco")
     assert [p.name for p in tmp_path.iterdir()] == ["p.xml"]
 

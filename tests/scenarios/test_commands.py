@@ -46,7 +46,7 @@ def test_mjcf_export_writes_a_model_mujoco_loads(segments, tmp_path):
     pivot, N boom hinges, the cylinder pivot (all hinges) and the piston slide = N + 3; one
     loop-closing connect, one actuator (the cylinder force), the rest keyframe at 22.68° (Ch. 2)."""
     out = tmp_path / "plant.xml"
-    done = _python("-m", "systems.boom.export", "export", "--segments", str(segments), "--out", str(out))
+    done = _python("-m", "systems.boom.export", "--segments", str(segments), "--out", str(out))
     assert done.returncode == 0, done.stderr
     assert done.stdout == ""
     model = mujoco.MjModel.from_xml_path(str(out))
@@ -73,7 +73,7 @@ def test_mjcf_export_writes_a_model_mujoco_loads(segments, tmp_path):
 
 
 def test_mjcf_export_to_stdout_is_the_same_model(tmp_path):
-    done = _python("-m", "systems.boom.export", "export", "--segments", "6")
+    done = _python("-m", "systems.boom.export", "--segments", "6")
     assert done.returncode == 0, done.stderr
     model = mujoco.MjModel.from_xml_string(done.stdout)
     assert model.nbody == 13 and model.njnt == 9

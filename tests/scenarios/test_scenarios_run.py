@@ -168,8 +168,8 @@ def test_list_groups_the_scenarios_by_system():
     [
         (("run", "no-such-scenario"), "unknown scenario"),
         (("run", "measurement1", "--duration", "-1"), "must be > 0"),
-        (("run", "measurement1", "--segments", "1"), "must be in"),
-        (("run", "measurement1", "--segments", "999"), "must be in"),
+        (("run", "measurement1", "--segments", "1"), "must be an integer in [2, 48]"),
+        (("run", "measurement1", "--segments", "999"), "must be an integer in [2, 48]"),
         (("run", "measurement1", "--controller", "pid"), "must be one of"),
         (("run", "measurement1", "--controller", "p", "--gains", "thesis"), "no gain set"),
         (("run", "measurement1", "--option", "transiton_s=3"), "unknown option of measurement1 'transiton_s'"),

@@ -46,7 +46,7 @@ from systems.boom.studies.modes import (
     observed_order,
 )
 
-REPO = Path(__file__).resolve().parents[2]
+REPO = Path(__file__).resolve().parents[3]
 THESIS = TextbookCase.default()
 SHORT = TextbookCase.default(length_m=3.0, tip_mass_kg=20.0)
 

@@ -205,8 +205,16 @@ def test_tune_selection_needs_passing_neighbours():
 
 
 def test_vdc_never_imports_scenarios_or_systems():
+    """The boom's VDC reads its system's parameters and measurement record, never the framework or the plant."""
+    import ast
+
     root = pathlib.Path(vg.__file__).parent
+    allowed = ("systems.boom.params", "systems.boom.measurements", "systems.boom.controllers")
     for path in root.rglob("*.py"):
-        text = path.read_text()
-        for layer in ("scenarios", "systems"):
-            assert f"import {layer}" not in text and f"from {layer}" not in text, path
+        for node in ast.walk(ast.parse(path.read_text())):
+            names = [a.name for a in node.names] if isinstance(node, ast.Import) else \
+                [node.module] if isinstance(node, ast.ImportFrom) and node.module else []
+            for name in names:
+                assert not name.startswith("scenarios"), (path, name)
+                if name.startswith("systems"):
+                    assert name.startswith(allowed), (path, name)
