@@ -443,7 +443,7 @@ def _run(args, parser: argparse.ArgumentParser) -> int:
             extra = {} if args.derivatives is None else {"derivatives": args.derivatives}
             if adapt:
                 extra["adapt"] = True
-            settings = system.settings(controller, args.gains, **extra)
+            settings = system.controller_settings(controller, args.gains, **extra)
         config = RunConfig(
             scenario=args.name,
             controller=controller,

@@ -503,7 +503,7 @@ def _run_config(task: dict):
     if adapt and controller not in system.adaptive_controllers:
         adapt = False  # the other controllers of the sweep have no adaptive variant: run them as they are
     if system.settings is not None and (task["gains"] is not None or changes or adapt):
-        settings = system.settings(controller, task["gains"], **({"adapt": True} if adapt else {}))
+        settings = system.controller_settings(controller, task["gains"], **({"adapt": True} if adapt else {}))
         if changes:
             settings = with_settings(settings, changes, controller)
     return RunConfig(task["scenario"], controller=controller, seed=task["seed"], write=False, record=False,

@@ -239,6 +239,9 @@ class System:
     docs : dict
         Generated block key → generator of its Markdown (``python -m scenarios.docs``; the blocks
         live on ``docs/<package>.md`` unless moved to another page).
+    reads_settings_files : bool
+        ``settings`` reads gain files itself (otherwise the framework's
+        format applies, see :meth:`controller_settings`).
     slow_docs : dict
         Keys of ``docs`` whose generator is too slow for the default docs
         test → the slow test that checks the block instead.
@@ -271,6 +274,7 @@ class System:
     scene_name: str = "Scene"
     docs: Mapping[str, Callable[[], str]] = field(default_factory=dict)
     slow_docs: Mapping[str, str] = field(default_factory=dict)
+    reads_settings_files: bool = False
     commands: tuple[Command, ...] = ()
     # -- reinforcement learning (scenarios.gym) --
     gym: Callable[[], GymSpec] | None = None
@@ -285,6 +289,24 @@ class System:
     @property
     def default_controller(self) -> str:
         return self.controllers[0]
+
+    def controller_settings(self, controller: str, gains: str | None = None, **extra) -> Any:
+        """The settings of a run: ``settings(controller, gains, **extra)``, or a settings file.
+
+        ``gains`` that is not one of :attr:`gain_sets` but reads as a path
+        (``.toml``/``.json``, as ``scenarios tune`` writes) is loaded by
+        :func:`scenarios.parameters.load_settings_file` on top of its ``base``
+        set, unless the system reads its own files
+        (:attr:`reads_settings_files`).
+        """
+        if self.settings is None:
+            return None
+        if gains is not None and gains not in self.gain_sets and not self.reads_settings_files:
+            from scenarios.parameters import is_settings_file, load_settings_file
+
+            if is_settings_file(gains):
+                return load_settings_file(gains, controller, lambda c, b: self.settings(c, b, **extra))
+        return self.settings(controller, gains, **extra)
 
 
 # -- reinforcement learning (scenarios.gym) ---------------------------------------

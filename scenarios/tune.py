@@ -233,7 +233,7 @@ class TuneSpec:
         """The settings the search starts from: the system's ``settings(controller, base)``."""
         from scenarios.registry import system_of
 
-        return system_of(self.scenarios[0]).settings(self.controller, self.base)
+        return system_of(self.scenarios[0]).controller_settings(self.controller, self.base)
 
     def paths(self) -> dict[str, str]:
         """Variable name → dotted field path in the settings."""

@@ -101,6 +101,7 @@ SYSTEM = System(
     body_patterns=BODY_PATTERNS,
     camera="+y",
     scene_name="Boom (x-z plane)",
+    reads_settings_files=True,
     slow_docs={"boom:payload": "tests/systems/boom/vdc/test_payload_sweep.py (slow)",
                "boom:adaptation-groups": "tests/systems/boom/vdc/test_payload_sweep.py (slow)"},
     commands=(Command("boom-modes", "FEM vs MuJoCo on the textbook clamped-free beam",

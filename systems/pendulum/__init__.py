@@ -44,6 +44,7 @@ SYSTEM = System(
     plant_options=PendulumPlantOptions,
     settings=lazy("systems.pendulum.controllers", "settings"),
     gain_sets=tuple(GAIN_SETS),
+    gym=lazy("systems.pendulum.metrics", "gym_spec"),
     camera="+y",
     scene_name="Pendulum (x-z plane, side view)",
     linearizations=(

@@ -23,6 +23,9 @@ def step_metrics(series: dict, *, amplitude_rad: float, step_time_s: float) -> d
     """Rise (10-90 %), overshoot, settling into :data:`SETTLING_BAND_RAD` (NaN if it leaves it again), final error."""
     t, theta = series["t"], series["theta"]
     after = t >= step_time_s
+    if not after.any():  # a run shortened to before the step
+        return {"rise_time_s": math.nan, "overshoot_pct": math.nan, "settling_time_s": math.nan,
+                "final_error_deg": math.nan, **_motor(series)}
     y = theta[after] / amplitude_rad  # normalised step response
     ta = t[after]
 
@@ -45,5 +48,42 @@ def step_metrics(series: dict, *, amplitude_rad: float, step_time_s: float) -> d
 def swing_metrics(series: dict, *, period_s: float) -> dict:
     """Tracking error θ − θ_ref after the first period (the start transient)."""
     later = series["t"] >= period_s
+    if not later.any():  # a run shortened to its first period
+        return {"rms_error_deg": math.nan, "max_error_deg": math.nan, **_motor(series)}
     error = np.degrees(series["theta"][later] - series["theta_ref"][later])
     return {"rms_error_deg": rms(error), "max_error_deg": max_abs(error), **_motor(series)}
+
+
+def gym_spec():
+    """The pendulum as a Gymnasium env (:class:`scenarios.system.GymSpec`).
+
+    Observation: ``t_s`` (over the episode's duration), ``theta_rad`` (rad),
+    ``theta_dot_rad_s`` (rad/s, over 8), ``theta_ref`` (rad).  Action: the
+    motor voltage ``voltage`` (V), ± ``voltage_limit_v``.  Cost, on the
+    **true** angle::
+
+        cost = ((theta_ref - theta) / 1°)^2 + 0.01 a^2
+    """
+    from scenarios.system import GymSpec
+
+    return GymSpec(
+        scales={"theta_rad": (1.0, "rad"), "theta_dot_rad_s": (8.0, "rad/s"), "theta_ref": (1.0, "rad")},
+        reference=gym_reference, cost=gym_cost, command_range=gym_command_range,
+    )
+
+
+def gym_reference(setup):
+    """``t_s -> {theta_ref (rad)}``: the PD controller's own reference."""
+    reference = setup.controller.reference
+    return lambda t_s: {"theta_ref": float(reference(t_s)[0])}
+
+
+def gym_cost(row, action) -> float:
+    """The tracking cost of :func:`gym_spec` (1 at a 1° error)."""
+    return ((row["theta_ref"] - row["theta"]) / math.radians(1.0)) ** 2 + 0.01 * float(np.sum(np.square(action)))
+
+
+def gym_command_range(setup) -> dict:
+    """``voltage`` within ± the motor's supply (V)."""
+    v = setup.plant.params.motor.voltage_limit_v
+    return {"voltage": (-v, v)}

@@ -164,7 +164,7 @@ def test_actions_map_onto_the_command_ranges(name):
 @pytest.mark.parametrize("name", NAMES)
 def test_spaces_are_documented(name):
     """Power-of-two scales; with a ``gym`` declaration every entry has a declared unit and the module docstring
-    names the system's env; ``describe`` lists every entry."""
+    registers the system's env; ``describe`` lists every entry."""
     env = _env(name).unwrapped
     assert np.all(np.log2(env.obs_scales) == np.round(np.log2(env.obs_scales)))
     text = fgym.describe(env)
@@ -174,7 +174,9 @@ def test_spaces_are_documented(name):
         pytest.skip(f"{name} declares no gym spec (the defaults apply: scales 1, ranges ±1, reward 0)")
     undeclared = [n for n, u in zip(env.obs_names, env.obs_units) if not u]
     assert not undeclared, f"{name}: observation entries without a declared scale/unit: {undeclared}"
-    assert f"``{fgym.env_id(name)}``" in fgym.__doc__
+    import gymnasium
+
+    assert fgym.env_id(name) in gymnasium.registry  # registered from the declaration, no docstring to edit
 
 
 def test_other_systems_scenarios_and_open_loop_scenarios_are_refused():

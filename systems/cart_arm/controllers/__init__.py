@@ -97,14 +97,10 @@ def _reference(start: tuple[float, ...] | None, reference_s: float):
 
 
 def default_settings(controller: str, gains: str | None = None):
-    """Settings of ``controller`` (``fl`` or ``pd``); ``gains`` may only be ``paper``, or a settings file
-    (:func:`scenarios.parameters.load_settings_file`, as ``scenarios tune`` writes)."""
-    from scenarios.parameters import is_settings_file, load_settings_file
-
-    if gains not in (None, "paper") and is_settings_file(gains):
-        return load_settings_file(gains, controller, default_settings)
+    """Settings of ``controller`` (``fl`` or ``pd``); ``gains`` may only be ``paper`` (a settings file is
+    read by :meth:`scenarios.system.System.controller_settings`)."""
     if gains not in (None, "paper"):
-        raise ValueError(f"the cart-arm controllers have one gain set, 'paper' (or a settings file); got {gains!r}")
+        raise ValueError(f"the cart-arm controllers have one gain set, 'paper'; got {gains!r}")
     if controller == "fl":
         return FLSettings()
     if controller == "pd":

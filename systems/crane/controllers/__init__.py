@@ -6,14 +6,10 @@ from systems.crane.controllers.vdc.controller import CraneVDCController, CraneVD
 
 
 def default_settings(controller: str, gains: str | None = None):
-    """Settings of ``controller`` (only ``vdc``); ``gains`` may only be ``paper`` (Table I + the chosen rest),
-    or a settings file (:func:`scenarios.parameters.load_settings_file`, as ``scenarios tune`` writes)."""
-    from scenarios.parameters import is_settings_file, load_settings_file
-
-    if gains not in (None, "paper") and is_settings_file(gains):
-        return load_settings_file(gains, controller, default_settings)
+    """Settings of ``controller`` (only ``vdc``); ``gains`` may only be ``paper`` (Table I + the chosen rest;
+    a settings file is read by :meth:`scenarios.system.System.controller_settings`)."""
     if gains not in (None, "paper"):
-        raise ValueError(f"the crane's VDC has one gain set, 'paper' (or a settings file); got {gains!r}")
+        raise ValueError(f"the crane's VDC has one gain set, 'paper'; got {gains!r}")
     if controller != "vdc":
         raise ValueError(f"the crane has no controller {controller!r}; known: vdc")
     return CraneVDCGains()
