@@ -18,7 +18,7 @@ from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from typing import Any
 
-from scenarios.signals import Metric, SignalTable
+from scenarios.signals import Metric, Signal, SignalTable
 
 
 def lazy(module: str, name: str) -> Callable:
@@ -183,6 +183,10 @@ class System:
         Recording: title of the 3-D view.
     docs : dict
         README block key → generator of its Markdown (``python -m scenarios.docs``).
+    plot_signals : tuple of Signal
+        Figure only: derived signals (``source="derived"``, with ``tab`` and
+        ``view``) that ``python -m scenarios.plot`` draws after the table's
+        tabs, computed from the CSV; not in the CSV or the recording.
     """
 
     name: str
@@ -202,6 +206,8 @@ class System:
     camera: str = "+y"
     scene_name: str = "Scene"
     docs: Mapping[str, Callable[[], str]] = field(default_factory=dict)
+    # The static figure's own derived series (scenarios.plot), beside the signal table's tabs.
+    plot_signals: tuple[Signal, ...] = ()
 
     def __post_init__(self) -> None:
         tagged = tuple(dataclasses.replace(s, system=self.name) for s in self.scenarios)

@@ -20,6 +20,7 @@ module                    what
 
 from __future__ import annotations
 
+from scenarios.signals import Signal
 from scenarios.system import Linearization, Scenario, System, lazy
 from systems.boom.signals import BODY_ENTITIES, BODY_PATTERNS, METRICS, SIGNALS
 
@@ -52,6 +53,21 @@ def _scenarios() -> tuple[Scenario, ...]:
 
 _SCENARIOS, _PLANT_OPTIONS = _scenarios()
 
+
+def _tip_height_about_final(series):
+    """True tip height about its mean over the run's last second (m); NaN beyond ±25 mm (the path's travel)."""
+    import numpy as np
+
+    t, z = series["t"], series["tip_z_world"]
+    residual = z - np.mean(z[t >= t[-1] - 1.0])
+    return np.where(np.abs(residual) <= 0.025, residual, np.nan)
+
+
+# The figure's bottom row (python -m scenarios.plot): the residual vibration about the final tip height.
+_PLOT_SIGNALS = (Signal("tip_z_about_final", "m", "true tip height about its final value", "derived", csv=False,
+                        tab="Residual vibration", view="Tip height − final [mm]", label="true", plot_unit="mm",
+                        plot_scale=1e3, formula=_tip_height_about_final),)
+
 SYSTEM = System(
     name="boom",
     summary="hydraulic flexible boom with a closed-chain cylinder drive (thesis, Mäkinen 2016)",
@@ -75,6 +91,7 @@ SYSTEM = System(
     body_patterns=BODY_PATTERNS,
     camera="+y",
     scene_name="Boom (x-z plane)",
+    plot_signals=_PLOT_SIGNALS,
     linearizations=(Linearization("boom", "the boom held at mid-stroke, valve at null (P baseline closed loop)",
                                   lazy("systems.boom.linear", "build")),),
 )
