@@ -288,7 +288,33 @@ def plot_runs(run_dirs: list[Path], out: Path, *, t_max: float | None = None) ->
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    runs = [load_run(Path(d)) for d in run_dirs]
+    fig = draw_figure([load_run(Path(d)) for d in run_dirs], t_max=t_max)
+    out = Path(out)
+    try:
+        out.parent.mkdir(parents=True, exist_ok=True)
+        fig.savefig(out, dpi=DPI)
+    finally:
+        plt.close(fig)
+    return out
+
+
+def draw_figure(runs: list[Run], *, t_max: float | None = None):
+    """The figure of ``runs`` (:func:`load_run`): a panel per tab, a column per run.
+
+    Each tab is a title row (an axes without frame holding the tab's name)
+    followed by one row of axes per view; each axes' label is the JSON of
+    ``["tab", tab]`` or ``["view", tab, view, column]``.  The caller closes
+    the figure.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
     layout = _layout(runs)
     if not layout:
         raise PlotError("nothing to plot: the runs' tables name no plotted series the CSVs hold")
@@ -300,14 +326,15 @@ def plot_runs(run_dirs: list[Path], out: Path, *, t_max: float | None = None) ->
     t_end = [float(run.series["t"][-1]) if not t_max else min(t_max, float(run.series["t"][-1])) for run in runs]
     row = 0
     for i, (tab, views) in enumerate(layout):
-        head = fig.add_subplot(grid[row, :])
+        head = fig.add_subplot(grid[row, :], label=json.dumps(["tab", tab]))
         head.axis("off")
         head.text(0.0, 0.1, tab, transform=head.transAxes, fontsize=10, fontweight="bold", ha="left", va="bottom")
         row += 1
         for r, view in enumerate(views):
             row_first = None
             for j, run in enumerate(runs):
-                ax = fig.add_subplot(grid[row, j], sharex=first_axes[j], sharey=row_first)
+                ax = fig.add_subplot(grid[row, j], sharex=first_axes[j], sharey=row_first,
+                                     label=json.dumps(["view", tab, view, j]))
                 if first_axes[j] is None:
                     first_axes[j] = ax
                     ax.set_title(title_of(run), fontsize=9)
@@ -320,13 +347,7 @@ def plot_runs(run_dirs: list[Path], out: Path, *, t_max: float | None = None) ->
                     ax.set_xlabel("time (s)")
             row += 1
     fig.tight_layout(h_pad=0.3)
-    out = Path(out)
-    out.parent.mkdir(parents=True, exist_ok=True)
-    try:
-        fig.savefig(out, dpi=DPI)
-    finally:
-        plt.close(fig)
-    return out
+    return fig
 
 
 def _draw_view(ax, run: Run, tab: str, view: str, t_max: float | None) -> None:

@@ -453,6 +453,9 @@ def _add_box(scene, pos: np.ndarray, mat: np.ndarray, half_sizes: np.ndarray, rg
     mujoco.mjv_initGeom(geom, int(mujoco.mjtGeom.mjGEOM_BOX), np.asarray(half_sizes, dtype=float),
                         np.asarray(pos, dtype=float), np.asarray(mat, dtype=float).reshape(9),
                         np.asarray(rgba, dtype=np.float32))
+    geom.segid = scene.ngeom  # as update_scene numbers its own (segmentation rendering reads it)
+    geom.objtype = int(mujoco.mjtObj.mjOBJ_UNKNOWN)
+    geom.objid = -1
     geom.emission = BACKDROP_EMISSION
     geom.specular = 0.0
     geom.reflectance = 0.0

@@ -163,7 +163,7 @@ def test_plot_without_matplotlib_names_the_extra(tmp_path, capsys, monkeypatch):
     (["{tmp}", "--out", ""], EXIT_USAGE, "argument --out: must not be empty"),
     (["{tmp}", "--out", "f.png", "--t-max", "-1"], EXIT_USAGE, "argument --t-max: must be > 0 s"),
     (["{tmp}/nope", "--out", "f.png"], EXIT_OUTPUT, "error: cannot read run directory {tmp}/nope/timeseries.csv: No such file"),
-    (["{tmp}/cart", "--out", "f.png"], EXIT_USAGE, "{tmp}/cart is not a boom run: timeseries.csv has no column 'theta_ref'"),
+    (["{tmp}/cart", "--out", "f.png"], EXIT_USAGE, "{tmp}/cart is not a run of a known system"),
 ])
 def test_plot_errors_are_one_line(argv, code, text, tmp_path, capsys):
     pytest.importorskip("matplotlib")

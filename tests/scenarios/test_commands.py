@@ -98,9 +98,12 @@ def test_plot_writes_a_png_of_the_documented_size(tmp_path):
     done = _python("-m", "scenarios.plot", str(tmp_path / "vdc"), str(tmp_path / "p"), "--out", str(png))
     assert done.returncode == 0, done.stderr
     assert done.stdout.strip() == str(png)
-    # One 6.2 in × 15 in column per run at 90 dpi: 2 × 558 px wide, 1350 px high.
-    assert _png_size(png) == (1116, 1350)
-    assert png.stat().st_size > 20_000  # seven panels of curves, not an empty canvas
+    # One 6.2 in column per run at 90 dpi (2 × 558 px wide), as high as the panels of the boom's tabs.
+    from scenarios.plot import DPI, figure_size, load_run
+
+    height = figure_size([load_run(tmp_path / "vdc"), load_run(tmp_path / "p")])[1]
+    assert _png_size(png) == (1116, round(height * DPI))
+    assert png.stat().st_size > 20_000  # panels of curves, not an empty canvas
 
 
 def test_plot_of_a_shortened_run_is_not_a_traceback(tmp_path):
@@ -110,7 +113,10 @@ def test_plot_of_a_shortened_run_is_not_a_traceback(tmp_path):
     run(RunConfig("measurement1", duration_s=1.0, out_dir=tmp_path / "short", record=False))
     done = _python("-m", "scenarios.plot", str(tmp_path / "short"), "--out", str(tmp_path / "short.png"))
     assert "Traceback" not in done.stderr
-    assert done.returncode == 0 and _png_size(tmp_path / "short.png") == (558, 1350)
+    from scenarios.plot import DPI, figure_size, load_run
+
+    height = figure_size([load_run(tmp_path / "short")])[1]
+    assert done.returncode == 0 and _png_size(tmp_path / "short.png") == (558, round(height * DPI))
 
 
 # -- python -m scenarios bench -------------------------------------------------------------------
