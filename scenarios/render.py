@@ -67,7 +67,7 @@ BACKDROP_RGBA = (0.78, 0.82, 0.88, 1.0)
 #: Its emission (added to the lights, so that it reads as a light sky).
 BACKDROP_EMISSION = 0.25
 #: Most poses the camera's bounding box is taken over (evenly spread over the frames drawn).
-FRAME_SAMPLES = 64
+FRAME_SAMPLES = 256
 
 
 class RenderError(RuntimeError):
@@ -547,7 +547,7 @@ def _settings_from_metrics(system, controller: str, metrics: dict) -> tuple[obje
     try:
         return system.settings(controller, gains, **extra), ""
     except (ValueError, TypeError, OSError):
-        note = f" (its gains {gains!r} are no set the system takes by name: the replay used the default set)"
+        note = f"gains {gains!r} replayed as the system's default set"
         return system.settings(controller, None, **extra), note
 
 
@@ -558,7 +558,9 @@ def config_from_metrics(metrics: dict):
     -------
     config : RunConfig
     note : str
-        Empty, or why the replay may differ (a gain label that is not a set's name).
+        Empty, or what the replay had to assume: the options ``metrics.json``
+        does not record (replayed at their defaults) and a gain label that
+        is not a set's name.
     """
     import dataclasses
 
@@ -571,22 +573,28 @@ def config_from_metrics(metrics: dict):
     system = system_of(name)
     scenario = SCENARIOS[name]
     plant = {f.name: metrics[f.name] for f in dataclasses.fields(system.plant_options) if f.name in metrics}
+    assumed = [f.name for f in dataclasses.fields(system.plant_options) if f.name not in metrics]
     options = {}
     for f in dataclasses.fields(scenario.options):
         key = f.name if f.name in metrics else OPTION_ALIASES.get(f.name)
         if key in metrics and metrics[key] is not None:
             options[f.name] = metrics[key]
+        else:
+            assumed.append(f.name)
     controller = metrics.get("controller")
     if not scenario.closed_loop or controller not in system.controllers:
         controller = None
     try:
-        settings, note = (None, "") if controller is None else _settings_from_metrics(system, controller, metrics)
+        settings, gains_note = (None, "") if controller is None else _settings_from_metrics(system, controller,
+                                                                                              metrics)
         config = RunConfig(name, controller=controller, duration_s=float(metrics["duration_s"]),
                            seed=int(metrics.get("seed", 0)), record=False, write=False, plant=plant, options=options,
                            settings=settings)
     except (KeyError, TypeError, ValueError) as exc:
         raise RenderError(f"cannot rebuild the run from metrics.json: {' '.join(str(exc).split())}") from exc
-    return config, note
+    notes = ([f"options not recorded, replayed at their defaults: {', '.join(assumed)}"] if assumed else [])
+    notes += [gains_note] if gains_note else []
+    return config, "; ".join(notes)
 
 
 def replay(run_dir: Path, *, check: bool = True, tolerance: float = 1e-6) -> Replay:
@@ -643,7 +651,8 @@ def replay(run_dir: Path, *, check: bool = True, tolerance: float = 1e-6) -> Rep
         err, worst = csv_difference(csv, system.signals.series_from_log(log))
         if err > tolerance:
             raise RenderError(f"the replay of {run_dir} differs from its timeseries.csv ({worst!r} by {err:.3g}):"
-                              f" the run used options that metrics.json does not record{note}")
+                              f" the run used options that metrics.json does not record"
+                              + (f" ({note})" if note else ""))
     return Replay(setup.plant.model, log.t, qpos, metrics, system.camera, err, worst)
 
 
