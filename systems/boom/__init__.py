@@ -1,9 +1,9 @@
 """The thesis boom (Mäkinen 2016): hydraulic cylinder, closed chain, flexible boom, VDC.
 
 The system's folder holds its wiring; its components live in the project's
-component packages: the MuJoCo model in :mod:`mjcf.model`, the hydraulics in
+component packages: the MuJoCo model in :mod:`systems.boom.model`, the hydraulics in
 :mod:`hydraulics`, the controller in :mod:`vdc`, the P baseline in
-:mod:`control.boom_p`, the parameters in :mod:`params`.
+:mod:`systems.boom.controllers.p`, the parameters in :mod:`params`.
 
 ========================  ============================================
 module                    what
@@ -21,7 +21,7 @@ module                    what
 from __future__ import annotations
 
 from scenarios.signals import Signal
-from scenarios.system import Linearization, Scenario, System, lazy
+from scenarios.system import Command, Linearization, Scenario, SweepDefaults, System, lazy
 from systems.boom.signals import BODY_ENTITIES, BODY_PATTERNS, METRICS, SIGNALS
 
 
@@ -68,6 +68,32 @@ _PLOT_SIGNALS = (Signal("tip_z_about_final", "m", "true tip height about its fin
                         tab="Residual vibration", view="Tip height − final [mm]", label="true", plot_unit="mm",
                         plot_scale=1e3, formula=_tip_height_about_final),)
 
+#: Measurement goals of a sweep or tune spec that gives none (thesis measurement 1, as
+#: ``systems.boom.studies.tune_vdc`` checks them): metric -> bounds.
+SWEEP_GOALS = {
+    "final_boom_angle_error_deg": {"abs_max": 0.1},
+    "residual_tip_vibration_p2p_mm": {"max": 3.5},
+    "valve_saturation_fraction": {"max": 0.0},
+    "finite": {"equals": True},
+    "x_min_m": {"min": -0.001},
+    "x_max_m": {"max": 0.301},
+    "min_p_a_bar": {"min": 0.0},
+    "min_p_b_bar": {"min": 0.0},
+    "peak_p_a_bar": {"max": 230.0},
+    "peak_p_b_bar": {"max": 230.0},
+}
+
+#: The sweep's names of the plant perturbations (BoomPlantOptions fields) by what they perturb.
+SWEEP_ALIASES = {
+    "plant.structural_damping_scale": "plant.damping_scale",
+    "hydraulics.supply_pressure_pa": "plant.supply_pressure_pa",
+    "hydraulics.bulk_modulus_pa": "plant.bulk_modulus_pa",
+    "hydraulics.friction_scale": "plant.friction_scale",
+    "hydraulics.dead_volume_scale": "plant.dead_volume_scale",
+    "geometry.l1_m": "plant.l1_m",
+    "geometry.l2_m": "plant.l2_m",
+}
+
 SYSTEM = System(
     name="boom",
     summary="hydraulic flexible boom with a closed-chain cylinder drive (thesis, Mäkinen 2016)",
@@ -92,6 +118,16 @@ SYSTEM = System(
     camera="+y",
     scene_name="Boom (x-z plane)",
     plot_signals=_PLOT_SIGNALS,
+    slow_docs={"boom:payload": "tests/systems/boom/vdc/test_payload_sweep.py (slow)",
+               "boom:adaptation-groups": "tests/systems/boom/vdc/test_payload_sweep.py (slow)"},
+    commands=(Command("boom-modes", "FEM vs MuJoCo on the textbook clamped-free beam",
+                      lazy("systems.boom.commands", "modes_arguments"), lazy("systems.boom.commands", "modes")),
+              Command("describe", "describe the default model as built",
+                      lazy("systems.boom.commands", "describe_arguments"), lazy("systems.boom.commands", "describe"))),
     linearizations=(Linearization("boom", "the boom held at mid-stroke, valve at null (P baseline closed loop)",
                                   lazy("systems.boom.linear", "build")),),
+    gym=lazy("systems.boom.metrics", "gym_spec"),
+    sweep=SweepDefaults(aliases=SWEEP_ALIASES, goals=SWEEP_GOALS, objective="tip_rms_error_mm",
+                        table_metrics=(("final_boom_angle_error_deg", "final err (°)"),
+                                       ("residual_tip_vibration_p2p_mm", "residual vib. (mm)"))),
 )

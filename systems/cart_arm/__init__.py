@@ -1,11 +1,11 @@
 """Seed 004: a flexible arm (or arm + forearm) on a cart, driven by DC motors.
 
 The system's folder holds its wiring; its components live in the project's
-component packages: the parameters in :mod:`params.cart_arm` (Table 4 and
-the reconstructions, fitted by ``python -m params.cart_arm_fit``), the MuJoCo
-model in :mod:`mjcf.cart_arm` (the FE-tuned flexible link of
+component packages: the parameters in :mod:`systems.cart_arm.params` (Table 4 and
+the reconstructions, fitted by ``python -m systems.cart_arm.studies.fit``), the MuJoCo
+model in :mod:`systems.cart_arm.model` (the FE-tuned flexible link of
 :mod:`mjcf.flexible_link`), the motors in :mod:`motors`, the controllers in
-:mod:`control.cart_arm_fl` (feedback linearisation, eigenstructure
+:mod:`systems.cart_arm.controllers.fl` (feedback linearisation, eigenstructure
 assignment, PD).
 
 ========================  ============================================
@@ -18,13 +18,13 @@ module                    what
 ``options``               the plant's and the maneuvers' run options
 ``scenarios``             the maneuvers of Figs. 4-5 and their metrics (``metrics``)
 ``linear``                the ``eig`` cases ``cart-arm`` and ``cart-arm-articulated``
-``docs``                  its README tables (paper tables, closed loop vs targets)
+``docs``                  its page's tables (paper tables, closed loop vs targets)
 ========================  ============================================
 """
 
 from __future__ import annotations
 
-from scenarios.system import Linearization, Scenario, System, lazy
+from scenarios.system import Linearization, Scenario, SweepDefaults, System, lazy
 from systems.cart_arm.options import CartArmPlantOptions, ManeuverOptions
 from systems.cart_arm.signals import BODY_ENTITIES, BODY_PATTERNS, METRICS, SIGNALS
 
@@ -62,4 +62,6 @@ SYSTEM = System(
         Linearization("cart-arm-articulated", "arm + forearm at the origin (closed loop: fl)",
                       lazy(_LINEAR, "articulated")),
     ),
+    gym=lazy("systems.cart_arm.metrics", "gym_spec"),
+    sweep=SweepDefaults(objective="settling_time_s"),
 )

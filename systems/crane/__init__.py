@@ -1,11 +1,11 @@
 """Seed 001: the two-cylinder heavy-duty hydraulic crane with force-sensorless contact force/motion VDC.
 
 The system's folder holds its wiring; its components live in the
-project's component packages: the parameters in :mod:`params.crane` (what
+project's component packages: the parameters in :mod:`systems.crane.params` (what
 the paper gives and the documented reconstruction), the MuJoCo model in
-:mod:`mjcf.crane` (two triangles closed by equalities, a sprung plate), the
+:mod:`systems.crane.model` (two triangles closed by equalities, a sprung plate), the
 hydraulics in :mod:`hydraulics` (one actuator per cylinder), the controller
-in :mod:`vdc.crane` (seed 001's VDC equation by equation).
+in :mod:`systems.crane.controllers.vdc` (seed 001's VDC equation by equation).
 
 ========================  ============================================
 module                    what
@@ -18,13 +18,13 @@ module                    what
 ``scenarios``             the experiments of Sec. VI (Figs. 8, 10-12) and free motion
 ``metrics``               Table II quantities, X error, estimate error, bounce, chatter
 ``linear``                the ``eig`` case ``crane`` (open loop)
-``docs``                  its README tables (Table II measured vs paper, force ramps)
+``docs``                  its page's tables (Table II measured vs paper, force ramps)
 ========================  ============================================
 """
 
 from __future__ import annotations
 
-from scenarios.system import Linearization, Scenario, System, lazy
+from scenarios.system import Linearization, Scenario, SweepDefaults, System, lazy
 from systems.crane.options import ContactOptions, CranePlantOptions, FreeMotionOptions
 from systems.crane.signals import BODY_ENTITIES, METRICS, SIGNALS
 
@@ -59,4 +59,6 @@ SYSTEM = System(
         Linearization("crane", "the crane at the contact start pose, valves at 0 V (open loop)",
                       lazy("systems.crane.linear", "open_loop")),
     ),
+    gym=lazy("systems.crane.metrics", "gym_spec"),
+    sweep=SweepDefaults(objective="rms_x_error_mm"),
 )
