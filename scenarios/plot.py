@@ -374,14 +374,14 @@ def _draw_view(ax, run: Run, tab: str, view: str, t_max: float | None) -> None:
 
 def main(argv: list[str] | None = None) -> int:
     """``python -m scenarios.plot``; returns the exit code (:mod:`scenarios.cli`'s)."""
-    from scenarios.cli import EXIT_MISSING_EXTRA, EXIT_OUTPUT, Parser, _argument, _path, one_line
+    from scenarios.cli import EXIT_MISSING_EXTRA, EXIT_OUTPUT, Parser, _path, argument_type, one_line
     from scenarios.output import os_error_text
 
     parser = Parser(prog="python -m scenarios.plot", description=__doc__.split("\n")[0])
     parser.add_argument("runs", nargs="+", type=_path, help="run directories (with timeseries.csv)")
     parser.add_argument("--out", type=_path, required=True, help="PNG file to write")
-    parser.add_argument("--t-max", type=_argument(float, lambda v: math.isfinite(v) and v > 0.0, "must be > 0 s"),
-                        default=None, help="plot up to this time (s)")
+    parser.add_argument("--t-max", default=None, help="plot up to this time (s)",
+                        type=argument_type(float, lambda v: math.isfinite(v) and v > 0.0, "must be > 0 s"))
     args = parser.parse_args(argv)
     try:
         import matplotlib  # noqa: F401

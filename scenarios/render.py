@@ -6,26 +6,21 @@ works too, with the system's OSMesa library).  Nothing here knows a
 system: the model, the camera axis and the run's options come from the
 run's ``metrics.json`` and the :class:`scenarios.system.System` it names.
 
-Replaying a run
-    A run directory stores the run's series (``timeseries.csv``), metrics
-    and its Rerun recording, but not the joint positions needed to pose the
-    MuJoCo model again.  The run is deterministic, so :func:`replay` builds
-    it once more through its scenario's setup from what ``metrics.json``
-    records (scenario, controller, seed, the gain set, derivative scheme and
-    adaptation where the system takes them, the plant options and the
-    scenario options it names), simulates it and logs ``qpos`` per control
-    sample.  The replay is checked against every column of the run's own
-    ``timeseries.csv`` and refused when they differ (e.g. a run with
-    options that ``metrics.json`` does not record).
+The run
+    :func:`scenarios.replay.replay` simulates the run again from its
+    ``metrics.json`` and logs ``qpos`` per control sample, checked against
+    every column of its ``timeseries.csv``.
 
 The camera
     It looks along the system's declared ``camera`` axis (``+y``: a side
     view of the x-z plane, tilted :data:`DEFAULT_TILT_DEG` down; ``-z``: a
     top view of the x-y plane; any of ``±x``, ``±y``, ``±z``) and is framed
-    from the model itself: the bounding box of every visible geom (planes
-    left out) over the frames drawn, with a margin, below the label strip.
-    A model without lights is lit by a brighter headlight and a
-    directional light from above (:data:`HEADLIGHT`, :data:`TOP_LIGHT`).
+    from the model itself (:mod:`scenarios.framing`): the bounding box of
+    every visible geom (planes left out) over the frames drawn, with a
+    margin, below the label strip.  A model without lights is lit by a
+    brighter headlight and a directional light from above
+    (:data:`HEADLIGHT`, :data:`TOP_LIGHT`); a backdrop behind the model
+    stands for the sky (:data:`BACKDROP_RGBA`).
 
 Output
     The output's extension picks the format: ``.png`` is one frame at
@@ -41,23 +36,27 @@ Output
 
 from __future__ import annotations
 
-import json
 import math
 import os
-from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
+from scenarios.framing import (  # noqa: F401  (CAMERA_AXES, fit_camera, ...: importable from here too)
+    BOX_CORNERS,
+    CAMERA_AXES,
+    DEFAULT_TILT_DEG,
+    camera_basis,
+    fit_camera,
+    geom_corners,
+    sprung_joints,
+    view_angles,
+    visible_geoms,
+)
+from scenarios.replay import Replay, ReplayError, csv_difference, replay  # noqa: F401
+
 os.environ.setdefault("MUJOCO_GL", "egl")
 
-#: The camera axes a system may declare: the direction the camera looks along.
-CAMERA_AXES = {"+x": (1.0, 0.0, 0.0), "-x": (-1.0, 0.0, 0.0), "+y": (0.0, 1.0, 0.0), "-y": (0.0, -1.0, 0.0),
-               "+z": (0.0, 0.0, 1.0), "-z": (0.0, 0.0, -1.0)}
-#: A horizontal view looks down by this angle (deg), so that the ground reads as a floor.
-DEFAULT_TILT_DEG = 4.0
-#: Free share of the picture's half-width and half-height around the framed model.
-FRAME_MARGIN = 0.08
 #: Headlight (ambient, diffuse, specular) of a model that declares no light.
 HEADLIGHT = (0.3, 0.5, 0.1)
 #: Directional light from above (diffuse, specular) added to the scene of a model that declares no light.
@@ -71,7 +70,7 @@ FRAME_SAMPLES = 256
 
 
 class RenderError(RuntimeError):
-    """No GL context (no EGL/OSMesa), or a run that cannot be replayed."""
+    """No GL context (no EGL/OSMesa)."""
 
 
 def gl_available() -> tuple[bool, str]:
@@ -116,125 +115,6 @@ def _headless_context() -> None:
             gl_context.GLContext = GLContext
     except Exception:  # noqa: BLE001 - another MuJoCo layout: leave it as it is
         pass
-
-
-# -- the model's own geometry ---------------------------------------------------
-
-
-def sprung_joints(model) -> np.ndarray:
-    """qpos addresses of the joints with a spring (hinges and slides with ``stiffness > 0``).
-
-    In the project's models these are the elastic hinges of the flexible
-    links; ``--magnify`` multiplies their deflection from the spring
-    reference (``qpos_spring``).
-    """
-    import mujoco
-
-    kinds = (int(mujoco.mjtJoint.mjJNT_HINGE), int(mujoco.mjtJoint.mjJNT_SLIDE))
-    adr = [int(model.jnt_qposadr[j]) for j in range(model.njnt)
-           if int(model.jnt_type[j]) in kinds and float(model.jnt_stiffness[j]) > 0.0]
-    return np.asarray(adr, dtype=int)
-
-
-def visible_geoms(model) -> np.ndarray:
-    """Ids of the geoms the camera frames: drawn by default (groups 0-2, not transparent), no planes."""
-    import mujoco
-
-    ids = [g for g in range(model.ngeom)
-           if int(model.geom_type[g]) != int(mujoco.mjtGeom.mjGEOM_PLANE)
-           and 0 <= int(model.geom_group[g]) <= 2 and float(model.geom_rgba[g, 3]) > 0.0]
-    return np.asarray(ids, dtype=int)
-
-
-_CORNERS = np.array([[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)], dtype=float)
-
-
-def geom_corners(model, data, geoms: np.ndarray) -> np.ndarray:
-    """World positions (8 k, 3) of the corners of the bounding boxes of ``geoms`` at ``data``'s pose."""
-    if len(geoms) == 0:
-        return np.empty((0, 3))
-    aabb = np.asarray(model.geom_aabb)[geoms]  # centre (3) and half sizes (3) in the geom's frame
-    local = aabb[:, None, :3] + aabb[:, None, 3:] * _CORNERS[None]  # (k, 8, 3)
-    xmat = np.asarray(data.geom_xmat)[geoms].reshape(-1, 3, 3)
-    world = np.einsum("kij,kcj->kci", xmat, local) + np.asarray(data.geom_xpos)[geoms][:, None, :]
-    return world.reshape(-1, 3)
-
-
-def view_angles(axis: str, tilt_deg: float = DEFAULT_TILT_DEG) -> tuple[float, float]:
-    """MuJoCo free-camera (azimuth, elevation) in degrees that look along ``axis``.
-
-    Parameters
-    ----------
-    axis : str
-        One of :data:`CAMERA_AXES`.
-    tilt_deg : float
-        A horizontal axis is looked along from slightly above, this much down.
-
-    Returns
-    -------
-    azimuth_deg, elevation_deg : float
-        A vertical axis gets azimuth 90° (``-z``: x to the right, y up).
-    """
-    if axis not in CAMERA_AXES:
-        raise ValueError(f"camera axis must be one of {', '.join(CAMERA_AXES)}, got {axis!r}")
-    dx, dy, dz = CAMERA_AXES[axis]
-    if dz:
-        return 90.0, 90.0 * dz
-    return math.degrees(math.atan2(dy, dx)), -float(tilt_deg)
-
-
-def camera_basis(azimuth_deg: float, elevation_deg: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """(forward, up, right) unit vectors of a MuJoCo free camera at these angles."""
-    az, el = math.radians(azimuth_deg), math.radians(elevation_deg)
-    forward = np.array([math.cos(el) * math.cos(az), math.cos(el) * math.sin(az), math.sin(el)])
-    up = np.array([-math.sin(el) * math.cos(az), -math.sin(el) * math.sin(az), math.cos(el)])
-    return forward, up, np.cross(forward, up)
-
-
-def fit_camera(points: np.ndarray, *, azimuth_deg: float, elevation_deg: float, fovy_deg: float, aspect: float,
-               margin: float = FRAME_MARGIN, top_fraction: float = 0.0) -> tuple[np.ndarray, float]:
-    """Look-at point and distance that show every one of ``points`` (perspective, MuJoCo's free camera).
-
-    Parameters
-    ----------
-    points : ndarray, shape (n, 3)
-        World points to keep in view (e.g. :func:`geom_corners` over the run).
-    azimuth_deg, elevation_deg : float
-        The camera's direction (:func:`view_angles`).
-    fovy_deg : float
-        Vertical field of view (the model's ``visual/global/fovy``).
-    aspect : float
-        Width / height of the picture.
-    margin : float
-        Free share of the half-width and half-height on each side.
-    top_fraction : float
-        Share of the picture's height at the top kept free (the label strip).
-
-    Returns
-    -------
-    lookat : ndarray, shape (3,)
-    distance : float
-    """
-    forward, up, right = camera_basis(azimuth_deg, elevation_deg)
-    pts = np.asarray(points, dtype=float).reshape(-1, 3)
-    pts = pts[np.all(np.isfinite(pts), axis=1)]
-    if len(pts) == 0:
-        raise ValueError("no finite point to frame")
-    c = 0.5 * (pts.min(axis=0) + pts.max(axis=0))
-    x, y = (pts - c) @ right, (pts - c) @ up
-    c = c + right * 0.5 * (x.min() + x.max()) + up * 0.5 * (y.min() + y.max())
-    rel = pts - c
-    x, y, z = rel @ right, rel @ up, rel @ forward
-    ty = math.tan(math.radians(fovy_deg) / 2.0)
-    tx = ty * aspect
-    half_y = (1.0 - top_fraction) * (1.0 - margin)
-    half_x = 1.0 - margin
-    size = max(float(np.ptp(pts, axis=0).max()), 1e-3)
-    distance = float(max(np.max(np.abs(x) / (tx * half_x) - z), np.max(np.abs(y) / (ty * half_y) - z),
-                         np.max(-z) + 0.05 * size))
-    # the model's centre drawn at the middle of the picture below the strip (NDC y = -top_fraction)
-    lookat = c + up * (top_fraction * distance * ty)
-    return lookat, distance
 
 
 # -- drawing ----------------------------------------------------------------------
@@ -341,7 +221,7 @@ class SceneRenderer:
         model = self.model
         if len(points) == 0 or not np.all(np.isfinite(points)):
             extent = float(model.stat.extent)
-            points = np.asarray(model.stat.center) + extent * _CORNERS
+            points = np.asarray(model.stat.center) + extent * BOX_CORNERS
         lookat, distance = fit_camera(points, azimuth_deg=self.azimuth_deg, elevation_deg=self.elevation_deg,
                                       fovy_deg=float(model.vis.global_.fovy), aspect=self.width / self.height,
                                       top_fraction=self.label_fraction())
@@ -487,209 +367,6 @@ def _annotate(image: np.ndarray, text: str) -> np.ndarray:
     return np.asarray(img)
 
 
-# -- replaying a run ------------------------------------------------------------
-
-
-@dataclass(frozen=True)
-class Replay:
-    """A run simulated again.
-
-    Attributes
-    ----------
-    model : mujoco.MjModel
-    t : ndarray, shape (n,)
-        Sample times (s).
-    qpos : ndarray, shape (n, nq)
-        Joint positions at the samples.
-    metrics : dict
-        The run's ``metrics.json``.
-    camera : str
-        The system's camera axis.
-    max_error : float or None
-        Largest difference from the run's ``timeseries.csv`` over its
-        columns (:func:`csv_difference`); None when not checked.
-    worst_column : str or None
-        The column it was found in.
-    """
-
-    model: object
-    t: np.ndarray
-    qpos: np.ndarray
-    metrics: dict
-    camera: str = "+y"
-    max_error: float | None = None
-    worst_column: str | None = None
-
-
-#: metrics.json keys that record a scenario option under another name.
-OPTION_ALIASES = {"sensor_noise_scale": "noise_scale"}
-
-
-def _settings_from_metrics(system, controller: str, metrics: dict) -> tuple[object, str]:
-    """The controller settings ``metrics.json`` describes, and a note when its gain label is not a set's name.
-
-    The gain set is passed by name when it is one the system's ``--gains``
-    takes (or a name its ``settings`` accepts, e.g. a gain-set file); a
-    label the system records for its one set (a description, not a name)
-    gives the system's default.  The derivative scheme and the adaptation
-    are passed where the system declares them.
-    """
-    extra: dict = {}
-    if system.derivative_schemes and metrics.get("derivatives") in system.derivative_schemes:
-        extra["derivatives"] = metrics["derivatives"]
-    if controller in system.adaptive_controllers and metrics.get("adapt") is True:
-        extra["adapt"] = True
-    gains = metrics.get("gains")
-    if system.settings is None or (gains is None and not extra):
-        return None, ""
-    if gains is None or gains in system.gain_sets:
-        return system.settings(controller, gains, **extra), ""
-    try:
-        return system.settings(controller, gains, **extra), ""
-    except (ValueError, TypeError, OSError):
-        note = f"gains {gains!r} replayed as the system's default set"
-        return system.settings(controller, None, **extra), note
-
-
-def config_from_metrics(metrics: dict):
-    """The :class:`scenarios.runner.RunConfig` that ``metrics.json`` describes (no files written).
-
-    Returns
-    -------
-    config : RunConfig
-    note : str
-        Empty, or what the replay had to assume: the options ``metrics.json``
-        does not record (replayed at their defaults) and a gain label that
-        is not a set's name.
-    """
-    import dataclasses
-
-    from scenarios.registry import SCENARIOS, system_of
-    from scenarios.runner import RunConfig
-
-    name = metrics.get("scenario")
-    if name not in SCENARIOS:
-        raise RenderError(f"metrics.json names no known scenario ({name!r})")
-    system = system_of(name)
-    scenario = SCENARIOS[name]
-    plant = {f.name: metrics[f.name] for f in dataclasses.fields(system.plant_options) if f.name in metrics}
-    assumed = [f.name for f in dataclasses.fields(system.plant_options) if f.name not in metrics]
-    options = {}
-    for f in dataclasses.fields(scenario.options):
-        key = f.name if f.name in metrics else OPTION_ALIASES.get(f.name)
-        if key in metrics and metrics[key] is not None:
-            options[f.name] = metrics[key]
-        else:
-            assumed.append(f.name)
-    controller = metrics.get("controller")
-    if not scenario.closed_loop or controller not in system.controllers:
-        controller = None
-    try:
-        settings, gains_note = (None, "") if controller is None else _settings_from_metrics(system, controller,
-                                                                                              metrics)
-        config = RunConfig(name, controller=controller, duration_s=float(metrics["duration_s"]),
-                           seed=int(metrics.get("seed", 0)), record=False, write=False, plant=plant, options=options,
-                           settings=settings)
-    except (KeyError, TypeError, ValueError) as exc:
-        raise RenderError(f"cannot rebuild the run from metrics.json: {' '.join(str(exc).split())}") from exc
-    notes = ([f"options not recorded, replayed at their defaults: {', '.join(assumed)}"] if assumed else [])
-    notes += [gains_note] if gains_note else []
-    return config, "; ".join(notes)
-
-
-def replay(run_dir: Path, *, check: bool = True, tolerance: float = 1e-6) -> Replay:
-    """Simulate the run of ``run_dir`` again and log ``qpos`` per control sample.
-
-    Parameters
-    ----------
-    run_dir : Path
-        A run directory (``metrics.json``, ``timeseries.csv``).
-    check : bool
-        Compare the replay with ``timeseries.csv`` (:func:`csv_difference`)
-        and raise :class:`RenderError` when it differs by more than
-        ``tolerance``.
-    tolerance : float
-        Largest difference allowed, relative to each column's magnitude
-        (at least 1); the CSV prints 12 significant digits.
-
-    Returns
-    -------
-    Replay
-    """
-    from scenarios.loop import Simulation
-    from scenarios.registry import SCENARIOS
-
-    run_dir = Path(run_dir)
-    path = run_dir / "metrics.json"
-    try:
-        metrics = json.loads(path.read_text())
-    except (OSError, ValueError) as exc:
-        raise RenderError(f"cannot read {path}: {exc}") from exc
-    if not isinstance(metrics, dict):
-        raise RenderError(f"{path} is not a JSON object")
-    config, note = config_from_metrics(metrics)
-    system = config.system
-    try:
-        setup = SCENARIOS[config.scenario].setup(config)
-    except ValueError as exc:
-        raise RenderError(f"cannot rebuild the run from metrics.json: {' '.join(str(exc).split())}") from exc
-    sim = Simulation(setup.plant, setup.sensors, setup.controller)
-    qpos_log: list[np.ndarray] = []
-    data = setup.plant.data
-    original = setup.plant.truth
-
-    def truth():  # log qpos with each sample's ground truth (the loop's one hook per sample)
-        qpos_log.append(data.qpos.copy())
-        return original()
-
-    setup.plant.truth = truth
-    log = sim.run(config.duration_s)
-    qpos = np.asarray(qpos_log)
-    err, worst = None, None
-    csv = run_dir / "timeseries.csv"
-    if check and csv.exists():
-        err, worst = csv_difference(csv, system.signals.series_from_log(log))
-        if err > tolerance:
-            raise RenderError(f"the replay of {run_dir} differs from its timeseries.csv ({worst!r} by {err:.3g}):"
-                              f" the run used options that metrics.json does not record"
-                              + (f" ({note})" if note else ""))
-    return Replay(setup.plant.model, log.t, qpos, metrics, system.camera, err, worst)
-
-
-def csv_difference(csv: Path, series: dict) -> tuple[float, str | None]:
-    """Largest difference between ``series`` and the columns of ``csv`` they share.
-
-    Each column's largest absolute difference is divided by
-    ``max(1, max |column|)``; a sample count that differs, or NaN against a
-    number, is ``inf``.
-
-    Returns
-    -------
-    difference : float
-    column : str or None
-        Where it is largest.
-    """
-    table = np.genfromtxt(csv, delimiter=",", names=True, ndmin=1)
-    names = table.dtype.names or ()
-    worst, where = 0.0, None
-    for name in names:
-        if name not in series:
-            continue
-        a, b = np.asarray(table[name], dtype=float), np.asarray(series[name], dtype=float)
-        if a.shape != b.shape:
-            return math.inf, name
-        nan_a, nan_b = np.isnan(a), np.isnan(b)
-        if np.any(nan_a != nan_b):
-            return math.inf, name
-        if np.all(nan_a):
-            continue
-        scale = max(1.0, float(np.nanmax(np.abs(a))))
-        diff = float(np.nanmax(np.abs(a - b))) / scale
-        if not diff <= worst:
-            worst, where = diff, name
-    return worst, where
-
-
 # -- the command ------------------------------------------------------------
 
 
@@ -801,7 +478,7 @@ def command(args, parser) -> int:
     try:
         out = render_run(args.run_dir, args.out, time_s=args.time, fps=args.fps, start=args.start, end=args.end,
                          magnify=args.magnify, width=args.width, height=args.height)
-    except (ValueError, RenderError, ImportError) as exc:
+    except (ValueError, RenderError, ReplayError, ImportError) as exc:
         parser.error(" ".join(str(exc).split()))
     print(out)
     return 0

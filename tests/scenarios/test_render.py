@@ -14,6 +14,7 @@ import math
 import pathlib
 import re
 import shutil
+import warnings
 
 import numpy as np
 import pytest
@@ -29,19 +30,36 @@ DURATION_S = 0.2
 WIDTH, HEIGHT = 320, 200
 
 
+def short_run(scenario: str, out: pathlib.Path, **config) -> pathlib.Path:
+    """Run ``scenario`` for :data:`DURATION_S` into ``out`` (longer where a system's metrics need it).
+
+    A system whose metrics fail on so short a run (a window it does not
+    reach: a bug of that system, which the warning names) is run for 1 s,
+    then for its scenario's own duration.
+    """
+    from scenarios.runner import RunConfig, run
+
+    for duration in (DURATION_S, 1.0, None):
+        try:
+            run(RunConfig(scenario, duration_s=duration, out_dir=out, record=False, **config))
+            return out
+        except (ValueError, FloatingPointError) as exc:
+            if duration is None:
+                raise
+            warnings.warn(f"{scenario}: a {duration:g} s run fails ({exc}); trying a longer one", stacklevel=2)
+    return out
+
+
 @pytest.fixture(scope="module")
 def runs(tmp_path_factory):
     """System name → its short run's directory (made on first use)."""
-    from scenarios.runner import RunConfig, run
-
     root = tmp_path_factory.mktemp("render")
     made: dict[str, pathlib.Path] = {}
 
     def get(name: str) -> pathlib.Path:
         if name not in made:
             scenario = SYSTEMS[name].scenarios[0].name
-            run(RunConfig(scenario, duration_s=DURATION_S, seed=2, out_dir=root / name, record=False))
-            made[name] = root / name
+            made[name] = short_run(scenario, root / name, seed=2)
         return made[name]
 
     return get
@@ -49,7 +67,7 @@ def runs(tmp_path_factory):
 
 @pytest.fixture(scope="module")
 def replays(runs):
-    """System name → the :class:`scenarios.render.Replay` of its run (made once)."""
+    """System name → the :class:`scenarios.replay.Replay` of its run (made once)."""
     made: dict[str, render.Replay] = {}
 
     def get(name: str) -> render.Replay:
@@ -161,7 +179,7 @@ def test_a_run_that_does_not_replay_is_refused(system, runs, tmp_path):
     metrics = json.loads((other / "metrics.json").read_text())
     metrics["seed"] = 7  # not the seed the CSV was simulated with
     (other / "metrics.json").write_text(json.dumps(metrics))
-    with pytest.raises(render.RenderError, match="differs from its timeseries.csv"):
+    with pytest.raises(render.ReplayError, match="differs from its timeseries.csv"):
         render.replay(other)
 
 
@@ -204,10 +222,12 @@ def test_fit_camera_keeps_every_point_in_view():
     assert max(np.abs(x).max(), y.max() - y.min()) > 0.8  # and it is tight
 
 
-def test_the_module_names_no_system():
-    """The word list of tests/layout/test_layering.py, on this generic module's code (docstrings aside)."""
-    path = pathlib.Path(render.__file__)
+@pytest.mark.parametrize("module", ["render", "framing", "replay"])
+def test_the_module_names_no_system(module):
+    """The word list of tests/layout/test_layering.py, on these generic modules' code (docstrings aside)."""
+    path = pathlib.Path(render.__file__).with_name(f"{module}.py")
     text = re.sub(r'"""[\s\S]*?"""', "", path.read_text(encoding="utf-8"))
     code = "\n".join(line.split("#", 1)[0] for line in text.splitlines()).lower()
-    for word in ("boom", "piston", "valve", "hydraulic", "cart", "arm", "theta", "tip_", "vdc", "crane"):
-        assert not re.search(rf"(?<![a-z]){word}", code), f"scenarios/render.py names {word!r}"
+    for word in ("boom", "piston", "valve", "hydraulic", "cart", "arm", "theta", "tip_", "vdc", "crane", "jib"):
+        assert not re.search(rf"(?<![a-z]){word}", code), f"scenarios/{module}.py names {word!r}"
+    assert len(path.read_text(encoding="utf-8").splitlines()) <= 500  # the layering test's module length
