@@ -18,7 +18,7 @@ from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from typing import Any
 
-from scenarios.signals import Metric, SignalTable
+from scenarios.signals import Metric, Signal, SignalTable
 
 
 def lazy(module: str, name: str) -> Callable:
@@ -254,6 +254,10 @@ class System:
     sweep : SweepDefaults
         What sweeps and tunes of this system assume when a spec does not say
         (:class:`SweepDefaults`).
+    plot_signals : tuple of Signal
+        Figure only: derived signals (``source="derived"``, with ``tab`` and
+        ``view``) that ``python -m scenarios.plot`` draws after the table's
+        tabs, computed from the CSV; not in the CSV or the recording.
     """
 
     name: str
@@ -279,6 +283,8 @@ class System:
     # -- reinforcement learning (scenarios.gym) --
     gym: Callable[[], GymSpec] | None = None
     sweep: SweepDefaults = field(default_factory=SweepDefaults)
+    # The static figure's own derived series (scenarios.plot), beside the signal table's tabs.
+    plot_signals: tuple[Signal, ...] = ()
 
     def __post_init__(self) -> None:
         tagged = tuple(dataclasses.replace(s, system=self.name) for s in self.scenarios)
