@@ -83,7 +83,7 @@ def _settings_from_metrics(system, controller: str, metrics: dict) -> tuple[obje
     if gains is None or gains in system.gain_sets:
         return system.settings(controller, gains, **extra), ""
     try:
-        return system.settings(controller, gains, **extra), ""
+        return system.controller_settings(controller, gains, **extra), ""
     except (ValueError, TypeError, OSError):
         note = f"gains {gains!r} replayed as the system's default set"
         return system.settings(controller, None, **extra), note

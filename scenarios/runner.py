@@ -405,6 +405,9 @@ def run_metrics(config: RunConfig, setup: Setup, log: SimulationLog, series: dic
     with warnings.catch_warnings(), np.errstate(invalid="ignore", divide="ignore"):
         warnings.simplefilter("ignore", RuntimeWarning)
         metrics.update(setup.metrics(series))
+    # A sweep's default goal: every logged series finite (a system may define its own, narrower check).
+    metrics.setdefault("finite", bool(all(np.all(np.isfinite(v)) for v in series.values()
+                                          if isinstance(v, np.ndarray) and v.dtype.kind == "f")))
     return metrics
 
 

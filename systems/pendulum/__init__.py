@@ -22,7 +22,7 @@ module              what
 
 from __future__ import annotations
 
-from scenarios.system import Linearization, Scenario, System, lazy
+from scenarios.system import Linearization, Scenario, SweepDefaults, System, lazy
 from systems.pendulum.controllers import GAIN_SETS
 from systems.pendulum.options import PendulumPlantOptions, StepOptions, SwingOptions
 from systems.pendulum.signals import METRICS, SIGNALS
@@ -45,6 +45,7 @@ SYSTEM = System(
     settings=lazy("systems.pendulum.controllers", "settings"),
     gain_sets=tuple(GAIN_SETS),
     gym=lazy("systems.pendulum.metrics", "gym_spec"),
+    sweep=SweepDefaults(objective="settling_time_s"),
     camera="+y",
     scene_name="Pendulum (x-z plane, side view)",
     linearizations=(

@@ -105,7 +105,7 @@ def test_known_parameters_are_listed_from_the_declaration(name):
 def test_boom_names_keep_the_shipped_spellings():
     """The shipped specs' names resolve to the fields they always meant."""
     m = "measurement1"
-    assert P.resolve("vdc.k_mb", m).name == "systems.boom.controllers.vdc.gains.k_mb"
+    assert P.resolve("vdc.k_mb", m).name == "vdc.gains.k_mb"
     assert P.resolve("vdc.root_filter_hz", m).name == "vdc.conditioning.root_filter_hz"
     assert P.resolve("p.kp_v_per_m", m).name == "p.gains.kp_v_per_m"
     assert P.resolve("hydraulics.bulk_modulus_pa", m).name == "plant.bulk_modulus_pa"
@@ -148,7 +148,7 @@ def test_settings_file_round_trip(name, tmp_path):
         changed = P.replace_paths(base, {".".join(par.path): value}, what=controller)
         f = P.write_settings_file(tmp_path / f"{controller}.toml", changed, base, controller=controller,
                                   tuning={"note": "test"})
-        back = system.settings(controller, str(f))
+        back = system.controller_settings(controller, str(f))
         assert P.get_path(back, par.path) == value
         assert getattr(back, "name", controller) == controller  # the label: the file's stem
         without_name = {k: v for k, v in P.changed_fields(back, base).items() if k != "name"}
@@ -156,7 +156,7 @@ def test_settings_file_round_trip(name, tmp_path):
     bad = tmp_path / "bad.toml"
     bad.write_text(f'controller = "{system.default_controller}"\nno_such_gain = 1.0\n')
     with pytest.raises(ValueError, match="no_such_gain"):
-        system.settings(system.default_controller, str(bad))
+        system.controller_settings(system.default_controller, str(bad))
 
 
 def test_boom_settings_file_with_a_changed_conditioning(tmp_path):

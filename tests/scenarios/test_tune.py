@@ -1,6 +1,6 @@
 """``scenarios tune`` over any system's gains (issue 21): specs validated from the system's declaration, a
 2-generation CMA-ES run of population 2 on each system's first closed-loop scenario (0.2 s, nominal plant)
-on a LocalCluster of 2 worker processes, and the result a settings file that ``settings(controller, FILE)``
+on a LocalCluster of 2 worker processes, and the result a settings file that ``controller_settings(controller, FILE)``
 (so ``scenarios run --gains FILE``) reads back."""
 
 from __future__ import annotations
@@ -111,7 +111,7 @@ def test_tune_two_generations_on_each_system(name, client, tmp_path):
     assert res.best_fitness <= res.base_fitness < PENALTY
     best = res.best_values[gain.name]
     assert low <= best <= high
-    settings = system.settings(spec.controller, str(res.path))
+    settings = system.controller_settings(spec.controller, str(res.path))
     assert P.get_path(settings, gain.path) == pytest.approx(best)
     if hasattr(settings, "name"):
         assert settings.name == spec.name
