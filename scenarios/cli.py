@@ -27,6 +27,8 @@ Commands (stable; tests and tooling rely on them):
 ``eig SYSTEM [--closed-loop] [--json]``
     Eigenvalues of the MuJoCo model linearised by finite differences
     (:mod:`scenarios.linearize`), open loop or with the linear controller.
+``parameters SCENARIO``
+    The names a sweep or a tune may vary on the scenario (:mod:`scenarios.parameters`).
 ``signals SYSTEM [--markdown]``
     The system's signal table (the CSV columns with units).
 ``sweep SPEC --out DIR [--workers N] [--scheduler ADDRESS] [--samples K] [--resume] [--no-progress] [--json]``
@@ -180,6 +182,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--closed-loop", action="store_true", help="with the system's linear controller")
     p.add_argument("--json", action="store_true", help="print JSON")
 
+    p = sub.add_parser("parameters", help="the names a sweep or a tune may vary on a scenario")
+    p.add_argument("name", metavar="SCENARIO", help="scenario name (see `list`)")
+
     p = sub.add_parser("signals", help="a system's signal table")
     p.add_argument("name", metavar="SYSTEM", help="system name (see `list`)")
     p.add_argument("--markdown", action="store_true", help="the Markdown tables of the docs (pass rates, worst variants)")
@@ -270,6 +275,17 @@ def _main(argv: list[str]) -> int:
         for command in system.commands:
             if args.command == command.name:
                 return command.run(args)
+    if args.command == "parameters":
+        from scenarios.parameters import describe_known
+        from scenarios.registry import system_of
+
+        try:
+            system_of(args.name)
+        except ValueError as exc:
+            print(f"error: {exc}", file=sys.stderr)
+            return EXIT_USAGE
+        print(describe_known(args.name))
+        return 0
     if args.command == "list":
         from scenarios.registry import SCENARIOS, SYSTEMS, linearizations
 

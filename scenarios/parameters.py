@@ -406,7 +406,7 @@ def resolve(name: str, scenario: str) -> Parameter:
 
 
 def describe_known(scenario: str) -> str:
-    """The known names, grouped: ``plant.{a, b}, options.{c}, systems.boom.controllers.vdc.gains.{...}, ...``, then the aliases."""
+    """The known names, grouped: ``plant.{a, b}, options.{c}, vdc.gains.{...}, ...``, then the aliases."""
     table = _parameters(scenario)
     groups: dict[str, list[str]] = {}
     for name in table:

@@ -247,3 +247,17 @@ def test_two_variant_sweep_varies_a_gain_and_a_plant_option(name, client, tmp_pa
     assert plant.path[0] not in rows[0]  # the echo is the parameter's column, not a second one
     assert not any(v in ("nan", "None") for r in rows for v in r.values())
     assert rows[0]["pass"] == "True"
+
+
+@pytest.mark.parametrize("name", sorted(SYSTEMS))
+def test_parameters_command_names_every_group(name, capsys):
+    """``python -m scenarios parameters SCENARIO`` lists the plant, run and controller names of any system."""
+    from scenarios.cli import main
+
+    system = SYSTEMS[name]
+    scenario = system.scenarios[0].name
+    assert main(["parameters", scenario]) == 0
+    out = capsys.readouterr().out
+    assert "run.duration_s" in out and (not system.plant_options.__dataclass_fields__ or "plant." in out)
+    assert any(f"{c}." in out for c in system.controllers) or not system.scenarios[0].closed_loop
+    assert main(["parameters", "no-such-scenario"]) == 2
