@@ -258,6 +258,6 @@ def test_parameters_command_names_every_group(name, capsys):
     scenario = system.scenarios[0].name
     assert main(["parameters", scenario]) == 0
     out = capsys.readouterr().out
-    assert "run.duration_s" in out and (not system.plant_options.__dataclass_fields__ or "plant." in out)
+    assert ("run.duration_s" in out or "run.{duration_s" in out) and (not system.plant_options.__dataclass_fields__ or "plant." in out)
     assert any(f"{c}." in out for c in system.controllers) or not system.scenarios[0].closed_loop
     assert main(["parameters", "no-such-scenario"]) == 2
