@@ -31,6 +31,17 @@ g = 0 (valve closed: p changes linearly) are closed forms.  This solution
 is exact at Δp = 0, where the orifice law has its infinite slope, and it
 reaches the flow balance in finite time exactly as the square-root law does,
 so there is no stiffness problem however small V is or however long h is.
+
+After the sub-step the pressure is limited to [cavitation floor, relief
+pressure] (:func:`limit_chamber_pressure`, which also books the volume the
+limit adds or spills), and the pressure-dependent bulk modulus of the
+entrained-air model is :func:`bulk_modulus_pa`.
+
+Every function here except :func:`effective_bulk_modulus` (its wrapper for
+a :class:`~hydraulics.params.FluidParams`) is a plain function of floats,
+marked :func:`~hydraulics.compiled.jitable`: the plant's step
+(:func:`hydraulics.actuator.actuator_update`) calls them interpreted or
+compiled with numba, the same source either way.
 """
 
 from __future__ import annotations
@@ -38,12 +49,15 @@ from __future__ import annotations
 import math
 from math import expm1, log1p, sqrt
 
+from hydraulics.compiled import jitable
 from hydraulics.params import ATMOSPHERIC_PRESSURE_PA, FluidParams
 
 __all__ = [
     "advance_chamber_pressure",
     "advance_chamber_pressure_flow_limited",
+    "bulk_modulus_pa",
     "effective_bulk_modulus",
+    "limit_chamber_pressure",
 ]
 
 _NEWTON_MAX_ITER = 60
@@ -53,6 +67,7 @@ _NEWTON_RTOL = 1e-13
 _G_CLOSED = 1e-20
 
 
+@jitable
 def _solve_balance_side(alpha: float, tau: float) -> float:
     """Root y of α E(y) + (y - E(y)) = τ (α ≥ 0, τ ≥ 0)."""
     if tau <= 0.0:
@@ -80,6 +95,7 @@ def _solve_balance_side(alpha: float, tau: float) -> float:
     return y
 
 
+@jitable
 def _solve_crossing_side(gamma: float, tau: float, tau_c: float) -> float:
     """Root y in [0, ln(1+γ)] of (1 + γ) E(y) - y = τ (0 ≤ τ < τ_c)."""
     y_c = log1p(gamma)
@@ -103,6 +119,7 @@ def _solve_crossing_side(gamma: float, tau: float, tau_c: float) -> float:
     return y
 
 
+@jitable
 def advance_chamber_pressure(
     p0_pa: float,
     port_pressure_pa: float,
@@ -181,6 +198,7 @@ def advance_chamber_pressure(
     return p_port - s1 * abs(s1)
 
 
+@jitable
 def _time_to_reach(s0: float, s_target: float, s_star: float, k: float) -> float:
     """Time for ds/dt = k (s* - s)/|s| to go from s0 to s_target.
 
@@ -194,6 +212,7 @@ def _time_to_reach(s0: float, s_target: float, s_star: float, k: float) -> float
     return t + ((s0 - s_target) + s_star * math.log((s_star - s0) / (s_star - s_target))) / k
 
 
+@jitable
 def advance_chamber_pressure_flow_limited(
     p0_pa: float,
     supply_pressure_pa: float,
@@ -234,21 +253,66 @@ def advance_chamber_pressure_flow_limited(
     return p_sat + rate_sat * (h - t1)
 
 
+@jitable
+def limit_chamber_pressure(p_pa: float, stiffness_pa_per_m3: float, floor_pa: float,
+                           relief_pa: float) -> tuple[float, float]:
+    """The pressure limited to [``floor_pa``, ``relief_pa``] and the volume the limit moved (m³).
+
+    Parameters
+    ----------
+    p_pa : float
+        Chamber pressure after a sub-step (Pa gauge).
+    stiffness_pa_per_m3 : float
+        r = β / V of the sub-step (Pa/m³): a pressure change Δp is the volume Δp / r.
+    floor_pa, relief_pa : float
+        Cavitation floor (the chamber refills from the return line below it)
+        and relief pressure (the relief valve spills above it) (Pa gauge).
+
+    Returns
+    -------
+    (float, float)
+        The limited pressure, and the fluid volume that entered the chamber
+        through the limit: (p_floor - p) / r > 0 (cavitation refill),
+        -(p - p_relief) / r < 0 (relief spill) or 0.
+    """
+    if p_pa > relief_pa:
+        return relief_pa, -((p_pa - relief_pa) / stiffness_pa_per_m3)
+    if p_pa < floor_pa:
+        return floor_pa, (floor_pa - p_pa) / stiffness_pa_per_m3
+    return p_pa, 0.0
+
+
+@jitable
+def bulk_modulus_pa(p_pa: float, bulk_modulus_oil_pa: float, air_fraction: float, polytropic_index: float,
+                    cavitation_pressure_abs_pa: float) -> float:
+    """Effective bulk modulus β_e(p) (Pa) of oil with entrained air at gauge pressure ``p_pa``.
+
+    ``air_fraction`` α₀ ≤ 0: the oil's own ``bulk_modulus_oil_pa`` (Sec. 6.3).
+    Otherwise the entrained-air model of :class:`hydraulics.params.FluidParams`
+    (air volume fraction α₀ at atmospheric pressure, polytropic index n),
+    with the absolute pressure floored at ``cavitation_pressure_abs_pa``::
+
+        a = α₀ (p_atm / p_abs)^(1/n),   β_e = ((1 - α₀) + a) / ((1 - α₀)/β + a / (n p_abs))
+    """
+    a0 = air_fraction
+    beta = bulk_modulus_oil_pa
+    if a0 <= 0.0:
+        return beta
+    p_abs = p_pa + ATMOSPHERIC_PRESSURE_PA
+    if p_abs < cavitation_pressure_abs_pa:
+        p_abs = cavitation_pressure_abs_pa
+    n = polytropic_index
+    air = a0 * (ATMOSPHERIC_PRESSURE_PA / p_abs) ** (1.0 / n)
+    return ((1.0 - a0) + air) / ((1.0 - a0) / beta + air / (n * p_abs))
+
+
 def effective_bulk_modulus(p_pa: float, fluid: FluidParams = FluidParams()) -> float:
-    """Effective bulk modulus β_e(p) (Pa) at gauge pressure ``p_pa``.
+    """Effective bulk modulus β_e(p) (Pa) at gauge pressure ``p_pa``: :func:`bulk_modulus_pa` of ``fluid``.
 
     With ``fluid.entrained_air_fraction`` = 0 this is the constant
     ``fluid.bulk_modulus_pa`` (Sec. 6.3).  Otherwise the entrained-air model
     of :class:`hydraulics.params.FluidParams` is used, with the absolute
     pressure floored at the cavitation pressure.
     """
-    a0 = fluid.entrained_air_fraction
-    beta = fluid.bulk_modulus_pa
-    if a0 <= 0.0:
-        return beta
-    p_abs = p_pa + ATMOSPHERIC_PRESSURE_PA
-    if p_abs < fluid.cavitation_pressure_abs_pa:
-        p_abs = fluid.cavitation_pressure_abs_pa
-    n = fluid.polytropic_index
-    air = a0 * (ATMOSPHERIC_PRESSURE_PA / p_abs) ** (1.0 / n)
-    return ((1.0 - a0) + air) / ((1.0 - a0) / beta + air / (n * p_abs))
+    return bulk_modulus_pa(p_pa, fluid.bulk_modulus_pa, fluid.entrained_air_fraction, fluid.polytropic_index,
+                           fluid.cavitation_pressure_abs_pa)

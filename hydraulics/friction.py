@@ -20,7 +20,7 @@ Thesis model
   (5.129-5.131) in which the controller uses the *desired* output force F_d
   for F_out.  :func:`friction_force` is this model and
   :func:`friction_regressor` / :func:`friction_theta` its linear
-  parametrisation; they agree exactly.
+  parametrisation; they agree to round-off.
 
 What F_out is in the plant
 --------------------------
@@ -59,29 +59,77 @@ under a constant load creeps.  δ is used by the thesis model (controller
 side) only.  The presliding element has no damping of its own (nor has the
 thesis model): a stuck piston's vibration is damped by the valve flow and
 by the structure.
+
+One source for both paths
+-------------------------
+Every per-sample equation of the plant's friction is a plain function of
+floats and of the friction vector ``fv`` (:func:`friction_vector`, layout
+:data:`FRICTION_VECTOR_FIELDS`), marked :func:`~hydraulics.compiled.jitable`:
+:func:`sliding_friction_n` (5.121), :func:`presliding_contact_force_n`,
+:func:`plant_friction_n` (5.125 with the plant's presliding branch),
+:func:`bristle_deflection_after` (5.122), :func:`filtered_speed_after`
+(5.127) and :func:`presliding_deflection_after`.  The plant's step
+(:func:`hydraulics.actuator.actuator_update`) runs them interpreted or
+compiled with numba; the functions taking a :class:`FrictionParams` are
+their Python wrappers (and the controller's side: :func:`friction_force`,
+:func:`friction_regressor`, :func:`advance_friction_state`).
 """
+
+
 
 from __future__ import annotations
 
+import functools
 import math
 
+from hydraulics.compiled import jitable
 from hydraulics.params import FrictionParams
 
 __all__ = [
+    "FRICTION_VECTOR_FIELDS",
     "advance_friction_state",
     "advance_presliding_deflection",
+    "bristle_deflection_after",
     "bristle_shape",
+    "filtered_speed_after",
     "friction_force",
     "friction_regressor",
     "friction_theta",
+    "friction_vector",
     "monotonic_phi",
     "plant_friction_force",
+    "plant_friction_n",
+    "presliding_contact_force_n",
+    "presliding_deflection_after",
     "presliding_friction",
     "sliding_friction",
+    "sliding_friction_n",
     "switching_function",
 ]
 
+#: Layout of the friction vector ``fv`` of :func:`friction_vector` (units in the names; kv = k_v Φ).
+FRICTION_VECTOR_FIELDS: tuple[str, ...] = (
+    "z_ss_m", "inv_z_ss_per_m", "k_cp_n", "k_cn_n", "k0_n", "kv_pos_n_s_per_m", "kv_neg_n_s_per_m", "k_fp_n",
+    "k_fn_n", "delta1_s_per_m", "speed_filter_rate_per_s",
+)
+(F_Z_SS, F_INV_Z_SS, F_K_CP, F_K_CN, F_K0, F_KV_POS, F_KV_NEG, F_K_FP, F_K_FN, F_DELTA1,
+ F_FILTER_RATE) = range(len(FRICTION_VECTOR_FIELDS))
 
+
+@functools.lru_cache(maxsize=64)
+def friction_vector(params: FrictionParams = FrictionParams()) -> tuple[float, ...]:
+    """The friction vector ``fv`` (:data:`FRICTION_VECTOR_FIELDS`) of ``params``.
+
+    kv_pos = k_vp Φ and kv_neg = k_vn Φ (the viscous term of eq. 5.121 is
+    kv ẋ), inv_z_ss = 1 / z_ss.  A tuple (the interpreted path indexes it);
+    the compiled path passes it as a float64 array.
+    """
+    p = params
+    return (p.z_ss_m, 1.0 / p.z_ss_m, p.k_cp_n, p.k_cn_n, p.k0_n, p.k_vp_n_s_per_m * p.phi,
+            p.k_vn_n_s_per_m * p.phi, p.k_fp_n, p.k_fn_n, p.delta1_s_per_m, p.speed_filter_rate_per_s)
+
+
+@jitable
 def bristle_shape(z_m: float, z_ss_m: float) -> float:
     """g(z, z_ss) of eq. 5.120: 1 if z ≥ z_ss, z/z_ss in between, 0 if z ≤ 0."""
     if z_m >= z_ss_m:
@@ -91,32 +139,97 @@ def bristle_shape(z_m: float, z_ss_m: float) -> float:
     return z_m / z_ss_m
 
 
+@jitable
 def monotonic_phi(force_n: float, delta_per_n: float) -> float:
     """φ(F) = F / (1 + δ|F|) of eq. 5.124 (-)."""
     return force_n / (1.0 + delta_per_n * abs(force_n))
 
 
+@jitable
 def switching_function(xdot_filtered_m_s: float, delta1_s_per_m: float) -> float:
     """𝓛 = 1 / (1 + (δ₁ x̃)³) of eq. 5.126, in [0, 1] for x̃ ≥ 0."""
     a = delta1_s_per_m * xdot_filtered_m_s
     return 1.0 / (1.0 + a * a * a)
 
 
-def _coulomb(z_m: float, kp: float, kn: float, z_ss: float) -> float:
-    # k_p g(z) ε(z) - k_n g(-z) ε(-z)
+@jitable
+def sliding_friction_n(fv, z_m: float, xdot_m_s: float) -> float:
+    """f_cf of eq. 5.121 (N) for the friction vector ``fv``: Coulomb through z, dc offset, Stribeck/viscous.
+
+    ``k_cp g(z) ε(z) - k_cn g(-z) ε(-z) + k_0 + [k_vp ε(ẋ) + k_vn ε(-ẋ)] Φ ẋ``,
+    with g(z) = z/z_ss below saturation evaluated as k z (1/z_ss).
+    """
+    z_ss = fv[F_Z_SS]
+    inv_zss = fv[F_INV_Z_SS]
     if z_m > 0.0:
-        return kp * (1.0 if z_m >= z_ss else z_m / z_ss)
-    if z_m < 0.0:
-        return -kn * (1.0 if -z_m >= z_ss else -z_m / z_ss)
-    return 0.0
+        f_coul = fv[F_K_CP] if z_m >= z_ss else fv[F_K_CP] * z_m * inv_zss
+    elif z_m < 0.0:
+        f_coul = -fv[F_K_CN] if -z_m >= z_ss else fv[F_K_CN] * z_m * inv_zss
+    else:
+        f_coul = 0.0
+    if xdot_m_s > 0.0:
+        f_visc = fv[F_KV_POS] * xdot_m_s
+    elif xdot_m_s < 0.0:
+        f_visc = fv[F_KV_NEG] * xdot_m_s
+    else:
+        f_visc = 0.0
+    return f_coul + fv[F_K0] + f_visc
+
+
+@jitable
+def presliding_contact_force_n(fv, y_m: float) -> float:
+    """f_sf,plant (N): k_fp y/z_ss for y > 0, k_fn y/z_ss otherwise (y: presliding deflection, m)."""
+    return (fv[F_K_FP] if y_m > 0.0 else fv[F_K_FN]) * y_m * fv[F_INV_Z_SS]
+
+
+@jitable
+def plant_friction_n(fv, z_m: float, y_m: float, xdot_m_s: float, xdot_filtered_m_s: float) -> float:
+    """Friction the plant applies (N): ``(1 - 𝓛) f_cf(z, ẋ) + 𝓛 f_sf,plant(y)`` (eq. 5.125-5.126)."""
+    lam = switching_function(xdot_filtered_m_s, fv[F_DELTA1])
+    return (1.0 - lam) * sliding_friction_n(fv, z_m, xdot_m_s) + lam * presliding_contact_force_n(fv, y_m)
+
+
+@jitable
+def bristle_deflection_after(z_m: float, displacement_over_z_ss: float, z_ss_m: float) -> float:
+    """Bristle deflection z (m) after a displacement Δx at constant ẋ: eq. 5.122 solved exactly.
+
+    ``displacement_over_z_ss`` is ξ = Δx / z_ss (-).  For constant ẋ ≠ 0,
+    eq. 5.122 relaxes z exponentially in the displacement:
+    ``z → ±z_ss + (z - (±z_ss)) exp(-|ξ|)`` (the sign of ξ); ξ = 0 keeps z.
+    """
+    xi = displacement_over_z_ss
+    if xi > 0.0:
+        return z_ss_m + (z_m - z_ss_m) * math.exp(-xi)
+    if xi < 0.0:
+        return -z_ss_m + (z_m + z_ss_m) * math.exp(xi)
+    return z_m
+
+
+@jitable
+def filtered_speed_after(xdot_filtered_m_s: float, xdot_m_s: float, decay: float) -> float:
+    """Filtered speed x̃ (m/s) after an interval at constant ẋ: eq. 5.127 solved exactly.
+
+    ``decay`` = exp(-rate Δt) of the interval: ``x̃ → |ẋ| + (x̃ - |ẋ|) decay``.
+    """
+    a = xdot_m_s if xdot_m_s >= 0.0 else -xdot_m_s
+    return a + (xdot_filtered_m_s - a) * decay
+
+
+@jitable
+def presliding_deflection_after(y_m: float, displacement_m: float, z_ss_m: float) -> float:
+    """Presliding deflection y (m) after a displacement Δx: ``clip(y + Δx, -z_ss, z_ss)``.
+
+    Ideal elastic-plastic contact: dy/dt = ẋ while |y| < z_ss, the contact
+    slips at ±z_ss.
+    """
+    y = y_m + displacement_m
+    return z_ss_m if y > z_ss_m else (-z_ss_m if y < -z_ss_m else y)
 
 
 def sliding_friction(z_m: float, xdot_m_s: float,
                      params: FrictionParams = FrictionParams()) -> float:
-    """f_cf of eq. 5.121 (N): Coulomb through z, dc offset, Stribeck/viscous."""
-    p = params
-    kv = p.k_vp_n_s_per_m if xdot_m_s > 0.0 else (p.k_vn_n_s_per_m if xdot_m_s < 0.0 else 0.0)
-    return _coulomb(z_m, p.k_cp_n, p.k_cn_n, p.z_ss_m) + p.k0_n + kv * p.phi * xdot_m_s
+    """f_cf of eq. 5.121 (N): Coulomb through z, dc offset, Stribeck/viscous (:func:`sliding_friction_n`)."""
+    return sliding_friction_n(friction_vector(params), z_m, xdot_m_s)
 
 
 def presliding_friction(f_out_n: float, params: FrictionParams = FrictionParams()) -> float:
@@ -137,7 +250,7 @@ def friction_force(
 
     This is the thesis model with an explicit output force ``f_out_n`` (the
     controller passes its desired output force F_d); it equals
-    ``friction_regressor(...) · friction_theta(...)`` exactly.
+    ``friction_regressor(...) · friction_theta(...)`` (to round-off).
     """
     lam = switching_function(xdot_filtered_m_s, params.delta1_s_per_m)
     return ((1.0 - lam) * sliding_friction(z_m, xdot_m_s, params)
@@ -156,12 +269,10 @@ def plant_friction_force(
     ``(1 - 𝓛) f_cf(z, ẋ) + 𝓛 f_sf,plant(y)``, f_sf,plant = k_fp y/z_ss for
     y > 0 and k_fn y/z_ss for y < 0 (y: presliding deflection, |y| ≤ z_ss,
     :func:`advance_presliding_deflection`); see the module docstring for why
-    F_out is the presliding contact force in the plant.
+    F_out is the presliding contact force in the plant.  The plant's step
+    computes exactly this (:func:`plant_friction_n`).
     """
-    p = params
-    lam = switching_function(xdot_filtered_m_s, p.delta1_s_per_m)
-    f_sf = (p.k_fp_n if y_m > 0.0 else p.k_fn_n) * y_m / p.z_ss_m
-    return (1.0 - lam) * sliding_friction(z_m, xdot_m_s, p) + lam * f_sf
+    return plant_friction_n(friction_vector(params), z_m, y_m, xdot_m_s, xdot_filtered_m_s)
 
 
 def friction_regressor(
@@ -209,19 +320,13 @@ def advance_friction_state(
     """Exact update of (z, x̃) over ``dt_s`` for a constant velocity ``xdot_m_s``.
 
     Eq. 5.122 for constant ẋ ≠ 0 relaxes z exponentially in the displacement:
-    ``z → ±z_ss + (z - (±z_ss)) exp(-|ẋ| dt / z_ss)``; eq. 5.127 relaxes x̃ to
-    |ẋ| with the rate 10 s⁻¹.
+    ``z → ±z_ss + (z - (±z_ss)) exp(-|ẋ| dt / z_ss)``
+    (:func:`bristle_deflection_after`); eq. 5.127 relaxes x̃ to |ẋ| with the
+    rate 10 s⁻¹ (:func:`filtered_speed_after`).
     """
     z_ss = params.z_ss_m
-    dx = xdot_m_s * dt_s
-    if dx > 0.0:
-        z1 = z_ss + (z_m - z_ss) * math.exp(-dx / z_ss)
-    elif dx < 0.0:
-        z1 = -z_ss + (z_m + z_ss) * math.exp(dx / z_ss)
-    else:
-        z1 = z_m
-    a = abs(xdot_m_s)
-    f1 = a + (xdot_filtered_m_s - a) * math.exp(-params.speed_filter_rate_per_s * dt_s)
+    z1 = bristle_deflection_after(z_m, xdot_m_s * dt_s / z_ss, z_ss)
+    f1 = filtered_speed_after(xdot_filtered_m_s, xdot_m_s, math.exp(-params.speed_filter_rate_per_s * dt_s))
     return z1, f1
 
 
@@ -234,8 +339,7 @@ def advance_presliding_deflection(
     """Exact update of the plant's presliding deflection y over ``dt_s`` (constant ẋ).
 
     Ideal elastic-plastic contact: dy/dt = ẋ while |y| < z_ss, the contact
-    slips at ±z_ss, i.e. ``y → clip(y + ẋ dt, -z_ss, z_ss)``.
+    slips at ±z_ss, i.e. ``y → clip(y + ẋ dt, -z_ss, z_ss)``
+    (:func:`presliding_deflection_after`).
     """
-    z_ss = params.z_ss_m
-    y = y_m + xdot_m_s * dt_s
-    return z_ss if y > z_ss else (-z_ss if y < -z_ss else y)
+    return presliding_deflection_after(y_m, xdot_m_s * dt_s, params.z_ss_m)

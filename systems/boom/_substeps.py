@@ -1,161 +1,66 @@
 """The boom plant's sub-steps as one numba kernel (imported by :meth:`systems.boom.plant.BoomPlant.advance`).
 
+:func:`boom_substeps` runs ``n`` physics steps of :meth:`BoomPlant.step
+<systems.boom.plant.BoomPlant.step>` in one call: the hydraulic step
+(:func:`hydraulics.actuator.actuator_update`, the very function the
+actuator's own step runs, on the actuator's state vector), its force into
+``ctrl``, then MuJoCo's ``mj_step2`` and ``mj_step1`` through the C library
+(:mod:`scenarios.mjc`); after the last one the ground truth
+(:func:`systems.boom.plant.boom_truth`, the function
+:meth:`BoomPlant.truth <systems.boom.plant.BoomPlant.truth>` runs).  There is
+no copy of the physics here, only the loop, so an edit to any of those
+sources changes both paths at once; the kernel's on-disk cache is stamped
+with the contents of every source compiled in
+(:func:`hydraulics.compiled.jit`, plus :mod:`scenarios.mjc`), so an edit
+recompiles it.
+
 Importing this module imports numba and makes MuJoCo's step functions
-visible to it (:mod:`scenarios.mjc`); it raises ImportError where either
-is missing, and the plant then steps from Python.
-
-Two digests keep the kernel honest (``python -m systems.boom._substeps``
-prints both):
-
-* :data:`SOURCES_DIGEST`, of the kernel sources compiled into
-  :func:`boom_substeps` from other files (numba's cache checks only this
-  file): a test requires it current, so a change there changes this file
-  and numba recompiles;
-* :data:`REFERENCE_DIGEST`, of the Python step the kernel copies
-  (:meth:`BoomPlant.step`, :meth:`BoomPlant.truth`, the actuator's step):
-  where those sources differ, :func:`reference_current` is False and the
-  plant steps from Python until the equality test
-  (``tests/scenarios/test_compiled_substeps.py``) has been rerun and the
-  digest updated.
+visible to it; it raises ImportError where either is missing (or numba is
+disabled), and the plant then steps from Python.
 """
 
 from __future__ import annotations
 
-import functools
-import hashlib
 import math
-from pathlib import Path
 
-import numba
-
-from hydraulics._kernel import hydraulic_step
+import scenarios.mjc
+from hydraulics.actuator import HS_FIELDS, actuator_update
+from hydraulics.compiled import available, jit, jitable
 from scenarios.mjc import load
+from systems.boom.plant import boom_truth
 
-_ROOT = Path(__file__).resolve().parent.parent.parent
-#: Compiled into boom_substeps from other files (see the module docstring).
-KERNEL_SOURCES = ("hydraulics/_kernel.py", "hydraulics/chamber.py", "scenarios/mjc.py")
-SOURCES_DIGEST = "f0b8983811805609"
-#: The Python step the kernel copies.
-REFERENCE_SOURCES = ("systems/boom/plant.py", "hydraulics/actuator.py")
-REFERENCE_DIGEST = "a1deb1bb1530b478"
-
-
-def _digest(names) -> str:
-    h = hashlib.sha256()
-    for name in names:
-        h.update((_ROOT / name).read_bytes())
-    return h.hexdigest()[:16]
-
-
-@functools.cache
-def reference_current() -> bool:
-    """Whether the Python step's sources are those the kernel was checked against (once per process)."""
-    return _digest(REFERENCE_SOURCES) == REFERENCE_DIGEST
-
-
+if not available():
+    raise ImportError("numba is not installed (or NUMBA_DISABLE_JIT is set)")
 _FNS = load()
 if _FNS is None:
     raise ImportError("the MuJoCo library could not be found for the compiled sub-steps")
 mj_step1, mj_step2 = _FNS
 _INF = math.inf
 
-#: Layout of the hydraulic state vector ``hs``: the seven states of
-#: :data:`hydraulics.actuator.STATE_FIELDS`, f_c, f_p, f_f, the six volume
-#: counters, the effective supply pressure, the last sub-step count.
-HS_SLOTS = 18
+#: Length of the hydraulic state vector (:data:`hydraulics.actuator.HS_FIELDS`).
+HS_SLOTS = len(HS_FIELDS)
 
 
-#: Indices of the truth kernel's integer inputs ``ia``: qpos/qvel addresses of θ, x; qvel of ẋ, θ̇; the sites tip,
-#: pivot, rod eye, boom-rod pin; the tip body; the end-stop sensor's address.
-(I_THETA, I_X, I_XDOT, I_THETA_DOT, I_TIP, I_PIVOT, I_EYE, I_PIN, I_TIP_BODY, I_STOP) = range(10)
-
-
-@numba.njit(cache=True)
-def boom_truth(hs, qpos, qvel, site_xpos, xmat, sensordata, ia, boom_length, tip_mass, out):
-    """:meth:`systems.boom.plant.BoomPlant.truth` line by line, into ``out`` (its 18 values), with the
-    actuator's quantities from the hydraulic state ``hs``."""
-    theta = qpos[ia[I_THETA]]
-    tip = ia[I_TIP]
-    pivot = ia[I_PIVOT]
-    dx = site_xpos[tip, 0] - site_xpos[pivot, 0]
-    dz = site_xpos[tip, 2] - site_xpos[pivot, 2]
-    c = math.cos(theta)
-    s = math.sin(theta)
-    w = -s * dx + c * dz
-    body = ia[I_TIP_BODY]
-    slope = math.atan2(xmat[body, 6], xmat[body, 0]) - theta
-    eye = ia[I_EYE]
-    pin = ia[I_PIN]
-    gx = site_xpos[eye, 0] - site_xpos[pin, 0]
-    gy = site_xpos[eye, 1] - site_xpos[pin, 1]
-    gz = site_xpos[eye, 2] - site_xpos[pin, 2]
-    gap = math.sqrt(gx * gx + gy * gy + gz * gz)
-    out[0] = theta
-    out[1] = boom_length * theta + w
-    out[2] = site_xpos[tip, 0]
-    out[3] = site_xpos[tip, 2]
-    out[4] = qpos[ia[I_X]]
-    out[5] = qvel[ia[I_XDOT]]
-    out[6] = hs[8]
-    out[7] = hs[0]
-    out[8] = hs[1]
-    out[9] = hs[16]
-    out[10] = qvel[ia[I_THETA_DOT]]
-    out[11] = w
-    out[12] = slope
-    out[13] = hs[7]
-    out[14] = hs[9]
-    out[15] = sensordata[ia[I_STOP]]
-    out[16] = gap
-    out[17] = tip_mass
-
-
-@numba.njit(cache=True)
-def boom_substeps(model, data, n, u, prm, table, hs, qpos, qvel, ctrl, x_adr, v_adr, act, dt, site_xpos, xmat,
-                  sensordata, ia, boom_length, tip_mass, truth):
-    """``n`` times: the hydraulic step (:func:`hydraulics._kernel.hydraulic_step`, as
-    :meth:`hydraulics.HydraulicActuator.step` calls it), its force into ``ctrl[act]``, ``mj_step2``,
-    ``mj_step1`` (:meth:`systems.boom.plant.BoomPlant.step`, line by line).
+@jitable
+def _boom_substeps(model, data, n, u, prm, fv, table, hs, qpos, qvel, ctrl, x_adr, v_adr, act, dt, site_xpos, xmat,
+                   sensordata, ia, boom_length, tip_mass, truth):
+    """``n`` times :meth:`systems.boom.plant.BoomPlant.step`; then :func:`~systems.boom.plant.boom_truth` into ``truth``.
 
     Returns the number of sub-steps done: fewer than ``n`` where the next
-    one needs the Python step (a non-finite input, which raises there, or a
-    step in which the pump flow limit can bind).  ``hs`` (layout
-    :data:`HS_SLOTS`) is read and advanced in place.  After all ``n``,
-    ``truth`` receives :func:`boom_truth` of the new state.
+    one needs the Python step (a non-finite input, which raises there).
+    ``hs`` (the actuator's state vector) is advanced in place; ``truth`` is
+    written only after all ``n``.
     """
     for i in range(n):
         x = qpos[x_adr]
         xdot = qvel[v_adr]
         if not (0.0 < dt < _INF and -_INF < x < _INF and -_INF < xdot < _INF and u == u):
             return i
-        r = hydraulic_step(prm, table, hs[0], hs[1], hs[2], hs[3], hs[4], hs[5], hs[6], u, x, xdot, dt)
-        if r[17] < 0:
-            return i
-        hs[0] = r[0]
-        hs[1] = r[1]
-        hs[2] = r[2]
-        hs[3] = r[3]
-        hs[4] = r[4]
-        hs[5] = r[5]
-        hs[6] = r[6]
-        hs[7] = r[7]
-        hs[8] = r[8]
-        hs[9] = r[9]
-        hs[10] += r[10]
-        hs[11] += r[11]
-        hs[12] += r[12]
-        hs[13] += r[13]
-        hs[14] += r[14]
-        hs[15] += r[15]
-        hs[16] = r[16]
-        hs[17] = r[17]
-        ctrl[act] = r[7]
+        ctrl[act] = actuator_update(prm, fv, table, hs, u, x, xdot, dt)
         mj_step2(model, data)
         mj_step1(model, data)
     boom_truth(hs, qpos, qvel, site_xpos, xmat, sensordata, ia, boom_length, tip_mass, truth)
     return n
 
 
-if __name__ == "__main__":
-    print(f"SOURCES_DIGEST = {_digest(KERNEL_SOURCES)!r}")
-    print(f"REFERENCE_DIGEST = {_digest(REFERENCE_SOURCES)!r}")
+boom_substeps = jit(_boom_substeps, (scenarios.mjc.__file__,))

@@ -21,6 +21,11 @@ natural frequency is ~8 Hz at the boom's inertia).
 Sensors are sampled at the control rate from the state after ``mj_step1``:
 encoder and gyros at the current time; the accelerometers read the last
 acceleration stage, i.e. one physics step (0.5 ms) earlier.
+
+:meth:`BoomPlant.advance` runs the sub-steps of a control period as one
+numba kernel (:mod:`systems.boom._substeps`) where it can: the same
+functions (:func:`hydraulics.actuator.actuator_update` on the actuator's
+state vector, :func:`boom_truth`), MuJoCo's steps through its C library.
 """
 
 from __future__ import annotations
@@ -33,9 +38,62 @@ import mujoco
 import numpy as np
 
 from hydraulics import HydraulicActuator
-from hydraulics.actuator import STATE_FIELDS
+from hydraulics.actuator import H_F_C, H_F_F, H_F_P, H_P_A, H_P_B, H_P_S_EFF, STATE_FIELDS
+from hydraulics.compiled import jitable
 from mjcf.model import BOOM_PIVOT, CYLINDER_ACTUATOR, PISTON_STROKE, Plant
 from systems.boom.signals import TRUTH_NAMES
+
+#: Indices of :func:`boom_truth`'s integer inputs ``ia``: qpos/qvel addresses of θ, x; qvel of ẋ, θ̇; the sites tip,
+#: pivot, rod eye, boom-rod pin; the tip body; the end-stop sensor's address.
+(I_THETA, I_X, I_XDOT, I_THETA_DOT, I_TIP, I_PIVOT, I_EYE, I_PIN, I_TIP_BODY, I_STOP) = range(10)
+
+
+@jitable
+def boom_truth(hs, qpos, qvel, site_xpos, xmat, sensordata, ia, boom_length_m, tip_mass_kg, out):
+    """The ground truth (:data:`systems.boom.signals.TRUTH_NAMES`, 18 values) of the present state, into ``out``.
+
+    ``hs``: the actuator's state vector (:data:`hydraulics.actuator.HS_FIELDS`);
+    ``qpos`` ... ``sensordata``: mjData's arrays; ``ia``: the addresses
+    (``I_*``).  The tip deflection w is the tip in the rigid boom frame
+    (pivot origin, x along the undeformed boom); the tip slope is the tip
+    body's in-plane angle (world z and x of its x axis: R[2,0], R[0,0])
+    minus θ; the pin gap the distance of the rod eye from the boom-rod pin
+    (products, not ``** 2``).
+    """
+    theta = qpos[ia[I_THETA]]
+    tip = ia[I_TIP]
+    pivot = ia[I_PIVOT]
+    dx = site_xpos[tip, 0] - site_xpos[pivot, 0]
+    dz = site_xpos[tip, 2] - site_xpos[pivot, 2]
+    c = math.cos(theta)
+    s = math.sin(theta)
+    w = -s * dx + c * dz
+    body = ia[I_TIP_BODY]
+    slope = math.atan2(xmat[body, 6], xmat[body, 0]) - theta
+    eye = ia[I_EYE]
+    pin = ia[I_PIN]
+    gx = site_xpos[eye, 0] - site_xpos[pin, 0]
+    gy = site_xpos[eye, 1] - site_xpos[pin, 1]
+    gz = site_xpos[eye, 2] - site_xpos[pin, 2]
+    gap = math.sqrt(gx * gx + gy * gy + gz * gz)
+    out[0] = theta
+    out[1] = boom_length_m * theta + w
+    out[2] = site_xpos[tip, 0]
+    out[3] = site_xpos[tip, 2]
+    out[4] = qpos[ia[I_X]]
+    out[5] = qvel[ia[I_XDOT]]
+    out[6] = hs[H_F_P]
+    out[7] = hs[H_P_A]
+    out[8] = hs[H_P_B]
+    out[9] = hs[H_P_S_EFF]
+    out[10] = qvel[ia[I_THETA_DOT]]
+    out[11] = w
+    out[12] = slope
+    out[13] = hs[H_F_C]
+    out[14] = hs[H_F_F]
+    out[15] = sensordata[ia[I_STOP]]
+    out[16] = gap
+    out[17] = tip_mass_kg
 
 
 class BoomPlant:
@@ -80,6 +138,13 @@ class BoomPlant:
         self._profile: dict[str, float] | None = None
         self._fast = None  # advance()'s kernel and buffers, decided at its first call
         self._truth_valid = False  # whether _truth_buf (from advance's kernel) is the present state's truth
+        ia = [0] * 10  # boom_truth's addresses
+        ia[I_THETA], ia[I_X], ia[I_XDOT], ia[I_THETA_DOT] = self._theta_adr, self._x_adr, self._v_adr, self._theta_dot_adr
+        ia[I_TIP], ia[I_PIVOT], ia[I_EYE], ia[I_PIN] = self._tip, self._pivot, self._eye, self._pin
+        ia[I_TIP_BODY], ia[I_STOP] = self._tip_body, self._stop_adr
+        self._truth_ia_py = tuple(ia)
+        self._truth_ia = np.array(ia, dtype=np.int64)
+        self._truth_buf = np.zeros(len(TRUTH_NAMES))
 
     # -- the protocol -------------------------------------------------------
 
@@ -100,47 +165,33 @@ class BoomPlant:
     def advance(self, command: Sequence[float], n: int) -> None:
         """``n`` calls of :meth:`step` with ``command``, as one compiled kernel where it can run.
 
-        The kernel (:func:`systems.boom._substeps.boom_substeps`) is
-        :meth:`step` line by line (the compiled hydraulic step, then
-        MuJoCo's ``mj_step2``, ``mj_step1`` through the C library), so the
-        state is the same, bit for bit.  It runs when the actuator's core
-        is the compiled one and numba can reach the MuJoCo library
-        (:mod:`scenarios.mjc`) and this file's Python step is the one the
-        kernel was checked against (:data:`systems.boom._substeps.REFERENCE_DIGEST`:
-        an edit here runs in Python at once); otherwise, and for a sub-step
-        the kernel hands back (a non-finite input, the pump limit),
-        :meth:`step` runs.
+        The kernel (:func:`systems.boom._substeps.boom_substeps`) is the loop
+        of :meth:`step` around the same functions (the actuator's
+        :func:`~hydraulics.actuator.actuator_update` compiled, on the
+        actuator's own state vector; MuJoCo's ``mj_step2``, ``mj_step1``
+        through the C library) followed by :func:`boom_truth`, so the state
+        is the same, bit for bit.  It runs when the actuator steps compiled
+        and numba can reach the MuJoCo library (:mod:`scenarios.mjc`);
+        otherwise, and for a sub-step the kernel hands back (a non-finite
+        input), :meth:`step` runs.
         """
         fast = self._fast_substeps()
-        if fast is not False and fast[6] is not self.data:  # a new MjData: new views, new addresses
+        if fast is not False and fast[-1] is not self.data:  # a new MjData: new views, new addresses
             self._fast = None
             fast = self._fast_substeps()
         if fast is False:
             for _ in range(n):
                 self.step(command)
             return
-        kernel, hs, prm, table, dt, (qpos, qvel, ctrl, site_xpos, xmat, sensordata), _ = fast
-        act = self.actuator
-        hs[:] = (act.p_a_pa, act.p_b_pa, act.spool_position_v, act.spool_velocity_v_per_s, act.bristle_z_m,
-                 act.xdot_filtered_m_s, act.presliding_deflection_m, act.force_output_n, act.force_pressure_n,
-                 act.force_friction_n, act.volume_orifice_a_m3, act.volume_orifice_b_m3, act.volume_leakage_a_m3,
-                 act.volume_leakage_b_m3, act.volume_limit_a_m3, act.volume_limit_b_m3,
-                 act.supply_pressure_effective_pa, act.substeps)
+        kernel, core, hs, table, (qpos, qvel, ctrl, site_xpos, xmat, sensordata), _ = fast
         self.last_command = command
         prof = self._profile
         if prof is not None:
             c0 = time.perf_counter()
         self._truth_valid = False
-        done = kernel(self._model_address, self._data_address, n, float(command[0]), prm, table, hs, qpos, qvel,
-                      ctrl, self._x_adr, self._v_adr, self._act, dt, site_xpos, xmat, sensordata, self._truth_ia,
-                      self._boom_length, self._tip_mass, self._truth_buf)
-        if done:
-            (act.p_a_pa, act.p_b_pa, act.spool_position_v, act.spool_velocity_v_per_s, act.bristle_z_m,
-             act.xdot_filtered_m_s, act.presliding_deflection_m, act.force_output_n, act.force_pressure_n,
-             act.force_friction_n, act.volume_orifice_a_m3, act.volume_orifice_b_m3, act.volume_leakage_a_m3,
-             act.volume_leakage_b_m3, act.volume_limit_a_m3, act.volume_limit_b_m3,
-             act.supply_pressure_effective_pa) = hs[:17].tolist()
-            act.substeps = int(hs[17])
+        done = kernel(self._model_address, self._data_address, n, float(command[0]), core.prm, core.fv, table, hs,
+                      qpos, qvel, ctrl, self._x_adr, self._v_adr, self._act, self._dt, site_xpos, xmat, sensordata,
+                      self._truth_ia, self._boom_length, self._tip_mass, self._truth_buf)
         if prof is not None:
             prof["substeps"] = prof.get("substeps", 0.0) + time.perf_counter() - c0
         for _ in range(n - done):
@@ -148,29 +199,24 @@ class BoomPlant:
         self._truth_valid = done == n
 
     def _fast_substeps(self):
-        """``(kernel, hs, prm, table, dt, data views, data)`` for :meth:`advance`, or False (decided once)."""
+        """``(kernel, core, hs, table, data views, data)`` for :meth:`advance`, or False (decided once per MjData)."""
         fast = self._fast
         if fast is None:
             fast = False
-            inputs = getattr(self.actuator._core, "kernel_inputs", None)
-            if inputs is not None:
+            core = self.actuator._core
+            if core.compiled:
                 try:
-                    from systems.boom._substeps import HS_SLOTS, boom_substeps, reference_current
+                    from systems.boom._substeps import boom_substeps
                 except ImportError:
-                    reference_current = None
-                if reference_current is not None and reference_current():
-                    prm, table = inputs(self._dt)
+                    boom_substeps = None
+                if boom_substeps is not None:
                     data = self.data
                     # Views of mjData's arrays, which stay where they are for the life of ``data``
                     # (each attribute access builds a new view: ~0.07 µs).
                     views = (data.qpos, data.qvel, data.ctrl, data.site_xpos, data.xmat, data.sensordata)
-                    fast = (boom_substeps, np.zeros(HS_SLOTS), prm, table, self._dt, views, data)
+                    fast = (boom_substeps, core, self.actuator._hs, core.table(self._dt), views, data)
                     self._model_address = self.model._address
-                    self._data_address = self.data._address
-                    self._truth_ia = np.array([self._theta_adr, self._x_adr, self._v_adr, self._theta_dot_adr,
-                                               self._tip, self._pivot, self._eye, self._pin, self._tip_body,
-                                               self._stop_adr], dtype=np.int64)
-                    self._truth_buf = np.zeros(len(TRUTH_NAMES))
+                    self._data_address = data._address
             self._fast = fast
         return fast
 
@@ -182,24 +228,10 @@ class BoomPlant:
         if self._truth_valid:  # computed by the compiled sub-steps of advance() for this state
             return self._truth_buf.copy()
         data = self.data
-        hyd = self.actuator
-        theta = float(data.qpos[self._theta_adr])
-        tip = data.site_xpos[self._tip]
-        pivot = data.site_xpos[self._pivot]
-        dx, dz = tip[0] - pivot[0], tip[2] - pivot[2]
-        c, s = math.cos(theta), math.sin(theta)
-        # Tip in the rigid boom frame (pivot origin, x along the undeformed boom).
-        w = -s * dx + c * dz
-        slope = _tip_slope(data, self._tip_body) - theta
-        eye, pin = data.site_xpos[self._eye], data.site_xpos[self._pin]
-        gx, gy, gz = eye[0] - pin[0], eye[1] - pin[1], eye[2] - pin[2]
-        gap = math.sqrt(gx * gx + gy * gy + gz * gz)  # products, not ** 2 (libm's pow), as the compiled truth
-        return (
-            theta, self._boom_length * theta + w, tip[0], tip[2], data.qpos[self._x_adr], data.qvel[self._v_adr],
-            hyd.force_pressure_n, hyd.p_a_pa, hyd.p_b_pa, hyd.supply_pressure_effective_pa,
-            data.qvel[self._theta_dot_adr], w, slope, hyd.force_output_n, hyd.force_friction_n,
-            data.sensordata[self._stop_adr], gap, self._tip_mass,
-        )  # fmt: skip
+        out = np.empty(len(TRUTH_NAMES))
+        boom_truth(self.actuator._hs, data.qpos, data.qvel, data.site_xpos, data.xmat, data.sensordata,
+                   self._truth_ia_py, self._boom_length, self._tip_mass, out)
+        return out
 
     # -- extras -------------------------------------------------------------
 
@@ -240,8 +272,3 @@ class BoomPlant:
     def profile(self) -> dict[str, float]:
         return dict(self._profile or {})
 
-
-def _tip_slope(data: mujoco.MjData, body: int) -> float:
-    """In-plane angle of the tip body's x axis from the horizontal (rad)."""
-    r = data.xmat[body]
-    return math.atan2(r[6], r[0])  # (R[2,0], R[0,0]): world z and x of the body x axis
