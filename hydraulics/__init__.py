@@ -10,9 +10,18 @@ Modules: :mod:`~hydraulics.params` (frozen parameter dataclasses),
 (pressure dynamics and their exact sub-step solution),
 :mod:`~hydraulics.friction` (friction model and regressor),
 :mod:`~hydraulics.actuator` (the per-step plant update),
+:mod:`~hydraulics.compiled` (the same functions compiled with numba),
 :mod:`~hydraulics.transducers`, :mod:`~hydraulics.describe`,
 :mod:`~hydraulics.reference` (continuous-time reference for solve_ivp) and
 :mod:`~hydraulics.bench` (``python -m hydraulics.bench``).
+
+One source per equation: each per-sample equation of the plant's step is
+written once, as a plain function of floats and float arrays in the module
+its physics belongs to; the step (:func:`hydraulics.actuator.actuator_update`)
+runs those functions interpreted, or compiled by numba where it is
+installed (:func:`hydraulics.compiled.jit`), with the same floats bit for
+bit.  The functions taking the parameter dataclasses are their Python
+wrappers.
 """
 
 from hydraulics.actuator import (

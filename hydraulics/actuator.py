@@ -674,7 +674,8 @@ class HydraulicActuator:
         ValueError
             If dt ≤ 0, x or ẋ is not finite, or u is NaN.
         """
-        _check_step(u_v, x_m, xdot_m_s, dt_s)
+        if not (0.0 < dt_s < _INF and -_INF < x_m < _INF and -_INF < xdot_m_s < _INF and u_v == u_v):
+            _check_step(u_v, x_m, xdot_m_s, dt_s)  # raises
         core = self._core
         table = core.tables.get(dt_s)
         if table is None:
@@ -743,7 +744,8 @@ def make_step_function(
     fn, prm, fv, tables = core.step_state, core.prm, core.fv, core.tables
 
     def step(state, u, x, xdot, dt):
-        _check_step(u, x, xdot, dt)
+        if not (0.0 < dt < _INF and -_INF < x < _INF and -_INF < xdot < _INF and u == u):
+            _check_step(u, x, xdot, dt)  # raises
         table = tables.get(dt)
         if table is None:
             table = core.table(dt)

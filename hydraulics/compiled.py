@@ -84,7 +84,10 @@ def _reachable(fn: Callable) -> list[Callable]:
 
 
 def kernel_sources(fn: Callable, extra_sources: Iterable[str] = ()) -> tuple[str, ...]:
-    """The source files compiled into :func:`jit` of ``fn`` (sorted): its own, its jitable callees', ``extra_sources``."""
+    """The source files compiled into :func:`jit` of ``fn`` (sorted).
+
+    Its own, its :func:`jitable` callees' (transitively) and ``extra_sources``.
+    """
     files = {inspect.getsourcefile(f) for f in _reachable(fn)} | set(extra_sources)
     return tuple(sorted(files))
 

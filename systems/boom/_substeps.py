@@ -44,7 +44,7 @@ HS_SLOTS = len(HS_FIELDS)
 @jitable
 def _boom_substeps(model, data, n, u, prm, fv, table, hs, qpos, qvel, ctrl, x_adr, v_adr, act, dt, site_xpos, xmat,
                    sensordata, ia, boom_length, tip_mass, truth):
-    """``n`` times :meth:`systems.boom.plant.BoomPlant.step`; then :func:`~systems.boom.plant.boom_truth` into ``truth``.
+    """``n`` times :meth:`systems.boom.plant.BoomPlant.step`, then :func:`~systems.boom.plant.boom_truth`.
 
     Returns the number of sub-steps done: fewer than ``n`` where the next
     one needs the Python step (a non-finite input, which raises there).

@@ -43,8 +43,8 @@ from hydraulics.compiled import jitable
 from mjcf.model import BOOM_PIVOT, CYLINDER_ACTUATOR, PISTON_STROKE, Plant
 from systems.boom.signals import TRUTH_NAMES
 
-#: Indices of :func:`boom_truth`'s integer inputs ``ia``: qpos/qvel addresses of θ, x; qvel of ẋ, θ̇; the sites tip,
-#: pivot, rod eye, boom-rod pin; the tip body; the end-stop sensor's address.
+#: Indices of :func:`boom_truth`'s integer inputs ``ia``: qpos/qvel addresses of θ, x; qvel of ẋ, θ̇; the sites
+#: tip, pivot, rod eye, boom-rod pin; the tip body; the end-stop sensor's address.
 (I_THETA, I_X, I_XDOT, I_THETA_DOT, I_TIP, I_PIVOT, I_EYE, I_PIN, I_TIP_BODY, I_STOP) = range(10)
 
 
@@ -139,7 +139,8 @@ class BoomPlant:
         self._fast = None  # advance()'s kernel and buffers, decided at its first call
         self._truth_valid = False  # whether _truth_buf (from advance's kernel) is the present state's truth
         ia = [0] * 10  # boom_truth's addresses
-        ia[I_THETA], ia[I_X], ia[I_XDOT], ia[I_THETA_DOT] = self._theta_adr, self._x_adr, self._v_adr, self._theta_dot_adr
+        ia[I_THETA], ia[I_X], ia[I_XDOT] = self._theta_adr, self._x_adr, self._v_adr
+        ia[I_THETA_DOT] = self._theta_dot_adr
         ia[I_TIP], ia[I_PIVOT], ia[I_EYE], ia[I_PIN] = self._tip, self._pivot, self._eye, self._pin
         ia[I_TIP_BODY], ia[I_STOP] = self._tip_body, self._stop_adr
         self._truth_ia_py = tuple(ia)

@@ -1,12 +1,14 @@
 """The boom plant's compiled sub-steps (:meth:`systems.boom.plant.BoomPlant.advance`) against ``step``.
 
-The kernel is :meth:`BoomPlant.step` line by line (the compiled hydraulic
-step, whose own test compares it with the Python core bit for bit, then
+The kernel is the loop of :meth:`BoomPlant.step` around the same functions
+(the actuator's :func:`hydraulics.actuator.actuator_update`, compiled, whose
+own test compares it with the interpreted function bit for bit, then
 MuJoCo's ``mj_step2``/``mj_step1`` through the C library) followed by
-:meth:`BoomPlant.truth`; so the check is equality (``==``) of the whole
-state after every control period: qpos, qvel, the actuator's state,
-forces and volume counters, and the truth row, on a command that sweeps
-the valve range and saturates it.
+:func:`systems.boom.plant.boom_truth`, the function :meth:`BoomPlant.truth`
+runs; so the check is equality (``==``) of the whole state after every
+control period: qpos, qvel, the actuator's state, forces and volume
+counters, and the truth row, on a command that sweeps the valve range and
+saturates it.
 """
 
 from __future__ import annotations
@@ -108,25 +110,26 @@ def test_python_hydraulics_step_one_by_one():
     assert plant._fast is False and not plant._truth_valid
 
 
-def test_digests_are_current():
-    """After a change to a kernel source or to the Python step it copies: rerun this file's tests, then put
-    `python -m systems.boom._substeps` into systems/boom/_substeps.py (numba's cache sees only that file's
-    changes; an outdated REFERENCE_DIGEST makes the plant step from Python)."""
+def test_the_kernel_cache_is_stamped_with_every_source_compiled_in():
+    """An edit to any of them (not only to _substeps.py, all numba itself checks) recompiles the kernel."""
+    from pathlib import Path
+
+    from hydraulics.compiled import kernel_sources
     from systems.boom import _substeps
 
-    assert _substeps.SOURCES_DIGEST == _substeps._digest(_substeps.KERNEL_SOURCES)
-    assert _substeps.REFERENCE_DIGEST == _substeps._digest(_substeps.REFERENCE_SOURCES)
+    root = Path(__file__).resolve().parents[2]
+    files = {str(root / f) for f in ("hydraulics/actuator.py", "hydraulics/chamber.py", "hydraulics/friction.py",
+                                     "hydraulics/valve.py", "systems/boom/plant.py", "systems/boom/_substeps.py",
+                                     "scenarios/mjc.py")}
+    assert set(kernel_sources(_substeps._boom_substeps, (_substeps.scenarios.mjc.__file__,))) == files
+    assert len(_substeps.boom_substeps._cache._cache_file._source_stamp) == 2
 
 
-def test_an_edited_python_step_runs_in_python(monkeypatch):
-    from systems.boom import _substeps
-
-    monkeypatch.setattr(_substeps, "REFERENCE_DIGEST", "not the sources")
-    _substeps.reference_current.cache_clear()
-    try:
-        plant, _ = _plants()
-        plant.start()
-        plant.advance((1.0,), 4)
-        assert plant._fast is False
-    finally:
-        _substeps.reference_current.cache_clear()
+def test_advance_shares_the_actuator_state():
+    """The kernel advances the actuator's own state vector: nothing copied in or out."""
+    plant, _ = _plants()
+    plant.start()
+    hs = plant.actuator._hs
+    plant.advance((3.0,), 4)
+    assert plant.actuator._hs is hs and plant.actuator.substeps >= 1
+    assert plant.actuator.p_a_pa == hs[0]
