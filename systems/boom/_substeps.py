@@ -24,8 +24,8 @@ from __future__ import annotations
 import math
 
 import scenarios.mjc
-from hydraulics.actuator import HS_FIELDS, actuator_update
-from hydraulics.compiled import available, jit, jitable
+from hydraulics.actuator import actuator_update
+from hydraulics.compiled import available, jit
 from scenarios.mjc import load
 from systems.boom.plant import boom_truth
 
@@ -37,19 +37,15 @@ if _FNS is None:
 mj_step1, mj_step2 = _FNS
 _INF = math.inf
 
-#: Length of the hydraulic state vector (:data:`hydraulics.actuator.HS_FIELDS`).
-HS_SLOTS = len(HS_FIELDS)
 
-
-@jitable
 def _boom_substeps(model, data, n, u, prm, fv, table, hs, qpos, qvel, ctrl, x_adr, v_adr, act, dt, site_xpos, xmat,
                    sensordata, ia, boom_length, tip_mass, truth):
     """``n`` times :meth:`systems.boom.plant.BoomPlant.step`, then :func:`~systems.boom.plant.boom_truth`.
 
     Returns the number of sub-steps done: fewer than ``n`` where the next
     one needs the Python step (a non-finite input, which raises there).
-    ``hs`` (the actuator's state vector) is advanced in place; ``truth`` is
-    written only after all ``n``.
+    ``hs`` (the actuator's state vector, :data:`hydraulics.actuator.HS_FIELDS`)
+    is advanced in place; ``truth`` is written only after all ``n``.
     """
     for i in range(n):
         x = qpos[x_adr]
