@@ -24,9 +24,11 @@ Contract of a :func:`jitable` function:
 numba's on-disk cache (``cache=True``: ``__pycache__`` next to the source, or
 ``NUMBA_CACHE_DIR``) checks only the source file of the compiled function
 itself; :func:`jit` extends the cache's freshness stamp with the contents of
-every source file the function compiles in (found by the same walk), so
-an edit to any of them recompiles on the next use instead of loading stale
-machine code.  Nothing is hand-maintained.
+every source file the function compiles in (found by the same walk) and
+with the values of the module-level constants they read (numba freezes
+them into the machine code, wherever they are defined), so an edit to any
+of them recompiles on the next use instead of loading stale machine code.
+Nothing is hand-maintained.
 
 Importing this module does not import numba (:func:`jit` does, on first
 use); ``NUMBA_DISABLE_JIT=1`` counts as "numba missing" (:func:`available`
@@ -41,7 +43,7 @@ import inspect
 import types
 from collections.abc import Callable, Iterable
 
-__all__ = ["available", "jit", "jitable", "kernel_sources"]
+__all__ = ["available", "frozen_constants", "jit", "jitable", "kernel_sources"]
 
 _MARK = "__hydraulics_jitable__"
 
@@ -92,12 +94,27 @@ def kernel_sources(fn: Callable, extra_sources: Iterable[str] = ()) -> tuple[str
     return tuple(sorted(files))
 
 
-def _sources_digest(files: Iterable[str]) -> str:
+_CONSTANT_TYPES = (bool, int, float, complex, str, bytes, tuple, type(None))
+
+
+def frozen_constants(fn: Callable) -> tuple[str, ...]:
+    """``module.function:name=repr(value)`` of every module-level constant ``fn`` and its jitable callees read."""
+    out = set()
+    for f in _reachable(fn):
+        for name in _names(f.__code__):
+            if name in f.__globals__ and isinstance(f.__globals__[name], _CONSTANT_TYPES):
+                out.add(f"{f.__module__}.{f.__qualname__}:{name}={f.__globals__[name]!r}")
+    return tuple(sorted(out))
+
+
+def _stamp_digest(fn: Callable, extra_sources: Iterable[str]) -> str:
     h = hashlib.sha256()
-    for name in files:
+    for name in kernel_sources(fn, extra_sources):
         with open(name, "rb") as f:
             data = f.read()
         h.update(name.encode() + b"\0" + len(data).to_bytes(8, "little") + data)
+    for line in frozen_constants(fn):
+        h.update(line.encode() + b"\0")
     return h.hexdigest()
 
 
@@ -143,5 +160,5 @@ def jit(fn: Callable, extra_sources: tuple[str, ...] = ()):
     if cache_file is None or not hasattr(cache_file, "_source_stamp"):
         # This numba keeps its cache stamp elsewhere: compile in every process rather than risk stale code.
         return numba.njit(cache=False)(fn)
-    cache_file._source_stamp = (cache_file._source_stamp, _sources_digest(kernel_sources(fn, extra_sources)))
+    cache_file._source_stamp = (cache_file._source_stamp, _stamp_digest(fn, extra_sources))
     return disp

@@ -34,7 +34,7 @@ from hydraulics.actuator import (  # noqa: E402
     actuator_vector,
     step_table,
 )
-from hydraulics.compiled import available, jit, kernel_sources  # noqa: E402
+from hydraulics.compiled import available, frozen_constants, jit, kernel_sources  # noqa: E402
 from hydraulics.params import HydraulicsParams  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -233,6 +233,8 @@ def test_the_cache_stamp_covers_every_source_compiled_in():
         "actuator.py", "chamber.py", "friction.py", "valve.py")}
     stamp = jit(actuator_update)._cache._cache_file._source_stamp
     assert isinstance(stamp, tuple) and len(stamp) == 2
+    # the constants numba freezes in, wherever they are defined (ATMOSPHERIC_PRESSURE_PA: hydraulics/params.py)
+    assert any("bulk_modulus_pa:ATMOSPHERIC_PRESSURE_PA=101325.0" in c for c in frozen_constants(actuator_update))
 
 
 _PROBE = """
@@ -245,10 +247,11 @@ print(jit(probe_a.f)(2.0))
 """
 
 
-def test_an_edited_callee_recompiles(tmp_path):
-    """A cached kernel whose callee (another file) changes is recompiled, not loaded stale."""
+def test_an_edited_callee_or_constant_recompiles(tmp_path):
+    """A cached kernel whose callee (another file) or a constant it reads (a third file) changes is recompiled."""
     head = "from hydraulics.compiled import jitable\n"
-    (tmp_path / "probe_b.py").write_text(head + "\n@jitable\ndef g(x):\n    return x + 1.0\n")
+    (tmp_path / "probe_c.py").write_text("K = 1.0\n")
+    (tmp_path / "probe_b.py").write_text(head + "from probe_c import K\n\n@jitable\ndef g(x):\n    return x + K\n")
     (tmp_path / "probe_a.py").write_text(head + "from probe_b import g\n\n@jitable\ndef f(x):\n    return 2.0 * g(x)\n")
     script = _PROBE.format(root=str(ROOT), tmp=str(tmp_path))
     env = {k: v for k, v in os.environ.items() if k not in ("NUMBA_CACHE_DIR", "NUMBA_DISABLE_JIT")}
@@ -261,8 +264,10 @@ def test_an_edited_callee_recompiles(tmp_path):
     assert run() == "6.0"
     assert run() == "6.0"  # from the cache
     assert list((tmp_path / "__pycache__").glob("probe_a.f-*.nbi"))
-    (tmp_path / "probe_b.py").write_text(head + "\n@jitable\ndef g(x):\n    return x + 2.0\n")
+    (tmp_path / "probe_b.py").write_text(head + "from probe_c import K\n\n@jitable\ndef g(x):\n    return x + 2 * K\n")
     assert run() == "8.0"
+    (tmp_path / "probe_c.py").write_text("K = 3.0\n")
+    assert run() == "16.0"
 
 
 def test_without_numba_the_same_floats(tmp_path):
