@@ -9,104 +9,32 @@ for a reference governor that scales a requested sine to
 ``min(requested, feasible)``).  Pure numpy; nothing here imports the physics
 engine (``vdc/`` never does).
 
-The model, per sample of one period (``samples_per_cycle`` equal steps)
-------------------------------------------------------------------------
-1. **Motion.**  θ, θ̇, θ̈ of the sine, exactly; piston position x(θ) and lever
-   arm k = ∂x/∂θ (eq. 5.34, 5.37) of the closed chain (vectorised here,
-   checked against :class:`systems.boom.controllers.vdc.kinematics.ClosedChainKinematics`).
-2. **Rigid chain** (Table 6.1: boom link, barrel, piston-and-rod; the base is
-   fixed): kinetic energy ½ J_c(θ) θ̇² with
-   ``J_c = Σ m |∂r_com/∂θ|² + I_zz (∂φ/∂θ)²`` over the three bodies, so
-   ``τ_c = J_c θ̈ + ½ J_c'(θ) θ̇² + ∂V_c/∂θ`` (V_c their gravity potential).
-3. **Flexible beam** (the FE model of :mod:`fem`, clamped at the rod-eye
-   section, 60 kg tip load): in modal coordinates η_i (all 2N modes of
-   ``K φ = ω² M_qq φ``), with Γ = Φᵀ M_qθ and ρ = Φᵀ r (r the gravity load
-   vector per unit acceleration),
+The model, per sample of one period (``samples_per_cycle`` equal steps):
 
-       η̈_i + 2 ζ_i ω_i η̇_i + ω_i² η_i = -Γ_i θ̈ + g sin θ0 ρ_i δθ,
+1. the sine's motion; piston position x(θ) and lever arm k = ∂x/∂θ of the
+   closed chain (eq. 5.34, 5.37);
+2. the rigid chain of Table 6.1 (boom link, barrel, piston-and-rod; the base
+   fixed) through its kinetic energy ½ J_c(θ) θ̇² and gravity potential;
+3. the flexible beam (the FE model of :mod:`fem`, clamped at the rod-eye
+   section, 60 kg tip load) in modal coordinates: its steady harmonic
+   response and the root moment τ_b (eq. 4.15 with the flexible rows
+   substituted);
+4. the first bending mode at the closed-loop damping ratio ζ1
+   (``mode1_damping_ratio``), supplied by the joint's motion with
+   ``active_mode1_damping=True`` (no root stress) or, with False, as
+   material damping (the pessimistic bound);
+5. the cylinder force f_c = (τ_c + τ_b)/k and the pressure force
+   f_p = f_c + f_f (eq. 5.128) with the plant's friction (eq. 5.121-5.127);
+6. the valve command of the feed-forward inverse, eq. 5.148-5.149 without
+   feedback, with the chamber pressure level integrated over the cycle
+   (``compressibility=False`` is the pessimistic incompressible ablation,
+   not a recommended setting);
+7. feasible iff ``max |u| ≤ margin · command_limit_v``, both chamber
+   pressures stay in [p_r, p_s] over the cycle and θ0 ± A stays inside the
+   stroke; the utilisation is ≤ 1 exactly when feasible.
 
-   δθ = θ - θ0, solved as the steady harmonic response.  The moment the
-   joint must apply to the beam is
-
-       τ_b = (M_θθ - ΣΓ_i²) θ̈ - Σ Γ_i (ω_i² η_i + 2 ζ_m,i ω_i η̇_i)
-             - g sin θ0 Σ ρ_i η_i + g sin θ0 (ΣΓ_i ρ_i) δθ
-             + g S cos θ - g sin θ rᵀq_s(θ0),
-
-   (eq. 4.15 with the flexible rows substituted; S the first mass moment,
-   q_s the static sag at θ0; the last line is the quasi-static gravity
-   torque, exact in θ).  ζ_m,i is the part of the modal damping that is a
-   *stress* in the beam and so reacts at the root: the structural
-   (Rayleigh, :attr:`params.BoomParams.damping_ratios`) damping.  For
-   i ≥ 2, ζ_i = ζ_m,i (structural).
-4. **Mode 1 damping.**  ``mode1_damping_ratio`` ζ1 (default 0.2) is the
-   *closed-loop* damping of the first bending mode, which the VDC supplies
-   actively (the root-rate term k_mB of the tuned gain set).  Measured on
-   the MuJoCo plant: the tuned VDC holding 50° after measurement 1's path,
-   the tip plucked with -600 N for 0.3 s, decays with ζ = 0.22 at 1.11 Hz
-   (a damped-sine fit over 3 s); the P baseline with ζ = 0.007.  0.2 is
-   slightly below the VDC's value (less damping is the pessimistic side near
-   the mode; far from it ζ1 hardly matters).  ζ1 sets the response η_1.
-   With ``active_mode1_damping=True`` (default) the part ζ1 - ζ_s,1 is
-   realised by the joint's motion (the beam has no other support), so it
-   costs no root *stress*: τ_b uses ζ_m,1 = ζ_s,1.  Its cost is a deviation
-   of the joint from the reference, ``δθ_a = -2j(ζ1-ζ_s,1) ω1 η_1 / (Γ_1 ω)``,
-   reported as :attr:`SineRequirement.active_damping_deviation_rad` and *not*
-   included in the motion.  Its torque, J_rest(ω) δθ̈_a (J_rest ≈ 17-22
-   kg m², the chain and the beam without its first mode), is below 100 N m
-   at the feasible amplitudes up to 10 Hz, ≤ 3 % of the dynamic joint torque
-   up to 5 Hz and 20 % of it at 10 Hz, where that torque is small (~0.5 kN m,
-   ~1 kN at the piston, in quadrature) next to friction and gravity.  Near
-   the mode δθ_a is comparable to A (0.76 A at 1 Hz): a sine there cannot be
-   tracked exactly and damped at once, and exact tracking is the case
-   ζ1 = ζ_s,1 (pass ``mode1_damping_ratio=boom.damping_ratios[0]``), where
-   the closed loop adds no damping.  With ``active_mode1_damping=False``
-   ζ1 is treated as material damping (ζ_m,1 = ζ1), the literal "FE beam with
-   modal damping": far above the mode it adds a root moment 2ζ1 ω1 ω Γ1² A
-   that a structure cannot have (at 10 Hz, 2° and ζ1 = 0.2: ≈ 9 kN m, many
-   times the elastic one), so it is the pessimistic bound.
-5. **Cylinder force** ``f_c = (τ_c + τ_b)/k`` (virtual work, f_c ẋ = τ θ̇);
-   the pressure force ``f_p = f_c + f_f`` (eq. 5.128) with the plant's
-   friction along the cycle (eq. 5.121-5.127 in closed form for a sine: the
-   bristle state z relaxes over z_ss after each reversal; the presliding
-   share 𝓛 from the mean |ẋ|, negligible above a few mm/s).
-6. **Valve.**  The command that makes the chambers deliver f_p(t) at the
-   piston speed ẋ(t) is the thesis' feed-forward inverse, eq. 5.148-5.149
-   without feedback (:func:`systems.boom.controllers.vdc.actuator.valve_inverse`, vectorised):
-
-       u = [ḟ_p/β + (A_a/x_a + A_b/x_b) ẋ] / D±(p_a, p_b, x),
-
-   x_a, x_b the effective chamber lengths with the dead volumes.  This u
-   delivers the force whatever the pressure *level*; the level is the one
-   internal state the force does not fix, and with a compressible oil it
-   has dynamics of its own: ``ṗ_a = (Q_a(u, p_a, p_b) - A_a ẋ)/C_a`` with
-   p_b = (A_a p_a - f_p)/A_b, C_a = V_a/β.  It relaxes to the steady orifice
-   balance Q_a/Q_b = -A_a/A_b over a few mm of piston travel and jumps
-   between the two flow directions' balances at each reversal, where the
-   real level lags.  The level is integrated over the cycle (exponential
-   Euler, 2 sub-steps per sample, 1¼ periods from the steady balance at
-   θ = θ0); against a stiff ODE solver its pressures agree within 0.1 bar
-   and the peak command within 0.5 %.  The compressibility matters at
-   every frequency through this level: the steady balance alone would put
-   the meter-in chamber below p_r in the last millimetres of every stroke
-   with an overrunning load, which the compressible chambers ride through.
-   The ḟ_p/β term itself changes the peak command by ≤ 5 % (0.5 % at
-   10 Hz, where the force swing is small).  ``compressibility=False`` drops
-   both (incompressible: ḟ_p/β = 0 and the level on the steady balance) and
-   is the pessimistic ablation, not a recommended setting.
-7. **Feasible** iff ``max |u| ≤ margin · command_limit_v``, both chamber
-   pressures stay in [p_r, p_s] over the cycle, and θ0 ± A stays inside the
-   stroke.  The utilisation (the largest of |u|/(margin u_lim), the
-   pressures' position in [p_r, p_s] mapped to [-1, 1], A/A_stroke) is ≤ 1
-   exactly when feasible; :meth:`SineFeasibility.max_amplitude_rad` bisects it.
-   Where both working edges approach zero pressure drop at once (the stall
-   force), u grows like 1/√Δp over a short part of the cycle; the sampled
-   peak then makes the found amplitude a few per cent conservative
-   (128 samples against 512: at most 4 %, between 1 and 2 Hz).
-
-Not modelled: spool dynamics (100 Hz; a few degrees of phase at 10 Hz), the
-pump flow limit (260 L/min, never binding with these edges), centrifugal
-stiffening of the beam (θ̇² ≤ ~3 rad²/s²), the relief valve (p_s < relief),
-second harmonics of the beam's gravity coupling (relative size A).
+Derivation, measurements and what is not modelled:
+docs/boom.md (notes on systems/boom/studies/feasibility.py, "The model").
 """
 
 from __future__ import annotations
@@ -340,7 +268,8 @@ class SineCycle:
     friction_force_n : f_f (N)
     piston_force_n : f_p = f_c + f_f = A_a p_a - A_b p_b (N)
     piston_force_rate_n_s : ḟ_p (N/s)
-    p_a_pa, p_b_pa : chamber pressures (Pa gauge), the periodic level (item 6 of the module docstring)
+    p_a_pa, p_b_pa : chamber pressures (Pa gauge), the periodic level (item 6 of the model,
+        docs/boom.md (notes on systems/boom/studies/feasibility.py, "The model"))
     command_v : valve command u (V), not saturated
     """
 
@@ -621,7 +550,8 @@ class SineFeasibility:
             Table 6.1 rigid bodies (the base is fixed and not used).
         mode1_damping_ratio : float, optional
             Closed-loop ζ1 of the first bending mode, in [0, 1).  Default 0.2
-            (the tuned VDC measures 0.22 on the plant, see the module docstring).
+            (slightly below what the tuned VDC measures on the plant; docs/boom.md
+            (notes on systems/boom/studies/feasibility.py, "The model", item 4)).
         active_mode1_damping : bool, optional
             See the class attributes.  Default True.
         margin : float, optional
@@ -1065,7 +995,7 @@ class SineFeasibility:
         Bisection of the utilisation U(A) (≤ 1 iff feasible) between A = 0
         and the room to the nearer stroke end, until the bracket is narrower
         than ``atol_rad``: 2 + ceil(log2(room/atol)) evaluations of one cycle
-        (16, ~1 ms each, at θ0 = 50° with the default tolerance).
+        (timing: docs/boom.md (notes on systems/boom/studies/feasibility.py, "Cost of max_amplitude_rad")).
 
         Parameters
         ----------
@@ -1090,7 +1020,7 @@ class SineFeasibility:
             with A (tested), so every clearly smaller amplitude is feasible
             as well; within a few hundredths of a degree of the limit, where
             a chamber nears p_s or p_r, the verdict can flip back and forth
-            (see the module docstring).
+            (docs/boom.md (notes on systems/boom/studies/feasibility.py, "The model", item 7)).
 
         Raises
         ------
