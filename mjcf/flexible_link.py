@@ -10,10 +10,9 @@ carries the tip load::
     clamp |--h/2--o----h----o----h----o-- ... --o--h/2--| tip
           seg 0   1         2         3         N
 
-Placing hinges at the element midpoints makes the tip compliance a midpoint
-quadrature of ∫ M(s)(l - s)/EI ds, so even untuned (k = EI/h) the static
-deflection error is -1/(4N²); hinges at the segment roots give a first-order
-error instead.
+Hinges sit at the element midpoints, not the segment roots, for a
+second-order static deflection error (why:
+docs/components.md (notes on mjcf/flexible_link.py, "Hinges at the element midpoints")).
 
 What is generic here (and used by the boom, :mod:`systems.boom.model_link`, and the cart
 arm, :mod:`systems.cart_arm.model`):
@@ -28,34 +27,15 @@ arm, :mod:`systems.cart_arm.model`):
 * :func:`add_link_chain` - the bodies, hinges, tip load, sites and tendons;
 * :func:`tune_link_hinges` - the hinge tuning to the FE beam (:mod:`fem`).
 
-Tuning procedure (works for any length, section, tip load and segment count):
-
-1. **Targets.**  The FE reference (:mod:`fem`: Hermite elements, consistent
-   mass, 40 elements by default, i.e. converged) gives the clamped-free natural
-   frequencies f_1..f_n, the linear static tip deflection under a uniform
-   transverse load ``ρ g`` (plus ``m_tip g`` at the tip) - gravity for the
-   boom, a virtual in-plane "gravity" for a link whose real gravity is out of
-   its bending plane (the static target only fixes the stiffness profile, any
-   uniform load does) - and the Rayleigh pair (α, β) that gives the modal
-   damping ratios ζ_1, ζ_2.
-2. **Mass.**  Segment masses and inertias are physical (ρ h per segment, tip
-   load at the free end); MuJoCo's joint-space inertia M of the chain is read
-   once with ``mj_fullM`` at the straight pose.
-3. **Stiffness.**  k_i = (EI/h)·exp(Σ_p c_p T_p(2ξ_i − 1)), a smooth Chebyshev
-   profile along the span (ξ_i = hinge position / l) with one coefficient per
-   target, solved so that the chain's frequencies and static tip deflection
-   equal the FE's (least squares; exact once N ≥ n + 1).
-4. **Stability.**  MuJoCo integrates joint springs explicitly, so every
-   chain mode must satisfy ω_j·Δt ≤ ``stability_number`` (semi-implicit Euler
-   is stable up to 2).  Each mode above that limit gets a *modal armature*:
-   a fixed tendon along c = M φ_j with armature a_j = (ω_j/ω_lim)² − 1, which
-   adds a_j c cᵀ to M, slows that mode to exactly ω_lim and - because the
-   modes are M-orthogonal - leaves every other mode, in particular the
-   matched ones, untouched.
-5. **Damping.**  The FE's Rayleigh damping C = αM + βK is reproduced exactly
-   in hinge coordinates: βK as joint damping β k_i, αM (with the armature)
-   as fixed tendons along the eigenvectors of αM.  The chain's modal damping
-   ratios are then α/(2ω_j) + βω_j/2 at its own (matched) frequencies.
+Tuning (:func:`tune_link_hinges`, any length, section, tip load and segment
+count): (1) targets from the FE beam of :mod:`fem` (frequencies, static tip
+deflection under a uniform in-plane load, Rayleigh pair); (2) physical
+segment masses, the chain's inertia read with ``mj_fullM``; (3) a smooth
+Chebyshev stiffness profile solved to match the targets; (4) a modal armature
+on each chain mode above the explicit-spring stability limit ω_j·Δt ≤
+``stability_number``; (5) the Rayleigh damping reproduced in hinge
+coordinates.  The procedure in full:
+docs/components.md (notes on mjcf/flexible_link.py, "Tuning procedure").
 """
 
 from __future__ import annotations
@@ -669,10 +649,11 @@ def fe_targets(
     gravity_m_s2: float = GRAVITY_M_S2,
     rayleigh: tuple[float, float] | None = None,
 ) -> FETargets:
-    """FE reference values for the tuning (module docstring, step 1).
+    """FE reference values for the tuning (step 1 of the tuning procedure).
 
     ``rayleigh`` = (α, β), when given, replaces the pair fitted to
-    ``damping_ratios``.
+    ``damping_ratios``.  The procedure: docs/components.md (notes on
+    mjcf/flexible_link.py, "Tuning procedure").
     """
     model = fem.assemble(beam, elements)
     modes = fem.modal_analysis(model, n_modes=max(n_modes, 2))
@@ -819,7 +800,7 @@ def tune_link_hinges(
     gravity_m_s2: float = GRAVITY_M_S2,
     rayleigh: tuple[float, float] | None = None,
 ) -> HingeTuning:
-    """Tune N hinges to the FE beam (procedure in the module docstring).
+    """Tune N hinges to the FE beam (docs/components.md, notes on mjcf/flexible_link.py, "Tuning procedure").
 
     Parameters
     ----------

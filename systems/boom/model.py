@@ -24,15 +24,12 @@ The hydraulic force drives the actuator ``cylinder_force`` (N, positive
 extends) on the slide joint ``piston_stroke``, whose range is the pair of
 end stops (a joint-limit constraint).  There are no contacts.
 
-Time step.  The oil column is a stiff spring (β A²/V up to ~1e7 N/m near the
-stroke ends, plus the friction model's presliding stiffness) acting on the
-2.3 kg piston, and the hydraulic force is applied explicitly (one step
-behind the state).  Measured on this model: an explicit spring on the piston
-is stable up to ~1e7 N/m at 1 ms and ~3e7 N/m at 0.5 ms (the limit is
-k < 4 m_piston / Δt²), so the default step is 0.5 ms.  A shorter
-``PlantConfig.timestep_s`` changes only the integration step: the boom's
-modal armature and the constraints' softness stay the ones derived for
-``tuning_timestep_s`` (0.5 ms) unless that is set to ``None``.
+Time step.  The oil column is a stiff spring on the 2.3 kg piston and the
+hydraulic force is applied explicitly, so the default step is 0.5 ms (an
+explicit spring is stable for k < 4 m_piston / Δt²; the measured limits:
+docs/boom.md (notes on systems/boom/model.py, "Time step")).  A shorter ``PlantConfig.timestep_s`` changes only the integration
+step: the boom's modal armature and the constraints' softness stay the ones
+derived for ``tuning_timestep_s`` (0.5 ms) unless that is set to ``None``.
 """
 
 from __future__ import annotations
@@ -131,11 +128,9 @@ class PlantConfig:
         Height of the boom pivot above the floor (m); visual only.
     loop_solref, loop_solimp
         Constraint softness of the loop-closing ``connect``.  ``None`` (the
-        default) uses a time constant of two steps of ``model_timestep_s``
-        (two physics steps at the default step), the smallest
-        MuJoCo's ``refsafe`` allows, with critical damping; with the
-        near-rigid impedance this keeps the loop gap in the µm range under
-        load (MuJoCo's default 20 ms opens it by 25-35 mm).
+        default) uses a time constant of two steps of ``model_timestep_s``, the
+        smallest MuJoCo's ``refsafe`` allows, with critical damping (the loop gap
+        it keeps, against MuJoCo's default: docs/boom.md (notes on systems/boom/model.py, "Loop softness")).
     limit_solref, limit_solimp
         Softness of the cylinder end stops (``None``: as the loop).
     gravity_m_s2 : float

@@ -195,16 +195,9 @@ class PathOptions:
     governor_margin : float
         The governor asks for at most this fraction of the largest amplitude
         the feasibility model allows at the full valve command
-        (0 < margin ≤ 1).  0.65: measured on measurement 2 (1 Hz, next to
-        the first mode, where the model is least exact — the controller's FE
-        puts the mode at 1.18 Hz, the plant's closed chain at 1.15 Hz, and
-        the response there is resonant): at the model's 1.13° the chambers
-        touch the cavitation floor and the relief pressure and the valve
-        saturates 3 % of the sine; at 0.7° both pressures stay inside
-        [8, 191] bar; at 0.65 × 1.13° = 0.73°, [4.8, 193] bar and no
-        saturation.  (The valve's content above 8 Hz in the sine stays near
-        0.05 V RMS from 0.68° to 0.9°: harmonics of the 1 Hz motion, not a
-        loop instability.)
+        (0 < margin ≤ 1).  0.65: chosen on measurement 2 (1 Hz, next to the
+        first mode, where the model is least exact); the measurements:
+        docs/boom.md (notes on systems/boom/options.py, "Governor margin").
     sine_amplitude_deg, sine_frequency_hz : float or None
         The requested sine (deg, Hz) of measurements 2-4 and ``payload``;
         ``None``: the scenario's (2° at 1, 3, 10 Hz, thesis Ch. 7).

@@ -51,36 +51,9 @@ class PGains:
     Admissible: 1 and 2.  Objective: the RMS boom-angle error on the
     measurement-1 path (worst seed), smallest wins.
 
-    Why the old 800 V/m limit-cycled (measured; ``systems.boom.studies.tune_p``'s
-    docstring has the details).  In measurements 2-4 it sat from t ≈ 10 s
-    in a 17 Hz oscillation, u ≈ 1.40 V and ẋ ≈ 0.195 m/s RMS over
-    [25, 30) s: the boom's second mode (17.2 Hz at 50°, ζ ≈ 0.9 % with the
-    valve closed) turned unstable by the loop.  Linearised while sliding its
-    damping ratio at 800 V/m is -2.4 % at 50° (growth 2.6 s⁻¹) but > 0 at
-    the rest angle: the critical gain falls from ≈ 850 V/m at the rest angle
-    to 226 V/m at 50° (225 with 90 kg), mostly because the piston-side
-    chamber grows with the stroke and the oil column softens (with the rest
-    angle's oil stiffness the 50° limit would be 2.3× higher).  Not the cause: the
-    load pressure (the limit moves < 5 % over p_b = 35-140 bar), the spool
-    (4 %), the encoder's quantisation (the cycle is the same with an ideal
-    encoder).  At rest the piston sticks (presliding friction), which hides
-    the instability: measurement 1's 3 s path crosses the top of the stroke
-    too quickly to start it, the 10 s path of measurements 2-4 does not; the
-    simulation alone (step 1) admits up to 700 V/m, but every gain above
-    226 V/m carries a sustained 17 Hz oscillation while the piston slides
-    (14-22 Hz band of u during the 1 Hz sine of measurement 2: 0.18 V RMS
-    at 700 V/m, 0.12 V at 500, 0.02 V at 300, 0.006 V at 190).  Below
-    ≈ 188 V/m the first mode (1.15 Hz) is left slightly undamped while
-    sliding (ζ ≥ -0.45 %), the loop's bandwidth then sitting on it.  The
-    linearly stable window is 188-225 V/m; 200 V/m is the only grid
-    candidate in it (second-mode gain margin 1.12).  Its results, seed 0 (the
-    P loop ignores the noisy sensors: every seed gives the same run): rest
-    windows u ≤ 0.007 V, ẋ ≤ 0.76 mm/s RMS everywhere; measurement 1 RMS
-    boom-angle error on the path 0.764° (max 1.32°), residual tip vibration
-    4.63 mm p-p (800 V/m: 0.191°, 8.14 mm).  These measurement-1 numbers
-    are for the scenario's default path (order 7); the thesis' cubic gives
-    0.652° and 15.9 mm (800 V/m: 0.163°, 7.15 mm): the lower gain damps the
-    first mode less.
+    Why not a higher gain (the former 800 V/m limit-cycled in the boom's second
+    mode while the piston slides), the stable window and the default's results
+    (measured): docs/boom.md (notes on systems/boom/controllers/p.py, "Why 200 V/m").
     """
 
     kp_v_per_m: float = 200.0

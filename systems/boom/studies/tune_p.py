@@ -33,28 +33,9 @@ passes (2).  Among the admissible candidates the **objective** is the
 RMS boom-angle error on the measurement-1 path (worst seed); the smallest
 wins, ties to the smaller gain (:func:`systems.boom.controllers.p.select_kp`).
 
-Why step 2 (measured, see :class:`systems.boom.controllers.p.PGains`)
----------------------------------------------------------
-The limit cycle of K_p = 800 V/m in measurements 2-4 (17 Hz, u ≈ 1.4 V RMS,
-ẋ ≈ 0.2 m/s RMS) is the boom's second mode (17.2 Hz at 50°, ζ ≈ 0.9 %)
-destabilised by the P loop: a position loop closed through a flow-controlled
-valve and the compliant oil column turns the piston's motion in that mode
-into negative damping.  Linearised while sliding, the second mode goes
-unstable above K_p ≈ 850 V/m at the rest angle but above 226 V/m at 50°
-(the piston-side chamber volume grows with the stroke, the oil column
-softens and the piston takes part in the mode: with the oil stiffness of
-the rest angle K_p,crit at 50° would be 2.3 × higher; the pressure level
-changes it by < 5 %, the spool by 4 %, the encoder's quantisation not at
-all).  At rest the piston sticks (presliding friction) and hides the
-instability, so step 1 alone admits up to 700 V/m: gains that only pass
-because the piston happens to stop, and that carry a sustained 17 Hz
-oscillation whenever it slides (0.18 V RMS at 700 V/m, 0.12 V at 500,
-0.02 V at 300, 0.006 V at 190 in the 14-22 Hz band of u during the 1 Hz
-sine of measurement 2).  Linearised, small gains (≈ 40-190 V/m at 50°)
-leave the first mode (1.1 Hz) slightly undamped while sliding (ζ ≥ -0.5 %):
-the loop's bandwidth then sits on that mode.  Step 2 demands both modes
-damped at every configuration; the report shows both selections (step 1
-alone and the full criterion).
+Why step 2 (the rest check alone admits gains that limit-cycle in the second
+mode whenever the piston slides; measured):
+docs/boom.md (notes on systems/boom/studies/tune_p.py, "Why step 2").
 
 The P controller reads only the encoder, which has no noise, so the seeds
 (IMU and transducer noise, which the passive observer sees) do not change
@@ -62,7 +43,7 @@ its runs; they are run because the criterion says every seed.
 
 Usage::
 
-    python -m systems.boom.studies.tune_p                 # table + selected K_p (~8 min on one core)
+    python -m systems.boom.studies.tune_p                 # table + selected K_p (run time: see docs/boom.md)
     python -m systems.boom.studies.tune_p --workers 2     # candidates' runs in 2 processes
     python -m systems.boom.studies.tune_p --json          # machine-readable (no NaN: null)
 """
