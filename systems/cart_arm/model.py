@@ -54,27 +54,17 @@ back-EMF act on φ2 with the wire ratio n_w
 (:attr:`systems.cart_arm.params.CartArmParams.elbow_ratio`, motor-output rad per rad
 of φ2; torque n_w τ, armature n_w² I_m N_g², back-EMF at n_w φ̇2); the elbow
 hinge itself is free.  Seed 004 eq. 16 writes the motor's entries on the
-θ2 diagonal (a relative drive); with its eq. 12 inertia that reproduces its
-Table 2, but a physical model with a relative drive misses Table 2's first
-and third flexible modes by -43 % and -13 %, the absolute drive matches all
-four within 3 % (:mod:`systems.cart_arm.studies.fit`).
+θ2 diagonal (a relative drive); why the absolute drive is used here (the
+fit against Table 2, :mod:`systems.cart_arm.studies.fit`): docs/cart_arm.md (notes on systems/cart_arm/model.py, "Absolute against relative forearm drive").
 
 Structural damping is the tuning's Rayleigh damping (hinge damping βk and
 αM tendons, :func:`mjcf.flexible_link.tune_link_hinges`) with the arm's
 modal damping ratios.
 
 Time step.  The hinge springs and the motors' back-EMF damping (applied in
-Python, :mod:`systems.cart_arm.plant`) are explicit.  With 10 segments per
-arm the highest chain mode is ~1060 rad/s (ω·Δt = 0.53 at the default
-0.5 ms, limit 2; the tuning's modal armature only acts above 1.5/Δt = 3000
-rad/s and is not needed); the back-EMF on the rotor inertia gives
-c Δt/J = 0.017.  The explicit back-EMF shifts the discrete rigid poles by
-about (c/J)Δt/2: +0.85 % on the 34 1/s arm poles at 0.5 ms (+1.7 % at
-1 ms).  1 ms is stable for the linear motions of seed 004's manoeuvres,
-but a sustained bang-bang at full voltage folds the strips (hinge angles
-~1 rad, strain near the steel's yield, far outside the elastic model) and
-whips the segments at hundreds of rad/s; at 0.5 ms a ±10 V bang-bang of all
-motors runs 6 s without divergence (tested), at 1 ms it does not always.
+Python, :mod:`systems.cart_arm.plant`) are explicit; at the default 0.5 ms a
+±10 V bang-bang of all motors runs without divergence (tested), at 1 ms it
+does not always.  Stability numbers and the rigid-pole shift: docs/cart_arm.md (notes on systems/cart_arm/model.py, "Time step").
 """
 
 from __future__ import annotations

@@ -16,26 +16,14 @@ The values marked FITTED are what ``python -m systems.cart_arm.studies.fit`` pri
 a least-squares fit of the MuJoCo model's open-loop eigenvalues (at rest,
 zero voltage) to Table 1 (one arm: r, extra cart mass, C_v1 and the arms'
 Rayleigh damping) and then Table 2 (articulated: the elbow mass and the
-forearm motor's mass); a test keeps them equal.  Both tables are in rad/s (Table 2's caption says
-Hz; see :mod:`systems.cart_arm.studies.fit` for why it cannot be).  Fit residuals:
-Table 1 real poles -0.2 %, -0.4 %, flexible modes -1.9 % and -1.7 %
-(damping 13.18 % vs 13.29 %, 1.95 % vs 1.92 %); Table 2 real poles +0.0 %,
--0.3 %, +0.2 %, flexible modes -2.6 %, -2.2 %, -2.3 %, -2.5 % (damping
-21.2/8.5/2.6/1.3 % vs 24.1/5.2/2.3/0.5 %), with the forearm's wire drive
-acting on the forearm's absolute angle (the parallelogram drive of a motor on
-the cart, :mod:`systems.cart_arm.model`).  Read as a drive of the relative elbow
-angle θ2 (seed 004 eq. 16 literally), the physical model misses Table 2's
-first and third modes by -43 % and -13 % whatever the elbow mass or wire
-ratio (:mod:`systems.cart_arm.studies.fit`).
-
-The pulley radius the eigenvalues demand, 0.60 m, is far larger than any
-real pulley: with the correct reflection of the cart motor (force τ/r,
-inertia I_m N_g²/r², damping (K_t K_b/R_a + C_v) N_g²/r²) the cart's real
-pole would be (K_t K_b/R_a) / I_m = 63 1/s for any small r, and Table 1's
-9.07 1/s needs the rotor's reflected inertia to be small next to the cart's
-mass.  Seed 004 writes r to the first power in eq. 9 (M̄, C̄ and B: a
-dimensional slip), so its r is not recoverable; 0.599 m is the effective
-value that reproduces its eigenvalues with the physical law.
+forearm motor's mass), with the forearm's wire drive acting on the forearm's
+absolute angle (:mod:`systems.cart_arm.model`); a test keeps them equal.
+Both tables are in rad/s (Table 2's caption says Hz; see
+:mod:`systems.cart_arm.studies.fit` for why it cannot be).  The pulley
+radius is an effective value: seed 004 writes r to the first power in
+eq. 9 (M̄, C̄ and B: a dimensional slip), so its r is not recoverable.
+Fit residuals, the relative-drive reading of Table 2 and the pulley radius
+in full: docs/cart_arm.md (notes on systems/cart_arm/params.py, "Fit residuals and the pulley radius").
 """
 
 from __future__ import annotations

@@ -34,8 +34,8 @@ class FLSettings:
         articulated loop limit-cycle at the voltage limits.
     saturation : {"clip", "scale"}
         Keep E_a inside the voltage limits by clipping each motor (default)
-        or by shrinking U along its direction (measured: one-arm maneuver
-        settles later, 13.8 s vs 11.5 s; the articulated ones fail either way).
+        or by shrinking U along its direction (slower, measured:
+        docs/cart_arm.md (notes on systems/cart_arm/controllers/__init__.py, "Saturation by scaling")).
     feedback_linearization : bool
         False: the output feedback alone (E_a = U), for comparison.
     name : str

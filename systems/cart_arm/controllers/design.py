@@ -215,10 +215,8 @@ def measured_coordinates_matrix(model: CartArmModel) -> np.ndarray:
     modal-rate columns of G are ``−G[:, θ̇2] ψ1'(L)ᵀ``, which cancels the
     ψ1'(L)ᵀ q̇1 the controller adds to the tachometer's θ̇2 whatever q̇1
     estimate it uses.  (Designing with zeros on q̇1 *in ξ* instead, while the
-    controller's θ̇2 lacks q̇1 — reset / no rate estimate — puts an
-    unintended gain −G_θ̇2 ψ1'(L)ᵀ on q̇1: on the colleague's own linear model
-    that destabilised the loop, 1.37 rad/s ζ −6.9 %, 24.1 rad/s ζ −2.7 %,
-    35.9 rad/s ζ −2.3 %, the MuJoCo closed loop's modes.)
+    controller's θ̇2 lacks q̇1, puts an unintended gain −G_θ̇2 ψ1'(L)ᵀ on q̇1;
+    what that did to the loop: docs/cart_arm.md (notes on systems/cart_arm/controllers/design.py, "Zeros on q̇1 in the measured coordinates").)
     """
     s = np.eye(model.n)
     if model.articulated:

@@ -119,19 +119,16 @@ def paper_targets(*, articulated: bool, keep_motor_poles: bool = True) -> PoleTa
     (Table 1) / 17 %, 17 %, 0.5 %, 0.5 % (Table 2).  Rigid real poles:
 
     * ``keep_motor_poles=False``: the tables literally, 1.5782 ×2, 2.3333 ×2
-      (Table 1) / 2.0613 ×2, 2.1332 ×2, 3.1701 ×2 (Table 2) rad/s.  Every
-      real pole slow means cancelling ~80-95 % of the motors' back-EMF
-      damping (open loop 9.07 and 33.8 rad/s) by positive rate feedback,
-      and (articulated) a cluster of four real poles within 3.5 % with only
-      three inputs: the output-feedback solution is then nearly defective
-      and fragile (a 1 % parameter error moves poles by up to ~40 %, see
-      ``tests/control/test_eigenstructure.py``).
+      (Table 1) / 2.0613 ×2, 2.1332 ×2, 3.1701 ×2 (Table 2) rad/s; every real
+      pole slow, which cancels most of the motors' back-EMF damping by
+      positive rate feedback (fragile, ``tests/control/test_eigenstructure.py``).
     * ``keep_motor_poles=True`` (default): one slow pole per rigid
       coordinate at the tables' distinct values (1.5782, 2.3333 /
       2.0613, 2.1332, 3.1701 rad/s) and the motor poles kept at their
-      open-loop values, as the paper keeps the flexible frequencies: the
-      settling is set by the slow poles all the same, the gains are 3×
-      smaller and a 1 % parameter error moves the poles by ≲ 10 %.
+      open-loop values, as the paper keeps the flexible frequencies.
+
+    Why the default (gains and pole sensitivity of both, measured):
+    docs/cart_arm.md (notes on systems/cart_arm/controllers/eigenstructure.py, "Why keep_motor_poles by default").
     """
     if articulated:
         zeta = (0.17, 0.17, 0.005, 0.005)

@@ -74,10 +74,8 @@ class ReferenceTrajectory:
     ``ξ_r,ref(t) = start + (target − start) s(t / duration_s)`` with
     :func:`minimum_jerk`'s s, and its first two derivatives: zero velocity
     and acceleration at both ends, peak acceleration 5.77 Δ / T², so that
-    the arms are not excited by a step (the paper's E_a = −G[ξ; ξ̇]
-    regulation from the start state saturates the cart motor for ~1 s and
-    swings the tip ±330 mm; the quasi-static deflection is ≈ ρ a L⁴ / 8EI,
-    0.084 m per m/s² of base acceleration).
+    the arms are not excited by a step (what the paper's step regulation
+    does instead: docs/cart_arm.md (notes on systems/cart_arm/controllers/fl.py, "Why a smooth reference")).
 
     Attributes
     ----------
@@ -254,8 +252,8 @@ class CartArmFLController:
         accelerations (:meth:`FeedbackLinearization.voltage_collocated`);
         identical to eq. 23 at the origin (same design, same poles there).
         None (default): ``"collocated"`` articulated, ``"paper"`` one arm
-        (whose eq. 23 loop is fine: cart-arm-maneuver settles in 11.45 s
-        vs 12.95 s collocated).
+        (whose eq. 23 loop is fine; measured:
+        docs/cart_arm.md (notes on systems/cart_arm/controllers/fl.py, "Default linearization")).
     """
 
     def __init__(

@@ -11,21 +11,8 @@ motor law of eq. 7 and zero voltage) match the tables, by
 :func:`scipy.optimize.least_squares`.
 
 Units of the tables.  Both tables are in rad/s, although Table 2's caption
-says Hz:
-
-* the clamped-free beam (L = 1 m, EI = 0.71 N m², ρ = 0.47916 kg/m) has
-  ω1 = 1.8751² sqrt(EI/ρL⁴) = 4.280 rad/s and ω2 = 26.822 rad/s; Table 1's
-  open-loop 4.4287 and 27.8106 are these raised by the free hub, and its
-  closed-loop 26.8212 is ω2 itself: Table 1 is rad/s;
-* the arm motors' rigid real poles are C/J = (K_t K_b/R_a) N_g² / (I_m N_g²)
-  = K_t K_b/(R_a I_m) = 33.82 1/s for Table 4's arm motor, independent of
-  anything reconstructed: Table 1 has 33.7940 and Table 2 33.7053 and
-  34.1371, the same motor in the same unit.  Read as Hz, Table 2's poles
-  would be 212 1/s, six times what the motor can give;
-* Table 2's highest flexible mode 35.37 lies just above the forearm's own
-  second clamped mode (26.8 rad/s raised by the elbow's freedom), as the
-  model here reproduces (36.7 rad/s); 35.37 Hz = 222 rad/s would have to be
-  a fourth or fifth beam mode, which a two-mode-per-arm model does not have.
+says Hz (why: the beam's clamped-free frequencies and the arm motor's real
+pole K_t K_b/(R_a I_m), in full: docs/cart_arm.md (notes on systems/cart_arm/studies/fit.py, "Units of the tables")).
 
 Unknowns (bounds) and what fixes them:
 
@@ -44,11 +31,10 @@ Unknowns (bounds) and what fixes them:
   arm motor, same beam).
 
 Held fixed because the tables do not determine them: the cart's C_v = 0
-(it only enters with r as (K_t K_b/R_a + C_v)/r², a direction along which
-the scaled least-squares Jacobian has a singular value of 2e-7 against
-≥ 1.6e-2 for the four fitted; seed 004 itself says the passive damping "results from the
-second term in eq. 7", the back-EMF), and the stiffness-proportional β = 0
-(a free fit drives it onto its bound 0).
+(it only enters with r as (K_t K_b/R_a + C_v)/r², a direction the fit cannot
+see; seed 004 itself says the passive damping "results from the second term
+in eq. 7", the back-EMF), and the stiffness-proportional β = 0 (a free fit
+drives it onto its bound 0).  The numbers: docs/cart_arm.md (notes on systems/cart_arm/studies/fit.py, "Held fixed").
 
 Stage 1 fits Table 1 (6 numbers, 4 unknowns); stage 2 fits the elbow and
 forearm-motor masses to Table 2's 7 real poles and frequencies.  The wire
@@ -56,51 +42,12 @@ ratio is held at n_w = 1: eq. 16 gives the forearm motor the arm motor's B
 and M̄ entries N_g K_t/R_a and I_m N_g² unchanged.
 
 The forearm's wire drive (Table 2).  The forearm motor sits on the cart
-and drives the elbow "through a wire".  Readings tested (linear model of
-the compiled chain, :func:`drive_hypotheses`; errors vs Table 2 in %, real
-poles 6.8068/33.7053/34.1371, frequencies 1.8509/6.3521/21.3261/35.3678):
-
-==========================================  =================  ==========================  ======================
-drive, elbow mass m_e, wire ratio n_w       real poles         frequencies                 ζ (%)
-==========================================  =================  ==========================  ======================
-relative θ2 (eq. 16 literally), 0, 1        -0.5 -0.2 +1.7     -43.2 +6.2 -13.3 +3.5       21.8 7.8 4.7 1.1
-relative, m_e 0.92 (m_1 at the elbow)       -0.8 -0.2 +0.8     -52.7 -30.8 -13.8 -17.0     29.6 9.7 4.7 1.5
-relative, best m_e, n_w (freq.): 0.07, 0.18 -16 -54 -1.5       -29.7 +17.6 -13.2 +4.1      -
-relative, best m_e, n_w (all 7): 0, 12.3    -0.4 -0.2 +2.7     -43.1 +5.9 -13.3 +3.3       -
-absolute θ1 + θ2 (rigid arm 1), 0, 1        -0.6 -1.8 +2.0     -43.3 +7.3 -13.2 +3.2       11.4 13.4 4.8 0.8
-absolute θ1 + θ2, best (all 7): 0, 11.9     -0.6 -1.5 +2.7     -43.3 +6.9 -13.2 +3.0       -
-**absolute φ2 = θ1 + ψ1'(L)q1 + θ2**, 0, 1  +0.0 -0.3 +0.2     -2.6 -2.2 -2.3 -2.5         21.2 8.5 2.6 1.3
-absolute φ2, m_e 0.92                       0.0 -0.3 -1.2      -36.6 -24.2 -6.9 -20.2      29.5 10.5 2.9 1.5
-absolute φ2, best (freq.): 0, 0.39          0.0 -0.2 -15.8     +0.4 -0.5 -1.7 -0.6         37.7 32.2 3.8 3.9
-absolute φ2, best (all 7): 0, 0.82          0.0 -0.3 -1.0      -2.6 -1.9 -2.3 -2.4         -
-==========================================  =================  ==========================  ======================
-
-(forearm-motor mass 1.286 kg throughout, the stage-2 fit; with 0.92 kg the
-cart pole alone moves, to +7.6 %.)  Only the drive of the forearm's true
-absolute angle, the parallelogram wire from a cart-fixed pulley to an
-elbow pulley fixed to the forearm, straight strands, reaches Table 2: the
-elbow pulley keeps the motor shaft's orientation whatever arm 1 does, its
-bending included (the tip slope ψ1'(L) q1, in the chain the sum of arm 1's
-hinges); the reflected inertia 0.101 kg m² and back-EMF 3.56 N m s then
-hold the forearm's orientation instead of loading the arm-1 tip's rotation,
-which is what lifts mode 1 from 1.05 to 1.80 rad/s.  Reading the drive
-on θ1 + θ2 without the slope changes nothing against the relative drive.
-Any elbow mass lowers modes 1, 2 and 4 (m_1 = 0.92 kg of Table 4 is
-therefore not at the elbow: it is the arm motor on the cart).  A compliant
-wire (hypothesis of a spring between motor and forearm) is not in the
-paper (both arms are "fixed-free cantilever" beams, eq. 16 has no such
-stiffness) and is not needed.  n_w = 1 (eq. 16) is kept: n_w = 0.82 only
-trades 0.3 % between modes 2 and 4; 0.39 matches the frequencies within
-1.7 % but puts the forearm motor's real pole at 28.7 1/s (-16 %), where
-Table 2 shows it at K_t K_b/(R_a I_m) = 33.8 1/s.
-
-All four frequencies come out 2.2-2.6 % low, like Table 1's (-1.9, -1.7 %):
-seed 004's two assumed modes per arm are a Rayleigh-Ritz upper bound, the
-FE-tuned chain is not.  Damping: model 21.2/8.5/2.6/1.3 % vs Table 2's
-24.1/5.2/2.3/0.48 %; modes 2-4 carry the structural α = 0.215 1/s that
-Table 1 needed (ζ += α/2ω on each arm), which seed 004's eq. 16 model lacks
-(its only damping is the motors' C̄): without α the model gives
-20.2/4.8/2.0/0.53 %.
+and drives the elbow "through a wire"; :func:`drive_hypotheses` builds the
+readings tested: relative θ2 (eq. 16 literally), absolute θ1 + θ2 (arm 1
+rigid) and absolute φ2 = θ1 + ψ1'(L) q1 + θ2 (the parallelogram wire).
+Only the drive of the forearm's true absolute angle φ2 reaches Table 2;
+n_w = 1 (eq. 16) is kept.  The errors of each reading against Table 2 and
+the remaining frequency and damping differences (measured): docs/cart_arm.md (notes on systems/cart_arm/studies/fit.py, "The forearm's wire drive (Table 2)").
 
 The linearisation is exact for the model: M (``mj_fullM``, armatures
 included), the hinge stiffness and the structural damping are read from the
