@@ -63,12 +63,9 @@ class CraneVDCGains:
     Attributes
     ----------
     c_f_per_s : float
-        Force-filter gain c_f of eq. 35-36 (1/s), 10.  Measured: 100 and 20
-        make the loop estimate → required velocity (eq. 34) → its derivative
-        in Y_A θ̂_A (eq. 29) → f_pr → pressure → estimate oscillate at the
-        sample rate (its gain is about M_eff a_f c_f with M_eff ≈ 700-1500 kg
-        at {G}: 17-36 at c_f = 100, which the 3 ms sampling of a
-        β k_f = 72 1/s force loop cannot take); 10 keeps it below ~4.
+        Force-filter gain c_f of eq. 35-36 (1/s), 10 (CHOSEN: larger values make
+        the loop estimate → required velocity → f_pr → pressure → estimate
+        oscillate at the sample rate; measured: docs/crane.md (notes on systems/crane/controllers/vdc/controller.py, "Force-filter gain c_f")).
     velocity_filter_hz : float
         Bandwidth of the encoders' α-β rate filter (Hz), 20.
     accel_filter_s : float
@@ -98,13 +95,11 @@ class CraneVDCGains:
     psi_mode : {"filtered", "raw", "off"}
         What Y_s = ψ of eq. 27/38 is: the estimate's X component through the
         same filter as φ (eq. 36 applied to ψ, default), the raw estimate (the
-        paper's letter), or 0.  Measured: with the raw estimate, ψ̂ in
-        ^G F_r (eq. 37) feeds the pressure force straight back into the
-        required piston force (an algebraic loop of gain θ_s ≈ 1 once the
-        inertial forces are in the pressures) and the crane limit-cycles at
-        17 Hz in contact (valve RMS above 10 Hz 2.1 V at f_max = −2 kN);
-        filtered: 0.017 V.  With a real force sensor ψ would carry no
-        actuator force and the raw form would be fine.
+        paper's letter), or 0.  With the raw estimate ψ̂ in ^G F_r (eq. 37) feeds
+        the pressure force straight back into the required piston force (an
+        algebraic loop of gain θ_s ≈ 1) and the crane limit-cycles in contact
+        (measured: docs/crane.md (notes on systems/crane/controllers/vdc/controller.py, "psi_mode")).  With a real force sensor ψ would carry no actuator
+        force and the raw form would be fine.
     """
 
     k_a: float = 500.0
