@@ -14,15 +14,10 @@ kinetic energy used here is
     T_e = ½ ∫_a^{a+h} ρ (ẇ + X θ̇)² dX = ½ q̇_eᵀ M_e q̇_e,
 
 which gives the 3 × 3 block structure of eq. 4.17 over ``[θ | v1 φ1 | v2 φ2]``:
-
-* ``M11 = ρ ∫ X² dX = ρ((a+h)³ - a³)/3 = ρh/3 (a² + a(a+h) + (a+h)²)``
-  (eq. 4.18; the printed version drops the factor ``h`` and a bracket);
-* ``M12 = ρ ∫ X [Φ1, Φ2] dX = ρh [a/2 + 3h/20,  a h/12 + h²/30]``;
-* ``M13 = ρ ∫ X [Φ3, Φ4] dX = ρh [a/2 + 7h/20, -a h/12 - h²/20]``
-  (eq. 4.19-4.21, whose printed brackets are garbled: the terms above are
-  the exact integrals ``∫Φ1 = h/2, ∫ξΦ1 = 3h²/20, ∫Φ2 = h²/12,
-  ∫ξΦ2 = h³/30, ∫Φ3 = h/2, ∫ξΦ3 = 7h²/20, ∫Φ4 = -h²/12, ∫ξΦ4 = -h³/20``);
-* ``M22, M23, M33``: the standard consistent beam mass blocks, eq. 4.22.
+M11 (eq. 4.18; the printed version drops the factor ``h`` and a bracket),
+M12 and M13 (eq. 4.19-4.21, whose printed brackets are garbled: the exact
+integrals are used) and the standard consistent beam mass blocks M22, M23,
+M33 (eq. 4.22).  The blocks and their integrals: docs/components.md (notes on fem/elements.py, "The mass blocks' integrals").
 
 As in the thesis (and in the linear theory it follows) the centrifugal term
 ``½ ρ θ̇² w²`` of the exact kinetic energy and axial foreshortening are
@@ -117,16 +112,10 @@ def element_mass_matrix(
     Notes
     -----
     The thesis diagonalizes only ``M_qq`` and keeps the consistent coupling
-    ``M_qθ`` and ``M_θθ``.  That mixture is not a kinetic energy: for a
-    point tip mass (``I_t = 0``) the tip-slope coupling
-    ``-ρh(ah/12 + h²/20)`` over the lumped rotary mass ``ρh³/78`` lowers the
-    Schur complement ``M_θθ - M_θq M_qq⁻¹ M_qθ`` by about ``0.54 ρ h R²``,
-    which makes the global ``M`` indefinite at every mesh size for the
-    project's boom.  Deriving the θ row from the lumped energy keeps ``M``
-    positive definite; the price is that ``M_θθ`` exceeds the exact
-    ``ρ((a+h)³ - a³)/3`` by ``ρh³(1/6 + 1/39)`` per element (an O(h²)
-    relative error, 8e-4 at 8 elements), while the first mass moment
-    ``Σ m X`` stays exact.
+    ``M_qθ`` and ``M_θθ``.  That mixture is not a kinetic energy and makes the
+    global ``M`` indefinite for the project's boom; deriving the θ row from the
+    lumped energy keeps ``M`` positive definite, at an O(h²) relative error in
+    ``M_θθ`` (the first mass moment stays exact).  The numbers: docs/components.md (notes on fem/elements.py, "Why the lumped θ row comes from the lumped energy").
     """
     rho = check_real("mass_per_length_kg_m", mass_per_length_kg_m, positive=True)
     h = check_real("element_length_m", element_length_m, positive=True)

@@ -13,13 +13,9 @@ function (seed 001 eq. 42, 131; seed 002 eq. 13-14):
 
 Discrete time (this module).  The controller runs at a fixed sample time T;
 the update is the explicit Euler step of eq. 8 followed by a clip into
-``[a, b]``: ``P⁺ = clip(P + T k s κ, a, b)``.  With ``Ṗ ≈ (P⁺ − P)/T`` the
-discrete form of eq. 9, ``(P_c − P⁺)(s − (P⁺ − P)/(T k)) ≤ 0``, holds exactly
-(unclipped: the bracket is 0; clipped at ``b``: ``P_c − b ≤ 0`` and the bracket
-is ≥ 0; at ``a`` the mirror image), which :func:`projection_identity` evaluates
-and the tests check on runs.  The clip is what keeps an estimate inside its
-bounds when one Euler step would overshoot them (eq. 8 in continuous time
-never does).
+``[a, b]``: ``P⁺ = clip(P + T k s κ, a, b)``, for which the discrete form of
+eq. 9 holds exactly (:func:`projection_identity` evaluates it and the tests
+check it on runs; why it holds: docs/components.md (notes on vdc/adaptation.py, "The discrete form of eq. 9")).
 
 What a system adapts is a table of :class:`AdaptedParameter` (name, unit,
 nominal value, bounds, update gain and the reason for them);

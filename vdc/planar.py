@@ -12,10 +12,9 @@ in-plane offset is a :class:`PlanarTransform` ``(cos, sin, rx, ry)``.  Its
 planar 3×3 matrix (:func:`as_matrix`) is the (1, 2, 6)×(1, 2, 6) sub-block of
 the 6×6 ``U``; the other rows/columns only couple out-of-plane components.
 
-Everything works on plain Python floats and tuples (no numpy): each call costs
-about a microsecond, see ``python -m systems.boom.controllers.vdc.bench_foundations``.  The functions do
-not validate their inputs (hot path); the tests check every function against
-:mod:`vdc.spatial` to 1e-12.
+Everything works on plain Python floats and tuples (no numpy; the cost of a
+call: docs/components.md (notes on vdc/planar.py, "Cost per call")).  The functions do not validate their inputs (hot path); the
+tests check every function against :mod:`vdc.spatial` to 1e-12.
 """
 
 from __future__ import annotations
