@@ -204,10 +204,9 @@ class CartArmParams:
     forearm_motor_mass_kg : float
         The forearm's motor, concatenated on the cart (articulated only):
         seed 004 "the mass M includes the mass of the new motor".  FITTED to
-        Table 2's cart pole (6.8068 1/s) with everything else from Table 1:
-        1.286 kg (Table 4 gives only the arm motor's m_1 = 0.92 kg; 0.92 kg
-        here leaves the cart pole at 7.32 1/s, +7.6 %).  Motor and wire
-        pulley together; it only translates with the cart.
+        Table 2's cart pole (6.8068 1/s) with everything else from Table 1
+        (Table 4 gives only the arm motor's m_1; what m_1 would give instead:
+        docs/cart_arm.md (notes on systems/cart_arm/params.py, "The forearm motor's mass")).  Motor and wire pulley together; it only translates with the cart.
     extra_cart_mass_kg : float
         Any further mass moving with the cart (carriage, pulley, ...) (kg).
         FITTED (Table 1: the cart pole and the first mode).
@@ -216,17 +215,15 @@ class CartArmParams:
         the module docstring).
     elbow_mass_kg : float
         Point mass at the elbow (forearm hinge) (kg).  FITTED to Table 2: 0
-        (at its bound; any mass lowers every articulated mode, which are
-        already 2-3 % below the table's; 0.92 kg there, m_1 read as an elbow
-        pulley/bearing, gives -37 % on mode 1), as seed 004's eq. 12 has none.
+        (at its bound: any mass lowers every articulated mode; the numbers:
+        docs/cart_arm.md (notes on systems/cart_arm/params.py, "The elbow mass")), as seed 004's eq. 12 has none.
     elbow_ratio : float
         Wire ratio n_w, forearm-motor output rad per rad of the forearm's
         absolute angle φ2 = θ1 + ψ1'(L) q1 + θ2 (-): 1, from seed 004 eq. 16
         (B and M̄ carry the arm motor's entries N_g K_t/R_a and I_m N_g²
         unchanged, i.e. equal pulleys).  Not fitted: a free fit of the
-        frequencies alone wants 0.39, which moves the forearm motor's real
-        pole to 28.7 1/s (-15 %, against K_t K_b/(R_a I_m) = 33.8 1/s that
-        Table 2 shows twice).
+        frequencies alone moves the forearm motor's real pole off the one
+        Table 2 shows twice (docs/cart_arm.md (notes on systems/cart_arm/params.py, "The wire ratio")).
     cart_motor, arm_motor, forearm_motor : DCMotorParams
     arm, forearm : FlexibleArmParams
     """

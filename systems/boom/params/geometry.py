@@ -10,25 +10,17 @@ What is given:
   :meth:`ClosedChainGeometry.angle_range_rad`);
 * minimum pin-to-pin length 570 mm, which gives a boom angle of 22.68° at rest
   (Ch. 2), i.e. ``x0 = 0.570 m`` in eq. 5.34 and ``x = 0`` at ``θ = 22.68°``;
-* Table 2.1: a1 = 17.82°, a2 = 40.16°, q = 32.02°.  These sum to exactly 90°,
-  so they partition the right angle between the vertical base column and the
-  horizontal boom drawn in Fig. 2.2 ("unlike in the figure, the boom can not
-  reach a fully horizontal level"): a1 is the angle of the arm L1 (boom pivot
-  to cylinder base pin) from the downward vertical, a2 the angle of the arm L2
-  (boom pivot to rod-eye pin) below the boom axis, and q = 32.02° the
-  interior angle between L1 and L2 with the boom horizontal (θ = 0);
-* eq. 5.34 ``x + x0 = sqrt(L1² + L2² + 2 L1 L2 cos q)`` uses the *exterior*
-  form of the law of cosines and eqs. 5.35-5.36 make q1, q2 negative, so the
-  thesis' closed-chain angles are signed, clockwise, angles.  The interior
-  angle is ψ = 32.02° + θ and the eq. 5.32 conversion is
-  ``q = Φ_q + θ`` with ``Φ_q = -(180° - 32.02°) = -147.98°``.
+* Table 2.1: a1 = 17.82°, a2 = 40.16°, q = 32.02°: a1 the angle of arm L1
+  (boom pivot to cylinder base pin) from the downward vertical, a2 the angle
+  of arm L2 (boom pivot to rod-eye pin) below the boom axis, q the interior
+  angle between L1 and L2 with the boom horizontal (θ = 0);
+* the thesis' closed-chain angles are signed, clockwise (eq. 5.34-5.36), so
+  the eq. 5.32 conversion is ``q = Φ_q + θ`` with ``Φ_q = -147.98°``.
 
-That leaves the two arm lengths with one equation (570 mm at 22.68°).  The
-reconstruction closes it with equal arms, L1 = L2 = x0 / (2 sin(ψ_rest / 2)) =
-0.6203 m, which puts the full stroke (870 mm) at θ = 57.0°, covering the
-22.68°..55° the scenarios need, with every triangle angle well away from 0 and
-180° (no kinematic singularity of eqs. 5.37-5.39).  Pass ``l1_m``/``l2_m`` to
-use measured values instead.
+That leaves the two arm lengths with one equation (570 mm at 22.68°); the
+reconstruction takes equal arms, L1 = L2 = 0.6203 m.  Pass ``l1_m``/``l2_m``
+to use measured values instead.  How Table 2.1 is read and why equal arms:
+docs/boom.md (notes on systems/boom/params/geometry.py, "Table 2.1 and the equal arms").
 
 Frames (planar, thesis Sec. 5.1-5.3; x, y in the plane, y up, z out of it):
 {B1} = {B2} = {Bcc} sit at the boom pivot with x pointing from the cylinder

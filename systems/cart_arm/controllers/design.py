@@ -325,9 +325,8 @@ def design_fl(
         :func:`spillover_cost` on a model with this many modes per arm (the
         truncated modes seen through the pots and gauges; poles on the
         design model held exactly).  None: skipped.  On the articulated
-        MuJoCo plant this is what keeps the ~130 and ~330 rad/s modes
-        (arm-1/forearm 4th-5th modes, fed back through the elbow pot/tacho:
-        moving the gauges does not change them) from going unstable.
+        MuJoCo plant it keeps the truncated modes fed back through the elbow
+        pot/tacho from going unstable (docs/cart_arm.md (notes on systems/cart_arm/controllers/design.py, "What the spillover step keeps stable")).
 
     Returns
     -------

@@ -258,13 +258,10 @@ class FeedbackLinearization:
         with ``W = M̄rq M̄qq⁻¹``, ``S = M̄rr − W M̄qr``; E_a is chosen so that
         ξ̈_r equals :meth:`hub_acceleration` (the origin's linear model).  At
         ξ = 0 this is E_a = U, so the linearisation there — and the design
-        of eq. 26 — is that of eq. 23.  Off the origin the modal equations
-        are those of the arms with prescribed hub motion,
-        ``M̄qq(θ) ξ̈_q + Kq ξ_q + … = −M̄qr(θ) ξ̈_r``, whose zero dynamics are
-        stable (M̄qq > 0), whereas prescribing γ̈0 (eq. 22: the chord angles
-        γ0 = ξ_r − X q, a non-collocated output) leaves the remainder
-        f_N = L̃01ᵀ B0 (E_a − U) of eq. 25 *linear* in the state off the
-        origin, which destabilises the articulated loop (θ2 ≠ 0).
+        of eq. 26 — is that of eq. 23.  Off the origin its zero dynamics (the
+        arms under prescribed hub motion) are stable, whereas eq. 23's
+        non-collocated output destabilises the articulated loop (θ2 ≠ 0); the
+        argument: docs/cart_arm.md (notes on systems/cart_arm/controllers/feedback_linearization.py, "Why the collocated inversion is stable").
         """
         xi = np.asarray(xi, dtype=float)
         xi_dot = np.asarray(xi_dot, dtype=float)
