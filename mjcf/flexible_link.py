@@ -800,7 +800,7 @@ def tune_link_hinges(
     gravity_m_s2: float = GRAVITY_M_S2,
     rayleigh: tuple[float, float] | None = None,
 ) -> HingeTuning:
-    """Tune N hinges to the FE beam (docs/components.md, notes on mjcf/flexible_link.py, "Tuning procedure").
+    """Tune N hinges to the FE beam (the procedure: docs/components.md, "Tuning procedure").
 
     Parameters
     ----------

@@ -251,10 +251,9 @@ class EnvironmentParams:
     prints only its best linear fit, 2.25e5 N/m, and that the law is not
     linear): k₁ = 1.6e5 N/m (the softer first millimetres: the rubber mat and
     the gaps between the boards) and k₃ chosen so that F(0.035 m) = 8 kN, the
-    end point of Fig. 9: k₃ = (8000 − k₁·0.035)/0.035³.  Its secant to that
-    end point is 2.29e5 N/m (the paper's "approximately 2.25e5"), its
-    least-squares line through the origin over 0-0.035 m 2.0e5 N/m (both
-    checked in tests/crane); a stiffening law cannot have both at 2.25e5.
+    end point of Fig. 9: k₃ = (8000 − k₁·0.035)/0.035³ (against the paper's
+    linear fit, checked in tests/crane: docs/crane.md (notes on systems/crane/params.py, "The
+    environment law against the paper's fit")).
 
     Attributes
     ----------

@@ -995,7 +995,8 @@ class SineFeasibility:
         Bisection of the utilisation U(A) (≤ 1 iff feasible) between A = 0
         and the room to the nearer stroke end, until the bracket is narrower
         than ``atol_rad``: 2 + ceil(log2(room/atol)) evaluations of one cycle
-        (timing: docs/boom.md (notes on systems/boom/studies/feasibility.py, "Cost of max_amplitude_rad")).
+        (timing: docs/boom.md (notes on systems/boom/studies/feasibility.py, "Cost of
+        max_amplitude_rad")).
 
         Parameters
         ----------

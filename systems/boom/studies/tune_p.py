@@ -43,7 +43,8 @@ its runs; they are run because the criterion says every seed.
 
 Usage::
 
-    python -m systems.boom.studies.tune_p                 # table + selected K_p (run time: see docs/boom.md)
+    python -m systems.boom.studies.tune_p                 # table + selected K_p (run time:
+    docs/boom.md)
     python -m systems.boom.studies.tune_p --workers 2     # candidates' runs in 2 processes
     python -m systems.boom.studies.tune_p --json          # machine-readable (no NaN: null)
 """

@@ -44,7 +44,8 @@ whose four grid neighbours pass as well: one k_mB step below and above
 (×~1.4, same λ_f and corner: a ±40 % error in the damping gain) and one
 corner step below and above (same gains).  Candidates on the edge of the
 grid in k_mB or in the corner are therefore never selected.  Where the
-passing region ends (measured): docs/boom.md (notes on systems/boom/studies/tune_vdc.py, "Where the passing region ends").
+passing region ends (measured): docs/boom.md (notes on systems/boom/studies/tune_vdc.py, "Where the
+passing region ends").
 
 The ``reference`` rows explain the mechanism (they are not candidates):
 Table 6.4 as printed, Table 6.4 with the regularised derivatives but no

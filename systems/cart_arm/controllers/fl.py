@@ -75,7 +75,8 @@ class ReferenceTrajectory:
     :func:`minimum_jerk`'s s, and its first two derivatives: zero velocity
     and acceleration at both ends, peak acceleration 5.77 Δ / T², so that
     the arms are not excited by a step (what the paper's step regulation
-    does instead: docs/cart_arm.md (notes on systems/cart_arm/controllers/fl.py, "Why a smooth reference")).
+    does instead: docs/cart_arm.md (notes on systems/cart_arm/controllers/fl.py, "Why a smooth
+    reference")).
 
     Attributes
     ----------
