@@ -17,8 +17,8 @@ which gives the 3 × 3 block structure of eq. 4.17 over ``[θ | v1 φ1 | v2 φ2]
 M11 (eq. 4.18; the printed version drops the factor ``h`` and a bracket),
 M12 and M13 (eq. 4.19-4.21, whose printed brackets are garbled: the exact
 integrals are used) and the standard consistent beam mass blocks M22, M23,
-M33 (eq. 4.22).  The blocks and their integrals: docs/components.md (notes on fem/elements.py, "The
-mass blocks' integrals").
+M33 (eq. 4.22).  The blocks and their integrals: docs/components.md (fem/elements.py, "The mass
+blocks' integrals").
 
 As in the thesis (and in the linear theory it follows) the centrifugal term
 ``½ ρ θ̇² w²`` of the exact kinetic energy and axial foreshortening are
@@ -116,8 +116,8 @@ def element_mass_matrix(
     ``M_qθ`` and ``M_θθ``.  That mixture is not a kinetic energy and makes the
     global ``M`` indefinite for the project's boom; deriving the θ row from the
     lumped energy keeps ``M`` positive definite, at an O(h²) relative error in
-    ``M_θθ`` (the first mass moment stays exact).  The numbers: docs/components.md (notes on
-    fem/elements.py, "Why the lumped θ row comes from the lumped energy").
+    ``M_θθ`` (the first mass moment stays exact).  The numbers: docs/components.md (fem/elements.py,
+    "Why the lumped θ row comes from the lumped energy").
     """
     rho = check_real("mass_per_length_kg_m", mass_per_length_kg_m, positive=True)
     h = check_real("element_length_m", element_length_m, positive=True)

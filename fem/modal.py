@@ -69,7 +69,7 @@ def modal_analysis(
     ``eigh`` reduces the problem with the Cholesky factor of ``M_qq``; the
     relative error of ω₁ has a round-off floor of order ``ε ω_max²/ω₁²``, far
     below the discretization error of practical meshes (the size for the
-    project's boom: docs/components.md (notes on fem/modal.py, "Round-off floor of eigh")).
+    project's boom: docs/components.md (fem/modal.py, "Round-off floor of eigh")).
     """
     n_all = model.n_flexible
     n = n_all if n_modes is None else check_count("n_modes", n_modes, minimum=1)

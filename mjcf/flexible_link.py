@@ -12,7 +12,7 @@ carries the tip load::
 
 Hinges sit at the element midpoints, not the segment roots, for a
 second-order static deflection error (why:
-docs/components.md (notes on mjcf/flexible_link.py, "Hinges at the element midpoints")).
+docs/components.md (mjcf/flexible_link.py, "Hinges at the element midpoints")).
 
 What is generic here (and used by the boom, :mod:`systems.boom.model_link`, and the cart
 arm, :mod:`systems.cart_arm.model`):
@@ -35,7 +35,7 @@ Chebyshev stiffness profile solved to match the targets; (4) a modal armature
 on each chain mode above the explicit-spring stability limit ω_j·Δt ≤
 ``stability_number``; (5) the Rayleigh damping reproduced in hinge
 coordinates.  The procedure in full:
-docs/components.md (notes on mjcf/flexible_link.py, "Tuning procedure").
+docs/components.md (mjcf/flexible_link.py, "Tuning procedure").
 """
 
 from __future__ import annotations
@@ -652,8 +652,8 @@ def fe_targets(
     """FE reference values for the tuning (step 1 of the tuning procedure).
 
     ``rayleigh`` = (α, β), when given, replaces the pair fitted to
-    ``damping_ratios``.  The procedure: docs/components.md (notes on
-    mjcf/flexible_link.py, "Tuning procedure").
+    ``damping_ratios``.  The procedure: docs/components.md
+    (mjcf/flexible_link.py, "Tuning procedure").
     """
     model = fem.assemble(beam, elements)
     modes = fem.modal_analysis(model, n_modes=max(n_modes, 2))

@@ -15,8 +15,8 @@ Discrete time (this module).  The controller runs at a fixed sample time T;
 the update is the explicit Euler step of eq. 8 followed by a clip into
 ``[a, b]``: ``P⁺ = clip(P + T k s κ, a, b)``, for which the discrete form of
 eq. 9 holds exactly (:func:`projection_identity` evaluates it and the tests
-check it on runs; why it holds: docs/components.md (notes on vdc/adaptation.py, "The discrete form
-of eq. 9")).
+check it on runs; why it holds: docs/components.md (vdc/adaptation.py, "The discrete form of eq.
+9")).
 
 What a system adapts is a table of :class:`AdaptedParameter` (name, unit,
 nominal value, bounds, update gain and the reason for them);

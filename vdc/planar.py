@@ -13,8 +13,8 @@ planar 3×3 matrix (:func:`as_matrix`) is the (1, 2, 6)×(1, 2, 6) sub-block of
 the 6×6 ``U``; the other rows/columns only couple out-of-plane components.
 
 Everything works on plain Python floats and tuples (no numpy; the cost of a
-call: docs/components.md (notes on vdc/planar.py, "Cost per call")).  The functions do not validate
-their inputs (hot path); the
+call: docs/components.md (vdc/planar.py, "Cost per call")).  The functions do not validate their
+inputs (hot path); the
 tests check every function against :mod:`vdc.spatial` to 1e-12.
 """
 

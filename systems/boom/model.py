@@ -27,8 +27,8 @@ end stops (a joint-limit constraint).  There are no contacts.
 Time step.  The oil column is a stiff spring on the 2.3 kg piston and the
 hydraulic force is applied explicitly, so the default step is 0.5 ms (an
 explicit spring is stable for k < 4 m_piston / Δt²; the measured limits:
-docs/boom.md (notes on systems/boom/model.py, "Time step")).  A shorter ``PlantConfig.timestep_s``
-changes only the integration
+docs/boom.md (model.py, "Time step")).  A shorter ``PlantConfig.timestep_s`` changes only the
+integration
 step: the boom's modal armature and the constraints' softness stay the ones
 derived for ``tuning_timestep_s`` (0.5 ms) unless that is set to ``None``.
 """
@@ -131,8 +131,7 @@ class PlantConfig:
         Constraint softness of the loop-closing ``connect``.  ``None`` (the
         default) uses a time constant of two steps of ``model_timestep_s``, the
         smallest MuJoCo's ``refsafe`` allows, with critical damping (the loop gap
-        it keeps, against MuJoCo's default: docs/boom.md (notes on systems/boom/model.py, "Loop
-        softness")).
+        it keeps, against MuJoCo's default: docs/boom.md (model.py, "Loop softness")).
     limit_solref, limit_solimp
         Softness of the cylinder end stops (``None``: as the loop).
     gravity_m_s2 : float

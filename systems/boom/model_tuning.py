@@ -2,8 +2,8 @@
 
 The procedure is generic and lives in :mod:`mjcf.flexible_link` (five steps:
 FE targets, physical mass, Chebyshev stiffness profile, modal-armature
-stability, Rayleigh damping; described in docs/components.md, notes on
-mjcf/flexible_link.py, "Tuning procedure").  This module
+stability, Rayleigh damping; described in docs/components.md
+(mjcf/flexible_link.py, "Tuning procedure")).  This module
 applies it with the boom's names and plane (:mod:`systems.boom.model_link`) and keeps the
 public names the rest of the project uses.
 """

@@ -197,7 +197,7 @@ class PathOptions:
         the feasibility model allows at the full valve command
         (0 < margin ≤ 1).  0.65: chosen on measurement 2 (1 Hz, next to the
         first mode, where the model is least exact); the measurements:
-        docs/boom.md (notes on systems/boom/options.py, "Governor margin").
+        docs/boom.md (options.py, "Governor margin").
     sine_amplitude_deg, sine_frequency_hz : float or None
         The requested sine (deg, Hz) of measurements 2-4 and ``payload``;
         ``None``: the scenario's (2° at 1, 3, 10 Hz, thesis Ch. 7).

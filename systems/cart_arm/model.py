@@ -42,8 +42,8 @@ tendon.
 The forearm drive.  The forearm's motor sits on the cart, "concatenated
 axially" with the arm motor, and "transmits the torque to the elbow joint
 through a wire" (seed 004, Introduction and section b); modelled as a
-parallelogram wire drive (why: docs/cart_arm.md (notes on systems/cart_arm/model.py, "The
-parallelogram forearm drive")), it turns the forearm's *absolute*
+parallelogram wire drive (why: docs/cart_arm.md (model.py, "The parallelogram forearm drive")), it
+turns the forearm's *absolute*
 root angle φ2 = θ1 + ψ1'(L) q1 + θ2 (θ2 measured from arm 1's tip frame),
 in the chain the sum hub + arm-1 hinges + elbow:
 the fixed tendon ``forearm_drive``.  Its torque, reflected inertia and
@@ -52,8 +52,8 @@ back-EMF act on φ2 with the wire ratio n_w
 of φ2; torque n_w τ, armature n_w² I_m N_g², back-EMF at n_w φ̇2); the elbow
 hinge itself is free.  Seed 004 eq. 16 writes the motor's entries on the
 θ2 diagonal (a relative drive); why the absolute drive is used here (the
-fit against Table 2, :mod:`systems.cart_arm.studies.fit`): docs/cart_arm.md (notes on
-systems/cart_arm/model.py, "Absolute against relative forearm drive").
+fit against Table 2, :mod:`systems.cart_arm.studies.fit`): docs/cart_arm.md (model.py, "Absolute
+against relative forearm drive").
 
 Structural damping is the tuning's Rayleigh damping (hinge damping βk and
 αM tendons, :func:`mjcf.flexible_link.tune_link_hinges`) with the arm's
@@ -62,8 +62,8 @@ modal damping ratios.
 Time step.  The hinge springs and the motors' back-EMF damping (applied in
 Python, :mod:`systems.cart_arm.plant`) are explicit; at the default 0.5 ms a
 ±10 V bang-bang of all motors runs without divergence (tested), at 1 ms it
-does not always.  Stability numbers and the rigid-pole shift: docs/cart_arm.md (notes on
-systems/cart_arm/model.py, "Time step").
+does not always.  Stability numbers and the rigid-pole shift: docs/cart_arm.md (model.py, "Time
+step").
 """
 
 from __future__ import annotations

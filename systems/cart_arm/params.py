@@ -23,8 +23,7 @@ Both tables are in rad/s (Table 2's caption says Hz; see
 radius is an effective value: seed 004 writes r to the first power in
 eq. 9 (M̄, C̄ and B: a dimensional slip), so its r is not recoverable.
 Fit residuals, the relative-drive reading of Table 2 and the pulley radius
-in full: docs/cart_arm.md (notes on systems/cart_arm/params.py, "Fit residuals and the pulley
-radius").
+in full: docs/cart_arm.md (params.py, "Fit residuals and the pulley radius").
 """
 
 from __future__ import annotations
@@ -207,8 +206,8 @@ class CartArmParams:
         seed 004 "the mass M includes the mass of the new motor".  FITTED to
         Table 2's cart pole (6.8068 1/s) with everything else from Table 1
         (Table 4 gives only the arm motor's m_1; what m_1 would give instead:
-        docs/cart_arm.md (notes on systems/cart_arm/params.py, "The forearm motor's mass")).  Motor
-        and wire pulley together; it only translates with the cart.
+        docs/cart_arm.md (params.py, "The forearm motor's mass")).  Motor and wire pulley together;
+        it only translates with the cart.
     extra_cart_mass_kg : float
         Any further mass moving with the cart (carriage, pulley, ...) (kg).
         FITTED (Table 1: the cart pole and the first mode).
@@ -218,16 +217,14 @@ class CartArmParams:
     elbow_mass_kg : float
         Point mass at the elbow (forearm hinge) (kg).  FITTED to Table 2: 0
         (at its bound: any mass lowers every articulated mode; the numbers:
-        docs/cart_arm.md (notes on systems/cart_arm/params.py, "The elbow mass")), as seed 004's eq.
-        12 has none.
+        docs/cart_arm.md (params.py, "The elbow mass")), as seed 004's eq. 12 has none.
     elbow_ratio : float
         Wire ratio n_w, forearm-motor output rad per rad of the forearm's
         absolute angle φ2 = θ1 + ψ1'(L) q1 + θ2 (-): 1, from seed 004 eq. 16
         (B and M̄ carry the arm motor's entries N_g K_t/R_a and I_m N_g²
         unchanged, i.e. equal pulleys).  Not fitted: a free fit of the
         frequencies alone moves the forearm motor's real pole off the one
-        Table 2 shows twice (docs/cart_arm.md (notes on systems/cart_arm/params.py, "The wire
-        ratio")).
+        Table 2 shows twice (docs/cart_arm.md (params.py, "The wire ratio")).
     cart_motor, arm_motor, forearm_motor : DCMotorParams
     arm, forearm : FlexibleArmParams
     """

@@ -252,8 +252,8 @@ class EnvironmentParams:
     linear): k₁ = 1.6e5 N/m (the softer first millimetres: the rubber mat and
     the gaps between the boards) and k₃ chosen so that F(0.035 m) = 8 kN, the
     end point of Fig. 9: k₃ = (8000 − k₁·0.035)/0.035³ (against the paper's
-    linear fit, checked in tests/crane: docs/crane.md (notes on systems/crane/params.py, "The
-    environment law against the paper's fit")).
+    linear fit, checked in tests/crane: docs/crane.md (params.py, "The environment law against the
+    paper's fit")).
 
     Attributes
     ----------

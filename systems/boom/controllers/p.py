@@ -53,7 +53,7 @@ class PGains:
 
     Why not a higher gain (the former 800 V/m limit-cycled in the boom's second
     mode while the piston slides), the stable window and the default's results
-    (measured): docs/boom.md (notes on systems/boom/controllers/p.py, "Why 200 V/m").
+    (measured): docs/boom.md (controllers/p.py, "Why 200 V/m").
     """
 
     kp_v_per_m: float = 200.0

@@ -20,7 +20,7 @@ What is given:
 That leaves the two arm lengths with one equation (570 mm at 22.68°); the
 reconstruction takes equal arms, L1 = L2 = 0.6203 m.  Pass ``l1_m``/``l2_m``
 to use measured values instead.  How Table 2.1 is read and why equal arms:
-docs/boom.md (notes on systems/boom/params/geometry.py, "Table 2.1 and the equal arms").
+docs/boom.md (params/geometry.py, "Table 2.1 and the equal arms").
 
 Frames (planar, thesis Sec. 5.1-5.3; x, y in the plane, y up, z out of it):
 {B1} = {B2} = {Bcc} sit at the boom pivot with x pointing from the cylinder

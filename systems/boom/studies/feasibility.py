@@ -34,7 +34,7 @@ The model, per sample of one period (``samples_per_cycle`` equal steps):
    stroke; the utilisation is ≤ 1 exactly when feasible.
 
 Derivation, measurements and what is not modelled:
-docs/boom.md (notes on systems/boom/studies/feasibility.py, "The model").
+docs/boom.md (studies/feasibility.py, "The model").
 """
 
 from __future__ import annotations
@@ -269,7 +269,7 @@ class SineCycle:
     piston_force_n : f_p = f_c + f_f = A_a p_a - A_b p_b (N)
     piston_force_rate_n_s : ḟ_p (N/s)
     p_a_pa, p_b_pa : chamber pressures (Pa gauge), the periodic level (item 6 of the model,
-        docs/boom.md (notes on systems/boom/studies/feasibility.py, "The model"))
+        docs/boom.md (studies/feasibility.py, "The model"))
     command_v : valve command u (V), not saturated
     """
 
@@ -551,7 +551,7 @@ class SineFeasibility:
         mode1_damping_ratio : float, optional
             Closed-loop ζ1 of the first bending mode, in [0, 1).  Default 0.2
             (slightly below what the tuned VDC measures on the plant; docs/boom.md
-            (notes on systems/boom/studies/feasibility.py, "The model", item 4)).
+            (studies/feasibility.py, "The model", item 4)).
         active_mode1_damping : bool, optional
             See the class attributes.  Default True.
         margin : float, optional
@@ -995,8 +995,7 @@ class SineFeasibility:
         Bisection of the utilisation U(A) (≤ 1 iff feasible) between A = 0
         and the room to the nearer stroke end, until the bracket is narrower
         than ``atol_rad``: 2 + ceil(log2(room/atol)) evaluations of one cycle
-        (timing: docs/boom.md (notes on systems/boom/studies/feasibility.py, "Cost of
-        max_amplitude_rad")).
+        (timing: docs/boom.md (studies/feasibility.py, "Cost of max_amplitude_rad")).
 
         Parameters
         ----------
@@ -1021,7 +1020,7 @@ class SineFeasibility:
             with A (tested), so every clearly smaller amplitude is feasible
             as well; within a few hundredths of a degree of the limit, where
             a chamber nears p_s or p_r, the verdict can flip back and forth
-            (docs/boom.md (notes on systems/boom/studies/feasibility.py, "The model", item 7)).
+            (docs/boom.md (studies/feasibility.py, "The model", item 7)).
 
         Raises
         ------

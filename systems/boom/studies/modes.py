@@ -21,8 +21,7 @@ What is compared, and how honest each number is:
   shift included — this is what a simulation runs), ``free`` a simulated
   small free response of each mode shape (Prony fit), a check on ``step``.
   ``step − cont.`` is the integrator's shift; it shrinks like Δt (why, with
-  ``implicitfast``: docs/boom.md (notes on systems/boom/studies/modes.py, "The integrator's
-  shift")).
+  ``implicitfast``: docs/boom.md (studies/modes.py, "The integrator's shift")).
 * **Static tip deflection** under gravity (beam weight + tip load):
   MuJoCo's nonlinear equilibrium (finite rotations) against the linear FE
   and against a nonlinear reference, the inextensible elastica of the same

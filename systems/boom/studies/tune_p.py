@@ -35,7 +35,7 @@ wins, ties to the smaller gain (:func:`systems.boom.controllers.p.select_kp`).
 
 Why step 2 (the rest check alone admits gains that limit-cycle in the second
 mode whenever the piston slides; measured):
-docs/boom.md (notes on systems/boom/studies/tune_p.py, "Why step 2").
+docs/boom.md (studies/tune_p.py, "Why step 2").
 
 The P controller reads only the encoder, which has no noise, so the seeds
 (IMU and transducer noise, which the passive observer sees) do not change

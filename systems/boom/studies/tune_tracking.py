@@ -47,8 +47,8 @@ tie-breaker on the tracking errors themselves:
   the hold window).
 
 ``--quick`` evaluates only the shipped :data:`systems.boom.controllers.vdc.gains.TUNED_GAINS`
-(the table of its metrics; run time: docs/boom.md (notes on systems/boom/studies/tune_tracking.py,
-"Run time of --quick")).  The result printed by the full run is
+(the table of its metrics; run time: docs/boom.md (studies/tune_tracking.py, "Run time of
+--quick")).  The result printed by the full run is
 what :data:`systems.boom.controllers.vdc.gains.TUNED_GAINS` ships (rounded to two significant
 digits); ``tests/systems/boom/vdc/test_vdc_tracking.py`` checks the shipped set against
 the targets.

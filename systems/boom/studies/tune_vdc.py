@@ -23,7 +23,7 @@ Checks (all must hold for a candidate to *pass*)
 On every scenario: finite; piston inside [-1 mm, 300 mm]; chamber pressures
 in [0, 230] bar (gauge; 230 bar = relief); no chatter: the RMS of the part
 of u above 8 Hz over the last 2 s is below :data:`HF_LIMIT_V` (typical
-levels, measured: docs/boom.md (notes on systems/boom/studies/tune_vdc.py, "Chatter levels")).  On
+levels, measured: docs/boom.md (studies/tune_vdc.py, "Chatter levels")).  On
 the three measurement-1 variants also: final boom-angle error ≤ 0.1°;
 residual tip vibration ≤ :data:`VIBRATION_LIMIT_MM`; tip error on the path
 (RMS) ≤ :data:`TIP_RMS_LIMIT_MM` (not on the 72 kg variant, whose unmodelled
@@ -44,8 +44,7 @@ whose four grid neighbours pass as well: one k_mB step below and above
 (×~1.4, same λ_f and corner: a ±40 % error in the damping gain) and one
 corner step below and above (same gains).  Candidates on the edge of the
 grid in k_mB or in the corner are therefore never selected.  Where the
-passing region ends (measured): docs/boom.md (notes on systems/boom/studies/tune_vdc.py, "Where the
-passing region ends").
+passing region ends (measured): docs/boom.md (studies/tune_vdc.py, "Where the passing region ends").
 
 The ``reference`` rows explain the mechanism (they are not candidates):
 Table 6.4 as printed, Table 6.4 with the regularised derivatives but no

@@ -35,8 +35,7 @@ class FLSettings:
     saturation : {"clip", "scale"}
         Keep E_a inside the voltage limits by clipping each motor (default)
         or by shrinking U along its direction (slower, measured:
-        docs/cart_arm.md (notes on systems/cart_arm/controllers/__init__.py, "Saturation by
-        scaling")).
+        docs/cart_arm.md (controllers/__init__.py, "Saturation by scaling")).
     feedback_linearization : bool
         False: the output feedback alone (E_a = U), for comparison.
     name : str

@@ -216,8 +216,8 @@ def measured_coordinates_matrix(model: CartArmModel) -> np.ndarray:
     ψ1'(L)ᵀ q̇1 the controller adds to the tachometer's θ̇2 whatever q̇1
     estimate it uses.  (Designing with zeros on q̇1 *in ξ* instead, while the
     controller's θ̇2 lacks q̇1, puts an unintended gain −G_θ̇2 ψ1'(L)ᵀ on q̇1;
-    what that did to the loop: docs/cart_arm.md (notes on systems/cart_arm/controllers/design.py,
-    "Zeros on q̇1 in the measured coordinates").)
+    what that did to the loop: docs/cart_arm.md (controllers/design.py, "Zeros on q̇1 in the
+    measured coordinates").)
     """
     s = np.eye(model.n)
     if model.articulated:
@@ -327,8 +327,8 @@ def design_fl(
         truncated modes seen through the pots and gauges; poles on the
         design model held exactly).  None: skipped.  On the articulated
         MuJoCo plant it keeps the truncated modes fed back through the elbow
-        pot/tacho from going unstable (docs/cart_arm.md (notes on
-        systems/cart_arm/controllers/design.py, "What the spillover step keeps stable")).
+        pot/tacho from going unstable (docs/cart_arm.md (controllers/design.py, "What the spillover
+        step keeps stable")).
 
     Returns
     -------

@@ -128,8 +128,7 @@ def paper_targets(*, articulated: bool, keep_motor_poles: bool = True) -> PoleTa
       open-loop values, as the paper keeps the flexible frequencies.
 
     Why the default (gains and pole sensitivity of both, measured):
-    docs/cart_arm.md (notes on systems/cart_arm/controllers/eigenstructure.py, "Why keep_motor_poles
-    by default").
+    docs/cart_arm.md (controllers/eigenstructure.py, "Why keep_motor_poles by default").
     """
     if articulated:
         zeta = (0.17, 0.17, 0.005, 0.005)

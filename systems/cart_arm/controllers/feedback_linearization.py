@@ -261,8 +261,8 @@ class FeedbackLinearization:
         of eq. 26 — is that of eq. 23.  Off the origin its zero dynamics (the
         arms under prescribed hub motion) are stable, whereas eq. 23's
         non-collocated output destabilises the articulated loop (θ2 ≠ 0); the
-        argument: docs/cart_arm.md (notes on systems/cart_arm/controllers/feedback_linearization.py,
-        "Why the collocated inversion is stable").
+        argument: docs/cart_arm.md (controllers/feedback_linearization.py, "Why the collocated
+        inversion is stable").
         """
         xi = np.asarray(xi, dtype=float)
         xi_dot = np.asarray(xi_dot, dtype=float)

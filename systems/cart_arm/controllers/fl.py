@@ -75,8 +75,7 @@ class ReferenceTrajectory:
     :func:`minimum_jerk`'s s, and its first two derivatives: zero velocity
     and acceleration at both ends, peak acceleration 5.77 Δ / T², so that
     the arms are not excited by a step (what the paper's step regulation
-    does instead: docs/cart_arm.md (notes on systems/cart_arm/controllers/fl.py, "Why a smooth
-    reference")).
+    does instead: docs/cart_arm.md (controllers/fl.py, "Why a smooth reference")).
 
     Attributes
     ----------
@@ -254,7 +253,7 @@ class CartArmFLController:
         identical to eq. 23 at the origin (same design, same poles there).
         None (default): ``"collocated"`` articulated, ``"paper"`` one arm
         (whose eq. 23 loop is fine; measured:
-        docs/cart_arm.md (notes on systems/cart_arm/controllers/fl.py, "Default linearization")).
+        docs/cart_arm.md (controllers/fl.py, "Default linearization")).
     """
 
     def __init__(

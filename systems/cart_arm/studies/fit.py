@@ -12,8 +12,7 @@ motor law of eq. 7 and zero voltage) match the tables, by
 
 Units of the tables.  Both tables are in rad/s, although Table 2's caption
 says Hz (why: the beam's clamped-free frequencies and the arm motor's real
-pole K_t K_b/(R_a I_m), in full: docs/cart_arm.md (notes on systems/cart_arm/studies/fit.py, "Units
-of the tables")).
+pole K_t K_b/(R_a I_m), in full: docs/cart_arm.md (studies/fit.py, "Units of the tables")).
 
 Unknowns (bounds) and what fixes them:
 
@@ -35,8 +34,7 @@ Held fixed because the tables do not determine them: the cart's C_v = 0
 (it only enters with r as (K_t K_b/R_a + C_v)/r², a direction the fit cannot
 see; seed 004 itself says the passive damping "results from the second term
 in eq. 7", the back-EMF), and the stiffness-proportional β = 0 (a free fit
-drives it onto its bound 0).  The numbers: docs/cart_arm.md (notes on
-systems/cart_arm/studies/fit.py, "Held fixed").
+drives it onto its bound 0).  The numbers: docs/cart_arm.md (studies/fit.py, "Held fixed").
 
 Stage 1 fits Table 1 (6 numbers, 4 unknowns); stage 2 fits the elbow and
 forearm-motor masses to Table 2's 7 real poles and frequencies.  The wire
@@ -49,8 +47,8 @@ readings tested: relative θ2 (eq. 16 literally), absolute θ1 + θ2 (arm 1
 rigid) and absolute φ2 = θ1 + ψ1'(L) q1 + θ2 (the parallelogram wire).
 Only the drive of the forearm's true absolute angle φ2 reaches Table 2;
 n_w = 1 (eq. 16) is kept.  The errors of each reading against Table 2 and
-the remaining frequency and damping differences (measured): docs/cart_arm.md (notes on
-systems/cart_arm/studies/fit.py, "The forearm's wire drive (Table 2)").
+the remaining frequency and damping differences (measured): docs/cart_arm.md (studies/fit.py, "The
+forearm's wire drive (Table 2)").
 
 The linearisation is exact for the model: M (``mj_fullM``, armatures
 included), the hinge stiffness and the structural damping are read from the

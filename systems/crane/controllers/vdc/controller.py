@@ -65,8 +65,8 @@ class CraneVDCGains:
     c_f_per_s : float
         Force-filter gain c_f of eq. 35-36 (1/s), 10 (CHOSEN: larger values make
         the loop estimate → required velocity → f_pr → pressure → estimate
-        oscillate at the sample rate; measured: docs/crane.md (notes on
-        systems/crane/controllers/vdc/controller.py, "Force-filter gain c_f")).
+        oscillate at the sample rate; measured: docs/crane.md (controllers/vdc/controller.py,
+        "Force-filter gain c_f")).
     velocity_filter_hz : float
         Bandwidth of the encoders' α-β rate filter (Hz), 20.
     accel_filter_s : float
@@ -99,8 +99,8 @@ class CraneVDCGains:
         paper's letter), or 0.  With the raw estimate ψ̂ in ^G F_r (eq. 37) feeds
         the pressure force straight back into the required piston force (an
         algebraic loop of gain θ_s ≈ 1) and the crane limit-cycles in contact
-        (measured: docs/crane.md (notes on systems/crane/controllers/vdc/controller.py,
-        "psi_mode")).  With a real force sensor ψ would carry no actuator
+        (measured: docs/crane.md (controllers/vdc/controller.py, "psi_mode")).  With a real force
+        sensor ψ would carry no actuator
         force and the raw form would be fine.
     """
 
