@@ -1,23 +1,34 @@
 """``python -m scenarios bench [--json | --markdown] [--repeat N]``: how fast the simulation loop runs.
 
-Runs a fixed scenario (measurement 2, VDC, recording on: 41 s simulated)
-twice: once plain, for ``wall_seconds`` (setup + loop + writing the CSV,
-metrics and recording) and ``loop_seconds``, and once with per-component
-timers (which cost about 2.5 µs per control sample: that run's totals are
-``wall_seconds_profiled``, ``loop_seconds_profiled``), and reports ``sim_seconds``,
-``real_time_factor`` and a breakdown in seconds: the loop's ``physics``
-(``mj_step1``/``mj_step2``; where the plant runs its sub-steps as one
-compiled kernel, :meth:`systems.boom.plant.BoomPlant.advance`, that kernel,
-hydraulics included, and ``hydraulics`` is 0: ``substeps_compiled``),
-``hydraulics``, ``controller``, ``sensors``
-and ``logging`` (``loop_overhead`` is the rest of the loop); ``setup`` (tuning + compiling the plant, observer design;
-timed on a second build, since the first one in a process also imports
-and initialises the libraries, about 0.4 s more);
-``csv`` (the CSV and metrics files) and ``recording`` (writing the Rerun
-recording, every body animated at every control sample); and
-``bare_mj_step``, the time plain ``mj_step`` takes for the same number of
-physics steps on the same model (the floor any loop could reach).  The
-parts add up to ``wall_seconds_profiled``.
+Runs one scenario (default: the first case of the speed study of the first
+system that declares one, :attr:`scenarios.system.System.bench`; ``--system
+NAME`` picks another system, ``--scenario`` another scenario) twice: once
+plain, for ``wall_seconds`` (setup + loop + writing the CSV, metrics and
+recording) and ``loop_seconds``, and once with per-component timers (which
+cost about 2.5 µs per control sample: that run's totals are
+``wall_seconds_profiled``, ``loop_seconds_profiled``), and reports
+``sim_seconds``, ``real_time_factor`` and a breakdown in seconds: the loop's
+``physics`` (the plant's MuJoCo steps; where the plant runs its sub-steps as
+one compiled kernel, its ``advance``, that kernel, actuators included, and
+``actuators`` is 0: ``substeps_compiled``), ``actuators`` (the actuator
+dynamics of every sub-step), ``controller``, ``sensors`` and ``logging``
+(``loop_overhead`` is the rest of the loop); ``setup`` (building the plant,
+sensors and controller; timed on a second build, since the first one in a
+process also imports and initialises the libraries); ``csv`` (the CSV and
+metrics files) and ``recording`` (writing the Rerun recording, every body
+animated at every control sample); and ``bare_mj_step``, the time plain
+``mj_step`` takes for the same number of physics steps on the same model
+(from the initial pose, the plant's last actuation held: the floor any loop
+could reach).  The parts add up to ``wall_seconds_profiled``.
+
+The plant's parts come from its own timers: a plant with
+``enable_profiling()`` and ``profile() -> dict`` reports ``physics`` and
+``actuators`` per sub-step (or ``substeps``, its compiled sub-steps as one);
+without them the loop's ``plant`` time is the physics.  (Renamed in issue 21:
+the part, its ratio and its per-call key ``actuators_step`` were named after
+the boom's hydraulics; the result's ``hydraulics`` core choice is now
+``interpreted``.)
+
 The loop is single-threaded; with a recording the CSV is written by a
 second thread beside it (:func:`scenarios.runner._write_files`), and the
 CSV's chunks are formatted by two.  The seconds depend on the machine
@@ -42,20 +53,20 @@ breakdown of the selected (first) controller with the ratio to bare
 controller.
 
 The suite (``--suite``; also what ``--json`` and ``--markdown`` run when
-none of ``--scenario``, ``--controller``, ``--no-record``, ``--segments``
-is given) runs in one process: the table above, then every case of
-:data:`SUITE` (measurement 2 with VDC with and without the recording, with
-P, the open-loop scenarios, VDC at N = 5, 9, 15 segments), then, each in a
-fresh interpreter, the peak RSS of whole runs of 20 s and 80 s simulated
-(:func:`memory_growth`: the growth per simulated second is the difference
-over the 60 s between them), the start-up (:func:`import_times`:
-``import scenarios`` and ``python -m scenarios list``) and the compiled
-hydraulics' cost at start (:func:`hydraulics_compile_times`: numba's first
-compilation, then a cached start) and a short whole run's
-(:func:`compile_times`: every kernel compiled, then cached).  The measurement 2 VDC cases run a
-second time as the pure-Python reference (:data:`SUITE_PYTHON_HYDRAULICS`:
-the Python hydraulics, hence the sub-steps one by one from Python, and the
-controller's Python step).
+none of ``--scenario``, ``--controller``, ``--no-record``, ``--segments``,
+``--plant`` is given) runs in one process: the table above, then every
+case of the system's :class:`~scenarios.system.BenchSpec` (the boom's:
+``systems.boom.studies.speed``; a system without one: its first closed-loop
+scenario with and without the recording), its interpreted reference (the
+cases of ``interpreted_cases`` again, built inside the spec's
+``interpreted`` context: the plant's and the controller's compiled kernels
+off), then, each in a fresh interpreter, the peak RSS of whole runs of 20 s
+and 80 s simulated of the first case (:func:`memory_growth`: the growth per
+simulated second is the difference over the 60 s between them), the
+start-up (:func:`import_times`: ``import scenarios`` and ``python -m
+scenarios list``), the system's own tables (``BenchSpec.tables``, e.g. a
+kernel's first compilation) and a short whole run's compile cost
+(:func:`compile_times`: every kernel compiled, then cached).
 ``--markdown`` prints docs/speed.md's speed table followed by the suite's
 tables.
 """
@@ -70,14 +81,66 @@ import subprocess
 import sys
 import tempfile
 import time
+from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
+from typing import Any
 
 # Nothing heavy at import (mujoco, the registry, the runner): ``python -m scenarios bench --help``
 # and ``import scenarios.bench`` stay cheap; the benchmark imports them when it runs.
 
 
-def _bench_once(scenario: str, controller: str, record: bool, segments: int | None = None,
-                duration_s: float | None = None, hydraulics: str = "default") -> dict:
+# ---------------------------------------------------------------- which system, which cases
+
+
+def first_scenario(system) -> str:
+    """The system's first closed-loop scenario, or its first scenario."""
+    closed = [s.name for s in system.scenarios if s.closed_loop]
+    return closed[0] if closed else system.scenarios[0].name
+
+
+def bench_spec(system):
+    """The system's :class:`~scenarios.system.BenchSpec`, or the default one: its first closed-loop
+    scenario (:func:`first_scenario`) with its default controller, recording on and off."""
+    from scenarios.system import BenchCase, BenchSpec
+
+    if system.bench is not None:
+        return system.bench()
+    scenario = first_scenario(system)
+    return BenchSpec(cases=(BenchCase(f"{scenario} {system.default_controller}, recording", scenario),
+                            BenchCase(f"{scenario} {system.default_controller}, no recording", scenario,
+                                      record=False)))
+
+
+def default_system(name: str | None = None):
+    """The system ``name``, or else the first (registry order) that declares a speed study, or else the first."""
+    from scenarios.registry import SYSTEMS
+
+    if name is not None:
+        if name not in SYSTEMS:
+            raise ValueError(f"unknown system {name!r}; known: {', '.join(SYSTEMS)}")
+        return SYSTEMS[name]
+    declared = [s for s in SYSTEMS.values() if s.bench is not None]
+    return declared[0] if declared else next(iter(SYSTEMS.values()))
+
+
+def _first_case(scenario: str | None, controller: str | None, plant: Mapping[str, Any] | None):
+    """``scenario`` (default: the first case of the default system's study), its controller and plant options."""
+    if scenario is None:
+        case = bench_spec(default_system()).cases[0]
+        scenario, controller = case.scenario, controller if controller is not None else case.controller
+        plant = plant if plant is not None else case.plant
+    if controller is None:
+        from scenarios.registry import system_of
+
+        controller = system_of(scenario).default_controller
+    return scenario, controller, dict(plant or {})
+
+
+# ---------------------------------------------------------------- one case
+
+
+def _bench_once(scenario: str, controller: str, record: bool, plant: dict | None, duration_s: float | None,
+                interpreted: Callable | None) -> dict:
     """One benchmark: an instrumented run for the breakdown, a plain one for the totals, bare mj_step.
 
     Each run as :func:`scenarios.runner.run` does it: the recording opened
@@ -93,35 +156,35 @@ def _bench_once(scenario: str, controller: str, record: bool, segments: int | No
     from scenarios.registry import SCENARIOS
     from scenarios.runner import RunConfig
 
-    plant = {"segments": segments} if segments is not None else None
-    config = RunConfig(scenario, controller=controller, write=False, record=record, plant=plant)
+    config = RunConfig(scenario, controller=controller, write=False, record=record, plant=plant or None)
     # Untimed: the first build in a process also imports the libraries, and a few samples load the
-    # compiled kernels from numba's cache (hydraulics, sub-steps, controller).
+    # compiled kernels from numba's cache.
     warm = SCENARIOS[scenario].setup(config)
     Simulation(warm.plant, warm.sensors, warm.controller).run(0.01)
-    parts, t_setup, t_loop, t_csv, t_rec, log, setup, qpos0 = _timed_run(config, scenario, hydraulics, duration_s,
+    parts, t_setup, t_loop, t_csv, t_rec, log, setup, qpos0 = _timed_run(config, scenario, interpreted, duration_s,
                                                                          profile=True)
     n_steps = (len(log.t) - 1) * Simulation(setup.plant, setup.sensors, setup.controller).n_substeps
     model = setup.plant.model
+    ctrl = setup.plant.data.ctrl.copy()  # the plant's last actuation, held
 
     def bare() -> float:
         data = mujoco.MjData(model)
         data.qpos[:] = qpos0
-        data.ctrl[:] = 5400.0
+        data.ctrl[:] = ctrl
         t0 = time.perf_counter()
         for _ in range(n_steps):
             mujoco.mj_step(model, data)
         return time.perf_counter() - t0
 
     t_bare_before = bare()
-    plain = _timed_run(config, scenario, hydraulics, duration_s, profile=False)
+    plain = _timed_run(config, scenario, interpreted, duration_s, profile=False)
     wall_plain = plain[1] + plain[2] + plain[3] + plain[4]
     profile = parts
     # bare mj_step between and after the two runs; the faster (the other may have been disturbed)
     t_bare = min(t_bare_before, bare())
     physics = profile.get("physics", profile["plant"])
-    actuators = profile.get("hydraulics", 0.0)
-    substeps = profile.get("substeps", 0.0)  # a plant's compiled sub-steps: hydraulics and physics in one kernel
+    actuators = profile.get("actuators", 0.0)
+    substeps = profile.get("substeps", 0.0)  # a plant's compiled sub-steps: actuators and physics in one kernel
     physics += substeps
     # Everything else in the loop (including the plant's glue between its two timers), so that
     # the parts add up to the wall time; the poses streamed into the recording during the loop
@@ -133,7 +196,7 @@ def _bench_once(scenario: str, controller: str, record: bool, segments: int | No
     breakdown = {
         "setup": t_setup,
         "physics": physics,
-        "hydraulics": actuators,
+        "actuators": actuators,
         "controller": profile["controller"],
         "sensors": profile["sensors"],
         "logging": profile["logging"],
@@ -157,7 +220,7 @@ def _bench_once(scenario: str, controller: str, record: bool, segments: int | No
     }
 
 
-def _timed_run(config, scenario: str, hydraulics: str, duration_s: float | None, *, profile: bool):
+def _timed_run(config, scenario: str, interpreted: Callable | None, duration_s: float | None, *, profile: bool):
     """One whole run, timed: (profile parts, setup, loop, CSV + metrics, recording, log, setup, initial qpos)."""
     from scenarios.loop import Simulation
     from scenarios.output import write_csv, write_json
@@ -168,10 +231,10 @@ def _timed_run(config, scenario: str, hydraulics: str, duration_s: float | None,
     record = config.record
     gc.collect()  # the previous run's garbage is not this one's cost
     t_start = time.perf_counter()
-    with _hydraulics_core(hydraulics):
+    with (interpreted() if interpreted is not None else contextlib.nullcontext()) as after_setup:
         setup = SCENARIOS[scenario].setup(config)
-    if hydraulics == "python" and hasattr(setup.controller, "compiled_request"):
-        setup.controller.compiled_request = False  # the pure-Python reference: the controller's Python step too
+    if callable(after_setup):
+        after_setup(setup)  # the interpreted reference: e.g. the controller's interpreted step
     simulation = Simulation(setup.plant, setup.sensors, setup.controller)
     t_setup = time.perf_counter() - t_start
     parts: dict | None = None
@@ -212,45 +275,33 @@ def _timed_run(config, scenario: str, hydraulics: str, duration_s: float | None,
     return parts, t_setup, t_loop, t_csv, t_rec, log, setup, qpos0
 
 
-@contextlib.contextmanager
-def _hydraulics_core(which: str):
-    """While building a plant: its actuators' step as ``which`` chooses.
-
-    The systems build their :class:`hydraulics.HydraulicActuator` with the
-    default core; for the comparison the benchmark replaces, inside this
-    block only, the choice the actuator makes (``compiled=`` of
-    :func:`hydraulics.actuator._select_core`).
-    """
-    if which == "default":
-        yield
-        return
-    if which not in ("python", "compiled"):
-        raise ValueError(f"hydraulics must be 'default', 'python' or 'compiled', got {which!r}")
-    from unittest import mock
-
-    import hydraulics.actuator as actuator
-
-    select = actuator._select_core
-    with mock.patch.object(actuator, "_select_core",
-                           lambda p, v, n_max, n_min, compiled: select(p, v, n_max, n_min, which == "compiled")):
-        yield
-
-
-def bench(scenario: str = "measurement2", controller: str = "vdc", *, record: bool = True, repeat: int = 1,
-          segments: int | None = None, duration_s: float | None = None, hydraulics: str = "default") -> dict:
+def bench(scenario: str | None = None, controller: str | None = None, *, record: bool = True, repeat: int = 1,
+          segments: int | None = None, duration_s: float | None = None, interpreted: bool = False,
+          plant: Mapping[str, Any] | None = None) -> dict:
     """Time ``scenario`` with ``controller``; with ``repeat`` > 1 every time is the minimum over
     that many runs (the usual estimate of a cost under interference from other processes).
 
-    ``segments``: the boom's hinges N (``--plant segments=N``); default the plant's own.
-    ``duration_s``: simulated time; default the scenario's own.  ``hydraulics``:
-    ``"default"`` (the compiled step where numba is installed), ``"python"``
-    (the pure-Python reference: the hydraulics, so the plant's sub-steps one
-    by one, and a controller with ``compiled_request`` runs its Python step)
-    or ``"compiled"`` (see :func:`_hydraulics_core`).
+    ``scenario``: default the first case of :func:`default_system`'s speed study (with its
+    controller and plant options).  ``controller``: default the system's.  ``plant``: plant
+    options (``--plant KEY=VALUE``); ``segments`` is short for ``plant={"segments": N}``.
+    ``duration_s``: simulated time; default the scenario's own.  ``interpreted``: build the run
+    inside the system's ``BenchSpec.interpreted`` context (the interpreted reference: the
+    plant's and the controller's compiled kernels off).
     """
+    from scenarios.registry import system_of
+
     if repeat < 1:
         raise ValueError(f"repeat must be >= 1, got {repeat!r}")
-    runs = [_bench_once(scenario, controller, record, segments, duration_s, hydraulics) for _ in range(repeat)]
+    scenario, controller, plant = _first_case(scenario, controller, plant)
+    system = system_of(scenario)
+    if segments is not None:
+        plant["segments"] = segments
+    context = None
+    if interpreted:
+        context = bench_spec(system).interpreted
+        if context is None:
+            raise ValueError(f"system {system.name!r} declares no interpreted reference (BenchSpec.interpreted)")
+    runs = [_bench_once(scenario, controller, record, plant, duration_s, context) for _ in range(repeat)]
     first = runs[0]
     breakdown = {key: min(r["breakdown"][key] for r in runs) for key in first["breakdown"]}
     t_loop, wall, t_bare, loop_prof, wall_prof = (min(r[k] for r in runs) for k in (
@@ -263,11 +314,13 @@ def bench(scenario: str = "measurement2", controller: str = "vdc", *, record: bo
                       ("total_profiled", "wall_profiled")):
         ratios[key] = min(r[part] / r["bare"] for r in runs)
     return {
+        "system": system.name,
         "scenario": scenario,
         "controller": controller,
         "record": record,
         "segments": first["segments"],
-        "hydraulics": hydraulics,
+        "plant": plant,
+        "interpreted": interpreted,
         "substeps_compiled": first["substeps_compiled"],
         "controller_compiled": first["controller_compiled"],
         "repeat": repeat,
@@ -286,7 +339,7 @@ def bench(scenario: str = "measurement2", controller: str = "vdc", *, record: bo
         "per_call_us": {
             "mj_step_bare": 1e6 * t_bare / n_steps,
             "physics_step": 1e6 * breakdown["physics"] / n_steps,
-            "hydraulics_step": 1e6 * breakdown["hydraulics"] / n_steps,
+            "actuators_step": 1e6 * breakdown["actuators"] / n_steps,
             "controller_step": 1e6 * breakdown["controller"] / n_samples,
             "sensor_sample": 1e6 * breakdown["sensors"] / n_samples,
             "logging_sample": 1e6 * breakdown["logging"] / n_samples,
@@ -315,10 +368,9 @@ def peak_kb():
         pass
     return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
 a = json.loads(sys.argv[1])
-plant = {"segments": a["segments"]} if a["segments"] is not None else None
 with tempfile.TemporaryDirectory() as tmp:
     config = RunConfig(a["scenario"], controller=a["controller"], duration_s=a["duration_s"], record=a["record"],
-                       out_dir=Path(tmp) / "run", plant=plant)
+                       out_dir=Path(tmp) / "run", plant=a["plant"] or None)
     before = peak_kb()
     run(config)
     peak = peak_kb()
@@ -348,16 +400,21 @@ def _probe(argv: list[str], env: dict, *, text: bool = True) -> subprocess.Compl
         return subprocess.run(argv, capture_output=True, text=text, env=env, cwd=cwd, check=False)
 
 
-def peak_rss(scenario: str = "measurement2", controller: str | None = "vdc", duration_s: float = 20.0, *,
-             record: bool = True, segments: int | None = None, pythonpath: str | None = None) -> dict:
+def peak_rss(scenario: str | None = None, controller: str | None = None, duration_s: float = 20.0, *,
+             record: bool = True, segments: int | None = None, plant: Mapping[str, Any] | None = None,
+             pythonpath: str | None = None) -> dict:
     """Peak resident set size (MB) of a fresh interpreter that does one whole run (files written).
 
     Returns ``peak_rss_mb`` and ``before_run_mb`` (after the imports, before
-    the run).  ``pythonpath``: put another checkout first on the path (for a
+    the run).  ``scenario``: default the first case of the default system's
+    study.  ``pythonpath``: put another checkout first on the path (for a
     before/after comparison).
     """
+    scenario, controller, plant = _first_case(scenario, controller, plant)
+    if segments is not None:
+        plant["segments"] = segments
     arg = json.dumps({"scenario": scenario, "controller": controller, "duration_s": duration_s,
-                      "record": record, "segments": segments})
+                      "record": record, "plant": plant})
     out = _probe([sys.executable, "-c", _RSS_PROBE, arg], _python_env(pythonpath))
     if out.returncode != 0:
         raise RuntimeError(f"peak_rss probe failed: {out.stderr.strip().splitlines()[-1:]}")
@@ -369,10 +426,13 @@ def peak_rss(scenario: str = "measurement2", controller: str | None = "vdc", dur
 RSS_DURATIONS_S = (20.0, 80.0)
 
 
-def memory_growth(scenario: str = "measurement2", controller: str | None = "vdc", *, record: bool = True,
-                  durations_s: tuple[float, float] = RSS_DURATIONS_S, pythonpath: str | None = None) -> dict:
+def memory_growth(scenario: str | None = None, controller: str | None = None, *, record: bool = True,
+                  durations_s: tuple[float, float] = RSS_DURATIONS_S, plant: Mapping[str, Any] | None = None,
+                  pythonpath: str | None = None) -> dict:
     """Peak RSS of whole runs of two durations and the growth per simulated second between them (MB/s)."""
-    a, b = (peak_rss(scenario, controller, d, record=record, pythonpath=pythonpath) for d in durations_s)
+    scenario, controller, plant = _first_case(scenario, controller, plant)
+    a, b = (peak_rss(scenario, controller, d, record=record, plant=plant, pythonpath=pythonpath)
+            for d in durations_s)
     return {
         "scenario": scenario, "controller": controller, "record": record,
         "durations_s": list(durations_s),
@@ -425,91 +485,16 @@ def import_times(repeat: int = 5, *, pythonpath: str | None = None) -> dict:
     return out
 
 
-# ---------------------------------------------------------------- the suite
-
-#: The suite's cases: (label, scenario, controller, record, segments); :data:`SUITE_PYTHON_HYDRAULICS`
-#: are run again with the pure-Python hydraulics.
-SUITE = (
-    ("measurement2 vdc, recording", "measurement2", "vdc", True, None),
-    ("measurement2 vdc, no recording", "measurement2", "vdc", False, None),
-    ("measurement2 p, recording", "measurement2", "p", True, None),
-    ("measurement2 p, no recording", "measurement2", "p", False, None),
-    ("valve-step (open loop), recording", "valve-step", None, True, None),
-    ("free-vibration (open loop), recording", "free-vibration", None, True, None),
-    ("measurement2 vdc, N = 5", "measurement2", "vdc", True, 5),
-    ("measurement2 vdc, N = 9", "measurement2", "vdc", True, 9),
-    ("measurement2 vdc, N = 15", "measurement2", "vdc", True, 15),
-)
-
-
-#: Labels of the :data:`SUITE` cases that are run a second time with the pure-Python hydraulics.
-SUITE_PYTHON_HYDRAULICS = ("measurement2 vdc, recording", "measurement2 vdc, no recording")
-
-
-def suite(repeat: int = 1, *, memory: bool = True, startup: bool = True) -> dict:
-    """Every case of :data:`SUITE` (one process), then the memory growth, the start-up and the
-    compiled hydraulics' first-run compilation."""
-    from scenarios.registry import system_of
-
-    # Untimed: a short run first, so that no case pays what a process does once (Rerun's
-    # recording machinery, numba loading the compiled hydraulics, the libraries' imports).
-    bench("measurement2", "vdc", record=True, duration_s=0.05)
-    cases = []
-    runs = [(case, "default") for case in SUITE]
-    runs += [(case, "python") for case in SUITE if case[0] in SUITE_PYTHON_HYDRAULICS]
-    for (label, scenario, controller, record, segments), hydraulics in runs:
-        controller = controller if controller is not None else system_of(scenario).default_controller
-        result = bench(scenario, controller, record=record, repeat=repeat, segments=segments, hydraulics=hydraulics)
-        result["label"] = label + (", pure Python (hydraulics, sub-steps, controller)" if hydraulics == "python"
-                                   else "")
-        cases.append(result)
-    out: dict = {"repeat": repeat, "cases": cases}
-    if memory:
-        out["memory"] = [memory_growth(record=True), memory_growth(record=False)]
-    if startup:
-        out["startup"] = import_times()
-        out["hydraulics_compile"] = hydraulics_compile_times()
-        out["compile"] = compile_times()
-    return out
-
-
-#: Run by :func:`hydraulics_compile_times` in a fresh interpreter: the first compiled step.
-_COMPILE_PROBE = """
-import json, time
-def rss_mb():
-    with open("/proc/self/statm") as fh:
-        return int(fh.read().split()[1]) * 4096 / 2**20
-import numpy
-rss0 = rss_mb()
-t0 = time.perf_counter()
-import hydraulics
-act = hydraulics.HydraulicActuator()
-t1 = time.perf_counter()
-act.step(1.0, 0.1, 0.0, 0.0005)
-t2 = time.perf_counter()
-print(json.dumps({"compiled": act.compiled, "import_and_build_s": t1 - t0, "first_step_s": t2 - t1,
-                  "rss_added_mb": rss_mb() - rss0}))
-"""
-
-
-def hydraulics_compile_times() -> dict:
-    """The compiled hydraulics' cost at start: a fresh interpreter's first actuator and step with
-    an empty numba cache (``first_run``: numba compiles the kernel and stores it), then again with
-    that cache (``cached``: every later run).  ``compiled`` is False where numba is missing;
-    ``rss_added_mb``: the resident memory that importing :mod:`hydraulics`, building the actuator
-    and its first step add (numba and LLVM, Linux only)."""
-    return _fresh_then_cached(_COMPILE_PROBE)
-
-
 #: Run by :func:`compile_times` in a fresh interpreter: a short whole run, then what it cost.
 _RUN_PROBE = """
 import json, sys, tempfile, time
 t0 = time.perf_counter()
 from pathlib import Path
 from scenarios.runner import RunConfig, run
+a = json.loads(sys.argv[1])
 with tempfile.TemporaryDirectory() as tmp:
-    result = run(RunConfig("measurement2", controller="vdc", duration_s=0.1, out_dir=Path(tmp) / "r",
-                           record=False, progress=False))
+    result = run(RunConfig(a["scenario"], controller=a["controller"], duration_s=0.1, out_dir=Path(tmp) / "r",
+                           record=False, progress=False, plant=a["plant"] or None))
 wall = time.perf_counter() - t0
 peak = 0.0
 with open("/proc/self/status") as fh:
@@ -521,40 +506,86 @@ print(json.dumps({"wall_s": wall, "peak_rss_mb": peak,
 """
 
 
-def compile_times() -> dict:
-    """What the compiled kernels cost at start: a fresh interpreter's short run (measurement 2, VDC, 0.1 s
-    simulated, files written) with an empty numba cache (``first_run``: numba compiles the hydraulics, the
-    plant's sub-steps, the controller and the CSV formatter and stores them), then with that cache
-    (``cached``: every later run); ``wall_s`` from the interpreter's start of the script, ``peak_rss_mb``
-    the process's peak (Linux)."""
-    return _fresh_then_cached(_RUN_PROBE)
+def compile_times(scenario: str | None = None, controller: str | None = None, *,
+                  plant: Mapping[str, Any] | None = None) -> dict:
+    """What the compiled kernels cost at start: a fresh interpreter's short run of ``scenario``
+    (default: the first case of the default system's study; 0.1 s simulated, files written) with an
+    empty numba cache (``first_run``: numba compiles every kernel the run uses and stores them), then
+    with that cache (``cached``: every later run); ``wall_s`` from the interpreter's start of the
+    script, ``peak_rss_mb`` the process's peak (Linux)."""
+    scenario, controller, plant = _first_case(scenario, controller, plant)
+    arg = json.dumps({"scenario": scenario, "controller": controller, "plant": plant})
+    return {"scenario": scenario, "controller": controller,
+            **fresh_then_cached(_RUN_PROBE, [arg])}
 
 
-def _fresh_then_cached(script: str) -> dict:
-    """``script`` in a fresh interpreter twice with a numba cache of its own: empty (``first_run``, as on a
-    fresh machine), then filled by that run (``cached``); each returns the JSON its last line prints."""
+def fresh_then_cached(script: str, args: Sequence[str] = ()) -> dict:
+    """``script`` (with ``args``) in a fresh interpreter twice with a numba cache of its own: empty
+    (``first_run``, as on a fresh machine), then filled by that run (``cached``); each returns the
+    JSON its last line prints."""
     out: dict = {}
     with tempfile.TemporaryDirectory() as cache:
         env = _python_env(None)
         env["NUMBA_CACHE_DIR"] = cache
         for key in ("first_run", "cached"):
-            got = _probe([sys.executable, "-c", script], env)
+            got = _probe([sys.executable, "-c", script, *args], env)
             if got.returncode != 0:
                 raise RuntimeError(f"probe failed: {got.stderr.strip().splitlines()[-1:]}")
             out[key] = json.loads(got.stdout.strip().splitlines()[-1])
     return out
 
 
-def suite_markdown(report: dict) -> str:
-    """The suite's tables (five or more columns each, so :func:`parse_markdown_ratios` skips them)."""
+# ---------------------------------------------------------------- the suite
+
+
+def suite(repeat: int = 1, *, memory: bool = True, startup: bool = True, system: str | None = None) -> dict:
+    """Every case of the system's speed study (:func:`bench_spec`; one process) and its interpreted
+    reference, then the memory growth of its first case, the start-up, the system's own tables and
+    the first case's compile cost.  ``system``: default :func:`default_system`."""
+    chosen = default_system(system)
+    spec = bench_spec(chosen)
+    first = spec.cases[0]
+    controller = first.controller if first.controller is not None else chosen.default_controller
+    # Untimed: a short run first, so that no case pays what a process does once (Rerun's
+    # recording machinery, numba loading the compiled kernels, the libraries' imports).
+    bench(first.scenario, controller, record=True, duration_s=0.05, plant=first.plant)
+    runs = [(case, False) for case in spec.cases]
+    runs += [(case, True) for case in spec.cases if case.label in spec.interpreted_cases]
+    cases = []
+    for case, interpreted in runs:
+        result = bench(case.scenario, case.controller, record=case.record, repeat=repeat, plant=case.plant,
+                       interpreted=interpreted)
+        result["label"] = case.label + (spec.interpreted_label if interpreted else "")
+        cases.append(result)
+    out: dict = {"system": chosen.name, "repeat": repeat, "cases": cases}
+    if memory:
+        out["memory"] = [memory_growth(first.scenario, controller, record=True, plant=first.plant),
+                         memory_growth(first.scenario, controller, record=False, plant=first.plant)]
+    if startup:
+        out["startup"] = import_times()
+        for table in spec.tables:
+            out[table.key] = table.measure()
+        out["compile"] = compile_times(first.scenario, controller, plant=first.plant)
+    return out
+
+
+def suite_markdown(report: dict, tables: Sequence | None = None) -> str:
+    """The suite's tables (five or more columns each, so :func:`parse_markdown_ratios` skips them).
+
+    ``tables``: the system's own :class:`~scenarios.system.BenchTable` (default: those of the
+    report's ``system``), each printed where the report holds its key."""
+    if tables is None:
+        tables = ()
+        if "system" in report:
+            tables = bench_spec(default_system(report["system"])).tables
     lines = [
         "Each case in one process (each time "
         + (f"the minimum of {report['repeat']} runs" if report["repeat"] > 1 else "one run")
         + "): the whole run (setup, loop, CSV, metrics and, where on, the recording) and its parts over bare "
           "`mj_step` for the same steps on the same model. Totals from plain runs, parts from instrumented ones; "
-          "\"in physics\": the plant's sub-steps ran as one compiled kernel (hydraulics, `mj_step2`, `mj_step1`).",
+          "\"in physics\": the plant's sub-steps ran as one compiled kernel (actuators, `mj_step2`, `mj_step1`).",
         "",
-        "| case | N | total / bare | loop / bare | controller / bare | physics / bare | hydraulics / bare "
+        "| case | N | total / bare | loop / bare | controller / bare | physics / bare | actuators / bare "
         "| sensors / bare | logging / bare | CSV + recording / bare | real time |",
         "|---|---|---|---|---|---|---|---|---|---|---|",
     ]
@@ -563,7 +594,7 @@ def suite_markdown(report: dict) -> str:
         lines.append(
             f"| {r['label']} | {r['segments'] if r['segments'] is not None else '–'} | {q['total']:.2f} "
             f"| {q['loop']:.2f} | {q['controller']:.2f} | {q['physics']:.2f} "
-            f"| {'in physics' if r.get('substeps_compiled') else format(q['hydraulics'], '.2f')} "
+            f"| {'in physics' if r.get('substeps_compiled') else format(q['actuators'], '.2f')} "
             f"| {q['sensors']:.2f} | {q['logging']:.2f} | {q['csv'] + q['recording']:.2f} "
             f"| {r['real_time_factor']:.1f}× |")
     if "memory" in report:
@@ -583,19 +614,15 @@ def suite_markdown(report: dict) -> str:
                   f"| {st['python_startup_s']:.2f} | ≤ 0.5 |",
                   f"| `python -m scenarios list` | {st['scenarios_list_s']:.2f} "
                   f"| {st['importtime_scenarios_list_s']:.2f} | {st['python_startup_s']:.2f} | ≤ 0.5 |"]
-    if "hydraulics_compile" in report:
-        hc = report["hydraulics_compile"]
-        if hc["first_run"]["compiled"]:
-            lines += ["", "| compiled hydraulics (fresh interpreter) | numba cache | import + first actuator (s) "
-                          "| first step (s) | memory added (MB) |",
-                      "|---|---|---|---|---|"]
-            for key, label, cache in (("first_run", "first run on a machine", "empty: compiles"),
-                                      ("cached", "every later run", "filled")):
-                lines.append(f"| {label} | {cache} | {hc[key]['import_and_build_s']:.2f} "
-                             f"| {hc[key]['first_step_s']:.3f} | {hc[key].get('rss_added_mb', float('nan')):.0f} |")
+    for table in tables:
+        if table.key in report:
+            text = table.markdown(report[table.key])
+            if text:
+                lines += ["", text]
     if "compile" in report:
         cp = report["compile"]
-        lines += ["", "| a 0.1 s `measurement2` VDC run (fresh interpreter) | numba cache | wall (s) | peak RSS (MB) |",
+        lines += ["", f"| a 0.1 s `{cp['scenario']}` {cp['controller'].upper()} run (fresh interpreter) "
+                      "| numba cache | wall (s) | peak RSS (MB) |",
                   "|---|---|---|---|"]
         for key, label, cache in (("first_run", "first run on a machine", "empty: compiles every kernel"),
                                   ("cached", "every later run", "filled")):
@@ -603,11 +630,13 @@ def suite_markdown(report: dict) -> str:
     return "\n".join(lines)
 
 
+# ---------------------------------------------------------------- docs/speed.md's table
+
 #: Markdown rows: (breakdown key, label, per-call key, per-call unit).
 _ROWS = (
     ("setup", "setup (tune + compile the plant, observer design)", None, ""),
     ("physics", "physics (`mj_step1`/`mj_step2`)", "physics_step", "step"),
-    ("hydraulics", "hydraulics", "hydraulics_step", "step"),
+    ("actuators", "actuators", "actuators_step", "step"),
     ("controller", "controller", "controller_step", "sample"),
     ("sensors", "sensors", "sensor_sample", "sample"),
     ("logging", "logging", None, ""),
@@ -633,7 +662,7 @@ def markdown(results: list[dict]) -> str:
         "same process, which takes out the machine's speed; the seconds and µs are this machine's. The totals are "
         "plain runs; the parts come from a second, instrumented run (its timers cost "
         f"{ratio.get('total_profiled', ratio['total']) - ratio['total']:+.2f} of the ratio)"
-        + (", in which the plant's sub-steps (hydraulics, `mj_step2`, `mj_step1`) and the controller "
+        + (", in which the plant's sub-steps (actuators, `mj_step2`, `mj_step1`) and the controller "
            "each run as one compiled kernel per control period" if fused else "") + ".",
         "",
         "| part | ratio to bare `mj_step` | seconds | µs per call |",
@@ -642,10 +671,10 @@ def markdown(results: list[dict]) -> str:
     for key, label, call, unit in _ROWS:
         if key == "recording" and not main["record"]:
             continue
-        if fused and key == "hydraulics":
+        if fused and key == "actuators":
             continue  # in the physics row: one kernel per control period
         if fused and key == "physics":
-            label = "physics + hydraulics (one compiled kernel)"
+            label = "physics + actuators (one compiled kernel)"
         cost = f"{per[call]:.1f} / {unit}" if call else "–"
         lines.append(f"| {label} | {ratio[key]:.2f} | {main['breakdown_s'][key]:.2f} | {cost} |")
     lines.append(f"| bare `mj_step` (same steps) | 1 | {main['bare_mj_step_s']:.2f} | "
@@ -676,6 +705,9 @@ def parse_markdown_ratios(text: str) -> dict[str, float]:
 MARKDOWN_REPEAT = 3
 
 
+# ---------------------------------------------------------------- the command
+
+
 def _positive_int(text: str) -> int:
     import argparse
 
@@ -689,16 +721,22 @@ def _positive_int(text: str) -> int:
 
 
 def main(argv: list[str] | None = None) -> int:
-    from scenarios.cli import Parser
+    from scenarios.cli import Parser, _key_values
     from scenarios.output import dumps_json
-    from scenarios.registry import SCENARIOS, system_of
+    from scenarios.registry import SCENARIOS, SYSTEMS, system_of
 
     parser = Parser(prog="python -m scenarios bench", description=__doc__.split("\n")[0])
+    parser.add_argument("--system", default=None, choices=list(SYSTEMS),
+                        help="the system whose speed study runs (default: the first that declares one)")
     parser.add_argument("--scenario", default=None, choices=sorted(SCENARIOS),
-                        help="one scenario (default measurement2; without it --json/--markdown run the suite)")
+                        help="one scenario (default: the study's first case; without it --json/--markdown run "
+                             "the suite)")
     parser.add_argument("--controller", default=None, help="a controller of the scenario's system (default: its first)")
     parser.add_argument("--no-record", action="store_true")
-    parser.add_argument("--segments", type=_positive_int, default=None, help="the boom's hinges N")
+    parser.add_argument("--segments", type=_positive_int, default=None,
+                        help="rigid segments N of the plant's flexible link(s) (= --plant segments=N)")
+    parser.add_argument("--plant", action="append", default=[], metavar="KEY=VALUE",
+                        help="a plant option (repeatable)")
     parser.add_argument("--repeat", type=_positive_int, default=None,
                         help="runs per case, each time the minimum over them (default 1; 3 with --markdown)")
     parser.add_argument("--suite", action="store_true", help="every case of the suite, memory and start-up")
@@ -707,14 +745,27 @@ def main(argv: list[str] | None = None) -> int:
     out_format.add_argument("--markdown", action="store_true",
                             help="docs/speed.md's speed table (runs every controller of the system), then the suite's")
     args = parser.parse_args(argv)
-    single = (args.scenario is not None or args.controller is not None or args.no_record
-              or args.segments is not None)
+    plant = _key_values(args.plant, "--plant", parser)
+    if args.segments is not None:
+        plant["segments"] = args.segments
+    single = (args.scenario is not None or args.controller is not None or args.no_record or bool(plant))
     if args.suite and single:
-        parser.error("--suite runs fixed cases: it takes no --scenario, --controller, --no-record or --segments")
+        parser.error("--suite runs fixed cases: it takes no --scenario, --controller, --no-record, --segments "
+                     "or --plant")
     run_suite = args.suite or (not single and (args.json or args.markdown))
-    scenario = args.scenario if args.scenario is not None else "measurement2"
-    controllers = system_of(scenario).controllers
-    controller = args.controller if args.controller is not None else controllers[0]
+    if args.scenario is not None:
+        scenario = args.scenario
+        if args.system is not None and system_of(scenario).name != args.system:
+            parser.error(f"--scenario {scenario} belongs to system {system_of(scenario).name}, not {args.system}")
+        system = system_of(scenario)
+        default_controller = None
+    else:
+        system = default_system(args.system)
+        case = bench_spec(system).cases[0]
+        scenario, default_controller = case.scenario, case.controller
+        plant = {**case.plant, **plant}
+    controllers = system.controllers
+    controller = args.controller or default_controller or controllers[0]
     if controller not in controllers:
         parser.error(f"--controller must be one of {', '.join(controllers)} for {scenario}, got {controller!r}")
     record = not args.no_record
@@ -723,19 +774,19 @@ def main(argv: list[str] | None = None) -> int:
         if not SCENARIOS[scenario].closed_loop:
             order = [controller]
         repeat = MARKDOWN_REPEAT if args.repeat is None else args.repeat
-        text = markdown([bench(scenario, c, record=record, repeat=repeat, segments=args.segments) for c in order])
+        text = markdown([bench(scenario, c, record=record, repeat=repeat, plant=plant) for c in order])
         if run_suite:
-            text += "\n\n" + suite_markdown(suite(repeat=repeat))
+            text += "\n\n" + suite_markdown(suite(repeat=repeat, system=system.name))
         print(text)
         return 0
     if run_suite:
-        report = suite(repeat=args.repeat or 1)
+        report = suite(repeat=args.repeat or 1, system=system.name)
         if args.json:
             print(dumps_json(report))
         else:
             print(suite_markdown(report))
         return 0
-    result = bench(scenario, controller, record=record, repeat=args.repeat or 1, segments=args.segments)
+    result = bench(scenario, controller, record=record, repeat=args.repeat or 1, plant=plant)
     if args.json:
         print(dumps_json(result))
     else:

@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import dataclasses
 from collections.abc import Callable, Mapping
+from contextlib import AbstractContextManager
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -173,6 +174,98 @@ class SweepDefaults:
     table_metrics: tuple[tuple[str, str], ...] = ()
 
 
+# -- the speed study (scenarios.bench) ------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class BenchCase:
+    """One case of a system's speed suite (``python -m scenarios bench --suite``).
+
+    Attributes
+    ----------
+    label : str
+        The row's name in the suite's table.
+    scenario : str
+    controller : str or None
+        None: the system's default controller (an open-loop scenario ignores it).
+    record : bool
+        With the Rerun recording.
+    plant : mapping
+        Plant options of the case (``--plant KEY=VALUE``), e.g. ``{"segments": 5}``.
+    """
+
+    label: str
+    scenario: str
+    controller: str | None = None
+    record: bool = True
+    plant: Mapping[str, Any] = field(default_factory=dict)
+
+
+@dataclass(frozen=True)
+class BenchTable:
+    """A system's own table in the speed suite (e.g. what one of its compiled kernels costs at start).
+
+    Attributes
+    ----------
+    key : str
+        The suite report's key for what :attr:`measure` returns (``--json``).
+    measure : callable
+        ``measure() -> dict`` (JSON-able); run with the suite's start-up probes.
+    markdown : callable
+        ``markdown(measured) -> str``: its table (five or more columns, so that
+        :func:`scenarios.bench.parse_markdown_ratios` skips it), or "" for none.
+    """
+
+    key: str
+    measure: Callable[[], dict]
+    markdown: Callable[[dict], str]
+
+
+@dataclass(frozen=True)
+class BenchSpec:
+    """A system's speed study for :mod:`scenarios.bench` (declare it with :func:`lazy`).
+
+    The first case is what ``python -m scenarios bench`` times by default (its
+    speed table, the memory probe, the compile probe of a whole short run).
+
+    Attributes
+    ----------
+    cases : tuple of BenchCase
+        The suite, in the order of its table (labels unique).
+    interpreted_cases : tuple of str
+        Labels of the cases that run a second time as the interpreted
+        reference (needs :attr:`interpreted`).
+    interpreted : callable, optional
+        ``interpreted() -> context manager``, entered around building a run's
+        :class:`Setup`: inside it the plant is built to run interpreted (its
+        compiled kernels off).  What it yields, if callable, is then called
+        with the built :class:`Setup` (e.g. to switch the controller to its
+        interpreted step).
+    interpreted_label : str
+        Appended to an interpreted case's label.
+    tables : tuple of BenchTable
+        The system's own tables after the suite's start-up table.
+    """
+
+    cases: tuple[BenchCase, ...]
+    interpreted_cases: tuple[str, ...] = ()
+    interpreted: Callable[[], AbstractContextManager] | None = None
+    interpreted_label: str = ", interpreted"
+    tables: tuple[BenchTable, ...] = ()
+
+    def __post_init__(self) -> None:
+        if not self.cases:
+            raise ValueError("a bench spec needs at least one case")
+        labels = [c.label for c in self.cases]
+        if len(set(labels)) != len(labels):
+            raise ValueError(f"bench case labels must be unique, got {labels}")
+        unknown = [label for label in self.interpreted_cases if label not in labels]
+        if unknown:
+            raise ValueError(f"interpreted_cases names no case: {unknown}")
+        if self.interpreted_cases and self.interpreted is None:
+            raise ValueError("interpreted_cases need an interpreted context (BenchSpec.interpreted)")
+
+
 @dataclass(frozen=True)
 class Command:
     """A command of one system's own: ``python -m scenarios NAME ...``.
@@ -258,6 +351,10 @@ class System:
         Figure only: derived signals (``source="derived"``, with ``tab`` and
         ``view``) that ``python -m scenarios.plot`` draws after the table's
         tabs, computed from the CSV; not in the CSV or the recording.
+    bench : callable, optional
+        ``bench() -> BenchSpec`` (declare it with :func:`lazy`): the system's
+        speed study (:mod:`scenarios.bench`); without it ``python -m scenarios
+        bench --system NAME`` times its first closed-loop scenario.
     """
 
     name: str
@@ -285,6 +382,8 @@ class System:
     sweep: SweepDefaults = field(default_factory=SweepDefaults)
     # The static figure's own derived series (scenarios.plot), beside the signal table's tabs.
     plot_signals: tuple[Signal, ...] = ()
+    # The speed study (scenarios.bench).
+    bench: Callable[[], BenchSpec] | None = None
 
     def __post_init__(self) -> None:
         tagged = tuple(dataclasses.replace(s, system=self.name) for s in self.scenarios)

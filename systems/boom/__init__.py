@@ -128,6 +128,7 @@ SYSTEM = System(
     linearizations=(Linearization("boom", "the boom held at mid-stroke, valve at null (P baseline closed loop)",
                                   lazy("systems.boom.linear", "build")),),
     gym=lazy("systems.boom.metrics", "gym_spec"),
+    bench=lazy("systems.boom.studies.speed", "bench_spec"),
     sweep=SweepDefaults(aliases=SWEEP_ALIASES, goals=SWEEP_GOALS, objective="tip_rms_error_mm",
                         table_metrics=(("final_boom_angle_error_deg", "final err (°)"),
                                        ("residual_tip_vibration_p2p_mm", "residual vib. (mm)"))),

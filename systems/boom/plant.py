@@ -253,7 +253,7 @@ class BoomPlant:
     def enable_profiling(self) -> None:
         """Time the hydraulics and the physics of every sub-step separately; the compiled
         sub-steps of :meth:`advance` as one (``substeps``: hydraulics and physics together)."""
-        self._profile = {"hydraulics": 0.0, "physics": 0.0}
+        self._profile = {"actuators": 0.0, "physics": 0.0}
         self.step = self._step_profiled
 
     def _step_profiled(self, command: Sequence[float]) -> None:
@@ -267,7 +267,7 @@ class BoomPlant:
         data.ctrl[self._act] = f
         mujoco.mj_step2(self.model, data)
         mujoco.mj_step1(self.model, data)
-        self._profile["hydraulics"] += c1 - c0
+        self._profile["actuators"] += c1 - c0
         self._profile["physics"] += clock() - c1
 
     def profile(self) -> dict[str, float]:

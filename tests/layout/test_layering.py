@@ -32,7 +32,7 @@ SYSTEM_WORDS = ("boom", "piston", "valve", "hydraulic", "cart", "arm", "theta", 
 #: The generic framework modules checked for system words (front ends a helper is making generic join as they are).
 GENERIC = ("protocols", "loop", "signals", "system", "recording", "runner", "output", "linearize", "registry", "cli",
            "docs", "metrics", "mjc", "_csvformat", "gym", "sweep", "tune", "parameters", "render", "plot",
-           "framing", "replay")
+           "framing", "replay", "bench")
 
 MAX_LINES = 500
 #: Modules allowed over MAX_LINES, with the reason.

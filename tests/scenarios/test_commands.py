@@ -123,7 +123,7 @@ def test_plot_of_a_shortened_run_is_not_a_traceback(tmp_path):
 
 
 #: The fields ``scenarios.bench`` documents, in seconds (per part) and µs (per call).
-BENCH_PARTS = ("setup", "physics", "hydraulics", "controller", "sensors", "logging", "csv")
+BENCH_PARTS = ("setup", "physics", "actuators", "controller", "sensors", "logging", "csv")
 
 
 def test_bench_json_reports_its_documented_fields(capsys):
@@ -135,14 +135,14 @@ def test_bench_json_reports_its_documented_fields(capsys):
     for key in ("sim_seconds", "wall_seconds", "loop_seconds", "real_time_factor", "bare_mj_step_s"):
         assert math.isfinite(r[key]) and r[key] > 0.0, key
     for key in BENCH_PARTS:
-        if key == "hydraulics" and r["substeps_compiled"]:  # inside the physics kernel
+        if key == "actuators" and r["substeps_compiled"]:  # inside the physics kernel
             assert r["breakdown_s"][key] == 0.0
             continue
         assert math.isfinite(r["breakdown_s"][key]) and r["breakdown_s"][key] > 0.0, key
     assert r["breakdown_s"]["recording"] == 0.0  # --no-record
     for key, value in r["per_call_us"].items():
         assert math.isfinite(value) and (value > 0.0 or key == "recording_sample"
-                                         or (key == "hydraulics_step" and r["substeps_compiled"])), key
+                                         or (key == "actuators_step" and r["substeps_compiled"])), key
     # valve-step: 5.5 s at 2 ms = 2751 samples, 4 physics steps of 0.5 ms per sample.
     assert r["sim_seconds"] == pytest.approx(5.5) and r["control_steps"] == 2751
     assert r["physics_steps"] == 2750 * 4
