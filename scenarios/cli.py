@@ -8,8 +8,8 @@ Commands (stable; tests and tooling rely on them):
     The default model as built.
 ``list``
     The scenarios, one line each.
-``bench [--json] [--scenario NAME] [--controller vdc|p] [--no-record]``
-    Real-time factor of a fixed run and its breakdown (:mod:`scenarios.bench`).
+``bench [--json | --markdown] [--system NAME] [--scenario NAME] [--controller C] [--no-record] [--plant KEY=VALUE]``
+    Real-time factor of a system's speed study and its breakdown (:mod:`scenarios.bench`).
 ``run NAME [--controller C] [--out DIR] [--duration S] [--segments N]
 [--seed K] [--gains G] [--derivatives D] [--transition S] [--option KEY=VALUE] [--plant KEY=VALUE]
 [--no-record] [--keep-partial] [--no-progress] [--json]``

@@ -39,7 +39,7 @@ MAX_LINES = 500
 LONG_MODULES = {
     "mjcf/flexible_link.py": "the generic FE-tuned link: layout, hinge tuning and its five steps belong together",
     "scenarios/sweep.py": "spec parsing, Dask execution and the summary of one command",
-    "scenarios/bench.py": "the speed table's cases and their instrumented breakdown",
+    "scenarios/bench.py": "the generic timing: instrumented and plain runs, memory and start-up probes, the tables",
     "scenarios/recording.py": "the Rerun recording: entity tree, bulk series and the scene",
     "scenarios/output.py": "atomic run directories, locks and their error texts",
     "scenarios/runner.py": "one run from options to the committed directory",

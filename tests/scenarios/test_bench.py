@@ -140,3 +140,12 @@ def test_every_system_benches_with_finite_ratios(system):
     assert r["system"] == system.name and r["control_steps"] > 1 and r["physics_steps"] >= r["control_steps"] - 1
     assert all(math.isfinite(v) for v in r["ratios_to_bare_mj_step"].values()), r["ratios_to_bare_mj_step"]
     assert r["ratios_to_bare_mj_step"]["total"] > 0.0 and r["bare_mj_step_s"] > 0.0
+
+
+def test_suite_of_a_system_without_a_study():
+    """The default study (the pendulum declares none): its first closed-loop scenario, recording on and off."""
+    report = bench.suite(system="pendulum", memory=False, startup=False)
+    assert report["system"] == "pendulum"
+    assert [r["label"] for r in report["cases"]] == ["pendulum-step pd, recording", "pendulum-step pd, no recording"]
+    text = bench.suite_markdown(report)
+    assert "| pendulum-step pd, no recording | – |" in text and bench.parse_markdown_ratios(text) == {}
