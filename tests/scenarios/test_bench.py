@@ -80,6 +80,8 @@ def test_the_boom_declares_its_speed_study():
     """systems.boom.studies.speed: today's suite, the pure-Python reference, the hydraulics' compile table."""
     from scenarios.registry import SYSTEMS
 
+    # declared with scenarios.system.lazy: the registry does not import the study
+    assert SYSTEMS["boom"].bench.__qualname__ == "lazy(systems.boom.studies.speed.bench_spec)"
     spec = bench.bench_spec(SYSTEMS["boom"])
     assert bench.default_system().name == "boom"
     labels = [case.label for case in spec.cases]
