@@ -32,14 +32,14 @@ SYSTEM_WORDS = ("boom", "piston", "valve", "hydraulic", "cart", "arm", "theta", 
 #: The generic framework modules checked for system words (front ends a helper is making generic join as they are).
 GENERIC = ("protocols", "loop", "signals", "system", "recording", "runner", "output", "linearize", "registry", "cli",
            "docs", "metrics", "mjc", "_csvformat", "gym", "sweep", "tune", "parameters", "render", "plot",
-           "framing", "replay")
+           "framing", "replay", "bench")
 
 MAX_LINES = 500
 #: Modules allowed over MAX_LINES, with the reason.
 LONG_MODULES = {
     "mjcf/flexible_link.py": "the generic FE-tuned link: layout, hinge tuning and its five steps belong together",
     "scenarios/sweep.py": "spec parsing, Dask execution and the summary of one command",
-    "scenarios/bench.py": "the speed table's cases and their instrumented breakdown",
+    "scenarios/bench.py": "the generic timing: instrumented and plain runs, memory and start-up probes, the tables",
     "scenarios/recording.py": "the Rerun recording: entity tree, bulk series and the scene",
     "scenarios/output.py": "atomic run directories, locks and their error texts",
     "scenarios/runner.py": "one run from options to the committed directory",
