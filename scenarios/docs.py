@@ -19,6 +19,16 @@ if need be), so a new system's column table appears by itself.
 Without ``--check`` every page is rewritten in place; with it the command
 lists the stale and the missing blocks and exits 1 if there is any (a test
 does the same).  KEY arguments restrict the run to those blocks.
+
+Numeric environments (:mod:`scenarios.numerics`, ``docs/numerics.md``): a
+block whose numbers are computed carries the fingerprint of the environment
+it was generated in, in its opening marker (``<!-- generated:KEY
+numerics=FINGERPRINT -->``, written here).  Where the current fingerprint is
+another one and the block comes out different, it is not stale but
+*unverifiable here* (the last digits of a number may be the BLAS kernel's):
+the check lists it apart and does not fail on it.  The framework's own
+blocks (:data:`NUMERICS_FREE`) are formatted from declarations alone, carry
+no fingerprint and are compared in every environment.
 """
 
 from __future__ import annotations
@@ -33,6 +43,10 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 README = ROOT / "README.md"
+_STAMP = re.compile(r" numerics=(?P<fp>[0-9a-f]{16})")
+#: Blocks the framework formats from declarations alone (tables of names and units, no arithmetic):
+#: the same in every numeric environment, so they carry no fingerprint (key, or key prefix ending in ":").
+NUMERICS_FREE = ("registry:scenarios", "signals:")
 _BLOCK = re.compile(r"(<!-- generated:(?P<key>[\w:.-]+)(?P<note>(?: [^>]*?)?) -->\n)(?P<body>.*?)"
                     r"(<!-- /generated:(?P=key) -->)", re.S)
 
@@ -134,12 +148,45 @@ def _slow_blocks() -> dict[str, str]:
 SLOW_BLOCKS = _slow_blocks()
 
 
-def render(text: str, *, skip: Iterable[str] = (), gens: Mapping[str, Callable[[], str]] | None = None
-           ) -> tuple[str, list[str]]:
-    """``text`` with every generated block regenerated (but those in ``skip``), and the keys that changed."""
+def numerics_free(key: str) -> bool:
+    """Whether block ``key`` is one of :data:`NUMERICS_FREE` (no fingerprint, compared everywhere)."""
+    return any(key == k or (k.endswith(":") and key.startswith(k)) for k in NUMERICS_FREE)
+
+
+def stamp_of(marker: str) -> str | None:
+    """The fingerprint an opening marker records (``numerics=...``), or ``None``."""
+    m = _STAMP.search(marker)
+    return m.group("fp") if m else None
+
+
+def _stamped(marker: str, fingerprint: str) -> str:
+    """The opening marker with ``numerics=fingerprint`` (replacing any earlier one) after its key."""
+    m = re.match(r"(<!-- generated:[\w:.-]+)(.*?)( -->\n)", marker, re.S)
+    note = _STAMP.sub("", m.group(2))
+    return f"{m.group(1)} numerics={fingerprint}{note}{m.group(3)}"
+
+
+def _fingerprint() -> str:
+    from scenarios.numerics import fingerprint
+
+    return fingerprint()
+
+
+def render(text: str, *, skip: Iterable[str] = (), gens: Mapping[str, Callable[[], str]] | None = None,
+           numerics: str | None = None, other: dict[str, str] | None = None) -> tuple[str, list[str]]:
+    """``text`` with every generated block regenerated (but those in ``skip``), and the keys that changed.
+
+    A regenerated block that computes numbers gets ``numerics`` (default: this process's
+    :func:`scenarios.numerics.fingerprint`) in its marker when its body changes or it has none.  A
+    block that differs but was made in another environment is entered in ``other`` (key → its
+    fingerprint), where given, instead of the changed keys (it is still rewritten).
+    """
     changed: list[str] = []
     gens = generators() if gens is None else gens
     skip = set(skip)
+
+    def current() -> str:
+        return numerics if numerics is not None else _fingerprint()
 
     def repl(m: re.Match) -> str:
         key = m.group("key")
@@ -148,9 +195,20 @@ def render(text: str, *, skip: Iterable[str] = (), gens: Mapping[str, Callable[[
         if key not in gens:
             raise ValueError(f"generated block {key!r} has no generator; known: {', '.join(gens)}")
         body = gens[key]().rstrip("\n") + "\n"
+        marker, made_in = m.group(1), stamp_of(m.group(1))
+        if numerics_free(key):
+            if body != m.group("body"):
+                changed.append(key)
+            return marker + body + m.group(5)
         if body != m.group("body"):
-            changed.append(key)
-        return m.group(1) + body + m.group(5)
+            if made_in is not None and made_in != current() and other is not None:
+                other[key] = made_in
+            else:
+                changed.append(key)
+            marker = _stamped(marker, current())
+        elif made_in is None:
+            marker = _stamped(marker, current())  # same here: this environment gives it
+        return marker + body + m.group(5)
 
     return _BLOCK.sub(repl, text), changed
 
@@ -186,11 +244,16 @@ def block(key: str, root: Path = ROOT) -> str:
 
 @dataclass
 class Report:
-    """What :func:`regenerate` found: stale blocks (key → page) and missing ones (key → home page)."""
+    """What :func:`regenerate` found: stale blocks (key → page) and missing ones (key → home page).
+
+    ``other_numerics``: blocks made in another numeric environment that come out different in this
+    one (key → (page, the fingerprint they were made in)); not stale, not comparable here.
+    """
 
     stale: dict[str, Path] = field(default_factory=dict)
     missing: dict[str, Path] = field(default_factory=dict)
     added: dict[str, Path] = field(default_factory=dict)
+    other_numerics: dict[str, tuple[Path, str]] = field(default_factory=dict)
 
     @property
     def ok(self) -> bool:
@@ -200,12 +263,13 @@ class Report:
 def regenerate(root: Path = ROOT, *, write: bool = True, skip: Iterable[str] = (),
                gens: Mapping[str, Callable[[], str]] | None = None,
                home: Mapping[str, tuple[str, str]] | None = None,
-               elsewhere: Mapping[str, str] = CHECKED_ELSEWHERE) -> Report:
+               elsewhere: Mapping[str, str] = CHECKED_ELSEWHERE, numerics: str | None = None) -> Report:
     """Regenerate every page under ``root`` (in place if ``write``); a missing block is added at its home.
 
     ``skip``: keys left as they are (neither regenerated nor added).  Blocks
     of ``elsewhere`` (:data:`CHECKED_ELSEWHERE`) are never regenerated here,
-    but a missing one is reported.
+    but a missing one is reported.  ``numerics``: the fingerprint written into
+    the blocks (default: this process's, :mod:`scenarios.numerics`).
     """
     gens = generators() if gens is None else gens
     skip = set(skip) | set(elsewhere)
@@ -213,9 +277,11 @@ def regenerate(root: Path = ROOT, *, write: bool = True, skip: Iterable[str] = (
     report = Report()
     for page in pages(root):
         text = page.read_text(encoding="utf-8")
-        new, changed = render(text, skip=skip, gens=gens)
+        other: dict[str, str] = {}
+        new, changed = render(text, skip=skip, gens=gens, numerics=numerics, other=None if write else other)
         report.stale.update({key: page for key in changed})
-        if write and changed:
+        report.other_numerics.update({key: (page, fp) for key, fp in other.items()})
+        if write and new != text:
             page.write_text(new, encoding="utf-8")
     for key in [*gens, *elsewhere]:
         if key in where:
@@ -228,11 +294,23 @@ def regenerate(root: Path = ROOT, *, write: bool = True, skip: Iterable[str] = (
             continue
         text = page.read_text(encoding="utf-8") if page.exists() else f"# {title}\n"
         body = gens[key]().rstrip("\n") + "\n"
+        marker = f"<!-- generated:{key} -->\n"
+        if not numerics_free(key):
+            marker = _stamped(marker, numerics if numerics is not None else _fingerprint())
         page.parent.mkdir(parents=True, exist_ok=True)
-        page.write_text(f"{text.rstrip()}\n\n<!-- generated:{key} -->\n{body}<!-- /generated:{key} -->\n",
-                        encoding="utf-8")
+        page.write_text(f"{text.rstrip()}\n\n{marker}{body}<!-- /generated:{key} -->\n", encoding="utf-8")
         report.added[key] = page
     return report
+
+
+def other_numerics_reason(report: Report) -> str:
+    """One line on ``report.other_numerics``: where they were made, why not compared, what to run."""
+    from scenarios.numerics import description
+
+    made = sorted({fp for _, fp in report.other_numerics.values()})
+    return (f"generated blocks {', '.join(sorted(report.other_numerics))} were made in numeric environment "
+            f"{', '.join(made)} and differ in this one, {_fingerprint()} ({description()}): not comparable here; "
+            f"`python -m scenarios.docs` in this environment makes it theirs (docs/numerics.md)")
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -260,6 +338,9 @@ def main(argv: list[str] | None = None) -> int:
     for key, page in report.missing.items():
         how = CHECKED_ELSEWHERE.get(key, "run `python -m scenarios.docs` to add it")
         print(f"missing: {key} (its home: {rel(page)}; {how})")
+    for key, (page, fp) in report.other_numerics.items():
+        print(f"other numeric environment: {key} ({rel(page)}; made in {fp}, this is {_fingerprint()}; "
+              f"not compared)")
     if args.check:
         return 0 if report.ok else 1
     if not (report.stale or report.added or report.missing):

@@ -31,7 +31,7 @@ SYSTEMS = sorted(p.parent.name for p in (ROOT / "systems").glob("*/__init__.py")
 SYSTEM_WORDS = ("boom", "piston", "valve", "hydraulic", "cart", "arm", "theta", "tip_", "vdc", "crane", "jib")
 #: The generic framework modules checked for system words (front ends a helper is making generic join as they are).
 GENERIC = ("protocols", "loop", "signals", "system", "recording", "runner", "output", "linearize", "registry", "cli",
-           "docs", "metrics", "mjc", "_csvformat", "gym", "sweep", "tune", "parameters")
+           "docs", "metrics", "mjc", "_csvformat", "gym", "sweep", "tune", "parameters", "numerics")
 
 MAX_LINES = 500
 #: Modules allowed over MAX_LINES, with the reason.

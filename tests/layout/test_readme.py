@@ -20,10 +20,17 @@ README_MAX_LINES = 300
 
 
 def test_generated_blocks_are_current():
-    """Every block of every page but the slow ones (:data:`scenarios.docs.SLOW_BLOCKS`, checked by their slow tests)."""
+    """Every block of every page but the slow ones (:data:`scenarios.docs.SLOW_BLOCKS`, checked by their slow tests).
+
+    A block made in another numeric environment (its marker's ``numerics=``) that comes out
+    different here cannot be told from a stale one: it is not compared, and the test skips saying so
+    once the rest passed (docs/numerics.md).
+    """
     report = regenerate(write=False, skip=SLOW_BLOCKS)
     stale = {key: str(page.relative_to(ROOT)) for key, page in report.stale.items()}
     assert not stale, f"stale generated blocks {stale}: run `python -m scenarios.docs`"
+    if report.other_numerics:
+        pytest.skip(docs.other_numerics_reason(report))
 
 
 def test_every_generator_has_exactly_one_block():
@@ -108,6 +115,9 @@ def _block(key: str, body: str, note: str = "") -> str:
 
 
 GENS = {"a:one": lambda: "one\n", "b:two": lambda: "two", "b:three": lambda: "three\n"}
+#: The numeric environments of the scratch tests (the blocks of GENS carry one, being no framework table).
+FP, OTHER = "0123456789abcdef", "fedcba9876543210"
+HERE = f" numerics={FP}"
 ELSEWHERE = {"speed": "a benchmark and its slow test"}
 HOMES = {"a:one": ("docs/a.md", "a — system A"), "b:two": ("docs/b.md", "b — system B"),
          "b:three": ("docs/b.md", "b — system B")}
@@ -116,24 +126,56 @@ HOMES = {"a:one": ("docs/a.md", "a — system A"), "b:two": ("docs/b.md", "b —
 def test_blocks_are_regenerated_in_whatever_page_holds_them(tmp_path):
     root = _tree(tmp_path, "# R\n\n" + _block("b:two", "old\n"), a=_block("a:one", "one\n"),
                  b="# B\n\n" + _block("b:three", "stale\n"))
-    report = regenerate(root, write=False, gens=GENS, home=HOMES, elsewhere={})
+    report = regenerate(root, write=False, gens=GENS, home=HOMES, elsewhere={}, numerics=FP)
     assert report.stale == {"b:two": root / "README.md", "b:three": root / "docs" / "b.md"}
     assert not report.missing
-    report = regenerate(root, gens=GENS, home=HOMES, elsewhere={})
-    assert (root / "README.md").read_text() == "# R\n\n" + _block("b:two", "two\n")
-    assert (root / "docs" / "b.md").read_text() == "# B\n\n" + _block("b:three", "three\n")
-    assert regenerate(root, write=False, gens=GENS, home=HOMES, elsewhere={}).ok
+    report = regenerate(root, gens=GENS, home=HOMES, elsewhere={}, numerics=FP)
+    assert (root / "README.md").read_text() == "# R\n\n" + _block("b:two", "two\n", HERE)
+    assert (root / "docs" / "b.md").read_text() == "# B\n\n" + _block("b:three", "three\n", HERE)
+    assert (root / "docs" / "a.md").read_text() == _block("a:one", "one\n", HERE)  # current: stamped, not stale
+    assert regenerate(root, write=False, gens=GENS, home=HOMES, elsewhere={}, numerics=FP).ok
 
 
 def test_a_missing_block_is_added_at_its_home(tmp_path):
-    root = _tree(tmp_path, "# R\n", b="# B\n\ntext\n\n" + _block("b:two", "two\n"))
-    assert regenerate(root, write=False, gens=GENS, home=HOMES, elsewhere={}).missing == {
+    root = _tree(tmp_path, "# R\n", b="# B\n\ntext\n\n" + _block("b:two", "two\n", HERE))
+    assert regenerate(root, write=False, gens=GENS, home=HOMES, elsewhere={}, numerics=FP).missing == {
         "a:one": root / "docs" / "a.md", "b:three": root / "docs" / "b.md"}
-    report = regenerate(root, gens=GENS, home=HOMES, elsewhere={})
+    report = regenerate(root, gens=GENS, home=HOMES, elsewhere={}, numerics=FP)
     assert set(report.added) == {"a:one", "b:three"}
-    assert (root / "docs" / "a.md").read_text() == "# a — system A\n\n" + _block("a:one", "one\n")
-    assert (root / "docs" / "b.md").read_text().endswith(_block("b:two", "two\n") + "\n" + _block("b:three", "three\n"))
-    assert regenerate(root, write=False, gens=GENS, home=HOMES, elsewhere={}).ok
+    assert (root / "docs" / "a.md").read_text() == "# a — system A\n\n" + _block("a:one", "one\n", HERE)
+    assert (root / "docs" / "b.md").read_text().endswith(_block("b:two", "two\n", HERE) + "\n"
+                                                         + _block("b:three", "three\n", HERE))
+    assert regenerate(root, write=False, gens=GENS, home=HOMES, elsewhere={}, numerics=FP).ok
+
+
+def test_a_block_made_in_another_numeric_environment_is_compared_only_there(tmp_path):
+    """Made in OTHER: equal here passes, different here is not stale but listed (the check skips on it);
+    regenerating here makes it this environment's.  The framework's tables carry no fingerprint."""
+    gens = {**GENS, "registry:scenarios": lambda: "table\n"}
+    readme = "# R\n\n" + _block("registry:scenarios", "table\n") + _block("b:two", "two\n", f" numerics={OTHER}")
+    root = _tree(tmp_path, readme,
+                 b="# B\n\n" + _block("b:three", "other digits\n", f" numerics={OTHER} and a note"),
+                 a=_block("a:one", "one\n", HERE))
+    report = regenerate(root, write=False, gens=gens, home=HOMES, elsewhere={}, numerics=FP)
+    assert report.ok and report.other_numerics == {"b:three": (root / "docs" / "b.md", OTHER)}
+    assert "b:three" in docs.other_numerics_reason(report) and OTHER in docs.other_numerics_reason(report)
+    before = (root / "README.md").read_text()
+    report = regenerate(root, gens=gens, home=HOMES, elsewhere={}, numerics=FP)
+    assert report.stale == {"b:three": root / "docs" / "b.md"} and not report.other_numerics
+    assert (root / "README.md").read_text() == before  # same body: left as made
+    assert (root / "docs" / "b.md").read_text() == "# B\n\n" + _block("b:three", "three\n", HERE + " and a note")
+    assert docs.stamp_of("<!-- generated:b:three" + HERE + " and a note -->\n") == FP
+    # the same block, different, but made here (or made nowhere said): stale
+    (root / "docs" / "a.md").write_text(_block("a:one", "old\n", HERE))
+    (root / "docs" / "b.md").write_text(_block("b:three", "old\n"))
+    assert set(regenerate(root, write=False, gens=gens, home=HOMES, elsewhere={}, numerics=FP).stale) == {
+        "a:one", "b:three"}
+    # a framework table is compared in every environment and never stamped
+    (root / "README.md").write_text(_block("registry:scenarios", "old\n"))
+    assert "registry:scenarios" in regenerate(root, write=False, gens=gens, home=HOMES, elsewhere={},
+                                              numerics=OTHER).stale
+    regenerate(root, gens=gens, home=HOMES, elsewhere={}, numerics=OTHER)
+    assert (root / "README.md").read_text() == _block("registry:scenarios", "table\n")
 
 
 def test_a_block_in_two_pages_is_refused(tmp_path):
