@@ -154,6 +154,20 @@ def stamp() -> dict[str, str]:
     return {"fingerprint": fingerprint(), "environment": description()}
 
 
+_MADE_IN = re.compile(r"numerics=(?P<fp>[0-9a-f]{16})")
+
+
+def made_in(text: str) -> str | None:
+    """The fingerprint a stamped text records (its first ``numerics=FINGERPRINT``), or ``None``."""
+    m = _MADE_IN.search(text)
+    return m.group("fp") if m else None
+
+
+def stamp_line(what: str) -> str:
+    """``numerics=FINGERPRINT (DESCRIPTION): WHAT``, for a comment in a generated file (no ``--`` in it)."""
+    return f"numerics={fingerprint()} ({description()}): {what}".replace("--", "- -")
+
+
 def no_reference(what: str, recorded: Iterable[str], command: str) -> str:
     """One line: there is no ``what`` for this environment, those there are, and how to record one."""
     have = ", ".join(sorted(set(recorded))) or "none"

@@ -2,7 +2,10 @@
 
 The plant is built in code (MjSpec) because the boom hinges are tuned to the
 FE beam at build time; this writes the result, rest keyframe included, for
-inspection or use in other MuJoCo tools (``python -m mujoco.viewer``).
+inspection or use in other MuJoCo tools (``python -m mujoco.viewer``).  Its
+first line is a comment naming the numeric environment it was made in
+(:mod:`scenarios.numerics`): the tuned hinges' last digits are the BLAS
+kernel's (docs/numerics.md).
 
 Errors are one line on stderr: exit 2 for a bad argument, 3 when FILE
 cannot be written (its path and the system's reason), 130/143 when
@@ -18,7 +21,27 @@ import sys
 import tempfile
 from pathlib import Path
 
+from scenarios.numerics import stamp_line
 from systems.boom.model import DEFAULT_SEGMENTS, MAX_SEGMENTS, MIN_SEGMENTS, PlantConfig, to_xml
+
+#: The first line of an exported file: where it was made.
+HEADER = "<!-- {} -->\n"
+
+
+def stamped_xml(config: PlantConfig | None = None) -> str:
+    """:func:`systems.boom.model.to_xml` after a comment naming the numeric environment (:data:`HEADER`)."""
+    return HEADER.format(stamp_line("the numeric environment this MJCF was generated in (python -m systems.boom.export "
+                                    "export; docs/numerics.md)")) + to_xml(config)
+
+
+def split_header(text: str) -> tuple[str | None, str]:
+    """(the fingerprint the first-line comment of an exported file records or ``None``, the MJCF after it)."""
+    from scenarios.numerics import made_in
+
+    first, sep, rest = text.partition("\n")
+    if first.startswith("<!-- ") and first.endswith(" -->") and made_in(first):
+        return made_in(first), rest
+    return None, text
 
 
 class _Parser(argparse.ArgumentParser):
@@ -71,7 +94,7 @@ def main(argv: list[str] | None = None) -> int:
             why = "Is a directory" if args.out.is_dir() else f"{args.out.parent} is not a directory"
             print(f"error: cannot write {args.out}: {why}", file=sys.stderr)
             return 3
-        xml = to_xml(PlantConfig(segments=args.segments))
+        xml = stamped_xml(PlantConfig(segments=args.segments))
         if args.out is None:
             sys.stdout.write(xml)
         else:

@@ -47,6 +47,11 @@ from dataclasses import dataclass, field
 #: controllers ran at before the systems had constants of their own.
 SAMPLE_TIME_S: float = 0.002
 
+#: The numeric environment (:func:`scenarios.numerics.fingerprint`) of the fit that gave the FITTED
+#: values: they are its result there to the last printed digit; with another BLAS kernel the fit
+#: lands within its reproducibility spread of them (its weak direction, docs/numerics.md).
+FITTED_IN = "48737fc32badf9e4"
+
 #: Model-size limits of :mod:`systems.cart_arm.model` (importable without MuJoCo).
 CART_ARM_DEFAULT_SEGMENTS = 10
 CART_ARM_DEFAULT_TIMESTEP_S = 0.0005

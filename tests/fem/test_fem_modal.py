@@ -97,7 +97,12 @@ def test_mode_shapes_mass_normalized():
     modes = fem.modal_analysis(model)
     phi = modes.shapes
     np.testing.assert_allclose(phi.T @ model.m_qq @ phi, np.eye(phi.shape[1]), atol=1e-9)
-    np.testing.assert_allclose(phi.T @ model.k_qq @ phi, np.diag(modes.omega_rad_s**2), rtol=1e-8, atol=1e-6)
+    # K-orthogonality to eigh's round-off, which is absolute on the scale of the largest eigenvalue:
+    # |φᵢᵀ K φⱼ| ≲ n ε ω²_max (n DOF; 24 here: 5.3e-15 ω²_max = 1.5e-5 with ω²_max = 2.7e9).  Measured:
+    # 4.6e-16 ω²_max (1.26e-6) with OpenBLAS's Haswell kernel, 3.3e-16 ω²_max (9.1e-7) with SkylakeX.
+    omega2 = modes.omega_rad_s**2
+    atol = phi.shape[0] * np.finfo(float).eps * omega2.max()
+    np.testing.assert_allclose(phi.T @ model.k_qq @ phi, np.diag(omega2), rtol=1e-8, atol=atol)
     assert np.all(np.diff(modes.omega_rad_s) > 0)
     assert np.all(phi[model.tip_deflection_index] >= 0)
     np.testing.assert_allclose(modes.frequencies_hz, modes.omega_rad_s / (2 * np.pi))

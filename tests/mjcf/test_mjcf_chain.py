@@ -1,6 +1,9 @@
 """The MuJoCo closed chain against the thesis kinematics (eq. 5.32-5.39)."""
 
+import functools
 import math
+import re
+from pathlib import Path
 
 import mujoco
 import numpy as np
@@ -159,13 +162,50 @@ def test_bad_config_is_rejected():
         PlantConfig(cylinder=CylinderParams(stroke_m=1.0))
 
 
-def test_committed_mjcf_matches_the_builder():
-    """systems/boom/plant_default.xml is generated (``python -m systems.boom.export --out ...``); keep it current."""
-    from pathlib import Path
+COMMITTED_MJCF = Path(__file__).resolve().parents[2] / "systems" / "boom" / "plant_default.xml"
+REGENERATE = "python -m systems.boom.export export --out systems/boom/plant_default.xml"
+_NUMBER = re.compile(r"-?\d+(?:\.\d*)?(?:[eE][-+]?\d+)?")
 
+
+@functools.cache
+def _builder_xml() -> str:
     from systems.boom.model import to_xml
 
-    committed = (Path(__file__).resolve().parents[2] / "mjcf" / "plant_default.xml").read_text()
-    assert committed == to_xml(), "regenerate with: python -m systems.boom.export --out systems/boom/plant_default.xml"
+    return to_xml()
+
+
+def test_committed_mjcf_matches_the_builder():
+    """systems/boom/plant_default.xml is generated (``REGENERATE``); keep it current.
+
+    It is the builder's output in the numeric environment its first line names (scenarios.numerics):
+    compared byte for byte there; elsewhere the test skips saying so (the next test still holds).
+    """
+    from scenarios.numerics import fingerprint, no_reference
+    from systems.boom.export import split_header
+
+    made_in, committed = split_header(COMMITTED_MJCF.read_text())
     model = mujoco.MjModel.from_xml_string(committed)
     assert model.nkey == 1 and model.key("rest").id == 0
+    if made_in != fingerprint():
+        pytest.skip(no_reference("committed MJCF", [made_in] if made_in else [], REGENERATE))
+    assert committed == _builder_xml(), f"regenerate with: {REGENERATE}"
+
+
+def test_committed_mjcf_matches_the_builder_in_any_numeric_environment():
+    """Everything but the numbers byte for byte, the numbers within the cross-environment spread.
+
+    Not a physics tolerance, a reproducibility statement: the FE-tuned hinges come from a
+    least-squares fit and an eigenproblem whose last digits are the BLAS kernel's.  Measured
+    between 48737fc32badf9e4 (OpenBLAS SkylakeX kernel) and 0f5b69ce55b7acd2 (Haswell) on the
+    same machine: 4.4e-5 relative on the numbers >= 1 (hinge stiffness 166897 vs 166890),
+    4.3e-5 absolute on those < 1 (modal armature coefficients, rest angles); the bound
+    below is 1e-4 relative + 1e-4 absolute (the largest measured difference uses 0.42 of it).
+    """
+    from systems.boom.export import split_header
+
+    _, committed = split_header(COMMITTED_MJCF.read_text())
+    built = _builder_xml()
+    assert _NUMBER.split(committed) == _NUMBER.split(built), f"the MJCF's structure changed: {REGENERATE}"
+    have = np.array([float(v) for v in _NUMBER.findall(committed)])
+    want = np.array([float(v) for v in _NUMBER.findall(built)])
+    np.testing.assert_allclose(have, want, rtol=1e-4, atol=1e-4, err_msg=f"regenerate with: {REGENERATE}")

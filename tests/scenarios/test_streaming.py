@@ -1,11 +1,16 @@
 """Streamed logging (issue 12): the same CSV bytes and the same recording content as before.
 
-The reference files in ``tests/scenarios/data/streaming/`` were written by the
-implementation that kept every sample as Python objects and built the CSV
-whole in a ``StringIO`` (commit cb84a98), *before* the loop was changed to
-preallocated arrays, a chunked CSV writer and a recording streamed during
-the run: ``python tests/scenarios/test_streaming.py --write`` regenerates
-them (only ever from a trusted implementation).
+The reference files in ``tests/scenarios/data/streaming/FINGERPRINT/`` are
+those of one numeric environment (:mod:`scenarios.numerics`, docs/numerics.md;
+its ``environment.json`` says which): the bytes are a BLAS kernel's.  Those of
+48737fc32badf9e4 were written by the implementation that kept every sample as
+Python objects and built the CSV whole in a ``StringIO`` (commit cb84a98),
+*before* the loop was changed to preallocated arrays, a chunked CSV writer and
+a recording streamed during the run; another environment's were recorded by a
+tree that reproduces those bit for bit there.  Where the current environment
+has none the test skips saying so; ``python -m pytest --record-references
+tests/scenarios/test_streaming.py`` records them (only ever from a trusted
+implementation), from runs written whole at once.
 
 Each case is a short run (0.3 s = 151 control samples) with a chunk size
 of 64 samples, so that the chunk boundaries of the CSV and of the streamed
@@ -29,7 +34,6 @@ import dataclasses
 import gzip
 import hashlib
 import json
-import sys
 import types
 from pathlib import Path
 
@@ -122,31 +126,44 @@ def recording_digest(path: Path) -> dict:
                                           for k, vals in sorted(blueprint.items())}}
 
 
-def write_reference() -> None:
-    """Regenerate the reference files from the implementation in this working tree."""
-    import tempfile
+RECORD = "python -m pytest --record-references tests/scenarios/test_streaming.py"
 
-    DATA.mkdir(parents=True, exist_ok=True)
-    for name, scenario, controller, record in CASES:
-        with tempfile.TemporaryDirectory() as tmp:
-            out = _run(scenario, controller, record, Path(tmp) / "run", chunk=None)
-            csv = (out / "timeseries.csv").read_bytes()
-            with gzip.GzipFile(DATA / f"{name}.csv.gz", "wb", mtime=0) as fh:
-                fh.write(csv)
-            if record:
-                digest = recording_digest(out / "recording.rrd")
-                (DATA / f"{name}.recording.json").write_text(json.dumps(digest, indent=1, sort_keys=True) + "\n")
-        print(f"wrote {name}: {len(csv)} CSV bytes")
+
+def reference_dir(record: bool = False) -> Path:
+    """The references of the current numeric environment; the test skips where there are none (unless recording)."""
+    from scenarios.numerics import fingerprint, no_reference, stamp
+
+    here = DATA / fingerprint()
+    if record:
+        here.mkdir(parents=True, exist_ok=True)
+        (here / "environment.json").write_text(json.dumps(stamp(), indent=1, sort_keys=True) + "\n")
+    elif not here.is_dir():
+        pytest.skip(no_reference("streaming references", [p.name for p in DATA.iterdir() if p.is_dir()], RECORD))
+    return here
+
+
+def write_reference(ref: Path, name: str, scenario: str, controller: str | None, record: bool, tmp: Path) -> None:
+    """Write case ``name``'s reference files into ``ref`` from a run of this working tree, written whole."""
+    out = _run(scenario, controller, record, tmp / "reference", chunk=None)
+    with gzip.GzipFile(ref / f"{name}.csv.gz", "wb", mtime=0) as fh:
+        fh.write((out / "timeseries.csv").read_bytes())
+    if record:
+        digest = recording_digest(out / "recording.rrd")
+        (ref / f"{name}.recording.json").write_text(json.dumps(digest, indent=1, sort_keys=True) + "\n")
 
 
 @pytest.mark.parametrize("name, scenario, controller, record", CASES, ids=[c[0] for c in CASES])
-def test_same_csv_bytes_and_recording_as_the_reference(tmp_path, name, scenario, controller, record):
+def test_same_csv_bytes_and_recording_as_the_reference(tmp_path, name, scenario, controller, record,
+                                                       record_references):
+    ref = reference_dir(record_references)
+    if record_references:
+        write_reference(ref, name, scenario, controller, record, tmp_path)
     out = _run(scenario, controller, record, tmp_path / "run")
-    expected = gzip.decompress((DATA / f"{name}.csv.gz").read_bytes())
+    expected = gzip.decompress((ref / f"{name}.csv.gz").read_bytes())
     got = (out / "timeseries.csv").read_bytes()
     assert got == expected, f"{name}: the CSV differs from the reference"
     if record:
-        want = json.loads((DATA / f"{name}.recording.json").read_text())
+        want = json.loads((ref / f"{name}.recording.json").read_text())
         have = recording_digest(out / "recording.rrd")
         # Every entity of the reference with the same content; an entity added since (a new
         # signal of a system) is not the logging's business and not compared.
@@ -255,8 +272,3 @@ def test_the_blueprint_comes_first_in_the_streamed_recording(tmp_path, monkeypat
     assert sorted(p.name for p in (tmp_path / "run").iterdir()) == ["columns.json", "metrics.json", "recording.rrd",
                                                                     "timeseries.csv"]
 
-
-if __name__ == "__main__":
-    if sys.argv[1:] != ["--write"]:
-        raise SystemExit("usage: python tests/scenarios/test_streaming.py --write  (regenerates the reference)")
-    write_reference()

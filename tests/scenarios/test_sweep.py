@@ -7,6 +7,7 @@ from __future__ import annotations
 import csv
 import hashlib
 import json
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -152,10 +153,13 @@ def test_shipped_robustness_spec():
 # -- the plant perturbations ------------------------------------------------------------------------------
 
 KEYS = ("t", "theta", "x", "p_a", "p_b", "u", "tip_z_world")
-#: sha256 of the KEYS series of a 2 s measurement-1 run, made with the tree before the plant perturbations
-#: were added (commit 97a457d~1): no override must leave the run bit-identical.
-BEFORE = {"vdc": "4c5c58dabd29d58f7f5a0b106f2c5a6e1609a6853c96505dc241fccb3753235f",
-          "p": "2aaa4ae9e77b53e0d30f629505ad9bd99c5da6aaac8c008a8ab777bb58676727"}
+#: sha256 of the KEYS series of a 2 s measurement-1 run per numeric environment (scenarios.numerics,
+#: docs/numerics.md): no override must leave the run bit-identical.  Those of 48737fc32badf9e4 were made with
+#: the tree before the plant perturbations were added (commit 97a457d~1); another environment's by a tree
+#: that reproduces those bit for bit there.
+BEFORE = Path(__file__).parent / "data" / "measurement1_bit_identity.json"
+RECORD = ("python -m pytest --record-references "
+          "tests/scenarios/test_sweep.py::test_no_override_is_bit_identical_to_before")
 
 
 def _digest(series) -> str:
@@ -164,11 +168,21 @@ def _digest(series) -> str:
 
 
 @pytest.mark.parametrize("controller", ["vdc", "p"])
-def test_no_override_is_bit_identical_to_before(controller):
+def test_no_override_is_bit_identical_to_before(controller, record_references):
+    from scenarios.numerics import description, fingerprint, no_reference
     from scenarios.runner import RunConfig, run
 
+    before = json.loads(BEFORE.read_text())
+    here = before.get(fingerprint(), {})
+    if controller not in here and not record_references:
+        pytest.skip(no_reference(f"bit-identity hash ({controller})", [k for k, v in before.items() if controller in v],
+                                 RECORD))
     s = run(RunConfig("measurement1", controller=controller, duration_s=2.0, write=False, record=False)).series
-    assert _digest(s) == BEFORE[controller]
+    if record_references:
+        here = before.setdefault(fingerprint(), {})
+        here.update({"environment": description(), controller: _digest(s)})
+        BEFORE.write_text(json.dumps(before, indent=1, sort_keys=True) + "\n")
+    assert _digest(s) == here[controller]
 
 
 def test_perturbations_reach_the_plant_not_the_controller():

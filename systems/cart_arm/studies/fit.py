@@ -565,6 +565,9 @@ def main(argv: list[str] | None = None) -> int:
     args = parser.parse_args(argv)
     result = fit(segments=args.segments)
     s = result.summary()
+    from scenarios.numerics import stamp
+
+    s["numerics"] = stamp()  # where the last digits come from (params.FITTED_IN)
     if args.json:
         json.dump(s, sys.stdout, indent=2)
         sys.stdout.write("\n")
@@ -573,6 +576,7 @@ def main(argv: list[str] | None = None) -> int:
     for k, v in s["values"].items():
         print(f"  {k:32s} {v!r}")
     print(f"  arm damping ratios (bare clamped arm, modes 1-2): {s['arm_damping_ratios']!r}")
+    print(f"  numeric environment: {s['numerics']['fingerprint']} ({s['numerics']['environment']})")
     for name in ("table1", "table2"):
         t = s[name]
         print(f"{name}: zeros {t['zeros']}, residual norm {s['residual_norm' + name[-1]]:.4g}")

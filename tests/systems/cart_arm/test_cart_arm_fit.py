@@ -1,5 +1,9 @@
 """The shipped reconstructed values are what ``python -m systems.cart_arm.studies.fit`` prints.
 
+Exactly (to the printed digits) in the numeric environment they were fitted in
+(``params.FITTED_IN``, :mod:`scenarios.numerics`), within the fit's measured
+reproducibility spread (:data:`SPREAD`) in another.
+
 The fit takes ~1 s (one model build per variant, then small eigenproblems),
 so it runs in the normal suite.
 """
@@ -10,7 +14,7 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from systems.cart_arm.params import CartArmParams
+from systems.cart_arm.params import FITTED_IN, CartArmParams
 from systems.cart_arm.studies.fit import (
     TABLE1,
     TABLE2,
@@ -30,11 +34,32 @@ def result():
     return fit()
 
 
+#: How far the fit's result moves with the numeric environment (a reproducibility statement, not a
+#: physics tolerance): the Table-1 fit has a weak direction (r against the extra cart mass), along
+#: which another BLAS kernel's last digits take the optimizer elsewhere.  Measured between
+#: 48737fc32badf9e4 (OpenBLAS SkylakeX kernel, the shipped values) and 0f5b69ce55b7acd2 (Haswell):
+#: r 0.599289 vs 0.600473 (2.0e-3), extra cart mass 8.1e-3, C_v1 4.5e-4, α 2.1e-3, forearm motor
+#: mass 4.3e-3; the values the fit holds or puts on a bound (cart C_v, β, elbow mass 0) do not move.
+#: The bounds are twice the measured spread.
+SPREAD = {"pulley_radius_m": 4e-3, "extra_cart_mass_kg": 1.6e-2, "arm_viscous_drag_n_m_s_rad": 1e-3,
+          "rayleigh_alpha_1_s": 4.2e-3, "forearm_motor_mass_kg": 8.6e-3}
+
+
+def _tolerance(name: str) -> dict:
+    """Exact (the printed digits) where the shipped values were fitted, else the measured spread."""
+    from scenarios.numerics import fingerprint
+
+    if fingerprint() == FITTED_IN:
+        return {"rel": 1e-5, "abs": 1e-12}
+    return {"rel": SPREAD.get(name, 0.0), "abs": 1e-12}
+
+
 def test_defaults_equal_the_fit(result):
     shipped = FitParameters.from_params(CartArmParams())
     for name, value in vars(result.values).items():
-        assert getattr(shipped, name) == pytest.approx(value, rel=1e-5, abs=1e-12), name
-    assert CartArmParams().arm.damping_ratios == pytest.approx(result.params_one_arm.arm.damping_ratios, rel=1e-5)
+        assert getattr(shipped, name) == pytest.approx(value, **_tolerance(name)), name
+    assert CartArmParams().arm.damping_ratios == pytest.approx(result.params_one_arm.arm.damping_ratios,
+                                                               **_tolerance("rayleigh_alpha_1_s"))
 
 
 def test_residual_at_the_shipped_values_is_the_minimum():
@@ -64,7 +89,9 @@ def test_command_line_json(capsys):
     assert main(["--json"]) == 0
     out = json.loads(capsys.readouterr().out)
     assert out["table1"]["zeros"] == 2 and out["table2"]["zeros"] == 3
-    assert out["values"]["pulley_radius_m"] == pytest.approx(CartArmParams().pulley_radius_m, rel=1e-5)
+    assert out["values"]["pulley_radius_m"] == pytest.approx(CartArmParams().pulley_radius_m,
+                                                             **_tolerance("pulley_radius_m"))
+    assert set(out["numerics"]) == {"fingerprint", "environment"}
 
 
 def test_table2_needs_the_absolute_wire_drive():
