@@ -136,7 +136,9 @@ def reference_dir(record: bool = False) -> Path:
     here = DATA / fingerprint()
     if record:
         here.mkdir(parents=True, exist_ok=True)
-        (here / "environment.json").write_text(json.dumps(stamp(), indent=1, sort_keys=True) + "\n")
+        env = here / "environment.json"
+        info = {**(json.loads(env.read_text()) if env.is_file() else {}), **stamp()}  # a note stays
+        env.write_text(json.dumps(info, indent=1, sort_keys=True) + "\n")
     elif not here.is_dir():
         pytest.skip(no_reference("streaming references", [p.name for p in DATA.iterdir() if p.is_dir()], RECORD))
     return here
