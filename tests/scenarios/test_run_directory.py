@@ -13,10 +13,10 @@ from __future__ import annotations
 import errno
 import json
 import os
+import select
 import signal
 import subprocess
 import sys
-import time
 from pathlib import Path
 
 import numpy as np
@@ -54,20 +54,41 @@ def _cli(args, capsys) -> tuple[int, str, str]:
     return code, captured.out, captured.err
 
 
+#: The child of :func:`_spawn`: ``python -m scenarios`` whose run says ``simulating`` on stdout once 0.1 s
+#: is simulated (> 10 control samples), from the loop's progress reports (passed on to any bar).  It wraps
+#: the runner's ``run``, not ``Simulation.run``, whose frame the runner reads for what was simulated.
+_REPORTING_CHILD = """
+import runpy, sys
+import scenarios.runner as runner
+_run = runner.run
+def run(config, *args, progress=None, **kwargs):
+    told = []
+    def report(fraction):
+        if progress is not None:
+            progress(fraction)
+        if not told and fraction * config.duration_s >= 0.1:
+            told.append(True)
+            print("simulating", flush=True)
+    return _run(config, *args, progress=report, **kwargs)
+runner.run = run
+runpy.run_module("scenarios", run_name="__main__", alter_sys=True)
+"""
+
+
 def _spawn(*args: str) -> subprocess.Popen:
     env = dict(os.environ, PYTHONPATH=str(REPO))
-    return subprocess.Popen([sys.executable, "-m", "scenarios", "run", *args, "--no-progress"],
+    return subprocess.Popen([sys.executable, "-c", _REPORTING_CHILD, "run", *args, "--no-progress"],
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env)
 
 
-def _wait_simulating(proc: subprocess.Popen, out: Path, *, extra_s: float = 0.8) -> None:
-    """Until ``proc`` has its temporary directory beside ``out`` (it is simulating), then ``extra_s`` more."""
-    deadline = time.monotonic() + 120.0
-    while not any(p.name.startswith(f".{out.name}.new-") for p in out.parent.iterdir()):
-        assert proc.poll() is None, proc.communicate()
-        assert time.monotonic() < deadline, "the run never started simulating"
-        time.sleep(0.05)
-    time.sleep(extra_s)
+def _wait_simulating(proc: subprocess.Popen, out: Path) -> None:
+    """Until ``proc`` has simulated 0.1 s (its ``simulating`` line) in its temporary directory beside
+    ``out``: an event, not a guess of how long the start takes on a loaded machine."""
+    ready, _, _ = select.select([proc.stdout], [], [], 120.0)
+    assert ready, "the run never started simulating"
+    line = proc.stdout.readline()
+    assert line == "simulating\n", (line, proc.communicate())
+    assert any(p.name.startswith(f".{out.name}.new-") for p in out.parent.iterdir())
     assert proc.poll() is None, "the run ended before the signal"
 
 
@@ -168,7 +189,7 @@ def test_sigterm_and_a_concurrent_run(tmp_path, capsys):
     before = _snapshot(out)
     proc = _spawn("measurement1", "--duration", "60", "--out", str(out))
     try:
-        _wait_simulating(proc, out, extra_s=0.2)
+        _wait_simulating(proc, out)
         code, _, err = _cli(["run", "valve-step", "--duration", "0.1", "--out", str(out), "--no-progress"], capsys)
         assert code == EXIT_BUSY and "in use by another run" in _one_line(err)
         proc.send_signal(signal.SIGTERM)
