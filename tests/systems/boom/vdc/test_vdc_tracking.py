@@ -55,7 +55,7 @@ def test_measurement1_residual_vibration_on_the_mean_of_the_seeds():
     The p-p of one 2 s window moves from seed to seed (the sensor noise) and from one BLAS kernel to
     another on the same seed (the hinges' last digits, scenarios.numerics) by as much.  Measured
     (mm, seeds 0-4) with OpenBLAS's SkylakeX kernel (48737fc32badf9e4): 0.278 0.275 0.264 0.218
-    0.252, mean of 0-2 0.273; with its Haswell kernel (0f5b69ce55b7acd2): 0.313 0.249 0.233 0.207
+    0.252, mean of 0-2 0.272; with its Haswell kernel (0f5b69ce55b7acd2): 0.313 0.249 0.233 0.207
     0.212, mean of 0-2 0.265.  Seed 0 alone is 0.278 with one kernel and 0.313 with the other: a
     per-seed bound tested one realisation.
     """
