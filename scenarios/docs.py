@@ -310,7 +310,7 @@ def other_numerics_reason(report: Report) -> str:
     made = sorted({fp for _, fp in report.other_numerics.values()})
     return (f"generated blocks {', '.join(sorted(report.other_numerics))} were made in numeric environment "
             f"{', '.join(made)} and differ in this one, {_fingerprint()} ({description()}): not comparable here; "
-            f"`python -m scenarios.docs` in this environment makes it theirs (docs/numerics.md)")
+            f"`python -m scenarios.docs` here would make the pages this environment's (docs/numerics.md)")
 
 
 def main(argv: list[str] | None = None) -> int:
