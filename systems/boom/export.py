@@ -38,7 +38,7 @@ def split_header(text: str) -> tuple[str | None, str]:
     """(the fingerprint the first-line comment of an exported file records or ``None``, the MJCF after it)."""
     from scenarios.numerics import made_in
 
-    first, sep, rest = text.partition("\n")
+    first, _, rest = text.partition("\n")
     if first.startswith("<!-- ") and first.endswith(" -->") and made_in(first):
         return made_in(first), rest
     return None, text

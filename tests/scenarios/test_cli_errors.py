@@ -144,8 +144,12 @@ def test_mjcf_export_errors_are_one_line(argv, code, text, tmp_path, capsys):
 def test_mjcf_export_writes_the_file(tmp_path, capsys):
     from systems.boom.export import main as mjcf_main
 
+    from scenarios.numerics import fingerprint
+    from systems.boom.export import split_header
+
     code, _, err = _call(mjcf_main, ["export", "--segments", "3", "--out", str(tmp_path / "p.xml")], capsys)
-    assert code == 0 and err == "" and (tmp_path / "p.xml").read_text().startswith("<mujoco")
+    made_in, xml = split_header((tmp_path / "p.xml").read_text())  # a first line naming its numeric environment
+    assert code == 0 and err == "" and made_in == fingerprint() and xml.startswith("<mujoco")
     assert [p.name for p in tmp_path.iterdir()] == ["p.xml"]
 
 

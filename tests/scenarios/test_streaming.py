@@ -273,4 +273,3 @@ def test_the_blueprint_comes_first_in_the_streamed_recording(tmp_path, monkeypat
     assert "send_blueprint" not in [name for name, _ in mine]
     assert sorted(p.name for p in (tmp_path / "run").iterdir()) == ["columns.json", "metrics.json", "recording.rrd",
                                                                     "timeseries.csv"]
-
