@@ -1,4 +1,4 @@
-<!-- numerics=48737fc32badf9e4 (numpy 2.4.6 (OpenBLAS 0.3.31.188.0 SkylakeX), scipy 1.17.1 (OpenBLAS 0.3.30 SkylakeX), x86_64, Python 3.11.7): the numeric environment this MJCF was generated in (python -m systems.boom.export export; docs/numerics.md) -->
+<!-- numerics=48737fc32badf9e4 (numpy 2.4.6 (OpenBLAS 0.3.31.188.0 SkylakeX), scipy 1.17.1 (OpenBLAS 0.3.30 SkylakeX), x86_64, Python 3.11.7): the numeric environment this MJCF was generated in (python -m systems.boom.export; docs/numerics.md) -->
 <mujoco model="flexible_hydraulic_boom">
   <compiler angle="radian"/>
 
