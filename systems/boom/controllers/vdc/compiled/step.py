@@ -79,7 +79,7 @@ def sources_digest() -> str:
 @functools.cache
 def reference_digest() -> str:
     """sha256 (16 hex digits) of :data:`REFERENCE_SOURCES`, in order (once per process)."""
-    root = _HERE.parent.parent
+    root = _HERE.parents[4]  # the repository root
     return _digest(root / name for name in REFERENCE_SOURCES)
 
 
