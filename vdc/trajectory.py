@@ -36,6 +36,13 @@
 
 Units: angles in rad, time in s.  ``evaluate(t)`` takes and returns plain
 floats (fast, for the control loop); ``evaluate_array(t)`` is vectorised.
+
+Each per-sample evaluation is written once, as a plain function over floats
+(:func:`cubic_path`, :func:`horner`, :func:`smooth_path`, :func:`sine_wave`;
+numba-compilable, no numba import here): the classes call them, and so do
+the packed forms a compiled controller uses: :func:`pack_trajectory` puts a
+trajectory's constants into a float vector (:data:`TRAJ_SLOTS`) read by
+:func:`path_derivatives` and :func:`trajectory_evaluate`.
 """
 
 from __future__ import annotations
@@ -46,7 +53,21 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-__all__ = ["PATH_ORDERS", "CubicPath", "Sine", "SmoothPath", "Trajectory"]
+__all__ = [
+    "PATH_ORDERS",
+    "TRAJ_SLOTS",
+    "CubicPath",
+    "Sine",
+    "SmoothPath",
+    "Trajectory",
+    "cubic_path",
+    "horner",
+    "pack_trajectory",
+    "path_derivatives",
+    "sine_wave",
+    "smooth_path",
+    "trajectory_evaluate",
+]
 
 _TWO_PI = 2.0 * math.pi
 FloatTriple = tuple[float, float, float]
@@ -58,6 +79,64 @@ def _finite(name: str, value: float) -> float:
     if not math.isfinite(v):
         raise ValueError(f"{name} must be finite, got {value!r}")
     return v
+
+
+def cubic_path(t_s, t0_s, tf_s, q0_rad, qf_rad, a1, a2, a3):
+    """``(q, q̇, q̈, q⃛)`` of the shifted-time cubic ``q0 + a1 τ + a2 τ² + a3 τ³`` (eq. 6.4-6.12), τ = t - t0.
+
+    Held at q0 before t0 and at qf after tf (rates 0); the third derivative
+    is ``6 a3`` on [t0, tf] (the acceleration steps at the ends are not
+    impulses here), 0 outside.
+    """
+    if t_s < t0_s:
+        return q0_rad, 0.0, 0.0, 0.0
+    if t_s > tf_s:
+        return qf_rad, 0.0, 0.0, 0.0
+    tau = t_s - t0_s
+    return (
+        q0_rad + tau * (a1 + tau * (a2 + tau * a3)),
+        a1 + tau * (2.0 * a2 + 3.0 * tau * a3),
+        2.0 * a2 + 6.0 * tau * a3,
+        6.0 * a3,
+    )
+
+
+def horner(coeffs, n, tau):
+    """``Σ_{i<n} coeffs[i] τ^i`` by Horner's rule, highest power first."""
+    acc = 0.0
+    for i in range(n - 1, -1, -1):
+        acc = acc * tau + coeffs[i]
+    return acc
+
+
+def smooth_path(t_s, t0_s, tf_s, coeffs, n):
+    """One derivative of a :class:`SmoothPath` at t (without q0 for q itself), ``coeffs[:n]`` its
+    coefficients in τ = t - t0; 0 outside (t0, tf), where the path holds."""
+    if t_s <= t0_s or t_s >= tf_s:
+        return 0.0
+    return horner(coeffs, n, t_s - t0_s)
+
+
+def sine_wave(t_s, amplitude_rad, omega_rad_s, start_s, ramp_s):
+    """``(q, q̇, q̈)`` of the faded-in sine ``A e(t) sin(ω (t - t_s))`` (0 before t_s; :class:`Sine`)."""
+    tau = t_s - start_s
+    if tau <= 0.0:
+        return 0.0, 0.0, 0.0
+    w, a = omega_rad_s, amplitude_rad
+    sn = math.sin(w * tau)
+    cs = math.cos(w * tau)
+    p = a * sn
+    v = a * w * cs
+    acc = -a * w * w * sn
+    tr = ramp_s
+    if tau >= tr:
+        return p, v, acc
+    s = tau / tr
+    s2 = s * s
+    e = s2 * s * (10.0 + s * (-15.0 + 6.0 * s))
+    de = 30.0 * s2 * (1.0 + s * (-2.0 + s)) / tr
+    dde = 60.0 * s * (1.0 + s * (-3.0 + 2.0 * s)) / (tr * tr)
+    return e * p, e * v + de * p, e * acc + 2.0 * de * v + dde * p
 
 
 @dataclass(frozen=True)
@@ -105,29 +184,18 @@ class CubicPath:
         return self.tf_s - self.t0_s
 
     def evaluate(self, t_s: float) -> FloatTriple:
-        """``(q, q̇, q̈)`` at time t (rad, rad/s, rad/s²); held outside [t0, tf]."""
-        if t_s < self.t0_s:
-            return (self.q0_rad, 0.0, 0.0)
-        if t_s > self.tf_s:
-            return (self.qf_rad, 0.0, 0.0)
-        tau = t_s - self.t0_s
-        a1, a2, a3 = self.v0_rad_s, self._a2, self._a3
-        return (
-            self.q0_rad + tau * (a1 + tau * (a2 + tau * a3)),
-            a1 + tau * (2.0 * a2 + 3.0 * tau * a3),
-            2.0 * a2 + 6.0 * tau * a3,
-        )
+        """``(q, q̇, q̈)`` at time t (rad, rad/s, rad/s²); held outside [t0, tf] (:func:`cubic_path`)."""
+        q, v, a, _ = cubic_path(t_s, self.t0_s, self.tf_s, self.q0_rad, self.qf_rad, self.v0_rad_s, self._a2,
+                                self._a3)
+        return (q, v, a)
 
     def derivatives(self, t_s: float, n: int = 2) -> list[float]:
         """``[q, q̇, ..., q⁽ⁿ⁾]`` at time t; the cubic's third derivative is
         ``6 A3`` inside the path (its acceleration steps at t0, tf are not
         impulses here), zero outside."""
-        q, v, a = self.evaluate(t_s)
-        out = [q, v, a][: n + 1]
-        if n >= 3:
-            inside = self.t0_s <= t_s <= self.tf_s
-            out.append(6.0 * self._a3 if inside else 0.0)
-            out.extend([0.0] * (n - 3))
+        out = list(cubic_path(t_s, self.t0_s, self.tf_s, self.q0_rad, self.qf_rad, self.v0_rad_s, self._a2,
+                              self._a3))[: n + 1]
+        out.extend([0.0] * (n - 3))
         return out
 
     def evaluate_array(self, t_s: ArrayLike) -> ArrayTriple:
@@ -217,20 +285,10 @@ class SmoothPath:
         return self.tf_s - self.t0_s
 
     def derivatives(self, t_s: float, n: int = 2) -> list[float]:
-        """``[q, q̇, ..., q⁽ⁿ⁾]`` at time t (rad, rad/s, ...); held outside [t0, tf]."""
-        if t_s <= self.t0_s or t_s >= self.tf_s:
-            return [self.q0_rad if t_s <= self.t0_s else self.qf_rad] + [0.0] * n
-        tau = t_s - self.t0_s
-        out = []
-        for k in range(n + 1):
-            if k >= len(self._d):
-                out.append(0.0)
-                continue
-            acc = 0.0
-            for a in reversed(self._d[k]):
-                acc = acc * tau + a
-            out.append(acc)
-        out[0] += self.q0_rad
+        """``[q, q̇, ..., q⁽ⁿ⁾]`` at time t (rad, rad/s, ...); held outside [t0, tf] (:func:`smooth_path`)."""
+        t0, tf, q0, qf, d = self.t0_s, self.tf_s, self.q0_rad, self.qf_rad, self._d
+        out = [smooth_path(t_s, t0, tf, d[k], len(d[k])) if k < len(d) else 0.0 for k in range(n + 1)]
+        out[0] = (q0 if t_s <= t0 else qf) if (t_s <= t0 or t_s >= tf) else out[0] + q0
         return out
 
     def evaluate(self, t_s: float) -> FloatTriple:
@@ -287,22 +345,8 @@ class Sine:
         object.__setattr__(self, "_ramp_s", self.ramp_periods / self.frequency_hz)
 
     def evaluate(self, t_s: float) -> FloatTriple:
-        """``(q, q̇, q̈)`` of the sine at time t (rad, rad/s, rad/s²)."""
-        tau = t_s - self.start_s
-        if tau <= 0.0:
-            return (0.0, 0.0, 0.0)
-        w, a = self._omega, self.amplitude_rad
-        sn, cs = math.sin(w * tau), math.cos(w * tau)
-        p, v, acc = a * sn, a * w * cs, -a * w * w * sn
-        tr = self._ramp_s
-        if tau >= tr:
-            return (p, v, acc)
-        s = tau / tr
-        s2 = s * s
-        e = s2 * s * (10.0 + s * (-15.0 + 6.0 * s))
-        de = 30.0 * s2 * (1.0 + s * (-2.0 + s)) / tr
-        dde = 60.0 * s * (1.0 + s * (-3.0 + 2.0 * s)) / (tr * tr)
-        return (e * p, e * v + de * p, e * acc + 2.0 * de * v + dde * p)
+        """``(q, q̇, q̈)`` of the sine at time t (rad, rad/s, rad/s²) (:func:`sine_wave`)."""
+        return sine_wave(t_s, self.amplitude_rad, self._omega, self.start_s, self._ramp_s)
 
     def evaluate_array(self, t_s: ArrayLike) -> ArrayTriple:
         """Vectorised :meth:`evaluate`."""
@@ -375,3 +419,87 @@ class Trajectory:
             return q, v, a
         sq, sv, sa = self.sine.evaluate_array(t_s)
         return q + sq, v + sv, a + sa
+
+
+# ---------------------------------------------------------------------------
+# The packed form (a compiled controller's trajectory)
+# ---------------------------------------------------------------------------
+#: Length of :func:`pack_trajectory`'s vector.  Layout: 0 kind (1 cubic, 2 smooth), 1 t0, 2 tf, 3 q0,
+#: 4 qf, 5-7 the cubic's a1 (= q'0), a2, a3; 8 the number of a SmoothPath's coefficient rows kept
+#: (those of q - q0 and its derivatives 0..5), 9-56 row k at 9 + 8 k (zero-padded), 57-62 the rows'
+#: lengths; 63 has a sine (0/1), 64 its amplitude (rad), 65 ω (rad/s), 66 start (s), 67 ramp (s).
+TRAJ_SLOTS = 68
+_ROWS = 9
+_ROW_LEN = 57
+_SINE = 63
+
+
+def pack_trajectory(traj) -> np.ndarray:
+    """The float vector (:data:`TRAJ_SLOTS`) of a trajectory with ``path`` (:class:`CubicPath` or
+    :class:`SmoothPath`) and ``sine`` (:class:`Sine` or None) attributes, e.g. a :class:`Trajectory`.
+
+    Raises NotImplementedError for other path or sine classes.
+    """
+    path = getattr(traj, "path", None)
+    sine = getattr(traj, "sine", None)
+    p = np.zeros(TRAJ_SLOTS)
+    if type(path) is CubicPath:
+        p[0] = 1.0
+        p[5], p[6], p[7] = path.v0_rad_s, path._a2, path._a3
+    elif type(path) is SmoothPath:
+        p[0] = 2.0
+        rows = path._d[:6]  # path_derivatives reads q .. q⁽⁵⁾
+        if any(len(row) > 8 for row in rows):
+            raise NotImplementedError(f"SmoothPath of order {path.order} has more than 8 coefficients")
+        p[8] = len(rows)
+        for k, row in enumerate(rows):
+            p[_ROWS + 8 * k:_ROWS + 8 * k + len(row)] = row
+            p[_ROW_LEN + k] = len(row)
+    else:
+        raise NotImplementedError(f"no packed form for a path of type {type(path).__name__}")
+    p[1], p[2], p[3], p[4] = path.t0_s, path.tf_s, path.q0_rad, path.qf_rad
+    if sine is not None:
+        if type(sine) is not Sine:
+            raise NotImplementedError(f"no packed form for a sine of type {type(sine).__name__}")
+        p[_SINE] = 1.0
+        p[_SINE + 1:_SINE + 5] = (sine.amplitude_rad, sine._omega, sine.start_s, sine._ramp_s)
+    return p
+
+
+def _smooth_row(tp, k, t_s):
+    """Derivative k of the packed SmoothPath (0 beyond the rows kept)."""
+    if k >= int(tp[8]):
+        return 0.0
+    o = _ROWS + 8 * k
+    return smooth_path(t_s, tp[1], tp[2], tp[o:o + 8], int(tp[_ROW_LEN + k]))
+
+
+def path_derivatives(tp, t_s):
+    """``(q, q̇, q̈, q⁽³⁾, q⁽⁴⁾, q⁽⁵⁾)`` of the packed trajectory's path at t (``path.derivatives(t, 5)``)."""
+    t0 = tp[1]
+    tf = tp[2]
+    q0 = tp[3]
+    qf = tp[4]
+    if tp[0] == 1.0:
+        q, v, a, j = cubic_path(t_s, t0, tf, q0, qf, tp[5], tp[6], tp[7])
+        return q, v, a, j, 0.0, 0.0
+    if t_s <= t0 or t_s >= tf:
+        return (q0 if t_s <= t0 else qf), 0.0, 0.0, 0.0, 0.0, 0.0
+    return (_smooth_row(tp, 0, t_s) + q0, _smooth_row(tp, 1, t_s), _smooth_row(tp, 2, t_s),
+            _smooth_row(tp, 3, t_s), _smooth_row(tp, 4, t_s), _smooth_row(tp, 5, t_s))
+
+
+def trajectory_sine(tp, t_s):
+    """``(q, q̇, q̈)`` of the packed trajectory's sine at t (zeros without one)."""
+    if tp[_SINE] == 0.0:
+        return 0.0, 0.0, 0.0
+    return sine_wave(t_s, tp[_SINE + 1], tp[_SINE + 2], tp[_SINE + 3], tp[_SINE + 4])
+
+
+def trajectory_evaluate(tp, t_s):
+    """``(θ_d, θ̇_d, θ̈_d)`` of the packed trajectory at t: :meth:`Trajectory.evaluate`."""
+    q, v, a, _, _, _ = path_derivatives(tp, t_s)
+    if tp[_SINE] == 0.0:
+        return q, v, a
+    sq, sv, sa = trajectory_sine(tp, t_s)
+    return q + sq, v + sv, a + sa

@@ -43,6 +43,14 @@ on both sides, :func:`valve_forward` (5.142) and :func:`valve_inverse`
 (5.148) are exact inverses.
 
 Pressures are gauge (as the transducers read and as eq. 5.140 needs).
+
+One sample is :func:`actuator_step`, a plain function (numba-compilable,
+:mod:`systems.boom.controllers.vdc.jit`) over the constants and the state of
+:class:`ActuatorController` as float vectors (its :attr:`~ActuatorController.p`,
+:attr:`~ActuatorController.s`); the friction model is that of
+:mod:`hydraulics.friction` (:func:`~hydraulics.friction.advance_friction_state`,
+:func:`~hydraulics.friction.friction_regressor`), called with a
+:class:`FrictionConstants` view of the parameters.
 """
 
 from __future__ import annotations
@@ -53,13 +61,18 @@ from typing import NamedTuple
 from hydraulics.friction import advance_friction_state, friction_regressor, friction_theta
 from hydraulics.params import HydraulicsParams
 from systems.boom.params.constants import SAMPLE_TIME_S
-from vdc.filters import DerivativeFilter, GMAFilter
+import numpy as np
+
+from vdc.filters import DERIVATIVE_SLOTS, GMA_SLOTS, derivative_unprime, derivative_update, gma_update
 from systems.boom.controllers.vdc.gains import SignalConditioning, VDCGains, VDCOptions
 
 __all__ = [
     "ActuatorController",
     "ActuatorOutput",
+    "FrictionConstants",
     "ValveModel",
+    "actuator_step",
+    "effective_lengths",
     "valve_forward",
     "valve_gains",
     "valve_inverse",
@@ -106,8 +119,13 @@ class ValveModel(NamedTuple):
 
     def effective_lengths(self, x: float) -> tuple[float, float]:
         """``(x_a, x_b)`` = ``((V_a0 + A_a x)/A_a, (V_b0 + A_b(l_0 - x))/A_b)``, x clipped to [0, l_0]."""
-        xs = 0.0 if x < 0.0 else (self.stroke if x > self.stroke else x)
-        return self.len_a0 + xs, self.len_b0 + self.stroke - xs
+        return effective_lengths(self.stroke, self.len_a0, self.len_b0, x)
+
+
+def effective_lengths(stroke_m, len_a0_m, len_b0_m, x_m):
+    """``(x_a, x_b)`` = ``(V_a0/A_a + x, V_b0/A_b + l_0 - x)`` (m), x clipped to [0, l_0] (module docstring)."""
+    xs = 0.0 if x_m < 0.0 else (stroke_m if x_m > stroke_m else x_m)
+    return len_a0_m + xs, len_b0_m + stroke_m - xs
 
 
 def valve_gains(vm: ValveModel, p_a: float, p_b: float, p_s: float, x: float) -> tuple[float, float]:
@@ -121,10 +139,9 @@ def valve_gains(vm: ValveModel, p_a: float, p_b: float, p_s: float, x: float) ->
         p_s = p_r
     pa = p_r if p_a < p_r else (p_s if p_a > p_s else p_a)
     pb = p_r if p_b < p_r else (p_s if p_b > p_s else p_b)
-    xa, xb = vm.effective_lengths(x)
-    sqrt = math.sqrt
-    d_pos = vm.c_p1 * sqrt(p_s - pa) / xa + vm.c_n2 * sqrt(pb - p_r) / xb  # 5.145
-    d_neg = vm.c_n1 * sqrt(pa - p_r) / xa + vm.c_p2 * sqrt(p_s - pb) / xb  # 5.146
+    xa, xb = effective_lengths(vm.stroke, vm.len_a0, vm.len_b0, x)
+    d_pos = vm.c_p1 * math.sqrt(p_s - pa) / xa + vm.c_n2 * math.sqrt(pb - p_r) / xb  # 5.145
+    d_neg = vm.c_n1 * math.sqrt(pa - p_r) / xa + vm.c_p2 * math.sqrt(p_s - pb) / xb  # 5.146
     d_min = vm.d_min
     return (d_pos if d_pos > d_min else d_min), (d_neg if d_neg > d_min else d_min)
 
@@ -174,8 +191,128 @@ class ActuatorOutput(NamedTuple):
     p_act: float
 
 
+class FrictionConstants(NamedTuple):
+    """The :class:`hydraulics.params.FrictionParams` fields that :mod:`hydraulics.friction`'s regressor and state
+    update read (a namedtuple, so that the compiled step can pass it)."""
+
+    z_ss_m: float
+    phi: float
+    delta_per_n: float
+    delta1_s_per_m: float
+    speed_filter_rate_per_s: float
+
+
+# Constants ``p`` of :func:`actuator_step`: the ValveModel fields, 1/β, the flow areas A_a, A_b of
+# θ_d, K_Fp, K_x, h, friction compensation (0/1), the FrictionConstants, θ_f (7), 1/(35 h), regressors
+# (0/1), then per GMA filter (f_p, p_a, p_b, p_s, ẋ, ẋ_r, f_pr): on (0/1), α, 1 - α.
+P_VM = 0
+P_INV_BETA = P_VM + len(ValveModel._fields)
+P_FLOW_A, P_FLOW_B, P_KFP, P_KX, P_DT, P_FRIC = range(P_INV_BETA + 1, P_INV_BETA + 7)
+P_FRICTION = P_FRIC + 1
+P_THETA_F = P_FRICTION + len(FrictionConstants._fields)
+P_D_INV = P_THETA_F + 7
+P_TRACK = P_D_INV + 1
+P_GMA = P_TRACK + 1
+G_FP, G_PA, G_PB, G_PS, G_XD, G_XDR, G_FPR = range(7)
+P_SLOTS = P_GMA + 3 * 7
+# State ``s``: friction z, x̃; the seven GMA filters; the eq. 6.2 filter of f_pr.
+S_Z, S_XT = 0, 1
+S_GMA = 2
+S_DERIV = S_GMA + GMA_SLOTS * 7
+S_SLOTS = S_DERIV + DERIVATIVE_SLOTS
+_GMA_SWITCHES = ("gma_f_p", "gma_p_a", "gma_p_b", "gma_p_s", "gma_xdot", "gma_xdot_r", "gma_f_pr")
+_NO_REGRESSORS = ((0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0), (0.0, 0.0, 0.0), (0.0, 0.0, 0.0, 0.0), 0.0, False)
+
+
+def _gma(p, s, g, x):
+    """GMA filter g (Table 2) if it is switched on, else x."""
+    j = P_GMA + 3 * g
+    if p[j] != 0.0:
+        return gma_update(s, S_GMA + GMA_SLOTS * g, p[j + 1], p[j + 2], x)
+    return x
+
+
+def actuator_step(p, s, f_cr, xdot_r, xdot, x, p_a, p_b, p_s):
+    """One sample of eq. 5.129-5.153 and 5.148; advances ``s``.
+
+    Parameters
+    ----------
+    p, s : float64 arrays
+        :attr:`ActuatorController.p`, :attr:`ActuatorController.s`.
+    f_cr, xdot_r, xdot, x, p_a, p_b, p_s : float
+        As :meth:`ActuatorController.step`.
+
+    Returns
+    -------
+    (ActuatorOutput, regressors)
+        ``regressors = (Y_f, Y_d, Y_v(u), f_pr - f_p, saturated)`` where the
+        constants ask for them (the adaptation), zeros otherwise.
+    """
+    vm = ValveModel(p[0], p[1], p[2], p[3], p[4], p[5], p[6], p[7], p[8], p[9], p[10], p[11], p[12])
+    fc = FrictionConstants(p[P_FRICTION], p[P_FRICTION + 1], p[P_FRICTION + 2], p[P_FRICTION + 3],
+                           p[P_FRICTION + 4])
+    # -- signal conditioning (Table 2) --
+    f_p_raw = vm.area_a * p_a - vm.area_b * p_b  # 5.140 (raw pressures)
+    f_p = _gma(p, s, G_FP, f_p_raw)
+    pa = _gma(p, s, G_PA, p_a)
+    pb = _gma(p, s, G_PB, p_b)
+    ps = _gma(p, s, G_PS, p_s)
+    xd = _gma(p, s, G_XD, xdot)
+    xdr = _gma(p, s, G_XDR, xdot_r)
+    # -- friction (5.122, 5.127, 5.129-5.131) --
+    z, xt = advance_friction_state(s[S_Z], s[S_XT], xd, p[P_DT], fc)
+    s[S_Z] = z
+    s[S_XT] = xt
+    if p[P_FRIC] != 0.0:
+        y = friction_regressor(z, xd, xt, f_cr, fc)  # F_d = f_cr
+        t = P_THETA_F
+        f_f = (y[0] * p[t] + y[1] * p[t + 1] + y[2] * p[t + 2] + y[3] * p[t + 3] + y[4] * p[t + 4]
+               + y[5] * p[t + 5] + y[6] * p[t + 6])
+    else:
+        f_f = 0.0
+    f_pr_raw = f_cr + f_f  # 5.151
+    f_pr = _gma(p, s, G_FPR, f_pr_raw)
+    f_pr_dot = derivative_update(s, S_DERIV, p[P_D_INV], f_pr)  # Table 2: eq. 6.2
+    # -- 5.149 with the effective chamber lengths --
+    xa, xb = effective_lengths(vm.stroke, vm.len_a0, vm.len_b0, x)
+    u_fd = (
+        f_pr_dot * p[P_INV_BETA] + (p[P_FLOW_A] / xa + p[P_FLOW_B] / xb) * xd  # Y_c θ_c (5.152-5.153)
+        + p[P_KFP] * (f_pr - f_p)
+        + p[P_KX] * (xdr - xd)
+    )
+    u_raw = valve_inverse(vm, u_fd, pa, pb, ps, x)  # 5.148
+    lim = vm.u_max
+    if u_raw > lim:
+        u, sat = lim, 1.0
+    elif u_raw < -lim:
+        u, sat = -lim, 1.0
+    elif u_raw == u_raw:
+        u, sat = u_raw, 0.0
+    else:  # NaN guard: never command a NaN
+        u, sat = 0.0, 1.0
+    f_c_meas = f_p - f_f
+    out = ActuatorOutput(f_f, f_pr, f_pr_dot, f_p, f_c_meas, xd, xdr, pa, pb, ps, u_fd, u_raw, u, sat, z, xt,
+                         (xdr - xd) * (f_cr - f_c_meas))
+    if p[P_TRACK] == 0.0:
+        return out, _NO_REGRESSORS
+    y_f = friction_regressor(z, xd, xt, f_cr, fc)
+    p_r = vm.p_r
+    ps_c = p_r if ps < p_r else ps
+    pa_c = p_r if pa < p_r else (ps_c if pa > ps_c else pa)
+    pb_c = p_r if pb < p_r else (ps_c if pb > ps_c else pb)
+    if u > 0.0:
+        y_v = (math.sqrt(ps_c - pa_c) / xa * u, 0.0, 0.0, math.sqrt(pb_c - p_r) / xb * u)
+    else:
+        y_v = (0.0, math.sqrt(pa_c - p_r) / xa * u, math.sqrt(ps_c - pb_c) / xb * u, 0.0)
+    return out, (y_f, (f_pr_dot, xd / xa, xd / xb), y_v, f_pr - f_p, sat > 0.0)
+
+
 class ActuatorController:
     """Sec. 5.6 control of the valve-controlled cylinder (see the module docstring).
+
+    :meth:`step` is :func:`actuator_step` on the vectors :attr:`p`
+    (constants) and :attr:`s` (state); a compiled controller keeps them
+    inside its own (:meth:`bind`).
 
     Parameters
     ----------
@@ -192,10 +329,7 @@ class ActuatorController:
         ``friction_compensation``.
     """
 
-    __slots__ = ("hp", "vm", "gains", "dt", "conditioning", "options", "theta_f", "fp",
-                 "_g_pa", "_g_pb", "_g_ps", "_g_fp", "_g_fpr", "_g_xdr", "_g_xd", "_d_fpr",
-                 "_z", "_xt", "_fric", "_inv_beta", "_kfp", "_kx", "flow_area_a", "flow_area_b",
-                 "track_regressors", "regressors")
+    __slots__ = ("hp", "gains", "dt", "conditioning", "options", "fp", "p", "s", "regressors")
 
     def __init__(
         self,
@@ -209,56 +343,87 @@ class ActuatorController:
         if not isinstance(hydraulics, HydraulicsParams):
             raise ValueError(f"hydraulics must be a HydraulicsParams, got {hydraulics!r}")
         self.hp = hydraulics
-        self.vm = ValveModel.from_params(hydraulics)
+        vm = ValveModel.from_params(hydraulics)
         self.gains = gains
         self.dt = float(sample_time_s)
         c = self.conditioning = conditioning or SignalConditioning()
         self.options = options or VDCOptions()
-        self.fp = hydraulics.friction
-        self.theta_f = friction_theta(self.fp)  # 5.131
-        a = c.gma_alpha
-        self._g_pa = GMAFilter(alpha=a) if c.gma_p_a else None
-        self._g_pb = GMAFilter(alpha=a) if c.gma_p_b else None
-        self._g_ps = GMAFilter(alpha=a) if c.gma_p_s else None
-        self._g_fp = GMAFilter(alpha=a) if c.gma_f_p else None
-        self._g_fpr = GMAFilter(alpha=a) if c.gma_f_pr else None
-        self._g_xdr = GMAFilter(alpha=a) if c.gma_xdot_r else None
-        self._g_xd = GMAFilter(alpha=a) if c.gma_xdot else None
-        self._d_fpr = DerivativeFilter(self.dt)
-        self._fric = self.options.friction_compensation
-        self._inv_beta = 1.0 / self.vm.beta
+        fp = self.fp = hydraulics.friction
+        p = self.p = np.zeros(P_SLOTS)
+        p[P_VM:P_INV_BETA] = vm
         # θ_d of eq. 5.152-5.153 (seed 001 eq. 116): 1/β and the flow areas; f_p keeps the known areas.
-        self.flow_area_a = self.vm.area_a
-        self.flow_area_b = self.vm.area_b
+        p[P_INV_BETA] = 1.0 / vm.beta
+        p[P_FLOW_A] = vm.area_a
+        p[P_FLOW_B] = vm.area_b
+        p[P_KFP] = gains.k_fp
+        p[P_KX] = gains.k_x
+        p[P_DT] = self.dt
+        p[P_FRIC] = self.options.friction_compensation
+        p[P_FRICTION:P_THETA_F] = (fp.z_ss_m, fp.phi, fp.delta_per_n, fp.delta1_s_per_m, fp.speed_filter_rate_per_s)
+        p[P_THETA_F:P_THETA_F + 7] = friction_theta(fp)  # 5.131
+        p[P_D_INV] = 1.0 / (35.0 * self.dt)
+        for g, name in enumerate(_GMA_SWITCHES):
+            if getattr(c, name):
+                a = float(c.gma_alpha)
+                if not 0.0 < a <= 1.0:
+                    raise ValueError(f"alpha must be in (0, 1], got {a!r}")
+                p[P_GMA + 3 * g:P_GMA + 3 * g + 3] = (1.0, a, 1.0 - a)
+        self.s = np.zeros(S_SLOTS)
         #: With ``track_regressors`` every step leaves ``regressors = (Y_f, Y_d, Y_v(u), f_pr - f_p, saturated)``
         #: for the adaptation (:mod:`systems.boom.controllers.vdc.adaptive`).
-        self.track_regressors = False
         self.regressors = None
-        self._kfp = gains.k_fp
-        self._kx = gains.k_x
         self.reset()
+
+    @property
+    def vm(self) -> ValveModel:
+        """The valve model in use (its coefficients as adapted)."""
+        return ValveModel(*(float(v) for v in self.p[P_VM:P_INV_BETA]))
+
+    @property
+    def theta_f(self) -> tuple[float, ...]:
+        """θ_f of eq. 5.131 in use (7)."""
+        return tuple(self.p[P_THETA_F:P_THETA_F + 7].tolist())
+
+    @property
+    def flow_area_a(self) -> float:
+        return float(self.p[P_FLOW_A])
+
+    @property
+    def flow_area_b(self) -> float:
+        return float(self.p[P_FLOW_B])
+
+    @property
+    def track_regressors(self) -> bool:
+        """Whether :meth:`step` forms the adaptation's regressors (:attr:`regressors`)."""
+        return bool(self.p[P_TRACK] != 0.0)
+
+    @track_regressors.setter
+    def track_regressors(self, on: bool) -> None:
+        self.p[P_TRACK] = 1.0 if on else 0.0
+
+    def bind(self, p: np.ndarray, s: np.ndarray) -> None:
+        """Keep the constants and the state in ``p``, ``s`` (views into a controller's vectors)."""
+        p[:] = self.p
+        s[:] = self.s
+        self.p, self.s = p, s
 
     def reset(self) -> None:
         """Unprime every filter; friction state z = 0, x̃ = 0."""
-        for f in (self._g_pa, self._g_pb, self._g_ps, self._g_fp, self._g_fpr, self._g_xdr, self._g_xd):
-            if f is not None:
-                f.reset(None)
-        self._d_fpr.reset(None)
-        self._z = 0.0
-        self._xt = 0.0
+        self.s[:] = 0.0
+        derivative_unprime(self.s, S_DERIV)
 
     def set_parameters(self, theta_f, inv_beta: float, area_a: float, area_b: float, valve) -> None:
         """Adapted θ_f (7), 1/β (1/Pa), flow areas (m²) and valve coefficients (c_p1, c_n1, c_p2, c_n2)."""
-        self.theta_f = tuple(theta_f)
-        self._inv_beta = float(inv_beta)
-        self.flow_area_a = float(area_a)
-        self.flow_area_b = float(area_b)
-        c_p1, c_n1, c_p2, c_n2 = valve
-        self.vm = self.vm._replace(c_p1=c_p1, c_n1=c_n1, c_p2=c_p2, c_n2=c_n2)
+        p = self.p
+        p[P_THETA_F:P_THETA_F + 7] = tuple(theta_f)
+        p[P_INV_BETA] = inv_beta
+        p[P_FLOW_A] = area_a
+        p[P_FLOW_B] = area_b
+        p[P_VM:P_VM + 4] = tuple(valve)
 
     def friction(self, f_d: float, xdot: float) -> float:
         """``f_f = Y_f θ_f`` (eq. 5.129-5.130) at the current friction state, F_d = f_d."""
-        y = friction_regressor(self._z, xdot, self._xt, f_d, self.fp)
+        y = friction_regressor(float(self.s[S_Z]), xdot, float(self.s[S_XT]), f_d, self.fp)
         t = self.theta_f
         return y[0] * t[0] + y[1] * t[1] + y[2] * t[2] + y[3] * t[3] + y[4] * t[4] + y[5] * t[5] + y[6] * t[6]
 
@@ -272,7 +437,7 @@ class ActuatorController:
         p_b: float,
         p_s: float,
     ) -> ActuatorOutput:
-        """One sample of eq. 5.129-5.153 and 5.148.
+        """One sample of eq. 5.129-5.153 and 5.148 (:func:`actuator_step`).
 
         Parameters
         ----------
@@ -287,51 +452,6 @@ class ActuatorController:
         p_a, p_b, p_s : float
             Raw transducer pressures (Pa gauge).
         """
-        vm = self.vm
-        # -- signal conditioning (Table 2) --
-        f_p_raw = vm.area_a * p_a - vm.area_b * p_b  # 5.140 (raw pressures)
-        f_p = self._g_fp.update(f_p_raw) if self._g_fp is not None else f_p_raw
-        pa = self._g_pa.update(p_a) if self._g_pa is not None else p_a
-        pb = self._g_pb.update(p_b) if self._g_pb is not None else p_b
-        ps = self._g_ps.update(p_s) if self._g_ps is not None else p_s
-        xd = self._g_xd.update(xdot) if self._g_xd is not None else xdot
-        xdr = self._g_xdr.update(xdot_r) if self._g_xdr is not None else xdot_r
-        # -- friction (5.122, 5.127, 5.129-5.131) --
-        self._z, self._xt = advance_friction_state(self._z, self._xt, xd, self.dt, self.fp)
-        f_f = self.friction(f_cr, xd) if self._fric else 0.0
-        f_pr_raw = f_cr + f_f  # 5.151
-        f_pr = self._g_fpr.update(f_pr_raw) if self._g_fpr is not None else f_pr_raw
-        f_pr_dot = self._d_fpr.update(f_pr)  # Table 2: eq. 6.2
-        # -- 5.149 with the effective chamber lengths --
-        xa, xb = vm.effective_lengths(x)
-        u_fd = (
-            f_pr_dot * self._inv_beta + (self.flow_area_a / xa + self.flow_area_b / xb) * xd  # Y_c θ_c (5.152-5.153)
-            + self._kfp * (f_pr - f_p)
-            + self._kx * (xdr - xd)
-        )
-        u_raw = valve_inverse(vm, u_fd, pa, pb, ps, x)  # 5.148
-        lim = vm.u_max
-        if u_raw > lim:
-            u, sat = lim, 1.0
-        elif u_raw < -lim:
-            u, sat = -lim, 1.0
-        elif u_raw == u_raw:
-            u, sat = u_raw, 0.0
-        else:  # NaN guard: never command a NaN
-            u, sat = 0.0, 1.0
-        f_c_meas = f_p - f_f
-        if self.track_regressors:
-            y_f = friction_regressor(self._z, xd, self._xt, f_cr, self.fp)
-            p_r = vm.p_r
-            ps_c = p_r if ps < p_r else ps
-            pa_c = p_r if pa < p_r else (ps_c if pa > ps_c else pa)
-            pb_c = p_r if pb < p_r else (ps_c if pb > ps_c else pb)
-            if u > 0.0:
-                y_v = (math.sqrt(ps_c - pa_c) / xa * u, 0.0, 0.0, math.sqrt(pb_c - p_r) / xb * u)
-            else:
-                y_v = (0.0, math.sqrt(pa_c - p_r) / xa * u, math.sqrt(ps_c - pb_c) / xb * u, 0.0)
-            self.regressors = (y_f, (f_pr_dot, xd / xa, xd / xb), y_v, f_pr - f_p, sat > 0.0)
-        return tuple.__new__(ActuatorOutput, (
-            f_f, f_pr, f_pr_dot, f_p, f_c_meas, xd, xdr, pa, pb, ps, u_fd, u_raw, u, sat,
-            self._z, self._xt, (xdr - xd) * (f_cr - f_c_meas),
-        ))  # fmt: skip
+        out, regs = actuator_step(self.p, self.s, f_cr, xdot_r, xdot, x, p_a, p_b, p_s)
+        self.regressors = regs if self.track_regressors else None
+        return out

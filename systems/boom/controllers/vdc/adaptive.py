@@ -112,9 +112,17 @@ from hydraulics.params import HydraulicsParams
 from systems.boom.params.beam import BoomParams
 from fem.constants import GRAVITY_M_S2
 from systems.boom.params.rigid import ClosedChainBodies
-from vdc.adaptation import AdaptedParameter, ProjectionAdapter
+import numpy as np
 
-__all__ = ["BODY_NAMES", "GROUPS", "S_REF", "AdaptationGains", "BoomAdaptation", "parameter_table", "reference_drive"]
+from vdc.adaptation import AdaptedParameter, ProjectionAdapter, projection_step
+from vdc.planar import gravity_in_frame, regressor
+from systems.boom.controllers.vdc.actuator import P_FLOW_A, P_FLOW_B, P_INV_BETA, P_THETA_F, P_VM
+from systems.boom.controllers.vdc.closed_chain import CHAIN_THETA
+from systems.boom.controllers.vdc.flexible_link import P_I_TIP, P_M_TIP
+from systems.boom.controllers.vdc.kinematics import chain_frame_accelerations
+
+__all__ = ["BODY_NAMES", "GROUPS", "S_REF", "AdaptationGains", "BoomAdaptation", "adaptation_sample",
+           "parameter_table", "reference_drive"]
 
 #: Parameter groups (``AdaptedParameter.group``), ``AdaptationGains.groups``.
 GROUPS = ("rigid body b11", "rigid body b21", "rigid body b22", "tip mass", "tip inertia", "piston friction",
@@ -269,6 +277,179 @@ def parameter_table(boom: BoomParams, bodies: ClosedChainBodies, hp: HydraulicsP
     return tuple(rows)
 
 
+# Constants ``p`` of the per-sample functions (BoomAdaptation.p): the number of parameters n, the sample
+# time (s), adapting (0/1), γ_c of the composite law, which groups write their estimates into the model
+# (rigid bodies b11, b21, b22; any of friction, cylinder, valve), a reference generator to re-tune (0/1),
+# then the indices of the parameters (per body m, m r_x, m r_y, I_O; tip mass, tip inertia; friction (7);
+# 1/β, A_a, A_b; valve (4)), then per parameter its gain ρ, lower and upper bound, drive limit s_ref and
+# whether its group adapts (0/1), n each.
+(A_N, A_DT, A_ENABLED, A_COMPOSITE, A_G_B11, A_G_B21, A_G_B22, A_G_ACT, A_HAS_REF) = range(9)
+A_I_BODY = 9
+A_I_TIP_M = A_I_BODY + 12
+A_I_TIP_I = A_I_TIP_M + 1
+A_I_FRIC = A_I_TIP_I + 1
+A_I_BETA = A_I_FRIC + 7
+A_I_AA = A_I_BETA + 1
+A_I_AB = A_I_AA + 1
+A_I_VALVE = A_I_AB + 1
+A_HDR = A_I_VALVE + 4
+# State ``s``: the estimates, the drives as integrated, the drives before the rate limit (n each), the
+# tip mass the reference generator was built for (kg).
+
+
+def _limited(p, s, i, drive):
+    """``s / (1 + |s|/s_ref)``: proportional for small drives, at most ``s_ref`` (rate ≤ range/τ)."""
+    n = int(p[A_N])
+    s[2 * n + i] = drive
+    return drive / (1.0 + abs(drive) / p[A_HDR + 3 * n + i])
+
+
+def drive_body(p, s, body, rows, err):
+    """``s = Y_Aᵀ (V_r − V)`` for body 0, 1, 2 (b11, b21, b22); ``rows`` = :func:`vdc.planar.regressor`."""
+    n = int(p[A_N])
+    r0, r1, r2 = rows
+    ex, ey, ew = err
+    j = A_I_BODY + 4 * body
+    i_m, i_x, i_y, i_o = int(p[j]), int(p[j + 1]), int(p[j + 2]), int(p[j + 3])
+    s[n + i_m] = _limited(p, s, i_m, r0[0] * ex + r1[0] * ey + r2[0] * ew)
+    s[n + i_x] = _limited(p, s, i_x, r0[1] * ex + r1[1] * ey + r2[1] * ew)
+    s[n + i_y] = _limited(p, s, i_y, r0[2] * ex + r1[2] * ey + r2[2] * ew)
+    s[n + i_o] = _limited(p, s, i_o, r2[3] * ew)
+
+
+def drive_tip(p, s, y_force, e_v, y_moment, e_w, has_observed, observed_mass_kg):
+    """Tip-load drives; with an observed mass the composite law (module docstring)."""
+    n = int(p[A_N])
+    i_m = int(p[A_I_TIP_M])
+    i_i = int(p[A_I_TIP_I])
+    s_m = _limited(p, s, i_m, y_force * e_v)
+    if has_observed:
+        s_m += p[A_COMPOSITE] * (observed_mass_kg - s[i_m])
+    s[n + i_m] = s_m
+    s[n + i_i] = _limited(p, s, i_i, y_moment * e_w)
+
+
+def drive_friction(p, s, y_f, e_x):
+    """``s_f = (ẋ_r − ẋ) Y_fᵀ`` (seed 001 eq. 121)."""
+    n = int(p[A_N])
+    for k in range(7):
+        i = int(p[A_I_FRIC + k])
+        s[n + i] = _limited(p, s, i, y_f[k] * e_x)
+
+
+def drive_cylinder(p, s, y_d, y_v, e_f, saturated):
+    """``s_d = (f_pr − f_p) Y_dᵀ``, ``s_v = −(f_pr − f_p) Y_vᵀ`` (eq. 122-123); 0 while the valve saturates."""
+    n = int(p[A_N])
+    i_b, i_a, i_c = int(p[A_I_BETA]), int(p[A_I_AA]), int(p[A_I_AB])
+    if saturated:
+        s[n + i_b] = 0.0
+        s[n + i_a] = 0.0
+        s[n + i_c] = 0.0
+        for k in range(4):
+            s[n + int(p[A_I_VALVE + k])] = 0.0
+        return
+    s[n + i_b] = _limited(p, s, i_b, e_f * y_d[0])
+    s[n + i_a] = _limited(p, s, i_a, e_f * y_d[1])
+    s[n + i_c] = _limited(p, s, i_c, e_f * y_d[2])
+    for k in range(4):
+        i = int(p[A_I_VALVE + k])
+        s[n + i] = _limited(p, s, i, -e_f * y_v[k])
+
+
+def freeze(p, s):
+    """Zero every drive this sample (the valve saturates: the errors are not the model's)."""
+    n = int(p[A_N])
+    for i in range(2 * n):
+        s[n + i] = 0.0
+
+
+def update(p, s):
+    """One projection step (eq. 8) of every estimate of the active groups; a NaN drive holds."""
+    n = int(p[A_N])
+    dt = p[A_DT]
+    o = A_HDR
+    for i in range(n):
+        si = s[n + i] if p[o + 4 * n + i] != 0.0 else 0.0
+        if si != si:
+            continue
+        s[i] = projection_step(s[i], si, p[o + i], p[o + n + i], p[o + 2 * n + i], dt)
+
+
+def apply_estimates(p, s, chain_p, flex_p, act_p):
+    """Put the estimates into the chain's Θ_A (planar reduction), the link's load and the actuator's θ.
+
+    Only the groups that adapt are written (the others keep the values set at reset), except the tip
+    load, which the link always takes.
+    """
+    for body, flag in enumerate((A_G_B11, A_G_B21, A_G_B22)):
+        if p[flag] != 0.0:
+            j = A_I_BODY + 4 * body
+            o = CHAIN_THETA[body + 1]
+            chain_p[o] = s[int(p[j])]
+            chain_p[o + 1] = s[int(p[j + 1])]
+            chain_p[o + 2] = s[int(p[j + 2])]
+            chain_p[o + 3] = s[int(p[j + 3])]
+            chain_p[o + 4] = 0.0
+            chain_p[o + 5] = 0.0
+    flex_p[P_M_TIP] = s[int(p[A_I_TIP_M])]
+    flex_p[P_I_TIP] = s[int(p[A_I_TIP_I])]
+    if p[A_G_ACT] != 0.0:
+        for k in range(7):
+            act_p[P_THETA_F + k] = s[int(p[A_I_FRIC + k])]
+        act_p[P_INV_BETA] = s[int(p[A_I_BETA])]
+        act_p[P_FLOW_A] = s[int(p[A_I_AA])]
+        act_p[P_FLOW_B] = s[int(p[A_I_AB])]
+        for k in range(4):
+            act_p[P_VM + k] = s[int(p[A_I_VALVE + k])]
+
+
+def adaptation_sample(p, s, state, theta_dot, theta_dot_r, theta_ddot_r, ang, v_r, v, fl, act, regs,
+                      has_estimator, observable, observed_mass_kg, chain_p, flex_p, act_p, l2, b3_unit):
+    """The drives of every adapted parameter (seed 001 eq. 102, 121-123) and one projection step (eq. 8).
+
+    ``state``, ``ang``, ``v_r``, ``v``: the chain's configuration, frame angles and velocities of the
+    sample; ``fl``, ``act``, ``regs``: the flexible link's and the actuator's outputs and the actuator's
+    regressors; ``has_estimator``, ``observable``, ``observed_mass_kg``: the observer's load estimate.
+    Writes the new estimates into the chain, link and actuator constants.  Returns whether the reference
+    generator is to be re-tuned for the adapted tip mass (it has settled ≥ 3 kg from the one the
+    reference was built for, within 1 kg of the observer's).
+    """
+    n = int(p[A_N])
+    dv_r = chain_frame_accelerations(state, theta_dot, theta_dot_r, theta_ddot_r, l2, b3_unit)
+    for body in range(3):
+        if body == 0:
+            a_r, a, dv, phi = v_r.b11, v.b11, dv_r.b11, ang.b11
+        elif body == 1:
+            a_r, a, dv, phi = v_r.b21, v.b21, dv_r.b21, ang.b21
+        else:
+            a_r, a, dv, phi = v_r.b22, v.b22, dv_r.b22, ang.b22
+        rows = regressor(dv, a[2], a_r, gravity_in_frame(phi))
+        drive_body(p, s, body, rows, (a_r[0] - a[0], a_r[1] - a[1], a_r[2] - a[2]))
+    has_obs = observable
+    if not has_obs and has_estimator:
+        # the load is not observable yet: the tip estimate carries the nominal sag, so the tracking-error
+        # drive would only see noise and dynamics (held at zero until the observer knows the load)
+        drive_tip(p, s, 0.0, 0.0, fl.slope_accel_req, fl.slope_rate_req - fl.slope_rate_est, False, 0.0)
+    else:
+        drive_tip(p, s, fl.tip_accel_req + GRAVITY_M_S2 * math.cos(fl.slope_est),
+                  fl.tip_rate_req - fl.tip_rate_est, fl.slope_accel_req,
+                  fl.slope_rate_req - fl.slope_rate_est, has_obs, observed_mass_kg)
+    y_f, y_d, y_v, e_f, sat = regs
+    drive_friction(p, s, y_f, act.xdot_r - act.xdot)
+    drive_cylinder(p, s, y_d, y_v, e_f, sat)
+    if sat:  # saturated valve: no tracking-error drive, only the composite term of the load
+        freeze(p, s)
+        drive_tip(p, s, 0.0, 0.0, 0.0, 0.0, has_obs, observed_mass_kg)
+    if p[A_ENABLED] == 0.0:
+        return False
+    update(p, s)
+    apply_estimates(p, s, chain_p, flex_p, act_p)
+    if p[A_HAS_REF] != 0.0 and has_obs:
+        m_hat = s[int(p[A_I_TIP_M])]
+        return abs(m_hat - s[3 * n]) >= 3.0 and abs(m_hat - observed_mass_kg) <= 1.0
+    return False
+
+
 class BoomAdaptation:
     """The running estimates of :func:`parameter_table` and the drives of the boom VDC.
 
@@ -296,13 +477,33 @@ class BoomAdaptation:
         self.i_aa = idx("area_a_m2")
         self.i_ab = idx("area_b_m2")
         self.i_valve = [idx(n) for n in ("c_p1", "c_n1", "c_p2", "c_n2")]
-        self._s = [0.0] * len(table)
-        self._raw = [0.0] * len(table)
         #: |s| limits of the rate-limited drives (module docstring, "Robustness").
         self._s_lim = [reference_drive(q.name) for q in table]
         rho_m = table[self.i_tip_m].gain
         #: γ_c of the composite law: ρ_m γ_c = 1/τ_composite.
         self.composite_gain = 1.0 / (rho_m * composite_time_s)
+        n = len(table)
+        hdr = np.zeros(A_HDR)
+        hdr[A_N], hdr[A_DT], hdr[A_COMPOSITE] = n, float(sample_time_s), self.composite_gain
+        hdr[A_G_B11], hdr[A_G_B21], hdr[A_G_B22] = (f"rigid body {b}" in self.groups for b in BODY_NAMES)
+        hdr[A_G_ACT] = any(g in self.groups for g in ("piston friction", "cylinder", "valve"))
+        hdr[A_I_BODY:A_I_TIP_M] = [i for b in BODY_NAMES for i in self._i_body[b]]
+        hdr[A_I_TIP_M], hdr[A_I_TIP_I] = self.i_tip_m, self.i_tip_i
+        hdr[A_I_FRIC:A_I_BETA] = self.i_fric
+        hdr[A_I_BETA], hdr[A_I_AA], hdr[A_I_AB] = self.i_beta, self.i_aa, self.i_ab
+        hdr[A_I_VALVE:A_HDR] = self.i_valve
+        #: The constants and the state of the per-sample functions (``A_*`` above; the state: estimates,
+        #: drives, raw drives, the reference generator's tip mass).
+        self.p = np.concatenate([hdr, [q.gain for q in table], [q.lower for q in table], [q.upper for q in table],
+                                 self._s_lim, [1.0 if a else 0.0 for a in self._active]])
+        self.s = np.zeros(3 * n + 1)
+        self.reset()
+
+    def bind(self, p: np.ndarray, s: np.ndarray) -> None:
+        """Keep the constants and the state in ``p``, ``s`` (views into a controller's vectors)."""
+        p[:] = self.p
+        s[:] = self.s
+        self.p, self.s = p, s
 
     @property
     def names(self) -> tuple[str, ...]:
@@ -310,77 +511,55 @@ class BoomAdaptation:
 
     @property
     def values(self) -> tuple[float, ...]:
-        return self.adapter.values
+        """Present estimates θ̂ (order: :attr:`names`)."""
+        return tuple(self.s[:len(self.adapter)].tolist())
 
     def reset(self) -> None:
-        self.adapter.reset()
-        self._s = [0.0] * len(self.adapter)
+        """Estimates back to nominal, drives to zero (the raw drives keep the last sample's)."""
+        n = len(self.adapter)
+        self.p[A_ENABLED] = 1.0 if self.adapter.enabled else 0.0
+        self.s[:n] = [q.nominal for q in self.adapter.parameters]
+        self.s[n:2 * n] = 0.0
 
     def body_theta(self, body: str) -> tuple[float, float, float, float, float, float]:
         """Θ_A of eq. 5.103 for ``body`` from the estimates (planar reduction, module docstring)."""
-        p = self.adapter._p
-        m, mrx, mry, io = (p[i] for i in self._i_body[body])
+        m, mrx, mry, io = (float(self.s[i]) for i in self._i_body[body])
         return (m, mrx, mry, io, 0.0, 0.0)
-
-    def _limited(self, i: int, s: float) -> float:
-        """``s / (1 + |s|/s_ref)``: proportional for small drives, at most ``s_ref`` (rate ≤ range/τ)."""
-        self._raw[i] = s
-        lim = self._s_lim[i]
-        return s / (1.0 + abs(s) / lim)
 
     def freeze(self) -> None:
         """Zero every tracking-error drive this sample (the valve saturates: the errors are not the model's)."""
-        self._s = [0.0] * len(self._s)
-        self._raw = [0.0] * len(self._raw)
+        freeze(self.p, self.s)
 
     def drive_body(self, body: str, rows, err) -> None:
         """``s = Y_Aᵀ (V_r − V)`` for one body; ``rows`` = :func:`vdc.planar.regressor`, ``err`` = V_r − V."""
-        r0, r1, r2 = rows
-        ex, ey, ew = err
-        i_m, i_x, i_y, i_o = self._i_body[body]
-        s, lim = self._s, self._limited
-        s[i_m] = lim(i_m, r0[0] * ex + r1[0] * ey + r2[0] * ew)
-        s[i_x] = lim(i_x, r0[1] * ex + r1[1] * ey + r2[1] * ew)
-        s[i_y] = lim(i_y, r0[2] * ex + r1[2] * ey + r2[2] * ew)
-        s[i_o] = lim(i_o, r2[3] * ew)
+        drive_body(self.p, self.s, BODY_NAMES.index(body), rows, err)
 
     def drive_tip(self, y_force: float, e_v: float, y_moment: float, e_w: float,
                   observed_mass_kg: float | None = None) -> None:
         """Tip-load drives; with ``observed_mass_kg`` the composite law (module docstring)."""
-        s_m = self._limited(self.i_tip_m, y_force * e_v)
-        if observed_mass_kg is not None:
-            s_m += self.composite_gain * (observed_mass_kg - self.adapter._p[self.i_tip_m])
-        self._s[self.i_tip_m] = s_m
-        self._s[self.i_tip_i] = self._limited(self.i_tip_i, y_moment * e_w)
+        drive_tip(self.p, self.s, y_force, e_v, y_moment, e_w, observed_mass_kg is not None,
+                  0.0 if observed_mass_kg is None else observed_mass_kg)
 
     def drive_friction(self, regressor, e_x: float) -> None:
-        s = self._s
-        for i, y in zip(self.i_fric, regressor):
-            s[i] = self._limited(i, y * e_x)
+        drive_friction(self.p, self.s, tuple(regressor), e_x)
 
     def drive_cylinder(self, y_d, y_v, e_f: float, saturated: bool) -> None:
-        s = self._s
-        if saturated:
-            for i in (self.i_beta, self.i_aa, self.i_ab, *self.i_valve):
-                s[i] = 0.0
-            return
-        lim = self._limited
-        s[self.i_beta] = lim(self.i_beta, e_f * y_d[0])
-        s[self.i_aa] = lim(self.i_aa, e_f * y_d[1])
-        s[self.i_ab] = lim(self.i_ab, e_f * y_d[2])
-        for i, y in zip(self.i_valve, y_v):
-            s[i] = lim(i, -e_f * y)
+        drive_cylinder(self.p, self.s, tuple(y_d), tuple(y_v), e_f, saturated)
 
     @property
     def drives(self) -> tuple[float, ...]:
         """The drives ``s`` of the last sample as integrated (rate-limited, composite term included)."""
-        return tuple(self._s)
+        n = len(self.adapter)
+        return tuple(self.s[n:2 * n].tolist())
 
     @property
     def raw_drives(self) -> tuple[float, ...]:
         """The tracking-error drives ``Yᵀ e`` of the last sample before the rate limit (what :data:`S_REF` measures)."""
-        return tuple(self._raw)
+        n = len(self.adapter)
+        return tuple(self.s[2 * n:3 * n].tolist())
 
     def update(self) -> tuple[float, ...]:
         """One projection step of every estimate of the active groups with the drives set this sample."""
-        return self.adapter.update([si if a else 0.0 for si, a in zip(self._s, self._active)])
+        if self.adapter.enabled:
+            update(self.p, self.s)
+        return self.values

@@ -35,7 +35,13 @@ built by the *same* function :func:`distribute_forces`, so the identities of
 the virtual stability analysis (5.169-5.170, 5.176-5.177, 5.185-5.187,
 5.193-5.194) hold to round-off; the tests check them.
 
-Nothing here allocates numpy arrays (hot path, plain floats).
+Every per-sample function here (:func:`net_forces`, :func:`chain_required`,
+:func:`chain_actual`, :func:`distribute_forces`, ...) is a plain function
+over floats, tuples and namedtuples (numba-compilable,
+:mod:`systems.boom.controllers.vdc.jit`); the chain's constants travel as
+one :class:`ChainParams` (a float vector in a compiled controller:
+:func:`pack_chain`, :func:`chain_params`).  :class:`ClosedChainModel` calls
+them with its own.
 """
 
 from __future__ import annotations
@@ -43,10 +49,20 @@ from __future__ import annotations
 import math
 from typing import NamedTuple
 
+import numpy as np
+
 from systems.boom.params.geometry import ClosedChainGeometry
 from systems.boom.params.rigid import ClosedChainBodies
-from systems.boom.controllers.vdc.kinematics import ChainFrames, ChainState, ChainTransforms, ClosedChainKinematics
+from systems.boom.controllers.vdc.kinematics import (
+    ChainFrames,
+    ChainState,
+    ChainTransforms,
+    ClosedChainKinematics,
+    chain_frame_accelerations,
+    chain_frame_velocities,
+)
 from vdc.planar import (
+    G_MAGNITUDE,
     PlanarTransform,
     Vec3,
     gravity_in_frame,
@@ -57,14 +73,21 @@ from vdc.planar import (
 )
 
 __all__ = [
+    "CHAIN_SLOTS",
     "ChainForces",
+    "ChainParams",
     "ChainVPF",
     "ClosedChainModel",
     "NetForces",
+    "chain_actual",
+    "chain_params",
+    "chain_required",
     "chain_vpfs",
     "distribute_forces",
     "internal_force",
     "load_distribution",
+    "net_forces",
+    "pack_chain",
 ]
 
 _HALF_PI = 0.5 * math.pi
@@ -126,6 +149,84 @@ class ChainVPF(NamedTuple):
     b22: float
     t2: float
     tcc: float
+
+
+class ChainParams(NamedTuple):
+    """The closed chain's constants as the per-sample functions take them.
+
+    ``phi_q`` .. ``dsq``: :class:`~systems.boom.controllers.vdc.kinematics.ClosedChainKinematics`
+    (Φ_q, L1, L2, x0 and L1² + L2², L1 L2, L1² - L2²); ``b1_angle``,
+    ``b3_angle`` (φ_B1, the angle of {B3} in {Tcc}, rad); ``tcc_b3``,
+    ``b11_t1`` (the constant transforms); ``b3_unit`` (``^B3`` velocity per
+    unit θ̇); ``theta_b1`` .. ``theta_b22`` (Θ_A of eq. 5.103, 6-tuples);
+    ``k_b1`` .. ``k_b22`` (diagonals of K_A, 3-tuples); ``k_any`` (any K_A
+    entry non-zero); ``g`` (|g|, m/s²).
+    """
+
+    phi_q: float
+    l1: float
+    l2: float
+    x0: float
+    lsq: float
+    l1l2: float
+    dsq: float
+    b1_angle: float
+    b3_angle: float
+    tcc_b3: PlanarTransform
+    b11_t1: PlanarTransform
+    b3_unit: tuple[float, float]
+    theta_b1: tuple[float, float, float, float, float, float]
+    theta_b11: tuple[float, float, float, float, float, float]
+    theta_b21: tuple[float, float, float, float, float, float]
+    theta_b22: tuple[float, float, float, float, float, float]
+    k_b1: Vec3
+    k_b11: Vec3
+    k_b21: Vec3
+    k_b22: Vec3
+    k_any: bool
+    g: float
+
+
+#: Length of :func:`pack_chain`'s vector: Φ_q, L1, L2, x0, L1² + L2², L1 L2, L1² - L2², φ_B1, φ_B3 in {Tcc}
+#: (0-8), ``^Tcc U_B3`` (9-12), ``^B11 U_T1`` (13-16), ``b3_unit`` (17-18), Θ_B1, Θ_B11, Θ_B21, Θ_B22
+#: (19-42, six each), K_B1 .. K_B22 (43-54, three each), k_any (55), |g| (56).
+CHAIN_SLOTS = 57
+#: Offsets of Θ_B1, Θ_B11, Θ_B21, Θ_B22 in :func:`pack_chain`'s vector (the adaptation writes them).
+CHAIN_THETA = (19, 25, 31, 37)
+
+
+def pack_chain(cp: ChainParams) -> np.ndarray:
+    """The float vector (:data:`CHAIN_SLOTS`) of ``cp``, read back by :func:`chain_params`."""
+    p = np.zeros(CHAIN_SLOTS)
+    p[0:9] = (cp.phi_q, cp.l1, cp.l2, cp.x0, cp.lsq, cp.l1l2, cp.dsq, cp.b1_angle, cp.b3_angle)
+    p[9:13] = cp.tcc_b3
+    p[13:17] = cp.b11_t1
+    p[17:19] = cp.b3_unit
+    for i, th in zip(CHAIN_THETA, (cp.theta_b1, cp.theta_b11, cp.theta_b21, cp.theta_b22)):
+        p[i:i + 6] = th
+    for i, k in zip((43, 46, 49, 52), (cp.k_b1, cp.k_b11, cp.k_b21, cp.k_b22)):
+        p[i:i + 3] = k
+    p[55] = 1.0 if cp.k_any else 0.0
+    p[56] = cp.g
+    return p
+
+
+def _six(p, i):
+    return (p[i], p[i + 1], p[i + 2], p[i + 3], p[i + 4], p[i + 5])
+
+
+def _three(p, i):
+    return (p[i], p[i + 1], p[i + 2])
+
+
+def chain_params(p) -> ChainParams:
+    """The :class:`ChainParams` of a :func:`pack_chain` vector."""
+    return ChainParams(
+        p[0], p[1], p[2], p[3], p[4], p[5], p[6], p[7], p[8],
+        PlanarTransform(p[9], p[10], p[11], p[12]), PlanarTransform(p[13], p[14], p[15], p[16]), (p[17], p[18]),
+        _six(p, 19), _six(p, 25), _six(p, 31), _six(p, 37),
+        _three(p, 43), _three(p, 46), _three(p, 49), _three(p, 52), p[55] != 0.0, p[56],
+    )
 
 
 def load_distribution(f_tcc: Vec3, q2: float) -> tuple[float, float]:
@@ -273,25 +374,60 @@ def distribute_forces(
     b21 = (s[0] + g[0], s[1] + g[1], s[2] + g[2])
     b2 = transform_force(tr.b2_b21, b21)
     bcc = (b1[0] + b2[0], b1[1] + b2[1], b1[2] + b2[2])
-    return tuple.__new__(ChainForces, (f_tcc, t1, t2, b11, b1, b22, b21, b2, bcc, (ex, ey, ez), a1, a2, b22[0]))
+    return ChainForces(f_tcc, t1, t2, b11, b1, b22, b21, b2, bcc, (ex, ey, ez), a1, a2, b22[0])
 
 
 def chain_vpfs(
     v_r: ChainFrames[Vec3], v: ChainFrames[Vec3], f_r: ChainForces, f: ChainForces
 ) -> ChainVPF:
     """``p_A = (^A V_r - ^A V)ᵀ (^A F_r - ^A F)`` (eq. 3.16) at every chain frame."""
-    vpf = virtual_power_flow
-    return tuple.__new__(ChainVPF, (
-        vpf(v_r.bcc, v.bcc, f_r.bcc, f.bcc),
-        vpf(v_r.b1, v.b1, f_r.b1, f.b1),
-        vpf(v_r.b11, v.b11, f_r.b11, f.b11),
-        vpf(v_r.t1, v.t1, f_r.t1, f.t1),
-        vpf(v_r.b2, v.b2, f_r.b2, f.b2),
-        vpf(v_r.b21, v.b21, f_r.b21, f.b21),
-        vpf(v_r.b22, v.b22, f_r.b22, f.b22),
-        vpf(v_r.t2, v.t2, f_r.t2, f.t2),
-        vpf(v_r.tcc, v.tcc, f_r.tcc, f.tcc),
-    ))  # fmt: skip
+    return ChainVPF(
+        virtual_power_flow(v_r.bcc, v.bcc, f_r.bcc, f.bcc),
+        virtual_power_flow(v_r.b1, v.b1, f_r.b1, f.b1),
+        virtual_power_flow(v_r.b11, v.b11, f_r.b11, f.b11),
+        virtual_power_flow(v_r.t1, v.t1, f_r.t1, f.t1),
+        virtual_power_flow(v_r.b2, v.b2, f_r.b2, f.b2),
+        virtual_power_flow(v_r.b21, v.b21, f_r.b21, f.b21),
+        virtual_power_flow(v_r.b22, v.b22, f_r.b22, f.b22),
+        virtual_power_flow(v_r.t2, v.t2, f_r.t2, f.t2),
+        virtual_power_flow(v_r.tcc, v.tcc, f_r.tcc, f.tcc),
+    )
+
+
+def net_forces(cp, angles, dv, v_model, v, v_r=None):
+    """``^A F*_r = Y_A Θ_A + K_A(^A V_r - ^A V)`` (eq. 5.104-5.107, 3.13); see :meth:`ClosedChainModel.net_forces`."""
+    g = cp.g
+    f1 = regressor_product(dv.b1, v.b1[2], v_model.b1, gravity_in_frame(angles.b1, g=g), cp.theta_b1)
+    f11 = regressor_product(dv.b11, v.b11[2], v_model.b11, gravity_in_frame(angles.b11, g=g), cp.theta_b11)
+    f21 = regressor_product(dv.b21, v.b21[2], v_model.b21, gravity_in_frame(angles.b21, g=g), cp.theta_b21)
+    f22 = regressor_product(dv.b22, v.b22[2], v_model.b22, gravity_in_frame(angles.b22, g=g), cp.theta_b22)
+    if v_r is not None and cp.k_any:
+        f1 = _add_k(f1, cp.k_b1, v_r.b1, v.b1)
+        f11 = _add_k(f11, cp.k_b11, v_r.b11, v.b11)
+        f21 = _add_k(f21, cp.k_b21, v_r.b21, v.b21)
+        f22 = _add_k(f22, cp.k_b22, v_r.b22, v.b22)
+    return NetForces(f1, f11, f21, f22)
+
+
+def chain_required(cp, state, theta_dot, theta_dot_r, theta_ddot_r, f_tcc_r, tr, ang):
+    """Required forces of the chain for one sample: :meth:`ClosedChainModel.required` (eq. 5.84-5.115).
+
+    ``tr``, ``ang``: the transforms and frame angles at ``state``.  Returns
+    ``(ChainForces, NetForces, V_r frames, V frames)``.
+    """
+    v = chain_frame_velocities(state, theta_dot, cp.l2, cp.b3_unit)
+    v_r = chain_frame_velocities(state, theta_dot_r, cp.l2, cp.b3_unit)  # 5.84-5.90
+    dv_r = chain_frame_accelerations(state, theta_dot, theta_dot_r, theta_ddot_r, cp.l2, cp.b3_unit)
+    fs = net_forces(cp, ang, dv_r, v_r, v, v_r)
+    return distribute_forces(tr, state.q2, f_tcc_r, fs), fs, v_r, v
+
+
+def chain_actual(cp, state, theta_dot, theta_ddot, f_tcc, tr, ang):
+    """Model ("actual") forces of eq. 5.49-5.62: :meth:`ClosedChainModel.actual`; ``(ChainForces, NetForces)``."""
+    v = chain_frame_velocities(state, theta_dot, cp.l2, cp.b3_unit)
+    dv = chain_frame_accelerations(state, theta_dot, theta_dot, theta_ddot, cp.l2, cp.b3_unit)
+    fs = net_forces(cp, ang, dv, v, v)
+    return distribute_forces(tr, state.q2, f_tcc, fs), fs
 
 
 class ClosedChainModel:
@@ -306,10 +442,14 @@ class ClosedChainModel:
         ``cylinder`` -> {B21}, ``piston`` -> {B22}.
     k_b1, k_b11, k_b21, k_b22 : (float, float, float)
         Diagonals of the planar K_A of eq. 5.104-5.107 (Table 6.4: 0).
+
+    The constants live in the vector :attr:`p` (:func:`pack_chain`; a
+    compiled controller keeps it inside its own, :meth:`bind`);
+    ``theta_b1`` .. ``theta_b22`` (Θ_A, eq. 5.103) may be reassigned (the
+    adaptation does).
     """
 
-    __slots__ = ("kin", "bodies", "theta_b1", "theta_b11", "theta_b21", "theta_b22",
-                 "k_b1", "k_b11", "k_b21", "k_b22", "_k_any")
+    __slots__ = ("kin", "bodies", "k_b1", "k_b11", "k_b21", "k_b22", "p")
 
     def __init__(
         self,
@@ -325,15 +465,45 @@ class ClosedChainModel:
         if not isinstance(bodies, ClosedChainBodies):
             raise ValueError(f"bodies must be a ClosedChainBodies, got {bodies!r}")
         self.bodies = bodies
-        self.theta_b1 = theta_vector(bodies.base)  # 5.103
-        self.theta_b11 = theta_vector(bodies.boom_link)
-        self.theta_b21 = theta_vector(bodies.cylinder)
-        self.theta_b22 = theta_vector(bodies.piston)
         self.k_b1 = tuple(float(v) for v in k_b1)
         self.k_b11 = tuple(float(v) for v in k_b11)
         self.k_b21 = tuple(float(v) for v in k_b21)
         self.k_b22 = tuple(float(v) for v in k_b22)
-        self._k_any = any(any(k) for k in (self.k_b1, self.k_b11, self.k_b21, self.k_b22))
+        kin = self.kin
+        self.p = pack_chain(ChainParams(
+            kin.phi_q, kin.l1, kin.l2, kin.x0, kin._lsq, kin._l1l2, kin._dsq, kin.b1_angle, kin.b3_angle_in_tcc,
+            kin.tcc_b3, kin.b11_t1, kin._b3_unit, theta_vector(bodies.base), theta_vector(bodies.boom_link),
+            theta_vector(bodies.cylinder), theta_vector(bodies.piston),  # 5.103
+            self.k_b1, self.k_b11, self.k_b21, self.k_b22,
+            any(any(k) for k in (self.k_b1, self.k_b11, self.k_b21, self.k_b22)), G_MAGNITUDE,
+        ))
+
+    def _theta(k):  # noqa: N805 - property factory
+        o = CHAIN_THETA[k]
+
+        def get(self):
+            return tuple(self.p[o:o + 6].tolist())
+
+        def put(self, value):
+            self.p[o:o + 6] = tuple(value)
+
+        return property(get, put, doc=f"Θ_{('B1', 'B11', 'B21', 'B22')[k]} of eq. 5.103 (6-tuple).")
+
+    theta_b1 = _theta(0)
+    theta_b11 = _theta(1)
+    theta_b21 = _theta(2)
+    theta_b22 = _theta(3)
+    del _theta
+
+    @property
+    def params(self) -> ChainParams:
+        """The constants of the per-sample functions (:class:`ChainParams`, from :attr:`p`)."""
+        return chain_params(self.p)
+
+    def bind(self, p: np.ndarray) -> None:
+        """Keep the constants in ``p`` (a view into a controller's vector)."""
+        p[:] = self.p
+        self.p = p
 
     def net_forces(
         self,
@@ -343,7 +513,7 @@ class ClosedChainModel:
         v: ChainFrames[Vec3],
         v_r: ChainFrames[Vec3] | None = None,
     ) -> NetForces:
-        """``^A F*_r = Y_A Θ_A + K_A(^A V_r - ^A V)`` (eq. 5.104-5.107, 3.13).
+        """``^A F*_r = Y_A Θ_A + K_A(^A V_r - ^A V)`` (eq. 5.104-5.107, 3.13) (:func:`net_forces`).
 
         Parameters
         ----------
@@ -360,18 +530,7 @@ class ClosedChainModel:
             Required velocities for the K_A term; None: no K_A term (the
             actual net force of eq. 5.49-5.52, or K_A = 0 as in Table 6.4).
         """
-        rp = regressor_product
-        gi = gravity_in_frame
-        f1 = rp(dv.b1, v.b1[2], v_model.b1, gi(angles.b1), self.theta_b1)
-        f11 = rp(dv.b11, v.b11[2], v_model.b11, gi(angles.b11), self.theta_b11)
-        f21 = rp(dv.b21, v.b21[2], v_model.b21, gi(angles.b21), self.theta_b21)
-        f22 = rp(dv.b22, v.b22[2], v_model.b22, gi(angles.b22), self.theta_b22)
-        if v_r is not None and self._k_any:
-            f1 = _add_k(f1, self.k_b1, v_r.b1, v.b1)
-            f11 = _add_k(f11, self.k_b11, v_r.b11, v.b11)
-            f21 = _add_k(f21, self.k_b21, v_r.b21, v.b21)
-            f22 = _add_k(f22, self.k_b22, v_r.b22, v.b22)
-        return tuple.__new__(NetForces, (f1, f11, f21, f22))
+        return net_forces(self.params, angles, dv, v_model, v, v_r)
 
     def required(
         self,
@@ -384,7 +543,7 @@ class ClosedChainModel:
         transforms: ChainTransforms[PlanarTransform] | None = None,
         angles: ChainFrames[float] | None = None,
     ) -> tuple[ChainForces, NetForces, ChainFrames[Vec3], ChainFrames[Vec3]]:
-        """Required forces of the whole closed chain for one sample.
+        """Required forces of the whole closed chain for one sample (:func:`chain_required`).
 
         Parameters
         ----------
@@ -406,11 +565,7 @@ class ClosedChainModel:
         kin = self.kin
         tr = kin.transforms(state) if transforms is None else transforms
         ang = kin.frame_angles(state) if angles is None else angles
-        v = kin.frame_velocities(state, theta_dot)
-        v_r = kin.frame_velocities(state, theta_dot_r)  # 5.84-5.90
-        dv_r = kin.frame_accelerations(state, theta_dot, theta_dot_r, theta_ddot_r)
-        fs = self.net_forces(ang, dv_r, v_r, v, v_r)
-        return distribute_forces(tr, state.q2, f_tcc_r, fs), fs, v_r, v
+        return chain_required(self.params, state, theta_dot, theta_dot_r, theta_ddot_r, f_tcc_r, tr, ang)
 
     def actual(
         self,
@@ -422,14 +577,11 @@ class ClosedChainModel:
         transforms: ChainTransforms[PlanarTransform] | None = None,
         angles: ChainFrames[float] | None = None,
     ) -> tuple[ChainForces, NetForces]:
-        """Model ("actual") forces of eq. 5.49-5.62 for measured θ̇, θ̈ and a given ``^Tcc F``."""
+        """Model ("actual") forces of eq. 5.49-5.62 for measured θ̇, θ̈ and a given ``^Tcc F`` (:func:`chain_actual`)."""
         kin = self.kin
         tr = kin.transforms(state) if transforms is None else transforms
         ang = kin.frame_angles(state) if angles is None else angles
-        v = kin.frame_velocities(state, theta_dot)
-        dv = kin.frame_accelerations(state, theta_dot, theta_dot, theta_ddot)
-        fs = self.net_forces(ang, dv, v, v)
-        return distribute_forces(tr, state.q2, f_tcc, fs), fs
+        return chain_actual(self.params, state, theta_dot, theta_ddot, f_tcc, tr, ang)
 
 
 def _add_k(f: Vec3, k: tuple[float, ...], v_r: Vec3, v: Vec3) -> Vec3:

@@ -86,6 +86,15 @@ implemented):
   ẋ_r), 5.95 (sign), 5.165 (m_Br), 6.2 (x(kh - 5h)) — here and in
   :mod:`systems.boom.controllers.vdc.kinematics`, :mod:`vdc.spatial`, :mod:`vdc.filters`.
 
+One source, two paths: the sample is :func:`systems.boom.controllers.vdc.step.vdc_step`,
+a plain function over float vectors that :meth:`VDCController.reset` packs
+from the subsystems (whose own vectors then become views into them, so
+``flex``, ``actuator``, ``observer``, ``adaptation`` show the running
+state); ``compiled`` runs it compiled by numba
+(:mod:`systems.boom.controllers.vdc.jit`), else as Python.  Closing a block
+of the load estimate and re-tuning the reference generator (rare, FE models
+and fits) run in Python between the compiled parts.
+
 Record keys (all floats, SI): see :data:`RECORD_KEYS`.
 """
 
@@ -95,15 +104,17 @@ import math
 import warnings
 from typing import TYPE_CHECKING, Any, Protocol
 
+import numpy as np
+
 from hydraulics.params import HydraulicsParams
 from systems.boom.params.beam import BoomParams
-from fem.constants import GRAVITY_M_S2
 from systems.boom.params.constants import SAMPLE_TIME_S
 from systems.boom.params.geometry import ClosedChainGeometry
 from systems.boom.params.rigid import ClosedChainBodies
+from systems.boom.controllers.vdc import jit, step as kernel
 from systems.boom.controllers.vdc.actuator import ActuatorController
-from systems.boom.controllers.vdc.closed_chain import ClosedChainModel, chain_vpfs
-from vdc.filters import DerivativeFilter
+from systems.boom.controllers.vdc.adaptive import A_HAS_REF, apply_estimates
+from systems.boom.controllers.vdc.closed_chain import ClosedChainModel
 from systems.boom.controllers.vdc.flexible_link import FlexibleLinkController
 from systems.boom.controllers.vdc.gains import (
     SignalConditioning,
@@ -114,9 +125,11 @@ from systems.boom.controllers.vdc.gains import (
     get_options,
 )
 from systems.boom.controllers.vdc.kinematics import ClosedChainKinematics
+from systems.boom.controllers.vdc.observer.runtime import P_ACC
+from systems.boom.controllers.vdc.step import RECORD_KEYS
 from systems.boom.measurements import Measurements
-from vdc.planar import gravity_in_frame, regressor, transform_force
-from vdc.trajectory import Trajectory
+from vdc.filters import derivative_reset
+from vdc.trajectory import Trajectory, pack_trajectory
 
 if TYPE_CHECKING:  # pragma: no cover
     from systems.boom.controllers.vdc.adaptive import AdaptationGains
@@ -136,7 +149,9 @@ class TipObserver(Protocol):
     ``tip_deflection_rate_m_s``, ``tip_slope_rate_rad_s``
     (:class:`systems.boom.controllers.vdc.observer.ObserverEstimate`) or a 4-sequence
     ``(y_t, φ_t, ẏ_t, φ̇_t)``: tip deflection (m) and slope (rad) relative to
-    the rigid line, and their rates.
+    the rigid line, and their rates.  :class:`~systems.boom.controllers.vdc.observer.BoomObserver`
+    and :class:`~systems.boom.controllers.vdc.observer.load.LoadAwareObserver` run inside the
+    step; any other observer is called before it.
     """
 
     def reset(self, meas: Measurements) -> Any: ...
@@ -174,28 +189,6 @@ def tip_from_estimate(est: Any) -> tuple[float, float, float, float, float | Non
         y, p, yd, pd = est
         return (float(y), float(p), float(yd), float(pd), None, None)
     return tip + (getattr(est, "theta_rad", None), getattr(est, "theta_rate_rad_s", None))
-
-
-RECORD_KEYS: tuple[str, ...] = (
-    # boom angle and piston
-    "theta", "theta_ref", "theta_gov", "theta_cmd", "theta_dot_ref", "theta_ddot_ref", "theta_dot_est", "theta_ddot_est",
-    "x", "xdot", "x_ref", "xdot_des", "xdot_ref", "xdot_ref_filt", "xdot_filt", "theta_dot_req",
-    # forces and valve
-    "f_cr", "f_pr", "f_ref", "f_pr_dot", "f_p", "f_f", "f_c_meas", "u_fd", "u_raw", "u", "saturated",
-    "p_a_filt", "p_b_filt", "p_s_filt", "friction_z", "friction_xdot_tilde",
-    # flexible link
-    "tip_ref", "tip_target", "tip_est", "tip_slope_ref", "tip_slope_est", "tip_rate_ref", "tip_rate_est",
-    "tip_slope_rate_ref", "tip_slope_rate_est", "tip_rate_req", "tip_slope_rate_req",
-    "tip_accel_req", "tip_slope_accel_req", "y_t", "phi_t",
-    "f_tr", "m_tr", "f_tff", "m_tff", "f_br", "m_br", "f_b", "m_b", "f_b_est", "m_b_est",
-    "root_rate_req", "root_slope_rate_req",
-    # closed chain
-    "alpha1", "alpha2", "eta_x", "eta_y", "eta_z", "f_tcc_x", "f_tcc_y", "m_tcc",
-    "f_c_model",
-    # virtual power flows (eq. 3.16, 5.160-5.161, 5.182)
-    "vpf_bcc", "vpf_b1", "vpf_b11", "vpf_t1", "vpf_b2", "vpf_b21", "vpf_b22", "vpf_t2", "vpf_tcc",
-    "vpf_flex_b", "vpf_flex_t", "vpf_actuator",
-)  # fmt: skip
 
 
 class VDCController:
@@ -244,15 +237,12 @@ class VDCController:
         given tip load; called when the load has been identified before a
         sine starts.
     compiled : bool or "auto", keyword-only
-        Run each sample as one numba kernel (:mod:`systems.boom.controllers.vdc.compiled`, the same
-        arithmetic as :meth:`step`'s Python, tested against it): True
-        requires it (``ValueError`` at reset where it cannot run), "auto"
-        uses it where it can (:func:`systems.boom.controllers.vdc.compiled.step.unsupported` says
-        why not: adaptation, other observers, no numba), False (default)
-        runs the Python step.  Kept as ``compiled_request`` and read at each
-        reset.  While compiled, ``flex``, ``actuator`` and ``observer`` keep
-        the state of the last reset; :attr:`record` is built from
-        :attr:`record_array` on access.
+        Run the sample (:func:`systems.boom.controllers.vdc.step.vdc_step`) compiled
+        by numba: True requires it (``ValueError`` at reset where numba is
+        missing), "auto" where numba is installed, False (default) as
+        Python (the same function, the same floats).  Kept as
+        ``compiled_request`` and read at each reset; :attr:`compiled` says
+        what runs, :attr:`compiled_reason` why not.
     """
 
     def __init__(
@@ -277,8 +267,8 @@ class VDCController:
         if compiled not in (True, False, "auto"):
             raise ValueError(f"compiled must be True, False or 'auto', got {compiled!r}")
         self.compiled_request = compiled
-        self._compiled = None
         self.compiled_reason: str | None = None
+        self._compiled = False
         if not isinstance(boom, BoomParams):
             raise ValueError(f"boom must be a BoomParams, got {boom!r}")
         if not isinstance(geometry, ClosedChainGeometry):
@@ -335,140 +325,207 @@ class VDCController:
             self.adaptation = BoomAdaptation(table, sample_time_s=h, enabled=bool(adapt),
                                              composite_time_s=ag.tau_composite_s, groups=ag.groups)
             self.actuator.track_regressors = True
-        self._reference_mass = boom.tip.mass_kg
         self._reference0 = self.reference
         self._trajectory0 = trajectory
         self._regovern = regovern
         self.reference_retunes = 0
         self._requested = getattr(trajectory, "requested_position", None)
-        self._ix = 0.0
-        self._d_theta = DerivativeFilter(h)
-        self._d_theta_dot = DerivativeFilter(h)
-        self._record: dict[str, float] = {}
+        self._requested_traj = getattr(trajectory, "requested", None)
+        self._record_keys = RECORD_KEYS
+        self._rec = None
         self._started = False
+        self._stepped = False
 
     # ------------------------------------------------------------------
     @property
     def record(self) -> dict[str, float]:
         """Internal signals of the last step (see :data:`RECORD_KEYS`), SI units."""
-        if self._compiled is not None:
-            return dict(zip(RECORD_KEYS, self._compiled.record.tolist())) if self._stepped else {}
-        return self._record
+        return dict(zip(self._record_keys, self._rec.tolist())) if self._stepped else {}
 
     @property
-    def record_array(self):
-        """The compiled step's record as a float vector in :data:`RECORD_KEYS` order (updated in place
-        each sample; see :attr:`record_keys`), or None when the step runs in Python."""
-        return self._compiled.record if self._compiled is not None else None
+    def record_array(self) -> np.ndarray | None:
+        """The record as a float vector in :attr:`record_keys` order, updated in place each sample (None before
+        the first reset)."""
+        return self._rec
 
     @property
     def record_keys(self) -> tuple[str, ...]:
-        """The names of :attr:`record_array`'s entries."""
-        return RECORD_KEYS
+        """The names of :attr:`record_array`'s entries: :data:`RECORD_KEYS`, then with the adaptation per
+        parameter ``adapt_``, ``drive_``, ``bound_lo_``, ``bound_hi_`` and the observer's tip mass."""
+        return self._record_keys
 
     @property
     def compiled(self) -> bool:
-        """Whether the samples run as the compiled kernel (decided at reset)."""
-        return self._compiled is not None
+        """Whether the samples run compiled by numba (decided at reset)."""
+        return self._compiled
 
     def _clamp(self, th: float) -> float:
-        lo, hi = self._th_lo, self._th_hi
-        if th < lo:
-            return lo
-        if th > hi:
-            return hi
-        return th if th == th else lo
+        return kernel._clamp(th, self._th_lo, self._th_hi)
 
     def reset(self, meas: Measurements) -> None:
-        """Start from the first sample (plant at rest): prime θ filters, observer, link state."""
+        """Start from the first sample (plant at rest): prime θ filters, observer, link state; pack the vectors."""
         th = self._clamp(meas.theta_rad)
-        self._d_theta.reset(th)
-        self._d_theta_dot.reset(0.0)
         y_t, phi_t, _, _, _, _ = tip_from_estimate(self.observer.reset(meas))
         self.flex.reset(th, y_t, phi_t)
         self.actuator.reset()
         if self._reference0 is not None:
             self.trajectory = self._trajectory0
             self.reference = self._reference0
-            self._reference_mass = self.boom.tip.mass_kg
             self.reference_retunes = 0
             self.reference.reset()
         if self.adaptation is not None:
             self.adaptation.reset()
-            self._apply_estimates()
-        self._ix = 0.0
-        self._u_last = 0.0
-        self._record = {}
+        self._pack(meas, th)
+        if self.adaptation is not None:
+            apply_estimates(self.adaptation.p, self.adaptation.s, self.chain.p, self.flex.p, self.actuator.p)
         self._started = True
         self._stepped = False
-        self._compiled = None
-        if self.compiled_request:
-            from systems.boom.controllers.vdc.compiled.step import CompiledStep, unsupported
+        self._choose_path()
 
-            self.compiled_reason = unsupported(self)
-            if self.compiled_reason is None and not (len(meas.gyro_rad_s) == 3 and len(meas.accel_m_s2) == 3):
-                self.compiled_reason = "the compiled step reads three IMUs"
-            if self.compiled_reason is None:
-                try:
-                    self._compiled = CompiledStep.from_controller(self)
-                except NotImplementedError as exc:  # a configuration a subsystem kernel does not cover
-                    self.compiled_reason = str(exc)
-            if self.compiled_reason is not None and self.compiled_request is True:
-                raise ValueError(f"compiled=True, but the compiled step cannot run: {self.compiled_reason}")
+    def _choose_path(self) -> None:
+        request = self.compiled_request
+        self._compiled = False
+        self.compiled_reason = None
+        fns = (kernel.vdc_step, kernel.step_tail)
+        if request and not jit.available():
+            self.compiled_reason = "numba is not installed"
+            if request is True:
+                raise ValueError("compiled=True, but the compiled step cannot run: numba is not installed")
+        elif request:
+            fns = (jit.compiled(kernel.vdc_step), jit.compiled(kernel.step_tail))
+            self._compiled = True
+        self._fn, self._tail = fns
 
-    def _apply_estimates(self) -> None:
-        """Put the adapted parameters (:mod:`systems.boom.controllers.vdc.adaptive`) into the chain, the link and the actuator.
+    def _pack(self, meas: Measurements, th: float) -> None:
+        """Build P, S, W, the record and the input vector from the subsystems, and bind them to views."""
+        from systems.boom.controllers.vdc.observer import BoomObserver
+        from systems.boom.controllers.vdc.observer.load import LoadAwareObserver
 
-        Only the groups that adapt are written each sample (the others keep
-        the nominal values set at reset).
-        """
-        ad = self.adaptation
-        groups = ad.groups
-        chain = self.chain
-        if "rigid body b11" in groups:
-            chain.theta_b11 = ad.body_theta("b11")
-        if "rigid body b21" in groups:
-            chain.theta_b21 = ad.body_theta("b21")
-        if "rigid body b22" in groups:
-            chain.theta_b22 = ad.body_theta("b22")
-        p = ad.values
-        self.flex.m_tip = p[ad.i_tip_m]
-        self.flex.i_tip = p[ad.i_tip_i]
-        if any(g in groups for g in ("piston friction", "cylinder", "valve")):
-            self.actuator.set_parameters([p[i] for i in ad.i_fric], p[ad.i_beta], p[ad.i_aa], p[ad.i_ab],
-                                         [p[i] for i in ad.i_valve])
-
-    def _adapt(self, t_s: float, st, thd: float, qd_r: float, qdd_r: float, ang, v_r, v, fl, act) -> None:
-        """Drives of every adapted parameter (seed 001 eq. 102, 121-123) and one projection step (eq. 8)."""
-        ad = self.adaptation
-        dv_r = self.kin.frame_accelerations(st, thd, qd_r, qdd_r)
-        for name in ("b11", "b21", "b22"):
-            a_r, a = getattr(v_r, name), getattr(v, name)
-            rows = regressor(getattr(dv_r, name), a[2], a_r, gravity_in_frame(getattr(ang, name)))
-            ad.drive_body(name, rows, (a_r[0] - a[0], a_r[1] - a[1], a_r[2] - a[2]))
+        g = self.gains
+        h = self.sample_time_s
+        empty = np.zeros(0)
         obs = self.observer
-        m_obs = obs.tip_mass_kg if getattr(getattr(obs, "estimator", None), "observable", False) else None
-        if m_obs is None and hasattr(obs, "estimator"):
-            # the load is not observable yet: the tip estimate carries the nominal sag, so the tracking-error
-            # drive would only see noise and dynamics (held at zero until the observer knows the load)
-            ad.drive_tip(0.0, 0.0, fl.slope_accel_req, fl.slope_rate_req - fl.slope_rate_est, None)
-        else:
-            ad.drive_tip(fl.tip_accel_req + GRAVITY_M_S2 * math.cos(fl.slope_est),
-                         fl.tip_rate_req - fl.tip_rate_est, fl.slope_accel_req,
-                         fl.slope_rate_req - fl.slope_rate_est, m_obs)
-        y_f, y_d, y_v, e_f, sat = self.actuator.regressors
-        ad.drive_friction(y_f, act.xdot_r - act.xdot)
-        ad.drive_cylinder(y_d, y_v, e_f, sat)
-        if sat:  # saturated valve: no tracking-error drive, only the composite term of the load
-            ad.freeze()
-            ad.drive_tip(0.0, 0.0, 0.0, 0.0, m_obs)
-        if ad.adapter.enabled:
-            ad.update()
-            self._apply_estimates()
-            if self.reference is not None and m_obs is not None:
-                m_hat = ad.values[ad.i_tip_m]
-                if abs(m_hat - self._reference_mass) >= 3.0 and abs(m_hat - m_obs) <= 1.0:
-                    self._retune_reference(m_hat, t_s)
+        kind = 0
+        if type(obs) is BoomObserver:
+            kind = 1
+        elif type(obs) is LoadAwareObserver and type(obs.observer) is BoomObserver:
+            kind = 2
+        c = np.zeros(kernel.C_SLOTS)
+        c[kernel.C_TH_LO:kernel.C_U_MAX + 1] = (self._th_lo, self._th_hi, g.lambda_x, g.k_ix, g.ix_limit_m_s, h,
+                                                self.actuator.vm.u_max)
+        c[kernel.C_TIP_FROM_OBS] = self._tip_from_observer
+        c[kernel.C_HAS_REF] = self.reference is not None
+        c[kernel.C_VPF] = self.options.compute_vpf
+        c[kernel.C_OBSERVER] = kind
+        c[kernel.C_DINV] = 1.0 / (35.0 * h)
+        c[kernel.C_ADAPT] = self.adaptation is not None
+        record_m_obs = self.adaptation is not None and getattr(obs, "tip_mass_kg", None) is not None
+        c[kernel.C_RECORD_M_OBS] = record_m_obs
+        traj = req = empty
+        self._traj_outside = False
+        if self.reference is None:
+            try:
+                traj = pack_trajectory(self.trajectory)
+            except NotImplementedError:
+                c[kernel.C_TRAJ] = 1.0
+                self._traj_outside = True
+        self._req_outside = False
+        if self._requested is not None:
+            try:
+                req = pack_trajectory(self._requested_traj)
+                c[kernel.C_REQ] = 1.0
+            except NotImplementedError:
+                c[kernel.C_REQ] = 2.0
+                self._req_outside = True
+        cs = np.zeros(kernel.CS_SLOTS)
+        derivative_reset(cs, kernel.CS_D_THETA, th)
+        derivative_reset(cs, kernel.CS_D_THETA_DOT, 0.0)
+        ref = self.reference
+        inner = obs.observer if kind == 2 else obs
+        ad = self.adaptation
+        if ad is not None:
+            ad.p[A_HAS_REF] = ref is not None
+            ad.s[-1] = self.boom.tip.mass_kg  # the tip mass the reference generator is built for
+        p_parts = {"c": c, "traj": traj, "req": req, "ref": empty if ref is None else ref.p,
+                   "ref_tp": empty if ref is None else ref.tp, "flex": self.flex.p, "chain": self.chain.p,
+                   "act": self.actuator.p, "obs": inner.p if kind else empty, "load": obs.p if kind == 2 else empty,
+                   "adapt": empty if ad is None else ad.p}
+        s_parts = {"cs": cs, "ref": empty if ref is None else ref.s, "flex": self.flex.s, "act": self.actuator.s,
+                   "obs": inner.s if kind else empty, "load": obs.s if kind == 2 else empty,
+                   "adapt": empty if ad is None else ad.s}
+        p_len = [p_parts[k].size for k in kernel.P_PARTS]
+        s_len = [s_parts[k].size for k in kernel.S_PARTS]
+        off = np.concatenate([[0], np.cumsum(p_len), [0], np.cumsum(s_len)]).astype(np.int64)
+        P = np.zeros(off[kernel.O_P_END])
+        S = np.zeros(off[kernel.O_S_END])
+
+        def view(a, k):
+            return a[off[k]:off[k + 1]]
+
+        view(P, kernel.O_C)[:] = c
+        view(P, kernel.O_TRAJ)[:] = traj
+        view(P, kernel.O_REQ)[:] = req
+        view(S, kernel.O_CS)[:] = cs
+        if ref is not None:
+            ref.bind(view(P, kernel.O_REF), view(S, kernel.O_REF_S), view(P, kernel.O_REF_TP))
+        self.flex.bind(view(P, kernel.O_FLEX), view(S, kernel.O_FLEX_S))
+        self.chain.bind(view(P, kernel.O_CHAIN))
+        self.actuator.bind(view(P, kernel.O_ACT), view(S, kernel.O_ACT_S))
+        if kind == 1:
+            obs.bind(view(P, kernel.O_OBS), view(S, kernel.O_OBS_S))
+        elif kind == 2:
+            obs.bind(view(P, kernel.O_LOAD), view(S, kernel.O_LOAD_S), view(P, kernel.O_OBS), view(S, kernel.O_OBS_S))
+        if ad is not None:
+            ad.bind(view(P, kernel.O_ADAPT), view(S, kernel.O_ADAPT_S))
+        self.P, self.S, self.off = P, S, off
+        n_out = inner._out.size if kind else 0
+        self.W = np.zeros(kernel.W_OBS + n_out)
+        keys = RECORD_KEYS
+        if ad is not None:
+            keys += tuple(f"{pre}{name}" for name in ad.names for pre in ("adapt_", "drive_", "bound_lo_", "bound_hi_"))
+            if record_m_obs:
+                keys += ("observer_tip_mass_kg",)
+        self._record_keys = keys
+        self._rec = np.zeros(len(keys))
+        n_imu = inner._n_imu if kind else 0
+        self._y = np.zeros(kernel.Y_IMU + 3 * n_imu)
+        self._obs_kind = kind
+        self._obs_outside = kind == 0 and not isinstance(obs, RigidTipObserver)
+        self._gyro = self._y[kernel.Y_IMU:kernel.Y_IMU + n_imu]
+        use_acc = kind and inner.p[P_ACC] != 0.0
+        self._accel = self._y[kernel.Y_IMU + n_imu:].reshape((n_imu, 2)) if (use_acc or kind == 2) else None
+
+    def _inputs(self, t_s: float, meas: Measurements) -> np.ndarray:
+        """The input vector of the sample (:mod:`systems.boom.controllers.vdc.step`, ``Y_*``)."""
+        y = self._y
+        y[kernel.Y_T] = t_s
+        y[kernel.Y_THETA] = meas.theta_rad
+        y[kernel.Y_PA] = meas.p_a_pa
+        y[kernel.Y_PB] = meas.p_b_pa
+        y[kernel.Y_PS] = meas.p_s_pa
+        if self._obs_kind:
+            self._gyro[:] = meas.gyro_rad_s
+            if self._accel is not None:
+                self._accel[:] = meas.accel_m_s2
+        elif self._obs_outside:
+            obs = self.observer
+            y_t, phi_t, y_t_dot, phi_t_dot, th_obs, thd_obs = tip_from_estimate(obs.update(meas))
+            y[kernel.Y_EST:kernel.Y_EST + 4] = (y_t, phi_t, y_t_dot, phi_t_dot)
+            y[kernel.Y_EST + 4] = 0.0 if th_obs is None else th_obs
+            y[kernel.Y_EST + 5] = 0.0 if thd_obs is None else thd_obs
+            y[kernel.Y_HAS_TH_OBS] = th_obs is not None
+            y[kernel.Y_HAS_THD_OBS] = thd_obs is not None
+            if self.adaptation is not None:
+                est = getattr(obs, "estimator", None)
+                y[kernel.Y_HAS_EST] = est is not None
+                y[kernel.Y_OBSERVABLE] = bool(getattr(est, "observable", False))
+                m = getattr(obs, "tip_mass_kg", None)
+                y[kernel.Y_M_OBS] = math.nan if m is None else m
+        if self._traj_outside:
+            y[kernel.Y_TRAJ:kernel.Y_TRAJ + 3] = self.trajectory.evaluate(t_s)
+        if self._req_outside:
+            y[kernel.Y_REQ] = self._requested(t_s)
+        return y
 
     def _retune_reference(self, mass_kg: float, t_s: float) -> None:
         """Certainty equivalence: the first-mode reference model (:mod:`systems.boom.controllers.vdc.reference`) for the adapted load.
@@ -492,126 +549,28 @@ class VDCController:
                                         damping_ratio=self.gains.tip_reference_zeta,
                                         n_elements=self.options.fe_elements)
         new = ReferenceGenerator(trajectory, mode, sample_time_s=self.sample_time_s, invert_path=old.invert)
-        new._z, new._zd, new._u_prev = old._z, old._zd, old._u_prev
+        new.s[:] = old.s
+        new.bind(old.p, old.s, old.tp)
         self.reference = new
-        self._reference_mass = float(mass_kg)
+        self.adaptation.s[-1] = float(mass_kg)
         self.reference_retunes += 1
 
     def step(self, t_s: float, meas: Measurements) -> tuple[float]:
         """One control period; returns ``(u,)``, the valve voltage (V), saturated to ±10 V."""
         if not self._started:
             self.reset(meas)
-        if self._compiled is not None:
-            self._stepped = True
-            return (self._compiled.step(t_s, meas),)
-        kin = self.kin
-        g = self.gains
-        # 1.-2. boom angle, rate, closed-chain configuration
-        th = self._clamp(meas.theta_rad)
-        thd = self._d_theta.update(th)  # eq. 6.2
-        thdd = self._d_theta_dot.update(thd)  # θ̈ estimate (VPF record only)
-        st = kin.state(th)  # 5.32-5.36
-        x = st.x
-        kx = st.dx_dq
-        xdot = kx * thd  # 5.37
-        # 3. trajectory and required rates
-        if self.reference is not None:
-            rs = self.reference.step(t_s)
-            th_d, thd_d, thdd_d, th_gov = rs.theta, rs.theta_dot, rs.theta_ddot, rs.theta_path
-            tip_dyn = (rs.y_dyn, rs.y_dyn_dot, rs.y_dyn_ddot, rs.phi_dyn, rs.phi_dyn_dot, rs.phi_dyn_ddot)
-        else:
-            th_d, thd_d, thdd_d = self.trajectory.evaluate(t_s)
-            th_gov = th_d
-            tip_dyn = None
-        th_req = th_gov if self._requested is None else self._requested(t_s)
-        std = kin.state(self._clamp(th_d))
-        x_d = std.x
-        xdot_d = std.dx_dq * thd_d
-        xddot_d = std.dx_dq * thdd_d + std.d2x_dq2 * thd_d * thd_d
-        lam = g.lambda_x
-        e_x = x_d - x
-        xdot_r = xdot_d + lam * e_x  # 5.150
-        xddot_r = xddot_d + lam * (xdot_d - xdot)
-        if g.k_ix > 0.0:  # integral action (VDCGains.k_ix), with anti-windup
-            u_last = self._u_last
-            if not (abs(u_last) >= self.actuator.vm.u_max * (1.0 - 1e-9) and u_last * e_x > 0.0):
-                self._ix += e_x * self.sample_time_s
-            lim = g.ix_limit_m_s / g.k_ix
-            if self._ix > lim:
-                self._ix = lim
-            elif self._ix < -lim:
-                self._ix = -lim
-            xdot_r += g.k_ix * self._ix
-            if -lim < self._ix < lim:
-                xddot_r += g.k_ix * e_x
-        qd_r = xdot_r / kx  # 5.81 inverted
-        qdd_r = (xddot_r - st.d2x_dq2 * thd * qd_r) / kx
-        # 4. flexible link
-        y_t, phi_t, y_t_dot, phi_t_dot, th_obs, thd_obs = tip_from_estimate(self.observer.update(meas))
-        if self._tip_from_observer and th_obs is not None:
-            fl = self.flex.step(th_d, thd_d, th, thd, y_t, phi_t, y_t_dot, phi_t_dot, thdd_d,
-                                th_obs, thd if thd_obs is None else thd_obs, tip_dyn)
-        else:
-            fl = self.flex.step(th_d, thd_d, th, thd, y_t, phi_t, y_t_dot, phi_t_dot, thdd_d, tip_dyn=tip_dyn)
-        tcc_b3 = kin.tcc_b3
-        f_tcc_r = transform_force(tcc_b3, (0.0, fl.f_b, fl.m_b))  # 5.29, 5.31
-        # 5. closed chain
-        tr = kin.transforms(st)
-        ang = kin.frame_angles(st)
-        cf_r, _, v_r, v = self.chain.required(st, thd, qd_r, qdd_r, f_tcc_r, transforms=tr, angles=ang)
-        f_cr = cf_r.f_c  # 5.115
-        # 6. actuator
-        act = self.actuator.step(f_cr, xdot_r, xdot, x, meas.p_a_pa, meas.p_b_pa, meas.p_s_pa)
-        self._u_last = act.u
-        # 6b. parameter adaptation (option; the estimates take effect from the next sample)
-        if self.adaptation is not None:
-            self._adapt(t_s, st, thd, qd_r, qdd_r, ang, v_r, v, fl, act)
-        # 7. virtual power flows (record only)
-        if self.options.compute_vpf:
-            f_tcc = transform_force(tcc_b3, (0.0, fl.f_b_est, fl.m_b_est))  # 5.30, estimated
-            cf, _ = self.chain.actual(st, thd, thdd, f_tcc, transforms=tr, angles=ang)
-            vp = chain_vpfs(v_r, v, cf_r, cf)
-            f_c_model = cf.f_c
-        else:
-            vp = (0.0,) * 9
-            f_c_model = 0.0
-        eta = cf_r.eta
-        self._record = {
-            "theta": th, "theta_ref": th_req, "theta_gov": th_gov, "theta_cmd": th_d,
-            "theta_dot_ref": thd_d, "theta_ddot_ref": thdd_d,
-            "theta_dot_est": thd, "theta_ddot_est": thdd,
-            "x": x, "xdot": xdot, "x_ref": x_d, "xdot_des": xdot_d, "xdot_ref": xdot_r,
-            "xdot_ref_filt": act.xdot_r, "xdot_filt": act.xdot, "theta_dot_req": qd_r,
-            "f_cr": f_cr, "f_pr": act.f_pr, "f_ref": act.f_pr, "f_pr_dot": act.f_pr_dot, "f_p": act.f_p,
-            "f_f": act.f_f, "f_c_meas": act.f_c_meas, "u_fd": act.u_fd, "u_raw": act.u_raw, "u": act.u,
-            "saturated": act.saturated, "p_a_filt": act.p_a, "p_b_filt": act.p_b, "p_s_filt": act.p_s,
-            "friction_z": act.z, "friction_xdot_tilde": act.xdot_tilde,
-            "tip_ref": fl.tip_ref if th_req == th_d and tip_dyn is None else self.flex.desired_tip(th_req)[0],
-            "tip_target": fl.tip_ref, "tip_est": fl.tip_est, "tip_slope_ref": fl.slope_ref,
-            "tip_slope_est": fl.slope_est, "tip_rate_ref": fl.tip_rate_ref, "tip_rate_est": fl.tip_rate_est,
-            "tip_slope_rate_ref": fl.slope_rate_ref, "tip_slope_rate_est": fl.slope_rate_est,
-            "tip_rate_req": fl.tip_rate_req, "tip_slope_rate_req": fl.slope_rate_req,
-            "tip_accel_req": fl.tip_accel_req, "tip_slope_accel_req": fl.slope_accel_req,
-            "y_t": y_t, "phi_t": phi_t,
-            "f_tr": fl.f_tr, "m_tr": fl.m_tr, "f_tff": fl.f_tff, "m_tff": fl.m_tff,
-            "f_br": fl.f_br, "m_br": fl.m_br, "f_b": fl.f_b, "m_b": fl.m_b,
-            "f_b_est": fl.f_b_est, "m_b_est": fl.m_b_est,
-            "root_rate_req": fl.root_rate_req, "root_slope_rate_req": fl.root_slope_rate_req,
-            "alpha1": cf_r.alpha1, "alpha2": cf_r.alpha2, "eta_x": eta[0], "eta_y": eta[1], "eta_z": eta[2],
-            "f_tcc_x": f_tcc_r[0], "f_tcc_y": f_tcc_r[1], "m_tcc": f_tcc_r[2], "f_c_model": f_c_model,
-            "vpf_bcc": vp[0], "vpf_b1": vp[1], "vpf_b11": vp[2], "vpf_t1": vp[3], "vpf_b2": vp[4],
-            "vpf_b21": vp[5], "vpf_b22": vp[6], "vpf_t2": vp[7], "vpf_tcc": vp[8],
-            "vpf_flex_b": fl.p_b, "vpf_flex_t": fl.p_t, "vpf_actuator": act.p_act,
-        }  # fmt: skip
-        if self.adaptation is not None:
-            rec = self._record
-            ad = self.adaptation
-            for name, value, drive, q in zip(ad.names, ad.values, ad.drives, ad.adapter.parameters):
-                rec["adapt_" + name] = value
-                rec["drive_" + name] = drive
-                rec["bound_lo_" + name] = q.lower
-                rec["bound_hi_" + name] = q.upper
-            obs_m = getattr(self.observer, "tip_mass_kg", None)
-            if obs_m is not None:
-                rec["observer_tip_mass_kg"] = obs_m
-        return (act.u,)
+        y = self._inputs(t_s, meas)
+        self._stepped = True
+        P, S, off, W, rec = self.P, self.S, self.off, self.W, self._rec
+        u = self._fn(P, S, off, W, rec, y)
+        if W[kernel.W_BLOCK] != 0.0:  # the load estimate closes a block (and may re-design the observer)
+            W[kernel.W_BLOCK] = 0.0
+            est = self.observer.after_block(meas)
+            if est is not None:
+                W[kernel.W_EST:kernel.W_EST + 6] = (est.tip_deflection_m, est.tip_slope_rad, est.tip_deflection_rate_m_s,
+                                                    est.tip_slope_rate_rad_s, est.theta_rad, est.theta_rate_rad_s)
+            u = self._tail(P, S, off, W, rec, y)
+        if W[kernel.W_RETUNE] != 0.0:  # the adapted load has settled: re-tune the reference generator
+            W[kernel.W_RETUNE] = 0.0
+            self._retune_reference(self.adaptation.values[self.adaptation.i_tip_m], t_s)
+        return (float(u),)

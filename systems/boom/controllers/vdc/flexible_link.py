@@ -124,8 +124,11 @@ from systems.boom.params.beam import BoomParams
 from fem.constants import GRAVITY_M_S2
 from systems.boom.params.constants import SAMPLE_TIME_S
 from systems.boom.params.geometry import ClosedChainGeometry
-from vdc.filters import DerivativeFilter
+from vdc.filters import DERIVATIVE_SLOTS, LOWPASS_SLOTS, SecondOrderLowPass, derivative_unprime, \
+    derivative_update, lowpass_update
 from systems.boom.controllers.vdc.gains import SignalConditioning, VDCGains, VDCOptions
+from systems.boom.controllers.vdc.recursion import REC_P_SLOTS, BeamRecursion, RecursionResult, rec_reset, \
+    recursion_solve
 
 __all__ = [
     "BeamRecursion",
@@ -134,7 +137,10 @@ __all__ = [
     "RecursionResult",
     "SecondOrderLowPass",
     "StaticDeflectionTable",
+    "flex_desired_tip",
+    "flex_step",
     "shape_loads",
+    "static_lookup",
 ]
 
 G = GRAVITY_M_S2
@@ -177,7 +183,7 @@ class StaticDeflectionTable:
         Include the P-δ softening by the axial weight (see above).
     """
 
-    __slots__ = ("theta0", "step", "inv_step", "n", "y", "phi", "dy", "dphi")
+    __slots__ = ("theta0", "step", "inv_step", "n", "block")
 
     def __init__(
         self,
@@ -220,23 +226,79 @@ class StaticDeflectionTable:
         self.step = float(step_rad)
         self.inv_step = 1.0 / self.step
         self.n = n
-        self.y = [float(v) for v in ys]
-        self.phi = [float(v) for v in ps]
-        self.dy = [(self.y[i + 1] - self.y[i]) * self.inv_step for i in range(n - 1)] + [0.0]
-        self.dphi = [(self.phi[i + 1] - self.phi[i]) * self.inv_step for i in range(n - 1)] + [0.0]
+        y = [float(v) for v in ys]
+        phi = [float(v) for v in ps]
+        dy = [(y[i + 1] - y[i]) * self.inv_step for i in range(n - 1)] + [0.0]
+        dphi = [(phi[i + 1] - phi[i]) * self.inv_step for i in range(n - 1)] + [0.0]
+        self._set(y, phi, dy, dphi)
+
+    def _set(self, y, phi, dy, dphi) -> None:
+        m = len(y)
+        if not (len(phi) == len(dy) == len(dphi) == m) or m < 1 or self.n - 1 > m:
+            raise ValueError(f"static table lists of lengths {len(y)}, {len(phi)}, {len(dy)}, {len(dphi)} "
+                             f"do not fit n = {self.n}")
+        #: The table as :func:`static_lookup` reads it: θ0, step, 1/step, n, m, then y, φ, dy/dθ, dφ/dθ (m each).
+        self.block = np.concatenate([[self.theta0, self.step, self.inv_step, float(self.n), float(m)],
+                                     y, phi, dy, dphi]).astype(np.float64)
+
+    def _column(k):  # noqa: N805 - property factory
+        def get(self):
+            m = int(self.block[TAB_M])
+            return self.block[TAB_HDR + k * m:TAB_HDR + (k + 1) * m]
+
+        def put(self, values):
+            cols = [self._column_values(j) for j in range(4)]
+            cols[k] = [float(v) for v in values]
+            if len(cols[k]) != len(cols[0 if k else 1]):  # a new length: all four are replaced together
+                cols = [c[:len(cols[k])] for c in cols]
+            self._set(*cols)
+
+        return property(get, put, doc=("y_t", "φ_t", "dy_t/dθ", "dφ_t/dθ")[k] + " on the grid (a view).")
+
+    def _column_values(self, k: int) -> list[float]:
+        m = int(self.block[TAB_M])
+        return self.block[TAB_HDR + k * m:TAB_HDR + (k + 1) * m].tolist()
+
+    y = _column(0)
+    phi = _column(1)
+    dy = _column(2)
+    dphi = _column(3)
+    del _column
 
     def lookup(self, theta: float) -> tuple[float, float, float, float]:
-        """``(y_t, φ_t, dy_t/dθ, dφ_t/dθ)`` of the static deflection at θ (m, rad, m/rad, -)."""
-        s = (theta - self.theta0) * self.inv_step
-        if s < 0.0:
-            return self.y[0], self.phi[0], 0.0, 0.0
-        i = int(s)
-        if i >= self.n - 1:
-            return self.y[-1], self.phi[-1], 0.0, 0.0
-        f = s - i
-        dy, dp = self.dy[i], self.dphi[i]
-        h = f * self.step
-        return self.y[i] + h * dy, self.phi[i] + h * dp, dy, dp
+        """``(y_t, φ_t, dy_t/dθ, dφ_t/dθ)`` of the static deflection at θ (m, rad, m/rad, -), :func:`static_lookup`."""
+        return static_lookup(self.block, 0, theta)
+
+
+#: Header of a :class:`StaticDeflectionTable` block: θ0, step, 1/step, n (grid points), m (list length).
+TAB_THETA0, TAB_STEP, TAB_INV_STEP, TAB_N, TAB_M = range(5)
+TAB_HDR = 5
+
+
+def static_lookup(tab, o, theta):
+    """``(y_t, φ_t, dy_t/dθ, dφ_t/dθ)`` at θ of the table block at ``tab[o:]`` (linear, clamped outside)."""
+    step = tab[o + TAB_STEP]
+    n = int(tab[o + TAB_N])
+    m = int(tab[o + TAB_M])
+    oy = o + TAB_HDR
+    op = oy + m
+    ody = op + m
+    odp = ody + m
+    s = (theta - tab[o + TAB_THETA0]) * tab[o + TAB_INV_STEP]
+    if s < 0.0:
+        return tab[oy], tab[op], 0.0, 0.0
+    if s != s:
+        raise ValueError("cannot convert float NaN to integer")
+    if s == math.inf:
+        raise OverflowError("cannot convert float infinity to integer")
+    if s >= n - 1.0:  # int(s) >= n - 1
+        return tab[oy + m - 1], tab[op + m - 1], 0.0, 0.0
+    i = int(s)
+    f = s - i
+    dy = tab[ody + i]
+    dp = tab[odp + i]
+    h = f * step
+    return tab[oy + i] + h * dy, tab[op + i] + h * dp, dy, dp
 
 
 def shape_loads(y_t: float, phi_t: float, length: float, ei: float) -> tuple[float, float, float, float]:
@@ -249,269 +311,6 @@ def shape_loads(y_t: float, phi_t: float, length: float, ei: float) -> tuple[flo
     b = (phi_t * l - 2.0 * y_t) / (l * l * l)
     f = 6.0 * ei * b
     return f, -2.0 * ei * a, f, -ei * (2.0 * a + 6.0 * b * l)
-
-
-# ---------------------------------------------------------------------------
-# Low-pass of the root forces (SignalConditioning.root_filter_hz)
-# ---------------------------------------------------------------------------
-class SecondOrderLowPass:
-    """Streaming 2nd-order low-pass with unit DC gain (Tustin, pre-warped corner).
-
-    ``H(s) = ω_c² / (s² + 2ζ ω_c s + ω_c²)`` discretised by the bilinear
-    transform with the corner pre-warped (``ω_c → (2/h) tan(ω_c h/2)``), so
-    the discrete filter has exactly ``|H| = 1/(2ζ)`` at the corner.  Like the
-    filters of :mod:`vdc.filters` it is *unprimed* after construction or
-    :meth:`reset`: the first :meth:`update` sets the whole state to that
-    sample (output = input, no start-up transient).  Plain floats, no numpy.
-
-    Parameters
-    ----------
-    corner_hz : float
-        Corner frequency f_c > 0, below the Nyquist frequency 1/(2h).
-    damping_ratio : float
-        ζ > 0 (1/√2: Butterworth, maximally flat).
-    sample_time_s : float
-        h (s).
-    """
-
-    __slots__ = ("b0", "b1", "b2", "a1", "a2", "_x1", "_x2", "_y1", "_y2", "_primed")
-
-    def __init__(self, corner_hz: float, damping_ratio: float, sample_time_s: float) -> None:
-        h = float(sample_time_s)
-        fc = float(corner_hz)
-        z = float(damping_ratio)
-        if not (math.isfinite(h) and h > 0.0):
-            raise ValueError(f"sample_time_s must be a finite number > 0, got {sample_time_s!r}")
-        if not (math.isfinite(fc) and 0.0 < fc < 0.5 / h):
-            raise ValueError(f"corner_hz must be in (0, {0.5 / h:g}) Hz, got {corner_hz!r}")
-        if not (math.isfinite(z) and z > 0.0):
-            raise ValueError(f"damping_ratio must be a finite number > 0, got {damping_ratio!r}")
-        k = 2.0 / h
-        w = k * math.tan(math.pi * fc * h)  # pre-warped ω_c
-        a0 = k * k + 2.0 * z * w * k + w * w
-        self.b0 = w * w / a0
-        self.b1 = 2.0 * self.b0
-        self.b2 = self.b0
-        self.a1 = (2.0 * w * w - 2.0 * k * k) / a0
-        self.a2 = (k * k - 2.0 * z * w * k + w * w) / a0
-        self.reset()
-
-    def reset(self) -> None:
-        """Unprime: the next :meth:`update` starts the filter at rest on its sample."""
-        self._x1 = self._x2 = self._y1 = self._y2 = 0.0
-        self._primed = False
-
-    def update(self, x: float) -> float:
-        """Filter one sample; returns the output."""
-        if not self._primed:
-            self._x1 = self._x2 = self._y1 = self._y2 = x
-            self._primed = True
-            return x
-        y = self.b0 * x + self.b1 * self._x1 + self.b2 * self._x2 - self.a1 * self._y1 - self.a2 * self._y2
-        self._x2 = self._x1
-        self._x1 = x
-        self._y2 = self._y1
-        self._y1 = y
-        return y
-
-
-# ---------------------------------------------------------------------------
-# Backward spatial recursion (Sec. 5.2.3)
-# ---------------------------------------------------------------------------
-class RecursionResult(NamedTuple):
-    """Root values of one backward recursion (eq. 5.9-5.10, 5.20).
-
-    Attributes
-    ----------
-    f_br, m_br : float
-        ``EI y_r'''(0)`` (N) and ``-EI y_r''(0)`` (N m).
-    y0, dy0, d2y0, d3y0 : float
-        ``y_r(0), y_r'(0), y_r''(0), y_r'''(0)`` (m, rad, 1/m, 1/m²).
-    ydot0 : float
-        ``ẏ_r(0, k)`` by eq. 5.20 (m/s).
-    dydot0 : float
-        ``ẏ'_r(0, k)``, the same backward difference of ``y_r'(0)`` (rad/s).
-    yddot0 : float
-        ``ÿ_r(0, k)`` by eq. 5.21 (m/s²).
-    """
-
-    f_br: float
-    m_br: float
-    y0: float
-    dy0: float
-    d2y0: float
-    d3y0: float
-    ydot0: float
-    dydot0: float
-    yddot0: float
-
-
-class BeamRecursion:
-    """The algorithm of Sec. 5.2.3 (steps 1-4, eq. 5.13-5.21) with its time history.
-
-    The span is cut into N sections, ``x(j) = j Δx``, ``Δx = l/N``,
-    ``j = 0..N``.  At every sample k, from the tip values
-    ``(y_r, y_r', y_r'', y_r''')(x(N), k)``, ``ẏ_r(x(N), k)`` and
-    ``ÿ_r(x(N), k)``, for j = N..1:
-
-    * step 1 (5.15): ``y_r''''(x(j)) = -[ρ (ÿ_r(x(j)) + w) + k_v (ẏ_r(x(j)) - ẏ(x(j)))] / EI``
-      (``w`` = transverse gravity, 0 for the printed 5.8);
-    * step 2 (5.16-5.19): explicit backward Euler of the four derivatives,
-      ``y_r^{(n)}(x(j-1)) = y_r^{(n)}(x(j)) - Δx y_r^{(n+1)}(x(j))``;
-    * step 3 (5.20-5.21): ``ẏ_r(x(j-1), k) = [y_r(x(j-1), k) - y_r(x(j-1), k-1)]/ΔT``
-      and ``ÿ_r(x(j-1), k) = [ẏ_r(x(j-1), k) - ẏ_r(x(j-1), k-1)]/ΔT``
-      (the per-section history is kept here);
-    * step 4: repeat to x(0); ``f_Br = EI y_r'''(0)``, ``m_Br = -EI y_r''(0)`` (5.9-5.10).
-
-    The first call after :meth:`reset` has no history: it takes the previous
-    positions equal to the current ones (zero section velocities and
-    accelerations).  ``section_rates="derivative"`` replaces the backward
-    differences of step 3 by the eq. 6.2 estimator (each section's ``y_r``
-    and ``ẏ_r`` streams through its own estimator; 2.5 samples of delay),
-    which divides the noise gain from f_Tr to f_Br by ~30 (see
-    :class:`systems.boom.controllers.vdc.gains.SignalConditioning`).  ``ẏ'_r(0)`` (needed by 5.28) is the same backward
-    difference of ``y_r'(0)``.
-
-    Parameters
-    ----------
-    length_m, ei_n_m2, rho_kg_m : float
-        l, EI, ρ (mass per length) of the flexible span.
-    n_sections : int
-        N > 0.
-    sample_time_s : float
-        ΔT (s).
-    k_v : float
-        Velocity gain of eq. 5.8 (>= 0; 0 in the thesis).
-    section_rates : {"backward", "derivative"}
-        Step 3 as printed (5.20-5.21) or with eq. 6.2.
-    """
-
-    __slots__ = ("n", "length", "dx", "dt", "inv_dt", "ei", "rho", "k_v", "section_rates",
-                 "_y_prev", "_v_prev", "_dy0_prev", "_primed", "_fy", "_fv", "_fdy0", "_deriv",
-                 "y", "dy", "d2y", "d3y", "ydot", "yddot")
-
-    def __init__(
-        self,
-        length_m: float,
-        ei_n_m2: float,
-        rho_kg_m: float,
-        n_sections: int,
-        sample_time_s: float,
-        *,
-        k_v: float = 0.0,
-        section_rates: str = "backward",
-    ) -> None:
-        if section_rates not in ("backward", "derivative"):
-            raise ValueError(f"section_rates must be 'backward' or 'derivative', got {section_rates!r}")
-        for name, v in (("length_m", length_m), ("ei_n_m2", ei_n_m2), ("sample_time_s", sample_time_s)):
-            if not (math.isfinite(v) and v > 0.0):
-                raise ValueError(f"{name} must be a finite number > 0, got {v!r}")
-        if not (math.isfinite(rho_kg_m) and rho_kg_m >= 0.0) or not (math.isfinite(k_v) and k_v >= 0.0):
-            raise ValueError("rho_kg_m and k_v must be finite and >= 0")
-        if isinstance(n_sections, bool) or not isinstance(n_sections, int) or n_sections < 1:
-            raise ValueError(f"n_sections must be an integer >= 1, got {n_sections!r}")
-        self.n = n_sections
-        self.length = float(length_m)
-        self.dx = self.length / n_sections
-        self.dt = float(sample_time_s)
-        self.inv_dt = 1.0 / self.dt
-        self.ei = float(ei_n_m2)
-        self.rho = float(rho_kg_m)
-        self.k_v = float(k_v)
-        self.section_rates = section_rates
-        self._deriv = section_rates == "derivative"
-        n1 = n_sections + 1
-        self._fy = [DerivativeFilter(self.dt) for _ in range(n1)]
-        self._fv = [DerivativeFilter(self.dt) for _ in range(n1)]
-        self._fdy0 = DerivativeFilter(self.dt)
-        self.y = [0.0] * n1
-        self.dy = [0.0] * n1
-        self.d2y = [0.0] * n1
-        self.d3y = [0.0] * n1
-        self.ydot = [0.0] * n1
-        self.yddot = [0.0] * n1
-        self.reset()
-
-    def reset(self) -> None:
-        """Forget the time history (the next call primes it)."""
-        n1 = self.n + 1
-        self._y_prev = [0.0] * n1
-        self._v_prev = [0.0] * n1
-        self._dy0_prev = 0.0
-        self._primed = False
-        for f in self._fy + self._fv + [self._fdy0]:
-            f.reset(None)
-
-    def solve(
-        self,
-        y_l: float,
-        dy_l: float,
-        d2y_l: float,
-        d3y_l: float,
-        ydot_l: float,
-        yddot_l: float,
-        *,
-        load_accel: float = 0.0,
-        ydot_actual: Sequence[float] | None = None,
-    ) -> RecursionResult:
-        """One sample of the recursion; returns the root values.
-
-        Parameters
-        ----------
-        y_l, dy_l, d2y_l, d3y_l : float
-            ``y_r(l), y_r'(l), y_r''(l) = -m_Tr/EI, y_r'''(l) = f_Tr/EI``.
-        ydot_l, yddot_l : float
-            ``ẏ_r(l, k)``, ``ÿ_r(l, k)`` (m/s, m/s²).
-        load_accel : float, keyword-only
-            Uniform transverse acceleration of the distributed load
-            (``g cos θ`` for the beam weight; 0 for the printed eq. 5.8).
-        ydot_actual : sequence of N+1 floats or None, keyword-only
-            ``ẏ(x(j))`` for the k_v term; required only if ``k_v > 0``.
-        """
-        n, dx, inv_dt = self.n, self.dx, self.inv_dt
-        inv_ei = 1.0 / self.ei
-        rho, k_v = self.rho, self.k_v
-        if k_v > 0.0 and ydot_actual is None:
-            raise ValueError("k_v > 0 needs the section velocities ydot_actual")
-        y, dy, d2y, d3y, yd, ydd = self.y, self.dy, self.d2y, self.d3y, self.ydot, self.yddot
-        yp, vp = self._y_prev, self._v_prev
-        primed = self._primed
-        deriv, fy, fv = self._deriv, self._fy, self._fv
-        y[n], dy[n], d2y[n], d3y[n], yd[n], ydd[n] = y_l, dy_l, d2y_l, d3y_l, ydot_l, yddot_l
-        a = y_l
-        b = dy_l
-        c = d2y_l
-        d = d3y_l
-        v = ydot_l
-        acc = yddot_l
-        for j in range(n, 0, -1):
-            if k_v > 0.0:
-                y4 = -(rho * (acc + load_accel) + k_v * (v - ydot_actual[j])) * inv_ei  # 5.15
-            else:
-                y4 = -rho * (acc + load_accel) * inv_ei  # 5.15, k_v = 0
-            a, b, c, d = a - dx * b, b - dx * c, c - dx * d, d - dx * y4  # 5.19, 5.18, 5.17, 5.16
-            i = j - 1
-            if deriv:  # eq. 6.2 in place of 5.20-5.21
-                v = fy[i].update(a)
-                acc = fv[i].update(v)
-            elif primed:
-                v_new = (a - yp[i]) * inv_dt  # 5.20
-                acc = (v_new - vp[i]) * inv_dt  # 5.21
-                v = v_new
-            else:
-                v = 0.0
-                acc = 0.0
-            yp[i] = a
-            vp[i] = v
-            y[i], dy[i], d2y[i], d3y[i], yd[i], ydd[i] = a, b, c, d, v, acc
-        if deriv:
-            dy0dot = self._fdy0.update(b)
-        else:
-            dy0dot = (b - self._dy0_prev) * inv_dt if primed else 0.0
-        self._dy0_prev = b
-        self._primed = True
-        ei = self.ei
-        return tuple.__new__(RecursionResult, (ei * d, -ei * c, a, b, c, d, v, dy0dot, acc))
 
 
 # ---------------------------------------------------------------------------
@@ -566,8 +365,151 @@ class FlexibleLinkOutput(NamedTuple):
     p_t: float
 
 
+# Constants ``p`` of :func:`flex_step` (FlexibleLinkController.p): ΔT, L, l0, l, EI, ρ, m_tip, I_tip,
+# m_tip at construction, k_fv, k_fI, k_mv, k_mI, k_fB, k_mB, λ_f, λ_m, g (SI); the switches (0/1);
+# 1/(35 ΔT) of the eq. 6.2 filters; the two low-passes' (b0, b1, b2, a1, a2); the recursion's constants;
+# the offsets of the static table and of the table per kg (0: none); then the table blocks.
+(P_DT, P_L, P_L0, P_LEN, P_EI, P_RHO, P_M_TIP, P_I_TIP, P_M_TIP0, P_K_FV, P_K_FI, P_K_MV, P_K_MI, P_K_FB, P_K_MB,
+ P_LAMBDA_F, P_LAMBDA_M, P_G, P_DERIV_DESIRED, P_DERIV_TIP, P_FF, P_GRAV, P_ACC_MODE, P_HAS_LP, P_HAS_DM,
+ P_INV) = range(26)
+P_LPF = 26
+P_LPM = P_LPF + 5
+P_REC = P_LPM + 5
+P_OFF_TAB = P_REC + REC_P_SLOTS
+P_OFF_DM = P_OFF_TAB + 1
+P_HDR = P_OFF_DM + 1
+#: ``tip_accel`` modes (P_ACC_MODE).
+ACC_ANALYTIC, ACC_DERIVATIVE, ACC_BACKWARD = 0, 1, 2
+_ACC = {"analytic": ACC_ANALYTIC, "derivative": ACC_DERIVATIVE, "backward": ACC_BACKWARD}
+# State ``s``: ∫e_v, ∫e_w, y_r(l), y'_r(l), the last ẏ_r(l), ẏ'_r(l), primed; the six eq. 6.2 filters of
+# p_d, s_d, p, s, ẏ_r(l), ẏ'_r(l); the f_B and m_B low-passes; then the recursion's state.
+S_INT_V, S_INT_W, S_Y_L, S_DY_L, S_VR_PREV, S_WR_PREV, S_PRIMED = range(7)
+S_D_PD = 7
+S_D_SD, S_D_P, S_D_S, S_D_VR, S_D_WR = (S_D_PD + DERIVATIVE_SLOTS * k for k in range(1, 6))
+S_LP_F = S_D_PD + 6 * DERIVATIVE_SLOTS
+S_LP_M = S_LP_F + LOWPASS_SLOTS
+S_REC = S_LP_M + LOWPASS_SLOTS
+
+
+def flex_static(p, theta_d):
+    """Static tip deflection, slope and their θ-derivatives at θ_d, the load's share following m_tip."""
+    ys, ps, dys, dps = static_lookup(p, int(p[P_OFF_TAB]), theta_d)
+    if p[P_HAS_DM] != 0.0:
+        dm = p[P_M_TIP] - p[P_M_TIP0]
+        a, b, c, d = static_lookup(p, int(p[P_OFF_DM]), theta_d)
+        return ys + dm * a, ps + dm * b, dys + dm * c, dps + dm * d
+    return ys, ps, dys, dps
+
+
+def flex_desired_tip(p, theta_d):
+    """``(y_d(l), y'_d(l)) = (L θ_d + y_t,static(θ_d), θ_d + φ_t,static(θ_d))`` (m, rad)."""
+    ys, ps, _, _ = flex_static(p, theta_d)
+    return p[P_L] * theta_d + ys, theta_d + ps
+
+
+def flex_step(p, s, theta_d, theta_dot_d, theta, theta_dot, y_t, phi_t, y_t_dot, phi_t_dot, theta_ddot_d,
+              theta_tip, theta_dot_tip, has_tip_dyn, yd, ydd, yddd, fd, fdd, fddd):
+    """One sample of Sec. 5.2 (eq. 5.13-5.28, 5.160-5.161); advances ``s``, returns a :class:`FlexibleLinkOutput`.
+
+    The arguments are those of :meth:`FlexibleLinkController.step` with ``theta_tip``, ``theta_dot_tip``
+    given (θ, θ̇ where the tip angle comes from the encoder) and ``tip_dyn`` as a flag and six floats.
+    """
+    dt = p[P_DT]
+    L = p[P_L]
+    g = p[P_G]
+    lambda_f = p[P_LAMBDA_F]
+    lambda_m = p[P_LAMBDA_M]
+    inv = p[P_INV]
+    ys, ps, dys, dps = flex_static(p, theta_d)
+    p_d = L * theta_d + ys  # y_d(l)
+    s_d = theta_d + ps  # y'_d(l)
+    if has_tip_dyn:
+        p_d += yd
+        s_d += fd
+    else:
+        ydd = yddd = fdd = fddd = 0.0
+    pt = L * theta_tip + y_t  # y(l), eq. 5.22
+    st = theta_tip + phi_t  # y'(l)
+    if p[P_DERIV_DESIRED] != 0.0:
+        pd_dot = derivative_update(s, S_D_PD, inv, p_d)  # Table 2, eq. 6.2
+        sd_dot = derivative_update(s, S_D_SD, inv, s_d)
+    else:
+        pd_dot = (L + dys) * theta_dot_d + ydd
+        sd_dot = (1.0 + dps) * theta_dot_d + fdd
+    if p[P_DERIV_TIP] != 0.0:
+        p_dot = derivative_update(s, S_D_P, inv, pt)
+        s_dot = derivative_update(s, S_D_S, inv, st)
+    else:
+        p_dot = L * theta_dot_tip + y_t_dot
+        s_dot = theta_dot_tip + phi_t_dot
+    v_r = pd_dot + lambda_f * (p_d - pt)  # 5.23
+    w_r = sd_dot + lambda_m * (s_d - st)  # 5.24
+    mode = int(p[P_ACC_MODE])
+    primed = s[S_PRIMED] != 0.0
+    if mode == ACC_ANALYTIC:  # d/dt of 5.23-5.24 (d²y_static/dθ² θ̇_d² neglected)
+        a_r = (L + dys) * theta_ddot_d + yddd + lambda_f * (pd_dot - p_dot)
+        al_r = (1.0 + dps) * theta_ddot_d + fddd + lambda_m * (sd_dot - s_dot)
+    elif mode == ACC_DERIVATIVE:
+        a_r = derivative_update(s, S_D_VR, inv, v_r)
+        al_r = derivative_update(s, S_D_WR, inv, w_r)
+    elif primed:
+        a_r = (v_r - s[S_VR_PREV]) / dt  # 5.13 applied to ẏ_r(l)
+        al_r = (w_r - s[S_WR_PREV]) / dt
+    else:
+        a_r = 0.0
+        al_r = 0.0
+    s[S_VR_PREV] = v_r
+    s[S_WR_PREV] = w_r
+    if not primed:
+        s[S_Y_L] = pt
+        s[S_DY_L] = st
+        s[S_PRIMED] = 1.0
+    e_v = v_r - p_dot
+    e_w = w_r - s_dot
+    s[S_INT_V] += e_v * dt
+    s[S_INT_W] += e_w * dt
+    if p[P_FF] != 0.0:
+        f_ff = p[P_M_TIP] * (a_r + g * math.cos(st))
+        m_ff = p[P_I_TIP] * al_r
+    else:
+        f_ff = 0.0
+        m_ff = 0.0
+    f_tr = p[P_K_FV] * e_v + p[P_K_FI] * s[S_INT_V] + f_ff  # 5.25 (+ 5.162)
+    m_tr = p[P_K_MV] * e_w + p[P_K_MI] * s[S_INT_W] + m_ff  # 5.26 (+ 5.163)
+    s[S_Y_L] += v_r * dt  # y_r(l, k) = y_r(l, k-1) + ΔT ẏ_r(l, k)  (5.13 inverted)
+    s[S_DY_L] += w_r * dt
+    ei = p[P_EI]
+    load_accel = g * math.cos(theta) if p[P_GRAV] != 0.0 else 0.0
+    f_br, m_br, _, _, _, _, ydot0, dydot0, _ = recursion_solve(
+        p[P_REC:P_REC + REC_P_SLOTS], s[S_REC:], s[S_Y_L], s[S_DY_L], -m_tr / ei, f_tr / ei, v_r, a_r,  # 5.11-5.12
+        load_accel, _NO_VELOCITIES)
+    root_rate = p[P_L0] * theta_dot  # ẏ(0) = l0 θ̇
+    e0 = ydot0 - root_rate
+    e0w = dydot0 - theta_dot  # ẏ'(0) = θ̇
+    f_b = f_br + p[P_K_FB] * e0  # 5.27
+    m_b = m_br + p[P_K_MB] * e0w  # 5.28 (5.165 misprints f_Br)
+    if p[P_HAS_LP] != 0.0:  # SignalConditioning.root_filter_hz (not in the thesis)
+        f_b = lowpass_update(s, S_LP_F, p[P_LPF], p[P_LPF + 1], p[P_LPF + 2], p[P_LPF + 3], p[P_LPF + 4], f_b)
+        m_b = lowpass_update(s, S_LP_M, p[P_LPM], p[P_LPM + 1], p[P_LPM + 2], p[P_LPM + 3], p[P_LPM + 4], m_b)
+    fbe, mbe, fte, mte = shape_loads(y_t, phi_t, p[P_LEN], ei)
+    p_b = e0 * (f_br - fbe) + e0w * (m_br - mbe)  # 5.160
+    p_t = e_v * (f_tr - fte) + e_w * (m_tr - mte)  # 5.161
+    return FlexibleLinkOutput(
+        p_d, pt, s_d, st, pd_dot, p_dot, sd_dot, s_dot, v_r, w_r, a_r, al_r,
+        f_tr, m_tr, f_ff, m_ff, f_br, m_br, ydot0, dydot0, root_rate, theta_dot,
+        f_b, m_b, fbe, mbe, fte, mte, p_b, p_t,
+    )  # fmt: skip
+
+
+_NO_VELOCITIES = np.zeros(0)  # the controller never passes the sections' actual velocities (k_v = 0)
+
+
 class FlexibleLinkController:
     """Sec. 5.2 control of the flexible link (see the module docstring for the law).
+
+    :meth:`step` is :func:`flex_step` on the vectors :attr:`p` (constants)
+    and :attr:`s` (state), built here; a compiled controller keeps them
+    inside its own (:meth:`bind`).
 
     Parameters
     ----------
@@ -591,10 +533,7 @@ class FlexibleLinkController:
 
     __slots__ = (
         "boom", "gains", "conditioning", "options", "dt", "length", "l0", "boom_length", "ei", "rho",
-        "m_tip", "i_tip", "table", "recursion", "_d_pd", "_d_sd", "_d_p", "_d_s", "_d_vr", "_d_wr",
-        "_int_v", "_int_w", "_y_l", "_dy_l", "_vr_prev", "_wr_prev", "_primed",
-        "_deriv_desired", "_deriv_tip", "_ff", "_grav", "_acc_mode", "_lp_f", "_lp_m",
-        "m_tip0", "table_dm",
+        "table", "recursion", "m_tip0", "table_dm", "p", "s", "_lp",
     )
 
     def __init__(
@@ -618,9 +557,7 @@ class FlexibleLinkController:
         self.boom_length = boom.total_length_m  # L of eq. 5.22
         self.ei = boom.bending_stiffness_n_m2
         self.rho = boom.mass_per_length_kg_m
-        self.m_tip = boom.tip.mass_kg
-        self.i_tip = boom.tip.rotary_inertia_kg_m2
-        self.m_tip0 = self.m_tip
+        self.m_tip0 = boom.tip.mass_kg
         self.table_dm = None
         self.table = StaticDeflectionTable(
             boom, geometry, theta_min_rad=theta_range_rad[0], theta_max_rad=theta_range_rad[1],
@@ -629,46 +566,76 @@ class FlexibleLinkController:
         )
         self.recursion = BeamRecursion(self.length, self.ei, self.rho, gains.n_sections, self.dt, k_v=gains.k_v,
                                        section_rates=self.conditioning.section_rates)
-        h = self.dt
-        self._d_pd = DerivativeFilter(h)
-        self._d_sd = DerivativeFilter(h)
-        self._d_p = DerivativeFilter(h)
-        self._d_s = DerivativeFilter(h)
-        self._d_vr = DerivativeFilter(h)
-        self._d_wr = DerivativeFilter(h)
-        self._deriv_desired = self.conditioning.desired_tip_rates == "derivative"
-        self._deriv_tip = self.conditioning.tip_rates == "derivative"
-        self._ff = self.options.tip_load_feedforward
-        self._grav = self.options.beam_gravity
-        self._acc_mode = self.conditioning.tip_accel
+        if self.conditioning.tip_accel not in _ACC:
+            raise ValueError(f"unknown tip_accel mode {self.conditioning.tip_accel!r}")
         fc = self.conditioning.root_filter_hz
-        if fc > 0.0:
-            zeta = self.conditioning.root_filter_zeta
-            self._lp_f = SecondOrderLowPass(fc, zeta, h)
-            self._lp_m = SecondOrderLowPass(fc, zeta, h)
-        else:
-            self._lp_f = self._lp_m = None
+        self._lp = SecondOrderLowPass(fc, self.conditioning.root_filter_zeta, self.dt) if fc > 0.0 else None
+        self.p = self._constants(boom.tip.mass_kg, boom.tip.rotary_inertia_kg_m2)
+        self.s = np.zeros(S_REC + self.recursion.rs.size)
+        self.recursion.rp = self.p[P_REC:P_REC + REC_P_SLOTS]
+        self.recursion.rs = self.s[S_REC:]
         self.reset()
+
+    def _constants(self, m_tip: float, i_tip: float) -> np.ndarray:
+        g, c, o = self.gains, self.conditioning, self.options
+        hdr = np.zeros(P_HDR)
+        hdr[P_DT:P_G + 1] = (self.dt, self.boom_length, self.l0, self.length, self.ei, self.rho, m_tip, i_tip,
+                             self.m_tip0, g.k_fv, g.k_fi, g.k_mv, g.k_mi, g.k_fb, g.k_mb, g.lambda_f, g.lambda_m, G)
+        hdr[P_DERIV_DESIRED] = c.desired_tip_rates == "derivative"
+        hdr[P_DERIV_TIP] = c.tip_rates == "derivative"
+        hdr[P_FF] = o.tip_load_feedforward
+        hdr[P_GRAV] = o.beam_gravity
+        hdr[P_ACC_MODE] = _ACC[c.tip_accel]
+        hdr[P_INV] = 1.0 / (35.0 * self.dt)
+        if self._lp is not None:
+            hdr[P_HAS_LP] = 1.0
+            hdr[P_LPF:P_LPF + 5] = self._lp.coefficients
+            hdr[P_LPM:P_LPM + 5] = self._lp.coefficients
+        hdr[P_REC:P_REC + REC_P_SLOTS] = self.recursion.rp
+        blocks = [hdr, self.table.block]
+        hdr[P_OFF_TAB] = P_HDR
+        if self.table_dm is not None:
+            hdr[P_HAS_DM] = 1.0
+            hdr[P_OFF_DM] = P_HDR + self.table.block.size
+            blocks.append(self.table_dm.block)
+        return np.concatenate(blocks)
+
+    @property
+    def m_tip(self) -> float:
+        """The tip mass of the feed-forward and of the desired sag (kg); the adaptation writes it."""
+        return float(self.p[P_M_TIP])
+
+    @m_tip.setter
+    def m_tip(self, value: float) -> None:
+        self.p[P_M_TIP] = value
+
+    @property
+    def i_tip(self) -> float:
+        """The tip load's rotary inertia of the moment feed-forward (kg m²)."""
+        return float(self.p[P_I_TIP])
+
+    @i_tip.setter
+    def i_tip(self, value: float) -> None:
+        self.p[P_I_TIP] = value
+
+    def bind(self, p: np.ndarray, s: np.ndarray) -> None:
+        """Keep the constants and the state in ``p``, ``s`` (views into a controller's vectors, same lengths)."""
+        p[:] = self.p
+        s[:] = self.s
+        self.p, self.s = p, s
+        self.recursion.rp = p[P_REC:P_REC + REC_P_SLOTS]
+        self.recursion.rs = s[S_REC:]
 
     def reset(self, theta: float | None = None, y_t: float = 0.0, phi_t: float = 0.0) -> None:
         """Clear all state; ``y_r(l)``, ``y'_r(l)`` start at the measured tip (if θ is given)."""
-        for f in (self._d_pd, self._d_sd, self._d_p, self._d_s, self._d_vr, self._d_wr):
-            f.reset(None)
-        if self._lp_f is not None:
-            self._lp_f.reset()
-            self._lp_m.reset()
-        self.recursion.reset()
-        self._int_v = 0.0
-        self._int_w = 0.0
-        self._vr_prev = 0.0
-        self._wr_prev = 0.0
-        self._primed = False
-        if theta is None:
-            self._y_l = 0.0
-            self._dy_l = 0.0
-        else:
-            self._y_l = self.boom_length * theta + y_t
-            self._dy_l = theta + phi_t
+        s = self.s
+        s[:S_REC] = 0.0
+        for k in range(6):
+            derivative_unprime(s, S_D_PD + DERIVATIVE_SLOTS * k)
+        rec_reset(self.recursion.rp, self.recursion.rs)
+        if theta is not None:
+            s[S_Y_L] = self.boom_length * theta + y_t
+            s[S_DY_L] = theta + phi_t
 
     def enable_load_adaptation(self, boom: BoomParams, geometry: ClosedChainGeometry,
                                delta_kg: float = 30.0) -> None:
@@ -677,31 +644,24 @@ class FlexibleLinkController:
         Tabulates the sag per kg of tip mass, ``(sag(m₀ + Δ) − sag(m₀))/Δ``
         (Δ = 30 kg, P-δ included as in :class:`StaticDeflectionTable`); the
         sag is then ``sag(m₀) + (m_tip − m₀) ∂sag/∂m`` (the residual
-        curvature in m, from the P-δ term, is < 1 % of the change).
+        curvature in m, from the P-δ term, is < 1 % of the change).  Call it
+        before :meth:`bind` (the constants grow by the table).
         """
         heavy = boom.with_tip_mass(boom.tip.mass_kg + delta_kg)
         t0 = self.table
         t1 = StaticDeflectionTable(heavy, geometry, theta_min_rad=t0.theta0,
                                    theta_max_rad=t0.theta0 + t0.step * (t0.n - 1) + 1e-12, step_rad=t0.step,
                                    n_elements=self.options.fe_elements, axial_gravity=self.options.static_axial_gravity)
-        t1.y = [(a - b) / delta_kg for a, b in zip(t1.y, t0.y)]
-        t1.phi = [(a - b) / delta_kg for a, b in zip(t1.phi, t0.phi)]
-        t1.dy = [(a - b) / delta_kg for a, b in zip(t1.dy, t0.dy)]
-        t1.dphi = [(a - b) / delta_kg for a, b in zip(t1.dphi, t0.dphi)]
+        t1._set(*([(a - b) / delta_kg for a, b in zip(t1._column_values(k), t0._column_values(k))]
+                  for k in range(4)))
         self.table_dm = t1
-
-    def _static(self, theta_d: float) -> tuple[float, float, float, float]:
-        ys, ps, dys, dps = self.table.lookup(theta_d)
-        if self.table_dm is not None:
-            dm = self.m_tip - self.m_tip0
-            a, b, c, d = self.table_dm.lookup(theta_d)
-            return ys + dm * a, ps + dm * b, dys + dm * c, dps + dm * d
-        return ys, ps, dys, dps
+        p = self._constants(self.m_tip, self.i_tip)
+        self.p = p
+        self.recursion.rp = p[P_REC:P_REC + REC_P_SLOTS]
 
     def desired_tip(self, theta_d: float) -> tuple[float, float]:
-        """``(y_d(l), y'_d(l)) = (L θ_d + y_t,static(θ_d), θ_d + φ_t,static(θ_d))``."""
-        ys, ps, _, _ = self._static(theta_d)
-        return self.boom_length * theta_d + ys, theta_d + ps
+        """``(y_d(l), y'_d(l)) = (L θ_d + y_t,static(θ_d), θ_d + φ_t,static(θ_d))`` (:func:`flex_desired_tip`)."""
+        return flex_desired_tip(self.p, theta_d)
 
     def step(
         self,
@@ -718,7 +678,7 @@ class FlexibleLinkController:
         theta_dot_tip: float | None = None,
         tip_dyn: Sequence[float] | None = None,
     ) -> FlexibleLinkOutput:
-        """One sample of Sec. 5.2 (eq. 5.13-5.28, 5.160-5.161).
+        """One sample of Sec. 5.2 (eq. 5.13-5.28, 5.160-5.161), :func:`flex_step`.
 
         Parameters
         ----------
@@ -741,85 +701,7 @@ class FlexibleLinkController:
             not in the thesis); None: the thesis' ``y_d(l) = L θ_d +
             y_t,static``.
         """
-        g = self.gains
-        dt = self.dt
-        L = self.boom_length
-        ys, ps, dys, dps = self._static(theta_d)
-        p_d = L * theta_d + ys  # y_d(l)
-        s_d = theta_d + ps  # y'_d(l)
-        if tip_dyn is not None:
-            yd, ydd, yddd, fd, fdd, fddd = tip_dyn
-            p_d += yd
-            s_d += fd
-        else:
-            ydd = yddd = fdd = fddd = 0.0
-        th_tip = theta if theta_tip is None else theta_tip
-        thd_tip = theta_dot if theta_dot_tip is None else theta_dot_tip
-        p = L * th_tip + y_t  # y(l), eq. 5.22
-        s = th_tip + phi_t  # y'(l)
-        if self._deriv_desired:
-            pd_dot = self._d_pd.update(p_d)  # Table 2, eq. 6.2
-            sd_dot = self._d_sd.update(s_d)
-        else:
-            pd_dot = (L + dys) * theta_dot_d + ydd
-            sd_dot = (1.0 + dps) * theta_dot_d + fdd
-        if self._deriv_tip:
-            p_dot = self._d_p.update(p)
-            s_dot = self._d_s.update(s)
-        else:
-            p_dot = L * thd_tip + y_t_dot
-            s_dot = thd_tip + phi_t_dot
-        v_r = pd_dot + g.lambda_f * (p_d - p)  # 5.23
-        w_r = sd_dot + g.lambda_m * (s_d - s)  # 5.24
-        mode = self._acc_mode
-        if mode == "analytic":  # d/dt of 5.23-5.24 (d²y_static/dθ² θ̇_d² neglected)
-            a_r = (L + dys) * theta_ddot_d + yddd + g.lambda_f * (pd_dot - p_dot)
-            al_r = (1.0 + dps) * theta_ddot_d + fddd + g.lambda_m * (sd_dot - s_dot)
-        elif mode == "derivative":
-            a_r = self._d_vr.update(v_r)
-            al_r = self._d_wr.update(w_r)
-        elif self._primed:
-            a_r = (v_r - self._vr_prev) / dt  # 5.13 applied to ẏ_r(l)
-            al_r = (w_r - self._wr_prev) / dt
-        else:
-            a_r = al_r = 0.0
-        self._vr_prev = v_r
-        self._wr_prev = w_r
-        if not self._primed:
-            self._y_l = p
-            self._dy_l = s
-            self._primed = True
-        e_v = v_r - p_dot
-        e_w = w_r - s_dot
-        self._int_v += e_v * dt
-        self._int_w += e_w * dt
-        if self._ff:
-            f_ff = self.m_tip * (a_r + G * math.cos(s))
-            m_ff = self.i_tip * al_r
-        else:
-            f_ff = m_ff = 0.0
-        f_tr = g.k_fv * e_v + g.k_fi * self._int_v + f_ff  # 5.25 (+ 5.162)
-        m_tr = g.k_mv * e_w + g.k_mi * self._int_w + m_ff  # 5.26 (+ 5.163)
-        self._y_l += v_r * dt  # y_r(l, k) = y_r(l, k-1) + ΔT ẏ_r(l, k)  (5.13 inverted)
-        self._dy_l += w_r * dt
-        ei = self.ei
-        r = self.recursion.solve(
-            self._y_l, self._dy_l, -m_tr / ei, f_tr / ei, v_r, a_r,  # 5.11-5.12
-            load_accel=G * math.cos(theta) if self._grav else 0.0,
-        )
-        root_rate = self.l0 * theta_dot  # ẏ(0) = l0 θ̇
-        e0 = r.ydot0 - root_rate
-        e0w = r.dydot0 - theta_dot  # ẏ'(0) = θ̇
-        f_b = r.f_br + g.k_fb * e0  # 5.27
-        m_b = r.m_br + g.k_mb * e0w  # 5.28 (5.165 misprints f_Br)
-        if self._lp_f is not None:  # SignalConditioning.root_filter_hz (not in the thesis)
-            f_b = self._lp_f.update(f_b)
-            m_b = self._lp_m.update(m_b)
-        fbe, mbe, fte, mte = shape_loads(y_t, phi_t, self.length, ei)
-        p_b = e0 * (r.f_br - fbe) + e0w * (r.m_br - mbe)  # 5.160
-        p_t = e_v * (f_tr - fte) + e_w * (m_tr - mte)  # 5.161
-        return tuple.__new__(FlexibleLinkOutput, (
-            p_d, p, s_d, s, pd_dot, p_dot, sd_dot, s_dot, v_r, w_r, a_r, al_r,
-            f_tr, m_tr, f_ff, m_ff, r.f_br, r.m_br, r.ydot0, r.dydot0, root_rate, theta_dot,
-            f_b, m_b, fbe, mbe, fte, mte, p_b, p_t,
-        ))  # fmt: skip
+        dyn = (0.0,) * 6 if tip_dyn is None else tuple(tip_dyn)
+        return flex_step(self.p, self.s, theta_d, theta_dot_d, theta, theta_dot, y_t, phi_t, y_t_dot, phi_t_dot,
+                         theta_ddot_d, theta if theta_tip is None else theta_tip,
+                         theta_dot if theta_dot_tip is None else theta_dot_tip, tip_dyn is not None, *dyn)

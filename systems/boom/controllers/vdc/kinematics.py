@@ -41,6 +41,12 @@ configuration only).  Two misprints of the thesis are corrected:
 The time derivatives ``d/dt(^A V_r)`` needed by the regressor (eq. 5.92-5.102)
 are given analytically by :meth:`ClosedChainKinematics.frame_accelerations`.
 
+The per-sample functions (:func:`chain_state`, :func:`chain_frame_velocities`,
+:func:`chain_frame_accelerations`, :func:`chain_transforms`,
+:func:`chain_frame_angles`) are plain functions over floats and tuples
+(numba-compilable, :mod:`systems.boom.controllers.vdc.jit`); the methods of
+:class:`ClosedChainKinematics` call them with its constants.
+
 Nothing here imports mujoco.
 """
 
@@ -63,12 +69,17 @@ __all__ = [
     "ChainState",
     "ChainTransforms",
     "ClosedChainKinematics",
+    "chain_frame_accelerations",
+    "chain_frame_angles",
+    "chain_frame_velocities",
+    "chain_state",
+    "chain_transforms",
 ]
 
 T = TypeVar("T")
 _ZERO3: Vec3 = (0.0, 0.0, 0.0)
-_new = tuple.__new__  # builds NamedTuples without the Python-level __new__ (hot path)
 _TWO_PI = 2.0 * math.pi
+_PI = math.pi
 
 
 class ChainState(NamedTuple):
@@ -154,6 +165,81 @@ class ChainTransforms(NamedTuple, Generic[T]):
     tcc_b3: T
     b2_b22: T
     b21_t2: T
+
+
+def chain_state(theta, phi_q, l1, l2, x0, lsq, l1l2, dsq):
+    """:class:`ChainState` for the boom angle θ (eq. 5.32-5.39) from the chain's constants.
+
+    ``lsq = L1² + L2²``, ``l1l2 = L1 L2``, ``dsq = L1² - L2²`` (m²).  Raises
+    ValueError if ``q = Φ_q + θ`` is not in (-π, 0).
+    """
+    q = phi_q + theta
+    if not -_PI < q < 0.0:
+        raise ValueError("theta gives q outside (-pi, 0): singular closed chain")
+    cq = math.cos(q)
+    sq = math.sin(q)
+    c2 = lsq + 2.0 * l1l2 * cq
+    c = math.sqrt(c2)  # eq. 5.34: x + x0
+    # eq. 5.35-5.36 (law of cosines; the printed -2(x+x0)L divides through).
+    cq1 = (c2 + dsq) / (2.0 * c * l1)
+    cq2 = (c2 - dsq) / (2.0 * c * l2)
+    q1 = -math.acos(cq1)
+    q2 = -math.acos(cq2)
+    sq1 = math.sin(q1)
+    sq2 = math.sin(q2)
+    kx = -l1l2 * sq / c  # eq. 5.37
+    k1 = -(c - l1 * cq1) / (c * l1 * sq1) * kx  # eq. 5.38
+    k2 = -(c - l2 * cq2) / (c * l2 * sq2) * kx  # eq. 5.39
+    d2q1 = kx * (k2 - k1) / c
+    return ChainState(theta, q, c - x0, c, q1, q2, cq, sq, cq1, sq1, cq2, sq2,
+                      kx, k1, k2, -c * k1 * k2, d2q1, -d2q1)
+
+
+def chain_frame_velocities(state, theta_dot, l2, b3_unit):
+    """:meth:`ClosedChainKinematics.frame_velocities` (``b3_unit`` = ``^B3`` velocity per unit θ̇, 2-tuple)."""
+    w = theta_dot
+    q1d = state.dq1_dq * w
+    t = (0.0, l2 * w, w)
+    u0, u1 = b3_unit
+    return ChainFrames(_ZERO3, _ZERO3, (0.0, 0.0, w), t, _ZERO3, (0.0, 0.0, q1d),
+                       (state.dx_dq * w, state.c * q1d, q1d), t, t, (u0 * w, u1 * w, w))
+
+
+def chain_frame_accelerations(state, theta_dot, theta_dot_r, theta_ddot_r, l2, b3_unit):
+    """:meth:`ClosedChainKinematics.frame_accelerations`."""
+    a = theta_ddot_r
+    ww = theta_dot * theta_dot_r
+    k1, kx = state.dq1_dq, state.dx_dq
+    q1dd = k1 * a + state.d2q1_dq2 * ww
+    t = (0.0, l2 * a, a)
+    u0, u1 = b3_unit
+    b22 = (kx * a + state.d2x_dq2 * ww, state.c * q1dd + kx * k1 * ww, q1dd)
+    return ChainFrames(_ZERO3, _ZERO3, (0.0, 0.0, a), t, _ZERO3, (0.0, 0.0, q1dd), b22, t, t, (u0 * a, u1 * a, a))
+
+
+def chain_transforms(state, l1, b11_t1, tcc_b3):
+    """:meth:`ClosedChainKinematics.transforms` (the constant ``^B11 U_T1``, ``^Tcc U_B3`` passed in)."""
+    cq1, sq1, c = state.cos_q1, state.sin_q1, state.c
+    cq2, sq2 = state.cos_q2, state.sin_q2
+    return ChainTransforms(
+        PlanarTransform(state.cos_q, state.sin_q, 0.0, 0.0),
+        b11_t1,
+        PlanarTransform(cq1, sq1, -l1, 0.0),
+        PlanarTransform(1.0, 0.0, c, 0.0),
+        PlanarTransform(cq2, sq2, 0.0, 0.0),
+        tcc_b3,
+        PlanarTransform(cq1, sq1, cq1 * c - l1, sq1 * c),
+        PlanarTransform(cq2, sq2, c, 0.0),
+    )
+
+
+def chain_frame_angles(state, b1_angle, b3_angle_in_tcc):
+    """:meth:`ClosedChainKinematics.frame_angles`."""
+    b1 = b1_angle
+    b11 = b1 + state.q
+    b21 = b1 + state.q1
+    t2 = b21 + state.q2
+    return ChainFrames(b1, b1, b11, b11, b1, b21, b21, t2, b11, b11 + b3_angle_in_tcc)
 
 
 def _wrap(angle: float) -> float:
@@ -266,30 +352,12 @@ class ClosedChainKinematics:
             eq. 5.37-5.39 singular).  Angles outside the stroke but inside
             that range are accepted (use :meth:`in_stroke` to check).
         """
-        q = self.phi_q + theta
-        if not -math.pi < q < 0.0:
+        try:
+            return chain_state(theta, self.phi_q, self.l1, self.l2, self.x0, self._lsq, self._l1l2, self._dsq)
+        except ValueError:
             raise ValueError(
-                f"theta={theta!r} rad gives q={q!r} rad outside (-pi, 0): singular closed chain"
-            )
-        l1, l2 = self.l1, self.l2
-        cq, sq = math.cos(q), math.sin(q)
-        c2 = self._lsq + 2.0 * self._l1l2 * cq
-        c = math.sqrt(c2)  # eq. 5.34: x + x0
-        # eq. 5.35-5.36 (law of cosines; the printed -2(x+x0)L divides through).
-        cq1 = (c2 + self._dsq) / (2.0 * c * l1)
-        cq2 = (c2 - self._dsq) / (2.0 * c * l2)
-        q1 = -math.acos(cq1)
-        q2 = -math.acos(cq2)
-        sq1 = math.sin(q1)
-        sq2 = math.sin(q2)
-        kx = -self._l1l2 * sq / c  # eq. 5.37
-        k1 = -(c - l1 * cq1) / (c * l1 * sq1) * kx  # eq. 5.38
-        k2 = -(c - l2 * cq2) / (c * l2 * sq2) * kx  # eq. 5.39
-        d2q1 = kx * (k2 - k1) / c
-        return _new(ChainState, (
-            theta, q, c - self.x0, c, q1, q2, cq, sq, cq1, sq1, cq2, sq2,
-            kx, k1, k2, -c * k1 * k2, d2q1, -d2q1,
-        ))  # fmt: skip
+                f"theta={theta!r} rad gives q={self.phi_q + theta!r} rad outside (-pi, 0): singular closed chain"
+            ) from None
 
     def state_from_stroke(self, x: float) -> ChainState:
         """:meth:`state` for the piston position x (m) (eq. 5.34 inverted)."""
@@ -369,15 +437,7 @@ class ClosedChainKinematics:
         ChainFrames of (v_x, v_y, ω_z)
             Each frame's velocity in its own axes (m/s, m/s, rad/s).
         """
-        w = theta_dot
-        q1d = state.dq1_dq * w
-        t = (0.0, self.l2 * w, w)
-        u0, u1 = self._b3_unit
-        b21 = (0.0, 0.0, q1d)
-        return _new(ChainFrames, (
-            _ZERO3, _ZERO3, (0.0, 0.0, w), t, _ZERO3, b21,
-            (state.dx_dq * w, state.c * q1d, q1d), t, t, (u0 * w, u1 * w, w),
-        ))  # fmt: skip
+        return chain_frame_velocities(state, theta_dot, self.l2, self._b3_unit)
 
     def required_frame_velocities(self, state: ChainState, theta_dot_r: float) -> ChainFrames[Vec3]:
         """Required velocities ``^A V_r`` of eq. 5.84-5.90 for the required θ̇_r.
@@ -411,21 +471,7 @@ class ClosedChainKinematics:
             In each frame's own axes (m/s², m/s², rad/s²) — derivatives of the
             body-frame components, as used by eq. 3.8, 3.13 and 5.92-5.102.
         """
-        a = theta_ddot_r
-        ww = theta_dot * theta_dot_r
-        k1, kx = state.dq1_dq, state.dx_dq
-        q1dd = k1 * a + state.d2q1_dq2 * ww
-        t = (0.0, self.l2 * a, a)
-        u0, u1 = self._b3_unit
-        b22 = (
-            kx * a + state.d2x_dq2 * ww,
-            state.c * q1dd + kx * k1 * ww,
-            q1dd,
-        )
-        return _new(ChainFrames, (
-            _ZERO3, _ZERO3, (0.0, 0.0, a), t, _ZERO3, (0.0, 0.0, q1dd),
-            b22, t, t, (u0 * a, u1 * a, a),
-        ))  # fmt: skip
+        return chain_frame_accelerations(state, theta_dot, theta_dot_r, theta_ddot_r, self.l2, self._b3_unit)
 
     # ------------------------------------------------------------------
     # Transforms
@@ -436,22 +482,7 @@ class ClosedChainKinematics:
         See :class:`ChainTransforms` for the list; use with
         :func:`vdc.planar.transform_force` / :func:`vdc.planar.transform_velocity`.
         """
-        cq1, sq1, c = state.cos_q1, state.sin_q1, state.c
-        cq2, sq2 = state.cos_q2, state.sin_q2
-        pt = PlanarTransform
-        return _new(
-            ChainTransforms,
-            (
-                _new(pt, (state.cos_q, state.sin_q, 0.0, 0.0)),
-                self.b11_t1,
-                _new(pt, (cq1, sq1, -self.l1, 0.0)),
-                _new(pt, (1.0, 0.0, c, 0.0)),
-                _new(pt, (cq2, sq2, 0.0, 0.0)),
-                self.tcc_b3,
-                _new(pt, (cq1, sq1, cq1 * c - self.l1, sq1 * c)),
-                _new(pt, (cq2, sq2, c, 0.0)),
-            ),
-        )
+        return chain_transforms(state, self.l1, self.b11_t1, self.tcc_b3)
 
     def spatial_transforms(self, state: ChainState) -> ChainTransforms[NDArray[np.float64]]:
         """6×6 ``^A U_B`` (eq. 3.5) between the chain frames (fresh arrays)."""
@@ -514,11 +545,7 @@ class ClosedChainKinematics:
         φ_B1 = 90° + a1, φ_B11 = φ_B1 + q = θ - a2, φ_B21 = φ_B1 + q1,
         φ_T2 = φ_B21 + q2 = φ_B11, φ_B3 = φ_B11 + a2 = θ.
         """
-        b1 = self.b1_angle
-        b11 = b1 + state.q
-        b21 = b1 + state.q1
-        t2 = b21 + state.q2
-        return _new(ChainFrames, (b1, b1, b11, b11, b1, b21, b21, t2, b11, b11 + self.b3_angle_in_tcc))
+        return chain_frame_angles(state, self.b1_angle, self.b3_angle_in_tcc)
 
     def frame_origins(self, state: ChainState) -> ChainFrames[tuple[float, float]]:
         """Origin of every frame in the inertial plane, pivot at (0, 0) (m).

@@ -41,6 +41,11 @@ function of the joint command whatever its origin.
 controller actually follows (a sine scaled to what the actuator can deliver,
 :mod:`systems.boom.studies.feasibility`), so both can be logged.
 
+One sample of the generator is :func:`reference_step`, a plain function
+(numba-compilable, :mod:`systems.boom.controllers.vdc.jit`) over its
+constants, its state and the packed trajectory
+(:func:`vdc.trajectory.pack_trajectory`) as float vectors.
+
 Units: SI (rad, m, s).
 """
 
@@ -52,9 +57,12 @@ from typing import NamedTuple
 
 from systems.boom.params.beam import BoomParams
 from systems.boom.params.geometry import ClosedChainGeometry
-from vdc.trajectory import Trajectory
+import numpy as np
 
-__all__ = ["FirstModeModel", "GovernedTrajectory", "ReferenceGenerator", "ReferenceSample"]
+from vdc.trajectory import Trajectory, pack_trajectory, path_derivatives, trajectory_sine
+
+__all__ = ["REF_P_SLOTS", "REF_S_SLOTS", "FirstModeModel", "GovernedTrajectory", "ReferenceGenerator",
+           "ReferenceSample", "reference_step"]
 
 
 @dataclass(frozen=True)
@@ -168,13 +176,62 @@ class ReferenceSample(NamedTuple):
     phi_dyn_ddot: float
 
 
+#: Constants of :func:`reference_step`: k1 = C/L, k2 = (C/L) 2ζ/ω (s), C_φ/C_y (rad/m), the Tustin
+#: matrix a11, a12, a21, a22 and input b1, b2 of the mode model, ω (rad/s), ζ, C_y (m s²/rad), invert (0/1).
+REF_P_SLOTS = 13
+#: State: z (m), ż (m/s), the last θ̈_c (rad/s²), started (0/1).
+REF_S_SLOTS = 4
+
+
+def reference_step(rp, rs, tp, t_s):
+    """:meth:`ReferenceGenerator.step` at ``t_s`` on the packed trajectory ``tp``; advances ``rs``.
+
+    Returns the fields of :class:`ReferenceSample` (θ_c, θ̇_c, θ̈_c, θ_path, y, ẏ, ÿ, φ, φ̇, φ̈).
+    """
+    q, v, a, j, sn, c5 = path_derivatives(tp, t_s)
+    if rp[12] != 0.0:  # lead the joint by the first-mode inversion of the path
+        k1 = rp[0]
+        k2 = rp[1]
+        th = q + k1 * a - k2 * j
+        thd = v + k1 * j - k2 * sn
+        thdd = a + k1 * sn - k2 * c5
+    else:
+        th, thd, thdd = q, v, a
+    if tp[63] != 0.0:  # the sine passes through
+        sq, sv, sa = trajectory_sine(tp, t_s)
+        th, thd, thdd, q = th + sq, thd + sv, thdd + sa, q + sq
+    w = rp[9]
+    zeta = rp[10]
+    c = rp[11]
+    if rs[3] == 0.0:  # start quasi-statically on the present acceleration
+        rs[0] = -c * thdd
+        rs[1] = 0.0
+    else:
+        u2 = rs[2] + thdd
+        z = rs[0]
+        zd = rs[1]
+        rs[0] = rp[3] * z + rp[4] * zd + rp[7] * u2
+        rs[1] = rp[5] * z + rp[6] * zd + rp[8] * u2
+    rs[2] = thdd
+    rs[3] = 1.0
+    z = rs[0]
+    zd = rs[1]
+    zdd = -2.0 * zeta * w * zd - w * w * z - w * w * c * thdd
+    r = rp[2]
+    return th, thd, thdd, q, z, zd, zdd, r * z, r * zd, r * zdd
+
+
 class ReferenceGenerator:
     """Joint command and model-consistent tip target (see the module docstring).
+
+    :meth:`step` is :func:`reference_step` on :attr:`p` (constants),
+    :attr:`s` (state) and :attr:`tp` (the packed trajectory).
 
     Parameters
     ----------
     trajectory : vdc.trajectory.Trajectory or GovernedTrajectory
-        θ_d(t): a path (whose share is inverted) plus an optional sine.
+        θ_d(t): a path (whose share is inverted) plus an optional sine, of
+        the classes :func:`vdc.trajectory.pack_trajectory` packs.
     model : FirstModeModel
     sample_time_s : float, keyword-only
         The controller's period (s): the mode model is advanced once per call.
@@ -183,21 +240,24 @@ class ReferenceGenerator:
         θ_d, the tip target is still the mode's response.
     """
 
-    __slots__ = ("trajectory", "model", "h", "invert", "_k1", "_k2", "_z", "_zd", "_u_prev", "_ratio",
-                 "_a11", "_a12", "_a21", "_a22", "_b1", "_b2")
+    __slots__ = ("trajectory", "model", "h", "invert", "p", "s", "tp")
 
     def __init__(self, trajectory, model: FirstModeModel, *, sample_time_s: float, invert_path: bool = True) -> None:
         h = float(sample_time_s)
         if not (math.isfinite(h) and h > 0.0):
             raise ValueError(f"sample_time_s must be finite and > 0, got {sample_time_s!r}")
+        try:
+            self.tp = pack_trajectory(trajectory)
+        except NotImplementedError as exc:
+            raise ValueError(f"the reference generator cannot follow this trajectory: {exc}") from None
         self.trajectory = trajectory
         self.model = model
         self.h = h
         self.invert = bool(invert_path)
         w, z, c, L = model.omega_rad_s, model.damping_ratio, model.tip_compliance_m, model.boom_length_m
-        self._k1 = c / L
-        self._k2 = c / L * 2.0 * z / w
-        self._ratio = model.slope_compliance_rad / c
+        k1 = c / L
+        k2 = c / L * 2.0 * z / w
+        ratio = model.slope_compliance_rad / c
         # Tustin discretisation of x' = A x + B u, x = (z, ż), u = θ̈_c:
         # A = [[0, 1], [-w², -2ζw]], B = [0, -w² C].
         a = ((0.0, 1.0), (-w * w, -2.0 * z * w))
@@ -206,52 +266,23 @@ class ReferenceGenerator:
         det = m11 * m22 - m12 * m21
         i11, i12, i21, i22 = m22 / det, -m12 / det, -m21 / det, m11 / det
         p11, p12, p21, p22 = 1.0 + hh * a[0][0], hh * a[0][1], hh * a[1][0], 1.0 + hh * a[1][1]
-        self._a11 = i11 * p11 + i12 * p21
-        self._a12 = i11 * p12 + i12 * p22
-        self._a21 = i21 * p11 + i22 * p21
-        self._a22 = i21 * p12 + i22 * p22
         b = -w * w * c * hh  # h B / 2 (second entry; the first is 0)
-        self._b1 = i12 * b
-        self._b2 = i22 * b
+        self.p = np.array([k1, k2, ratio, i11 * p11 + i12 * p21, i11 * p12 + i12 * p22, i21 * p11 + i22 * p21,
+                           i21 * p12 + i22 * p22, i12 * b, i22 * b, w, z, c, 1.0 if self.invert else 0.0])
+        self.s = np.zeros(REF_S_SLOTS)
         self.reset()
+
+    def bind(self, p: np.ndarray, s: np.ndarray, tp: np.ndarray) -> None:
+        """Keep the constants, the state and the trajectory in ``p``, ``s``, ``tp`` (views into a controller's vectors)."""
+        p[:] = self.p
+        s[:] = self.s
+        tp[:] = self.tp
+        self.p, self.s, self.tp = p, s, tp
 
     def reset(self) -> None:
         """Beam at rest (the scenarios start from rest)."""
-        self._z = 0.0
-        self._zd = 0.0
-        self._u_prev: float | None = None
-
-    def _command(self, t_s: float) -> tuple[float, float, float, float]:
-        traj = self.trajectory
-        path = traj.path
-        if self.invert and hasattr(path, "derivatives"):
-            q, v, a, j, s, c = path.derivatives(t_s, 5)
-            k1, k2 = self._k1, self._k2
-            th, thd, thdd = q + k1 * a - k2 * j, v + k1 * j - k2 * s, a + k1 * s - k2 * c
-        else:
-            q, v, a = path.evaluate(t_s)
-            th, thd, thdd = q, v, a
-        sine = traj.sine
-        if sine is not None:
-            sq, sv, sa = sine.evaluate(t_s)
-            th, thd, thdd, q = th + sq, thd + sv, thdd + sa, q + sq
-        return th, thd, thdd, q
+        self.s[:] = 0.0
 
     def step(self, t_s: float) -> ReferenceSample:
         """Advance the mode model to ``t_s`` (one period after the last call) and sample."""
-        th, thd, thdd, th_path = self._command(t_s)
-        m = self.model
-        w, zeta, c = m.omega_rad_s, m.damping_ratio, m.tip_compliance_m
-        if self._u_prev is None:
-            # start quasi-statically on the present acceleration
-            self._z, self._zd = -c * thdd, 0.0
-        else:
-            u2 = self._u_prev + thdd
-            z, zd = self._z, self._zd
-            self._z = self._a11 * z + self._a12 * zd + self._b1 * u2
-            self._zd = self._a21 * z + self._a22 * zd + self._b2 * u2
-        self._u_prev = thdd
-        z, zd = self._z, self._zd
-        zdd = -2.0 * zeta * w * zd - w * w * z - w * w * c * thdd
-        r = self._ratio
-        return ReferenceSample(th, thd, thdd, th_path, z, zd, zdd, r * z, r * zd, r * zdd)
+        return ReferenceSample(*reference_step(self.p, self.s, self.tp, t_s))

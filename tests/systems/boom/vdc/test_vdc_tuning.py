@@ -205,7 +205,9 @@ def test_tune_selection_needs_passing_neighbours():
 
 
 def test_vdc_never_imports_scenarios_or_systems():
-    root = pathlib.Path(vg.__file__).parent
+    import vdc
+
+    root = pathlib.Path(vdc.__file__).parent  # the generic package (the boom's VDC imports the boom's params)
     for path in root.rglob("*.py"):
         text = path.read_text()
         for layer in ("scenarios", "systems"):

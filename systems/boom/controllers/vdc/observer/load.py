@@ -45,6 +45,14 @@ other poses).  Every ``update_every_blocks`` blocks the fit takes two
 Gauss-Newton steps from its last estimate (4 unknowns, a few hundred
 residuals at most).
 
+Per sample the estimator only accumulates (:func:`estimator_accumulate`) and the
+observer's tip estimate is corrected (:func:`load_correction`): plain functions
+over float vectors (numba-compilable, :mod:`systems.boom.controllers.vdc.jit`),
+which a compiled controller runs in its step.  Closing a block (the gates, the
+bins, the fit, a re-design of the gyro observer; every ``block_samples``
+samples) runs in Python: :meth:`TipLoadEstimator.close_block`,
+:meth:`LoadAwareObserver.after_block`.
+
 No MuJoCo import: numpy and the project's FE model only.
 """
 
@@ -65,7 +73,8 @@ if TYPE_CHECKING:  # pragma: no cover
     from systems.boom.params import BoomParams, ClosedChainGeometry
     from systems.boom.controllers.vdc.observer.runtime import BoomObserver, ObserverEstimate
 
-__all__ = ["LoadAwareObserver", "LoadEstimatorConfig", "StaticShapeTable", "TipLoadEstimator"]
+__all__ = ["LoadAwareObserver", "LoadEstimatorConfig", "StaticShapeTable", "TipLoadEstimator", "bilinear",
+           "estimator_accumulate", "load_correction", "shape_cell", "shape_tip"]
 
 
 @dataclass(frozen=True)
@@ -224,43 +233,123 @@ class StaticShapeTable:
         self.y_tip = y_tip
         self.phi_tip = p_tip
         self.radius_m = radius
-
-    def _cell(self, theta: float, mass: float):
-        s = (theta - self.theta0) * self.inv_step
-        s = min(max(s, 0.0), self.n_theta - 1.000001)
-        j = int(s)
-        ft = s - j
-        m = self.masses
-        mc = min(max(mass, m[0]), m[-1])
-        i = int(np.searchsorted(m, mc, side="right")) - 1
-        i = min(max(i, 0), m.size - 2)
-        fm = (mc - m[i]) / (m[i + 1] - m[i])
-        return i, j, ft, fm, 1.0 / (m[i + 1] - m[i])
-
-    @staticmethod
-    def _bilinear(a, i, j, ft, fm):
-        lo = a[i, j] * (1.0 - ft) + a[i, j + 1] * ft
-        hi = a[i + 1, j] * (1.0 - ft) + a[i + 1, j + 1] * ft
-        return lo * (1.0 - fm) + hi * fm, hi - lo
+        #: The grid and the tip's table as :func:`shape_tip` reads them: θ0, 1/step, the number of angles and of
+        #: masses, the masses, then the tip deflection and slope (row-major, masses × angles).
+        self.block = np.concatenate([[self.theta0, self.inv_step, float(n_th), float(masses.size)], masses,
+                                     y_tip.ravel(), p_tip.ravel()])
 
     def imu_slopes(self, theta: float, mass_kg: float) -> tuple[np.ndarray, np.ndarray]:
         """``(φ_k, ∂φ_k/∂m)`` at every IMU (rad, rad/kg)."""
-        i, j, ft, fm, inv_dm = self._cell(theta, mass_kg)
-        v, d = self._bilinear(self.phi_imu, i, j, ft, fm)
+        i, j, ft, fm, inv_dm = shape_cell(self.block, theta, mass_kg)
+        v, d = bilinear(self.phi_imu, i, j, ft, fm)
         return v, d * inv_dm
 
     def imu_slopes_per_accel(self, theta: float, mass_kg: float) -> np.ndarray:
         """Quasi-static slope at every IMU per unit base acceleration θ̈ (rad per rad/s²)."""
-        i, j, ft, fm, _ = self._cell(theta, mass_kg)
-        v, _ = self._bilinear(self.phi_acc, i, j, ft, fm)
+        i, j, ft, fm, _ = shape_cell(self.block, theta, mass_kg)
+        v, _ = bilinear(self.phi_acc, i, j, ft, fm)
         return v
 
     def tip(self, theta: float, mass_kg: float) -> tuple[float, float]:
-        """Static tip deflection and slope relative to the rigid line (m, rad)."""
-        i, j, ft, fm, _ = self._cell(theta, mass_kg)
-        y, _ = self._bilinear(self.y_tip, i, j, ft, fm)
-        p, _ = self._bilinear(self.phi_tip, i, j, ft, fm)
+        """Static tip deflection and slope relative to the rigid line (m, rad) (:func:`shape_tip`)."""
+        y, p = shape_tip(self.block, theta, mass_kg)
         return float(y), float(p)
+
+
+def shape_cell(tab, theta, mass):
+    """The interpolation cell of ``(θ, m)`` in a :attr:`StaticShapeTable.block`: ``(i, j, f_θ, f_m, 1/Δm)``
+    (mass row i, angle column j, the fractions within the cell); clamped to the grid."""
+    n_th = int(tab[2])
+    n_m = int(tab[3])
+    m = tab[4:4 + n_m]
+    s = (theta - tab[0]) * tab[1]
+    s = min(max(s, 0.0), n_th - 1.000001)
+    j = int(s)
+    ft = s - j
+    mc = min(max(mass, m[0]), m[n_m - 1])
+    i = int(np.searchsorted(m, mc, side="right")) - 1
+    i = min(max(i, 0), n_m - 2)
+    fm = (mc - m[i]) / (m[i + 1] - m[i])
+    return i, j, ft, fm, 1.0 / (m[i + 1] - m[i])
+
+
+def bilinear(a, i, j, ft, fm):
+    """Bilinear interpolation of ``a[mass, angle(, ...)]`` in cell (i, j) and its change across the masses."""
+    lo = a[i, j] * (1.0 - ft) + a[i, j + 1] * ft
+    hi = a[i + 1, j] * (1.0 - ft) + a[i + 1, j + 1] * ft
+    return lo * (1.0 - fm) + hi * fm, hi - lo
+
+
+def shape_tip(tab, theta, mass):
+    """Static tip deflection and slope at ``(θ, m)`` of a :attr:`StaticShapeTable.block` (m, rad)."""
+    n_th = int(tab[2])
+    n_m = int(tab[3])
+    o = 4 + n_m
+    size = n_m * n_th
+    i, j, ft, fm, _ = shape_cell(tab, theta, mass)
+    y, _ = bilinear(tab[o:o + size].reshape((n_m, n_th)), i, j, ft, fm)
+    p, _ = bilinear(tab[o + size:o + 2 * size].reshape((n_m, n_th)), i, j, ft, fm)
+    return y, p
+
+
+# The estimator's constants ``p``: IMUs, samples per block, the reported mass's smoothing factor.  Its state
+# ``s``: the reported and the fitted mass (kg), observable (0/1), warm-up samples left, samples in the block,
+# Σθ, Σθ̇, Σθ̇² and per IMU Σ along reading, Σ slope rate.
+E_N_IMU, E_BLOCK, E_SMOOTH = range(3)
+E_P_SLOTS = 3
+E_MASS, E_FIT_MASS, E_OBSERVABLE, E_WARMUP, E_COUNT, E_SUM_TH, E_SUM_THD, E_SUM_THD2 = range(8)
+E_ACC = 8
+
+
+def estimator_accumulate(p, s, theta, theta_rate, slope_rates, accel_along):
+    """One sample into the estimator's block (:meth:`TipLoadEstimator.update`); True when the block is full.
+
+    The reported mass first follows the fit (first order, no step in the tip estimate).
+    """
+    if s[E_OBSERVABLE] != 0.0:
+        s[E_MASS] += p[E_SMOOTH] * (s[E_FIT_MASS] - s[E_MASS])
+    if s[E_WARMUP] > 0.0:
+        s[E_WARMUP] -= 1.0
+        return False
+    n = int(p[E_N_IMU])
+    for k in range(n):
+        s[E_ACC + k] += accel_along[k]
+        s[E_ACC + n + k] += slope_rates[k]
+    s[E_SUM_TH] += theta
+    s[E_SUM_THD] += theta_rate
+    s[E_SUM_THD2] += theta_rate * theta_rate
+    s[E_COUNT] += 1.0
+    return s[E_COUNT] >= p[E_BLOCK]
+
+
+# LoadAwareObserver: its constants are the estimator's then the shape table's block; its state the gyro
+# observer's design mass (kg), the estimator's state, then the IMUs' slope rates of the sample (scratch).
+L_DESIGN_MASS = 0
+L_EST = 1
+
+
+def load_correction(p, s, y_t, phi_t, theta_hat):
+    """The tip deflection and slope corrected by the static deflection of the estimated tip mass relative
+    to the gyro observer's design mass (:class:`LoadAwareObserver`), m and rad."""
+    m = s[L_EST + E_MASS]
+    m0 = s[L_DESIGN_MASS]
+    if m == m0:  # nothing to correct (e.g. before the load is observable)
+        return y_t, phi_t
+    tab = p[E_P_SLOTS:]
+    y1, p1 = shape_tip(tab, theta_hat, m)
+    y0, p0 = shape_tip(tab, theta_hat, m0)
+    return y_t + (y1 - y0), phi_t + (p1 - p0)
+
+
+def load_accumulate(p, s, theta, obs_out, accel):
+    """The estimator's sample from the gyro observer's output ``obs_out`` (its estimate's floats) and the
+    flattened accelerometer readings; True when a block is full."""
+    n = int(p[E_N_IMU])
+    j = L_EST + E_ACC + 2 * n
+    rate = obs_out[5]
+    for k in range(n):
+        s[j + k] = obs_out[7 + k] - rate
+    return estimator_accumulate(p, s[L_EST:], theta, rate, s[j:j + n], accel[0::2])
 
 
 class TipLoadEstimator:
@@ -285,31 +374,48 @@ class TipLoadEstimator:
         self.n_imu = len(table.radius_m)
         self._smooth = 1.0 - math.exp(-sample_time_s / self.config.smoothing_s)
         self.dt = float(sample_time_s)
+        #: The constants and the state of :func:`estimator_accumulate` (``E_*``).
+        self.p = np.array([float(self.n_imu), float(self.config.block_samples), self._smooth])
+        self.s = np.zeros(E_ACC + 2 * self.n_imu)
         self.reset()
+
+    def bind(self, s: np.ndarray) -> None:
+        """Keep the state in ``s`` (a view into a controller's vector)."""
+        s[:] = self.s
+        self.s = s
+
+    def _slot(i):  # noqa: N805 - property factory
+        return property(lambda self: float(self.s[i]), lambda self, v: self.s.__setitem__(i, v))
+
+    mass_kg = _slot(E_MASS)
+    fit_mass_kg = _slot(E_FIT_MASS)
+    del _slot
+
+    @property
+    def _acc(self) -> np.ndarray:
+        return self.s[E_ACC:E_ACC + self.n_imu]
+
+    @property
+    def _rates(self) -> np.ndarray:
+        return self.s[E_ACC + self.n_imu:E_ACC + 2 * self.n_imu]
 
     def reset(self) -> None:
         n = self.n_imu
+        self.s[:] = 0.0
         self.mass_kg = self.nominal_mass_kg
         self.fit_mass_kg = self.nominal_mass_kg
-        self._observable = False
         self.n_fits = 0
         self._last_rate = None
-        self._warmup = self.config.warmup_samples
+        self.s[E_WARMUP] = self.config.warmup_samples
         self.bias_m_s2 = np.zeros(n)
         self._bins: dict[int, list] = {}  # bin -> [count_blocks, Σθ, Σθ̇², Σa (n)]
-        self._acc = np.zeros(n)
-        self._rates = np.zeros(n)
-        self._sum_th = 0.0
-        self._sum_thd = 0.0
-        self._sum_thd2 = 0.0
-        self._count = 0
         self._blocks = 0
         self.n_blocks_used = 0
 
     @property
     def observable(self) -> bool:
         """Whether the quasi-static data span ``min_pose_span_rad`` (the mass is then reported)."""
-        return self._observable
+        return bool(self.s[E_OBSERVABLE] != 0.0)
 
     @property
     def n_poses(self) -> int:
@@ -318,54 +424,44 @@ class TipLoadEstimator:
 
     def update(self, theta: float, theta_rate: float, slope_rates, accel_along) -> None:
         """Add one sample: θ (rad), θ̇ (rad/s), the IMUs' vibration slope rates (rad/s), along readings (m/s²)."""
+        if estimator_accumulate(self.p, self.s, theta, theta_rate, np.asarray(slope_rates, dtype=float),
+                                np.asarray(accel_along, dtype=float)):
+            self.close_block()
+
+    def close_block(self) -> None:
+        """A full block (:func:`estimator_accumulate` returned True): gate it, pool it, fit; start the next."""
         cfg = self.config
-        if self._observable:  # first-order approach to the fit: no step in the tip estimate
-            self.mass_kg += self._smooth * (self.fit_mass_kg - self.mass_kg)
-        if self._warmup > 0:
-            self._warmup -= 1
-            return
-        self._acc += accel_along
-        self._rates += slope_rates
-        self._sum_th += theta
-        self._sum_thd += theta_rate
-        self._sum_thd2 += theta_rate * theta_rate
-        self._count += 1
-        if self._count < cfg.block_samples:
-            return
-        n = self._count
+        s = self.s
+        n = int(s[E_COUNT])
         # Gates on the block means: a vibration (e.g. the 17 Hz second mode) averages out of the
         # along axis and of its own rates; a slow drift of the pose does not.
-        rate = self._sum_thd / n
+        rate = s[E_SUM_THD] / n
         # θ̈ from successive block means of θ̇ (the observer's own θ̈ state carries the model error
         # of an unknown load, ~0.05 rad/s² at rest)
         accel = (rate - self._last_rate) / (n * self.dt) if self._last_rate is not None else 0.0
         self._last_rate = rate
+        acc = self._acc.copy()
         quasi_static = (abs(rate) <= cfg.gate_rate_rad_s
                         and abs(accel) <= cfg.gate_accel_rad_s2
                         and float(np.max(np.abs(self._rates))) / n <= cfg.gate_slope_rate_rad_s)
-        if quasi_static and np.all(np.isfinite(self._acc)):
-            th = self._sum_th / n
+        if quasi_static and np.all(np.isfinite(acc)):
+            th = s[E_SUM_TH] / n
             key = int(math.floor(th / cfg.bin_width_rad))
             b = self._bins.get(key)
             if b is None:
-                self._bins[key] = [1, th, self._sum_thd2 / n, self._acc / n, accel]
+                self._bins[key] = [1, th, s[E_SUM_THD2] / n, acc / n, accel]
             else:
                 b[0] += 1
                 b[1] += th
-                b[2] += self._sum_thd2 / n
-                b[3] = b[3] + self._acc / n
+                b[2] += s[E_SUM_THD2] / n
+                b[3] = b[3] + acc / n
                 b[4] += accel
             self.n_blocks_used += 1
             self._blocks += 1
             if self._blocks >= cfg.update_every_blocks:
                 self._blocks = 0
                 self._fit()
-        self._acc = np.zeros(self.n_imu)
-        self._rates = np.zeros(self.n_imu)
-        self._sum_th = 0.0
-        self._sum_thd = 0.0
-        self._sum_thd2 = 0.0
-        self._count = 0
+        s[E_COUNT:] = 0.0
 
     def _fit(self, iterations: int = 2) -> None:
         cfg = self.config
@@ -407,7 +503,7 @@ class TipLoadEstimator:
         span = (max(keys) - min(keys) + 1) * cfg.bin_width_rad
         self.n_fits += 1
         if span >= cfg.min_pose_span_rad:
-            self._observable = True
+            self.s[E_OBSERVABLE] = 1.0
 
     def tip_correction(self, theta: float) -> tuple[float, float]:
         """Static tip deflection and slope of the estimated mass minus those of the nominal (m, rad)."""
@@ -445,12 +541,31 @@ class LoadAwareObserver:
         self.observer = observer
         self.estimator = estimator
         self.sample_time_s = observer.sample_time_s
-        self.design_mass_kg = estimator.nominal_mass_kg
-        self._initial = observer
+        self._initial = observer.design
         self._rebuild = rebuild
         self.redesign_kg = float(redesign_kg)
         self.redesigns = 0
         self._fits_seen = 0
+        #: The constants of :func:`load_accumulate` and :func:`load_correction`: the estimator's, then the
+        #: shape table's block.
+        self.p = np.concatenate([estimator.p, estimator.table.block])
+        #: Their state: the gyro observer's design mass (kg), the estimator's state, scratch.
+        self.s = np.zeros(L_EST + estimator.s.size + estimator.n_imu)
+        self.s[L_EST:L_EST + estimator.s.size] = estimator.s
+        estimator.s = self.s[L_EST:L_EST + estimator.s.size]
+        self.design_mass_kg = estimator.nominal_mass_kg
+
+    design_mass_kg = property(lambda self: float(self.s[L_DESIGN_MASS]),
+                              lambda self, v: self.s.__setitem__(L_DESIGN_MASS, v),
+                              doc="The tip mass the gyro observer is designed for (kg).")
+
+    def bind(self, p: np.ndarray, s: np.ndarray, obs_p: np.ndarray, obs_s: np.ndarray) -> None:
+        """Keep the constants and the state, and the gyro observer's, in views into a controller's vectors."""
+        p[:] = self.p
+        s[:] = self.s
+        self.p, self.s = p, s
+        self.estimator.s = s[L_EST:L_EST + self.estimator.s.size]
+        self.observer.bind(obs_p, obs_s)
 
     @classmethod
     def from_params(cls, boom: "BoomParams", geometry: "ClosedChainGeometry", *, sample_time_s: float,
@@ -477,28 +592,25 @@ class LoadAwareObserver:
     def accel_bias_m_s2(self) -> tuple[float, ...]:
         return tuple(float(b) for b in self.estimator.bias_m_s2)
 
-    def _corrected(self, est: "ObserverEstimate", meas: Measurements) -> "ObserverEstimate":
+    def after_block(self, meas: Measurements) -> "ObserverEstimate | None":
+        """Close the estimator's full block (:meth:`TipLoadEstimator.close_block`) and, after a new fit of an
+        observable load that has settled ``redesign_kg`` away from the design mass, design the gyro observer
+        anew for it; returns the new observer's estimate at ``meas`` if it did (the raw one otherwise stands)."""
         e = self.estimator
-        slope_rates = [gk - est.theta_rate_rad_s for gk in est.gyro_rad_s]
-        e.update(meas.theta_rad, est.theta_rate_rad_s, slope_rates, np.array([a[0] for a in meas.accel_m_s2]))
-        if self._rebuild is not None and e.n_fits != self._fits_seen:
-            self._fits_seen = e.n_fits
-            m = e.fit_mass_kg
-            if (e.observable and abs(m - self.design_mass_kg) >= self.redesign_kg
-                    and abs(e.mass_kg - m) <= 0.25 * self.redesign_kg):
-                old = self.observer
-                new = self._rebuild(m)
-                self.observer = new
-                est = new.reset(meas, state=self._transfer(old, new, meas))
-                self.design_mass_kg = m
-                self.redesigns += 1
-        if e.mass_kg == self.design_mass_kg:  # nothing to correct (e.g. before the load is observable)
-            return est
-        th = est.theta_rad
-        y1, p1 = e.table.tip(th, e.mass_kg)
-        y0, p0 = e.table.tip(th, self.design_mass_kg)
-        return dataclasses.replace(est, tip_deflection_m=est.tip_deflection_m + (y1 - y0),
-                                   tip_slope_rad=est.tip_slope_rad + (p1 - p0))
+        e.close_block()
+        if self._rebuild is None or e.n_fits == self._fits_seen:
+            return None
+        self._fits_seen = e.n_fits
+        m = e.fit_mass_kg
+        if not (e.observable and abs(m - self.design_mass_kg) >= self.redesign_kg
+                and abs(e.mass_kg - m) <= 0.25 * self.redesign_kg):
+            return None
+        new = self._rebuild(m)
+        state = self._transfer(self.observer, new, meas)
+        self.observer.load_design(new.design)
+        self.design_mass_kg = m
+        self.redesigns += 1
+        return self.observer.reset(meas, state=state)
 
     @staticmethod
     def _transfer(old: "BoomObserver", new: "BoomObserver", meas: Measurements) -> np.ndarray:
@@ -529,11 +641,25 @@ class LoadAwareObserver:
     def reset(self, meas: Measurements):
         """Start from the first sample (it reaches the load estimate with the first :meth:`update`)."""
         self.estimator.reset()
-        self.observer = self._initial
+        if self.observer.design is not self._initial:
+            self.observer.load_design(self._initial)
         self.design_mass_kg = self.estimator.nominal_mass_kg
         self.redesigns = 0
         self._fits_seen = 0
         return self.observer.reset(meas)
 
     def update(self, meas: Measurements):
-        return self._corrected(self.observer.update(meas), meas)
+        """The gyro observer's estimate, the load estimate's sample (:func:`load_accumulate`) and the corrected
+        tip (:func:`load_correction`)."""
+        est = self.observer.update(meas)
+        acc = np.asarray(meas.accel_m_s2, dtype=float).ravel()
+        out = np.array([est.tip_deflection_m, est.tip_slope_rad, est.tip_deflection_rate_m_s, est.tip_slope_rate_rad_s,
+                        est.theta_rad, est.theta_rate_rad_s, est.theta_accel_rad_s2, *est.gyro_rad_s])
+        if load_accumulate(self.p, self.s, meas.theta_rad, out, acc):
+            new = self.after_block(meas)
+            if new is not None:
+                est = new
+        y, p = load_correction(self.p, self.s, est.tip_deflection_m, est.tip_slope_rad, est.theta_rad)
+        if y == est.tip_deflection_m and p == est.tip_slope_rad:
+            return est
+        return dataclasses.replace(est, tip_deflection_m=float(y), tip_slope_rad=float(p))

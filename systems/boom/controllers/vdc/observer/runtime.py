@@ -4,6 +4,12 @@ The design (:func:`systems.boom.controllers.vdc.observer.design.design_observer`
 every 2 ms sample is one precomputed matrix-vector product (plus, with the
 accelerometers, the nonlinear remainder of their model evaluated at the
 model's one-step prediction).
+
+One sample is :func:`observer_update`, a plain function (numba-compilable,
+:mod:`systems.boom.controllers.vdc.jit`) over the observer's constants and
+state as float vectors (:attr:`BoomObserver.p`, :attr:`BoomObserver.s`,
+layouts in :func:`pack_design`); the matrix-vector products are ``np.dot``
+into preallocated parts of ``s`` (BLAS dgemv in both paths).
 """
 
 from __future__ import annotations
@@ -25,7 +31,7 @@ from systems.boom.controllers.vdc.observer.design import ObserverDesign, design_
 if TYPE_CHECKING:  # pragma: no cover - typing only
     from systems.boom.params import BoomParams, ClosedChainGeometry
 
-__all__ = ["BoomObserver", "ObserverEstimate"]
+__all__ = ["BoomObserver", "ObserverEstimate", "observer_fill", "observer_update", "pack_design"]
 
 
 @dataclass(frozen=True, slots=True)
@@ -67,32 +73,164 @@ class ObserverEstimate:
     tip_force_n: float
 
 
+# Header of the constants vector p (pack_design): states, gravity inputs (1 or 2), ŵ entries (inputs and
+# measurements), IMUs, accelerometers used (0/1), g (m/s²), g sin θ_d (m/s²), rows, columns and offset
+# of M, of the accelerometer model (0 × 0 without), offset of the IMU constants (radius, height, g cos θ_d,
+# g sin θ_d per IMU), offsets in s of the scratch: the accelerometer model's input and output, M v; len(s).
+(P_NX, P_NU, P_NW, P_NIMU, P_ACC, P_G, P_SD, P_M_ROWS, P_M_COLS, P_M_OFF, P_AUX_ROWS, P_AUX_COLS, P_AUX_OFF,
+ P_IMU_OFF, P_S_AV, P_S_AUXOUT, P_S_MOUT, P_S_LEN) = range(18)
+P_HDR = 18
+
+
+def pack_design(design: ObserverDesign, sample_time_s: float) -> tuple[np.ndarray, int]:
+    """The observer's constants as one float vector, and the length of its state vector.
+
+    ``p`` = header (:data:`P_HDR` entries: dimensions, g, the axial design
+    acceleration, offsets), ``M`` (row-major: ``[x̂_k; outputs_k] = M
+    [x̂_{k-1}; ŵ_{k-1}; ŵ_k]``), the accelerometer model folded with the
+    model's one-step prediction (row-major, empty without accelerometers)
+    and ``(radius, height, g cos θ_d, g sin θ_d)`` per IMU.  ``s`` =
+    ``[x̂_{k-1}; ŵ_{k-1}; ŵ_k]`` then scratch (the accelerometer model's
+    input and output, ``M v``).
+    """
+    cfg = design.config
+    nx = design.n_states
+    nu = design.b.shape[1]
+    nw = nu + design.c.shape[0]
+    n_imu = len(cfg.imu_fractions)
+    g = float(cfg.gravity_m_s2)
+    s_mat = np.hstack([design.phi, design.gamma_prev, design.gamma_now])
+    m = np.ascontiguousarray(np.vstack([s_mat, design.h @ s_mat]))
+    if cfg.use_accelerometers:
+        # Accelerometer-model quantities at t_k from x̂_{k-1} and u_k: the model's own one-step
+        # prediction (exact ZOH of A, B) folded in.
+        a_d, b_d = zoh_transition(design.a, design.b, sample_time_s)
+        ax, au = design.aux[:, :nx], design.aux[:, nx:]
+        aux = np.ascontiguousarray(np.hstack([ax @ a_d, ax @ b_d + au]))
+        ca = math.cos(cfg.axial_design_angle_rad) * g
+        sa = math.sin(cfg.axial_design_angle_rad) * g
+        imu = np.array([(r, design.imu_offset_m, ca, sa) for r in design.imu_radius_m], dtype=float).ravel()
+    else:
+        aux = np.zeros((0, 0))
+        imu = np.zeros(0)
+    nv = nx + 2 * nw
+    hdr = np.zeros(P_HDR)
+    hdr[P_NX], hdr[P_NU], hdr[P_NW], hdr[P_NIMU] = nx, nu, nw, n_imu
+    hdr[P_ACC] = 1.0 if cfg.use_accelerometers else 0.0
+    hdr[P_G] = g
+    hdr[P_SD] = design.axial_design_accel_m_s2
+    hdr[P_M_ROWS], hdr[P_M_COLS] = m.shape
+    hdr[P_M_OFF] = P_HDR
+    hdr[P_AUX_ROWS], hdr[P_AUX_COLS] = aux.shape
+    hdr[P_AUX_OFF] = P_HDR + m.size
+    hdr[P_IMU_OFF] = P_HDR + m.size + aux.size
+    hdr[P_S_AV] = nv
+    hdr[P_S_AUXOUT] = nv + nx + nu
+    hdr[P_S_MOUT] = nv + nx + nu + aux.shape[0]
+    hdr[P_S_LEN] = nv + nx + nu + aux.shape[0] + m.shape[0]
+    return np.concatenate([hdr, m.ravel(), aux.ravel(), imu]), int(hdr[P_S_LEN])
+
+
+def observer_fill(p, s, w, j, x_prev, theta, gyro, accel):
+    """Write ŵ_k = [u, θ_enc, gyros, accelerometer pseudo-measurements] at ``w[j:]``.
+
+    ``gyro``: the IMUs' rates (rad/s); ``accel``: their (along, transverse)
+    specific forces, flattened (m/s²), read only with the accelerometers;
+    ``x_prev``: x̂_{k-1} (the model's one-step prediction is taken from it);
+    ``s``: the state vector, whose scratch holds the accelerometer model.
+    """
+    nx = int(p[P_NX])
+    nu = int(p[P_NU])
+    n = int(p[P_NIMU])
+    g = p[P_G]
+    th = theta
+    ct = math.cos(th)
+    u = g * ct
+    w[j] = u
+    if nu == 2:
+        w[j + 1] = u * (g * math.sin(th) - p[P_SD])
+    i = j + nu
+    w[i] = th
+    for k in range(n):
+        w[i + 1 + k] = gyro[k]
+    if p[P_ACC] == 0.0:
+        return
+    r = int(p[P_AUX_ROWS])
+    c = int(p[P_AUX_COLS])
+    o = int(p[P_AUX_OFF])
+    j_av = int(p[P_S_AV])
+    j_q = int(p[P_S_AUXOUT])
+    av = s[j_av:j_av + nx + nu]
+    for m in range(nx):
+        av[m] = x_prev[m]
+    for m in range(nu):
+        av[nx + m] = w[j + m]
+    q = s[j_q:j_q + r]
+    np.dot(p[o:o + r * c].reshape((r, c)), av, q)
+    thd = q[6 * n]
+    thdd = q[6 * n + 1]
+    i += 1 + n
+    imu = int(p[P_IMU_OFF])
+    for k in range(n):
+        radius = p[imu + 4 * k]
+        dz = p[imu + 4 * k + 1]
+        ca = p[imu + 4 * k + 2]
+        sa = p[imu + 4 * k + 3]
+        phi = q[6 * k]
+        phid = q[6 * k + 1]
+        v = q[6 * k + 3]
+        vd = q[6 * k + 4]
+        vdd = q[6 * k + 5]
+        psi = th + phi
+        sp = math.sin(phi)
+        acc_t = radius * thdd + vdd
+        cen = radius * thd * thd
+        # remainder = full model − linear part (see model.measurement_model)
+        n_along = g * math.sin(psi) - ca * phi + acc_t * sp - cen - 2.0 * vd * thd - v * thdd
+        psid = thd + phid
+        n_trans = (
+            g * (math.cos(psi) - ct)
+            + sa * phi
+            + acc_t * (math.cos(phi) - 1.0)
+            + cen * sp
+            - dz * psid * psid
+            - v * thd * thd
+        )
+        w[i + 2 * k] = accel[2 * k] - n_along
+        w[i + 2 * k + 1] = accel[2 * k + 1] - n_trans
+
+
+def observer_update(p, s, theta, gyro, accel, out):
+    """Advance one sample (``s`` in place) and write the estimate's floats (``ObserverEstimate`` after
+    ``t_s``, the tuples flattened) to ``out``; see :func:`observer_fill` for the measurement."""
+    nx = int(p[P_NX])
+    nw = int(p[P_NW])
+    k = nx + nw
+    observer_fill(p, s, s, k, s[:nx], theta, gyro, accel)
+    r = int(p[P_M_ROWS])
+    c = int(p[P_M_COLS])
+    o = int(p[P_M_OFF])
+    j_o = int(p[P_S_MOUT])
+    mo = s[j_o:j_o + r]
+    np.dot(p[o:o + r * c].reshape((r, c)), s[:c], mo)
+    for m in range(nx):
+        s[m] = mo[m]
+    for m in range(nx, k):
+        s[m] = s[m + nw]
+    for m in range(r - nx):
+        out[m] = mo[nx + m]
+
+
 class BoomObserver:
     """Discrete observer of the boom's tip deflection, one :meth:`update` per sample.
 
     Build with :meth:`from_params` (or from a :class:`ObserverDesign`); call
-    :meth:`reset` with the first sample, then :meth:`update` every sample.
+    :meth:`reset` with the first sample, then :meth:`update` every sample
+    (:func:`observer_update` on :attr:`p`, :attr:`s`; a compiled controller
+    keeps them inside its own, :meth:`bind`).
     """
 
-    __slots__ = (
-        "design",
-        "sample_time_s",
-        "_m",
-        "_v",
-        "_out",
-        "_nx",
-        "_nw",
-        "_nu",
-        "_n_imu",
-        "_g",
-        "_sd",
-        "_acc",
-        "_aux",
-        "_auxv",
-        "_auxout",
-        "_imu",
-        "_last",
-    )
+    __slots__ = ("design", "sample_time_s", "p", "s", "_out", "_nx", "_nw", "_nu", "_n_imu", "_last")
 
     def __init__(self, design: ObserverDesign) -> None:
         self.design = design
@@ -103,29 +241,32 @@ class BoomObserver:
         nw = nu + design.c.shape[0]
         self._nx, self._nu, self._nw = nx, nu, nw
         self._n_imu = len(cfg.imu_fractions)
-        self._g = float(cfg.gravity_m_s2)
-        self._sd = design.axial_design_accel_m_s2
-        # [x̂_k; outputs_k] = M [x̂_{k-1}; ŵ_{k-1}; ŵ_k]
-        s = np.hstack([design.phi, design.gamma_prev, design.gamma_now])
-        self._m = np.ascontiguousarray(np.vstack([s, design.h @ s]))
-        self._v = np.zeros(nx + 2 * nw)
-        self._out = np.zeros(self._m.shape[0])
-        self._acc = cfg.use_accelerometers
-        if self._acc:
-            # Accelerometer-model quantities at t_k from x̂_{k-1} and u_k: the
-            # model's own one-step prediction (exact ZOH of A, B) folded in.
-            a_d, b_d = zoh_transition(design.a, design.b, self.sample_time_s)
-            ax, au = design.aux[:, :nx], design.aux[:, nx:]
-            self._aux = np.ascontiguousarray(np.hstack([ax @ a_d, ax @ b_d + au]))
-            self._auxv = np.zeros(nx + nu)
-            self._auxout = np.zeros(self._aux.shape[0])
-            ca = math.cos(cfg.axial_design_angle_rad) * self._g
-            sa = math.sin(cfg.axial_design_angle_rad) * self._g
-            self._imu = tuple((r, design.imu_offset_m, ca, sa) for r in design.imu_radius_m)
-        else:
-            self._aux = self._auxv = self._auxout = None
-            self._imu = ()
+        #: The constants and the state of :func:`observer_update` (:func:`pack_design`).
+        self.p, n_s = pack_design(design, self.sample_time_s)
+        self.s = np.zeros(n_s)
+        self._out = np.zeros(int(self.p[P_M_ROWS]) - nx)
         self._last: ObserverEstimate | None = None
+
+    @property
+    def _m(self) -> np.ndarray:
+        """``M`` of ``[x̂_k; outputs_k] = M [x̂_{k-1}; ŵ_{k-1}; ŵ_k]`` (a view of :attr:`p`)."""
+        r, c, o = (int(self.p[i]) for i in (P_M_ROWS, P_M_COLS, P_M_OFF))
+        return self.p[o:o + r * c].reshape((r, c))
+
+    def bind(self, p: np.ndarray, s: np.ndarray) -> None:
+        """Keep the constants and the state in ``p``, ``s`` (views into a controller's vectors, same lengths)."""
+        p[:] = self.p
+        s[:] = self.s
+        self.p, self.s = p, s
+
+    def load_design(self, design: ObserverDesign) -> None:
+        """Run another design of the same layout (e.g. for another tip load) in the same vectors."""
+        p, n_s = pack_design(design, self.sample_time_s)
+        if p.size != self.p.size or n_s != self.s.size or design.config.imu_fractions != self.design.config.imu_fractions:
+            raise ValueError("the new design's layout differs from the present one's")
+        self.design = design
+        self.p[:] = p
+        self._last = None
 
     @classmethod
     def from_params(
@@ -158,7 +299,7 @@ class BoomObserver:
     @property
     def state(self) -> np.ndarray:
         """Copy of x̂ (order: ``design.state_names``)."""
-        return self._v[: self._nx].copy()
+        return self.s[: self._nx].copy()
 
     @property
     def estimate(self) -> ObserverEstimate | None:
@@ -173,53 +314,23 @@ class BoomObserver:
         return self.design.boom_length_m * e.theta_rad + e.tip_deflection_m
 
     # -- sample handling ---------------------------------------------------------------
-    def _fill(self, w: np.ndarray, j: int, meas: Measurements, x_prev: np.ndarray) -> None:
-        """Write ŵ_k = [u, θ_enc, gyros, accelerometer pseudo-measurements] at w[j:]."""
+    def _inputs(self, meas: Measurements) -> tuple[np.ndarray, np.ndarray]:
+        """The gyro rates and the flattened accelerometer readings of ``meas`` (checked)."""
         n = self._n_imu
         gyro = meas.gyro_rad_s
         if len(gyro) != n:
             raise ValueError(f"expected {n} gyro rates, got {len(gyro)}")
-        th = meas.theta_rad
-        g = self._g
-        ct = math.cos(th)
-        u = g * ct
-        w[j] = u
-        if self._nu == 2:
-            w[j + 1] = u * (g * math.sin(th) - self._sd)
-        i = j + self._nu
-        w[i] = th
-        w[i + 1 : i + 1 + n] = gyro
-        if not self._acc:
-            return
+        if self.p[P_ACC] == 0.0:
+            return np.asarray(gyro, dtype=float), _NO_ACCEL
         acc = meas.accel_m_s2
         if len(acc) != n:
             raise ValueError(f"expected {n} accelerometer readings, got {len(acc)}")
-        av = self._auxv
-        av[: self._nx] = x_prev
-        av[self._nx :] = w[j : j + self._nu]
-        q = np.matmul(self._aux, av, out=self._auxout).tolist()
-        thd, thdd = q[6 * n], q[6 * n + 1]
-        i += 1 + n
-        for k, (radius, dz, ca, sa) in enumerate(self._imu):
-            phi, phid, _, v, vd, vdd = q[6 * k : 6 * k + 6]
-            psi = th + phi
-            sp = math.sin(phi)
-            acc_t = radius * thdd + vdd
-            cen = radius * thd * thd
-            # remainder = full model − linear part (see model.measurement_model)
-            n_along = g * math.sin(psi) - ca * phi + acc_t * sp - cen - 2.0 * vd * thd - v * thdd
-            psid = thd + phid
-            n_trans = (
-                g * (math.cos(psi) - ct)
-                + sa * phi
-                + acc_t * (math.cos(phi) - 1.0)
-                + cen * sp
-                - dz * psid * psid
-                - v * thd * thd
-            )
-            s_along, s_trans = acc[k]
-            w[i + 2 * k] = s_along - n_along
-            w[i + 2 * k + 1] = s_trans - n_trans
+        return np.asarray(gyro, dtype=float), np.asarray(acc, dtype=float).ravel()
+
+    def _fill(self, w: np.ndarray, j: int, meas: Measurements, x_prev: np.ndarray) -> None:
+        """Write ŵ_k = [u, θ_enc, gyros, accelerometer pseudo-measurements] at w[j:] (:func:`observer_fill`)."""
+        gyro, acc = self._inputs(meas)
+        observer_fill(self.p, self.s, w, j, x_prev, meas.theta_rad, gyro, acc)
 
     def _make(self, t: float, o: list[float]) -> ObserverEstimate:
         n = self._n_imu
@@ -262,8 +373,9 @@ class BoomObserver:
                 i_b = d.state_names.index("gyro_bias_1")
                 x[i_b : i_b + self._n_imu] = meas.gyro_rad_s if gyro_bias_rad_s is None else gyro_bias_rad_s
         self._fill(w, 0, meas, x)
-        self._v[:nx] = x
-        self._v[nx : nx + nw] = w
+        self.s[:] = 0.0
+        self.s[:nx] = x
+        self.s[nx : nx + nw] = w
         self._last = self._make(meas.t_s, (d.h @ x).tolist())
         return self._last
 
@@ -277,16 +389,13 @@ class BoomObserver:
         return x + d.static_state_per_input @ w[: self._nu]
 
     def update(self, meas: Measurements) -> ObserverEstimate:
-        """Advance one sample with ``meas`` and return the new estimate."""
+        """Advance one sample with ``meas`` and return the new estimate (:func:`observer_update`)."""
         if self._last is None:
             return self.reset(meas)
-        nx, nw = self._nx, self._nw
-        v = self._v
-        k = nx + nw
-        self._fill(v, k, meas, v[:nx])
-        out = np.matmul(self._m, v, out=self._out)
-        v[:nx] = out[:nx]
-        v[nx:k] = v[k:]
-        self._last = est = self._make(meas.t_s, out[nx:].tolist())
+        gyro, acc = self._inputs(meas)
+        observer_update(self.p, self.s, meas.theta_rad, gyro, acc, self._out)
+        self._last = est = self._make(meas.t_s, self._out.tolist())
         return est
 
+
+_NO_ACCEL = np.zeros(0)
