@@ -185,7 +185,7 @@ class StaticShapeTable:
         Hermite elements (12).
     """
 
-    __slots__ = ("theta0", "inv_step", "n_theta", "masses", "phi_imu", "phi_acc", "y_tip", "phi_tip", "radius_m")
+    __slots__ = ("theta0", "inv_step", "n_theta", "masses", "phi_imu", "phi_acc", "y_tip", "phi_tip", "radius_m", "block")
 
     def __init__(self, boom: "BoomParams", geometry: "ClosedChainGeometry", imu_fractions: tuple[float, ...], *,
                  theta_min_rad: float, theta_max_rad: float, step_rad: float = math.radians(0.5),
