@@ -1,8 +1,8 @@
 """The VDC algebra that is not boom-specific imports nothing boom-specific.
 
 Frames, filters, trajectories and the estimator building blocks are meant to
-be reused by other systems; only ``systems.boom.params.constants`` (gravity) is allowed
-from the parameter package, and the rigid-body parameters only for typing.
+be reused by other systems; only ``fem.constants`` (gravity) is allowed from
+outside, and the rigid-body parameters only for typing.
 Checked on the source (``import vdc.x`` would run ``vdc/__init__``, which
 loads the boom controller anyway).
 """
@@ -17,7 +17,7 @@ import pytest
 VDC = Path(__file__).resolve().parents[2] / "vdc"
 GENERIC = ("spatial", "planar", "filters", "trajectory", "estimation")
 ALLOWED = {"math", "dataclasses", "typing", "numpy", "numpy.typing", "scipy.linalg", "scipy.signal",
-           "systems.boom.params.constants"} | {f"vdc.{m}" for m in GENERIC}
+           "fem.constants"} | {f"vdc.{m}" for m in GENERIC}
 
 
 def _runtime_imports(tree: ast.Module) -> set[str]:

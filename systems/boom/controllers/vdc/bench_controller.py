@@ -1,16 +1,20 @@
 """Per-step timing of :meth:`systems.boom.controllers.vdc.controller.VDCController.step` (µs), printed as JSON.
 
 Run ``python -m systems.boom.controllers.vdc.bench_controller [--steps N] [--conditioning thesis|regularised]
-[--observer rigid|boom] [--gains thesis|tuned] [--compiled]``.  The controller follows a cubic path with a sine on
+[--observer rigid|boom|load] [--gains thesis|tuned] [--adapt] [--compiled]``.  The controller follows a cubic path with a sine on
 top, on synthetic measurements (quantised encoder following the reference with
 a lag, noisy gyros and pressures), so every branch of the hot path runs.  Each
 ``step`` call is timed with ``time.perf_counter_ns``; the report gives the
 mean, median, 99th percentile and maximum after a warm-up.  With
 ``--observer rigid`` (default) the tip observer is the zero stand-in, i.e. the
 figure is the controller's own cost; ``--observer boom`` includes
-:class:`systems.boom.controllers.vdc.observer.BoomObserver`.  ``--compiled`` times the numba step
-(:mod:`systems.boom.controllers.vdc.compiled`, ``VDCController(compiled=True)``) instead of the
-Python one.
+:class:`systems.boom.controllers.vdc.observer.BoomObserver`, ``--observer load`` the
+accelerometer load estimate around it
+(:class:`systems.boom.controllers.vdc.observer.load.LoadAwareObserver`, what ``--adapt`` runs
+on the scenarios).  ``--adapt``: the adaptive controller (every sample's drives and
+projection; the load estimate's block closes every 100 samples are in the timings).
+``--compiled`` times the sample compiled by numba (``VDCController(compiled=True)``,
+:mod:`systems.boom.controllers.vdc.jit`) instead of the same function as Python.
 """
 
 from __future__ import annotations
@@ -49,7 +53,7 @@ def _measurements(n: int, traj: Trajectory, h: float, seed: int = 1) -> list[Mea
 
 
 def run(*, steps: int = 20000, warmup: int = 1000, conditioning: str = "thesis",
-        observer: str = "rigid", gains: str = "thesis", compiled: bool = False) -> dict[str, object]:
+        observer: str = "rigid", gains: str = "thesis", compiled: bool = False, adapt: bool = False) -> dict[str, object]:
     """Time ``steps`` controller steps; returns the statistics (µs) and the setup."""
     if steps < 10 or warmup < 0:
         raise ValueError(f"need steps >= 10 and warmup >= 0, got {steps!r}, {warmup!r}")
@@ -60,12 +64,16 @@ def run(*, steps: int = 20000, warmup: int = 1000, conditioning: str = "thesis",
         from systems.boom.controllers.vdc.observer import BoomObserver
 
         obs = BoomObserver.from_params(boom, geom)
+    elif observer == "load":
+        from systems.boom.controllers.vdc.observer.load import LoadAwareObserver
+
+        obs = LoadAwareObserver.from_params(boom, geom, sample_time_s=h)
     elif observer == "rigid":
         obs = RigidTipObserver()
     else:
-        raise ValueError(f"observer must be 'rigid' or 'boom', got {observer!r}")
+        raise ValueError(f"observer must be 'rigid', 'boom' or 'load', got {observer!r}")
     ctrl = VDCController(boom, geom, ClosedChainBodies(), HydraulicsParams(), gains, traj, obs,
-                         sample_time_s=h, conditioning=conditioning, compiled=compiled)
+                         sample_time_s=h, conditioning=conditioning, compiled=compiled, adapt=adapt)
     meas = _measurements(steps + warmup, traj, h)
     ctrl.reset(meas[0])
     clock = time.perf_counter_ns
@@ -92,6 +100,7 @@ def run(*, steps: int = 20000, warmup: int = 1000, conditioning: str = "thesis",
         "conditioning": conditioning,
         "observer": observer,
         "gains": gains,
+        "adapt": adapt,
         "compiled": ctrl.compiled,
         "u_range_v": [round(u_min, 3), round(u_max, 3)],
         "record_keys": len(ctrl.record),
@@ -106,12 +115,13 @@ def main(argv: list[str] | None = None) -> None:
     p.add_argument("--steps", type=int, default=20000)
     p.add_argument("--warmup", type=int, default=1000)
     p.add_argument("--conditioning", default="thesis")
-    p.add_argument("--observer", default="rigid", choices=("rigid", "boom"))
+    p.add_argument("--observer", default="rigid", choices=("rigid", "boom", "load"))
     p.add_argument("--gains", default="thesis", choices=("thesis", "tuned"))
-    p.add_argument("--compiled", action="store_true", help="time the compiled step (systems.boom.controllers.vdc.compiled)")
+    p.add_argument("--adapt", action="store_true", help="the adaptive controller")
+    p.add_argument("--compiled", action="store_true", help="time the sample compiled by numba")
     a = p.parse_args(argv)
     print(json.dumps(run(steps=a.steps, warmup=a.warmup, conditioning=a.conditioning, observer=a.observer,
-                         gains=a.gains, compiled=a.compiled), indent=2))
+                         gains=a.gains, compiled=a.compiled, adapt=a.adapt), indent=2))
 
 
 if __name__ == "__main__":

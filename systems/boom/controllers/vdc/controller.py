@@ -462,7 +462,6 @@ class VDCController:
         def view(a, k):
             return a[off[k]:off[k + 1]]
 
-        view(P, kernel.O_C)[:] = c
         view(P, kernel.O_TRAJ)[:] = traj
         view(P, kernel.O_REQ)[:] = req
         view(S, kernel.O_CS)[:] = cs
@@ -492,21 +491,25 @@ class VDCController:
         self._obs_kind = kind
         self._obs_outside = kind == 0 and not isinstance(obs, RigidTipObserver)
         self._gyro = self._y[kernel.Y_IMU:kernel.Y_IMU + n_imu]
-        use_acc = kind and inner.p[P_ACC] != 0.0
-        self._accel = self._y[kernel.Y_IMU + n_imu:].reshape((n_imu, 2)) if (use_acc or kind == 2) else None
+        self._accel = self._y[kernel.Y_IMU + n_imu:].reshape((n_imu, 2))
+        use_acc = bool(kind) and (inner.p[P_ACC] != 0.0 or kind == 2)
+        imu_args = n_imu == 3
+        c[kernel.C_IMU_ARGS] = imu_args
+        view(P, kernel.O_C)[:] = c
+        # what the step needs from Python per sample: the inputs written into y (IMUs of another count, an
+        # observer or a trajectory outside the step), and the three IMUs as arguments (1: gyros, 2: and
+        # accelerometers)
+        self._prep = (bool(kind) and not imu_args) or self._traj_outside or self._req_outside or self._obs_outside
+        self._imu_mode = (2 if use_acc else 1) if imu_args else 0
+        self._events = kind == 2 or self.adaptation is not None
+        self._args = (P, S, off, self.W, self._rec, self._y)
 
-    def _inputs(self, t_s: float, meas: Measurements) -> np.ndarray:
-        """The input vector of the sample (:mod:`systems.boom.controllers.vdc.step`, ``Y_*``)."""
+    def _inputs(self, t_s: float, meas: Measurements) -> None:
+        """Write what the step reads from ``y`` besides its arguments (``Y_*`` of :mod:`systems.boom.controllers.vdc.step`)."""
         y = self._y
-        y[kernel.Y_T] = t_s
-        y[kernel.Y_THETA] = meas.theta_rad
-        y[kernel.Y_PA] = meas.p_a_pa
-        y[kernel.Y_PB] = meas.p_b_pa
-        y[kernel.Y_PS] = meas.p_s_pa
-        if self._obs_kind:
+        if self._obs_kind and self._imu_mode == 0:
             self._gyro[:] = meas.gyro_rad_s
-            if self._accel is not None:
-                self._accel[:] = meas.accel_m_s2
+            self._accel[:] = meas.accel_m_s2
         elif self._obs_outside:
             obs = self.observer
             y_t, phi_t, y_t_dot, phi_t_dot, th_obs, thd_obs = tip_from_estimate(obs.update(meas))
@@ -525,7 +528,6 @@ class VDCController:
             y[kernel.Y_TRAJ:kernel.Y_TRAJ + 3] = self.trajectory.evaluate(t_s)
         if self._req_outside:
             y[kernel.Y_REQ] = self._requested(t_s)
-        return y
 
     def _retune_reference(self, mass_kg: float, t_s: float) -> None:
         """Certainty equivalence: the first-mode reference model (:mod:`systems.boom.controllers.vdc.reference`) for the adapted load.
@@ -559,18 +561,34 @@ class VDCController:
         """One control period; returns ``(u,)``, the valve voltage (V), saturated to ±10 V."""
         if not self._started:
             self.reset(meas)
-        y = self._inputs(t_s, meas)
         self._stepped = True
-        P, S, off, W, rec = self.P, self.S, self.off, self.W, self._rec
-        u = self._fn(P, S, off, W, rec, y)
-        if W[kernel.W_BLOCK] != 0.0:  # the load estimate closes a block (and may re-design the observer)
-            W[kernel.W_BLOCK] = 0.0
-            est = self.observer.after_block(meas)
-            if est is not None:
-                W[kernel.W_EST:kernel.W_EST + 6] = (est.tip_deflection_m, est.tip_slope_rad, est.tip_deflection_rate_m_s,
-                                                    est.tip_slope_rate_rad_s, est.theta_rad, est.theta_rate_rad_s)
-            u = self._tail(P, S, off, W, rec, y)
-        if W[kernel.W_RETUNE] != 0.0:  # the adapted load has settled: re-tune the reference generator
-            W[kernel.W_RETUNE] = 0.0
-            self._retune_reference(self.adaptation.values[self.adaptation.i_tip_m], t_s)
-        return (float(u),)
+        if self._prep:
+            self._inputs(t_s, meas)
+        mode = self._imu_mode
+        if mode == 0:
+            u = self._fn(*self._args, t_s, meas.theta_rad, meas.p_a_pa, meas.p_b_pa, meas.p_s_pa, 0.0, 0.0, 0.0,
+                         0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+        elif mode == 1:
+            g = meas.gyro_rad_s
+            u = self._fn(*self._args, t_s, meas.theta_rad, meas.p_a_pa, meas.p_b_pa, meas.p_s_pa, g[0], g[1], g[2],
+                         0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+        else:
+            g = meas.gyro_rad_s
+            (a0, a1), (a2, a3), (a4, a5) = meas.accel_m_s2
+            u = self._fn(*self._args, t_s, meas.theta_rad, meas.p_a_pa, meas.p_b_pa, meas.p_s_pa, g[0], g[1], g[2],
+                         a0, a1, a2, a3, a4, a5)
+        if self._events:
+            W = self.W
+            if W[kernel.W_BLOCK] != 0.0:  # the load estimate closes a block (and may re-design the observer)
+                W[kernel.W_BLOCK] = 0.0
+                est = self.observer.after_block(meas)
+                if est is not None:
+                    W[kernel.W_EST:kernel.W_EST + 6] = (est.tip_deflection_m, est.tip_slope_rad,
+                                                        est.tip_deflection_rate_m_s, est.tip_slope_rate_rad_s,
+                                                        est.theta_rad, est.theta_rate_rad_s)
+                u = self._tail(*self._args)
+            if W[kernel.W_RETUNE] != 0.0:  # the adapted load has settled: re-tune the reference generator
+                W[kernel.W_RETUNE] = 0.0
+                self._retune_reference(self.adaptation.values[self.adaptation.i_tip_m], t_s)
+        return (u,)
+

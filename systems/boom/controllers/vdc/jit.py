@@ -16,12 +16,15 @@ global name (``from vdc.filters import derivative_update``), never as a
 module attribute, and uses only what numba compiles (math, tuples,
 namedtuples, numpy arrays; no dicts, no f-strings).
 
+Small helpers and the large subsystem steps are inlined into their callers
+(:data:`INLINE_UP_TO`, :data:`INLINE_ABOVE`); the floats do not depend on it.
+
 numba's on-disk cache is keyed by the source of the file that defines a
 function, not by the files of the functions it calls (whose code it
 contains): the cache index of every compiled function is stamped here with
-the hashes of all the source files of its call tree, so an edit to any of
-them (a comment included) recompiles the functions that contain it, and
-nothing else.  There is no digest to keep by hand.
+the hashes of all the source files of its call tree (and of this module),
+so an edit to any of them (a comment included) recompiles the functions
+that contain it, and nothing else.  There is no digest to keep by hand.
 """
 
 from __future__ import annotations
@@ -36,6 +39,13 @@ from pathlib import Path
 __all__ = ["available", "call_tree", "compiled"]
 
 _COMPILED: dict = {}
+#: Functions with at most this much bytecode (helpers called at many sites, cheap to copy) or more than
+#: :data:`INLINE_ABOVE` (the subsystem steps, each called at one site) are inlined into their callers by
+#: numba (``inline="always"``); those in between stay calls.  Measured on the boom's step (compiled sample
+#: without the call from Python, µs; numba's compile CPU time, s): no inlining 1.80 / 30, this rule
+#: 1.55 / 35, everything inlined 1.32 / 104.
+INLINE_UP_TO = 350
+INLINE_ABOVE = 1300
 
 
 @functools.cache
@@ -80,7 +90,8 @@ def _file_hash(path: str) -> bytes:
 
 
 def _tree_stamp(fn: types.FunctionType) -> tuple[str, ...]:
-    files = sorted({inspect.getfile(f) for f in call_tree(fn)})
+    """The hashes of the source files of ``fn``'s call tree and of this module (how it compiles them)."""
+    files = sorted({inspect.getfile(f) for f in call_tree(fn)} | {__file__})
     return tuple(_file_hash(p).hex() for p in files)
 
 
@@ -115,7 +126,8 @@ def compiled(fn: types.FunctionType):
     clone.__qualname__ = fn.__qualname__
     clone.__module__ = fn.__module__
     clone.__doc__ = fn.__doc__
-    disp = numba.njit(cache=True)(clone)
+    size = len(fn.__code__.co_code)
+    disp = numba.njit(cache=True, inline="always" if size <= INLINE_UP_TO or size > INLINE_ABOVE else "never")(clone)
     try:  # the cache is fresh only while every file of the call tree is unchanged
         cache_file = disp._cache._cache_file
         cache_file._source_stamp = (cache_file._source_stamp, _tree_stamp(fn))

@@ -25,10 +25,13 @@ The vectors (built by the controller at reset):
 ``W`` (work): the values handed from :func:`step_head` to
     :func:`step_tail` (``W_*``) and the observer's output.
 ``rec``: the record, :data:`RECORD_KEYS` order (then the adaptation's).
-``y`` (the sample's inputs, ``Y_*``): t (s), θ (rad), p_a, p_b, p_s (Pa);
-    an observer estimate and a trajectory sample computed outside (where
-    the observer or the trajectory has no packed form); the IMUs' gyro
-    rates (rad/s) and accelerometer readings (m/s², flattened).
+``y`` (the sample's inputs, ``Y_*``): t (s), θ (rad), p_a, p_b, p_s (Pa)
+    (written by the head from its arguments); an observer estimate and a
+    trajectory sample computed outside (where the observer or the
+    trajectory has no packed form); the IMUs' gyro rates (rad/s) and
+    accelerometer readings (m/s², flattened), written by the head from
+    its arguments ``g0..g2``, ``a0..a5`` where there are three IMUs
+    (``C_IMU_ARGS``), else by the caller.
 
 A sample is :func:`step_head` (signal conditioning, kinematics,
 trajectory, required piston rates, the observer's update) then
@@ -81,8 +84,8 @@ RECORD_KEYS: tuple[str, ...] = (
 # (1); C_REQ: the requested θ is the governed one (0), packed (1) or sampled outside (2); C_OBSERVER: outside
 # (0), BoomObserver (1), LoadAwareObserver (2) in the step.
 (C_TH_LO, C_TH_HI, C_LAMBDA_X, C_K_IX, C_IX_LIMIT, C_DT, C_U_MAX, C_TIP_FROM_OBS, C_HAS_REF, C_TRAJ, C_REQ,
- C_VPF, C_OBSERVER, C_DINV, C_ADAPT, C_RECORD_M_OBS) = range(16)
-C_SLOTS = 16
+ C_VPF, C_OBSERVER, C_DINV, C_ADAPT, C_RECORD_M_OBS, C_IMU_ARGS) = range(17)
+C_SLOTS = 17
 # The controller's state S[0:CS_SLOTS]: the θ and θ̇ derivative filters, ∫(x_d - x), the last u.
 CS_D_THETA, CS_D_THETA_DOT, CS_IX, CS_U_LAST = 0, 7, 14, 15
 CS_SLOTS = 16
@@ -131,15 +134,33 @@ def _imu(P, off, y):
     return y[Y_IMU:Y_IMU + n], y[Y_IMU + n:Y_IMU + 3 * n]
 
 
-def step_head(P, S, off, W, y):
-    """Sections 1-3 and the observer's update (see the module docstring); True: a load block to close."""
+def step_head(P, S, off, W, y, t_s, theta, p_a, p_b, p_s, g0, g1, g2, a0, a1, a2, a3, a4, a5):
+    """Sections 1-3 and the observer's update (see the module docstring); True: a load block to close.
+
+    ``t_s`` (s), ``theta`` (rad, the encoder), ``p_a``, ``p_b``, ``p_s`` (Pa): the sample; ``g0..g2``
+    (rad/s), ``a0..a5`` (m/s², along and transverse per IMU): the three IMUs where ``C_IMU_ARGS``.
+    """
     c = _part(P, off, O_C)
     cs = _part(S, off, O_CS)
     lo = c[C_TH_LO]
     hi = c[C_TH_HI]
-    t_s = y[Y_T]
+    y[Y_T] = t_s
+    y[Y_THETA] = theta
+    y[Y_PA] = p_a
+    y[Y_PB] = p_b
+    y[Y_PS] = p_s
+    if c[C_IMU_ARGS] != 0.0:
+        y[Y_IMU] = g0
+        y[Y_IMU + 1] = g1
+        y[Y_IMU + 2] = g2
+        y[Y_IMU + 3] = a0
+        y[Y_IMU + 4] = a1
+        y[Y_IMU + 5] = a2
+        y[Y_IMU + 6] = a3
+        y[Y_IMU + 7] = a4
+        y[Y_IMU + 8] = a5
     # 1.-2. boom angle, rate, closed-chain configuration
-    th = _clamp(y[Y_THETA], lo, hi)
+    th = _clamp(theta, lo, hi)
     thd = derivative_update(cs, CS_D_THETA, c[C_DINV], th)  # eq. 6.2
     thdd = derivative_update(cs, CS_D_THETA_DOT, c[C_DINV], thd)  # θ̈ estimate (VPF record only)
     cp = chain_params(_part(P, off, O_CHAIN))
@@ -339,10 +360,10 @@ def step_tail(P, S, off, W, rec, y):
     return act.u
 
 
-def vdc_step(P, S, off, W, rec, y):
-    """One control period (module docstring); returns u (V), or NaN where a load block is to be closed
-    first (``W[W_BLOCK]`` = 1: close it, then call :func:`step_tail`)."""
-    if step_head(P, S, off, W, y):
+def vdc_step(P, S, off, W, rec, y, t_s, theta, p_a, p_b, p_s, g0, g1, g2, a0, a1, a2, a3, a4, a5):
+    """One control period (module docstring; the arguments those of :func:`step_head`); returns u (V), or
+    NaN where a load block is to be closed first (``W[W_BLOCK]`` = 1: close it, then call :func:`step_tail`)."""
+    if step_head(P, S, off, W, y, t_s, theta, p_a, p_b, p_s, g0, g1, g2, a0, a1, a2, a3, a4, a5):
         W[W_BLOCK] = 1.0
         return np.nan
     return step_tail(P, S, off, W, rec, y)

@@ -218,14 +218,14 @@ def test_compiled_once_and_the_call_tree():
 
 
 def test_the_cache_is_stamped_with_every_source_of_the_call_tree(monkeypatch):
-    """numba's cache knows only the defining file; the stamp covers every file of the call tree, so an edit to
-    a callee recompiles its callers."""
+    """numba's cache knows only the defining file; the stamp covers every file of the call tree (and jit.py, how
+    they are compiled), so an edit to a callee recompiles its callers."""
     from systems.boom.controllers.vdc import step
 
     disp = jit.compiled(step.vdc_step)
     stamp = disp._cache._cache_file._source_stamp
     assert stamp[1] == jit._tree_stamp(step.vdc_step)
-    assert len(stamp[1]) == len({f.__code__.co_filename for f in jit.call_tree(step.vdc_step)})
+    assert len(stamp[1]) == len({f.__code__.co_filename for f in jit.call_tree(step.vdc_step)} | {jit.__file__})
     # an edited callee: another stamp
     import vdc.filters
 
