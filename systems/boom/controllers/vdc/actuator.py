@@ -193,7 +193,7 @@ class ActuatorOutput(NamedTuple):
 
 class FrictionConstants(NamedTuple):
     """The :class:`hydraulics.params.FrictionParams` fields that :mod:`hydraulics.friction`'s regressor and state
-    update read (a namedtuple, so that the compiled step can pass it)."""
+    update read (a namedtuple, so that the compiled step passes it too)."""
 
     z_ss_m: float
     phi: float
@@ -311,8 +311,9 @@ class ActuatorController:
     """Sec. 5.6 control of the valve-controlled cylinder (see the module docstring).
 
     :meth:`step` is :func:`actuator_step` on the vectors :attr:`p`
-    (constants) and :attr:`s` (state); a compiled controller keeps them
-    inside its own (:meth:`bind`).
+    (constants) and :attr:`s` (state); the controller
+    (:class:`~systems.boom.controllers.vdc.controller.VDCController`) keeps
+    them inside its own (:meth:`bind`).
 
     Parameters
     ----------

@@ -1,9 +1,10 @@
 """Per-step timing of :meth:`systems.boom.controllers.vdc.controller.VDCController.step` (µs), printed as JSON.
 
 Run ``python -m systems.boom.controllers.vdc.bench_controller [--steps N] [--conditioning thesis|regularised]
-[--observer rigid|boom|load] [--gains thesis|tuned] [--adapt] [--compiled]``.  The controller follows a cubic path with a sine on
-top, on synthetic measurements (quantised encoder following the reference with
-a lag, noisy gyros and pressures), so every branch of the hot path runs.  Each
+[--observer rigid|boom|load] [--gains thesis|tuned] [--adapt] [--compiled]``.
+The controller follows a cubic path with a sine on top, on synthetic
+measurements (quantised encoder following the reference with a lag, noisy
+gyros and pressures), so every branch of the hot path runs.  Each
 ``step`` call is timed with ``time.perf_counter_ns``; the report gives the
 mean, median, 99th percentile and maximum after a warm-up.  With
 ``--observer rigid`` (default) the tip observer is the zero stand-in, i.e. the
@@ -53,7 +54,8 @@ def _measurements(n: int, traj: Trajectory, h: float, seed: int = 1) -> list[Mea
 
 
 def run(*, steps: int = 20000, warmup: int = 1000, conditioning: str = "thesis",
-        observer: str = "rigid", gains: str = "thesis", compiled: bool = False, adapt: bool = False) -> dict[str, object]:
+        observer: str = "rigid", gains: str = "thesis", compiled: bool = False,
+        adapt: bool = False) -> dict[str, object]:
     """Time ``steps`` controller steps; returns the statistics (µs) and the setup."""
     if steps < 10 or warmup < 0:
         raise ValueError(f"need steps >= 10 and warmup >= 0, got {steps!r}, {warmup!r}")

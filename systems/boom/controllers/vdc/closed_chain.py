@@ -39,7 +39,7 @@ Every per-sample function here (:func:`net_forces`, :func:`chain_required`,
 :func:`chain_actual`, :func:`distribute_forces`, ...) is a plain function
 over floats, tuples and namedtuples (numba-compilable,
 :mod:`systems.boom.controllers.vdc.jit`); the chain's constants travel as
-one :class:`ChainParams` (a float vector in a compiled controller:
+one :class:`ChainParams` (a float vector in the controller:
 :func:`pack_chain`, :func:`chain_params`).  :class:`ClosedChainModel` calls
 them with its own.
 """
@@ -443,8 +443,8 @@ class ClosedChainModel:
     k_b1, k_b11, k_b21, k_b22 : (float, float, float)
         Diagonals of the planar K_A of eq. 5.104-5.107 (Table 6.4: 0).
 
-    The constants live in the vector :attr:`p` (:func:`pack_chain`; a
-    compiled controller keeps it inside its own, :meth:`bind`);
+    The constants live in the vector :attr:`p` (:func:`pack_chain`; the
+    controller keeps it inside its own, :meth:`bind`);
     ``theta_b1`` .. ``theta_b22`` (Θ_A, eq. 5.103) may be reassigned (the
     adaptation does).
     """

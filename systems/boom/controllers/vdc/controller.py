@@ -505,7 +505,7 @@ class VDCController:
         self._args = (P, S, off, self.W, self._rec, self._y)
 
     def _inputs(self, t_s: float, meas: Measurements) -> None:
-        """Write what the step reads from ``y`` besides its arguments (``Y_*`` of :mod:`systems.boom.controllers.vdc.step`)."""
+        """Write what the step reads from ``y`` besides its arguments (``Y_*``, :mod:`systems.boom.controllers.vdc.step`)."""
         y = self._y
         if self._obs_kind and self._imu_mode == 0:
             self._gyro[:] = meas.gyro_rad_s

@@ -226,7 +226,7 @@ class BoomObserver:
 
     Build with :meth:`from_params` (or from a :class:`ObserverDesign`); call
     :meth:`reset` with the first sample, then :meth:`update` every sample
-    (:func:`observer_update` on :attr:`p`, :attr:`s`; a compiled controller
+    (:func:`observer_update` on :attr:`p`, :attr:`s`; the controller
     keeps them inside its own, :meth:`bind`).
     """
 
