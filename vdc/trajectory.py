@@ -40,7 +40,7 @@ floats (fast, for the control loop); ``evaluate_array(t)`` is vectorised.
 Each per-sample evaluation is written once, as a plain function over floats
 (:func:`cubic_path`, :func:`horner`, :func:`smooth_path`, :func:`sine_wave`;
 numba-compilable, no numba import here): the classes call them, and so do
-the packed forms a compiled controller uses: :func:`pack_trajectory` puts a
+the packed forms the boom's controller uses: :func:`pack_trajectory` puts a
 trajectory's constants into a float vector (:data:`TRAJ_SLOTS`) read by
 :func:`path_derivatives` and :func:`trajectory_evaluate`.
 """
@@ -422,7 +422,7 @@ class Trajectory:
 
 
 # ---------------------------------------------------------------------------
-# The packed form (a compiled controller's trajectory)
+# The packed form (the trajectory a controller's step reads)
 # ---------------------------------------------------------------------------
 #: Length of :func:`pack_trajectory`'s vector.  Layout: 0 kind (1 cubic, 2 smooth), 1 t0, 2 tf, 3 q0,
 #: 4 qf, 5-7 the cubic's a1 (= q'0), a2, a3; 8 the number of a SmoothPath's coefficient rows kept

@@ -101,6 +101,16 @@ first-mode reference model of :mod:`systems.boom.controllers.vdc.reference` and,
 started, the governor's amplitude (once m̂_L has settled ≥ 3 kg from the
 value they were built for), and the observer's modal model
 (:class:`systems.boom.controllers.vdc.observer.load.LoadAwareObserver`).
+
+Per sample
+----------
+:func:`adaptation_sample` (the drives, one projection step and the estimates
+written into the chain's Θ_A, the link's load and the actuator's θ) is a
+plain function over the packed vectors of :class:`BoomAdaptation` and of the
+subsystems (numba-compilable, :mod:`systems.boom.controllers.vdc.jit`): the
+adaptive controller's step is compiled like the fixed one's.  Re-tuning the
+reference generator (an FE modal analysis) is signalled to the controller,
+which does it in Python between samples.
 """
 
 from __future__ import annotations
@@ -108,12 +118,12 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+import numpy as np
+
 from hydraulics.params import HydraulicsParams
 from systems.boom.params.beam import BoomParams
 from fem.constants import GRAVITY_M_S2
 from systems.boom.params.rigid import ClosedChainBodies
-import numpy as np
-
 from vdc.adaptation import AdaptedParameter, ProjectionAdapter, projection_step
 from vdc.planar import gravity_in_frame, regressor
 from systems.boom.controllers.vdc.actuator import P_FLOW_A, P_FLOW_B, P_INV_BETA, P_THETA_F, P_VM
