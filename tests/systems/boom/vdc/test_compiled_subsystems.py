@@ -98,6 +98,7 @@ def test_reference_generator(invert):
     assert same(s_cc, ref.s)
 
 
+@pytest.mark.filterwarnings("ignore:invalid value:RuntimeWarning")  # NaN/inf samples, as Python floats would
 def test_filters():
     rng = np.random.default_rng(3)
     s = np.zeros(DERIVATIVE_SLOTS + 2 + 5)
@@ -136,6 +137,7 @@ def test_flexible_link(gains, conditioning):
         assert jit.compiled(flex_desired_tip)(p, th) == flex_desired_tip(p, th)
 
 
+@pytest.mark.filterwarnings("ignore:invalid value:RuntimeWarning")  # NaN/inf inputs
 def test_closed_chain():
     kin = ClosedChainKinematics(GEOM, HydraulicsParams().cylinder)
     chain = ClosedChainModel(kin, ClosedChainBodies(), k_b1=(1.0, 2.0, 3.0), k_b22=(5.0, 0.0, 7.0))
