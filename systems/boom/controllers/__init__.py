@@ -51,9 +51,9 @@ class VDCSettings:
         The parameter groups that adapt (:data:`systems.boom.controllers.vdc.adaptive.GROUPS`); None:
         the default of :class:`systems.boom.controllers.vdc.adaptive.AdaptationGains` (the tip load).
     compiled : bool or "auto"
-        The controller's step as one numba kernel (``VDCController(compiled=)``,
-        :mod:`systems.boom.controllers.vdc.compiled`): "auto" (default) where it can run, False the
-        Python step (the reference), True required.
+        The controller's step compiled by numba (``VDCController(compiled=)``,
+        :mod:`systems.boom.controllers.vdc.jit`): "auto" (default) where numba is installed, False
+        the same functions run by Python, True required.
     """
 
     gains: VDCGains = field(default_factory=lambda: GAIN_SETS["tuned"])
