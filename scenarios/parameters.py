@@ -495,12 +495,8 @@ def _flatten(data: Mapping, prefix: str = "") -> dict[str, Any]:
     return out
 
 
-def load_settings_file(path: str | os.PathLike, controller: str, settings: Callable[[str, str | None], Any]):
-    """The settings a :func:`write_settings_file` file describes: ``settings(controller, base)`` changed.
-
-    ``controller`` must be the file's; unknown fields are one-line errors naming the known ones.  A
-    ``name`` label field the file does not set is the file's stem.
-    """
+def read_table(path: str | os.PathLike, what: str) -> tuple[Path, dict]:
+    """(the path, its top-level table) of a TOML or JSON file (``.json``: JSON); one-line errors naming ``what``."""
     import json
     import tomllib
 
@@ -508,15 +504,24 @@ def load_settings_file(path: str | os.PathLike, controller: str, settings: Calla
     try:
         text = p.read_text()
     except OSError as exc:
-        raise ValueError(f"cannot read settings file {os.fspath(path)}: {exc.strerror or exc}") from None
+        raise ValueError(f"cannot read {what} {os.fspath(path)}: {exc.strerror or exc}") from None
     try:
         data = json.loads(text) if p.suffix == ".json" else tomllib.loads(text)
     except (ValueError, tomllib.TOMLDecodeError) as exc:
-        raise ValueError(f"settings file {p}: not valid {'JSON' if p.suffix == '.json' else 'TOML'}: "
+        raise ValueError(f"{what} {p}: not valid {'JSON' if p.suffix == '.json' else 'TOML'}: "
                          f"{' '.join(str(exc).split())}") from None
     if not isinstance(data, dict):
-        raise ValueError(f"settings file {p}: expected a table at the top")
-    data = dict(data)
+        raise ValueError(f"{what} {p}: expected a table at the top")
+    return p, dict(data)
+
+
+def load_settings_file(path: str | os.PathLike, controller: str, settings: Callable[[str, str | None], Any]):
+    """The settings a :func:`write_settings_file` file describes: ``settings(controller, base)`` changed.
+
+    ``controller`` must be the file's; unknown fields are one-line errors naming the known ones.  A
+    ``name`` label field the file does not set is the file's stem.
+    """
+    p, data = read_table(path, "settings file")
     data.pop("tuning", None)
     if data.pop("controller", None) != controller:
         raise ValueError(f"settings file {p} is not for the {controller} controller")

@@ -109,7 +109,7 @@ class Scenario:
     summary : str
         One line.
     setup : callable
-        ``setup(config: RunConfig, options, plant_options) -> Setup``.
+        ``setup(config: RunConfig) -> Setup`` (the options are ``config.options`` and ``config.plant``).
     options : type
         Frozen dataclass of the scenario's options.
     closed_loop : bool

@@ -58,6 +58,9 @@ LONG_MODULES = {
     "systems/cart_arm/controllers/eigenstructure.py": "eigenstructure assignment",
     "systems/cart_arm/studies/fit.py": "the model fit to seed 004's tables",
     "vdc/spatial.py": "the spatial-vector algebra reference",
+    "vdc/trajectory.py": "the trajectories as classes and as packed functions the compiled step evaluates",
+    "systems/boom/controllers/vdc/adaptive.py": "thesis Sec. 5.7's adaptation: parameter table, drives, projection",
+    "systems/boom/controllers/vdc/closed_chain.py": "thesis Sec. 5.3-5.5 as one subsystem (the VDC library issue splits it)",
     "hydraulics/actuator.py": "the hydraulic actuator and its sub-step",
 }
 

@@ -12,38 +12,19 @@ import json
 import pathlib
 import re
 import struct
-import warnings
 
 import numpy as np
 import pytest
 
 from scenarios.registry import SYSTEMS
+from short_runs import short_run
 
 pytest.importorskip("matplotlib")
 
 from scenarios import plot  # noqa: E402
 
-DURATION_S = 0.2
 
 
-def short_run(scenario: str, out: pathlib.Path, **config) -> pathlib.Path:
-    """Run ``scenario`` for :data:`DURATION_S` into ``out`` (longer where a system's metrics need it).
-
-    A system whose metrics fail on so short a run (a window it does not
-    reach: a bug of that system, which the warning names) is run for 1 s,
-    then for its scenario's own duration.
-    """
-    from scenarios.runner import RunConfig, run
-
-    for duration in (DURATION_S, 1.0, None):
-        try:
-            run(RunConfig(scenario, duration_s=duration, out_dir=out, record=False, **config))
-            return out
-        except (ValueError, FloatingPointError) as exc:
-            if duration is None:
-                raise
-            warnings.warn(f"{scenario}: a {duration:g} s run fails ({exc}); trying a longer one", stacklevel=2)
-    return out
 
 
 @pytest.fixture(scope="module")

@@ -105,7 +105,7 @@ def test_known_parameters_are_listed_from_the_declaration(name):
 def test_boom_names_keep_the_shipped_spellings():
     """The shipped specs' names resolve to the fields they always meant."""
     m = "measurement1"
-    assert P.resolve("vdc.k_mb", m).name == "systems.boom.controllers.vdc.gains.k_mb"
+    assert P.resolve("vdc.k_mb", m).name == "vdc.gains.k_mb"
     assert P.resolve("vdc.root_filter_hz", m).name == "vdc.conditioning.root_filter_hz"
     assert P.resolve("p.kp_v_per_m", m).name == "p.gains.kp_v_per_m"
     assert P.resolve("hydraulics.bulk_modulus_pa", m).name == "plant.bulk_modulus_pa"

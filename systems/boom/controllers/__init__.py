@@ -131,11 +131,10 @@ def _conditioning_of(conditioning: str | None, derivatives: str | None, where: s
 
 
 def is_gain_file(name: object) -> bool:
-    """``name`` reads as a path to a gain-set file (``.toml``/``.json``, or an existing file)."""
-    if not isinstance(name, (str, os.PathLike)):
-        return False
-    text = os.fspath(name)
-    return text.endswith((".toml", ".json")) or os.sep in text or Path(text).is_file()
+    """``name`` reads as a path to a gain-set file (:func:`scenarios.parameters.is_settings_file`)."""
+    from scenarios.parameters import is_settings_file
+
+    return is_settings_file(name)
 
 
 def load_gain_file(path: str | os.PathLike):
@@ -155,21 +154,9 @@ def load_gain_file(path: str | os.PathLike):
 
     Unknown keys or fields are refused (one line, naming the known ones).
     """
-    import json
-    import tomllib
+    from scenarios.parameters import read_table
 
-    p = Path(path)
-    try:
-        text = p.read_text()
-    except OSError as exc:
-        raise ValueError(f"cannot read gain-set file {os.fspath(path)}: {exc.strerror or exc}") from None
-    try:
-        data = json.loads(text) if p.suffix == ".json" else tomllib.loads(text)
-    except (ValueError, tomllib.TOMLDecodeError) as exc:
-        raise ValueError(f"gain-set file {p}: not valid {'JSON' if p.suffix == '.json' else 'TOML'}: "
-                         f"{' '.join(str(exc).split())}") from None
-    if not isinstance(data, dict):
-        raise ValueError(f"gain-set file {p}: expected a table at the top")
+    p, data = read_table(path, "gain-set file")
     known = {"controller", "name", "base", "derivatives", "gains", "conditioning", "tuning"}
     unknown = sorted(set(data) - known)
     if unknown:
