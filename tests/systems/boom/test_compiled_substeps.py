@@ -117,7 +117,7 @@ def test_the_kernel_cache_is_stamped_with_every_source_compiled_in():
     from hydraulics.compiled import kernel_sources
     from systems.boom import _substeps
 
-    root = Path(__file__).resolve().parents[2]
+    root = Path(__file__).resolve().parents[3]
     files = {str(root / f) for f in ("hydraulics/actuator.py", "hydraulics/chamber.py", "hydraulics/friction.py",
                                      "hydraulics/valve.py", "systems/boom/plant.py", "systems/boom/_substeps.py",
                                      "scenarios/mjc.py")}
