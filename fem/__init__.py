@@ -7,12 +7,12 @@ numpy/scipy: this package never imports mujoco.
 
 Typical use::
 
-    import fem
-    from systems.boom import params
-    beam = fem.BeamFE.from_boom(params.BoomParams(), params.ClosedChainGeometry())
-    model = fem.assemble(beam, 20)
-    modes = fem.modal_analysis(model, n_modes=5)
-    static = fem.static_deflection(model, theta_rad=0.4)
+    >>> import fem
+    >>> from systems.boom import params
+    >>> beam = fem.BeamFE.from_boom(params.BoomParams(), params.ClosedChainGeometry())
+    >>> model = fem.assemble(beam, 20)
+    >>> modes = fem.modal_analysis(model, n_modes=5)
+    >>> static = fem.static_deflection(model, theta_rad=0.4)
 
 DOF vector: ``[θ, v1, φ1, ..., vN, φN]`` (eq. 4.14); node 0 (the clamp) is
 removed.  The flexible partition ``q = [v1, ..., φN]`` is what
