@@ -33,10 +33,12 @@ if TYPE_CHECKING:  # pragma: no cover - typing only
 __all__ = [
     "G_MAGNITUDE",
     "IDENTITY",
+    "PlanarFrame",
     "PlanarTransform",
     "Vec3",
     "as_matrix",
     "compose",
+    "frame_transform",
     "gravity_in_frame",
     "invert",
     "planar_transform",
@@ -155,6 +157,21 @@ def as_matrix(t: PlanarTransform) -> tuple[Vec3, Vec3, Vec3]:
     """
     c, s, rx, ry = t
     return ((c, -s, 0.0), (s, c, 0.0), (rx * s - ry * c, rx * c + ry * s, 1.0))
+
+
+class PlanarFrame(NamedTuple):
+    """A frame in the plane: origin ``(px, py)`` (m, in the base's axes) and angle ``phi`` (rad from X)."""
+
+    px: float
+    py: float
+    phi: float
+
+
+def frame_transform(a: PlanarFrame, b: PlanarFrame) -> PlanarTransform:
+    """``^A U_B`` (eq. 3.4-3.5) between two frames given in the base's axes."""
+    c, s = math.cos(a.phi), math.sin(a.phi)
+    dx, dy = b.px - a.px, b.py - a.py
+    return planar_transform(b.phi - a.phi, c * dx + s * dy, -s * dx + c * dy)
 
 
 def gravity_in_frame(angle_rad: float, *, g: float = G_MAGNITUDE) -> tuple[float, float]:

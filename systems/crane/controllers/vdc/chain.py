@@ -40,6 +40,9 @@ import math
 from dataclasses import dataclass
 
 from vdc import planar as pl
+from vdc.graph import Cut, Graph
+from vdc.subsystems.rigid_object import RigidObject
+from vdc.subsystems.triangle import TriangleChain
 from systems.crane.controllers.vdc.kinematics import CraneKinematics
 
 Vec3 = tuple[float, float, float]
@@ -49,20 +52,10 @@ ALPHA3 = 0.5
 ALPHA4 = 0.5
 
 
-@dataclass(frozen=True)
-class Frame:
-    """A frame in the plane: origin ``p`` (m, base axes) and angle ``phi`` (rad from X)."""
-
-    px: float
-    py: float
-    phi: float
-
-
-def transform(a: Frame, b: Frame) -> pl.PlanarTransform:
-    """``^A U_B`` (eq. 3-4) between two frames at the current configuration."""
-    c, s = math.cos(a.phi), math.sin(a.phi)
-    dx, dy = b.px - a.px, b.py - a.py
-    return pl.planar_transform(b.phi - a.phi, c * dx + s * dy, -s * dx + c * dy)
+#: A frame in the plane (origin in base axes, angle from X).
+Frame = pl.PlanarFrame
+#: ``^A U_B`` (eq. 3-4) between two frames at the current configuration.
+transform = pl.frame_transform
 
 
 def body_velocity(frame: Frame, v_origin: tuple[float, float], omega: float) -> Vec3:
@@ -74,18 +67,6 @@ def body_velocity(frame: Frame, v_origin: tuple[float, float], omega: float) -> 
 def _point_velocity(o: tuple[float, float], v_o: tuple[float, float], w: float,
                     p: tuple[float, float]) -> tuple[float, float]:
     return (v_o[0] - w * (p[1] - o[1]), v_o[1] + w * (p[0] - o[0]))
-
-
-def _add(a: Vec3, b: Vec3) -> Vec3:
-    return (a[0] + b[0], a[1] + b[1], a[2] + b[2])
-
-
-def _sub(a: Vec3, b: Vec3) -> Vec3:
-    return (a[0] - b[0], a[1] - b[1], a[2] - b[2])
-
-
-def _scale(k: float, a: Vec3) -> Vec3:
-    return (k * a[0], k * a[1], k * a[2])
 
 
 #: Names of the rigid bodies with dynamics (eq. 29 / 101), in a fixed order.
@@ -174,77 +155,69 @@ BODY_FRAMES = {"object2": "O2", "barrel2": "B31_2", "rod2": "B32_2", "object1": 
                "rod1": "B32_1"}
 
 
-def chain_forces(cfg: Configuration, k: int, t_force: Vec3, barrel_net: Vec3, rod_net: Vec3) -> dict:
-    """One closed chain's force resolution, eq. 104-112 (required) / 62-70 (actual), planar.
+#: The crane's virtual decomposition (Fig. 2-3) as a graph: chain 1 on the base, the boom, chain 2, the jib
+#: with the payload, the contact at {G}.
+GRAPH = Graph(
+    subsystems=(
+        TriangleChain("chain1", joint="B41_1", barrel="B31_1", rod="B32_1", barrel_body="barrel1", rod_body="rod1",
+                      stroke_rate="xdot1", alpha3=ALPHA3, alpha4=ALPHA4),
+        RigidObject("object1", "O1"),
+        TriangleChain("chain2", joint="B41_2", barrel="B31_2", rod="B32_2", barrel_body="barrel2", rod_body="rod2",
+                      stroke_rate="xdot2", alpha3=ALPHA3, alpha4=ALPHA4),
+        RigidObject("object2", "O2"),
+    ),
+    cuts=(Cut("BO0", None, "chain1"), Cut("TO1", "chain1", "object1"), Cut("BO1", "object1", "chain2"),
+          Cut("TO2", "chain2", "object2"), Cut("G", "object2", None)),
+)
+
+
+class CraneSample:
+    """One pass's inputs to :data:`GRAPH` (:class:`vdc.graph.Sample`).
 
     Parameters
     ----------
     cfg : Configuration
-    k : int
-        1 (lift cylinder, joint 1) or 2 (jib cylinder, joint 2).
-    t_force : (float, float, float)
-        ``^{TO} F``: the force/moment at the chain's driving VCP (rod pin on the
-        downstream object), in that frame.
-    barrel_net, rod_net : (float, float, float)
-        Net forces ``^{B31}F*`` and ``^{B32}F*`` of the barrel and the rod (eq. 101).
-
-    Returns
-    -------
-    dict
-        ``T3``, ``T4``, ``B32``, ``B3``, ``B41``, ``B4``, ``BO`` (the driven VCP's
-        force, in the BO frame), ``eta`` and ``f_c`` (eq. 112, N), with the
-        three constraint residuals ``residual`` (eq. 98-100, ≈ 0).
+    net : dict
+        Net force of every body in :data:`BODIES`, in its frame (eq. 29/101 or 20/61).
+    delta_f : float
+        δ_f of eq. 22, the weight of the contact cut {G}.
+    joint_rates : (float, float)
+        (q̇1, q̇2) for the forward pass (rad/s).
     """
-    f = cfg.frames
-    t = f["TO2"] if k == 2 else f["TO1"]
-    b41 = f[f"B41_{k}"]
-    b32 = f[f"B32_{k}"]
-    b31 = f[f"B31_{k}"]
-    bo = f["BO1"] if k == 2 else f["BO0"]
-    u_b32_t = transform(b32, t)
-    u_b3_b31 = transform(bo, b31)
-    u_b3_b32 = transform(bo, b32)
-    u_b31_b3 = transform(b31, bo)
-    u_b41_t = transform(b41, t)
-    u_b4_b41 = transform(bo, b41)
 
-    def resolve(eta: Vec3):
-        t3 = _sub(_scale(ALPHA3, t_force), eta)  # eq. 105
-        t4 = _add(_scale(ALPHA4, t_force), eta)  # eq. 106
-        b32f = _add(rod_net, pl.transform_force(u_b32_t, t3))  # eq. 107
-        b3f = _add(pl.transform_force(u_b3_b31, barrel_net), pl.transform_force(u_b3_b32, b32f))  # eq. 108
-        b41f = pl.transform_force(u_b41_t, t4)  # eq. 109 (link 41 massless)
-        b4f = pl.transform_force(u_b4_b41, b41f)  # eq. 110 (link 4 massless)
-        c = (t3[2], b41f[2], pl.transform_force(u_b31_b3, b3f)[2])  # eq. 98, 99, 100
-        return c, (t3, t4, b32f, b3f, b41f, b4f)
+    __slots__ = ("frames", "_net", "delta_f", "joint_rates")
 
-    # The constraints are affine in η: solve the 3×3 system from four evaluations.
-    c0, _ = resolve((0.0, 0.0, 0.0))
-    cols = []
-    for e in ((1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.0, 0.0, 1.0)):
-        ce, _ = resolve(e)
-        cols.append((ce[0] - c0[0], ce[1] - c0[1], ce[2] - c0[2]))
-    eta = _solve3(cols, (-c0[0], -c0[1], -c0[2]))
-    c, (t3, t4, b32f, b3f, b41f, b4f) = resolve(eta)
-    return {"T3": t3, "T4": t4, "B32": b32f, "B3": b3f, "B41": b41f, "B4": b4f, "BO": _add(b3f, b4f),
-            "eta": eta, "f_c": b32f[0], "residual": c}  # eq. 111, 112
+    def __init__(self, cfg: Configuration, net: dict, delta_f: float = 1.0,
+                 joint_rates: tuple[float, float] = (0.0, 0.0)) -> None:
+        self.frames = cfg.frames
+        self._net = net
+        self.delta_f = delta_f
+        self.joint_rates = joint_rates
+
+    def transform(self, a: str, b: str) -> pl.PlanarTransform:
+        return transform(self.frames[a], self.frames[b])
+
+    def net(self, name: str):
+        return self._net[name]
+
+    def weight(self, cut: str) -> float:
+        return self.delta_f if cut == "G" else 1.0
+
+    def joint_rate(self, name: str) -> float:
+        return self.joint_rates[0] if name == "chain1" else self.joint_rates[1]
 
 
-def _solve3(cols, rhs) -> Vec3:
-    """Solve ``A x = rhs`` with A given by its columns (Cramer's rule, 3×3)."""
-    (a11, a21, a31), (a12, a22, a32), (a13, a23, a33) = cols
-    det = (a11 * (a22 * a33 - a23 * a32) - a12 * (a21 * a33 - a23 * a31) + a13 * (a21 * a32 - a22 * a31))
-    if abs(det) < 1e-12:
-        raise FloatingPointError("closed-chain constraints are singular (a triangle is degenerate)")
-    b1, b2, b3 = rhs
-    x1 = (b1 * (a22 * a33 - a23 * a32) - a12 * (b2 * a33 - a23 * b3) + a13 * (b2 * a32 - a22 * b3)) / det
-    x2 = (a11 * (b2 * a33 - a23 * b3) - b1 * (a21 * a33 - a23 * a31) + a13 * (a21 * b3 - b2 * a31)) / det
-    x3 = (a11 * (a22 * b3 - b2 * a32) - a12 * (a21 * b3 - b2 * a31) + b1 * (a21 * a32 - a22 * a31)) / det
-    return (x1, x2, x3)
+def chain_forces(cfg: Configuration, k: int, t_force: Vec3, barrel_net: Vec3, rod_net: Vec3) -> dict:
+    """Closed chain ``k``'s force resolution alone (eq. 104-112 / 62-70; :func:`vdc.subsystems.triangle.triangle_forces`)."""
+    sample = CraneSample(cfg, {f"barrel{k}": barrel_net, f"rod{k}": rod_net})
+    _, out = GRAPH.subsystem(f"chain{k}").backward(GRAPH, sample, {"TO2" if k == 2 else "TO1": t_force})
+    return out
 
 
 def backward(cfg: Configuration, net: dict[str, Vec3], contact_g: Vec3, delta_f: float) -> dict:
     """The whole backward recursion from {G} to the base (eq. 32, 104-112, then object 1 and chain 1).
+
+    :meth:`vdc.graph.Graph.backward` of :data:`GRAPH`.
 
     Parameters
     ----------
@@ -258,19 +231,13 @@ def backward(cfg: Configuration, net: dict[str, Vec3], contact_g: Vec3, delta_f:
     Returns
     -------
     dict
-        ``TO2``, ``chain2`` (:func:`chain_forces`), ``TO1``, ``chain1``, ``f_c`` = (f_c1, f_c2).
+        ``TO2``, ``chain2`` (:func:`chain_forces`), ``TO1``, ``chain1``, ``f_c`` = (f_c1, f_c2), and
+        ``pass`` (the :class:`vdc.graph.Pass`).
     """
-    f = cfg.frames
-    # eq. 32: O2F* = O2U_TO2 TO2F − δf O2U_G GF  →  TO2F = (O2U_TO2)⁻¹ (O2F* + δf O2U_G GF).
-    o2 = _add(net["object2"], _scale(delta_f, pl.transform_force(transform(f["O2"], f["G"]), contact_g)))
-    to2 = pl.transform_force(transform(f["TO2"], f["O2"]), o2)
-    ch2 = chain_forces(cfg, 2, to2, net["barrel2"], net["rod2"])
-    # Object 1: O1F* = O1U_TO1 TO1F − O1U_BO1 BO1F (BO1F is what the boom exerts on chain 2).
-    o1 = _add(net["object1"], pl.transform_force(transform(f["O1"], f["BO1"]), ch2["BO"]))
-    to1 = pl.transform_force(transform(f["TO1"], f["O1"]), o1)
-    ch1 = chain_forces(cfg, 1, to1, net["barrel1"], net["rod1"])
-    return {"TO2": to2, "chain2": ch2, "TO1": to1, "chain1": ch1, "f_c": (ch1["f_c"], ch2["f_c"]),
-            "O2_contact": contact_g}
+    p = GRAPH.backward(CraneSample(cfg, net, delta_f), {"G": contact_g})
+    ch1, ch2 = p.extras["chain1"], p.extras["chain2"]
+    return {"TO2": p.forces["TO2"], "chain2": ch2, "TO1": p.forces["TO1"], "chain1": ch1,
+            "f_c": (ch1["f_c"], ch2["f_c"]), "O2_contact": contact_g, "pass": p}
 
 
 def vpfs(vr: dict, v: dict, fr: dict, fa: dict) -> dict[str, float]:

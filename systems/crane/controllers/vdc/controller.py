@@ -236,6 +236,7 @@ class CraneVDCController:
         self._phi_d_f = 0.0
         self._phi_f = 0.0
         self._psi_f = 0.0
+        self.last_passes: tuple | None = None
 
     # ------------------------------------------------------------------ protocol
     @property
@@ -385,6 +386,8 @@ class CraneVDCController:
         if g.compute_vpf:
             contact_a = (psi_m, phi_m, 0.0) if delta_f > 0.5 else (0.0, 0.0, 0.0)
             rec_a = backward(cfg, net_a, contact_a, delta_f)
+            #: The sample's velocities and both passes (for :meth:`vdc.graph.Graph.power_balance`).
+            self.last_passes = (vr, v, rec_r["pass"], rec_a["pass"])
             rec.update(vpfs(vr, v, rec_r, rec_a))
             # Lemma 2 / Theorem 1 bookkeeping: (V_r − V)ᵀ (F*_r − F*) per body.
             for name in BODIES:
