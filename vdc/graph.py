@@ -172,8 +172,9 @@ class Subsystem(Protocol):
     def backward(self, graph: "Graph", sample: Sample, tip_forces: Mapping[str, Any]) -> tuple[Any, dict]:
         """The force at its base cut from those at its tip cuts (and the extras: internal forces, ...)."""
 
-    def net_power(self, graph: "Graph", v_r: Mapping, v: Mapping, f_r: "Pass", f: "Pass") -> float:
-        """``Σ (V_r − V)ᵀ (F*_r − F*)`` over its bodies plus its actuators' terms (W)."""
+    def net_power(self, graph: "Graph", v_r: Mapping, v: Mapping, f_r: "Pass", f: "Pass") -> float | None:
+        """``Σ (V_r − V)ᵀ (F*_r − F*)`` over its bodies plus its actuators' terms (W); None where the
+        subsystem's balance is not an instantaneous identity."""
 
 
 @dataclass
@@ -337,15 +338,21 @@ class Graph:
         """Per subsystem: ``p_base − Σ p_tips − net_power`` (W); zero up to rounding (module docstring).
 
         ``net_power`` is the subsystem's :meth:`Subsystem.net_power` (its
-        bodies' ``(V_r − V)ᵀ (F*_r − F*)`` and its actuators' terms).  The
-        sum of the values over the graph is then the power at the base
-        cuts minus that at the environment cuts minus all net powers.
+        bodies' ``(V_r − V)ᵀ (F*_r − F*)`` and its actuators' terms); a
+        subsystem whose net power is None (no instantaneous identity) is
+        left out.  Summed over the graph, the internal cuts cancel: the
+        power at the base cuts minus that at the environment cuts equals the
+        sum of all net powers.
         """
-        p = self.vpfs(v_r, v, f_r, f)
         out = {}
         for name in self._order:
-            tips = sum(p[c.name] for c in self._tip_cuts[name])
-            out[name] = p[self._base_cut[name].name] - tips - self._by_name[name].net_power(self, v_r, v, f_r, f)
+            net = self._by_name[name].net_power(self, v_r, v, f_r, f)
+            if net is None:  # no instantaneous identity (a flexible link's elastic energy)
+                continue
+            cuts = (self._base_cut[name],) + self._tip_cuts[name]
+            p = {c.name: self.algebra.vpf(v_r[c.name], v[c.name], f_r.forces[c.name], f.forces[c.name])
+                 for c in cuts}
+            out[name] = p[cuts[0].name] - sum(p[c.name] for c in cuts[1:]) - net
         return out
 
 

@@ -52,7 +52,7 @@ class VDCSettings:
         the default of :class:`systems.boom.controllers.vdc.adaptive.AdaptationGains` (the tip load).
     compiled : bool or "auto"
         The controller's step compiled by numba (``VDCController(compiled=)``,
-        :mod:`systems.boom.controllers.vdc.jit`): "auto" (default) where numba is installed, False
+        :mod:`vdc.jit`): "auto" (default) where numba is installed, False
         the same functions run by Python, True required.
     """
 

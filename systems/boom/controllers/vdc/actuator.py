@@ -45,7 +45,7 @@ on both sides, :func:`valve_forward` (5.142) and :func:`valve_inverse`
 Pressures are gauge (as the transducers read and as eq. 5.140 needs).
 
 One sample is :func:`actuator_step`, a plain function (numba-compilable,
-:mod:`systems.boom.controllers.vdc.jit`) over the constants and the state of
+:mod:`vdc.jit`) over the constants and the state of
 :class:`ActuatorController` as float vectors (its :attr:`~ActuatorController.p`,
 :attr:`~ActuatorController.s`); the friction model is that of
 :mod:`hydraulics.friction` (:func:`~hydraulics.friction.advance_friction_state`,

@@ -107,7 +107,7 @@ Per sample
 :func:`adaptation_sample` (the drives, one projection step and the estimates
 written into the chain's Θ_A, the link's load and the actuator's θ) is a
 plain function over the packed vectors of :class:`BoomAdaptation` and of the
-subsystems (numba-compilable, :mod:`systems.boom.controllers.vdc.jit`): the
+subsystems (numba-compilable, :mod:`vdc.jit`): the
 adaptive controller's step is compiled like the fixed one's.  Re-tuning the
 reference generator (an FE modal analysis) is signalled to the controller,
 which does it in Python between samples.
@@ -127,9 +127,9 @@ from systems.boom.params.rigid import ClosedChainBodies
 from vdc.adaptation import AdaptedParameter, ProjectionAdapter, projection_step
 from vdc.planar import gravity_in_frame, regressor
 from systems.boom.controllers.vdc.actuator import P_FLOW_A, P_FLOW_B, P_INV_BETA, P_THETA_F, P_VM
-from systems.boom.controllers.vdc.closed_chain import CHAIN_THETA
+from vdc.subsystems.closed_chain import CHAIN_THETA
 from systems.boom.controllers.vdc.flexible_link import P_I_TIP, P_M_TIP
-from systems.boom.controllers.vdc.kinematics import chain_frame_accelerations
+from vdc.subsystems.closed_chain import chain_frame_accelerations
 
 __all__ = ["BODY_NAMES", "GROUPS", "S_REF", "AdaptationGains", "BoomAdaptation", "adaptation_sample",
            "parameter_table", "reference_drive"]

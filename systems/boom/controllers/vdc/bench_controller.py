@@ -15,7 +15,7 @@ accelerometer load estimate around it
 on the scenarios).  ``--adapt``: the adaptive controller (every sample's drives and
 projection; the load estimate's block closes every 100 samples are in the timings).
 ``--compiled`` times the sample compiled by numba (``VDCController(compiled=True)``,
-:mod:`systems.boom.controllers.vdc.jit`) instead of the same function as Python.
+:mod:`vdc.jit`) instead of the same function as Python.
 """
 
 from __future__ import annotations

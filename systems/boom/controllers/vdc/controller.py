@@ -91,7 +91,7 @@ a plain function over float vectors that :meth:`VDCController.reset` packs
 from the subsystems (whose own vectors then become views into them, so
 ``flex``, ``actuator``, ``observer``, ``adaptation`` show the running
 state); ``compiled`` runs it compiled by numba
-(:mod:`systems.boom.controllers.vdc.jit`), else as Python.  Closing a block
+(:mod:`vdc.jit`), else as Python.  Closing a block
 of the load estimate and re-tuning the reference generator (rare, FE models
 and fits) run in Python between the compiled parts.
 
@@ -111,7 +111,8 @@ from systems.boom.params.beam import BoomParams
 from systems.boom.params.constants import SAMPLE_TIME_S
 from systems.boom.params.geometry import ClosedChainGeometry
 from systems.boom.params.rigid import ClosedChainBodies
-from systems.boom.controllers.vdc import jit, step as kernel
+from systems.boom.controllers.vdc import step as kernel
+from vdc import jit
 from systems.boom.controllers.vdc.actuator import ActuatorController
 from systems.boom.controllers.vdc.adaptive import A_HAS_REF, apply_estimates
 from systems.boom.controllers.vdc.closed_chain import ClosedChainModel

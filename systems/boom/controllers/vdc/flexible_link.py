@@ -128,7 +128,7 @@ from systems.boom.params.geometry import ClosedChainGeometry
 from vdc.filters import DERIVATIVE_SLOTS, LOWPASS_SLOTS, SecondOrderLowPass, derivative_unprime, \
     derivative_update, lowpass_update
 from systems.boom.controllers.vdc.gains import SignalConditioning, VDCGains, VDCOptions
-from systems.boom.controllers.vdc.recursion import REC_P_SLOTS, BeamRecursion, RecursionResult, rec_reset, \
+from vdc.subsystems.beam_recursion import REC_P_SLOTS, BeamRecursion, RecursionResult, rec_reset, \
     recursion_solve
 from systems.boom.controllers.vdc.static_deflection import StaticDeflectionTable, static_lookup
 

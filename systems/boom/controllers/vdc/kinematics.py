@@ -44,7 +44,7 @@ are given analytically by :meth:`ClosedChainKinematics.frame_accelerations`.
 The per-sample functions (:func:`chain_state`, :func:`chain_frame_velocities`,
 :func:`chain_frame_accelerations`, :func:`chain_transforms`,
 :func:`chain_frame_angles`) are plain functions over floats and tuples
-(numba-compilable, :mod:`systems.boom.controllers.vdc.jit`); the methods of
+(numba-compilable, :mod:`vdc.jit`); the methods of
 :class:`ClosedChainKinematics` call them with its constants.
 
 Nothing here imports mujoco.
@@ -54,7 +54,6 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from typing import Generic, NamedTuple, TypeVar
 
 import numpy as np
 from numpy.typing import NDArray
@@ -63,6 +62,16 @@ from hydraulics.params import CylinderParams
 from systems.boom.params.geometry import ClosedChainGeometry
 from vdc import spatial
 from vdc.planar import PlanarTransform, Vec3, transform_velocity
+from vdc.subsystems.closed_chain import (  # the per-sample functions live in the VDC library
+    ChainFrames,
+    ChainState,
+    ChainTransforms,
+    chain_frame_accelerations,
+    chain_frame_angles,
+    chain_frame_velocities,
+    chain_state,
+    chain_transforms,
+)
 
 __all__ = [
     "ChainFrames",
@@ -76,170 +85,7 @@ __all__ = [
     "chain_transforms",
 ]
 
-T = TypeVar("T")
-_ZERO3: Vec3 = (0.0, 0.0, 0.0)
 _TWO_PI = 2.0 * math.pi
-_PI = math.pi
-
-
-class ChainState(NamedTuple):
-    """Configuration of the closed chain for one boom angle (eq. 5.32-5.39).
-
-    Attributes
-    ----------
-    theta : float
-        Boom angle θ from the horizontal (rad).
-    q : float
-        ``Φ_q + θ`` (rad), eq. 5.32; in (-π, 0).
-    x : float
-        Piston stroke (m), eq. 5.34; 0 at the rest angle.
-    c : float
-        Pin-to-pin cylinder length ``x + x0`` (m).
-    q1, q2 : float
-        Closed-chain angles (rad), eq. 5.35-5.36; in (-π, 0), ``q1 + q2 = q``.
-    cos_q, sin_q, cos_q1, sin_q1, cos_q2, sin_q2 : float
-        Their cosines and sines.
-    dx_dq : float
-        ``∂x/∂q = -L1 L2 sin q / (x + x0)`` (m/rad), the factor of eq. 5.37.
-    dq1_dq, dq2_dq : float
-        ``∂q1/∂q``, ``∂q2/∂q`` (-), eq. 5.38-5.39 times eq. 5.37; they sum to 1.
-    d2x_dq2, d2q1_dq2, d2q2_dq2 : float
-        Second derivatives (m/rad², 1/rad, 1/rad), for ``d/dt V_r``.
-    """
-
-    theta: float
-    q: float
-    x: float
-    c: float
-    q1: float
-    q2: float
-    cos_q: float
-    sin_q: float
-    cos_q1: float
-    sin_q1: float
-    cos_q2: float
-    sin_q2: float
-    dx_dq: float
-    dq1_dq: float
-    dq2_dq: float
-    d2x_dq2: float
-    d2q1_dq2: float
-    d2q2_dq2: float
-
-
-class ChainFrames(NamedTuple, Generic[T]):
-    """One value (velocity, acceleration, angle, origin, ...) per closed-chain frame."""
-
-    bcc: T
-    b1: T
-    b11: T
-    t1: T
-    b2: T
-    b21: T
-    b22: T
-    t2: T
-    tcc: T
-    b3: T
-
-
-class ChainTransforms(NamedTuple, Generic[T]):
-    """The ``^A U_B`` between adjacent frames (eq. 3.5), planar or 6×6.
-
-    Attributes
-    ----------
-    b1_b11 : ``^B1 U_B11`` (rotation q, no offset), eq. 5.41, 5.57
-    b11_t1 : ``^B11 U_T1`` (offset (L2, 0), constant), eq. 5.42, 5.56
-    b2_b21 : ``^B2 U_B21`` (rotation q1, offset (-L1, 0)), eq. 5.43, 5.60
-    b21_b22 : ``^B21 U_B22`` (offset (x + x0, 0)), eq. 5.44, 5.59
-    b22_t2 : ``^B22 U_T2`` (rotation q2, no offset), eq. 5.45, 5.58
-    tcc_b3 : ``^Tcc U_B3`` (constant), eq. 5.30-5.31
-    b2_b22 : ``^B2 U_B22 = ^B2 U_B21 ^B21 U_B22``, eq. 5.113
-    b21_t2 : ``^B21 U_B22 ^B22 U_T2``, eq. 5.78-5.79
-    """
-
-    b1_b11: T
-    b11_t1: T
-    b2_b21: T
-    b21_b22: T
-    b22_t2: T
-    tcc_b3: T
-    b2_b22: T
-    b21_t2: T
-
-
-def chain_state(theta, phi_q, l1, l2, x0, lsq, l1l2, dsq):
-    """:class:`ChainState` for the boom angle θ (eq. 5.32-5.39) from the chain's constants.
-
-    ``lsq = L1² + L2²``, ``l1l2 = L1 L2``, ``dsq = L1² - L2²`` (m²).  Raises
-    ValueError if ``q = Φ_q + θ`` is not in (-π, 0).
-    """
-    q = phi_q + theta
-    if not -_PI < q < 0.0:
-        raise ValueError("theta gives q outside (-pi, 0): singular closed chain")
-    cq = math.cos(q)
-    sq = math.sin(q)
-    c2 = lsq + 2.0 * l1l2 * cq
-    c = math.sqrt(c2)  # eq. 5.34: x + x0
-    # eq. 5.35-5.36 (law of cosines; the printed -2(x+x0)L divides through).
-    cq1 = (c2 + dsq) / (2.0 * c * l1)
-    cq2 = (c2 - dsq) / (2.0 * c * l2)
-    q1 = -math.acos(cq1)
-    q2 = -math.acos(cq2)
-    sq1 = math.sin(q1)
-    sq2 = math.sin(q2)
-    kx = -l1l2 * sq / c  # eq. 5.37
-    k1 = -(c - l1 * cq1) / (c * l1 * sq1) * kx  # eq. 5.38
-    k2 = -(c - l2 * cq2) / (c * l2 * sq2) * kx  # eq. 5.39
-    d2q1 = kx * (k2 - k1) / c
-    return ChainState(theta, q, c - x0, c, q1, q2, cq, sq, cq1, sq1, cq2, sq2,
-                      kx, k1, k2, -c * k1 * k2, d2q1, -d2q1)
-
-
-def chain_frame_velocities(state, theta_dot, l2, b3_unit):
-    """:meth:`ClosedChainKinematics.frame_velocities` (``b3_unit`` = ``^B3`` velocity per unit θ̇, 2-tuple)."""
-    w = theta_dot
-    q1d = state.dq1_dq * w
-    t = (0.0, l2 * w, w)
-    u0, u1 = b3_unit
-    return ChainFrames(_ZERO3, _ZERO3, (0.0, 0.0, w), t, _ZERO3, (0.0, 0.0, q1d),
-                       (state.dx_dq * w, state.c * q1d, q1d), t, t, (u0 * w, u1 * w, w))
-
-
-def chain_frame_accelerations(state, theta_dot, theta_dot_r, theta_ddot_r, l2, b3_unit):
-    """:meth:`ClosedChainKinematics.frame_accelerations`."""
-    a = theta_ddot_r
-    ww = theta_dot * theta_dot_r
-    k1, kx = state.dq1_dq, state.dx_dq
-    q1dd = k1 * a + state.d2q1_dq2 * ww
-    t = (0.0, l2 * a, a)
-    u0, u1 = b3_unit
-    b22 = (kx * a + state.d2x_dq2 * ww, state.c * q1dd + kx * k1 * ww, q1dd)
-    return ChainFrames(_ZERO3, _ZERO3, (0.0, 0.0, a), t, _ZERO3, (0.0, 0.0, q1dd), b22, t, t, (u0 * a, u1 * a, a))
-
-
-def chain_transforms(state, l1, b11_t1, tcc_b3):
-    """:meth:`ClosedChainKinematics.transforms` (the constant ``^B11 U_T1``, ``^Tcc U_B3`` passed in)."""
-    cq1, sq1, c = state.cos_q1, state.sin_q1, state.c
-    cq2, sq2 = state.cos_q2, state.sin_q2
-    return ChainTransforms(
-        PlanarTransform(state.cos_q, state.sin_q, 0.0, 0.0),
-        b11_t1,
-        PlanarTransform(cq1, sq1, -l1, 0.0),
-        PlanarTransform(1.0, 0.0, c, 0.0),
-        PlanarTransform(cq2, sq2, 0.0, 0.0),
-        tcc_b3,
-        PlanarTransform(cq1, sq1, cq1 * c - l1, sq1 * c),
-        PlanarTransform(cq2, sq2, c, 0.0),
-    )
-
-
-def chain_frame_angles(state, b1_angle, b3_angle_in_tcc):
-    """:meth:`ClosedChainKinematics.frame_angles`."""
-    b1 = b1_angle
-    b11 = b1 + state.q
-    b21 = b1 + state.q1
-    t2 = b21 + state.q2
-    return ChainFrames(b1, b1, b11, b11, b1, b21, b21, t2, b11, b11 + b3_angle_in_tcc)
 
 
 def _wrap(angle: float) -> float:

@@ -42,7 +42,7 @@ controller actually follows (a sine scaled to what the actuator can deliver,
 :mod:`systems.boom.studies.feasibility`), so both can be logged.
 
 One sample of the generator is :func:`reference_step`, a plain function
-(numba-compilable, :mod:`systems.boom.controllers.vdc.jit`) over its
+(numba-compilable, :mod:`vdc.jit`) over its
 constants, its state and the packed trajectory
 (:func:`vdc.trajectory.pack_trajectory`) as float vectors.
 

@@ -3,7 +3,7 @@
 :class:`StaticDeflectionTable` tabulates it at construction; one lookup is
 :func:`static_lookup`, a plain function over the table's float vector
 (:attr:`StaticDeflectionTable.block`; numba-compilable,
-:mod:`systems.boom.controllers.vdc.jit`), which the flexible link
+:mod:`vdc.jit`), which the flexible link
 (:mod:`systems.boom.controllers.vdc.flexible_link`) keeps inside its constants.
 Units: rad, m.
 """

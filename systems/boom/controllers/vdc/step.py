@@ -8,7 +8,7 @@ per-sample functions of the subsystems (:func:`~systems.boom.controllers.vdc.fle
 :func:`~systems.boom.controllers.vdc.observer.runtime.observer_update`,
 :func:`~systems.boom.controllers.vdc.adaptive.adaptation_sample`, ...).  It is
 plain Python (the controller's interpreted path) and compiles with numba as it
-is (:mod:`systems.boom.controllers.vdc.jit`, the compiled path).
+is (:mod:`vdc.jit`, the compiled path).
 
 The vectors (built by the controller at reset):
 
@@ -47,12 +47,12 @@ import numpy as np
 
 from vdc.filters import derivative_update
 from vdc.planar import transform_force
+from vdc.subsystems.closed_chain import (ChainVPF, chain_actual, chain_frame_angles, chain_params, chain_required,
+                                        chain_state, chain_transforms, chain_vpfs)
 from vdc.trajectory import trajectory_evaluate
 from systems.boom.controllers.vdc.actuator import actuator_step
 from systems.boom.controllers.vdc.adaptive import A_HDR, A_N, adaptation_sample
-from systems.boom.controllers.vdc.closed_chain import ChainVPF, chain_actual, chain_params, chain_required, chain_vpfs
 from systems.boom.controllers.vdc.flexible_link import flex_desired_tip, flex_step
-from systems.boom.controllers.vdc.kinematics import chain_frame_angles, chain_state, chain_transforms
 from systems.boom.controllers.vdc.observer.load import E_MASS, E_OBSERVABLE, L_EST, load_accumulate, load_correction
 from systems.boom.controllers.vdc.observer.runtime import P_NIMU, observer_update
 from systems.boom.controllers.vdc.reference import reference_step
@@ -292,6 +292,8 @@ def step_tail(P, S, off, W, rec, y):
     fl = flex_step(flex_p, _part(S, off, O_FLEX_S), th_d, thd_d, th, thd, y_t, phi_t, y_t_dot, phi_t_dot, thdd_d,
                    th_tip, thd_tip, has_dyn, W[W_DYN], W[W_DYN + 1], W[W_DYN + 2], W[W_DYN + 3], W[W_DYN + 4],
                    W[W_DYN + 5])
+    # 4-6: the backward pass of the boom's graph (systems.boom.controllers.vdc.decomposition): link -> chain
+    # -> cylinder, fused into this kernel
     f_tcc_r = transform_force(cp.tcc_b3, (0.0, fl.f_b, fl.m_b))  # 5.29, 5.31
     # 5. closed chain
     tr = chain_transforms(st, cp.l1, cp.b11_t1, cp.tcc_b3)

@@ -2,7 +2,7 @@
 
 :func:`systems.boom.controllers.vdc.step.vdc_step` is plain Python; the
 compiled path is that function (and every function it calls) compiled by
-:mod:`systems.boom.controllers.vdc.jit`.  The check is equality of every
+:mod:`vdc.jit`.  The check is equality of every
 recorded float and of the valve command (``==``, NaN = NaN), sample by
 sample:
 
@@ -36,7 +36,7 @@ pytest.importorskip("numba")
 
 from hydraulics.params import HydraulicsParams  # noqa: E402
 from systems.boom.params import BoomParams, ClosedChainBodies, ClosedChainGeometry  # noqa: E402
-from systems.boom.controllers.vdc import jit  # noqa: E402
+from vdc import jit  # noqa: E402
 from systems.boom.controllers.vdc.adaptive import GROUPS, AdaptationGains  # noqa: E402
 from systems.boom.controllers.vdc.bench_controller import _measurements  # noqa: E402
 from systems.boom.controllers.vdc.controller import RECORD_KEYS, VDCController  # noqa: E402

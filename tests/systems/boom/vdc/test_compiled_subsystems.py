@@ -7,7 +7,7 @@ the trajectories and the reference generator, the filters, the flexible link
 (every conditioning), the closed chain (random configurations and forces,
 the degenerate load distribution, NaN/inf), the actuator (regressors on and
 off, saturation, NaN) and the observer (every configuration); and the
-machinery of :mod:`systems.boom.controllers.vdc.jit`.
+machinery of :mod:`vdc.jit`.
 """
 
 from __future__ import annotations
@@ -21,7 +21,7 @@ pytest.importorskip("numba")
 
 from hydraulics.params import HydraulicsParams  # noqa: E402
 from systems.boom.params import BoomParams, ClosedChainBodies, ClosedChainGeometry  # noqa: E402
-from systems.boom.controllers.vdc import jit  # noqa: E402
+from vdc import jit  # noqa: E402
 from systems.boom.controllers.vdc.actuator import ActuatorController, actuator_step  # noqa: E402
 from systems.boom.controllers.vdc.closed_chain import (  # noqa: E402
     ClosedChainModel, chain_actual, chain_params, chain_required, chain_vpfs, load_distribution,
@@ -213,7 +213,7 @@ def test_compiled_once_and_the_call_tree():
 
     assert jit.compiled(step.vdc_step) is jit.compiled(step.vdc_step)
     files = {f.__code__.co_filename.rsplit("/", 1)[-1] for f in jit.call_tree(step.vdc_step)}
-    for name in ("step.py", "flexible_link.py", "recursion.py", "closed_chain.py", "kinematics.py", "actuator.py",
+    for name in ("step.py", "flexible_link.py", "beam_recursion.py", "closed_chain.py", "actuator.py",
                  "adaptive.py", "runtime.py", "load.py", "reference.py", "filters.py", "trajectory.py", "planar.py",
                  "friction.py", "adaptation.py"):
         assert name in files, name

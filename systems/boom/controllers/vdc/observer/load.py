@@ -47,7 +47,7 @@ residuals at most).
 
 Per sample the estimator only accumulates (:func:`estimator_accumulate`) and the
 observer's tip estimate is corrected (:func:`load_correction`): plain functions
-over float vectors (numba-compilable, :mod:`systems.boom.controllers.vdc.jit`),
+over float vectors (numba-compilable, :mod:`vdc.jit`),
 which the controller runs in its step.  Closing a block (the gates, the
 bins, the fit, a re-design of the gyro observer; every ``block_samples``
 samples) runs in Python: :meth:`TipLoadEstimator.close_block`,

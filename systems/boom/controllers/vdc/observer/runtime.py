@@ -6,7 +6,7 @@ accelerometers, the nonlinear remainder of their model evaluated at the
 model's one-step prediction).
 
 One sample is :func:`observer_update`, a plain function (numba-compilable,
-:mod:`systems.boom.controllers.vdc.jit`) over the observer's constants and
+:mod:`vdc.jit`) over the observer's constants and
 state as float vectors (:attr:`BoomObserver.p`, :attr:`BoomObserver.s`,
 layouts in :func:`pack_design`); the matrix-vector products are ``np.dot``
 into preallocated parts of ``s`` (BLAS dgemv in both paths).

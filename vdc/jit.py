@@ -1,6 +1,6 @@
 """One source for both paths: the controller's per-sample functions, compiled with numba on demand.
 
-Every per-sample equation of the boom VDC is a plain Python function over
+Every per-sample equation of a VDC (e.g. the boom's) is a plain Python function over
 floats, tuples and float64 arrays, in the module where its physics belongs
 (:mod:`vdc.filters`, :mod:`vdc.trajectory`, :mod:`~systems.boom.controllers.vdc.kinematics`,
 :mod:`~systems.boom.controllers.vdc.flexible_link`, ...).  Called as it is, it

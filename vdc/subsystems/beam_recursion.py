@@ -1,7 +1,7 @@
 """Backward spatial recursion of the flexible link's required shape (thesis Sec. 5.2.3, eq. 5.13-5.21).
 
 :func:`recursion_solve` is one sample of the algorithm, a plain function
-(numba-compilable, :mod:`systems.boom.controllers.vdc.jit`) over a vector of
+(numba-compilable, :mod:`vdc.jit`) over a vector of
 constants ``rp`` (:data:`REC_P_SLOTS`: N, Δx (m), 1/ΔT (1/s), EI (N m²),
 ρ (kg/m), k_v, section rates by eq. 6.2 (0/1), 1/(35 ΔT) (1/s)) and a state
 vector ``rs`` (:func:`rec_offsets`: primed (0/1), ``y_r'(0)`` of the last
