@@ -8,6 +8,17 @@ or load distribution, and its part of the virtual power bookkeeping:
 * :mod:`vdc.subsystems.triangle` — a closed chain: an actuated prismatic open chain and an unactuated
   revolute one about a joint, the internal force from the zero-torque constraints (seed 001 eq. 45-70,
   98-112).
+* :mod:`vdc.subsystems.rigid_body` — the spatial rigid body's dynamics: the 13-parameter regressor
+  (seed 002 eq. 12), the required net force (seed 001 eq. 7), its planar reduction, the net force and
+  virtual power flows at its cutting points.
+* :mod:`vdc.subsystems.open_chain` — base-fixed open chain of rigid links with revolute electric joints
+  (seed 002 eq. 15-21): forward pass of (required) velocities, backward pass of (required) forces, the
+  joint law.
+* :mod:`vdc.subsystems.contact` — object with a unilateral constraint: ``T``, ``Y_f``, ``Y_f#``, ``Ω``
+  (seed 002 eq. 2-7) and the hybrid required velocity with filtered contact forces (seed 002 eq. 24-27;
+  seed 001 eq. 33-40).
 
-Nothing here names a system; no MuJoCo import.
+The modules are imported on demand (this package imports none of them); every function works on
+floats and numpy arrays (no dicts, no state), so that a per-sample pass can be compiled from the same
+source.  Nothing here names a system; no MuJoCo import.
 """
