@@ -70,8 +70,8 @@ def test_required_net_force_equals_mujoco_inverse_dynamics_of_a_free_body():
         f_mj = np.concatenate([rot.T @ d.qfrc_inverse[0:3], d.qfrc_inverse[3:6]])
         err = np.abs(f_vdc - f_mj).max() / np.abs(f_mj).max()
         worst = max(worst, err)
-    # measured: ~5e-16
-    assert worst < 1e-12, worst
+    # measured: 4.5e-15 (20 random bodies and states)
+    assert worst < 3e-14, worst
 
 
 def test_regressor_equals_the_skew_symmetric_model_of_vdc_spatial_for_required_velocities():
@@ -86,8 +86,8 @@ def test_regressor_equals_the_skew_symmetric_model_of_vdc_spatial_for_required_v
         ref = spatial.regressor_feedforward(body.mass_kg, body.com_m, ten, np.eye(3), dv_r, v, v_r, g=g_a)
         got = rb.model_force(dv_r, v, v_r, g_a, rb.theta_vector(body))
         worst = max(worst, np.abs(got - ref).max() / np.abs(ref).max())
-    # measured: ~1e-15
-    assert worst < 1e-13, worst
+    # measured: 3.0e-16
+    assert worst < 2e-15, worst
 
 
 def test_k_term_of_the_required_net_force():
@@ -150,8 +150,8 @@ def test_vpf_sum_over_the_cuts_equals_the_bodys_power_error():
         lhs = float((v_r - v) @ (f_star_r - f_star))
         rhs = float(signs @ rb.cut_power_flows(u, v_r, v, f_r_cuts, f_cuts))
         worst = max(worst, abs(lhs - rhs) / max(1.0, abs(lhs)))
-    # measured: ~1e-14
-    assert worst < 1e-12, worst
+    # measured: 3.8e-14 (relative to max(1, |lhs|))
+    assert worst < 2e-13, worst
 
 
 @pytest.mark.parametrize(
