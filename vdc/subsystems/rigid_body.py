@@ -111,7 +111,8 @@ class SpatialBodyParams:
     inertia_com_kg_m2: tuple[float, float, float, float, float, float]
 
     def __post_init__(self) -> None:
-        if not (isinstance(self.mass_kg, (int, float)) and math.isfinite(self.mass_kg) and self.mass_kg > 0.0):
+        if isinstance(self.mass_kg, bool) or not (isinstance(self.mass_kg, (int, float))
+                                                  and math.isfinite(self.mass_kg) and self.mass_kg > 0.0):
             raise ValueError(f"mass_kg must be a finite number > 0, got {self.mass_kg!r}")
         com = tuple(float(c) for c in self.com_m)
         if len(com) != 3 or not all(math.isfinite(c) for c in com):
