@@ -36,6 +36,13 @@ Joints (seed 002 eq. 15-21): ``I*_k q̈_k + k_c sign(q̇_k) + k_v q̇_k + d_k = 
 ``Y_kᴶ = [q̈_kr, sign(q̇_k), q̇_k, 1]`` (eq. 19), ``θ_kᴶ = [I*_k, k_ck, k_vk, d_k]``
 (eq. 20), adapted with ``s = Y_kᴶ (q̇_kr − q̇_k)`` (eq. 21).
 
+As a node of a :class:`vdc.graph.Graph`, each link with the joint at its
+base is a :class:`RevoluteLink`: its base cut is the joint's frame on the
+upstream link (coincident with {B_k}), so the graph's forward pass is the one
+above (velocities only; the accelerations for the net forces come from
+:func:`forward_velocities`), its backward pass the one above, and its joint
+moment ``zᵀ F_k`` is reported in the pass's extras.
+
 Units: rad, rad/s, rad/s², N m for joints; [m/s; rad/s] and [N; N m] for
 6-vectors.  Plain numpy, loops over the links, no validation in the
 per-sample functions, no mujoco import.
@@ -54,6 +61,7 @@ from vdc.subsystems.rigid_body import required_net_force
 
 __all__ = [
     "ElectricJointParams",
+    "RevoluteLink",
     "OpenChainGeometry",
     "backward_forces",
     "chain_required_torques",
@@ -347,3 +355,63 @@ def chain_required_torques(u: NDArray[np.float64], qd: NDArray[np.float64], qd_r
     f_r = backward_forces(u, f_star_r, f_tip_r)
     tau = joint_torques(f_r[:, 5], joint_thetas, qdd_r, qd_r, qd, joint_gains)
     return tau, f_r, v, v_r, dv_r
+
+
+@dataclass(frozen=True)
+class RevoluteLink:
+    """A link with the revolute joint at its base cut, as a node of a :class:`vdc.graph.Graph`.
+
+    The base cut's frame is fixed to the upstream part and shares the joint's
+    axis (its z) with the link's frame ``frame`` ({B_k}); ``sample.joint_rate(name)``
+    is ``q̇_k`` (or ``q̇_kr`` in a required pass), ``sample.net(name)`` the
+    link's (required) net force in ``frame``.
+
+    * forward: ``V_k = ^J U_{B_k}ᵀ V_J + z q̇_k``, tips ``^T V = ^{B_k}U_Tᵀ V_k``;
+    * backward: ``F_k = F*_k + Σ_T δ_T ^{B_k}U_T ^T F``, base cut ``^J F = ^J U_{B_k} F_k``;
+      extras ``{"net": F*_k, "link": F_k, "joint": zᵀ F_k}`` (the joint-axis moment of eq. 17-18, N m);
+    * net power: ``(V_rk − V_k)ᵀ(F*_rk − F*_k) − (q̇_kr − q̇_k)(zᵀF_rk − zᵀF_k)``, so that
+      ``p_J − Σ p_T`` minus it is zero (the joint's term of the chain's power balance).
+
+    Works with the spatial and the planar algebra (``z`` is the last component of both).
+
+    Attributes
+    ----------
+    name : str
+        The subsystem.
+    frame : str
+        Its frame {B_k}.
+    """
+
+    name: str
+    frame: str
+
+    def _twist(self, graph, rate):
+        if graph.algebra.name == "planar":
+            return (0.0, 0.0, rate)
+        out = np.zeros(6)
+        out[5] = rate
+        return out
+
+    def forward(self, graph, sample, v_base):
+        a = graph.algebra
+        v_k = a.add(a.transform_velocity(sample.transform(graph.base_cut(self.name).name, self.frame), v_base),
+                    self._twist(graph, sample.joint_rate(self.name)))
+        out = {self.frame: v_k, self.name + ".rate": sample.joint_rate(self.name)}
+        for c in graph.tip_cuts(self.name):
+            out[c.name] = a.transform_velocity(sample.transform(self.frame, c.name), v_k)
+        return out
+
+    def backward(self, graph, sample, tip_forces):
+        a = graph.algebra
+        net = sample.net(self.name)
+        f = net
+        for c in graph.tip_cuts(self.name):
+            f = a.add(f, a.scale(sample.weight(c.name),
+                                 a.transform_force(sample.transform(self.frame, c.name), tip_forces[c.name])))
+        base = a.transform_force(sample.transform(graph.base_cut(self.name).name, self.frame), f)
+        return base, {"net": net, "link": f, "joint": float(f[-1])}
+
+    def net_power(self, graph, v_r, v, f_r, f):
+        er, ea = f_r.extras[self.name], f.extras[self.name]
+        body = graph.algebra.vpf(v_r[self.frame], v[self.frame], er["net"], ea["net"])
+        return body - (v_r[self.name + ".rate"] - v[self.name + ".rate"]) * (er["joint"] - ea["joint"])

@@ -46,15 +46,23 @@ def _random_chain(rng, n=N):
     return quats, rots, offsets, bodies, joints
 
 
-def _mjcf(quats, offsets, bodies, joints, tip_site=None):
-    def f(x):
-        return " ".join(repr(float(c)) for c in x)
+def _f(x):
+    return " ".join(repr(float(c)) for c in x)
 
+
+def _inertial(b):
+    return f'<inertial pos="{_f(b.com_m)}" mass="{b.mass_kg!r}" fullinertia="{_f(b.inertia_com_kg_m2)}"/>'
+
+
+def _mjcf(quats, offsets, bodies, joints, end_effector=None):
+    """The chain as nested MJCF bodies; ``end_effector = (quat, pos, body)`` welds one more body to the last link."""
     xml = ""
     for q, r, b, j in zip(quats, offsets, bodies, joints):
-        xml += (f'<body pos="{f(r)}" quat="{f(q)}"><joint type="hinge" axis="0 0 1" '
-                f'armature="{j.rotor_inertia_kg_m2!r}" damping="{j.viscous_n_m_s_rad!r}"/>'
-                f'<inertial pos="{f(b.com_m)}" mass="{b.mass_kg!r}" fullinertia="{f(b.inertia_com_kg_m2)}"/>')
+        xml += (f'<body pos="{_f(r)}" quat="{_f(q)}"><joint type="hinge" axis="0 0 1" '
+                f'armature="{j.rotor_inertia_kg_m2!r}" damping="{j.viscous_n_m_s_rad!r}"/>{_inertial(b)}')
+    if end_effector is not None:
+        q, r, b = end_effector
+        xml += f'<body name="ee" pos="{_f(r)}" quat="{_f(q)}">{_inertial(b)}</body>'
     xml += "</body>" * len(bodies)
     return mujoco.MjModel.from_xml_string(
         f'<mujoco><option gravity="0 0 {-G_M_S2!r}"/><worldbody>{xml}</worldbody></mujoco>')
@@ -245,3 +253,97 @@ def test_chain_virtual_power_balance():
     err = abs(lhs - rhs) / max(abs(lhs), 1.0)
     # measured: 1.1e-16 (relative to max(|lhs|, 1 W))
     assert err < 1e-14, (lhs, rhs)
+
+
+class _GraphSample:
+    """vdc.graph.Sample from world poses (MuJoCo's xpos/xmat), joint rates and net forces."""
+
+    def __init__(self, poses, rates, net):
+        self.poses, self.rates, self._net = poses, rates, net
+
+    def transform(self, a, b):
+        (ra, pa), (rb_, pb) = self.poses[a], self.poses[b]
+        return u_matrix(ra.T @ rb_, ra.T @ (pb - pa))
+
+    def net(self, name):
+        return self._net[name]
+
+    def weight(self, cut):
+        return 1.0
+
+    def joint_rate(self, name):
+        return self.rates[name]
+
+
+def test_chain_and_end_effector_through_the_graph_equal_mj_inverse():
+    """Seed 002's decomposition: six RevoluteLink nodes and the end effector (a RigidObject) cut at a wrist
+    frame {C}, a contact wrench at {E}; the graph's backward pass gives the joint torques of mj_inverse."""
+    from vdc.graph import SPATIAL, Cut, Graph
+    from vdc.subsystems.rigid_object import RigidObject
+
+    rng = np.random.default_rng(51)
+    quats, rots, offsets, bodies, joints = _random_chain(rng)
+    q_o, r_o = _rotation(rng)
+    p_o = rng.uniform(-0.2, 0.2, size=3)
+    ee = rb.SpatialBodyParams(1.5, (0.02, -0.03, 0.05), (0.02, 0.03, 0.025, 0.002, -0.001, 0.003))
+    m = _mjcf(quats, offsets, bodies, joints, end_effector=(q_o, p_o, ee))
+    d = mujoco.MjData(m)
+    d.qpos[:] = rng.uniform(-np.pi, np.pi, size=N)
+    d.qvel[:] = rng.normal(size=N) * 1.5
+    d.qacc[:] = rng.normal(size=N) * 3.0
+    qd, qdd = d.qvel.copy(), d.qacc.copy()
+    mujoco.mj_inverse(m, d)
+    # the environment's wrench on the end effector at {E}, a frame fixed in {O}
+    r_c, p_c = _tip_frame(rng)  # wrist cut {C} in {L6}
+    r_e, p_e = _tip_frame(rng)  # contact {E} in {O}
+    ee_id = m.nbody - 1
+    rot_o, pos_o = d.xmat[ee_id].reshape(3, 3), d.xpos[ee_id].copy()
+    rot_e, pos_e = rot_o @ r_e, pos_o + rot_o @ p_e
+    f_env, n_env = rng.normal(size=3) * 20.0, rng.normal(size=3) * 5.0
+    qfrc_env = np.zeros(m.nv)
+    mujoco.mj_applyFT(m, d, f_env, n_env, pos_e, ee_id, qfrc_env)
+    tau_mj = d.qfrc_inverse - qfrc_env
+
+    poses = {}
+    for k in range(1, N + 1):
+        poses[f"L{k}"] = poses[f"J{k}"] = (d.xmat[k].reshape(3, 3).copy(), d.xpos[k].copy())
+    rot_6, pos_6 = poses[f"L{N}"]
+    poses["C"] = (rot_6 @ r_c, pos_6 + rot_6 @ p_c)
+    poses["O"], poses["E"] = (rot_o, pos_o), (rot_e, pos_e)
+    names = [f"link{k}" for k in range(1, N + 1)]
+    graph = Graph([oc.RevoluteLink(n, f"L{k + 1}") for k, n in enumerate(names)] + [RigidObject("ee", "O")],
+                  [Cut("J1", None, "link1")] + [Cut(f"J{k + 1}", names[k - 1], names[k]) for k in range(1, N)]
+                  + [Cut("C", names[-1], "ee"), Cut("E", "ee", None)], SPATIAL)
+    rates = dict(zip(names, qd))
+    v = graph.forward(_GraphSample(poses, rates, {}))
+    # net forces: accelerations from the chain's forward pass (the graph carries velocities only)
+    geo = oc.OpenChainGeometry(tuple(map(tuple, offsets)), tuple(r.tolist() for r in rots))
+    u = geo.transforms(d.qpos)
+    z6 = np.zeros(6)
+    v_ch, dv_ch = oc.forward_velocities(u, qd, qdd, qd, z6, z6)
+    g_up = np.array([0.0, 0.0, G_M_S2])
+    net = {}
+    for k, n in enumerate(names):
+        np.testing.assert_allclose(v[f"L{k + 1}"], v_ch[k], rtol=0, atol=1e-13)
+        net[n] = rb.model_force(dv_ch[k], v_ch[k], v_ch[k], poses[f"L{k + 1}"][0].T @ g_up, rb.theta_vector(bodies[k]))
+    u_6o = _GraphSample(poses, rates, {}).transform(f"L{N}", "O")
+    v_o, dv_o = u_6o.T @ v_ch[-1], u_6o.T @ dv_ch[-1]
+    net["ee"] = rb.model_force(dv_o, v_o, v_o, rot_o.T @ g_up, rb.theta_vector(ee))
+    f_e = -np.concatenate([rot_e.T @ f_env, rot_e.T @ n_env])  # what the end effector exerts, in {E}
+    passed = graph.backward(_GraphSample(poses, rates, net), {"E": f_e})
+    f_r_z = np.array([passed.extras[n]["joint"] for n in names])
+    jth = np.array([oc.joint_theta(j) for j in joints])
+    tau = oc.joint_torques(f_r_z, jth, qdd, qd, qd, np.full(N, 10.0))
+    err = np.abs(tau - tau_mj).max() / np.abs(tau_mj).max()
+    # measured: 5.3e-15
+    assert err < 3e-14, (err, tau, tau_mj)
+
+    # the VPF at every cut balances per subsystem, for a required pass with other rates and net forces
+    rates_r = dict(zip(names, rng.normal(size=N)))
+    v_r = graph.forward(_GraphSample(poses, rates_r, {}))
+    net_r = {k: x + rng.normal(size=6) * 10.0 for k, x in net.items()}
+    passed_r = graph.backward(_GraphSample(poses, rates_r, net_r), {"E": f_e + rng.normal(size=6)})
+    balance = graph.power_balance(v_r, v, passed_r, passed)
+    worst = max(abs(x) for x in balance.values())
+    # measured: 4.3e-14 W (the largest cut VPF is 77 W)
+    assert worst < 4e-13, balance
