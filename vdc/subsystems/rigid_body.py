@@ -50,6 +50,9 @@ distribution).  Then (seed 001 Def. 4-5, thesis eq. 3.16-3.19)
 
 which :func:`cut_power_flows` and :func:`net_force_at_cuts` evaluate.
 
+As a node of a :class:`vdc.graph.Graph` a rigid body is a
+:class:`vdc.subsystems.rigid_object.RigidObject`; this module gives its net force.
+
 No mujoco import; numpy only, no validation in the per-sample functions.
 """
 
