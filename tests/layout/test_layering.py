@@ -46,9 +46,9 @@ LONG_MODULES = {
     "scenarios/cli.py": "the argument parser and its one-line errors",
     "scenarios/gym.py": "the Gymnasium env",
     "scenarios/parameters.py": "the names, types and replacement of every system's options and gains",
-    "systems/boom/controllers/vdc/flexible_link.py": "thesis Sec. 5.5 as one subsystem (the VDC library issue splits it)",
-    "systems/boom/controllers/vdc/controller.py": "the boom's VDC assembly (the VDC library issue replaces it by a graph)",
-    "systems/boom/controllers/vdc/kinematics.py": "the closed chain's kinematics, eq. 5.30-5.90",
+    "systems/boom/controllers/vdc/flexible_link.py": "thesis Sec. 5.5's link law (tip law, recursion, root terms, observer and load interfaces) with its packed constants",
+    "systems/boom/controllers/vdc/controller.py": "the boom's controller: options, the packing of every subsystem's constants and state, the two paths",
+    "vdc/subsystems/closed_chain.py": "thesis Sec. 5.3-5.5's closed chain: configuration, frames, load distribution, internal force and every force vector, one subsystem type",
     "systems/boom/controllers/vdc/observer/load.py": "the tip-load observer of the adaptive controller",
     "systems/boom/studies/feasibility.py": "the boom's open-loop feasibility study",
     "systems/boom/studies/modes.py": "FEM vs MuJoCo study with its tables",
@@ -60,7 +60,6 @@ LONG_MODULES = {
     "vdc/spatial.py": "the spatial-vector algebra reference",
     "vdc/trajectory.py": "the trajectories as classes and as packed functions the compiled step evaluates",
     "systems/boom/controllers/vdc/adaptive.py": "thesis Sec. 5.7's adaptation: parameter table, drives, projection",
-    "systems/boom/controllers/vdc/closed_chain.py": "thesis Sec. 5.3-5.5 as one subsystem (the VDC library issue splits it)",
     "hydraulics/actuator.py": "the hydraulic actuator and its sub-step",
 }
 

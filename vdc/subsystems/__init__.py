@@ -8,6 +8,11 @@ or load distribution, and its part of the virtual power bookkeeping:
 * :mod:`vdc.subsystems.triangle` — a closed chain: an actuated prismatic open chain and an unactuated
   revolute one about a joint, the internal force from the zero-torque constraints (seed 001 eq. 45-70,
   98-112).
+* :mod:`vdc.subsystems.closed_chain` — the four-link closed chain of thesis Sec. 5.3-5.5 (a link on a pivot,
+  driven by a cylinder; zero-mass objects, load distribution eq. 5.66-5.74, internal force eq. 5.75-5.80),
+  per-sample functions and a graph node.
+* :mod:`vdc.subsystems.flexible_link` — a flexible link as a graph node (thesis Sec. 5.2, 5.5), and
+  :mod:`vdc.subsystems.beam_recursion`, its backward spatial recursion (eq. 5.13-5.21).
 * :mod:`vdc.subsystems.rigid_body` — the spatial rigid body's dynamics: the 13-parameter regressor
   (seed 002 eq. 12), the required net force (seed 001 eq. 7), its planar reduction, the net force and
   virtual power flows at its cutting points.
