@@ -1,9 +1,16 @@
 """Virtual Decomposition Control (VDC): the generic building blocks.
 
 Thesis: Mäkinen 2016, Ch. 3 and Sec. 5.1-5.5, 6.2-6.4; seed 001 Sec. IV;
-seed 002 Sec. 2.  Nothing here names a system; each system's VDC is wired in
-its own folder (the boom's in :mod:`systems.boom.controllers.vdc`, the
-crane's in :mod:`systems.crane.controllers.vdc`).
+seed 002 Sec. 2.  Nothing here names a system; each system's VDC is a graph
+of these subsystems wired in its own folder (the boom's
+:mod:`systems.boom.controllers.vdc.decomposition`, the crane's
+:mod:`systems.crane.controllers.vdc.chain`).
+
+* :mod:`vdc.graph` — subsystems connected at cutting points: forward and backward passes, the virtual
+  power flow at every cut, each subsystem's power balance, the contact force from actuator forces.
+* :mod:`vdc.subsystems` — the subsystem types (rigid objects and bodies, open chains with electric
+  joints, closed chains, a flexible link, a hydraulic cylinder, an object in contact).
+* :mod:`vdc.jit` — one source for both paths: a per-sample function compiled by numba as it is.
 
 * :mod:`vdc.spatial` — 6-D spatial-vector algebra (eq. 3.1-3.19, 5.91-5.103), numpy.
 * :mod:`vdc.planar` — the same operations on planar 3-tuples ``(x, y, z-rotation)``.

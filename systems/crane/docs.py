@@ -91,7 +91,8 @@ cylinders each closing a triangle, a 475 kg payload — pushing a sprung plate
 (the paper's pallets on a rubber mat, ≈ 2.25e5 N/m, stiffening as Fig. 9)
 with no force sensor: the controller estimates the contact force from the
 four chamber pressures (eq. 15, the backward gravity recursion) and runs the
-paper's VDC equation by equation (`vdc/crane/`): rigid-body laws with
+paper's VDC equation by equation (`systems/crane/controllers/vdc/`; the
+decomposition is a `vdc.graph` of library subsystems): rigid-body laws with
 projection adaptation (eq. 7, 29-31, 101-103), the hybrid motion/force
 required velocities with force filters and ψ adaptation (eq. 33-40), the
 closed-chain kinematics and internal forces (eq. 45-60, 87-112) and the

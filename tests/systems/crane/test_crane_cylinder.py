@@ -8,7 +8,7 @@ import pytest
 from hydraulics import chamber_volumes_m3, orifice_flows
 from systems.crane.params import crane_hydraulics
 from scenarios.runner import RunConfig, run
-from systems.crane.controllers.vdc.cylinder import CylinderGains, CylinderLaw
+from vdc.subsystems.cylinder import CylinderGains, CylinderLaw
 
 HYD = crane_hydraulics()
 

@@ -26,7 +26,7 @@ pressure transmitters only (:class:`systems.crane.measurements.CraneMeasurements
 6. Backward recursion, eq. 32 (with ^G F_r = ψ̂ N_s + φ_d N_f, eq. 37-38),
    104-112 for chain 2, object 1, then chain 1: the required piston forces
    f_cr1, f_cr2 (eq. 112).
-7. Cylinder laws, eq. 113-117 (:class:`systems.crane.controllers.vdc.cylinder.CylinderLaw`).
+7. Cylinder laws, eq. 113-117 (:class:`vdc.subsystems.cylinder.CylinderLaw`).
 8. Adaptation: eq. 30-31 / 102-103 (rigid bodies), 39-40 (ψ), 121-126
    (cylinders), all by the projection function (:mod:`vdc.adaptation`).
 9. Virtual power flows (Definition 4) at every cutting point, with the
@@ -46,7 +46,7 @@ from vdc.rigid import RigidBodyParams
 from vdc import planar as pl
 from vdc.adaptation import AdaptedParameter, ProjectionAdapter
 from systems.crane.controllers.vdc.chain import BODIES, BODY_FRAMES, Configuration, backward, vpfs
-from systems.crane.controllers.vdc.cylinder import CylinderGains, CylinderLaw
+from vdc.subsystems.cylinder import CylinderGains, CylinderLaw
 from systems.crane.controllers.vdc.kinematics import CraneKinematics
 from systems.crane.measurements import CraneMeasurements
 from systems.crane.controllers.vdc.reference import CraneTask
@@ -58,7 +58,7 @@ class CraneVDCGains:
 
     Table I (seed 001): ``K_A`` = 500 I (s N/m, here all three planar rows),
     ``lambda_chi`` = 5 1/s, ``a_f`` = 2.4e-4 m/(s N), and the cylinders' k_x,
-    k_f (:class:`systems.crane.controllers.vdc.cylinder.CylinderGains`).  CHOSEN (not in the paper):
+    k_f (:class:`vdc.subsystems.cylinder.CylinderGains`).  CHOSEN (not in the paper):
 
     Attributes
     ----------
