@@ -86,24 +86,12 @@ class Algebra:
     dot: Callable
 
 
-def _add3(a, b):
-    return (a[0] + b[0], a[1] + b[1], a[2] + b[2])
-
-
-def _sub3(a, b):
-    return (a[0] - b[0], a[1] - b[1], a[2] - b[2])
-
-
-def _scale3(k, a):
-    return (k * a[0], k * a[1], k * a[2])
-
-
 def _dot3(a, b):
     return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
 
 
 #: Planar ``(x, y, z-rotation)`` tuples with :class:`vdc.planar.PlanarTransform` (the boom, the crane).
-PLANAR = Algebra("planar", (0.0, 0.0, 0.0), _add3, _sub3, _scale3, _pl.transform_force, _pl.transform_velocity,
+PLANAR = Algebra("planar", (0.0, 0.0, 0.0), _pl.add, _pl.sub, _pl.scale, _pl.transform_force, _pl.transform_velocity,
                  _pl.virtual_power_flow, _dot3)
 
 

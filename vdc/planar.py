@@ -36,6 +36,7 @@ __all__ = [
     "PlanarFrame",
     "PlanarTransform",
     "Vec3",
+    "add",
     "as_matrix",
     "compose",
     "frame_transform",
@@ -44,6 +45,8 @@ __all__ = [
     "planar_transform",
     "regressor",
     "regressor_product",
+    "scale",
+    "sub",
     "theta_vector",
     "transform_force",
     "transform_velocity",
@@ -131,6 +134,21 @@ def transform_velocity(t: PlanarTransform, v_a: Vec3) -> Vec3:
     px = vx - w * ry
     py = vy + w * rx
     return (c * px + s * py, c * py - s * px, w)
+
+
+def add(a: Vec3, b: Vec3) -> Vec3:
+    """``a + b``."""
+    return (a[0] + b[0], a[1] + b[1], a[2] + b[2])
+
+
+def sub(a: Vec3, b: Vec3) -> Vec3:
+    """``a − b``."""
+    return (a[0] - b[0], a[1] - b[1], a[2] - b[2])
+
+
+def scale(k: float, a: Vec3) -> Vec3:
+    """``k a``."""
+    return (k * a[0], k * a[1], k * a[2])
 
 
 def compose(t_ab: PlanarTransform, t_bc: PlanarTransform) -> PlanarTransform:

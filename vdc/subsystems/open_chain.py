@@ -58,6 +58,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from vdc.spatial import u_matrix
 from vdc.subsystems.rigid_body import required_net_force
+from vdc.subsystems.rigid_object import RigidObject
 
 __all__ = [
     "ElectricJointParams",
@@ -358,7 +359,7 @@ def chain_required_torques(u: NDArray[np.float64], qd: NDArray[np.float64], qd_r
 
 
 @dataclass(frozen=True)
-class RevoluteLink:
+class RevoluteLink(RigidObject):
     """A link with the revolute joint at its base cut, as a node of a :class:`vdc.graph.Graph`.
 
     The base cut's frame is fixed to the upstream part and shares the joint's
@@ -382,9 +383,6 @@ class RevoluteLink:
         Its frame {B_k}.
     """
 
-    name: str
-    frame: str
-
     def _twist(self, graph, rate):
         if graph.algebra.name == "planar":
             return (0.0, 0.0, rate)
@@ -403,11 +401,7 @@ class RevoluteLink:
 
     def backward(self, graph, sample, tip_forces):
         a = graph.algebra
-        net = sample.net(self.name)
-        f = net
-        for c in graph.tip_cuts(self.name):
-            f = a.add(f, a.scale(sample.weight(c.name),
-                                 a.transform_force(sample.transform(self.frame, c.name), tip_forces[c.name])))
+        net, f = self.frame_force(graph, sample, tip_forces)
         base = a.transform_force(sample.transform(graph.base_cut(self.name).name, self.frame), f)
         return base, {"net": net, "link": f, "joint": float(f[-1])}
 

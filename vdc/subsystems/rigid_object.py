@@ -44,13 +44,19 @@ class RigidObject:
             out[c.name] = a.transform_velocity(sample.transform(self.frame, c.name), v_o)
         return out
 
-    def backward(self, graph, sample, tip_forces):
+    def frame_force(self, graph, sample, tip_forces):
+        """``(^O F*, ^O F*  + Σ_T δ_T ^O U_T ^T F)``: the net force and what the base cut must give, in {O}."""
         a = graph.algebra
         net = sample.net(self.name)
         f = net
         for c in graph.tip_cuts(self.name):
             f = a.add(f, a.scale(sample.weight(c.name), a.transform_force(sample.transform(self.frame, c.name),
                                                                             tip_forces[c.name])))
+        return net, f
+
+    def backward(self, graph, sample, tip_forces):
+        net, f = self.frame_force(graph, sample, tip_forces)
+        a = graph.algebra
         return a.transform_force(sample.transform(graph.base_cut(self.name).name, self.frame), f), {"net": net}
 
     def net_power(self, graph, v_r, v, f_r, f):

@@ -38,21 +38,9 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from vdc.planar import transform_force
+from vdc.planar import add as _add, scale as _scale, sub as _sub, transform_force
 
 __all__ = ["TriangleChain", "solve3", "triangle_forces"]
-
-
-def _add(a, b):
-    return (a[0] + b[0], a[1] + b[1], a[2] + b[2])
-
-
-def _sub(a, b):
-    return (a[0] - b[0], a[1] - b[1], a[2] - b[2])
-
-
-def _scale(k, a):
-    return (k * a[0], k * a[1], k * a[2])
 
 
 def solve3(cols, rhs):
