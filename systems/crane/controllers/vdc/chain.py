@@ -247,16 +247,16 @@ def vpfs(vr: dict, v: dict, fr: dict, fa: dict) -> dict[str, float]:
     (chain 2), TO1 and chain 1's (T3, T4, B3, B4, BO0), plus the actuator terms
     ``(ẋ_r − ẋ)(f_cr − f_c)`` of Lemma 2 (eq. 130).
     """
-    out: dict[str, float] = {}
+    cut = GRAPH.vpfs(vr, v, fr["pass"], fa["pass"])  # the five cuts of the graph
+    out: dict[str, float] = {"vpf_g": cut["G"]}
     vp = pl.virtual_power_flow
-    out["vpf_g"] = vp(vr["G"], v["G"], fr["O2_contact"], fa["O2_contact"])
     for k, t, bo in ((2, "TO2", "BO1"), (1, "TO1", "BO0")):
-        ch_r, ch = fr[f"chain{k}"], fa[f"chain{k}"]
-        out[f"vpf_{t.lower()}"] = vp(vr[t], v[t], fr[t], fa[t])
+        ch_r, ch = fr[f"chain{k}"], fa[f"chain{k}"]  # inside each closed chain (eq. 143-144)
+        out[f"vpf_{t.lower()}"] = cut[t]
         out[f"vpf_t3_{k}"] = vp(vr[t], v[t], ch_r["T3"], ch["T3"])
         out[f"vpf_t4_{k}"] = vp(vr[t], v[t], ch_r["T4"], ch["T4"])
         out[f"vpf_b3_{k}"] = vp(vr[bo], v[bo], ch_r["B3"], ch["B3"])
         out[f"vpf_b4_{k}"] = vp(vr[bo], v[bo], ch_r["B4"], ch["B4"])
-        out[f"vpf_{bo.lower()}"] = vp(vr[bo], v[bo], ch_r["BO"], ch["BO"])
+        out[f"vpf_{bo.lower()}"] = cut[bo]
         out[f"vpf_act_{k}"] = (vr[f"xdot{k}"][0] - v[f"xdot{k}"][0]) * (ch_r["f_c"] - ch["f_c"])
     return out
