@@ -149,6 +149,41 @@ def description() -> str:
             f"{platform.machine()}, Python {sys.version.split()[0]}")
 
 
+#: The libraries a run's numbers depend on, as their distributions are named (``pip show NAME``).
+LIBRARIES = ("mujoco", "numpy", "scipy", "numba", "rerun-sdk")
+
+
+@functools.cache
+def library_versions() -> dict[str, str]:
+    """The installed version of each of :data:`LIBRARIES` (``"missing"`` where not installed).
+
+    Read from the installed distributions' metadata (nothing is imported);
+    ``metrics.json`` records them (``versions``) and a replay that differs
+    from its run names the ones that changed (:mod:`scenarios.replay`).
+    """
+    from importlib import metadata
+
+    out = {}
+    for name in LIBRARIES:
+        try:
+            out[name] = metadata.version(name)
+        except metadata.PackageNotFoundError:
+            out[name] = "missing"
+    return out
+
+
+def version_differences(recorded: object) -> list[str]:
+    """``"NAME RECORDED here INSTALLED"`` for each library whose recorded version differs from this one's.
+
+    ``recorded``: a run's ``metrics["versions"]`` (a mapping; anything else gives no difference).
+    """
+    if not isinstance(recorded, dict):
+        return []
+    now = library_versions()
+    return [f"{name} {recorded[name]} (this environment: {now.get(name, 'missing')})"
+            for name in recorded if isinstance(recorded[name], str) and recorded[name] != now.get(name, "missing")]
+
+
 def stamp() -> dict[str, str]:
     """What an exact reference records about the environment it was made in."""
     return {"fingerprint": fingerprint(), "environment": description()}

@@ -8,8 +8,10 @@ more through its scenario's setup from what ``metrics.json`` records
 adaptation where the system declares them, the plant options and the
 scenario options it names), simulates it and logs ``qpos`` per control
 sample.  The replay is checked against every column of the run's own
-``timeseries.csv`` and refused when they differ (e.g. a run with options
-that ``metrics.json`` does not record; the refusal names them).  Nothing
+``timeseries.csv`` and refused when they differ: the refusal names the
+library versions that differ from the run's (``metrics.json`` records
+them, :func:`scenarios.numerics.library_versions`), else the options that
+``metrics.json`` does not record.  Nothing
 here knows a system: everything comes from the
 :class:`scenarios.system.System` the run's scenario belongs to.
 """
@@ -189,9 +191,22 @@ def replay(run_dir: Path, *, check: bool = True, tolerance: float = 1e-6) -> Rep
         err, worst = csv_difference(csv, system.signals.series_from_log(log))
         if err > tolerance:
             raise ReplayError(f"the replay of {run_dir} differs from its timeseries.csv ({worst!r} by {err:.3g}):"
-                              f" the run used options that metrics.json does not record"
-                              + (f" ({note})" if note else ""))
+                              f" {_cause(metrics, note)}")
     return Replay(setup.plant.model, log.t, qpos, metrics, system.camera, err, worst)
+
+
+def _cause(metrics: dict, note: str | None) -> str:
+    """Why a replay differs from its run: the library versions that changed, else unrecorded options."""
+    from scenarios.numerics import version_differences
+
+    changed = version_differences(metrics.get("versions"))
+    if changed:
+        return ("the run was made with other library versions: " + ", ".join(changed)
+                + "; install the run's versions (pip install -c constraints.txt -e .) or run it again here")
+    cause = "the run used options that metrics.json does not record"
+    if "versions" not in metrics:
+        cause += " or other library versions (its metrics.json records none)"
+    return cause + (f" ({note})" if note else "")
 
 
 def csv_difference(csv: Path, series: dict) -> tuple[float, str | None]:

@@ -259,8 +259,10 @@ def run(config: RunConfig, *, progress: Callable[[float], None] | None = None,
     duration = config.duration_s if config.duration_s is not None else setup.duration_s
     check_size(config, duration, simulation.control_period_s, simulation.n_substeps)
     if directory is None:
+        loop_start = time.perf_counter()
         log = simulation.run(duration, progress=progress, chunk_samples=chunk_samples)
-        series, metrics, wall = _measure(config, setup, log, run_id, start)
+        loop = (loop_start, time.perf_counter())
+        series, metrics, wall = _measure(config, setup, log, run_id, start, loop)
         return RunResult(config=config, metrics=metrics, series=series, log=log, out_dir=None, wall_s=wall,
                          run_id=run_id, notes=_notes(config, setup, metrics))
     log = None
@@ -271,9 +273,11 @@ def run(config: RunConfig, *, progress: Callable[[float], None] | None = None,
                 # Opened before the loop: the body poses go into it chunk by chunk instead of memory.
                 writer = open_run_recording(tmp / "recording.rrd", config, setup, recording_id=run_id,
                                             shown=directory.target / "recording.rrd", chunk_rows=chunk_samples)
+            loop_start = time.perf_counter()
             log = simulation.run(duration, progress=progress, chunk_samples=chunk_samples,
                                  pose_sink=writer.poses if writer is not None else None)
-            series, metrics, wall = _measure(config, setup, log, run_id, start)
+            loop = (loop_start, time.perf_counter())
+            series, metrics, wall = _measure(config, setup, log, run_id, start, loop)
             _write_files(tmp, directory.target, _output_files(config, setup, log, series, metrics, run_id=run_id,
                                                               writer=writer, chunk_samples=chunk_samples))
             directory.commit()
@@ -297,12 +301,23 @@ def run(config: RunConfig, *, progress: Callable[[float], None] | None = None,
                      run_id=run_id, notes=_notes(config, setup, metrics))
 
 
-def _measure(config: RunConfig, setup: Setup, log: SimulationLog, run_id: str, start: float):
+def _measure(config: RunConfig, setup: Setup, log: SimulationLog, run_id: str, start: float,
+             loop: tuple[float, float]):
+    """The series and the metrics with how the run went: ``wall_s`` (set-up, loop and metrics, from
+    :func:`run`'s start), ``real_time_factor`` (simulated time over ``wall_s``), ``setup_s`` (building the
+    scenario and opening the recording, before the first step), ``loop_real_time_factor`` (simulated
+    time over the loop's wall time alone) and ``versions`` (:func:`scenarios.numerics.library_versions`)."""
+    from scenarios.numerics import library_versions
+
     series = config.system.signals.series_from_log(log)
     metrics = _identified(run_metrics(config, setup, log, series), run_id, partial=False)
     wall = time.perf_counter() - start
+    loop_s = loop[1] - loop[0]
     metrics["wall_s"] = wall
     metrics["real_time_factor"] = metrics["duration_s"] / wall if wall > 0 else float("nan")
+    metrics["setup_s"] = loop[0] - start
+    metrics["loop_real_time_factor"] = metrics["duration_s"] / loop_s if loop_s > 0 else float("nan")
+    metrics["versions"] = dict(library_versions())
     return series, metrics, wall
 
 

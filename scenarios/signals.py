@@ -351,6 +351,14 @@ def format_summary(metrics: Mapping, rows: Sequence[Metric], *, title: str) -> s
     lines = [title]
     for m in rows:
         value = metrics.get(m.key)
-        if value is not None:
-            lines.append(f"  {m.label:<44} {value:>10.4g} {m.unit}")
+        if value is None:
+            continue
+        if m.key == "real_time_factor" and metrics.get("loop_real_time_factor") is not None:
+            # The whole run's factor includes the set-up: the loop's and the set-up's apart.
+            lines.append(f"  {m.label + ' (whole run)':<44} {value:>10.4g} {m.unit}")
+            lines.append(f"  {m.label + ' (simulation loop)':<44} {metrics['loop_real_time_factor']:>10.4g} {m.unit}")
+            if metrics.get("setup_s") is not None:
+                lines.append(f"  {'set-up before the first step':<44} {metrics['setup_s']:>10.4g} s")
+            continue
+        lines.append(f"  {m.label:<44} {value:>10.4g} {m.unit}")
     return "\n".join(lines)

@@ -98,7 +98,7 @@ DEFAULT_GOALS: dict[str, dict[str, Any]] = {"finite": {"equals": True}}
 
 #: Run metrics that depend on the wall clock or the run's identity, left out of the rows (only ``wall_s``,
 #: the variant's own, is kept) so that the same spec gives the same table.
-WALL_CLOCK_METRICS = frozenset({"run_id", "wall_s", "real_time_factor"})
+WALL_CLOCK_METRICS = frozenset({"run_id", "wall_s", "real_time_factor", "setup_s", "loop_real_time_factor"})
 
 FIRST_COLUMNS = ("variant", "controller", "plant_variant", "sample", "seed", "status", "pass", "failed_goals",
                  "error", "wall_s")

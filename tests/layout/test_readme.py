@@ -50,8 +50,16 @@ def test_the_readme_is_short():
 
 def test_the_readme_test_command_is_what_ci_runs():
     command = next(line for line in README.read_text(encoding="utf-8").splitlines()
-                   if "pip install -q -c constraints.txt" in line)
+                   if "pip install -q -c constraints.txt" in line and "[dev]" in line)
     assert command in (ROOT / ".ci" / "run").read_text(encoding="utf-8").splitlines()
+
+
+def test_every_readme_install_uses_the_tested_set():
+    """Both quick-start commands install constraints.txt's versions (one set of libraries in .venv, the
+    README's numbers on a fresh machine)."""
+    installs = [line for line in README.read_text(encoding="utf-8").splitlines() if "pip install" in line]
+    assert len(installs) >= 2
+    assert all("-c constraints.txt" in line for line in installs), installs
 
 
 def _slug(heading: str) -> str:
