@@ -24,6 +24,8 @@ Commands (stable; tests and tooling rely on them):
     one control period and at most :data:`scenarios.runner.MAX_SAMPLES`
     control samples (600 s at 500 Hz); a ``--duration`` shorter than the
     scenario's own that leaves metrics null says so in one warning line.
+``export RUN_DIR --format mat|parquet [--out FILE]``
+    A run as ``RUN_DIR/timeseries.mat`` (Matlab) or ``.parquet`` (pandas) (:mod:`scenarios.export`).
 ``eig SYSTEM [--closed-loop] [--json]``
     Eigenvalues of the MuJoCo model linearised by finite differences
     (:mod:`scenarios.linearize`), open loop or with the linear controller.
@@ -226,6 +228,10 @@ def build_parser() -> argparse.ArgumentParser:
 
     _render_arguments(p)
 
+    from scenarios.export import add_arguments as _export_arguments
+
+    _export_arguments(sub.add_parser("export", help="a run as a MAT (Matlab) or Parquet (pandas) file"))
+
     from scenarios import sweep as _sweep
 
     _sweep.add_arguments(sub.add_parser("sweep", help="grid / Monte Carlo sweep on Dask distributed"))
@@ -321,6 +327,10 @@ def _main(argv: list[str]) -> int:
         from scenarios.render import command as render_command
 
         return render_command(args, _subparser(parser, "render"))
+    if args.command == "export":
+        from scenarios.export import command as export_command
+
+        return export_command(args, _subparser(parser, "export"))
     if args.command == "sweep":
         from scenarios.sweep import command as sweep_command
 
