@@ -343,31 +343,6 @@ def _main(argv: list[str]) -> int:
     return EXIT_USAGE
 
 
-class _ProgressBar:
-    """A one-line progress bar on stderr."""
-
-    def __init__(self, label: str, width: int = 40) -> None:
-        self.label, self.width, self._last = label, width, -1
-        self.open = False  # a bar is on the line (no newline yet)
-
-    def __call__(self, fraction: float) -> None:
-        filled = int(self.width * fraction)
-        if filled == self._last and fraction < 1.0:
-            return
-        self._last = filled
-        sys.stderr.write(f"\r{self.label} [{'#' * filled}{'.' * (self.width - filled)}] {100 * fraction:5.1f}%")
-        self.open = True
-        if fraction >= 1.0:
-            sys.stderr.write("\n")
-            self.open = False
-        sys.stderr.flush()
-
-    def end_line(self) -> None:
-        if self.open:
-            sys.stderr.write("\n")
-            self.open = False
-
-
 def _key_values(items: list[str], what: str, parser: argparse.ArgumentParser) -> dict:
     """``KEY=VALUE`` strings as a dict; values as int, float, true/false/none or text."""
     out: dict = {}
@@ -484,8 +459,9 @@ def _run(args, parser: argparse.ArgumentParser) -> int:
         )
     except (ValueError, TypeError) as exc:
         parser.error(str(exc))
-    show = not args.no_progress and sys.stderr.isatty()
-    bar = _ProgressBar(args.name) if show else None
+    from scenarios.progress import FractionBar, shown
+
+    bar = FractionBar(args.name) if shown(not args.no_progress) else None
     try:
         result = run(config, progress=bar)
     except RunConfigError as exc:

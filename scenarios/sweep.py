@@ -603,26 +603,23 @@ def finish_row(row: dict, spec: SweepSpec) -> dict:
 
 
 class _Bar:
+    """The sweep's progress: variants done of all, failures and time left (:func:`scenarios.progress.bar`)."""
+
     def __init__(self, total: int, enabled: bool) -> None:
+        from scenarios.progress import bar
+
         self.total, self.done, self.failed = total, 0, 0
-        self.enabled = enabled and sys.stderr.isatty()
-        self.start = time.perf_counter()
+        self._bar = bar(total, "sweep", unit="variant", enabled=enabled)
 
     def update(self, ok: bool) -> None:
         self.done += 1
         self.failed += 0 if ok else 1
-        if self.enabled:
-            frac = self.done / max(self.total, 1)
-            n = int(30 * frac)
-            el = time.perf_counter() - self.start
-            eta = el / frac - el if frac > 0 else 0
-            sys.stderr.write(f"\r[{'#' * n}{'.' * (30 - n)}] {self.done}/{self.total} "
-                             f"({self.failed} failed) {el:5.0f}s eta {eta:4.0f}s")
-            sys.stderr.flush()
+        self._bar.update(1)
+        if self.failed:
+            self._bar.set_postfix_str(f"{self.failed} failed")
 
     def close(self) -> None:
-        if self.enabled:
-            sys.stderr.write("\n")
+        self._bar.close()
 
 
 def _read_jsonl(path: Path) -> list[dict]:

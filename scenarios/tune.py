@@ -356,6 +356,9 @@ def run_tune(spec: TuneSpec, out_file: str | os.PathLike, *, workers: int | None
         best = (math.inf, base, None)
         base_f = None
         n_eval = 0
+        from scenarios.progress import bar as progress_bar
+
+        bar = progress_bar(gens, "tune", unit="generation", enabled=progress)
         for g in range(gens):
             xs = es.ask()
             cands = [spec.decode(x) for x in xs]
@@ -379,11 +382,9 @@ def run_tune(spec: TuneSpec, out_file: str | os.PathLike, *, workers: int | None
             es.tell(xs, fs)
             history.append({"generation": g, "best_f": float(min(fs)), "median_f": float(np.median(fs)),
                             "best_so_far": float(best[0])})
-            if progress and sys.stderr.isatty():
-                sys.stderr.write(f"\rgeneration {g + 1}/{gens}: best {best[0]:.4g} (base {base_f:.4g})")
-                sys.stderr.flush()
-        if progress and sys.stderr.isatty():
-            sys.stderr.write("\n")
+            bar.update(1)
+            bar.set_postfix_str(f"best {best[0]:.4g} (base {base_f:.4g})")
+        bar.close()
     finally:
         if own_client is not None:
             own_client.close()
