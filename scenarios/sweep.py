@@ -64,11 +64,14 @@ goals it missed, the error if it raised, its wall time, its parameters, its
 metrics; one column per parameter, named as the spec names it: a metric that
 only repeats a parameter's value in every row, the run's echo of its
 configuration such as ``tip_mass_kg`` and ``plant_tip_mass_kg`` for
-``plant.tip_mass_kg``, is left out; a missing value — not reported, null or
-NaN — is an empty cell), ``results.jsonl`` (the rows in the order they finished, appended as
+``plant.tip_mass_kg``, is left out; a cell without a value — a metric not
+reported, null or NaN, no missed goal, no error — is ``nan``, never empty,
+so that ``pandas.read_csv`` reads every such cell as NaN), ``results.jsonl`` (the rows in the order they finished, appended as
 they finish; ``--resume`` reads it), ``spec.json``, ``summary.json`` (pass
 rates per controller and goal, metric quantiles, the worst variants) and
-``summary.png`` (needs the ``plot`` extra).
+``summary.png`` (needs the ``plot`` extra: each goal metric per controller and
+against each numeric parameter, the goal's threshold drawn, every variant
+green where it meets that goal and red where it misses it).
 """
 
 from __future__ import annotations
@@ -638,7 +641,8 @@ def _read_jsonl(path: Path) -> list[dict]:
 
 
 def write_results_csv(path: Path, rows: list[dict], spec: SweepSpec) -> None:
-    """``results.csv``: one row per variant, one column per parameter (echoes left out), empty = missing."""
+    """``results.csv``: one row per variant, one column per quantity (a parameter's echoes left out), ``nan``
+    where a cell has no value."""
     rows = sorted(rows, key=lambda r: r["variant"])
     params = [k for k, _ in spec.parameters]
     echoes = echo_columns(rows, spec)
@@ -682,12 +686,16 @@ def _same(a, b) -> bool:
     return a == b
 
 
+#: The text of a ``results.csv`` cell without a value (what pandas reads as NaN).
+MISSING_CELL = "nan"
+
+
 def _cell(v):
-    """A CSV cell: missing, None and NaN are all the empty cell; floats in full precision."""
-    if v is None:
-        return ""
+    """A CSV cell: missing, None, NaN and empty text are all :data:`MISSING_CELL`; floats in full precision."""
+    if v is None or (isinstance(v, str) and not v):
+        return MISSING_CELL
     if isinstance(v, (float, np.floating)):
-        return "" if math.isnan(v) else repr(float(v))
+        return MISSING_CELL if math.isnan(v) else repr(float(v))
     if isinstance(v, np.generic):
         return v.item()
     return v
@@ -865,8 +873,41 @@ def _table_metrics(scenario: str) -> tuple[tuple[str, str], ...]:
     return tuple(system_of(scenario).sweep.table_metrics)
 
 
+#: The summary figure's largest grid: goal metrics (rows) and numeric parameters (columns besides the first).
+FIGURE_MAX_METRICS, FIGURE_MAX_PARAMETERS = 4, 4
+_PASS_COLOUR, _FAIL_COLOUR, _NO_GOAL_COLOUR = "tab:green", "tab:red", "tab:blue"
+
+
+def _numeric(v) -> bool:
+    return isinstance(v, (int, float, np.integer, np.floating)) and not isinstance(v, (bool, np.bool_)) \
+        and math.isfinite(float(v))
+
+
+def goal_text(metric: str, bounds) -> str:
+    """A goal in words: ``valve_saturation_fraction <= 0``, ``|final_boom_angle_error_deg| <= 0.1``, ``finite = True``."""
+    parts = []
+    for kind, b in dict(bounds).items():
+        parts.append({"abs_max": f"|{metric}| <= {b:g}" if _numeric(b) else f"|{metric}| <= {b}",
+                      "max": f"{metric} <= {b:g}" if _numeric(b) else f"{metric} <= {b}",
+                      "min": f"{metric} >= {b:g}" if _numeric(b) else f"{metric} >= {b}"}.get(kind, f"{metric} = {b}"))
+    return ", ".join(parts)
+
+
+def _thresholds(bounds) -> list[float]:
+    out = []
+    for kind, b in dict(bounds).items():
+        if kind in ("max", "min") and _numeric(b):
+            out.append(float(b))
+        elif kind == "abs_max" and _numeric(b):
+            out += [float(b), -float(b)]
+    return out
+
+
 def write_figure(path: Path, rows: list[dict], spec: SweepSpec) -> tuple[Path | None, str | None]:
-    """``summary.png``: the goal metrics' distributions per controller, and each against every parameter."""
+    """``summary.png``: each numeric goal metric (rows of panels) per controller (first column) and against each
+    numeric swept parameter; the goal's threshold as a dashed line, each variant green where it meets that goal
+    and red where it misses it (a cross where the run failed).  A panel without a finite value says so; a goal
+    that is not numeric (``finite = true``) is named in the title with its pass count instead of drawn."""
     try:
         import matplotlib
 
@@ -874,32 +915,65 @@ def write_figure(path: Path, rows: list[dict], spec: SweepSpec) -> tuple[Path | 
         import matplotlib.pyplot as plt
     except ImportError:
         return None, "summary.png skipped: matplotlib is missing (pip install -e '.[plot]')"
-    first = [m for m, _ in _table_metrics(spec.scenario)]
-    first += [k for k, _ in spec.goal_items() if k not in first]
-    metrics = [m for m in first if any(isinstance(r.get(m), float) for r in rows)][:4]
-    params = [k for k, v in spec.parameters if not (isinstance(v, Grid) and len(v.values) == 1)][:8]
+    goals = dict(spec.goal_items())
+    candidates = [k for k in goals] + [m for m, _ in _table_metrics(spec.scenario) if m not in goals]
+    metrics = [m for m in candidates if any(_numeric(r.get(m)) for r in rows)][:FIGURE_MAX_METRICS]
     if not metrics:
         return None, "summary.png skipped: no numeric metrics"
+    params = [k for k, v in spec.parameters if not (isinstance(v, Grid) and len(v.values) == 1)
+              and any(_numeric(r.get(k)) for r in rows)][:FIGURE_MAX_PARAMETERS]
     ncols = 1 + len(params)
-    fig, axes = plt.subplots(len(metrics), ncols, figsize=(3.2 * ncols, 2.6 * len(metrics)), squeeze=False)
+    fig, axes = plt.subplots(len(metrics), ncols, figsize=(3.4 * ncols, 2.7 * len(metrics)), squeeze=False)
+    controllers = list(spec.controllers)
+    markers = "osD^v<>p*h"
     for i, m in enumerate(metrics):
-        for c in spec.controllers:
-            rs = [r for r in rows if r["controller"] == c and isinstance(r.get(m), (int, float))
-                  and not isinstance(r.get(m), bool) and math.isfinite(r[m])]
-            vals = [r[m] for r in rs]
-            if vals:
-                axes[i, 0].hist(vals, bins=20, alpha=0.6, label=c)
-            for j, p in enumerate(params):
-                xs = [r.get(p) for r in rs]
-                if all(isinstance(x, (int, float)) for x in xs):
-                    axes[i, j + 1].plot(xs, vals, ".", label=c)
-        axes[i, 0].set_ylabel(m, fontsize=7)
-        if axes[i, 0].get_legend_handles_labels()[0]:
-            axes[i, 0].legend(fontsize=7)
-        for j, p in enumerate(params):
-            if i == len(metrics) - 1:
-                axes[i, j + 1].set_xlabel(p, fontsize=7)
-    axes[0, 0].set_title(f"{spec.name}: {spec.scenario}", fontsize=8)
+        bounds = goals.get(m)
+
+        def ok(r) -> bool:  # the row meets this metric's goal (every row, where it is no goal)
+            return bounds is None or (r["status"] == "ok" and m not in str(r.get("failed_goals") or "").split(";"))
+
+        for j in range(ncols):
+            ax = axes[i, j]
+            drawn = 0
+            for ci, c in enumerate(controllers):
+                rs = [r for r in rows if r["controller"] == c and _numeric(r.get(m))]
+                if j == 0:
+                    xs = [ci + 0.25 * ((k % 7) - 3) / 3 for k in range(len(rs))]  # a strip per controller
+                else:
+                    rs = [r for r in rs if _numeric(r.get(params[j - 1]))]
+                    xs = [float(r[params[j - 1]]) for r in rs]
+                colours = [_NO_GOAL_COLOUR if bounds is None else _PASS_COLOUR if ok(r) else _FAIL_COLOUR
+                           for r in rs]
+                ax.scatter(xs, [float(r[m]) for r in rs], c=colours, s=14, marker=markers[ci % len(markers)],
+                           edgecolors="none")
+                drawn += len(rs)
+            if drawn == 0:
+                ax.text(0.5, 0.5, "no finite value", ha="center", va="center", transform=ax.transAxes, fontsize=8)
+                ax.set_xticks([])
+                ax.set_yticks([])
+            for y in _thresholds(bounds or {}):
+                ax.axhline(y, color="k", ls="--", lw=0.8)
+            if j == 0:
+                ax.set_xticks(range(len(controllers)))
+                ax.set_xticklabels(controllers, fontsize=7)
+                ax.set_xlim(-0.6, len(controllers) - 0.4)
+                label = goal_text(m, bounds) if bounds is not None else f"{m} (no goal)"
+                ax.set_ylabel(label, fontsize=7)
+            elif i == len(metrics) - 1:
+                ax.set_xlabel(params[j - 1], fontsize=7)
+            ax.tick_params(labelsize=6)
+    other = [k for k in goals if k not in metrics]
+    counts = []
+    for k in other:
+        passed = sum(1 for r in rows if r["status"] == "ok" and k not in str(r.get("failed_goals") or "").split(";"))
+        counts.append(f"{goal_text(k, goals[k])}: {passed}/{len(rows)} pass")
+    passed_all = sum(bool(r["pass"]) for r in rows)
+    title = f"{spec.name} on {spec.scenario}: {passed_all}/{len(rows)} variants meet every goal " \
+            f"(green: meets the row's goal, red: misses it, blue: no goal; dashed: threshold; " \
+            f"markers: {', '.join(controllers)})"
+    if counts:
+        title += "\n" + "; ".join(counts)
+    fig.suptitle(title, fontsize=8)
     fig.tight_layout()
     fig.savefig(path, dpi=80)
     plt.close(fig)
@@ -911,8 +985,9 @@ def format_summary(summary: dict) -> str:
              f"({summary.get('ran', 0)} run, {summary.get('skipped', 0)} kept), {summary.get('wall_s', 0):.1f} s"]
     for c, e in summary["controllers"].items():
         lines.append(f"  {c}: pass {e['passed']}/{e['rows']} ({100 * e['pass_rate']:.0f} %), errors {e['errors']}")
+        goals = dict(summary.get("goals") or {})
         for g, rate in e["goal_pass_rate"].items():
-            lines.append(f"    {g:<34} {100 * rate:5.1f} %")
+            lines.append(f"    pass rate {goal_text(g, goals.get(g, {})):<44} {100 * rate:5.1f} %")
     return "\n".join(lines)
 
 

@@ -200,10 +200,13 @@ def test_csv_echo_columns_and_missing_values(tmp_path):
         assert echo not in header
     assert header.count("plant.tip_mass_kg") == 1 and header.count("hydraulics.friction_scale") == 1
     assert "segments" in header and "controller_tip_mass_kg" in header  # echoes of no swept parameter
+    # Issue 28 (the newcomer's first hour): a cell without a value is `nan`, never empty (it used to be the
+    # empty cell; a table mixing both read as two kinds of missing), so pandas reads every one as NaN.
     cells = [c for r in body for c in r]
-    assert "nan" not in cells and "None" not in cells
+    assert "" not in cells and "None" not in cells
     col = header.index("residual_tip_vibration_p2p_mm")
-    assert [r[col] for r in body] == ["", ""] and [r[header.index("kp_v_per_m")] for r in body] == ["", ""]
+    assert [r[col] for r in body] == ["nan", "nan"] and [r[header.index("kp_v_per_m")] for r in body] == ["nan"] * 2
+    assert [r[header.index("error")] for r in body] == ["nan", "nan"]  # no error: nan, not an empty cell
 
 
 # -- a 2-variant sweep on every system ----------------------------------------------------------------------
@@ -245,7 +248,7 @@ def test_two_variant_sweep_varies_a_gain_and_a_plant_option(name, client, tmp_pa
     assert [float(r[gain.name]) for r in rows] == [v0, v1]
     assert {float(r[plant.name]) for r in rows} == {pv}
     assert plant.path[0] not in rows[0]  # the echo is the parameter's column, not a second one
-    assert not any(v in ("nan", "None") for r in rows for v in r.values())
+    assert not any(v in ("", "None") for r in rows for v in r.values())  # issue 28: nan, never an empty cell
     assert rows[0]["pass"] == "True"
 
 
