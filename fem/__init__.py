@@ -19,21 +19,42 @@ removed.  The flexible partition ``q = [v1, ..., φN]`` is what
 :attr:`FEModel.m_qq`, :attr:`FEModel.k_qq` and the simulations use.
 """
 
-from fem import analytic
-from fem.assembly import FEModel, assemble
-from fem.beam import BeamFE
-from fem.damping import modal_damping_ratios, rayleigh_coefficients, rayleigh_damping
-from fem.elements import (
-    element_gravity_load,
-    element_mass_matrix,
-    element_stiffness_matrix,
-    tip_mass_matrix,
-)
-from fem.loads import DEFAULT_GRAVITY_M_S2, gravity_load, gravity_potential_j, tip_force_load
-from fem.modal import Modes, modal_analysis
-from fem.simulate import BeamResponse, mechanical_energy_j, simulate_clamped, simulate_rotating
+import importlib
+
+# Eager: the function shares its submodule's name, and a later ``import fem.state_space`` must not rebind it.
 from fem.state_space import INPUT_NAMES, OUTPUT_KINDS, output_matrix, state_space
-from fem.static import StaticDeflection, static_deflection
+
+#: Public name -> the submodule that defines it.  Imported on first use (PEP 562), so that a module that needs
+#: one constant (``fem.constants``) does not pay for scipy.optimize and scipy.integrate (``analytic``,
+#: ``simulate``): a run's start-up.
+_WHERE = {
+    "FEModel": "assembly", "assemble": "assembly",
+    "BeamFE": "beam",
+    "modal_damping_ratios": "damping", "rayleigh_coefficients": "damping", "rayleigh_damping": "damping",
+    "element_gravity_load": "elements", "element_mass_matrix": "elements", "element_stiffness_matrix": "elements",
+    "tip_mass_matrix": "elements",
+    "DEFAULT_GRAVITY_M_S2": "loads", "gravity_load": "loads", "gravity_potential_j": "loads",
+    "tip_force_load": "loads",
+    "Modes": "modal", "modal_analysis": "modal",
+    "BeamResponse": "simulate", "mechanical_energy_j": "simulate", "simulate_clamped": "simulate",
+    "simulate_rotating": "simulate",
+    "StaticDeflection": "static", "static_deflection": "static",
+}
+
+
+def __getattr__(name: str):
+    if name == "analytic":
+        return importlib.import_module("fem.analytic")
+    if name in _WHERE:
+        value = getattr(importlib.import_module(f"fem.{_WHERE[name]}"), name)
+        globals()[name] = value
+        return value
+    raise AttributeError(f"module 'fem' has no attribute {name!r}")
+
+
+def __dir__() -> list[str]:
+    return sorted(set(globals()) | set(__all__))
+
 
 __all__ = [
     "DEFAULT_GRAVITY_M_S2",

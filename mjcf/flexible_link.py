@@ -49,7 +49,6 @@ import numpy as np
 
 from fem.constants import GRAVITY_M_S2
 import scipy.linalg
-import scipy.optimize
 
 import fem
 from mjcf.analysis import dof_indices, mass_matrix
@@ -874,6 +873,8 @@ def tune_link_hinges(
 
     # Bounded trust region: the profile stays within e^±3 of EI/h, which keeps
     # every eigenproblem of the search well posed.
+    import scipy.optimize  # here: only a (re)tuning needs it, not a run's start-up
+
     sol = scipy.optimize.least_squares(
         residual, np.zeros(n_coef), bounds=(-3.0, 3.0), xtol=1e-15, ftol=1e-15, gtol=1e-15
     )

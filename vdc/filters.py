@@ -43,7 +43,6 @@ import math
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
-from scipy.signal import lfilter
 
 __all__ = [
     "DERIVATIVE_SLOTS",
@@ -389,5 +388,7 @@ def gma(u: ArrayLike, *, alpha: float = GMA_ALPHA, initial: float | None = None)
         raise ValueError(f"u must be a non-empty array with samples along axis 0, got shape {ua.shape}")
     y0 = ua[0] if initial is None else np.full_like(ua[0], float(initial))
     zi = np.asarray((1.0 - a) * y0)[np.newaxis, ...]
+    from scipy.signal import lfilter  # here, not at import: scipy.signal costs ~1 s and no run needs it
+
     y, _ = lfilter([a], [1.0, a - 1.0], ua, axis=0, zi=zi)
     return y
