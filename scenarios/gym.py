@@ -20,7 +20,11 @@ Spaces and signals
 *Observation* — ``Box(-100, 100, (n,), float64)``: what the system's
 controllers read, the sensors' measurement record (a NamedTuple or frozen
 dataclass of floats and tuples of floats) flattened field by field, then
-the scenario's reference at the sample time (``GymSpec.reference``).
+the scenario's reference at the sample time (``GymSpec.reference``), then
+each reference's rate ``NAME_rate`` (its central difference over one
+control period each side, in the reference's unit per second, on the
+reference's scale), so that a policy sees where the path goes without
+learning it as a function of time.
 :attr:`ScenarioEnv.obs_names` names the entries (a field ``f`` holding a
 tuple gives ``f_1``, ``f_2``, ...; a nested one ``f_1_1``, ...),
 :attr:`ScenarioEnv.obs_units` their units and :attr:`ScenarioEnv.obs_scales`
@@ -38,6 +42,7 @@ entry              unit       scale    observation entry
 ``gyro_rad_s_1``   (rad/s)    1        first entry of the record's field ``gyro_rad_s``
 ``p_a_pa``         (Pa)       2^23     pressure / 8.39 MPa (declared 1e7 Pa)
 ``tip_ref``        (m)        1        a reference entry
+``tip_ref_rate``   (m/s)      1        its rate
 =================  =========  =======  =============================================
 
 Other systems' entries have their own units, e.g. a joint torque in
@@ -52,6 +57,11 @@ command's unit where undeclared); :attr:`ScenarioEnv.command_ranges` lists
 them, :meth:`ScenarioEnv.command_of` / :meth:`ScenarioEnv.action_of`
 convert, :meth:`ScenarioEnv.step_command` steps with a physical command.
 
+``normalize=False`` gives the physical values instead: the observation
+unscaled (SI, unbounded) and the action in the commands' physical ranges
+(``Box(low, high)``, e.g. ±10 V; ``step(a)`` is then :meth:`ScenarioEnv.step_command`).
+The default, ``normalize=True``, is what a learning algorithm wants.
+
 *Step* — one control period of the scenario's controller
 (``controller.sample_time_s``): the command is held over the plant's
 physics sub-steps (its compiled ``advance(command, n)`` where it has one,
@@ -59,7 +69,8 @@ else ``n`` calls of ``step``), exactly like :mod:`scenarios.loop`; then the
 sensors are sampled.
 
 *Reward* — ``r = -log(1 + cost)`` of the system's ``GymSpec.cost(row,
-action)`` at the state the step reaches, ``row`` the ground truth and the
+action)`` at the state the step reaches (the boom's: ``cost = ((tip_ref -
+tip_true) / 10 mm)^2 + 0.01 a^2``), ``row`` the ground truth and the
 reference by name, ``action`` the normalised command.  A cost is a sum of
 squared errors over their tolerances (1 at the tolerance), so ``r`` is 0 on
 target, -0.69 at the tolerance, -4.6 at ten times it and -9.2 at a hundred:
@@ -105,6 +116,8 @@ observation              unit     scale  what
 ``u_applied_v``          (V)      8      valve voltage applied last
 ``theta_ref``            (rad)    1      requested boom angle
 ``tip_ref``              (m)      1      requested tip arc
+``theta_ref_rate``       (rad/s)  1      its rate
+``tip_ref_rate``         (m/s)    1      its rate
 =======================  =======  =====  ===============================================
 
 Action ``u`` (V) in [-10, 10].  Cost ``((tip_ref - tip_true)/10 mm)^2 +
@@ -125,6 +138,7 @@ observation                        unit     scale  what
 ``v_applied_k``                    (V)      8      motor voltages applied last
 ``cart_x_ref``                     (m)      1      cart reference
 ``theta1_ref`` [, ``theta2_ref``]  (rad)    1      arm-angle references
+``..._ref_rate``                   (../s)   1      each reference's rate
 =================================  =======  =====  ==========================================
 
 Actions ``v0`` (cart), ``v1`` (arm) [, ``v2`` (forearm)] (V) in [-10, 10].
@@ -144,6 +158,7 @@ observation                        unit     scale  what
 ``f_ref``                          (N)      2^13   desired contact force (< 0: down)
 ``x_ref``, ``y_ref``               (m)      1      desired end effector (planar frame)
 ``contact``                        (-)      1      δ_f: 1 force/motion task, 0 free space
+``..._rate``                       (../s)   ..     each reference's rate
 =================================  =======  =====  ==========================================
 
 Actions ``u1`` (lift), ``u2`` (jib) (V) in [-10, 10].  Cost: the true
@@ -168,6 +183,8 @@ from gymnasium import spaces
 NAMESPACE = "flexboom"
 #: Bound of the observation Box (scaled entries are clipped to it).
 OBS_BOUND = 100.0
+#: The suffix of a reference's rate entry (``theta_ref`` → ``theta_ref_rate``).
+RATE_SUFFIX = "_rate"
 #: The cost of a step that reaches a non-finite state (reward -log(1 + 1e12) = -27.6).
 NONFINITE_COST = 1e12
 #: System name -> env id, filled by :func:`register`.
@@ -329,6 +346,9 @@ class ScenarioEnv(gym.Env):
         Frame size (pixels).
     magnify : float
         Deflection magnification of the rendered frames (1: true shape).
+    normalize : bool
+        True (default): actions in [-1, 1] and observations over their
+        scales (clipped to ±100); False: physical actions and observations.
 
     Attributes
     ----------
@@ -340,7 +360,9 @@ class ScenarioEnv(gym.Env):
     obs_names, obs_units : tuple of str
         Observation entries and their units (SI, e.g. ``rad/s``, ``N m``).
     obs_scales : ndarray
-        Observation entry = value / scale (powers of two).
+        Observation entry = value / scale (powers of two; 1 with ``normalize=False``).
+    reference_names, reference_rate_names : tuple of str
+        The reference entries and their rates (``NAME_rate``), after the sensors' in the observation.
     command_names : tuple of str
     command_ranges : tuple of (float, float)
         Physical range of each command (its unit: the signal table's).
@@ -359,7 +381,7 @@ class ScenarioEnv(gym.Env):
     def __init__(self, system: str | None = None, scenario: str | None = None, controller: str | None = None, *,
                  duration_s: float | None = None, options: Any = None, plant: Any = None, settings: Any = None,
                  render_mode: str | None = None, render_width: int = 480, render_height: int = 320,
-                 magnify: float = 1.0) -> None:
+                 magnify: float = 1.0, normalize: bool = True) -> None:
         from scenarios.registry import SCENARIOS, SYSTEMS, system_of
         from scenarios.system import GymSpec
 
@@ -386,6 +408,7 @@ class ScenarioEnv(gym.Env):
         self.controller_name = controller
         self._duration, self._options, self._plant_opts, self._settings = duration_s, options, plant, settings
         self.render_mode = render_mode
+        self.normalize = bool(normalize)
         self._render_size = (int(render_height), int(render_width))
         self._magnify = float(magnify)
         self._renderer = None
@@ -398,7 +421,8 @@ class ScenarioEnv(gym.Env):
         self.layout = RecordLayout(self.sensors.sample(t0, self.plant.data))
         ref = self._reference_at(t0)
         self.reference_names = tuple(ref)
-        self.obs_names = self.layout.names + self.reference_names
+        self.reference_rate_names = tuple(f"{n}{RATE_SUFFIX}" for n in self.reference_names)
+        self.obs_names = self.layout.names + self.reference_names + self.reference_rate_names
         dup = sorted({n for n in self.obs_names if self.obs_names.count(n) > 1})
         if dup:
             raise ValueError(f"system {sys_.name!r}: observation entries named twice: {dup}")
@@ -406,19 +430,30 @@ class ScenarioEnv(gym.Env):
         if clash:
             raise ValueError(f"system {sys_.name!r}: reference names that are truth names too: {clash}")
         scales, units = [], []
-        for name, owner in zip(self.obs_names, self.layout.field_of + self.reference_names):
+        owners = self.layout.field_of + self.reference_names + self.reference_names
+        for i, (name, owner) in enumerate(zip(self.obs_names, owners)):
             if owner == spec.time_field:
                 scale, unit = self.duration_s, "s"
             else:
                 scale, unit = spec.scales.get(name) or spec.scales.get(owner) or (1.0, "")
+                if i >= len(self.layout) + len(self.reference_names):  # a rate: the reference's scale per second
+                    unit = f"{unit}/s" if unit else "1/s"
             scales.append(power_of_two(float(scale)))
             units.append(unit)
+        if not self.normalize:
+            scales = [1.0] * len(scales)
         self.obs_scales = np.array(scales)
         self._inv_scales = 1.0 / self.obs_scales
         self.obs_units = tuple(units)
         self._n_record = len(self.layout)
-        self.observation_space = spaces.Box(-OBS_BOUND, OBS_BOUND, shape=(len(self.obs_names),), dtype=np.float64)
-        self.action_space = spaces.Box(-1.0, 1.0, shape=(len(self.command_names),), dtype=np.float32)
+        self._n_reference = len(self.reference_names)
+        bound = OBS_BOUND if self.normalize else np.inf
+        self.observation_space = spaces.Box(-bound, bound, shape=(len(self.obs_names),), dtype=np.float64)
+        if self.normalize:
+            self.action_space = spaces.Box(-1.0, 1.0, shape=(len(self.command_names),), dtype=np.float32)
+        else:
+            self.action_space = spaces.Box(self._low.astype(np.float32), self._high.astype(np.float32),
+                                           dtype=np.float32)
         self._spec = self._env_spec()
 
     # -- building --------------------------------------------------------
@@ -472,6 +507,8 @@ class ScenarioEnv(gym.Env):
         from gymnasium.envs.registration import EnvSpec
 
         kwargs = {"system": self.system.name, "scenario": self.scenario}
+        if not self.normalize:
+            kwargs["normalize"] = False
         for key, value in (("controller", self.controller_name), ("duration_s", self._duration),
                            ("options", self._options), ("plant", self._plant_opts), ("settings", self._settings)):
             if value is not None:
@@ -518,18 +555,38 @@ class ScenarioEnv(gym.Env):
         """The reference entries of the observation (default: the last one), in SI units."""
         if obs is None:
             obs = self._obs
-        values = np.asarray(obs, dtype=float)[self._n_record:] * self.obs_scales[self._n_record:]
+        end = self._n_record + self._n_reference
+        values = np.asarray(obs, dtype=float)[self._n_record:end] * self.obs_scales[self._n_record:end]
         return dict(zip(self.reference_names, values.tolist()))
+
+    def reference_rate(self, obs=None) -> dict[str, float]:
+        """The reference rates of the observation (default: the last one), in SI units per second."""
+        if obs is None:
+            obs = self._obs
+        start = self._n_record + self._n_reference
+        values = np.asarray(obs, dtype=float)[start:] * self.obs_scales[start:]
+        return dict(zip(self.reference_rate_names, values.tolist()))
 
     # -- the API ---------------------------------------------------------
 
     def _reference_at(self, t_s: float) -> dict[str, float]:
         return {} if self._reference is None else {k: float(v) for k, v in self._reference(t_s).items()}
 
+    def _rates_at(self, t_s: float) -> list[float]:
+        """Central differences of the reference over one control period each side (0 without a reference)."""
+        if self._reference is None or not self.reference_names:
+            return []
+        h = self.control_period_s
+        after, before = self._reference_at(t_s + h), self._reference_at(t_s - h)
+        return [(after[n] - before[n]) / (2.0 * h) for n in self.reference_names]
+
     def _observe(self, meas, ref: Mapping[str, float]) -> np.ndarray:
         values = self.layout.flatten(meas)
         values += [ref[name] for name in self.reference_names]
+        values += self._rates_at(self._t)
         obs = np.array(values, dtype=np.float64) * self._inv_scales
+        if not self.normalize:
+            return obs
         return np.clip(obs, -OBS_BOUND, OBS_BOUND, out=obs)
 
     def _row(self, truth, ref: Mapping[str, float]) -> dict[str, float]:
@@ -554,6 +611,8 @@ class ScenarioEnv(gym.Env):
         return self._obs.copy(), info
 
     def step(self, action):
+        if not self.normalize:
+            return self.step_command(action)
         a = np.asarray(action, dtype=float).reshape(-1)
         if a.shape != (len(self.command_names),) or not np.all(np.isfinite(a)):
             raise ValueError(f"action must be {len(self.command_names)} finite values {self.command_names}, "
@@ -668,7 +727,8 @@ def describe(system: str | ScenarioEnv, scenario: str | None = None) -> str:
              f"{env.control_period_s * 1e3:g} ms ({env.duration_s:g} s), {env.n_substeps} physics sub-steps each.",
              "", "| observation | unit | scale | from |", "|---|---|---|---|"]
     for i, name in enumerate(env.obs_names):
-        src = "reference" if i >= env._n_record else "sensors"
+        src = ("sensors" if i < env._n_record else "reference" if i < env._n_record + env._n_reference
+               else "reference rate")
         lines.append(f"| `{name}` | {env.obs_units[i] or '?'} | {env.obs_scales[i]:.6g} | {src} |")
     lines += ["", "| action | unit | physical range (a = -1 .. 1) |", "|---|---|---|"]
     table = env.system.signals
