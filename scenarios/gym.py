@@ -95,6 +95,14 @@ noise and biases are those of ``python -m scenarios run SCENARIO --seed K``.
 ``reset()`` without a seed draws the next run's seed from the env's
 ``np_random``.  Each reset builds the scenario anew (its setup's cost).
 
+Speed — ``flexboom/Boom-v0`` steps at about 6 000 steps/s on one core of
+the development machine (zero action, 2 ms steps, 4 physics sub-steps each:
+12× real time; ``tests/scenarios/test_gym_rl.py`` measures it), the plant's
+compiled ``advance`` and the sensors taking most of it.  A small
+stable-baselines3 PPO agent (the ``rl`` extra) trained for 60 000 steps on
+measurement 1's first 4 s beats the zero action on the tip error (the slow
+test there; the README states what it reached).
+
 Rendering — ``render_mode="rgb_array"``: an RGB frame of the MuJoCo scene
 (:mod:`scenarios.render`, headless; ``MUJOCO_GL=egl`` is set if unset).
 
