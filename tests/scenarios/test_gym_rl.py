@@ -119,7 +119,7 @@ def _vdc_tip_rms_mm(duration_s: float) -> float:
 
 @pytest.mark.slow
 def test_a_small_ppo_agent_beats_the_zero_action_on_the_tip_error():
-    """stable-baselines3 PPO (the ``rl`` extra), 60k steps of measurement 1's first 4 s (~2-4 min on two
+    """stable-baselines3 PPO (the ``rl`` extra), 60k steps of measurement 1's first 4 s (~1 min on two
     cores): its deterministic policy's RMS tip error below the zero action's; the VDC's for scale."""
     sb3 = pytest.importorskip("stable_baselines3", reason="the rl extra: pip install -e '.[rl]'")
     import torch
