@@ -100,31 +100,7 @@ def exit_code(signum: int) -> int:
     return 128 + int(signum)
 
 
-class _Signals:
-    """SIGINT and SIGTERM raise :class:`scenarios.output.Interrupted` once (later ones are ignored,
-    so that the clean-up runs); a directory swap in progress is finished first."""
-
-    def __init__(self) -> None:
-        self._previous: dict = {}
-        self._fired = False
-
-    def __enter__(self) -> _Signals:
-        if threading.current_thread() is threading.main_thread():
-            for signum in (signal.SIGINT, signal.SIGTERM):
-                self._previous[signum] = signal.signal(signum, self._handle)
-        return self
-
-    def __exit__(self, *exc_info) -> None:
-        for signum, handler in self._previous.items():
-            signal.signal(signum, handler)
-
-    def _handle(self, signum, frame) -> None:
-        from scenarios.output import Interrupted, interrupt_deferred
-
-        if self._fired or interrupt_deferred(signum):
-            return
-        self._fired = True
-        raise Interrupted(signum)
+from scenarios._interrupt import Signals as _Signals  # noqa: E402  (standard library only)
 
 
 def argument_type(parse, check, requirement):
@@ -252,18 +228,62 @@ def _subparser(parser: argparse.ArgumentParser, name: str) -> argparse.ArgumentP
 
 
 def main(argv: list[str] | None = None) -> int:
-    """The CLI; returns the exit code (see the module docstring)."""
+    """The CLI; returns the exit code (see the module docstring).
+
+    Called without ``argv`` (the process's entry point), a signal after the
+    command is over still ends the process with one line and 128 + signum.
+    """
+    entry = argv is None
     argv = sys.argv[1:] if argv is None else argv
     # Rerun's own log lines (a failing file writer prints three) would break the one-line errors;
     # RUST_LOG set by the user wins.  Read when rerun is first imported, which the commands do lazily.
     os.environ.setdefault("RUST_LOG", "off")
-    with _Signals():
+    with _Signals() as signals:
+        code = _guarded(argv, signals)
+        return signals.late(code) if entry else _reported(code, signals)
+
+
+def _reported(code: int, signals) -> int:
+    if signals.received is not None and code < 128:
+        from scenarios._interrupt import signal_name
+
+        print(f"interrupted ({signal_name(signals.received)}) as the command finished", file=sys.stderr)
+        return exit_code(signals.received)
+    return code
+
+
+def _guarded(argv: list[str], signals) -> int:
+    """``_main`` with every interrupt (and whatever a signal broke, e.g. an import) as one line."""
+    try:
         try:
             return _main(argv)
-        except KeyboardInterrupt as exc:
-            signum = getattr(exc, "signum", signal.SIGINT)
-            print(f"interrupted ({signal.Signals(signum).name})", file=sys.stderr)
-            return exit_code(signum)
+        finally:
+            sys.stdout.flush()
+    except KeyboardInterrupt as exc:
+        signum = getattr(exc, "signum", signal.SIGINT)
+        print(f"interrupted ({signal.Signals(signum).name})", file=sys.stderr)
+        return exit_code(signum)
+    except BrokenPipeError:
+        return _broken_pipe()
+    except SystemExit:
+        raise
+    except Exception:
+        if signals.received is None:
+            raise
+        # The signal cut something that then failed (an import, a worker pool): the interrupt is the cause.
+        print(f"interrupted ({signal.Signals(signals.received).name})", file=sys.stderr)
+        return exit_code(signals.received)
+
+
+def _broken_pipe() -> int:
+    """stdout's reader went away (``| head``): quietly, as the shell's own tools do."""
+    try:
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+        os.close(devnull)
+    except (OSError, ValueError):
+        pass
+    return EXIT_OK
 
 
 def _main(argv: list[str]) -> int:

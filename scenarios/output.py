@@ -51,11 +51,15 @@ import json
 import math
 import os
 import shutil
+import stat
 import tempfile
 from collections.abc import Iterator, Mapping, Sequence
 from pathlib import Path
 
 import numpy as np
+
+from scenarios._interrupt import Interrupted, interrupt_deferred  # noqa: F401  (importable from here)
+from scenarios._interrupt import uninterrupted as _uninterrupted
 
 try:  # POSIX; elsewhere the lock is an O_EXCL file
     import fcntl
@@ -72,44 +76,6 @@ class OutputError(RuntimeError):
 
 class OutputBusy(OutputError):
     """Another run holds the output directory's lock."""
-
-
-class Interrupted(KeyboardInterrupt):
-    """SIGINT or SIGTERM, as raised by a signal handler (``signum`` says which)."""
-
-    def __init__(self, signum: int) -> None:
-        super().__init__(signum)
-        self.signum = int(signum)
-
-
-# ---- signals: a swap in progress is finished first -------------------------
-
-_critical_depth = 0
-_pending_signal: int | None = None
-
-
-def interrupt_deferred(signum: int) -> bool:
-    """For a signal handler: inside a swap, remember ``signum`` and return True
-    (the swap then raises :class:`Interrupted` when it is over); else False."""
-    global _pending_signal
-    if _critical_depth > 0:
-        if _pending_signal is None:
-            _pending_signal = int(signum)
-        return True
-    return False
-
-
-@contextlib.contextmanager
-def _uninterrupted() -> Iterator[None]:
-    global _critical_depth, _pending_signal
-    _critical_depth += 1
-    try:
-        yield
-    finally:
-        _critical_depth -= 1
-        if _critical_depth == 0 and _pending_signal is not None:
-            signum, _pending_signal = _pending_signal, None
-            raise Interrupted(signum)
 
 
 # ---- messages --------------------------------------------------------------
@@ -136,12 +102,202 @@ def low_space_note(path: str | os.PathLike[str]) -> str:
     return f" (disk full: {free // 1024} kB free)" if free < (1 << 20) else ""
 
 
+# ---- the writer discipline of every command ----------------------------------
+#
+# Every file a command writes is written beside its target (same directory, a fresh name made with
+# O_EXCL) and renamed into place once complete; a target that is a symbolic link or not a regular
+# file is refused, never followed or replaced; ``/``, the home directory and (for a directory of
+# outputs) a non-empty directory that is not the command's own are refused; every output directory
+# is locked (the lock file opened without following a link); a failure leaves nothing behind.
+
+_NOFOLLOW = getattr(os, "O_NOFOLLOW", 0)
+
+
+def refuse_special_directory(path: str | os.PathLike[str], shown: str | None = None) -> None:
+    """Refuse ``/`` and the home directory (and what a link there names) as an output directory."""
+    shown = os.fspath(path) if shown is None else shown
+    real = Path(os.path.realpath(path))
+    if real == Path(real.anchor or "/"):
+        raise OutputError(f"output directory {shown!r} is the file system's root; name a directory of its own")
+    home = os.path.expanduser("~")
+    if home not in ("~", "", "/") and real == Path(os.path.realpath(home)):
+        raise OutputError(f"output directory {shown!r} is the home directory; name a directory of its own")
+
+
+def check_output_file(path: str | os.PathLike[str], what: str = "output file") -> Path:
+    """Refuse an output file that is a link, not a regular file, the root or the home directory, or whose
+    directory does not exist; returns ``path`` as a Path.  Nothing is written."""
+    path = Path(path)
+    text = os.fspath(path)
+    if not text.strip():
+        raise OutputError(f"the {what} must not be empty")
+    try:
+        st = os.lstat(path)
+    except FileNotFoundError:
+        st = None
+    except OSError as exc:
+        raise OutputError(f"cannot write {what} {os_error_text(exc, text)}") from None
+    if st is not None:
+        if stat.S_ISLNK(st.st_mode):
+            raise OutputError(f"{what} {text!r} is a symbolic link; it is not followed or replaced: name a "
+                              f"regular file")
+        if stat.S_ISDIR(st.st_mode):
+            raise OutputError(f"{what} {text!r} is a directory; name a file")
+        if not stat.S_ISREG(st.st_mode):
+            raise OutputError(f"{what} {text!r} exists and is not a regular file (a device, pipe or socket); "
+                              f"it is not replaced: name a regular file")
+    parent = path.parent
+    if not os.path.isdir(parent):
+        why = "does not exist" if not os.path.lexists(parent) else "is not a directory"
+        raise OutputError(f"cannot write {what} {text!r}: its directory {os.fspath(parent)!r} {why}")
+    if not os.access(parent, os.W_OK | os.X_OK):
+        raise OutputError(f"cannot write {what} {os_error_text(OSError(errno.EACCES, os.strerror(errno.EACCES)), text)}")
+    return path
+
+
+@contextlib.contextmanager
+def file_beside(path: str | os.PathLike[str], what: str = "output file") -> Iterator[Path]:
+    """A fresh temporary path beside ``path`` (same suffix, for writers that read it); renamed onto
+    ``path`` when the block ends without an exception, removed otherwise.  :func:`check_output_file`
+    first; a target that became a link or a special file meanwhile is refused at the rename.
+    Errors are :class:`OutputError` (one line with the path and the system's reason)."""
+    path = check_output_file(path, what)
+    try:
+        fd, name = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=f".tmp{path.suffix}")
+    except OSError as exc:
+        raise OutputError(f"cannot write {what} {os_error_text(exc, path)}{low_space_note(path.parent)}") from None
+    os.close(fd)
+    tmp = Path(name)
+    try:
+        yield tmp
+        with _uninterrupted():
+            _fsync(tmp)
+            check_output_file(path, what)
+            os.chmod(tmp, 0o666 & ~_umask())
+            os.replace(tmp, path)
+    except OSError as exc:
+        tmp.unlink(missing_ok=True)
+        raise OutputError(f"cannot write {what} {os_error_text(exc, path)}{low_space_note(path.parent)}") from None
+    except BaseException:
+        tmp.unlink(missing_ok=True)
+        raise
+
+
+def write_file(path: str | os.PathLike[str], data: str | bytes, what: str = "output file") -> None:
+    """``data`` into ``path`` by :func:`file_beside` (text as UTF-8)."""
+    raw = data.encode("utf-8") if isinstance(data, str) else bytes(data)
+    with file_beside(path, what) as tmp:
+        with open(tmp, "wb") as fh:
+            fh.write(raw)
+
+
+def open_lock_file(path: Path) -> int:
+    """The descriptor of lock file ``path``, created if needed; a link or a special file there is refused."""
+    try:
+        fd = os.open(path, os.O_RDWR | os.O_CREAT | _NOFOLLOW, 0o666)
+    except OSError as exc:
+        if exc.errno == errno.ELOOP or os.path.islink(path):
+            raise OutputError(f"lock {os.fspath(path)!r} is a symbolic link; it is not followed: remove it") from None
+        raise
+    if not stat.S_ISREG(os.fstat(fd).st_mode):
+        os.close(fd)
+        raise OutputError(f"lock {os.fspath(path)!r} is not a regular file; remove it")
+    return fd
+
+
+class OutputLock:
+    """An exclusive ``flock`` on ``<dir>.lock`` beside an output directory (a link there is refused);
+    :class:`OutputBusy` if another process holds it.  The file is removed when let go."""
+
+    def __init__(self, directory: str | os.PathLike[str], what: str = "command") -> None:
+        directory = Path(directory)
+        self.path = directory.parent / f"{directory.name}.lock"
+        self.shown = os.fspath(directory)
+        self.what = what
+        self._fd: int | None = None
+
+    def __enter__(self) -> OutputLock:
+        fd = open_lock_file(self.path)
+        if fcntl is not None:
+            try:
+                fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+            except BlockingIOError:
+                holder = os.read(fd, 32).decode(errors="replace").strip() or "unknown"
+                os.close(fd)
+                raise OutputBusy(f"{self.shown} is in use by another {self.what} (pid {holder}, lock {self.path}): "
+                                 f"wait for it to finish or name another output") from None
+        os.ftruncate(fd, 0)
+        os.write(fd, f"{os.getpid()}\n".encode())
+        self._fd = fd
+        return self
+
+    def __exit__(self, *exc_info) -> None:
+        fd, self._fd = self._fd, None
+        if fd is None:
+            return
+        try:
+            if os.stat(self.path, follow_symlinks=False).st_ino == os.fstat(fd).st_ino:
+                os.unlink(self.path)
+        except OSError:
+            pass
+        finally:
+            os.close(fd)
+
+
+def check_output_directory(path: str | os.PathLike[str], marker: str, what: str) -> Path:
+    """An output directory that a command fills with files of its own (a sweep): refuses a link, ``/``,
+    the home directory, a non-directory and a non-empty directory without the command's ``marker`` file
+    (that is not its own output).  Nothing is written."""
+    path = Path(path)
+    text = os.fspath(path)
+    if not text.strip():
+        raise OutputError(f"the {what} output directory must not be empty")
+    if os.path.islink(path):
+        raise OutputError(f"output directory {text!r} is a symbolic link; it is not followed: name the directory")
+    refuse_special_directory(path, text)
+    cwd = Path(os.path.realpath(os.getcwd()))
+    real = Path(os.path.realpath(path))
+    if real == cwd or real in cwd.parents:
+        raise OutputError(f"output directory {text!r} is {'the current directory' if real == cwd else 'above the current directory'}; "
+                          f"name a directory of its own")
+    if os.path.lexists(path):
+        if not path.is_dir():
+            raise OutputError(f"output path {text!r} exists and is not a directory")
+        try:
+            names = os.listdir(path)
+        except OSError as exc:
+            raise OutputError(f"cannot read output directory {os_error_text(exc, text)}") from None
+        if names and marker not in names:
+            shown = ", ".join(sorted(names)[:3]) + (f" and {len(names) - 3} more" if len(names) > 3 else "")
+            raise OutputError(f"output directory {text!r} is not empty and not a {what}'s output (it holds "
+                              f"{shown}); name an empty directory or an earlier {what}'s")
+    else:
+        ancestor = path.parent
+        while not os.path.lexists(ancestor) and ancestor != ancestor.parent:
+            ancestor = ancestor.parent
+        if not ancestor.is_dir():
+            raise OutputError(f"cannot create output directory {text!r}: {ancestor} is not a directory")
+    return path
+
+
 # ---- run directories --------------------------------------------------------
 
 
 def _is_leftover(name: str) -> bool:
     """Temporary files of an earlier (per-file atomic) writer."""
     return name.startswith(".") and name.endswith(".tmp")
+
+
+def _holds_only_a_run(path: Path) -> bool:
+    """``path`` is a directory (not a link) holding only regular files of a run (or their temporary files)."""
+    try:
+        if not stat.S_ISDIR(os.lstat(path).st_mode):
+            return False
+        with os.scandir(path) as entries:
+            return all((e.name in RUN_FILES or _is_leftover(e.name)) and e.is_file(follow_symlinks=False)
+                       for e in entries)
+    except OSError:
+        return False
 
 
 def _renameat2_exchange():
@@ -210,8 +366,13 @@ class RunDirectory:
         self.tag = run_id[:12]
         text = os.fspath(target)
         self._empty = not text.strip()
-        # Symbolic links are followed: the run replaces what the link names.
-        self.path = Path(os.path.realpath(text)) if not self._empty else Path()
+        # The parent's links are resolved; the target itself is never a link (check() refuses one).
+        if self._empty:
+            self.path = Path()
+        elif Path(text).name in ("", ".", ".."):
+            self.path = Path(os.path.realpath(text))
+        else:
+            self.path = Path(os.path.realpath(Path(text).parent)) / Path(text).name
         self.parent, self.name = self.path.parent, self.path.name
         self.lock_path = self.parent / f"{self.name}.lock"
         self.temp = self.parent / f".{self.name}.new-{self.tag}"
@@ -221,6 +382,7 @@ class RunDirectory:
         self.partial_shown = (given.parent / self.partial_path.name
                               if not self._empty and given.name == self.name else self.partial_path)
         self.committed = False
+        self.entered = False
         self._lock_fd: int | None = None
         self._made: list[Path] = []
         self._temp_made = False
@@ -237,7 +399,11 @@ class RunDirectory:
                 f"output directory {t!r} is {'the current directory' if self.path == cwd else 'above the current directory'}"
                 f"; a run replaces its directory as a whole: name a directory of its own (e.g. runs/NAME)"
             )
+        refuse_special_directory(self.path, t)
         if os.path.lexists(self.path):
+            if os.path.islink(self.path):
+                raise OutputError(f"output directory {t!r} is a symbolic link; a run does not replace one: "
+                                  f"name the directory itself")
             if not self.path.is_dir():
                 raise OutputError(f"output path {t!r} exists and is not a directory")
             if os.path.ismount(self.path):
@@ -267,33 +433,36 @@ class RunDirectory:
 
     # -- lock, temporary directory
     def __enter__(self) -> Path:
-        try:
-            self._make_parent()
-            self._lock()
+        with _uninterrupted():  # a signal meanwhile is raised once the lock and tmp are in a known state
             try:
-                self.check()  # again, under the lock (an earlier run may have finished meanwhile)
-                self._clean_leftovers()
-                os.mkdir(self.temp)
-                self._temp_made = True
+                self._make_parent()
+                self._lock()
+                try:
+                    self.check()  # again, under the lock (an earlier run may have finished meanwhile)
+                    self._clean_leftovers()
+                    os.mkdir(self.temp)
+                    self._temp_made = True
+                except BaseException:
+                    self._release()
+                    raise
+            except OSError as exc:
+                self._remove_made_parents()
+                raise OutputError(f"cannot prepare output directory {os_error_text(exc)}") from None
             except BaseException:
-                self._release()
+                self._remove_made_parents()
                 raise
-        except OSError as exc:
-            self._remove_made_parents()
-            raise OutputError(f"cannot prepare output directory {os_error_text(exc)}") from None
-        except BaseException:
-            self._remove_made_parents()
-            raise
+            self.entered = True
         return self.temp
 
     def __exit__(self, *exc_info) -> None:
-        try:
-            if self._temp_made and os.path.lexists(self.temp):
-                shutil.rmtree(self.temp, ignore_errors=True)
-        finally:
-            self._release()
-            if not self.committed and not os.path.lexists(self.partial_path):
-                self._remove_made_parents()
+        with _uninterrupted():  # the old run (after an exchange) or tmp is removed whole, the lock let go
+            try:
+                if self._temp_made and os.path.lexists(self.temp):
+                    shutil.rmtree(self.temp, ignore_errors=True)
+            finally:
+                self._release()
+                if not self.committed and not os.path.lexists(self.partial_path):
+                    self._remove_made_parents()
 
     def _make_parent(self) -> None:
         missing = []
@@ -317,14 +486,14 @@ class RunDirectory:
         path = self.lock_path
         if fcntl is None:  # pragma: no cover - no flock: an exclusive file
             try:
-                self._lock_fd = os.open(path, os.O_RDWR | os.O_CREAT | os.O_EXCL, 0o666)
+                self._lock_fd = os.open(path, os.O_RDWR | os.O_CREAT | os.O_EXCL | _NOFOLLOW, 0o666)
             except FileExistsError:
                 raise OutputBusy(f"{self.target} is in use by another run (lock {path}; remove it if no run is "
                                  f"active)") from None
             os.write(self._lock_fd, f"{os.getpid()}\n".encode())
             return
         for _ in range(20):
-            fd = os.open(path, os.O_RDWR | os.O_CREAT, 0o666)
+            fd = open_lock_file(path)
             try:
                 fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
             except BlockingIOError:
@@ -370,9 +539,12 @@ class RunDirectory:
         olds = []
         for entry in os.listdir(self.parent):
             p = self.parent / entry
+            # only what is provably a run's: a real directory holding nothing but a run's files
+            if not (entry.startswith((new_prefix, old_prefix)) and _holds_only_a_run(p)):
+                continue
             if entry.startswith(new_prefix):
                 shutil.rmtree(p, ignore_errors=True)
-            elif entry.startswith(old_prefix):
+            else:
                 olds.append(p)
         olds.sort(key=lambda p: p.stat().st_mtime)
         if olds and not os.path.lexists(self.path):
@@ -447,6 +619,8 @@ def _umask() -> int:
 
 def _atomic_write(path: Path, write) -> None:
     """``write(fh)`` into a temporary text file beside ``path``, then renamed to ``path``."""
+    if os.path.islink(path) or (os.path.lexists(path) and not os.path.isfile(path)):
+        raise OutputError(f"{os.fspath(path)!r} is a symbolic link or not a regular file; it is not replaced")
     fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}-", suffix=".tmp")
     try:
         with os.fdopen(fd, "w", encoding="utf-8", newline="\n") as fh:

@@ -46,8 +46,12 @@ on the right one tab per table tab (:meth:`SignalTable.figures`), then
 
 from __future__ import annotations
 
+import errno
 import os
 import re
+import shutil
+import threading
+import time
 import uuid
 from collections.abc import Mapping
 from pathlib import Path
@@ -67,6 +71,90 @@ if TYPE_CHECKING:
 
 #: The timeline every temporal entity is logged on (durations in seconds).
 TIMELINE = "sim_time"
+
+#: The longest one flush of a recording may wait for Rerun's file writer (s).  On a full or failing
+#: disk the writer stops draining and an unbounded flush blocked the main thread for good (SIGTERM
+#: included); past this the recording fails with one line.
+FLUSH_TIMEOUT_S = 20.0
+#: A flush waits in slices this long, so that a signal is handled between them.
+_FLUSH_SLICE_S = 0.2
+#: A flush that has not drained after this long on a full disk (< 64 kB free) fails at once.
+_FULL_DISK_GRACE_S = 2.0
+
+
+def _disk_full(path: Path) -> bool:
+    try:
+        return shutil.disk_usage(path).free < (64 << 10)
+    except OSError:
+        return False
+
+
+class RecordingFailed(RuntimeError):
+    """Rerun's file writer failed or stopped: ``str()`` is ``PATH: REASON``; ``reason`` alone names the
+    writer's error and the free space (taken at the failure, before the temporary files go)."""
+
+    def __init__(self, path: Path, reason: str) -> None:
+        super().__init__(f"{path}: {reason}")
+        self.reason = reason
+
+
+def _disk_note(path: Path) -> str:
+    try:
+        usage = shutil.disk_usage(path)
+    except OSError:
+        return ""
+    if usage.free < (1 << 20):
+        return f" (disk full: {usage.free // 1024} kB free)"
+    return f" ({usage.free // 1024} kB free)"
+
+
+def _flush(rec: rr.RecordingStream, path: Path, timeout_s: float | None = None) -> None:
+    """``rec.flush()``, bounded by ``timeout_s`` (default :data:`FLUSH_TIMEOUT_S`); raises
+    :class:`RecordingFailed` when Rerun's writer fails or does not drain in time."""
+    limit = FLUSH_TIMEOUT_S if timeout_s is None else timeout_s
+    deadline = time.monotonic() + limit
+    while True:
+        try:
+            rec.flush(timeout_sec=_FLUSH_SLICE_S)
+            return
+        except Exception as exc:  # noqa: BLE001 - Rerun raises its own types (a timeout, a dead writer)
+            text = " ".join(str(exc).split("\n", 1)[0].split())
+            if "timeout" not in text.lower() and "timed out" not in text.lower():
+                raise RecordingFailed(path, f"the Rerun file writer failed ({text or type(exc).__name__})"
+                                      f"{_disk_note(path.parent)}") from None
+        now = time.monotonic()
+        if now >= deadline or (now + limit - deadline > _FULL_DISK_GRACE_S and _disk_full(path.parent)):
+            raise RecordingFailed(path, f"the Rerun file writer did not finish within {now + limit - deadline:.2g} s"
+                                  f"{_disk_note(path.parent)}")
+
+
+def _close(rec: rr.RecordingStream, path: Path, timeout_s: float) -> bool:
+    """Flush (bounded) and disconnect ``rec``; a disconnect that does not return within ``timeout_s``
+    is left to a daemon thread.  False if the stream could not be closed cleanly."""
+    try:
+        _flush(rec, path, timeout_s)
+    except RecordingFailed:
+        ok = False
+    else:
+        ok = True
+    done = threading.Event()
+
+    def disconnect() -> None:
+        try:
+            rec.disconnect()
+        except Exception:  # noqa: BLE001 - closing a failed stream
+            pass
+        finally:
+            done.set()
+
+    worker = threading.Thread(target=disconnect, name="rerun-disconnect", daemon=True)
+    worker.start()
+    closed = done.wait(timeout_s)
+    if not closed:
+        # The stream's writer is stuck (a full disk): Rerun's exit handler would flush it, and wait,
+        # for ever.  Nothing of it is wanted any more (its file is removed).
+        rr.unregister_shutdown()
+    return closed and ok
 
 #: Camera axes: the direction the default 3-D view looks along.
 CAMERAS = ("+y", "-z")
@@ -534,7 +622,7 @@ class RecordingWriter:
                         self._send_transforms(b, rr.TimeColumn(TIMELINE, duration=before),
                                               np.broadcast_to(self._first[b], (len(before), 7)))
                 self._send_transforms(b, index, body_poses)
-            self._poses_rec.flush()  # the chunk goes to the file now, not into Rerun's buffers
+            _flush(self._poses_rec, self._side)  # the chunk goes to the file now, not into Rerun's buffers
         self._extent = _merge_extent(self._extent, _extent(poses))
         self._n_posed += len(t)
         if self._moving[1:].all():
@@ -576,8 +664,9 @@ class RecordingWriter:
                 bp = build_blueprint(bp_paths, table=self.table, camera=self.camera,
                                      scene_name=self.scene_name, extent=extent)
             side, self._poses_rec = self._poses_rec, None
-            side.flush()
-            side.disconnect()
+            if not _close(side, self._side, FLUSH_TIMEOUT_S):
+                raise RecordingFailed(self._side, "the Rerun file writer did not finish"
+                                      f"{_disk_note(self._side.parent)}")
             rec = self._rec = rr.RecordingStream(self.application_id, recording_id=self.recording_id)
             with self._strict():
                 rec.save(self._tmp, default_blueprint=bp)
@@ -590,7 +679,7 @@ class RecordingWriter:
                     for ch in RrdReader(self._side).stream():
                         if not ch.entity_path.startswith("/__properties"):
                             rec.send_chunks(ch)
-                            rec.flush()
+                            _flush(rec, self._tmp)
                 for b in statics:
                     pose = rest[b]
                     rec.log(self._entity[b], rr.Transform3D(translation=pose[:3],
@@ -603,7 +692,7 @@ class RecordingWriter:
                     label = entity.rsplit("/", 1)[-1]
                     color = GREY if label == "ref" else PALETTE[k % len(PALETTE)]
                     _log_points(rec, entity, xyz, t, color, label, chunk_rows=step)
-                    rec.flush()
+                    _flush(rec, self._tmp)
                 for _, spec, arr in columns:
                     finite = np.isfinite(arr)
                     if not finite.any():
@@ -618,10 +707,12 @@ class RecordingWriter:
                         scalars = rr.Scalars.columns(scalars=arr[part][ok] * spec.scale)
                         rec.send_columns(spec.path, indexes=[rr.TimeColumn(TIMELINE, duration=times)],
                                          columns=scalars)
-                    rec.flush()
-            rec.flush()
-            rec.disconnect()
+                    _flush(rec, self._tmp)
+            _flush(rec, self._tmp)
             self._rec = None
+            if not _close(rec, self._tmp, FLUSH_TIMEOUT_S):
+                raise RecordingFailed(self._tmp, "the Rerun file writer did not finish"
+                                      f"{_disk_note(self._tmp.parent)}")
             os.replace(self._tmp, self.path)
             self._side.unlink(missing_ok=True)
         except BaseException:
@@ -636,7 +727,7 @@ class RecordingWriter:
                 stream = getattr(self, name, None)
                 setattr(self, name, None)
                 if stream is not None:
-                    stream.disconnect()
+                    _close(stream, self._tmp, 2.0)  # bounded: a failed writer may never drain
         finally:
             self._tmp.unlink(missing_ok=True)
             self._side.unlink(missing_ok=True)

@@ -267,6 +267,23 @@ def run(config: RunConfig, *, progress: Callable[[float], None] | None = None,
                          run_id=run_id, notes=_notes(config, setup, metrics))
     log = None
     writer = None
+    try:
+        return _run_into(directory, config, setup, simulation, duration, run_id, start, progress, chunk_samples)
+    except RunInterrupted:
+        raise
+    except KeyboardInterrupt as exc:  # outside the simulation and the writing: the lock, after the swap
+        signum = getattr(exc, "signum", 2)
+        if not directory.entered:
+            raise  # nothing was opened: "nothing written" is true
+        raise RunInterrupted(signum, run_id=run_id, simulated_s=duration if directory.committed else 0.0,
+                             out_dir=directory.target, committed=directory.committed) from None
+
+
+def _run_into(directory: RunDirectory, config: RunConfig, setup: Setup, simulation: Simulation, duration: float,
+              run_id: str, start: float, progress, chunk_samples: int) -> RunResult:
+    """The part of :func:`run` inside the run directory's lock."""
+    log = None
+    writer = None
     with directory as tmp:
         try:
             if config.record:
@@ -297,8 +314,8 @@ def run(config: RunConfig, *, progress: Callable[[float], None] | None = None,
                     error = str(out_exc)
             raise RunInterrupted(signum, run_id=run_id, simulated_s=simulated, out_dir=directory.target,
                                  committed=directory.committed, partial_dir=partial, partial_error=error) from None
-    return RunResult(config=config, metrics=metrics, series=series, log=log, out_dir=directory.target, wall_s=wall,
-                     run_id=run_id, notes=_notes(config, setup, metrics))
+        return RunResult(config=config, metrics=metrics, series=series, log=log, out_dir=directory.target,
+                         wall_s=wall, run_id=run_id, notes=_notes(config, setup, metrics))
 
 
 def _measure(config: RunConfig, setup: Setup, log: SimulationLog, run_id: str, start: float,
@@ -457,6 +474,9 @@ def _output_error(exc: BaseException, directory: Path, shown: Path) -> OutputErr
     """The :class:`OutputError` naming ``shown`` for an I/O failure writing into ``directory``, or None."""
     if isinstance(exc, OSError):
         return OutputError(f"cannot write {os_error_text(exc, shown)}{low_space_note(directory)}")
+    reason = getattr(exc, "reason", None)  # scenarios.recording.RecordingFailed: the free space already named
+    if isinstance(exc, RuntimeError) and reason is not None:
+        return OutputError(f"cannot write {shown}: {reason}")
     if isinstance(exc, RuntimeError):  # Rerun's file writer (e.g. "File-writer thread shut down prematurely")
         first = " ".join(str(exc).split("\n", 1)[0].split()) or type(exc).__name__
         return OutputError(f"cannot write {shown}: the Rerun file writer failed ({first})"
