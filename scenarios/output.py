@@ -170,6 +170,8 @@ def file_beside(path: str | os.PathLike[str], what: str = "output file") -> Iter
     tmp = Path(name)
     try:
         yield tmp
+        if not os.path.lexists(tmp):
+            return  # the writer removed it: nothing to put in place
         with _uninterrupted():
             _fsync(tmp)
             check_output_file(path, what)

@@ -471,8 +471,10 @@ def write_settings_file(path: str | os.PathLike, settings, reference, *, control
     if tuning:
         lines.append("\n[tuning]")
         lines += [f"{k} = {_toml(v)}" for k, v in tuning.items()]
+    from scenarios.output import write_file
+
     p = Path(path)
-    p.write_text("\n".join(lines) + "\n")
+    write_file(p, "\n".join(lines) + "\n", what="gain-set file")  # beside, then renamed; no link followed
     return p
 
 

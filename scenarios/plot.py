@@ -289,10 +289,13 @@ def plot_runs(run_dirs: list[Path], out: Path, *, t_max: float | None = None) ->
     import matplotlib.pyplot as plt
 
     fig = draw_figure([load_run(Path(d)) for d in run_dirs], t_max=t_max)
+    from scenarios.output import file_beside
+
     out = Path(out)
     try:
-        out.parent.mkdir(parents=True, exist_ok=True)
-        fig.savefig(out, dpi=DPI)
+        # beside the target, renamed when complete: a full disk leaves the old picture, not half of it
+        with file_beside(out, "picture") as tmp:
+            fig.savefig(tmp, dpi=DPI, format=out.suffix.lstrip(".").lower() or "png")
     finally:
         plt.close(fig)
     return out
@@ -399,8 +402,13 @@ def main(argv: list[str] | None = None) -> int:
             system_of_run(run_dir, header, _read_metrics(run_dir))
         except PlotError as exc:
             parser.error(str(exc))
+    from scenarios.output import OutputError
+
     try:
         print(plot_runs(args.runs, args.out, t_max=args.t_max))
+    except OutputError as exc:
+        print(one_line(f"error: {exc}"), file=sys.stderr)
+        return EXIT_OUTPUT
     except OSError as exc:
         print(one_line(f"error: cannot write {os_error_text(exc, args.out)}"), file=sys.stderr)
         return EXIT_OUTPUT

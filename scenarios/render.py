@@ -38,6 +38,7 @@ from __future__ import annotations
 
 import math
 import os
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -417,6 +418,9 @@ def render_run(run_dir: Path, out: Path, *, time_s: float | None = None, fps: fl
         raise ValueError(f"--fps must be > 0, got {fps!r}")
     if not (width >= 16 and height >= 16):
         raise ValueError(f"--width and --height must be at least 16 pixels, got {width} x {height}")
+    from scenarios.output import check_output_file, file_beside
+
+    check_output_file(out, "picture")  # a link, a device, a missing directory: refused before the replay
     rep = replay(run_dir)
     if kind == ".png":
         t = rep.t[-1] if time_s is None else time_s
@@ -433,30 +437,35 @@ def render_run(run_dir: Path, out: Path, *, time_s: float | None = None, fps: fl
             raise ValueError(f"--magnify applies to a model with sprung (flexible) joints; "
                              f"{rep.metrics.get('scenario')}'s model has none")
         renderer.frame(framed)
-        out.parent.mkdir(parents=True, exist_ok=True)
-        if kind == ".png":
-            from PIL import Image
-
-            k = int(idx[0])
-            Image.fromarray(renderer.render_qpos(rep.qpos[k], time_s=float(rep.t[k]))).save(out)
-            return out
-        if kind == ".gif":  # Pillow: frame durations in ms whatever imageio's version says
-            from PIL import Image
-
-            frames = [Image.fromarray(renderer.render_qpos(rep.qpos[k], time_s=float(rep.t[k]))).quantize(
-                colors=128, method=Image.Quantize.MEDIANCUT) for k in idx]
-            frames[0].save(out, save_all=True, append_images=frames[1:], duration=max(1, round(1000.0 / fps)),
-                           loop=0, optimize=False)
-            return out
-        import imageio.v2 as imageio
-
-        writer = imageio.get_writer(out, fps=fps, codec="libx264", quality=7, macro_block_size=8)
-        with writer:
-            for k in idx:
-                writer.append_data(renderer.render_qpos(rep.qpos[k], time_s=float(rep.t[k])))
+        with file_beside(out, "picture") as tmp:  # written beside, renamed into place when complete
+            _write_frames(tmp, kind, renderer, rep, idx, fps)
         return out
     finally:
         renderer.close()
+
+
+def _write_frames(path: Path, kind: str, renderer, rep, idx: np.ndarray, fps: float) -> None:
+    """The picture (``.png``, frame ``idx[0]``) or the animation (frames ``idx``) into ``path``."""
+    if kind == ".png":
+        from PIL import Image
+
+        k = int(idx[0])
+        Image.fromarray(renderer.render_qpos(rep.qpos[k], time_s=float(rep.t[k]))).save(path, format="PNG")
+        return
+    if kind == ".gif":  # Pillow: frame durations in ms whatever imageio's version says
+        from PIL import Image
+
+        frames = [Image.fromarray(renderer.render_qpos(rep.qpos[k], time_s=float(rep.t[k]))).quantize(
+            colors=128, method=Image.Quantize.MEDIANCUT) for k in idx]
+        frames[0].save(path, format="GIF", save_all=True, append_images=frames[1:],
+                       duration=max(1, round(1000.0 / fps)), loop=0, optimize=False)
+        return
+    import imageio.v2 as imageio
+
+    writer = imageio.get_writer(path, format="FFMPEG", fps=fps, codec="libx264", quality=7, macro_block_size=8)
+    with writer:
+        for k in idx:
+            writer.append_data(renderer.render_qpos(rep.qpos[k], time_s=float(rep.t[k])))
 
 
 def add_arguments(p) -> None:
@@ -475,10 +484,28 @@ def add_arguments(p) -> None:
 
 def command(args, parser) -> int:
     """Run ``python -m scenarios render``; a bad argument or an unreplayable run is a usage error (exit 2)."""
+    from scenarios.output import OutputError, os_error_text
+
+    kind = Path(args.out).suffix.lower()
+    # an option that does not apply to the kind of output is refused, not ignored
+    if kind == ".png":
+        given = [flag for flag, value in (("--fps", args.fps != 25.0), ("--start", args.start is not None),
+                                          ("--end", args.end is not None)) if value]
+        if given:
+            parser.error(f"{', '.join(given)} apply to a .gif or .mp4 (an animation), not to {args.out.name!r}")
+    elif kind in (".gif", ".mp4") and args.time is not None:
+        parser.error(f"--time applies to a .png (one frame), not to {args.out.name!r}: give --start/--end")
     try:
         out = render_run(args.run_dir, args.out, time_s=args.time, fps=args.fps, start=args.start, end=args.end,
                          magnify=args.magnify, width=args.width, height=args.height)
-    except (ValueError, RenderError, ReplayError, ImportError) as exc:
+    except OutputError as exc:
+        print(f"python -m scenarios render: error: {' '.join(str(exc).split())}", file=sys.stderr)
+        return 3
+    except OSError as exc:
+        print(f"python -m scenarios render: error: cannot write {' '.join(os_error_text(exc, args.out).split())}",
+              file=sys.stderr)
+        return 3
+    except (ValueError, OverflowError, RenderError, ReplayError, ImportError) as exc:
         parser.error(" ".join(str(exc).split()))
     print(out)
     return 0

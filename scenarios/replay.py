@@ -84,6 +84,10 @@ def _settings_from_metrics(system, controller: str, metrics: dict) -> tuple[obje
         return None, ""
     if gains is None or gains in system.gain_sets:
         return system.settings(controller, gains, **extra), ""
+    # Not a named set: only a gain file (a regular .toml file) is read; any other text is not a path to open.
+    if not (isinstance(gains, str) and gains.endswith(".toml") and Path(gains).is_file()
+            and not Path(gains).is_symlink()):
+        return system.settings(controller, None, **extra), f"gains {str(gains)[:60]!r} replayed as the system's default set"
     try:
         return system.controller_settings(controller, gains, **extra), ""
     except (ValueError, TypeError, OSError):
@@ -127,6 +131,8 @@ def config_from_metrics(metrics: dict):
     try:
         settings, gains_note = (None, "") if controller is None else _settings_from_metrics(system, controller,
                                                                                               metrics)
+        if not isinstance(metrics.get("duration_s"), (int, float)) or isinstance(metrics.get("duration_s"), bool):
+            raise ValueError(f"duration_s must be a number, got {metrics.get('duration_s')!r}")
         config = RunConfig(name, controller=controller, duration_s=float(metrics["duration_s"]),
                            seed=int(metrics.get("seed", 0)), record=False, write=False, plant=plant, options=options,
                            settings=settings)
@@ -174,6 +180,12 @@ def replay(run_dir: Path, *, check: bool = True, tolerance: float = 1e-6) -> Rep
     except ValueError as exc:
         raise ReplayError(f"cannot rebuild the run from metrics.json: {' '.join(str(exc).split())}") from exc
     sim = Simulation(setup.plant, setup.sensors, setup.controller)
+    from scenarios.runner import RunConfigError, check_size
+
+    try:
+        check_size(config, config.duration_s, sim.control_period_s, sim.n_substeps)
+    except RunConfigError as exc:
+        raise ReplayError(f"cannot rebuild the run from metrics.json: {' '.join(str(exc).split())}") from None
     qpos_log: list[np.ndarray] = []
     data = setup.plant.data
     original = setup.plant.truth

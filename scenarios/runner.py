@@ -216,9 +216,9 @@ def check_size(config: RunConfig, duration_s: float, control_period_s: float, n_
     option = "duration" if given else None
     if not (math.isfinite(duration_s) and duration_s >= period):
         raise RunConfigError(f"{what} is shorter than one control period ({period:g} s); {allowed}", option=option)
-    n = round(duration_s / period) + 1
-    if n > MAX_SAMPLES or (n - 1) * n_substeps > MAX_PHYSICS_STEPS:
-        count = f"{n:,}" if n < 10**12 else f"{float(n):.3g}"
+    periods = duration_s / period  # a float: 1e308 s is a number of samples too large for float(int)
+    if not math.isfinite(periods) or periods + 1 > MAX_SAMPLES or periods * n_substeps > MAX_PHYSICS_STEPS:
+        count = f"{round(periods) + 1:,}" if periods < 1e12 else f"{periods:.3g}"
         hint = "" if given else "; give a shorter duration"
         raise RunConfigError(
             f"{what} is {count} control samples at {1.0 / period:g} Hz; {allowed} ({limits}){hint}", option=option

@@ -634,9 +634,12 @@ def _read_jsonl(path: Path) -> list[dict]:
         if not line:
             continue
         try:
-            rows.append(json.loads(line))
+            row = json.loads(line)
         except json.JSONDecodeError:
             continue  # a line cut by an interruption
+        # a row of this sweep is an object with an integer variant; anything else is not kept
+        if isinstance(row, dict) and isinstance(row.get("variant"), int) and not isinstance(row["variant"], bool):
+            rows.append(row)
     return rows
 
 
@@ -649,13 +652,13 @@ def write_results_csv(path: Path, rows: list[dict], spec: SweepSpec) -> None:
     metric_keys = sorted({k for r in rows for k in r} - set(FIRST_COLUMNS) - set(params) - {"worst_goal_ratio"}
                          - echoes)
     columns = list(FIRST_COLUMNS) + ["worst_goal_ratio"] + params + metric_keys
-    tmp = path.with_suffix(".csv.tmp")
-    with tmp.open("w", newline="") as fh:
+    from scenarios.output import file_beside
+
+    with file_beside(path, "sweep table") as tmp, tmp.open("w", newline="") as fh:
         w = csv.writer(fh)
         w.writerow(columns)
         for r in rows:
             w.writerow([_cell(r.get(c)) for c in columns])
-    os.replace(tmp, path)
 
 
 def echo_columns(rows: list[dict], spec: SweepSpec) -> set[str]:
@@ -745,11 +748,50 @@ def run_sweep(spec: SweepSpec, out_dir: str | os.PathLike, *, workers: int | Non
     variants not run again (the spec must be the same).
     """
     spec.validate_variants()
-    out = Path(out_dir)
+    from scenarios.output import OutputError, OutputLock, check_output_directory, os_error_text, write_file
+
+    out = check_output_directory(out_dir, SWEEP_MARKER, "sweep")
     try:
         out.mkdir(parents=True, exist_ok=True)
     except OSError as exc:
-        raise OSError(f"cannot create {out}: {exc.strerror or exc}") from None
+        raise OutputError(f"cannot create {os_error_text(exc, out)}") from None
+    with OutputLock(out, "sweep"):
+        check_output_directory(out, SWEEP_MARKER, "sweep")  # again, under the lock
+        write_file(out / SWEEP_MARKER, "written by python -m scenarios sweep\n", "sweep marker")
+        return _run_sweep(spec, out, workers=workers, scheduler=scheduler, client=client, resume=resume,
+                          progress=progress, figure=figure, write_file=write_file)
+
+
+def check_scheduler(address: str | None) -> str | None:
+    """``--scheduler``: None, or a Dask address ``PROTOCOL://HOST:PORT`` (raises :class:`SpecError`)."""
+    import re
+
+    if address is None:
+        return None
+    m = re.fullmatch(r"(tcp|tls|ws|wss|ucx)://([A-Za-z0-9_.\-]+|\[[0-9A-Fa-f:]+\]):(\d{1,5})", address.strip())
+    if m is None or not 1 <= int(m.group(3)) <= 65535:
+        raise SpecError(f"--scheduler must be a Dask scheduler address PROTOCOL://HOST:PORT (tcp, tls, ws, wss or "
+                        f"ucx; port 1-65535), got {address!r}")
+    return address.strip()
+
+
+def connect(address: str):
+    """A ``distributed.Client`` of the scheduler at ``address``; :class:`OSError` (one line) if it cannot."""
+    from distributed import Client
+
+    try:
+        return Client(address, timeout="20s")
+    except (OSError, TimeoutError, ValueError) as exc:
+        why = " ".join(str(exc).split())[:200] or type(exc).__name__
+        raise OSError(f"cannot reach the Dask scheduler at {address}: {why}") from None
+
+
+#: The file that marks a directory as a sweep's output (a non-empty directory without it is refused).
+SWEEP_MARKER = ".flexboom-sweep"
+
+
+def _run_sweep(spec: SweepSpec, out: Path, *, workers, scheduler, client, resume: bool, progress: bool,
+               figure: bool, write_file) -> SweepResult:
     spec_file = out / "spec.json"
     jsonl = out / "results.jsonl"
     digest = spec.digest()
@@ -760,11 +802,12 @@ def run_sweep(spec: SweepSpec, out_dir: str | os.PathLike, *, workers: int | Non
             raise SpecError(f"--resume: {out} holds a different sweep ({old.get('name')}, digest {old.get('digest')}); "
                             "give the same spec or another --out")
         for r in _read_jsonl(jsonl):
-            done[int(r["variant"])] = r
+            if 0 <= r["variant"] < spec.n_variants:  # a row of another size of sweep is not this one's
+                done[r["variant"]] = r
     elif not resume:
         for name in ("results.jsonl", "results.csv", "summary.json", "summary.png"):
             (out / name).unlink(missing_ok=True)
-    spec_file.write_text(json.dumps({"digest": digest, **spec.to_dict()}, indent=2))
+    write_file(spec_file, json.dumps({"digest": digest, **spec.to_dict()}, indent=2), "sweep spec")
     tasks = [t for t in spec.tasks() if t["variant"] not in done]
     rows = list(done.values())
     t0 = time.perf_counter()
@@ -777,7 +820,7 @@ def run_sweep(spec: SweepSpec, out_dir: str | os.PathLike, *, workers: int | Non
 
             if client is None:
                 if scheduler:
-                    own_client = client = Client(scheduler, timeout="20s")
+                    own_client = client = connect(scheduler)
                 else:
                     n = workers or os.cpu_count() or 1
                     own_cluster = local_cluster(n)
@@ -789,7 +832,7 @@ def run_sweep(spec: SweepSpec, out_dir: str | os.PathLike, *, workers: int | Non
                 for _fut, result in as_completed(futures, with_results=True):
                     row = finish_row(result, spec)
                     rows.append(row)
-                    fh.write(json.dumps(row, default=_json_default) + "\n")
+                    fh.write(json.dumps(_strict_row(row), default=_json_default, allow_nan=False) + "\n")
                     fh.flush()
                     bar.update(row["status"] == "ok")
                     if time.perf_counter() - last_csv > 1.0:
@@ -811,11 +854,26 @@ def run_sweep(spec: SweepSpec, out_dir: str | os.PathLike, *, workers: int | Non
     sim = sum(float(r.get("duration_s") or 0.0) for r in ran_rows if r["status"] == "ok")
     summary["simulated_s"] = sim
     summary["simulated_s_per_wall_s"] = sim / wall if wall > 0 and ran_rows else None
-    (out / "summary.json").write_text(json.dumps(summary, indent=2, default=_json_default, allow_nan=False))
+    write_file(out / "summary.json", json.dumps(summary, indent=2, default=_json_default, allow_nan=False),
+               "sweep summary")
     fig, note = (None, None)
     if figure:
-        fig, note = write_figure(out / "summary.png", rows, spec)
+        from scenarios.output import file_beside
+
+        with file_beside(out / "summary.png", "sweep figure") as tmp:
+            fig, note = write_figure(tmp, rows, spec)
+            if fig is None:
+                tmp.unlink()  # nothing drawn: nothing put in place
+        if fig is not None:
+            fig = out / "summary.png"
     return SweepResult(sorted(rows, key=lambda r: r["variant"]), summary, out, len(tasks), len(done), wall, fig, note)
+
+
+def _strict_row(row: dict) -> dict:
+    """``row`` with NaN/inf as None (``results.jsonl`` is strict JSON)."""
+    from scenarios.output import json_safe
+
+    return json_safe(row)
 
 
 def _json_default(v):
@@ -1040,11 +1098,14 @@ def add_arguments(p) -> None:
 
 
 def command(args, parser) -> int:
+    from scenarios.output import OutputBusy, OutputError
+
     try:
         if args.workers is not None and args.workers < 1:
             raise SpecError(f"--workers must be >= 1, got {args.workers}")
         if args.workers is not None and args.scheduler:
             raise SpecError("give --workers or --scheduler, not both")
+        check_scheduler(args.scheduler)
         spec = load_spec(args.spec)
         if args.samples is not None:
             spec = spec.with_samples(args.samples)
@@ -1058,7 +1119,10 @@ def command(args, parser) -> int:
     except SpecError as exc:
         parser.error(" ".join(str(exc).split()))
         return 2
-    except OSError as exc:
+    except OutputBusy as exc:
+        print(f"python -m scenarios sweep: error: {' '.join(str(exc).split())}", file=sys.stderr)
+        return 5
+    except (OSError, OutputError) as exc:
         print(f"python -m scenarios sweep: error: {' '.join(str(exc).split())}", file=sys.stderr)
         return 3
     if args.json:

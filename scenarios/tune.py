@@ -322,11 +322,6 @@ def fitness(spec: TuneSpec, rows: list[dict]) -> tuple[float, int, float]:
 def run_tune(spec: TuneSpec, out_file: str | os.PathLike, *, workers: int | None = None,
              scheduler: str | None = None, client=None, generations: int | None = None,
              progress: bool = True) -> TuneResult:
-    import cma
-    from distributed import Client
-
-    from scenarios.parameters import write_settings_file
-
     # Validate every run configuration before anything runs.
     try:
         base = spec.base_values()
@@ -337,14 +332,41 @@ def run_tune(spec: TuneSpec, out_file: str | os.PathLike, *, workers: int | None
     except ValueError as exc:
         raise SpecError(" ".join(str(exc).split())) from None
     gens = generations or spec.generations
+    from scenarios.output import OutputLock, check_output_file
+
     out = Path(out_file)
+    _make_parent(out)
+    check_output_file(out, "gain-set file")  # before hours of tuning: refused at once
+    with OutputLock(out, "tune"):
+        return _run_tune(spec, out, workers=workers, scheduler=scheduler, client=client, gens=gens,
+                         progress=progress, base=base)
+
+
+def _make_parent(out: Path) -> None:
+    from scenarios.output import OutputError, os_error_text
+
+    try:
+        out.parent.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise OutputError(f"cannot create the directory of {os_error_text(exc, out)}") from None
+
+
+def _run_tune(spec: TuneSpec, out: Path, *, workers, scheduler, client, gens: int, progress: bool,
+              base: dict) -> TuneResult:
+    import cma
+    from distributed import Client
+
+    from scenarios.parameters import write_settings_file
+
     own_cluster = own_client = None
     t0 = time.perf_counter()
     history = []
     try:
         if client is None:
             if scheduler:
-                own_client = client = Client(scheduler, timeout="20s")
+                from scenarios.sweep import connect
+
+                own_client = client = connect(scheduler)
             else:
                 own_cluster = local_cluster(workers or os.cpu_count() or 1)
                 own_client = client = Client(own_cluster)
@@ -396,7 +418,6 @@ def run_tune(spec: TuneSpec, out_file: str | os.PathLike, *, workers: int | None
             "best_fitness": float(best[0]), "base_fitness": float(base_f), "generations": gens,
             "population": spec.population, "evaluations": n_eval, "scenarios": list(spec.scenarios),
             "plants": len(spec.plants_list()), "seed": spec.seed}
-    out.parent.mkdir(parents=True, exist_ok=True)
     write_settings_file(out, tuned, spec.base_settings(), controller=spec.controller, base=spec.base, tuning=meta)
     return TuneResult(best[1], float(best[0]), float(base_f), history, out, n_eval, wall)
 
@@ -411,16 +432,26 @@ def add_arguments(p) -> None:
 
 
 def command(args, parser) -> int:
+    from scenarios.output import OutputBusy, OutputError
+
     try:
         if args.generations is not None and args.generations < 1:
             raise SpecError(f"--generations must be >= 1, got {args.generations}")
+        if args.workers is not None and args.workers < 1:
+            raise SpecError(f"--workers must be >= 1, got {args.workers}")
+        from scenarios.sweep import check_scheduler
+
+        check_scheduler(args.scheduler)
         spec = load_tune_spec(args.spec)
         result = run_tune(spec, args.out, workers=args.workers, scheduler=args.scheduler,
                           generations=args.generations, progress=not args.no_progress)
     except SpecError as exc:
         parser.error(" ".join(str(exc).split()))
         return 2
-    except OSError as exc:
+    except OutputBusy as exc:
+        print(f"python -m scenarios tune: error: {' '.join(str(exc).split())}", file=sys.stderr)
+        return 5
+    except (OSError, OutputError) as exc:
         print(f"python -m scenarios tune: error: {' '.join(str(exc).split())}", file=sys.stderr)
         return 3
     print(json.dumps({"best": result.best_values, "best_fitness": result.best_fitness,
