@@ -384,6 +384,8 @@ def _key_values(items: list[str], what: str, parser: argparse.ArgumentParser) ->
                     value = float(text)
                 except ValueError:
                     value = text
+        if key.strip() in out:
+            parser.error(f"{what} {key.strip()} given twice ({out[key.strip()]!r} and {value!r}); give it once")
         out[key.strip()] = value
     return out
 

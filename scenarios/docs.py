@@ -282,7 +282,7 @@ def regenerate(root: Path = ROOT, *, write: bool = True, skip: Iterable[str] = (
         report.stale.update({key: page for key in changed})
         report.other_numerics.update({key: (page, fp) for key, fp in other.items()})
         if write and new != text:
-            page.write_text(new, encoding="utf-8")
+            _write_page(page, new)
     for key in [*gens, *elsewhere]:
         if key in where:
             continue
@@ -298,9 +298,16 @@ def regenerate(root: Path = ROOT, *, write: bool = True, skip: Iterable[str] = (
         if not numerics_free(key):
             marker = _stamped(marker, numerics if numerics is not None else _fingerprint())
         page.parent.mkdir(parents=True, exist_ok=True)
-        page.write_text(f"{text.rstrip()}\n\n{marker}{body}<!-- /generated:{key} -->\n", encoding="utf-8")
+        _write_page(page, f"{text.rstrip()}\n\n{marker}{body}<!-- /generated:{key} -->\n")
         report.added[key] = page
     return report
+
+
+def _write_page(page: Path, text: str) -> None:
+    """A page written beside itself and renamed (a link or a special file there is refused)."""
+    from scenarios.output import write_file
+
+    write_file(page, text, "page")
 
 
 def other_numerics_reason(report: Report) -> str:
@@ -314,7 +321,11 @@ def other_numerics_reason(report: Report) -> str:
 
 
 def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(prog="python -m scenarios.docs", description=__doc__.split("\n")[0].split(": ")[0])
+    """``python -m scenarios.docs``; every error one line (exit 2 usage, 3 a page cannot be read or written)."""
+    from scenarios.cli import Parser
+    from scenarios.output import OutputError, os_error_text
+
+    parser = Parser(prog="python -m scenarios.docs", description=__doc__.split("\n")[0].split(": ")[0])
     parser.add_argument("keys", nargs="*", metavar="KEY", help="only these blocks (default: all)")
     parser.add_argument("--check", action="store_true", help="only report stale or missing blocks (exit 1 if any)")
     parser.add_argument("--root", type=Path, default=ROOT, help=argparse.SUPPRESS)
@@ -324,7 +335,18 @@ def main(argv: list[str] | None = None) -> int:
     if unknown:
         parser.error(f"unknown block {', '.join(unknown)}; known: {', '.join(gens)}")
     skip = [k for k in gens if k not in args.keys] if args.keys else []
-    report = regenerate(args.root, write=not args.check, skip=skip, gens=gens)
+    try:
+        report = regenerate(args.root, write=not args.check, skip=skip, gens=gens)
+    except OutputError as exc:
+        print(f"python -m scenarios.docs: error: {' '.join(str(exc).split())}", file=sys.stderr)
+        return 3
+    except OSError as exc:
+        print(f"python -m scenarios.docs: error: cannot read or write {os_error_text(exc)}", file=sys.stderr)
+        return 3
+    except UnicodeDecodeError as exc:
+        print(f"python -m scenarios.docs: error: a page is not UTF-8 text ({exc.reason} at byte {exc.start})",
+              file=sys.stderr)
+        return 3
     if args.keys:
         report.missing = {k: p for k, p in report.missing.items() if k in args.keys}
 

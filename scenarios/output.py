@@ -156,11 +156,42 @@ def check_output_file(path: str | os.PathLike[str], what: str = "output file") -
 
 
 @contextlib.contextmanager
-def file_beside(path: str | os.PathLike[str], what: str = "output file") -> Iterator[Path]:
+def file_beside(path: str | os.PathLike[str], what: str = "output file", *, parents: bool = False) -> Iterator[Path]:
     """A fresh temporary path beside ``path`` (same suffix, for writers that read it); renamed onto
     ``path`` when the block ends without an exception, removed otherwise.  :func:`check_output_file`
     first; a target that became a link or a special file meanwhile is refused at the rename.
+    ``parents``: missing directories above ``path`` are made (and removed again on a failure).
     Errors are :class:`OutputError` (one line with the path and the system's reason)."""
+    made: list[Path] = []
+    if parents:
+        p = Path(path).parent
+        while not os.path.lexists(p) and p != p.parent:
+            made.append(p)
+            p = p.parent
+        try:
+            for p in reversed(made):
+                os.mkdir(p)
+        except OSError as exc:
+            _remove_dirs(made)
+            raise OutputError(f"cannot create the directory of {what} {os_error_text(exc, path)}") from None
+    try:
+        with _file_beside(path, what) as tmp:
+            yield tmp
+    except BaseException:
+        _remove_dirs(made)
+        raise
+
+
+def _remove_dirs(made: list[Path]) -> None:
+    for p in made:  # innermost first
+        try:
+            os.rmdir(p)
+        except OSError:
+            break
+
+
+@contextlib.contextmanager
+def _file_beside(path: str | os.PathLike[str], what: str) -> Iterator[Path]:
     path = check_output_file(path, what)
     try:
         fd, name = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=f".tmp{path.suffix}")

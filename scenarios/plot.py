@@ -294,7 +294,7 @@ def plot_runs(run_dirs: list[Path], out: Path, *, t_max: float | None = None) ->
     out = Path(out)
     try:
         # beside the target, renamed when complete: a full disk leaves the old picture, not half of it
-        with file_beside(out, "picture") as tmp:
+        with file_beside(out, "picture", parents=True) as tmp:
             fig.savefig(tmp, dpi=DPI, format=out.suffix.lstrip(".").lower() or "png")
     finally:
         plt.close(fig)

@@ -16,22 +16,19 @@ The camera
     view of the x-z plane, tilted :data:`DEFAULT_TILT_DEG` down; ``-z``: a
     top view of the x-y plane; any of ``±x``, ``±y``, ``±z``) and is framed
     from the model itself (:mod:`scenarios.framing`): the bounding box of
-    every visible geom (planes left out) over the frames drawn, with a
-    margin, below the label strip.  A model without lights is lit by a
-    brighter headlight and a directional light from above
-    (:data:`HEADLIGHT`, :data:`TOP_LIGHT`); a backdrop behind the model
-    stands for the sky (:data:`BACKDROP_RGBA`).
+    every visible geom (planes left out) over the frames drawn, with a margin, below the label strip.
+    A model without lights is lit by a brighter headlight and a directional light from above
+    (:data:`HEADLIGHT`, :data:`TOP_LIGHT`); a backdrop stands for the sky (:data:`BACKDROP_RGBA`).
 
 Output
     The output's extension picks the format: ``.png`` is one frame at
-    ``--time`` (default: the end of the run); ``.gif`` / ``.mp4`` the
-    whole run (or ``--start``..``--end``) at ``--fps`` frames per simulated
-    second, played in real time (GIF through Pillow; MP4 through
-    ``imageio`` with ``imageio-ffmpeg``; all come with the ``render``
-    extra).  ``--magnify K`` multiplies the deflection of the model's
-    sprung joints (hinges and slides with a stiffness: the flexible links'
+    ``--time`` (default: the end of the run); ``.gif`` / ``.mp4`` the whole run (or ``--start``..``--end``)
+    at ``--fps`` frames per simulated second, played in real time (GIF through Pillow; MP4 through
+    ``imageio`` with ``imageio-ffmpeg``; all come with the ``render`` extra).  ``--magnify K`` multiplies
+    the deflection of the model's sprung joints (hinges and slides with a stiffness: the flexible links'
     elastic hinges) from their spring reference by K, so the bending is
-    visible; the factor and the time are written on each frame.
+    visible; the factor and the time are written on each frame.  The file is written beside its target
+    and renamed into place (:func:`scenarios.output.file_beside`); an option of the other kind is refused.
 """
 
 from __future__ import annotations
@@ -420,7 +417,8 @@ def render_run(run_dir: Path, out: Path, *, time_s: float | None = None, fps: fl
         raise ValueError(f"--width and --height must be at least 16 pixels, got {width} x {height}")
     from scenarios.output import check_output_file, file_beside
 
-    check_output_file(out, "picture")  # a link, a device, a missing directory: refused before the replay
+    if os.path.lexists(out.parent):
+        check_output_file(out, "picture")  # a link, a device: refused before the replay
     rep = replay(run_dir)
     if kind == ".png":
         t = rep.t[-1] if time_s is None else time_s
@@ -437,7 +435,7 @@ def render_run(run_dir: Path, out: Path, *, time_s: float | None = None, fps: fl
             raise ValueError(f"--magnify applies to a model with sprung (flexible) joints; "
                              f"{rep.metrics.get('scenario')}'s model has none")
         renderer.frame(framed)
-        with file_beside(out, "picture") as tmp:  # written beside, renamed into place when complete
+        with file_beside(out, "picture", parents=True) as tmp:  # beside, renamed into place when complete
             _write_frames(tmp, kind, renderer, rep, idx, fps)
         return out
     finally:
@@ -446,15 +444,13 @@ def render_run(run_dir: Path, out: Path, *, time_s: float | None = None, fps: fl
 
 def _write_frames(path: Path, kind: str, renderer, rep, idx: np.ndarray, fps: float) -> None:
     """The picture (``.png``, frame ``idx[0]``) or the animation (frames ``idx``) into ``path``."""
-    if kind == ".png":
-        from PIL import Image
+    from PIL import Image
 
+    if kind == ".png":
         k = int(idx[0])
         Image.fromarray(renderer.render_qpos(rep.qpos[k], time_s=float(rep.t[k]))).save(path, format="PNG")
         return
     if kind == ".gif":  # Pillow: frame durations in ms whatever imageio's version says
-        from PIL import Image
-
         frames = [Image.fromarray(renderer.render_qpos(rep.qpos[k], time_s=float(rep.t[k]))).quantize(
             colors=128, method=Image.Quantize.MEDIANCUT) for k in idx]
         frames[0].save(path, format="GIF", save_all=True, append_images=frames[1:],
@@ -486,24 +482,17 @@ def command(args, parser) -> int:
     """Run ``python -m scenarios render``; a bad argument or an unreplayable run is a usage error (exit 2)."""
     from scenarios.output import OutputError, os_error_text
 
-    kind = Path(args.out).suffix.lower()
-    # an option that does not apply to the kind of output is refused, not ignored
-    if kind == ".png":
-        given = [flag for flag, value in (("--fps", args.fps != 25.0), ("--start", args.start is not None),
-                                          ("--end", args.end is not None)) if value]
-        if given:
-            parser.error(f"{', '.join(given)} apply to a .gif or .mp4 (an animation), not to {args.out.name!r}")
-    elif kind in (".gif", ".mp4") and args.time is not None:
-        parser.error(f"--time applies to a .png (one frame), not to {args.out.name!r}: give --start/--end")
+    png = Path(args.out).suffix.lower() == ".png"  # an option that does not apply is refused, not ignored
+    given = ([f for f, v in (("--fps", args.fps != 25.0 or None), ("--start", args.start), ("--end", args.end))
+              if v is not None] if png else ["--time"] * (args.time is not None))
+    if given:
+        parser.error(f"{', '.join(given)}: only for {'a .gif or .mp4' if png else 'a .png'}, not {args.out.name!r}")
     try:
         out = render_run(args.run_dir, args.out, time_s=args.time, fps=args.fps, start=args.start, end=args.end,
                          magnify=args.magnify, width=args.width, height=args.height)
-    except OutputError as exc:
-        print(f"python -m scenarios render: error: {' '.join(str(exc).split())}", file=sys.stderr)
-        return 3
-    except OSError as exc:
-        print(f"python -m scenarios render: error: cannot write {' '.join(os_error_text(exc, args.out).split())}",
-              file=sys.stderr)
+    except (OutputError, OSError) as exc:
+        why = os_error_text(exc, args.out) if isinstance(exc, OSError) else str(exc)
+        print(f"python -m scenarios render: error: {' '.join(why.split())}", file=sys.stderr)
         return 3
     except (ValueError, OverflowError, RenderError, ReplayError, ImportError) as exc:
         parser.error(" ".join(str(exc).split()))

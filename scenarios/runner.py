@@ -223,7 +223,7 @@ def check_size(config: RunConfig, duration_s: float, control_period_s: float, n_
         raise RunConfigError(
             f"{what} is {count} control samples at {1.0 / period:g} Hz; {allowed} ({limits}){hint}", option=option
         )
-    return n
+    return round(periods) + 1
 
 
 def run(config: RunConfig, *, progress: Callable[[float], None] | None = None,

@@ -63,7 +63,15 @@ def coerce_options(cls: type, value: Any, *, what: str) -> Any:
             raise ValueError(
                 f"unknown {what} {', '.join(map(repr, unknown))}; known: {', '.join(known) if known else 'none'}"
             )
-        return cls(**value)
+        from scenarios.validate import check_option_type
+
+        types = {f.name: f.type for f in dataclasses.fields(cls)}
+        for key, item in value.items():
+            check_option_type(key, item, types[key], what=what)
+        try:
+            return cls(**value)
+        except TypeError as exc:  # a comparison of a value of a type the annotation did not say
+            raise ValueError(f"{what}: {' '.join(str(exc).split())}") from None
     raise ValueError(f"{what} must be a {cls.__name__} or a mapping, got {type(value).__name__}")
 
 

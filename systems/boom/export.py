@@ -18,7 +18,6 @@ from __future__ import annotations
 import argparse
 import os
 import sys
-import tempfile
 from pathlib import Path
 
 from scenarios.numerics import stamp_line
@@ -67,20 +66,6 @@ def _path(text: str) -> Path:
     return Path(text)
 
 
-def _write(path: Path, text: str) -> None:
-    fd, tmp = tempfile.mkstemp(dir=path.parent if str(path.parent) else ".", prefix=f".{path.name}-", suffix=".tmp")
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8") as fh:
-            fh.write(text)
-        mask = os.umask(0)
-        os.umask(mask)
-        os.chmod(tmp, 0o666 & ~mask)
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
-
-
 def main(argv: list[str] | None = None) -> int:
     parser = _Parser(prog="python -m systems.boom.export", description=__doc__.split("\n")[0])
     p = parser
@@ -88,25 +73,37 @@ def main(argv: list[str] | None = None) -> int:
                    help=f"boom hinges N, in [{MIN_SEGMENTS}, {MAX_SEGMENTS}] (default {DEFAULT_SEGMENTS})")
     p.add_argument("--out", type=_path, default=None, help="file to write (default: stdout)")
     args = parser.parse_args(argv)
-    try:
-        if args.out is not None and (args.out.is_dir() or not args.out.parent.is_dir()):
-            why = "Is a directory" if args.out.is_dir() else f"{args.out.parent} is not a directory"
-            print(f"error: cannot write {args.out}: {why}", file=sys.stderr)
+    from scenarios._interrupt import Signals
+    from scenarios.output import OutputError, check_output_file, write_file
+
+    with Signals() as signals:
+        try:
+            if args.out is not None:
+                # a link, a device (/dev/full, /dev/stdout), a directory: refused, never replaced
+                check_output_file(args.out, "MJCF file")
+            xml = stamped_xml(PlantConfig(segments=args.segments))
+            if args.out is None:
+                try:
+                    sys.stdout.write(xml)
+                    sys.stdout.flush()
+                except BrokenPipeError:
+                    devnull = os.open(os.devnull, os.O_WRONLY)
+                    os.dup2(devnull, sys.stdout.fileno())
+                    return 0
+            else:
+                write_file(args.out, xml, "MJCF file")  # beside the target, renamed when complete
+        except OutputError as exc:
+            print(f"error: {' '.join(str(exc).split())}", file=sys.stderr)
             return 3
-        xml = stamped_xml(PlantConfig(segments=args.segments))
-        if args.out is None:
-            sys.stdout.write(xml)
-        else:
-            try:
-                _write(args.out, xml)
-            except OSError as exc:
-                why = exc.strerror or str(exc)
-                print(f"error: cannot write {args.out}: {' '.join(why.split())}", file=sys.stderr)
-                return 3
-    except KeyboardInterrupt:
-        print("interrupted (SIGINT)", file=sys.stderr)
-        return 130
-    return 0
+        except OSError as exc:
+            why = exc.strerror or str(exc)
+            print(f"error: cannot write {args.out}: {' '.join(why.split())}", file=sys.stderr)
+            return 3
+        except KeyboardInterrupt as exc:
+            signum = getattr(exc, "signum", 2)
+            print(f"interrupted ({'SIGTERM' if signum == 15 else 'SIGINT'}); nothing written", file=sys.stderr)
+            return 128 + signum
+    return 128 + signals.received if signals.received is not None else 0
 
 
 if __name__ == "__main__":

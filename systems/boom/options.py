@@ -11,6 +11,20 @@ from systems.boom.params.constants import BOOM_MAX_SEGMENTS as MAX_SEGMENTS
 from systems.boom.params.constants import BOOM_MIN_SEGMENTS as MIN_SEGMENTS
 from systems.boom.params.constants import SAMPLE_TIME_S
 
+# The physical ranges of the boom's numeric inputs, in one place (``run --plant/--option``, ``boom-modes``,
+# sweeps and tunes all read them): beyond them the model is no longer the thesis' boom (a 1e6 kg tip load
+# bends the 6 m steel boom 3.5 m, a 1e12 N pluck leaves the linear range of every joint).
+#: Tip load of the plant (kg): 0 to 5x the thesis' 60 kg.
+TIP_MASS_RANGE_KG = (0.0, 300.0)
+#: Flexible length of the textbook beam of ``boom-modes`` (m).
+LENGTH_RANGE_M = (0.1, 20.0)
+#: The extra tip force of ``free-vibration`` (N, up +): at most about the tip load's weight, 3 kN.
+TIP_FORCE_RANGE_N = (-3000.0, 3000.0)
+#: Multiplier of every sensor noise and bias standard deviation.
+NOISE_SCALE_RANGE = (0.0, 100.0)
+#: Start of a measurement's sine (s): within the longest run (600 s).
+SINE_START_RANGE_S = (0.0, 600.0)
+
 
 @dataclass(frozen=True)
 class BoomPlantOptions:
@@ -75,8 +89,7 @@ class BoomPlantOptions:
     def __post_init__(self) -> None:
         if not (isinstance(self.segments, int) and MIN_SEGMENTS <= self.segments <= MAX_SEGMENTS):
             raise ValueError(f"segments must be an integer in [{MIN_SEGMENTS}, {MAX_SEGMENTS}], got {self.segments!r}")
-        if self.tip_mass_kg is not None and not (math.isfinite(self.tip_mass_kg) and self.tip_mass_kg >= 0.0):
-            raise ValueError(f"tip_mass_kg must be a finite mass >= 0 kg, got {self.tip_mass_kg!r}")
+        _check_real(self.tip_mass_kg, "tip_mass_kg", *TIP_MASS_RANGE_KG, optional=True, unit="kg")
         if not isinstance(self.retune_for_timestep, bool):
             raise ValueError(f"retune_for_timestep must be true or false, got {self.retune_for_timestep!r}")
         dt = self.timestep_s
@@ -162,8 +175,7 @@ class FreeVibrationOptions:
 
     def __post_init__(self) -> None:
         _check_stroke(self.x0_m)
-        if not math.isfinite(self.tip_force_n):
-            raise ValueError(f"tip_force_n must be finite, got {self.tip_force_n!r}")
+        _check_real(self.tip_force_n, "tip_force_n", *TIP_FORCE_RANGE_N, unit="N")
 
 
 def _check_stroke(x0_m: float) -> None:
@@ -219,8 +231,8 @@ class PathOptions:
         if self.transition_s is not None and not (math.isfinite(self.transition_s)
                                                   and 0.01 <= self.transition_s <= 3600.0):
             raise ValueError(f"transition_s must be a time in [0.01, 3600] s, got {self.transition_s!r}")
-        if not (math.isfinite(self.sensor_noise_scale) and self.sensor_noise_scale >= 0.0):
-            raise ValueError(f"sensor_noise_scale must be finite and >= 0, got {self.sensor_noise_scale!r}")
+        _check_real(self.sensor_noise_scale, "sensor_noise_scale", *NOISE_SCALE_RANGE)
+        _check_real(self.sine_start_s, "sine_start_s", *SINE_START_RANGE_S, optional=True, unit="s")
         if self.path_order not in (3, 5, 7) or isinstance(self.path_order, bool):
             raise ValueError(f"path_order must be 3, 5 or 7, got {self.path_order!r}")
         if self.sine_amplitude_deg is not None and not (

@@ -413,8 +413,16 @@ def measurement1(config) -> Setup:
     """Thesis measurement 1: 22.68° → 50° (the thesis' cubic with ``path_order=3``,
     by default the septic path).  Fig. 6.1 says 3 s, Ch. 7
     says 5 s; 3 s is the default and ``transition_s`` selects either."""
-    transition = config.options.transition_s if config.options.transition_s is not None else 3.0
-    return _closed_loop(config, PathSpec(transition_s=transition, hold_s=9.0, path_order=config.options.path_order))
+    opts = config.options
+    # measurement 1 has no sine: its options are refused, not ignored
+    given = [f"{name}={getattr(opts, name)!r}" for name, default in
+             (("sine_amplitude_deg", None), ("sine_frequency_hz", None), ("sine_start_s", None),
+              ("governor", True), ("governor_margin", 0.65)) if getattr(opts, name) != default]
+    if given:
+        raise ValueError(f"option {', '.join(given)} does not apply to measurement1 (no sine; the sine options are "
+                         f"measurement2-4's and payload's); its options: transition_s, sensor_noise_scale, path_order")
+    transition = opts.transition_s if opts.transition_s is not None else 3.0
+    return _closed_loop(config, PathSpec(transition_s=transition, hold_s=9.0, path_order=opts.path_order))
 
 
 def _sine_measurement(config, frequency_hz: float, *, plant_tip_mass_kg=None) -> Setup:

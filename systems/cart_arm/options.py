@@ -73,7 +73,7 @@ class ManeuverOptions:
             v = getattr(self, name)
             if v is not None and not (math.isfinite(v) and abs(v) <= 120.0):
                 raise ValueError(f"{name} must be within ±120°, got {v!r}")
-        if not (math.isfinite(self.sensor_noise_scale) and self.sensor_noise_scale >= 0.0):
-            raise ValueError(f"sensor_noise_scale must be finite and >= 0, got {self.sensor_noise_scale!r}")
+        if not (math.isfinite(self.sensor_noise_scale) and 0.0 <= self.sensor_noise_scale <= 100.0):
+            raise ValueError(f"sensor_noise_scale must be in [0, 100], got {self.sensor_noise_scale!r}")
         if not (math.isfinite(self.reference_s) and 0.0 <= self.reference_s <= 60.0):
             raise ValueError(f"reference_s must be in [0, 60] s (0: step), got {self.reference_s!r}")

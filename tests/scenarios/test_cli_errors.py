@@ -108,7 +108,7 @@ def test_bad_output_paths_are_one_line(where, text, tmp_path, capsys, no_simulat
     ([], "the following arguments are required: COMMAND"),
     (["nope"], "invalid choice: 'nope'"),
     (["boom-modes", "--segments", "1"], "argument --segments: must be in"),
-    (["boom-modes", "--length", "inf"], "argument --length: must be > 0 and finite"),
+    (["boom-modes", "--length", "inf"], "argument --length: must be a length in [0.1, 20] m"),
     (["describe", "--bogus"], "unrecognized arguments: --bogus"),
     (["list", "extra"], "unrecognized arguments: extra"),
     (["signals", "nope"], "unknown system 'nope'"),
@@ -128,17 +128,28 @@ def test_every_subcommand_reports_argument_errors_in_one_line(argv, text, capsys
     (["--segments", "1"], EXIT_USAGE, "python -m systems.boom.export: error: argument --segments: must be in [2, 48], got 1"),
     (["--segments", "x"], EXIT_USAGE, "not an integer: 'x'"),
     (["--out", ""], EXIT_USAGE, "argument --out: must not be empty"),
-    (["--out", "{missing}/plant.xml"], 3, "error: cannot write {missing}/plant.xml: {missing} is not a directory"),
-    (["--out", "{tmp}"], 3, "error: cannot write {tmp}: Is a directory"),
+    (["--out", "{missing}/plant.xml"], 3,
+     "error: cannot write MJCF file '{missing}/plant.xml': its directory '{missing}' does not exist"),
+    (["--out", "{tmp}"], 3, "error: MJCF file '{tmp}' is a directory; name a file"),
+    (["--out", "{tmp}/link.xml"], 3, "is a symbolic link; it is not followed or replaced"),
+    (["--out", "/dev/null"], 3, "error: MJCF file '/dev/null' exists and is not a regular file"),
 ])
 def test_mjcf_export_errors_are_one_line(argv, code, text, tmp_path, capsys):
     from systems.boom.export import main as mjcf_main
 
     fill = {"missing": str(tmp_path / "missing"), "tmp": str(tmp_path)}
     argv = [a.format(**fill) for a in argv]
+    target = tmp_path / "target.xml"
+    if "link.xml" in " ".join(argv):  # a link to a file of the user's: not followed, not replaced
+        target.write_text("keep")
+        (tmp_path / "link.xml").symlink_to(target)
     got, _, err = _call(mjcf_main, argv, capsys)
     assert got == code and text.format(**fill) in _one_line(err)
-    assert list(tmp_path.iterdir()) == []
+    if target.exists():
+        assert target.read_text() == "keep" and (tmp_path / "link.xml").is_symlink()
+        assert sorted(p.name for p in tmp_path.iterdir()) == ["link.xml", "target.xml"]
+    else:
+        assert list(tmp_path.iterdir()) == []
 
 
 def test_mjcf_export_writes_the_file(tmp_path, capsys):
