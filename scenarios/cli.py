@@ -526,13 +526,19 @@ def _run(args, parser: argparse.ArgumentParser) -> int:
         signum = getattr(exc, "signum", signal.SIGINT)
         print(f"interrupted ({signal.Signals(signum).name}) before simulating; nothing written", file=sys.stderr)
         return exit_code(signum)
-    m = result.metrics
-    title = f"{m['scenario']} ({m['controller']}), {m['duration_s']:.1f} s simulated"
-    print(dumps_json(m) if args.json else format_summary(m, system.metrics, title=title))
-    for note in result.notes:
-        print(one_line(f"warning: {note}"), file=sys.stderr)
-    if result.out_dir is not None:
-        print(f"wrote {result.out_dir}/", file=sys.stderr)
+    try:
+        m = result.metrics
+        title = f"{m['scenario']} ({m['controller']}), {m['duration_s']:.1f} s simulated"
+        print(dumps_json(m) if args.json else format_summary(m, system.metrics, title=title))
+        for note in result.notes:
+            print(one_line(f"warning: {note}"), file=sys.stderr)
+        if result.out_dir is not None:
+            print(f"wrote {result.out_dir}/", file=sys.stderr)
+    except KeyboardInterrupt as exc:  # the run is complete and in place: say so
+        signum = getattr(exc, "signum", signal.SIGINT)
+        where = f": {result.out_dir} holds it" if result.out_dir is not None else ""
+        print(f"interrupted ({signal.Signals(signum).name}) after the run was complete{where}", file=sys.stderr)
+        return exit_code(signum)
     return EXIT_OK
 
 

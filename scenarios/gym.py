@@ -254,6 +254,36 @@ def _rebuild(shape, values, i: int):
     return tuple(items), i
 
 
+
+def checked_vector(value: Any, names: Sequence[str], what: str) -> np.ndarray:
+    """``value`` as a float vector of one entry per name: shape ``(n,)`` (a scalar too where ``n == 1``),
+    real numbers (no bool, complex, text or object), all finite; else one ``ValueError`` line."""
+    n = len(names)
+    arr = np.asarray(value) if not isinstance(value, np.ndarray) else value
+    shown = " ".join(repr(value).split())[:80]
+    if arr.dtype.kind not in "iuf":
+        kind = {"b": "bool", "c": "complex", "U": "text", "S": "bytes", "O": "objects"}.get(arr.dtype.kind, str(arr.dtype))
+        raise ValueError(f"{what} must be {n} real numbers {tuple(names)}, got {kind}: {shown}")
+    if arr.shape != (n,) and not (n == 1 and arr.shape == ()):
+        raise ValueError(f"{what} must have shape ({n},) {tuple(names)}, got shape {arr.shape}: {shown}")
+    out = arr.astype(float).reshape(n)
+    if not np.all(np.isfinite(out)):
+        raise ValueError(f"{what} must be finite, got {shown}")
+    return out
+
+
+def _check_arguments(*, render_width: Any, render_height: Any, magnify: Any, duration_s: Any) -> None:
+    """The env's own keyword arguments (the run's options are checked by the run configuration)."""
+    for name, v in (("render_width", render_width), ("render_height", render_height)):
+        if isinstance(v, bool) or not isinstance(v, (int, np.integer)) or not 16 <= v <= 4096:
+            raise ValueError(f"{name} must be an integer number of pixels in [16, 4096], got {v!r}")
+    if isinstance(magnify, bool) or not isinstance(magnify, (int, float)) or not (math.isfinite(magnify)
+                                                                                  and 0.0 < magnify <= 1000.0):
+        raise ValueError(f"magnify must be a number in (0, 1000], got {magnify!r}")
+    if duration_s is not None and (isinstance(duration_s, bool) or not isinstance(duration_s, (int, float))
+                                   or not (math.isfinite(duration_s) and duration_s > 0.0)):
+        raise ValueError(f"duration_s must be a time > 0 s (at most the run's limit), got {duration_s!r}")
+
 class RecordLayout:
     """Entry names, flattening and rebuilding of one sensor-record type.
 
@@ -410,6 +440,8 @@ class ScenarioEnv(gym.Env):
         assert SCENARIOS[scenario].system == sys_.name
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise ValueError(f"render_mode must be one of {self.metadata['render_modes']} or None, got {render_mode!r}")
+        _check_arguments(render_width=render_width, render_height=render_height, magnify=magnify,
+                         duration_s=duration_s)
         self.system = sys_
         self.gym_spec = spec
         self.scenario = scenario
@@ -486,6 +518,9 @@ class ScenarioEnv(gym.Env):
         self.control_period_s = float(setup.controller.sample_time_s)
         self.n_substeps = substeps(self.control_period_s, float(self.plant.model.opt.timestep))
         self.duration_s = float(cfg.duration_s if cfg.duration_s is not None else setup.duration_s)
+        from scenarios.runner import check_size
+
+        check_size(cfg, self.duration_s, self.control_period_s, self.n_substeps)  # one line past the run's limits
         self.max_steps = max(1, int(round(self.duration_s / self.control_period_s)))
         self._advance_fn = getattr(self.plant, "advance", None)
         self._truth_names = tuple(self.plant.truth_names)
@@ -621,19 +656,13 @@ class ScenarioEnv(gym.Env):
     def step(self, action):
         if not self.normalize:
             return self.step_command(action)
-        a = np.asarray(action, dtype=float).reshape(-1)
-        if a.shape != (len(self.command_names),) or not np.all(np.isfinite(a)):
-            raise ValueError(f"action must be {len(self.command_names)} finite values {self.command_names}, "
-                             f"got {action!r}")
-        a = np.clip(a, -1.0, 1.0)
+        a = checked_vector(action, self.command_names, "action")
+        a = np.clip(a, -1.0, 1.0)  # a finite action beyond [-1, 1] is clipped (the Box's bounds), as is usual
         return self._advance(tuple(float(v) for v in self._mid + self._half * a), a)
 
     def step_command(self, command: Sequence[float]):
         """:meth:`step` with the physical command (clipped to :attr:`command_ranges`), e.g. a controller's."""
-        c = np.asarray(command, dtype=float).reshape(-1)
-        if c.shape != (len(self.command_names),) or not np.all(np.isfinite(c)):
-            raise ValueError(f"command must be {len(self.command_names)} finite values {self.command_names}, "
-                             f"got {command!r}")
+        c = checked_vector(command, self.command_names, "command")
         c = np.clip(c, self._low, self._high)
         return self._advance(tuple(float(v) for v in c), (c - self._mid) / self._half)
 

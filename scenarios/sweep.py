@@ -751,15 +751,44 @@ def run_sweep(spec: SweepSpec, out_dir: str | os.PathLike, *, workers: int | Non
     from scenarios.output import OutputError, OutputLock, check_output_directory, os_error_text, write_file
 
     out = check_output_directory(out_dir, SWEEP_MARKER, "sweep")
+    made = []  # the directories this sweep creates (removed again if it ends without a row)
+    p = out
+    while not os.path.lexists(p) and p != p.parent:
+        made.append(p)
+        p = p.parent
     try:
         out.mkdir(parents=True, exist_ok=True)
     except OSError as exc:
         raise OutputError(f"cannot create {os_error_text(exc, out)}") from None
-    with OutputLock(out, "sweep"):
-        check_output_directory(out, SWEEP_MARKER, "sweep")  # again, under the lock
-        write_file(out / SWEEP_MARKER, "written by python -m scenarios sweep\n", "sweep marker")
-        return _run_sweep(spec, out, workers=workers, scheduler=scheduler, client=client, resume=resume,
-                          progress=progress, figure=figure, write_file=write_file)
+    try:
+        with OutputLock(out, "sweep"):
+            check_output_directory(out, SWEEP_MARKER, "sweep")  # again, under the lock
+            write_file(out / SWEEP_MARKER, "written by python -m scenarios sweep\n", "sweep marker")
+            return _run_sweep(spec, out, workers=workers, scheduler=scheduler, client=client, resume=resume,
+                              progress=progress, figure=figure, write_file=write_file)
+    except BaseException:
+        if made and _remove_if_no_rows(out):
+            for p in made[1:]:
+                try:
+                    p.rmdir()
+                except OSError:
+                    break
+        raise
+
+
+def _remove_if_no_rows(out: Path) -> bool:
+    """A directory this sweep created, left without a row (a failure or an interrupt before the first
+    variant finished): removed, with only the files a sweep writes in it; anything else keeps it."""
+    names = set(os.listdir(out)) if out.is_dir() else set()
+    if names - {SWEEP_MARKER, "spec.json", "results.jsonl", "results.csv"} or _read_jsonl(out / "results.jsonl"):
+        return False
+    for name in names:
+        (out / name).unlink(missing_ok=True)
+    try:
+        out.rmdir()
+    except OSError:
+        return False
+    return True
 
 
 def check_scheduler(address: str | None) -> str | None:

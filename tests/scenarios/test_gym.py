@@ -157,7 +157,7 @@ def test_actions_map_onto_the_command_ranges(name):
     env.reset(seed=0)
     with pytest.raises(ValueError, match="finite"):
         env.step(np.full(n, np.nan))
-    with pytest.raises(ValueError, match="finite values"):
+    with pytest.raises(ValueError, match=r"must have shape"):
         env.step(np.zeros(n + 1))
 
 
