@@ -481,6 +481,9 @@ def _run(args, parser: argparse.ArgumentParser) -> int:
         )
     except (ValueError, TypeError) as exc:
         parser.error(str(exc))
+    except RecursionError:  # a gain file whose base leads back to itself
+        parser.error(f"--gains {args.gains!r}: its base never ends in a gain set (a file whose base is itself, "
+                     f"or a cycle of files); name a gain set as the base")
     from scenarios.progress import FractionBar, shown
 
     bar = FractionBar(args.name) if shown(not args.no_progress) else None

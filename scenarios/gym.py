@@ -788,6 +788,11 @@ if __name__ == "__main__":
 
     from scenarios.registry import SYSTEMS
 
+    _unknown = [a for a in sys.argv[1:] if a not in SYSTEMS]
+    if _unknown:  # one line, as every entry point's
+        print(f"python -m scenarios.gym: error: unknown system {_unknown[0]!r}; known: {', '.join(SYSTEMS)}",
+              file=sys.stderr)
+        sys.exit(2)
     for _name in sys.argv[1:] or list(SYSTEMS):
         print(describe(_name))
         print()

@@ -59,6 +59,7 @@ that differ from a reference, in TOML, nested tables for nested dataclasses::
 
 from __future__ import annotations
 
+import contextvars
 import dataclasses
 import functools
 import math
@@ -528,6 +529,11 @@ def load_settings_file(path: str | os.PathLike, controller: str, settings: Calla
     if data.pop("controller", None) != controller:
         raise ValueError(f"settings file {p} is not for the {controller} controller")
     base = data.pop("base", None)
+    chain = _LOADING.get()
+    here = os.path.realpath(p)
+    if here in chain:  # a file whose base is itself (or a file that leads back to it)
+        raise ValueError(f"settings file {p}: its base leads back to {p} (a cycle); name a gain set or another file")
+    token = _LOADING.set(chain | {here})
     try:
         start = settings(controller, base)
         changes = _flatten(data)
@@ -536,4 +542,11 @@ def load_settings_file(path: str | os.PathLike, controller: str, settings: Calla
             changes["name"] = p.stem  # the label of the run: the file's stem unless it names itself
         return replace_paths(start, changes, what=controller)
     except ValueError as exc:
-        raise ValueError(f"settings file {p}: {' '.join(str(exc).split())}") from None
+        text = " ".join(str(exc).split())
+        raise ValueError(text if text.startswith("settings file ") else f"settings file {p}: {text}") from None
+    finally:
+        _LOADING.reset(token)
+
+
+#: The settings files being read (their real paths), for the cycle check of :func:`load_settings_file`.
+_LOADING: contextvars.ContextVar[frozenset] = contextvars.ContextVar("flexboom_settings_files", default=frozenset())

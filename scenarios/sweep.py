@@ -639,6 +639,8 @@ def _read_jsonl(path: Path) -> list[dict]:
             continue  # a line cut by an interruption
         # a row of this sweep is an object with an integer variant; anything else is not kept
         if isinstance(row, dict) and isinstance(row.get("variant"), int) and not isinstance(row["variant"], bool):
+            if row.get("worst_goal_ratio", 0.0) is None:  # strict JSON's null for a non-finite ratio
+                row["worst_goal_ratio"] = math.inf
             rows.append(row)
     return rows
 
@@ -748,6 +750,7 @@ def run_sweep(spec: SweepSpec, out_dir: str | os.PathLike, *, workers: int | Non
     variants not run again (the spec must be the same).
     """
     spec.validate_variants()
+    check_goal_metrics(spec)
     from scenarios.output import OutputError, OutputLock, check_output_directory, os_error_text, write_file
 
     out = check_output_directory(out_dir, SWEEP_MARKER, "sweep")
@@ -789,6 +792,31 @@ def _remove_if_no_rows(out: Path) -> bool:
     except OSError:
         return False
     return True
+
+
+def check_goal_metrics(spec: SweepSpec) -> None:
+    """A goal on a metric the scenario's runs do not have is a :class:`SpecError` before anything runs.
+
+    Only where the spec names goals beyond the system's defaults: one control period of its first variant
+    is run in this process (seconds) for the metric names."""
+    goals = [k for k, _ in spec.goal_items()]
+    if not set(goals) - set(default_goals(spec.scenario)):
+        return
+    import dataclasses as _dc
+
+    from scenarios.runner import run
+
+    task = spec.tasks()[0]
+    config = _run_config(task)
+    period = config.system.control_period_s if hasattr(config.system, "control_period_s") else 0.002
+    try:
+        probe = run(_dc.replace(config, duration_s=max(period, 0.01), write=False, record=False))
+    except (ValueError, FloatingPointError):
+        return  # the variant fails on its own: its row says so
+    missing = [k for k in goals if k not in probe.metrics]
+    if missing:
+        known = ", ".join(sorted(k for k, v in probe.metrics.items() if isinstance(v, (int, float, bool))))
+        raise SpecError(f"goal(s) {', '.join(missing)} name no metric of {spec.scenario}'s runs; known: {known}")
 
 
 def check_scheduler(address: str | None) -> str | None:
@@ -1203,9 +1231,9 @@ def throughput(workers: Sequence[int] = (1, 2), variants: int = 16, spec: str = 
 
 
 def main(argv: list[str] | None = None) -> int:
-    import argparse
+    from scenarios.cli import Parser
 
-    p = argparse.ArgumentParser(prog="python -m scenarios.sweep",
+    p = Parser(prog="python -m scenarios.sweep",
                                 description="sweep throughput: simulated s per wall s at several worker counts")
     p.add_argument("--throughput", action="store_true", help="measure (the only action)")
     p.add_argument("--workers", default="1,2", help="comma-separated worker counts")

@@ -191,8 +191,11 @@ class TuneSpec:
                                  ("plants", self.plants, 0)):
             if isinstance(value, bool) or not isinstance(value, int) or value < lo:
                 raise SpecError(f"{label} must be an integer >= {lo}, got {value!r}")
-        if not (0.0 < float(self.sigma0) <= 1.0):
-            raise SpecError(f"sigma0 must be in (0, 1], got {self.sigma0!r}")
+        if isinstance(self.sigma0, bool) or not isinstance(self.sigma0, (int, float)) or not 0.0 < self.sigma0 <= 1.0:
+            raise SpecError(f"sigma0 must be a number in (0, 1] (the step as a fraction of each variable's range), "
+                            f"got {self.sigma0!r}")
+        if not isinstance(self.objective, str):
+            raise SpecError(f"objective must be a metric's name, got {self.objective!r}")
         if self.reduce not in ("max", "mean"):
             raise SpecError(f"reduce must be max or mean, got {self.reduce!r}")
         # The perturbed plants and goals are a sweep spec's; it validates names and distributions.
@@ -325,8 +328,14 @@ def run_tune(spec: TuneSpec, out_file: str | os.PathLike, *, workers: int | None
     # Validate every run configuration before anything runs.
     try:
         base = spec.base_values()
-        for t in _tasks(spec, [base], 0):
+        for name, low, _high in spec.variables:
+            if base[name] > 0.0 and low < 0.0:  # a positive gain does not change sign
+                raise SpecError(f"variable {name}: low must be >= 0 (a gain, {base[name]:g} in the base set), "
+                                f"got {low!r}")
+        tasks = _tasks(spec, [base], 0)
+        for t in tasks:
             _run_config(t)
+        _check_objective(spec, tasks[0])
     except SpecError:
         raise
     except ValueError as exc:
@@ -340,6 +349,24 @@ def run_tune(spec: TuneSpec, out_file: str | os.PathLike, *, workers: int | None
     with OutputLock(out, "tune"):
         return _run_tune(spec, out, workers=workers, scheduler=scheduler, client=client, gens=gens,
                          progress=progress, base=base)
+
+
+def _check_objective(spec: TuneSpec, task: dict) -> None:
+    """The objective is a metric of the scenarios' runs (one control period of the first task, in this process,
+    for the names): else a :class:`SpecError` before anything is tuned."""
+    import dataclasses as _dc
+
+    from scenarios.runner import run
+
+    config = _run_config(task)
+    try:
+        probe = run(_dc.replace(config, duration_s=0.01, write=False, record=False))
+    except (ValueError, FloatingPointError):
+        return  # the base run fails on its own: the tune says so
+    if spec.objective not in probe.metrics:
+        known = ", ".join(sorted(k for k, v in probe.metrics.items()
+                                 if isinstance(v, (int, float)) and not isinstance(v, bool)))
+        raise SpecError(f"objective {spec.objective!r} is no metric of {task['scenario']}'s runs; known: {known}")
 
 
 def _make_parent(out: Path) -> None:
