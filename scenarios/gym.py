@@ -259,8 +259,11 @@ def checked_vector(value: Any, names: Sequence[str], what: str) -> np.ndarray:
     """``value`` as a float vector of one entry per name: shape ``(n,)`` (a scalar too where ``n == 1``),
     real numbers (no bool, complex, text or object), all finite; else one ``ValueError`` line."""
     n = len(names)
-    arr = np.asarray(value) if not isinstance(value, np.ndarray) else value
     shown = " ".join(repr(value).split())[:80]
+    try:
+        arr = np.asarray(value) if not isinstance(value, np.ndarray) else value
+    except (ValueError, TypeError):  # a ragged nesting
+        raise ValueError(f"{what} must have shape ({n},) {tuple(names)}, got a ragged sequence: {shown}") from None
     if arr.dtype.kind not in "iuf":
         kind = {"b": "bool", "c": "complex", "U": "text", "S": "bytes", "O": "objects"}.get(arr.dtype.kind, str(arr.dtype))
         raise ValueError(f"{what} must be {n} real numbers {tuple(names)}, got {kind}: {shown}")

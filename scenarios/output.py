@@ -426,13 +426,13 @@ class RunDirectory:
         t = str(self.target)
         if self._empty:
             raise OutputError("the output directory must not be empty")
+        refuse_special_directory(self.path, t)
         cwd = Path(os.path.realpath(os.getcwd()))
         if self.path == self.parent or self.path == cwd or self.path in cwd.parents:
             raise OutputError(
                 f"output directory {t!r} is {'the current directory' if self.path == cwd else 'above the current directory'}"
                 f"; a run replaces its directory as a whole: name a directory of its own (e.g. runs/NAME)"
             )
-        refuse_special_directory(self.path, t)
         if os.path.lexists(self.path):
             if os.path.islink(self.path):
                 raise OutputError(f"output directory {t!r} is a symbolic link; a run does not replace one: "

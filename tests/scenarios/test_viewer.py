@@ -1,6 +1,7 @@
 """A run's recording.rrd opened in Rerun's web viewer in headless Chromium (Playwright).
 
-Slow (the wasm viewer needs ~20-25 s on 2 cores before it draws the plots):
+Slow (the wasm viewer needs ~20-60 s on 2 cores before it draws the plots; the test polls the page until
+the recording's timeline is loaded and the plots show their lines, :func:`plotted_pixels`):
 ``pytest -m slow tests/scenarios/test_viewer.py``.  Skipped, with the reason,
 where the system Chromium (``chromium`` / ``chromium-browser``, e.g.
 ``apt-get install chromium``) or Playwright is missing; Playwright's own
@@ -27,7 +28,11 @@ import pytest
 pytestmark = pytest.mark.slow
 
 CHROMIUM_ARGS = ["--no-sandbox", "--use-angle=swiftshader", "--enable-unsafe-swiftshader", "--ignore-gpu-blocklist"]
-LOAD_S = 35.0
+#: The longest the loaded viewer is polled for its plots (s; ~20-60 s on 2 busy cores).
+LOAD_S = 180.0
+#: Plot-line pixels that show the plots hold data (one series line across a plot is ~400 pixels).
+MIN_LINE_PIXELS = 300
+LINE_TOLERANCE = 25
 
 
 def _chromium() -> str | None:
@@ -54,20 +59,43 @@ def _wait_port(port: int, timeout_s: float) -> None:
     raise TimeoutError(f"nothing listens on 127.0.0.1:{port} after {timeout_s:g} s")
 
 
-def _screenshot(browser, url: str, wait_s: float) -> np.ndarray:
+def _image(png: bytes) -> np.ndarray:
     from io import BytesIO
 
     from PIL import Image
 
+    return np.asarray(Image.open(BytesIO(png)).convert("RGB")).astype(int)
+
+
+def plotted_pixels(image: np.ndarray) -> int:
+    """Pixels of the plots' first series colours (the signal table's blue and red lines, :data:`PALETTE`
+    0 and 3): none on a viewer whose plots are empty (no timeline, no data yet) -- the viewer's own
+    chrome (its selection chip, its warnings) has no pixel that close to them."""
+    from scenarios.signals import PALETTE
+
+    near = [np.abs(image - np.array(PALETTE[k])).max(axis=2) < LINE_TOLERANCE for k in (0, 3)]
+    return int(np.logical_or(*near).sum())
+
+
+def _screenshot(browser, url: str, wait_s: float, *, until_plotted: bool = False) -> np.ndarray:
+    """The page after ``wait_s``; with ``until_plotted``, polled (every 2 s, at most :data:`LOAD_S`) until the
+    recording's timeline is loaded and its plots are drawn (:func:`plotted_pixels` at least
+    :data:`MIN_LINE_PIXELS`): an event on the page, not a guess of how long the wasm viewer takes."""
     page = browser.new_page(viewport={"width": 1280, "height": 800})
     try:
         page.goto(url)
         page.wait_for_selector("canvas", timeout=30_000)
-        page.wait_for_timeout(int(wait_s * 1000))
-        png = page.screenshot()
+        if not until_plotted:
+            page.wait_for_timeout(int(wait_s * 1000))
+            return _image(page.screenshot())
+        end = time.monotonic() + LOAD_S
+        while True:
+            image = _image(page.screenshot())
+            if plotted_pixels(image) >= MIN_LINE_PIXELS or time.monotonic() > end:
+                return image
+            page.wait_for_timeout(2000)
     finally:
         page.close()
-    return np.asarray(Image.open(BytesIO(png)).convert("RGB")).astype(int)
 
 
 def test_recording_loads_in_the_web_viewer(tmp_path):
@@ -96,7 +124,7 @@ def test_recording_loads_in_the_web_viewer(tmp_path):
         with sync_api.sync_playwright() as pw:
             browser = pw.chromium.launch(executable_path=chromium, headless=True, args=CHROMIUM_ARGS)
             try:
-                loaded = _screenshot(browser, with_data, LOAD_S)
+                loaded = _screenshot(browser, with_data, 0.0, until_plotted=True)
                 empty = _screenshot(browser, base + "?url=" + quote(f"rerun+http://127.0.0.1:{_free_port()}/proxy",
                                                                     safe=""), 8.0)
             finally:
@@ -116,6 +144,10 @@ def test_recording_loads_in_the_web_viewer(tmp_path):
         from PIL import Image
 
         Image.fromarray(loaded.astype(np.uint8)).save(keep)
+    lines = plotted_pixels(loaded)
+    assert lines >= MIN_LINE_PIXELS, (f"the viewer's plots show no data after {LOAD_S:g} s ({lines} plot-line "
+                                      f"pixels; FLEXBOOM_VIEWER_SCREENSHOT=PATH keeps the screenshot)")
+    assert plotted_pixels(empty) < MIN_LINE_PIXELS // 10  # the measure itself: none on a viewer without data
     assert loaded.std() > 5.0
     differs = (np.abs(loaded - empty).max(axis=2) > 40).mean()
     assert differs > 0.02, f"the loaded viewer looks like the viewer with no data ({differs:.1%} of pixels differ)"
