@@ -10,7 +10,7 @@ import name 'Interrupted' from partially initialized module``).
 * :class:`Signals` installs the handlers.  A signal raises
   :class:`Interrupted` in the main thread, except while
 
-  - an import is running (a ``KeyboardInterrupt`` inside ``import mujoco``
+  - an import or a finaliser (``__del__``) is running (a ``KeyboardInterrupt`` inside ``import mujoco``
     leaves ``ImportError: initialization failed``, and an ``except
     ImportError`` around an optional import swallowed it): the signal is
     kept and delivered again a few milliseconds later, until the import is
@@ -23,8 +23,9 @@ import name 'Interrupted' from partially initialized module``).
   swallowed the exception).  Later signals are ignored once one has been
   raised, so that the clean-up runs.
 * :meth:`Signals.late` (the process's own entry point only): after the
-  command, a signal during the interpreter's teardown prints one line and
-  ends the process with 128 + signum at once.
+  command the signals are blocked, the exit handlers run and the process
+  ends with ``os._exit``; a signal that came meanwhile is one line and
+  128 + signum.
 """
 
 from __future__ import annotations
@@ -88,10 +89,11 @@ def uninterrupted() -> Iterator[None]:
 
 
 def _importing(frame) -> bool:
-    """Whether ``frame`` (a handler's) lies inside an import."""
+    """Whether ``frame`` (a handler's) lies inside an import or a finaliser (``__del__``: an exception
+    there is printed as "Exception ignored" with a traceback, and lost)."""
     while frame is not None:
-        name = frame.f_code.co_filename
-        if name.startswith("<frozen importlib._bootstrap"):
+        code = frame.f_code
+        if code.co_filename.startswith("<frozen importlib._bootstrap") or code.co_name == "__del__":
             return True
         frame = frame.f_back
     return False
@@ -102,7 +104,7 @@ class Signals:
 
     ``with Signals() as signals: ...``; :attr:`received` is the first signal
     (or None), :attr:`raised` whether :class:`Interrupted` was raised for it.
-    The previous handlers are put back on exit, unless :meth:`late` was called.
+    The previous handlers are put back on exit.
     """
 
     def __init__(self) -> None:
@@ -110,7 +112,6 @@ class Signals:
         self.received: int | None = None
         self.raised = False
         self._retry: threading.Timer | None = None
-        self._late_code: int | None = None
 
     def __enter__(self) -> Signals:
         if threading.current_thread() is threading.main_thread():
@@ -121,8 +122,6 @@ class Signals:
     def __exit__(self, *exc_info) -> None:
         if self._retry is not None:
             self._retry.cancel()
-        if self._late_code is not None:
-            return
         for signum, handler in self._previous.items():
             signal.signal(signum, handler)
 
@@ -147,29 +146,45 @@ class Signals:
         self._retry.start()
 
     def late(self, code: int) -> int:
-        """After the command (exit ``code``): the code to exit with, and from now on a signal ends the
-        process with one line and 128 + signum at once (the outputs are complete)."""
-        if self.received is not None and code < 128:
-            print(f"interrupted ({signal_name(self.received)}) as the command finished; its output is complete",
-                  file=sys.stderr)
-            code = 128 + self.received
-        self._late_code = code
+        """The process's own entry point, after the command (exit ``code``): ends the process.
+
+        SIGINT and SIGTERM are blocked from here on; the streams are flushed and the exit handlers run;
+        a signal that came meanwhile (or during the command, if it was swallowed) gives one line and
+        128 + signum, with what is true of the outputs.  Then ``os._exit``: no signal can come after
+        the last check and be lost (the interpreter's own teardown resets the handlers to the
+        default, which killed the process silently).
+        """
+        import atexit
+
+        if threading.current_thread() is threading.main_thread():
+            signal.pthread_sigmask(signal.SIG_BLOCK, _SIGNALS)
         if self._retry is not None:
             self._retry.cancel()
-        if threading.current_thread() is threading.main_thread():
-            state = "its output is complete" if code == 0 else "after the message above"
+        _flush_streams()
+        run_exit_handlers = getattr(atexit, "_run_exitfuncs", None)
+        if run_exit_handlers is not None:
+            run_exit_handlers()
+        pending = sorted(set(signal.sigpending()) & set(_SIGNALS)) if hasattr(signal, "sigpending") else []
+        received = self.received if self.received is not None else (pending[0] if pending else None)
+        if received is not None and code < 128:
+            state = "its output is complete" if code == 0 else "after the error above"
+            _write_stderr(f"interrupted ({signal_name(received)}) as the command finished; {state}\n")
+            code = 128 + int(received)
+        _flush_streams()
+        os._exit(code)
 
-            def teardown(signum, frame) -> None:
-                try:
-                    sys.stdout.flush()
-                except Exception:  # noqa: BLE001 - a closed pipe: nothing more to say there
-                    pass
-                try:
-                    os.write(2, f"interrupted ({signal_name(signum)}) while exiting, {state}\n".encode())
-                except OSError:
-                    pass
-                os._exit(128 + int(signum))
 
-            for signum in _SIGNALS:
-                signal.signal(signum, teardown)
-        return code
+def _flush_streams() -> None:
+    for stream in (sys.stdout, sys.stderr):
+        try:
+            stream.flush()
+        except (OSError, ValueError):  # a closed pipe (``| head``): nothing more to say there
+            pass
+
+
+def _write_stderr(text: str) -> None:
+    try:
+        sys.stderr.write(text)
+        sys.stderr.flush()
+    except (OSError, ValueError):
+        pass

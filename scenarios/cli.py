@@ -239,8 +239,13 @@ def main(argv: list[str] | None = None) -> int:
     # RUST_LOG set by the user wins.  Read when rerun is first imported, which the commands do lazily.
     os.environ.setdefault("RUST_LOG", "off")
     with _Signals() as signals:
-        code = _guarded(argv, signals)
-        return signals.late(code) if entry else _reported(code, signals)
+        if not entry:
+            return _reported(_guarded(argv, signals), signals)
+        try:
+            code = _guarded(argv, signals)
+        except SystemExit as exc:  # argparse's usage errors and --help (their text already printed)
+            code = exc.code if isinstance(exc.code, int) else (0 if exc.code is None else EXIT_USAGE)
+        return signals.late(code)  # does not return: the process ends here
 
 
 def _reported(code: int, signals) -> int:
