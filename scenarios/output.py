@@ -26,13 +26,17 @@ or the new complete run, never a mix; an existing target is only ever
 replaced as a whole (a run without a recording leaves no old recording).
 SIGINT/SIGTERM, if the handler consults :func:`interrupt_deferred` (the CLI's
 does), wait until the swap is over.  Leftover ``.<name>.new-*`` directories
-(a run killed with SIGKILL) are removed by the next run into the target.
+(a run killed with SIGKILL) are removed by the next run into the target, but
+only those that are provably a run's: a real directory (not a link) holding
+nothing but regular files of a run; anything else is left alone.
 
 An existing target is replaced only if it is a run directory: it may hold
 only the files of a run (:data:`RUN_FILES`) and the temporary files of
 earlier versions; anything else is refused, so that ``--out ~`` cannot delete
 a home directory.  The current directory (or one above it) and mount points
-are refused too.
+are refused too, and so are ``/``, the home directory and a target that is a
+symbolic link (the run does not replace what a link names; the parent's links
+are resolved).  The lock file is opened without following a link.
 
 Concurrent runs into one target: the run holds an exclusive
 ``fcntl.flock`` on ``<target>.lock`` beside the target (the file contains
