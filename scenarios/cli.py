@@ -71,7 +71,6 @@ import math
 import os
 import signal
 import sys
-import threading
 from pathlib import Path
 
 EXIT_OK, EXIT_USAGE, EXIT_OUTPUT, EXIT_SIMULATION, EXIT_BUSY, EXIT_MISSING_EXTRA = 0, 2, 3, 4, 5, 6
@@ -230,8 +229,9 @@ def _subparser(parser: argparse.ArgumentParser, name: str) -> argparse.ArgumentP
 def main(argv: list[str] | None = None) -> int:
     """The CLI; returns the exit code (see the module docstring).
 
-    Called without ``argv`` (the process's entry point), a signal after the
-    command is over still ends the process with one line and 128 + signum.
+    Called without ``argv`` (the process's entry point: ``python -m scenarios``, ``flexboom``) it
+    does not return: :meth:`scenarios._interrupt.Signals.late` ends the process, so that a signal
+    after the command is still one line and 128 + signum, never a silent death in the teardown.
     """
     entry = argv is None
     argv = sys.argv[1:] if argv is None else argv

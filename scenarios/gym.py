@@ -266,7 +266,7 @@ def checked_vector(value: Any, names: Sequence[str], what: str) -> np.ndarray:
         raise ValueError(f"{what} must have shape ({n},) {tuple(names)}, got a ragged sequence: {shown}") from None
     if arr.dtype.kind not in "iuf":
         kind = {"b": "bool", "c": "complex", "U": "text", "S": "bytes", "O": "objects"}.get(arr.dtype.kind, str(arr.dtype))
-        raise ValueError(f"{what} must be {n} real numbers {tuple(names)}, got {kind}: {shown}")
+        raise ValueError(f"{what} must be {n} real number{'s' if n != 1 else ''} {tuple(names)}, got {kind}: {shown}")
     if arr.shape != (n,) and not (n == 1 and arr.shape == ()):
         raise ValueError(f"{what} must have shape ({n},) {tuple(names)}, got shape {arr.shape}: {shown}")
     out = arr.astype(float).reshape(n)

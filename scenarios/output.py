@@ -470,6 +470,16 @@ class RunDirectory:
 
     # -- lock, temporary directory
     def __enter__(self) -> Path:
+        try:
+            self._enter()
+        except KeyboardInterrupt:  # raised as the section ended: __exit__ will not be called, so undo here
+            if self.entered:
+                self.entered = False
+                self.__exit__(None, None, None)
+            raise
+        return self.temp
+
+    def _enter(self) -> None:
         with _uninterrupted():  # a signal meanwhile is raised once the lock and tmp are in a known state
             try:
                 self._make_parent()
@@ -489,7 +499,6 @@ class RunDirectory:
                 self._remove_made_parents()
                 raise
             self.entered = True
-        return self.temp
 
     def __exit__(self, *exc_info) -> None:
         with _uninterrupted():  # the old run (after an exchange) or tmp is removed whole, the lock let go

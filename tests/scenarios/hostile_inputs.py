@@ -86,7 +86,11 @@ def _victim_link(name: str):
 
 
 def _gym(code: str) -> list:
-    return ["-c", "import numpy as np, gymnasium as gym, scenarios.gym\n" + code]
+    """A snippet of the Gymnasium API: its ``ValueError`` (the API's refusal) printed as one line, exit 2; any
+    other exception is a traceback."""
+    body = "\n".join("    " + line for line in code.splitlines())
+    return ["-c", "import sys, numpy as np, gymnasium as gym, scenarios.gym\ntry:\n" + body +
+            "\nexcept ValueError as exc:\n    print(f'ValueError: {exc}', file=sys.stderr)\n    sys.exit(2)\n"]
 
 
 def cases() -> list[Case]:
@@ -247,14 +251,15 @@ def run_case(case: Case) -> dict:
         try:
             if case.setup is not None:
                 case.setup(s)
-            if case.extra.get("fill"):
-                with open(s / "small" / "fill", "wb") as fh, open("/dev/zero", "rb") as zero:
-                    try:
-                        while True:
-                            fh.write(zero.read(4096))
-                            fh.flush()
-                    except OSError:
+            if case.extra.get("fill"):  # the small file system full
+                fd = os.open(s / "small" / "fill", os.O_WRONLY | os.O_CREAT)
+                try:
+                    while os.write(fd, b"\0" * 4096):
                         pass
+                except OSError:
+                    pass
+                finally:
+                    os.close(fd)
             victims = {v: (s / v).read_bytes() for v in case.victims}
             devices = {d: os.stat(d).st_mode for d in ("/dev/null", "/dev/full") if os.path.exists(d)}
             root_before = set(os.listdir("/"))

@@ -169,3 +169,24 @@ def test_sweep_resume_keeps_only_this_sweeps_rows(tmp_path):
                                json.dumps({"variant": "3"}), json.dumps({"variant": True}), "{cut"]) + "\n")
     rows = _read_jsonl(path)
     assert [r["variant"] for r in rows] == [0] and rows[0]["worst_goal_ratio"] == float("inf")
+
+
+def test_a_signal_while_the_run_directory_opens_leaves_nothing(tmp_path, monkeypatch):
+    """SIGTERM inside the lock-and-mkdir section is raised as it ends: the lock and the fresh directory are
+    undone there (``__exit__`` is not called for a failed ``__enter__``)."""
+    import signal
+
+    import scenarios.output as output
+    from scenarios._interrupt import Interrupted, Signals
+
+    real = output.RunDirectory._clean_leftovers
+
+    def signalled(self):
+        os.kill(os.getpid(), signal.SIGTERM)
+        real(self)
+
+    monkeypatch.setattr(output.RunDirectory, "_clean_leftovers", signalled)
+    with Signals(), pytest.raises(Interrupted) as err:
+        with RunDirectory(tmp_path / "out", "a" * 32):
+            raise AssertionError("the block ran although the signal came first")
+    assert err.value.signum == signal.SIGTERM and list(tmp_path.iterdir()) == []
