@@ -163,7 +163,11 @@ class Signals:
         _flush_streams()
         run_exit_handlers = getattr(atexit, "_run_exitfuncs", None)
         if run_exit_handlers is not None:
-            run_exit_handlers()
+            # after an interrupt the one line is said: what the libraries' exit handlers print about the
+            # work they were cut in (a half-started Dask cluster's traceback) is not shown
+            quiet = code >= 128 or self.received is not None
+            with _stderr_to_null() if quiet else contextlib.nullcontext():
+                run_exit_handlers()
         pending = sorted(set(signal.sigpending()) & set(_SIGNALS)) if hasattr(signal, "sigpending") else []
         received = self.received if self.received is not None else (pending[0] if pending else None)
         if received is not None and code < 128:
@@ -172,6 +176,24 @@ class Signals:
             code = 128 + int(received)
         _flush_streams()
         os._exit(code)
+
+
+@contextlib.contextmanager
+def _stderr_to_null() -> Iterator[None]:
+    try:
+        saved = os.dup(2)
+        null = os.open(os.devnull, os.O_WRONLY)
+    except OSError:
+        yield
+        return
+    try:
+        os.dup2(null, 2)
+        yield
+    finally:
+        _flush_streams()
+        os.dup2(saved, 2)
+        os.close(saved)
+        os.close(null)
 
 
 def _flush_streams() -> None:

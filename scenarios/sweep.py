@@ -720,10 +720,56 @@ class SweepResult:
 
 def local_cluster(n_workers: int):
     """A ``LocalCluster`` of ``n_workers`` single-threaded worker processes (see :func:`_ignore_sigint`)."""
+    import signal
+    import threading
+
     from distributed import LocalCluster
 
-    return LocalCluster(n_workers=n_workers, threads_per_worker=1, processes=True, dashboard_address=":0",
-                        silence_logs=40)
+    # SIGINT is blocked while the cluster starts: a half-started cluster cannot be closed (Dask's exit
+    # handler then prints a traceback), and the workers, started meanwhile, inherit the block (a Ctrl-C to
+    # the process group is for the client).  A SIGINT meanwhile is delivered once the cluster is up.
+    main = threading.current_thread() is threading.main_thread()
+    mask = signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT}) if main else None
+    try:
+        cluster = LocalCluster(n_workers=n_workers, threads_per_worker=1, processes=True, dashboard_address=":0",
+                               silence_logs=40)
+    except BaseException:
+        if mask is not None:
+            signal.pthread_sigmask(signal.SIG_SETMASK, mask)
+        raise
+    if mask is None:
+        return cluster
+    try:
+        signal.pthread_sigmask(signal.SIG_SETMASK, mask)
+        signal.getsignal(signal.SIGINT)  # a bytecode boundary: a pending SIGINT's handler runs here
+    except KeyboardInterrupt:
+        cluster.close()
+        raise
+    return cluster
+
+
+def close_cluster(client, cluster) -> None:
+    """Close an own client and cluster; cut short by an exception (an interrupt), without the tracebacks
+    Dask's event loop logs about the work it drops ("Task exception was never retrieved": AllExit)."""
+    import logging
+
+    cut = sys.exc_info()[1] is not None
+    loggers = [logging.getLogger(name) for name in ("asyncio", "distributed", "tornado")] if cut else []
+    levels = [lg.level for lg in loggers]
+    for lg in loggers:
+        lg.setLevel(logging.CRITICAL + 1)
+    try:
+        if client is not None:
+            client.close()
+        if cluster is not None:
+            cluster.close()
+        if cut:
+            import gc
+
+            gc.collect()  # the dropped tasks are reported when collected: now, while quiet
+    finally:
+        for lg, level in zip(loggers, levels):
+            lg.setLevel(level)
 
 
 def _ignore_sigint() -> bool:
@@ -808,9 +854,8 @@ def check_goal_metrics(spec: SweepSpec) -> None:
 
     task = spec.tasks()[0]
     config = _run_config(task)
-    period = config.system.control_period_s if hasattr(config.system, "control_period_s") else 0.002
-    try:
-        probe = run(_dc.replace(config, duration_s=max(period, 0.01), write=False, record=False))
+    try:  # 10 ms: a few control periods of every system
+        probe = run(_dc.replace(config, duration_s=0.01, write=False, record=False))
     except (ValueError, FloatingPointError):
         return  # the variant fails on its own: its row says so
     missing = [k for k in goals if k not in probe.metrics]
@@ -899,10 +944,7 @@ def _run_sweep(spec: SweepSpec, out: Path, *, workers, scheduler, client, resume
         bar.close()
         if rows:
             write_results_csv(out / "results.csv", rows, spec)
-        if own_client is not None:
-            own_client.close()
-        if own_cluster is not None:
-            own_cluster.close()
+        close_cluster(own_client, own_cluster)
     wall = time.perf_counter() - t0
     summary = summarize(rows, spec)
     summary["wall_s"] = wall

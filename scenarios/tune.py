@@ -435,10 +435,9 @@ def _run_tune(spec: TuneSpec, out: Path, *, workers, scheduler, client, gens: in
             bar.set_postfix_str(f"best {best[0]:.4g} (base {base_f:.4g})")
         bar.close()
     finally:
-        if own_client is not None:
-            own_client.close()
-        if own_cluster is not None:
-            own_cluster.close()
+        from scenarios.sweep import close_cluster
+
+        close_cluster(own_client, own_cluster)
     tuned = spec.settings_of(best[1])
     wall = time.perf_counter() - t0
     meta = {"spec": spec.name, "objective": spec.objective, "reduce": spec.reduce, "penalty": PENALTY,

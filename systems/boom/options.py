@@ -22,6 +22,9 @@ LENGTH_RANGE_M = (0.1, 20.0)
 TIP_FORCE_RANGE_N = (-3000.0, 3000.0)
 #: Multiplier of every sensor noise and bias standard deviation.
 NOISE_SCALE_RANGE = (0.0, 100.0)
+#: The shortest physics step (s): 200 sub-steps of the 2 ms control period (a 1 ns step left a run of one
+#: control period within the physics-step budget).
+MIN_TIMESTEP_S = 1e-5
 #: Start of a measurement's sine (s): within the longest run (600 s).
 SINE_START_RANGE_S = (0.0, 600.0)
 
@@ -94,10 +97,11 @@ class BoomPlantOptions:
             raise ValueError(f"retune_for_timestep must be true or false, got {self.retune_for_timestep!r}")
         dt = self.timestep_s
         longest = SAMPLE_TIME_S if self.retune_for_timestep else DEFAULT_TIMESTEP_S
-        if isinstance(dt, bool) or not (isinstance(dt, (int, float)) and math.isfinite(dt) and 0.0 < dt <= longest):
+        if isinstance(dt, bool) or not (isinstance(dt, (int, float)) and math.isfinite(dt)
+                                        and MIN_TIMESTEP_S <= dt <= longest):
             hint = "" if self.retune_for_timestep else (
                 " (the step the model is tuned for; retune_for_timestep=true allows up to 0.002 s)")
-            raise ValueError(f"timestep_s must be in (0, {longest:g}] s{hint}, got {dt!r}")
+            raise ValueError(f"timestep_s must be in [{MIN_TIMESTEP_S:g}, {longest:g}] s{hint}, got {dt!r}")
         steps = SAMPLE_TIME_S / dt
         if abs(steps - round(steps)) > 1e-9 * steps:
             raise ValueError(f"timestep_s must divide the {SAMPLE_TIME_S:g} s control period into whole steps "

@@ -31,8 +31,8 @@ class CartArmPlantOptions:
     def __post_init__(self) -> None:
         if not (isinstance(self.segments, int) and MIN_SEGMENTS <= self.segments <= MAX_SEGMENTS):
             raise ValueError(f"segments must be an integer in [{MIN_SEGMENTS}, {MAX_SEGMENTS}], got {self.segments!r}")
-        if not (math.isfinite(self.timestep_s) and 0.0 < self.timestep_s <= SAMPLE_TIME_S):
-            raise ValueError(f"timestep_s must be in (0, {SAMPLE_TIME_S}] s, got {self.timestep_s!r}")
+        if not (math.isfinite(self.timestep_s) and 1e-5 <= self.timestep_s <= SAMPLE_TIME_S):  # <= 1e-5: sub-steps
+            raise ValueError(f"timestep_s must be in [1e-05, {SAMPLE_TIME_S}] s, got {self.timestep_s!r}")
         ratio = SAMPLE_TIME_S / self.timestep_s
         if abs(ratio - round(ratio)) > 1e-9 * ratio:
             raise ValueError(f"timestep_s must divide the {SAMPLE_TIME_S} s control period, got {self.timestep_s!r}")
