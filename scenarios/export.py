@@ -155,6 +155,12 @@ def _mat_value(value):
 def _atomic(path: Path, write) -> Path:
     """``write(tmp_path)`` then rename onto ``path``; the temporary file is removed on failure."""
     path = Path(path)
+    from scenarios.output import OutputError, check_output_file
+
+    try:
+        check_output_file(path, "export")  # a link or a device there is refused, not replaced (issue 27)
+    except OutputError as exc:
+        raise ExportError(str(exc)) from None
     try:
         fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}-", suffix=".tmp")
     except OSError as exc:
