@@ -68,13 +68,17 @@ def test_csv_bytes_do_not_depend_on_the_chunking(tmp_path):
 
 
 def test_a_run_keeps_arrays_not_per_sample_objects():
-    """Traced memory per extra sample of a closed-loop run ≈ 8 bytes per logged value."""
+    """Traced peak memory per extra sample of a closed-loop run ≈ 8 bytes per logged value.
+
+    A first run takes what a process allocates once (kernels, caches), so that the two measured runs
+    differ only by their samples (without it the first measured run carried ~15 MB of first-time
+    allocations and the difference was negative: the check could not fail)."""
     from scenarios.registry import SCENARIOS
     from scenarios.runner import RunConfig
 
     config = RunConfig("measurement2", controller="vdc", write=False, record=False)
     grown = []
-    for duration in (0.2, 0.6):
+    for duration in (0.2, 0.6, 1.4):
         setup = SCENARIOS["measurement2"].setup(config)
         simulation = Simulation(setup.plant, setup.sensors, setup.controller)
         box = {}
@@ -82,8 +86,10 @@ def test_a_run_keeps_arrays_not_per_sample_objects():
         log = box["log"]
     assert isinstance(log.measurements, PackedRecords)
     values = 1 + log.truth.shape[1] + log.commands.shape[1] + len(log.controller) + log.measurements._rows.shape[1]
-    per_sample = (grown[1] - grown[0]) / 200.0  # 0.4 s more = 200 samples
-    assert per_sample < 1.25 * 8 * values, (per_sample, values)
+    per_sample = (grown[2] - grown[1]) / 400.0  # 0.8 s more = 400 samples
+    # measured 1207 bytes for 115 values (1.31 × 8 B: the log's arrays, their growth and the sensors' noise
+    # blocks); per-sample objects (a record or a dict per sample) would be several kB
+    assert 0 < per_sample < 1.6 * 8 * values, (per_sample, values)
 
 
 Inner = namedtuple("Inner", "a b")
