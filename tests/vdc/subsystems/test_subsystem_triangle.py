@@ -59,11 +59,11 @@ def test_piston_force_is_the_moment_about_the_joint_over_the_lever(q):
         e = (math.cos(phi_c), math.sin(phi_c))
         f_c = m_j / (r[0] * e[1] - r[1] * e[0])
         ex = p.extras["chain"]
-        assert ex["f_c"] == pytest.approx(f_c, rel=1e-10)
+        assert ex["f_c"] == pytest.approx(f_c, rel=2e-10)  # measured 4.8e-11 (the η solve's rounding)
         # eq. 98-100 hold to the rounding of the η solve from four evaluations: measured 1.5e-7 N m on kN loads
         assert max(abs(x) for x in ex["residual"]) < 5e-7
         # the base (BO axes, rotated 0.2 rad) carries the load, moment about the base pin
         cb, sb = math.cos(0.2), math.sin(0.2)
         m_o = f_to[2] + eye[0] * fw[1] - eye[1] * fw[0]
         assert p.forces["BO"] == pytest.approx((cb * fw[0] + sb * fw[1], -sb * fw[0] + cb * fw[1], m_o),
-                                               rel=1e-10, abs=1e-9)
+                                               rel=5e-13, abs=1e-10)  # measured 1.0e-13 of |F|
