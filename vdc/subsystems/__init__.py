@@ -14,7 +14,9 @@ or load distribution, and its part of the virtual power bookkeeping:
 * :mod:`vdc.subsystems.flexible_link` — a flexible link as a graph node (thesis Sec. 5.2, 5.5), and
   :mod:`vdc.subsystems.beam_recursion`, its backward spatial recursion (eq. 5.13-5.21).
 * :mod:`vdc.subsystems.cylinder` — a hydraulic cylinder's law with its parameter adaptation (seed 001
-  eq. 113-126), an actuator at a closed chain's prismatic joint.
+  eq. 113-126), an actuator at a closed chain's prismatic joint; :mod:`vdc.subsystems.valve_cylinder` —
+  thesis Sec. 5.6's law of a valve-controlled cylinder (friction compensation, valve inverse, one
+  compiled sample).
 * :mod:`vdc.subsystems.rigid_body` — the spatial rigid body's dynamics: the 13-parameter regressor
   (seed 002 eq. 12), the required net force (seed 001 eq. 7), its planar reduction, the net force and
   virtual power flows at its cutting points.

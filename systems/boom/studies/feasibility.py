@@ -49,7 +49,7 @@ import fem
 from hydraulics.params import HydraulicsParams
 from systems.boom.params import BoomParams, ClosedChainBodies, ClosedChainGeometry, RigidBodyParams
 from fem.constants import GRAVITY_M_S2
-from systems.boom.controllers.vdc.actuator import ValveModel
+from vdc.subsystems.valve_cylinder import ValveModel
 from systems.boom.controllers.vdc.kinematics import ClosedChainKinematics
 
 __all__ = [

@@ -347,3 +347,21 @@ def test_chain_and_end_effector_through_the_graph_equal_mj_inverse():
     worst = max(abs(x) for x in balance.values())
     # measured: 4.3e-14 W (the largest cut VPF is 77 W)
     assert worst < 4e-13, balance
+
+
+def test_the_chain_sample_compiles_from_the_same_source():
+    """vdc.jit compiles chain_required_torques as it is (the single-source rule): the compiled sample gives
+    the interpreted one's torques, forces and velocities (measured: bit for bit on this machine; numba's
+    and numpy's matrix products may use different BLAS builds, hence the 1e-13 bound)."""
+    pytest.importorskip("numba")
+    from vdc import jit
+
+    rng = np.random.default_rng(11)
+    n = 6
+    u = np.array([u_matrix(np.linalg.qr(rng.normal(size=(3, 3)))[0], rng.normal(size=3)) for _ in range(n)])
+    args = (u, rng.normal(size=n), rng.normal(size=n), rng.normal(size=n), np.array([0.0, 0.0, G_M_S2]),
+            rng.uniform(0.1, 1.0, (n, 13)), np.array([np.eye(6) * 100.0] * n), rng.uniform(0.1, 1.0, (n, 4)),
+            np.full(n, 50.0), rng.normal(size=6))
+    compiled = jit.compiled(oc.chain_required_torques)(*args)
+    for a, b in zip(oc.chain_required_torques(*args), compiled):
+        assert np.max(np.abs(a - b)) <= 1e-13 * (1.0 + np.max(np.abs(a)))

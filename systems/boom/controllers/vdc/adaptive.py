@@ -126,7 +126,7 @@ from fem.constants import GRAVITY_M_S2
 from systems.boom.params.rigid import ClosedChainBodies
 from vdc.adaptation import AdaptedParameter, ProjectionAdapter, projection_step
 from vdc.planar import gravity_in_frame, regressor
-from systems.boom.controllers.vdc.actuator import P_FLOW_A, P_FLOW_B, P_INV_BETA, P_THETA_F, P_VM
+from vdc.subsystems.valve_cylinder import P_FLOW_A, P_FLOW_B, P_INV_BETA, P_THETA_F, P_VM
 from vdc.subsystems.closed_chain import CHAIN_THETA
 from systems.boom.controllers.vdc.flexible_link import P_I_TIP, P_M_TIP
 from vdc.subsystems.closed_chain import chain_frame_accelerations

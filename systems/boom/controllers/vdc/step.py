@@ -49,8 +49,8 @@ from vdc.filters import derivative_update
 from vdc.planar import transform_force
 from vdc.subsystems.closed_chain import (ChainVPF, chain_actual, chain_frame_angles, chain_params, chain_required,
                                         chain_state, chain_transforms, chain_vpfs)
+from vdc.subsystems.valve_cylinder import actuator_step
 from vdc.trajectory import trajectory_evaluate
-from systems.boom.controllers.vdc.actuator import actuator_step
 from systems.boom.controllers.vdc.adaptive import A_HDR, A_N, adaptation_sample
 from systems.boom.controllers.vdc.flexible_link import flex_desired_tip, flex_step
 from systems.boom.controllers.vdc.observer.load import E_MASS, E_OBSERVABLE, L_EST, load_accumulate, load_correction

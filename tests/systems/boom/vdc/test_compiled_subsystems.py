@@ -213,7 +213,7 @@ def test_compiled_once_and_the_call_tree():
 
     assert jit.compiled(step.vdc_step) is jit.compiled(step.vdc_step)
     files = {f.__code__.co_filename.rsplit("/", 1)[-1] for f in jit.call_tree(step.vdc_step)}
-    for name in ("step.py", "flexible_link.py", "beam_recursion.py", "closed_chain.py", "actuator.py",
+    for name in ("step.py", "flexible_link.py", "beam_recursion.py", "closed_chain.py", "valve_cylinder.py",
                  "adaptive.py", "runtime.py", "load.py", "reference.py", "filters.py", "trajectory.py", "planar.py",
                  "friction.py", "adaptation.py"):
         assert name in files, name
