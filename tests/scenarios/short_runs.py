@@ -15,3 +15,25 @@ def short_run(scenario: str, out: pathlib.Path, **config) -> pathlib.Path:
 
     run(RunConfig(scenario, duration_s=DURATION_S, out_dir=out, record=False, **config))
     return out
+
+
+def made_up_rows(spec, metrics) -> list:
+    """Finished sweep rows of ``spec``'s tasks without running them: ``metrics(task)`` gives each row's
+    metrics (status ok, 0.1 s wall time)."""
+    from scenarios.sweep import finish_row
+
+    rows = []
+    for t in spec.tasks():
+        raw = {k: t[k] for k in ("variant", "controller", "plant_variant", "sample", "seed")}
+        raw.update({f"param:{k}": v for k, v in t["parameters"].items()})
+        raw.update(status="ok", error="", wall_s=0.1, metrics=metrics(t))
+        rows.append(finish_row(raw, spec))
+    return rows
+
+
+def one_line(text: str) -> str:
+    """The one line of ``text`` (a command's error message); fails on more, or on a traceback."""
+    lines = text.splitlines()
+    assert len(lines) == 1, text
+    assert "Traceback" not in text
+    return lines[0]

@@ -27,6 +27,7 @@ import scenarios.runner as runner
 from scenarios.cli import EXIT_BUSY, EXIT_OUTPUT, EXIT_SIGINT, EXIT_SIGTERM, main
 from scenarios.output import OutputBusy, OutputError, RunDirectory
 from scenarios.runner import RunConfig, RunInterrupted, run
+from short_runs import one_line
 
 REPO = Path(__file__).resolve().parents[2]
 
@@ -92,12 +93,6 @@ def _wait_simulating(proc: subprocess.Popen, out: Path) -> None:
     assert proc.poll() is None, "the run ended before the signal"
 
 
-def _one_line(text: str) -> str:
-    lines = text.splitlines()
-    assert len(lines) == 1, text
-    return lines[0]
-
-
 # ---- whole-directory replacement ----------------------------------------------
 
 
@@ -157,7 +152,7 @@ def test_a_directory_with_other_files_is_refused_untouched(tmp_path, capsys):
     out.mkdir()
     (out / "notes.txt").write_text("keep me")
     code, _, err = _cli(["run", "valve-step", "--duration", "0.1", "--out", str(out), "--no-progress"], capsys)
-    assert code == EXIT_OUTPUT and "notes.txt" in _one_line(err)
+    assert code == EXIT_OUTPUT and "notes.txt" in one_line(err)
     assert (out / "notes.txt").read_text() == "keep me" and len(list(out.iterdir())) == 1
 
 
@@ -177,7 +172,7 @@ def test_a_second_run_into_a_held_target_is_refused_before_simulating(tmp_path, 
         monkeypatch.setattr(runner.Simulation, "run", never)
         code, _, err = _cli(["run", "valve-step", "--duration", "0.1", "--out", str(out), "--no-progress"], capsys)
     assert code == EXIT_BUSY
-    assert "in use by another run" in _one_line(err) and f"pid {os.getpid()}" in err
+    assert "in use by another run" in one_line(err) and f"pid {os.getpid()}" in err
     assert json.loads((out / "metrics.json").read_text())["run_id"] == previous
 
 
@@ -191,13 +186,13 @@ def test_sigterm_and_a_concurrent_run(tmp_path, capsys):
     try:
         _wait_simulating(proc, out)
         code, _, err = _cli(["run", "valve-step", "--duration", "0.1", "--out", str(out), "--no-progress"], capsys)
-        assert code == EXIT_BUSY and "in use by another run" in _one_line(err)
+        assert code == EXIT_BUSY and "in use by another run" in one_line(err)
         proc.send_signal(signal.SIGTERM)
         _, err = proc.communicate(timeout=60)
     finally:
         proc.kill()
     assert proc.returncode == EXIT_SIGTERM
-    assert _one_line(err).startswith("interrupted (SIGTERM) after ") and "left as it was" in err
+    assert one_line(err).startswith("interrupted (SIGTERM) after ") and "left as it was" in err
     assert _snapshot(out) == before and json.loads((out / "metrics.json").read_text())["run_id"] == previous
     _no_leftovers(tmp_path, {"out"})
 
@@ -217,7 +212,7 @@ def test_sigint_leaves_the_previous_results(tmp_path):
     finally:
         proc.kill()
     assert proc.returncode == EXIT_SIGINT
-    line = _one_line(err)
+    line = one_line(err)
     assert line.startswith("interrupted (SIGINT) after ") and "left as it was" in line and "Traceback" not in err
     assert _snapshot(out) == before
     _no_leftovers(tmp_path, {"out"})
@@ -236,7 +231,7 @@ def test_keep_partial_keeps_what_was_simulated(tmp_path):
         proc.kill()
     assert proc.returncode == EXIT_SIGINT
     (partial,) = [p for p in tmp_path.iterdir() if p.name.startswith("out.partial-")]
-    assert str(partial.name) in _one_line(err)
+    assert str(partial.name) in one_line(err)
     assert _snapshot(out) == before
     m = json.loads((partial / "metrics.json").read_text())
     assert m["partial"] is True and m["interrupted_by"] == "SIGINT" and m["samples"] > 10
@@ -304,12 +299,12 @@ def test_disk_full_mid_write_is_one_line_and_keeps_the_old_run(tmp_path, capsys,
     monkeypatch.setattr(runner, "write_json", _enospc_on("metrics.json", runner.write_json))
     code, _, err = _cli(["run", "valve-step", "--duration", "0.1", "--out", str(out), "--no-progress"], capsys)
     assert code == EXIT_OUTPUT
-    assert _one_line(err) == f"error: cannot write {out / 'metrics.json'}: No space left on device"
+    assert one_line(err) == f"error: cannot write {out / 'metrics.json'}: No space left on device"
     assert _snapshot(out) == before
     _no_leftovers(tmp_path, {"out"})
 
 
-def test_a_failing_rerun_writer_is_one_line(tmp_path, capsys, monkeypatch):
+def test_a_failing_rerun_writer_isone_line(tmp_path, capsys, monkeypatch):
     out = tmp_path / "out"
     _previous(out)
     before = _snapshot(out)
@@ -320,7 +315,7 @@ def test_a_failing_rerun_writer_is_one_line(tmp_path, capsys, monkeypatch):
     monkeypatch.setattr(runner, "write_run_recording", broken)
     code, _, err = _cli(["run", "valve-step", "--duration", "0.1", "--out", str(out), "--no-progress"], capsys)
     assert code == EXIT_OUTPUT
-    assert _one_line(err).startswith(f"error: cannot write {out / 'recording.rrd'}: the Rerun file writer failed "
+    assert one_line(err).startswith(f"error: cannot write {out / 'recording.rrd'}: the Rerun file writer failed "
                                      f"(File-writer thread shut down prematurely)")
     assert _snapshot(out) == before
     _no_leftovers(tmp_path, {"out"})
@@ -335,17 +330,17 @@ def test_no_recording_is_started_on_a_full_disk(tmp_path, monkeypatch):
     assert list(tmp_path.iterdir()) == []
 
 
-def test_an_unwritable_parent_is_one_line(tmp_path, capsys, monkeypatch):
+def test_an_unwritable_parent_isone_line(tmp_path, capsys, monkeypatch):
     monkeypatch.setattr(output.os, "access", lambda path, mode: False)  # as for a user without write access
     code, _, err = _cli(["run", "valve-step", "--duration", "0.1", "--out", str(tmp_path / "a" / "out"),
                          "--no-progress"], capsys)
     assert code == EXIT_OUTPUT
-    assert _one_line(err) == f"error: cannot create output directory {str(tmp_path / 'a' / 'out')!r}: {tmp_path}: Permission denied"
+    assert one_line(err) == f"error: cannot create output directory {str(tmp_path / 'a' / 'out')!r}: {tmp_path}: Permission denied"
     assert list(tmp_path.iterdir()) == []
 
 
 @pytest.mark.skipif(os.name != "posix" or os.geteuid() == 0, reason="root may write anywhere")
-def test_permission_denied_is_one_line(tmp_path, capsys):
+def test_permission_denied_isone_line(tmp_path, capsys):
     locked = tmp_path / "locked"
     locked.mkdir(mode=0o500)
     try:
@@ -353,4 +348,4 @@ def test_permission_denied_is_one_line(tmp_path, capsys):
                              "--no-progress"], capsys)
     finally:
         locked.chmod(0o700)
-    assert code == EXIT_OUTPUT and "Permission denied" in _one_line(err)
+    assert code == EXIT_OUTPUT and "Permission denied" in one_line(err)

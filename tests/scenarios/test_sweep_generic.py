@@ -178,20 +178,15 @@ def test_boom_settings_file_with_a_changed_conditioning(tmp_path):
 
 
 def test_csv_echo_columns_and_missing_values(tmp_path):
-    from scenarios.sweep import SweepSpec, finish_row, write_results_csv
+    from scenarios.sweep import SweepSpec, write_results_csv
+    from short_runs import made_up_rows
 
     spec = SweepSpec("measurement1", controllers=("p",), duration_s=DUR,
                      parameters={"plant.tip_mass_kg": [50.0, 70.0], "hydraulics.friction_scale": [0.5]})
-    rows = []
-    for t in spec.tasks():
-        m = t["parameters"]["plant.tip_mass_kg"]
-        raw = {k: t[k] for k in ("variant", "controller", "plant_variant", "sample", "seed")}
-        raw.update({f"param:{k}": v for k, v in t["parameters"].items()})
-        raw.update(status="ok", error="", wall_s=0.1, metrics={
-            "tip_mass_kg": m, "plant_tip_mass_kg": m, "friction_scale": 0.5, "finite": True,
-            "segments": 9, "noise_scale": 1.0, "kp_v_per_m": None, "residual_tip_vibration_p2p_mm": float("nan"),
-            "controller_tip_mass_kg": 60.0 if t["variant"] else 50.0})
-        rows.append(finish_row(raw, spec))
+    rows = made_up_rows(spec, lambda t: {
+        "tip_mass_kg": t["parameters"]["plant.tip_mass_kg"], "plant_tip_mass_kg": t["parameters"]["plant.tip_mass_kg"],
+        "friction_scale": 0.5, "finite": True, "segments": 9, "noise_scale": 1.0, "kp_v_per_m": None,
+        "residual_tip_vibration_p2p_mm": float("nan"), "controller_tip_mass_kg": 60.0 if t["variant"] else 50.0})
     write_results_csv(tmp_path / "results.csv", rows, spec)
     with open(tmp_path / "results.csv", newline="") as fh:
         table = list(csv.reader(fh))

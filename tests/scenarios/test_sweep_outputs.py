@@ -8,25 +8,22 @@ import csv
 import numpy as np
 import pytest
 
-from scenarios.sweep import (SweepSpec, finish_row, format_summary, goal_text, summarize, write_figure,
-                             write_results_csv)
+from scenarios.sweep import SweepSpec, format_summary, goal_text, summarize, write_figure, write_results_csv
+from short_runs import made_up_rows
 
 GOALS = {"finite": {"equals": True}, "valve_saturation_fraction": {"max": 0.0},
          "final_boom_angle_error_deg": {"abs_max": 0.1}}
 
 
-def _rows(spec):
-    rows = []
-    for t in spec.tasks():
-        m = t["parameters"]["plant.tip_mass_kg"]
-        raw = {k: t[k] for k in ("variant", "controller", "plant_variant", "sample", "seed")}
-        raw.update({f"param:{k}": v for k, v in t["parameters"].items()})
-        raw.update(status="ok", error="", wall_s=0.1, metrics={
-            "tip_mass_kg": m, "finite": True, "valve_saturation_fraction": 0.2 if m > 60 else 0.0,
+def _metrics(t):
+    m = t["parameters"]["plant.tip_mass_kg"]
+    return {"tip_mass_kg": m, "finite": True, "valve_saturation_fraction": 0.2 if m > 60 else 0.0,
             "final_boom_angle_error_deg": 0.05 if t["controller"] == "vdc" else -0.3,
-            "residual_tip_vibration_p2p_mm": float("nan")})
-        rows.append(finish_row(raw, spec))
-    return rows
+            "residual_tip_vibration_p2p_mm": float("nan")}
+
+
+def _rows(spec):
+    return made_up_rows(spec, _metrics)
 
 
 @pytest.fixture

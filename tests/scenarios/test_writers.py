@@ -24,6 +24,7 @@ from scenarios.output import (
     file_beside,
     write_file,
 )
+from short_runs import one_line
 
 
 def _cli(args, capsys) -> tuple[int, str]:
@@ -32,12 +33,6 @@ def _cli(args, capsys) -> tuple[int, str]:
     except SystemExit as exc:
         code = exc.code
     return code, capsys.readouterr().err
-
-
-def _one_line(text: str) -> str:
-    lines = text.splitlines()
-    assert len(lines) == 1, text
-    return lines[0]
 
 
 def test_a_file_is_written_beside_and_renamed(tmp_path):
@@ -86,7 +81,7 @@ def test_a_lock_that_is_a_symlink_is_not_followed(tmp_path, capsys):
     (tmp_path / "out.lock").symlink_to(victim)
     code, err = _cli(["run", "pendulum-step", "--duration", "0.01", "--out", str(tmp_path / "out"), "--no-record",
                       "--no-progress"], capsys)
-    assert code == EXIT_OUTPUT and "is a symbolic link" in _one_line(err)
+    assert code == EXIT_OUTPUT and "is a symbolic link" in one_line(err)
     assert victim.read_text() == "keep" and (tmp_path / "out.lock").is_symlink()
     assert not (tmp_path / "out").exists()
     with pytest.raises(OutputError, match="symbolic link"):
@@ -100,7 +95,7 @@ def test_a_run_directory_that_is_a_link_is_refused(tmp_path, capsys):
     (tmp_path / "out").symlink_to(real)
     code, err = _cli(["run", "pendulum-step", "--duration", "0.01", "--out", str(tmp_path / "out"), "--no-record",
                       "--no-progress"], capsys)
-    assert code == EXIT_OUTPUT and "symbolic link" in _one_line(err)
+    assert code == EXIT_OUTPUT and "symbolic link" in one_line(err)
     assert list(real.iterdir()) == []
 
 

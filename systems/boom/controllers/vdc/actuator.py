@@ -1,56 +1,12 @@
-"""Hydraulic actuator control of the VDC (thesis Sec. 5.6, eq. 5.129-5.153).
+"""The boom's binding of the valve-controlled cylinder law (thesis Sec. 5.6, eq. 5.129-5.153) to its gains.
 
-Per sample, from the required cylinder force ``f_cr`` (eq. 5.115) and the
-required piston velocity ``ẋ_r`` (eq. 5.150):
-
-1. friction compensation ``f_f = Y_f θ_f`` (eq. 5.129-5.131) with the
-   desired output force ``F_d = f_cr``; the bristle deflection z (eq. 5.122)
-   and the filtered speed x̃ (eq. 5.127) are integrated inside the
-   controller from the piston velocity estimate (:mod:`hydraulics.friction`
-   is reused for Y_f, θ_f and the exact state update);
-2. ``f_pr = f_cr + f_f`` (eq. 5.151), GMA-filtered (Table 2), and ``ḟ_pr``
-   by the eq. 6.2 derivative estimator;
-3. ``f_p = A_a p_a - A_b p_b`` (eq. 5.140) from the transducer pressures,
-   GMA-filtered;
-4. ``u_fd = Y_c θ_c + K_Fp (f_pr - f_p) + K_x (ẋ_r - ẋ)`` (eq. 5.149,
-   5.152-5.153);
-5. the valve inverse (eq. 5.148) and the ±10 V saturation.
-
-Departure: effective chamber lengths
-------------------------------------
-Eq. 5.138-5.139 write the chamber volumes as ``A_a x`` and ``A_b (l_0 - x)``
-(l_0 the stroke), which makes eq. 5.141-5.149 singular at both ends of the
-stroke (and x = 0 is the boom's rest position).  The controller knows the
-cylinder's design, so it uses the *effective lengths*
-
-    x_a = (V_a0 + A_a x) / A_a,      x_b = (V_b0 + A_b (l_0 - x)) / A_b,
-
-with the dead volumes V_a0, V_b0 of :class:`hydraulics.params.CylinderParams`
-(hoses, ports).  Eq. 5.141-5.149 keep their printed form with ``x → x_a`` and
-``l_0 - x → x_b`` (they follow from eq. 5.133 with the true volumes exactly
-as printed).  ``x`` is clipped to [0, l_0] for this purpose.
-
-Univalence guards (eq. 5.145-5.146)
------------------------------------
-The valve gains ``D+ = c_p1 v(p_s - p_a)/x_a + c_n2 v(p_b - p_r)/x_b`` and
-``D- = c_n1 v(p_a - p_r)/x_a + c_p2 v(p_s - p_b)/x_b`` must be > 0.  Chamber
-pressures are clipped into [p_r, p_s] before the square roots (so every
-``v(·) >= 0``, e.g. ``p_s - p_a >= 0``), and each gain is bounded below by
-``D_min = c_min sqrt(Δp_min) / x_max`` with Δp_min = 1 bar, the gain of the
-weakest edge at 1 bar across the longest effective chamber: the inverse can
-then never divide by ~0 (it saturates instead).  With the clipping applied
-on both sides, :func:`valve_forward` (5.142) and :func:`valve_inverse`
-(5.148) are exact inverses.
-
-Pressures are gauge (as the transducers read and as eq. 5.140 needs).
-
-One sample is :func:`actuator_step`, a plain function (numba-compilable,
-:mod:`vdc.jit`) over the constants and the state of
-:class:`ActuatorController` as float vectors (its :attr:`~ActuatorController.p`,
-:attr:`~ActuatorController.s`); the friction model is that of
-:mod:`hydraulics.friction` (:func:`~hydraulics.friction.advance_friction_state`,
-:func:`~hydraulics.friction.friction_regressor`), called with a
-:class:`FrictionConstants` view of the parameters.
+The law itself, its departures (effective chamber lengths) and its
+univalence guards are in :mod:`vdc.subsystems.valve_cylinder`
+(:func:`~vdc.subsystems.valve_cylinder.actuator_step`, one sample over float
+vectors).  :class:`ActuatorController` packs those vectors from the boom's
+:class:`hydraulics.params.HydraulicsParams`, :class:`VDCGains`,
+:class:`SignalConditioning` and :class:`VDCOptions`; the names re-exported
+here keep the boom's imports working.
 """
 
 from __future__ import annotations
