@@ -18,6 +18,11 @@
   ``y(k) = (1 - α) y(k-1) + α u(k)`` with α = 0.04 (unit DC gain; at
   h = 2 ms the time constant is ``-h / ln(1 - α)`` ≈ 49 ms).  Table 2 uses it
   for the pressures, piston forces and piston velocities.
+* :class:`AlphaBetaFilter` — an α-β tracking filter, position and rate from a
+  quantised encoder (seed 001's crane: the paper does not say how it gets the
+  joint rates).
+* :class:`FirstOrderLag` — ``y⁺ = c y + (1 − c) u`` with ``c = e^{−r h}``, the
+  first-order filters of seed 001 eq. 35-36 (force reference and estimate).
 
 Each per-sample update is written once, as a plain function over a slot of a
 float64 state vector (numba-compilable, no numba import here):
@@ -45,6 +50,8 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 __all__ = [
+    "AlphaBetaFilter",
+    "FirstOrderLag",
     "DERIVATIVE_SLOTS",
     "DERIVATIVE_WEIGHTS",
     "DerivativeFilter",
@@ -392,3 +399,72 @@ def gma(u: ArrayLike, *, alpha: float = GMA_ALPHA, initial: float | None = None)
 
     y, _ = lfilter([a], [1.0, a - 1.0], ua, axis=0, zi=zi)
     return y
+
+
+class AlphaBetaFilter:
+    """α-β tracking filter: position and rate from a quantised encoder.
+
+    Gains from the bandwidth ``w = 2π f h``: ``α = min(1, 2w)``, ``β = w²``;
+    predict ``x̂ = x + h v``, correct with the residual ``r = z − x̂``:
+    ``x = x̂ + α r``, ``v = v + (β/h) r``.
+
+    Parameters
+    ----------
+    bandwidth_hz : float
+        f (Hz).
+    sample_time_s : float
+        h (s).
+    """
+
+    __slots__ = ("alpha", "beta", "dt", "x", "v")
+
+    def __init__(self, bandwidth_hz: float, sample_time_s: float) -> None:
+        dt = _check_sample_time(sample_time_s)
+        if not (math.isfinite(bandwidth_hz) and bandwidth_hz > 0.0):
+            raise ValueError(f"bandwidth_hz must be a finite number > 0, got {bandwidth_hz!r}")
+        w = 2.0 * math.pi * bandwidth_hz * dt
+        self.alpha = min(1.0, 2.0 * w)
+        self.beta = w * w
+        self.dt = dt
+        self.x = 0.0
+        self.v = 0.0
+
+    def reset(self, x: float) -> None:
+        """At rest at ``x``."""
+        self.x, self.v = x, 0.0
+
+    def step(self, z: float) -> tuple[float, float]:
+        """Push the reading ``z``; the (position, rate) estimate."""
+        xp = self.x + self.dt * self.v
+        r = z - xp
+        self.x = xp + self.alpha * r
+        self.v = self.v + self.beta / self.dt * r
+        return self.x, self.v
+
+
+class FirstOrderLag:
+    """``y⁺ = c y + (1 − c) u``, ``c = e^{−r h}`` (seed 001 eq. 35-36, ``φ̃̇ = c_f (φ − φ̃)`` discretised).
+
+    Parameters
+    ----------
+    rate_per_s : float
+        r (1/s), > 0.
+    sample_time_s : float
+        h (s).
+    """
+
+    __slots__ = ("c", "value")
+
+    def __init__(self, rate_per_s: float, sample_time_s: float) -> None:
+        if not (math.isfinite(rate_per_s) and rate_per_s > 0.0):
+            raise ValueError(f"rate_per_s must be a finite number > 0, got {rate_per_s!r}")
+        self.c = math.exp(-rate_per_s * _check_sample_time(sample_time_s))
+        #: The output y (units of the input).
+        self.value = 0.0
+
+    def reset(self, value: float) -> None:
+        self.value = value
+
+    def update(self, u: float) -> float:
+        self.value = self.c * self.value + (1.0 - self.c) * u
+        return self.value

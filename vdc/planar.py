@@ -46,6 +46,8 @@ __all__ = [
     "regressor",
     "regressor_product",
     "scale",
+    "solve2",
+    "solve2_transposed",
     "sub",
     "theta_vector",
     "transform_force",
@@ -291,3 +293,17 @@ def virtual_power_flow(v_r: Vec3, v: Vec3, f_r: Vec3, f: Vec3) -> float:
         + (v_r[1] - v[1]) * (f_r[1] - f[1])
         + (v_r[2] - v[2]) * (f_r[2] - f[2])
     )
+
+
+def solve2(a: tuple[tuple[float, float], tuple[float, float]], b: tuple[float, float]) -> tuple[float, float]:
+    """``x`` with ``A x = b`` for a 2×2 ``A = ((a11, a12), (a21, a22))`` (Cramer's rule; ``A`` regular)."""
+    (a11, a12), (a21, a22) = a
+    det = a11 * a22 - a12 * a21
+    return ((a22 * b[0] - a12 * b[1]) / det, (-a21 * b[0] + a11 * b[1]) / det)
+
+
+def solve2_transposed(a: tuple[tuple[float, float], tuple[float, float]],
+                      b: tuple[float, float]) -> tuple[float, float]:
+    """``x`` with ``Aᵀ x = b`` (e.g. a force from actuator forces through a Jacobian, seed 001 eq. 15)."""
+    (a11, a12), (a21, a22) = a
+    return solve2(((a11, a21), (a12, a22)), b)

@@ -1,7 +1,7 @@
 """The crane's signal table (seed 001): CSV columns, Rerun entities, CLI summary.
 
 Ground truth from :meth:`systems.crane.plant.CranePlant.truth`; references,
-estimates and the VDC's internals from :class:`systems.crane.controllers.vdc.controller.CraneVDCController`'s
+estimates and the VDC's internals from :class:`systems.crane.controllers.vdc.wiring.CraneWiring`'s
 ``record``.  Positions are the end effector {G} in the crane's planar frame
 (X outward, Y up, origin joint 1; {C} has the same axes).  Plots follow
 seed 001 Figs. 8, 11-15: forces in kN, position error in mm, pressures in MPa.

@@ -45,6 +45,7 @@ from numpy.typing import ArrayLike, NDArray
 from vdc.adaptation import projection_step
 
 __all__ = [
+    "planar_hybrid_velocity",
     "constrained_required_velocity",
     "constraint_description",
     "contact_required_force",
@@ -309,3 +310,20 @@ def psi_adaptation_step(theta_s: float, psi: float, chi_dot_r: float, chi_dot: f
     s_s = psi * (chi_dot_r - chi_dot)
     nxt = projection_step(theta_s, s_s, gain, lower, upper, dt_s)
     return nxt, psi * nxt
+
+
+def planar_hybrid_velocity(delta_f: float, chi_d: float, chi_dot_d: float, chi: float, phi_d_filtered: float,
+                           phi_filtered: float, y_d: float, y_dot_d: float, y: float, *, lambda_chi: float,
+                           a_f: float) -> tuple[float, float]:
+    """Seed 001 eq. 33-34 in the plane, one motion and one force direction: ``(χ̇_r, v_{y,r})``.
+
+    ``χ̇_r = χ̇_d + λ_χ (χ_d − χ)`` along the motion direction (eq. 33); along the
+    force direction ``a_f (φ̃_d − φ̃)`` of the filtered forces (eq. 34, eq. 35-36:
+    :class:`vdc.filters.FirstOrderLag`) in constrained motion (``δ_f = 1``), or
+    position tracking ``ẏ_d + λ_χ (y_d − y)`` in free space (``δ_f = 0``).  Units:
+    m, m/s, N; λ_χ 1/s, a_f m/(s N).
+    """
+    chi_r_dot = chi_dot_d + lambda_chi * (chi_d - chi)
+    if delta_f > 0.5:
+        return chi_r_dot, a_f * (phi_d_filtered - phi_filtered)
+    return chi_r_dot, y_dot_d + lambda_chi * (y_d - y)

@@ -7,11 +7,12 @@ import numpy as np
 import pytest
 
 from scenarios.runner import RunConfig, run
-from systems.crane.controllers.vdc import controller as crane_controller
-from systems.crane.controllers.vdc.chain import BODIES, GRAPH, Configuration, CraneSample
+from systems.crane.controllers.vdc.chain import BODIES, BODY_FRAMES, GRAPH, Configuration, CraneSample, backward
+from systems.crane.controllers.vdc.wiring import CraneWiring, CraneVDCGains
 from systems.crane.controllers.vdc.kinematics import CraneKinematics
 from systems.crane.params import CraneParams
 from vdc import planar as pl
+from vdc.assembly import GraphVDC
 from vdc.graph import contact_force_estimate
 
 KIN = CraneKinematics(CraneParams().geometry)
@@ -41,15 +42,15 @@ def test_forward_pass_gives_the_frame_velocities_of_the_crane_kinematics():
 def test_contact_force_from_the_graph_equals_eq_15_by_the_jacobian():
     """Seed 001 eq. 15 two ways: the graph's statics with gravity-only net forces (unit contact forces give
     J_xᵀ column by column) against the crane's kinematic Jacobian J_x."""
-    ctl = crane_controller.CraneVDCController(CraneParams(), task=None, sample_time_s=0.003)
+    ctl = CraneWiring(CraneParams(), task=None, gains=CraneVDCGains(), sample_time_s=0.003)
     rng = np.random.default_rng(5)
     for _ in range(20):
         q1, q2 = float(rng.uniform(0.1, 0.8)), float(rng.uniform(-1.1, -0.1))
         cfg = Configuration.at(KIN, q1, q2)
         net = {n: pl.regressor_product((0.0, 0.0, 0.0), 0.0, (0.0, 0.0, 0.0),
-                                       pl.gravity_in_frame(cfg.frames[crane_controller.BODY_FRAMES[n]].phi),
+                                       pl.gravity_in_frame(cfg.frames[BODY_FRAMES[n]].phi),
                                        ctl.nominal_theta[n]) for n in BODIES}
-        g1, g2 = ctl._gravity_forces(cfg, ctl.nominal_theta)
+        g1, g2 = backward(cfg, net, (0.0, 0.0, 0.0), 0.0)["f_c"]  # G(x_c): the piston forces holding it still
         fee = (float(rng.normal(0, 3000)), float(rng.normal(-6000, 2000)))
         (a, b), (c, d) = KIN.jacobian_x(q1, q2)
         f = (g1 + a * fee[0] + c * fee[1], g2 + b * fee[0] + d * fee[1])  # f_c = G + J_xᵀ f_ee
@@ -65,7 +66,7 @@ def test_power_balance_of_every_subsystem_on_every_sample_of_a_run(monkeypatch):
     each subsystem's base-cut VPF minus its tip-cut VPFs minus its net-force and actuator power, every 3 ms
     sample of 2 s of constrained motion (contact at {G})."""
     worst = []
-    step = crane_controller.CraneVDCController.step
+    step = GraphVDC.step
 
     def checked(self, t_s, meas):
         u = step(self, t_s, meas)
@@ -75,7 +76,7 @@ def test_power_balance_of_every_subsystem_on_every_sample_of_a_run(monkeypatch):
         worst.append(max(abs(x) for x in bal.values()) / scale)
         return u
 
-    monkeypatch.setattr(crane_controller.CraneVDCController, "step", checked)
+    monkeypatch.setattr(GraphVDC, "step", checked)
     r = run(RunConfig("crane-constrained-motion", write=False, record=False, duration_s=2.0))
     assert r.metrics["finite"]
     assert len(worst) >= 600

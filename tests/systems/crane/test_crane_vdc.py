@@ -39,7 +39,7 @@ def test_vpf_identities_143_144_155_and_lemma2():
     rng = np.random.default_rng(1)
     for _ in range(50):
         cfg, v, vr, net_r, net_a, fr, fa = _random_case(rng)
-        p = vpfs(vr, v, fr, fa)
+        p = vpfs(vr, v, fr["pass"], fa["pass"])
         scale = 1.0 + max(abs(x) for x in p.values())
         for k, t, bo in ((2, "to2", "bo1"), (1, "to1", "bo0")):
             assert p[f"vpf_t3_{k}"] + p[f"vpf_t4_{k}"] == pytest.approx(p[f"vpf_{t}"], abs=1e-9 * scale)  # (144)
@@ -127,9 +127,9 @@ def test_constrained_motion_8kN_meets_targets():
 
 @pytest.mark.slow
 def test_raw_psi_limit_cycles_and_filtered_does_not():
-    """The reason for psi_mode='filtered' (systems.crane.controllers.vdc.controller.CraneVDCGains), measured at −2 kN."""
+    """The reason for psi_mode='filtered' (systems.crane.controllers.vdc.wiring.CraneVDCGains), measured at −2 kN."""
     import dataclasses
-    from systems.crane.controllers.vdc.controller import CraneVDCGains
+    from systems.crane.controllers.vdc.wiring import CraneVDCGains
     out = {}
     for mode in ("raw", "filtered"):
         r = run(RunConfig("crane-constrained-motion", write=False, record=False, options={"f_max_n": -2000.0},

@@ -240,18 +240,19 @@ def backward(cfg: Configuration, net: dict[str, Vec3], contact_g: Vec3, delta_f:
             "f_c": (ch1["f_c"], ch2["f_c"]), "O2_contact": contact_g, "pass": p}
 
 
-def vpfs(vr: dict, v: dict, fr: dict, fa: dict) -> dict[str, float]:
+def vpfs(vr: dict, v: dict, fr, fa) -> dict[str, float]:
     """Virtual power flows (Definition 4, eq. 10) at every cutting point of the decomposition.
 
+    ``fr``, ``fa``: the required and actual :class:`vdc.graph.Pass` of :data:`GRAPH`.
     ``p_A = (^A V_r − ^A V)ᵀ (^A F_r − ^A F)`` at G, TO2, T3, T4, B3, B4, BO1
     (chain 2), TO1 and chain 1's (T3, T4, B3, B4, BO0), plus the actuator terms
     ``(ẋ_r − ẋ)(f_cr − f_c)`` of Lemma 2 (eq. 130).
     """
-    cut = GRAPH.vpfs(vr, v, fr["pass"], fa["pass"])  # the five cuts of the graph
+    cut = GRAPH.vpfs(vr, v, fr, fa)  # the five cuts of the graph
     out: dict[str, float] = {"vpf_g": cut["G"]}
     vp = pl.virtual_power_flow
     for k, t, bo in ((2, "TO2", "BO1"), (1, "TO1", "BO0")):
-        ch_r, ch = fr[f"chain{k}"], fa[f"chain{k}"]  # inside each closed chain (eq. 143-144)
+        ch_r, ch = fr.extras[f"chain{k}"], fa.extras[f"chain{k}"]  # inside each closed chain (eq. 143-144)
         out[f"vpf_{t.lower()}"] = cut[t]
         out[f"vpf_t3_{k}"] = vp(vr[t], v[t], ch_r["T3"], ch["T3"])
         out[f"vpf_t4_{k}"] = vp(vr[t], v[t], ch_r["T4"], ch["T4"])
