@@ -9,7 +9,12 @@
 * ``bounced``: after the first touch (true force below −50 N), the force came
   back above −10 N before the up-ramp (a bounce); ``min_force_after_touch_n``.
 * ``valve_rms_above_30hz_v``: RMS of each valve voltage above 30 Hz (FFT
-  high-pass of the 3 ms samples; "no control jitter", Sec. VI-C), the worse valve.
+  high-pass of the 3 ms samples; "no control jitter", Sec. VI-C), the worse valve;
+  ``valve_worst_window_rms_above_30hz_v``: the same over every 0.1-s window (the
+  whole-run figure dilutes a short burst of stick-slip), and when it happens.
+* ``final_force_true_n``: the true contact force at the end of the run (the
+  reference is back at 0: does the force unload?); ``free_estimate_rms_n``:
+  the estimate's RMS where the reference is free space (δ_f = 0) or there is no contact.
 """
 
 from __future__ import annotations
@@ -21,6 +26,8 @@ import numpy as np
 TOUCH_N = -50.0
 BOUNCE_N = -10.0
 CHATTER_HZ = 30.0
+#: Window of the worst-window jitter measure (s).
+JITTER_WINDOW_S = 0.1
 
 
 def phase_slug(name: str) -> str:
@@ -36,6 +43,28 @@ def high_frequency_rms(u: np.ndarray, dt_s: float, cutoff_hz: float = CHATTER_HZ
     freq = np.fft.rfftfreq(len(u), dt_s)
     spec[freq < cutoff_hz] = 0.0
     return float(np.sqrt(np.mean(np.fft.irfft(spec, len(u)) ** 2)))
+
+
+def worst_window_rms(u: np.ndarray, dt_s: float, *, window_s: float = JITTER_WINDOW_S,
+                     cutoff_hz: float = CHATTER_HZ) -> tuple[float, float]:
+    """(RMS above ``cutoff_hz`` of the worst ``window_s`` window (V), its start time offset (s)).
+
+    The signal is high-passed once over the whole run (FFT mask, as
+    :func:`high_frequency_rms`), then the RMS is taken over sliding windows
+    (half-window steps).
+    """
+    u = np.asarray(u, dtype=float)
+    n = max(int(round(window_s / dt_s)), 1)
+    if len(u) < max(8, n):
+        return float("nan"), float("nan")
+    spec = np.fft.rfft(u - np.mean(u))
+    spec[np.fft.rfftfreq(len(u), dt_s) < cutoff_hz] = 0.0
+    hp2 = np.fft.irfft(spec, len(u)) ** 2
+    c = np.concatenate(([0.0], np.cumsum(hp2)))
+    starts = np.arange(0, len(u) - n + 1, max(n // 2, 1))
+    rms = np.sqrt((c[starts + n] - c[starts]) / n)
+    k = int(np.argmax(rms))
+    return float(rms[k]), float(starts[k] * dt_s)
 
 
 def crane_metrics(series: dict, *, phases: tuple, contact: bool, adapters=None) -> dict:
@@ -78,6 +107,15 @@ def crane_metrics(series: dict, *, phases: tuple, contact: bool, adapters=None) 
     out["valve_rms_above_30hz_u1_v"], out["valve_rms_above_30hz_u2_v"] = rms
     # The 30 Hz measure misses a limit cycle just below it (measured: 17 Hz at f_max = −2 kN); 10 Hz shows it.
     out["valve_rms_above_10hz_v"] = max(high_frequency_rms(series[k], dt, 10.0) for k in ("u1", "u2"))
+    worst = [worst_window_rms(series[k], dt) for k in ("u1", "u2")]
+    k = int(np.argmax([w[0] for w in worst]))
+    out["valve_worst_window_rms_above_30hz_v"] = worst[k][0]
+    out["valve_worst_window_start_s"] = float(t[0] + worst[k][1])
+    out["valve_worst_window_valve"] = k + 1
+    out["final_force_true_n"] = float(f_true[-1])
+    free = np.abs(series["f_ref"]) < 1e-9 if not contact else np.zeros(len(t), bool)
+    if np.any(free):
+        out["free_estimate_rms_n"] = float(np.sqrt(np.mean(f_est[free] ** 2)))
     out["valve_peak_v"] = float(max(np.max(np.abs(series["u1"])), np.max(np.abs(series["u2"]))))
     out["max_loop_gap_mm"] = 1e3 * float(max(np.max(series["loop_gap1"]), np.max(series["loop_gap2"])))
     if "payload_mass_est" in series:

@@ -173,7 +173,7 @@ def rigid_parameters(name: str, body: RigidBodyParams, gains: CraneVDCGains, len
 
 
 RECORD_KEYS = (
-    "f_ref", "f_est", "f_est_x", "f_ref_filtered", "f_est_filtered", "x_ref", "y_ref", "x_meas", "y_meas",
+    "chi_dot_ref", "f_ref", "f_est", "f_est_x", "f_ref_filtered", "f_est_filtered", "x_ref", "y_ref", "x_meas", "y_meas",
     "chi_ref", "chi", "xdot_r1", "xdot_r2", "xdot1", "xdot2", "f_cr1", "f_cr2", "f_pr1", "f_pr2", "f_p1", "f_p2",
     "f_g1", "f_g2", "psi_hat", "theta_s", "delta_f", "payload_mass_est", "constraint_residual",
 )
