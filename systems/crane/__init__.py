@@ -52,7 +52,9 @@ SYSTEM = System(
     body_entities=BODY_ENTITIES,
     camera="+y",
     docs={"crane:table2": lazy(_DOCS, "table2"), "crane:force-ramps": lazy(_DOCS, "force_ramps"),
-          "crane:friction": lazy(_DOCS, "friction_table"), "crane:noise": lazy(_DOCS, "noise_table"),
+          "crane:friction": lazy(_DOCS, "friction_table"),
+          "crane:models": lazy(_DOCS, "models_table"),
+          "crane:reflection": lazy(_DOCS, "reflection_table"), "crane:noise": lazy(_DOCS, "noise_table"),
           "crane:section": lazy(_DOCS, "section")},
     scene_name="Crane and plate (x-z plane, side view)",
     linearizations=(

@@ -45,6 +45,38 @@ def table2() -> str:
     return "\n".join(lines)
 
 
+def models_table() -> str:
+    """Table II and the adapted parameters with the controller's model exact and nominal (seed 0)."""
+    from systems.crane.params import NOMINAL_MODEL_ERRORS, CraneParams
+
+    plant = CraneParams()
+    lines = ["| controller's model | f_max | down-ramp est / true (N) | constrained motion est / true (N) | "
+             "up-ramp est / true (N) | true force at 9 s (N) | object-2 mass start → end (kg) | "
+             "Coulomb 1 start → end (N) | β₁ start → end (GPa) |", "|---|---|---|---|---|---|---|---|---|"]
+    start = {"exact": (plant.bodies.object2().mass_kg, plant.hydraulics.friction.k_cp_n,
+                       plant.hydraulics.fluid.bulk_modulus_pa)}
+    e = {k: v[0] for k, v in NOMINAL_MODEL_ERRORS.items()}
+    b = plant.bodies
+    start["nominal"] = (b.jib.mass_kg * e["structure_mass"] + b.payload.mass_kg * e["payload_mass"],
+                        plant.hydraulics.friction.k_cp_n * e["friction"],
+                        plant.hydraulics.fluid.bulk_modulus_pa * e["bulk_modulus"])
+    for model in ("exact", "nominal"):
+        for f in PAPER_TABLE2:
+            r = _run("crane-constrained-motion", f_max_n=f, model=model)
+            cells = " | ".join(f"{r[f'max_force_error_est_{p}_n']:.0f} / {r[f'max_force_error_true_{p}_n']:.0f}"
+                               for p in PHASES)
+            m0, c0, b0 = start[model]
+            lines.append(f"| {model} | {f:.0f} N | {cells} | {r['final_force_true_n']:.0f} | "
+                         f"{m0:.1f} → {r['object2_mass_final_kg']:.1f} | {c0:.0f} → {r['coulomb_final_n_1']:.0f} | "
+                         f"{b0 / 1e9:.2f} → {r['bulk_modulus_final_pa_1'] / 1e9:.2f} |")
+    lines.append("")
+    lines.append(f"The plant: object-2 mass {plant.bodies.object2().mass_kg:.1f} kg, Coulomb "
+                 f"{plant.hydraulics.friction.k_cp_n:.0f} N, β {plant.hydraulics.fluid.bulk_modulus_pa / 1e9:.2f} GPa. "
+                 "The nominal model's errors: " + "; ".join(f"{k.replace('_', ' ')} ×{v:.3g} ({why})"
+                                                            for k, (v, why) in NOMINAL_MODEL_ERRORS.items()) + ".")
+    return "\n".join(lines)
+
+
 def friction_table() -> str:
     """The estimate's error (eq. 15) with and without the sliding-friction model subtracted, f_max = −8 kN."""
     lines = ["| eq. 15 with | phase | estimate error max / RMS / mean (N) | max \\|f_ref − f\\| true (N) |",
@@ -122,3 +154,22 @@ adds about 40 N RMS to it."""
 
 def section() -> str:
     return SECTION
+
+
+def reflection_table() -> str:
+    """Friction reflection: N at the foot (X, Y of {C}) per N of force at each piston, f_ee = J_x^{-T} f_c (eq. 15)."""
+    import numpy as np
+
+    from systems.crane.controllers.vdc.kinematics import CraneKinematics
+    from systems.crane.params import CraneParams
+
+    kin = CraneKinematics(CraneParams().geometry)
+    lines = ["| foot X (m) | lever 1 / 2 (m) | foot Y per N at piston 1 | per N at piston 2 | "
+             "foot X per N at piston 1 | per N at piston 2 |", "|---|---|---|---|---|---|"]
+    for x in (2.5, 2.75, 3.0):
+        q = kin.inverse(x, -0.55)
+        r = np.linalg.inv(np.array(kin.jacobian_x(*q)).T)
+        l1, l2 = kin.levers(*q)
+        lines.append(f"| {x:.2f} | {l1:.3f} / {l2:.3f} | {abs(r[1, 0]):.3f} | {abs(r[1, 1]):.3f} | "
+                     f"{abs(r[0, 0]):.3f} | {abs(r[0, 1]):.3f} |")
+    return "\n".join(lines)

@@ -128,6 +128,11 @@ def crane_metrics(series: dict, *, phases: tuple, contact: bool, adapters=None) 
                     outside += 1
         out["adapted_outside_bounds"] = outside
         out["adapted_parameters"] = sum(len(a) for a in adapters.values())
+        for k in (1, 2):  # where the cylinders' adaptation ended (against the plant's, in the docs)
+            a = adapters.get(f"cylinder{k}")
+            if a is not None:
+                out[f"coulomb_final_n_{k}"] = a.value(f"k_cp_{k}")
+                out[f"bulk_modulus_final_pa_{k}"] = 1.0 / a.value(f"inv_beta_{k}")
     out["finite"] = bool(np.all(np.isfinite(series["x"])) and np.all(np.isfinite(f_true)))
     if not math.isfinite(out["max_x_error_mm"]):
         out["finite"] = False
@@ -190,7 +195,7 @@ def gym_reference(setup):
     X and Y from the scenario's nominal start (``info["start_xy_m"]``;
     the controller's own start is the encoders' reading of it, within µm).
     """
-    task = setup.controller.task
+    task = setup.controller.wiring.task
     x0, y0 = (float(v) for v in setup.info["start_xy_m"])
 
     def reference(t_s: float) -> dict[str, float]:

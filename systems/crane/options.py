@@ -14,6 +14,11 @@ def _check(name: str, value, lo: float, hi: float) -> None:
         raise ValueError(f"{name} must be a number in [{lo}, {hi}], got {value!r}")
 
 
+def _check_model(model) -> None:
+    if model not in ("exact", "nominal"):
+        raise ValueError(f"model must be 'exact' or 'nominal', got {model!r}")
+
+
 @dataclass(frozen=True)
 class CranePlantOptions:
     """Run options of the crane plant.
@@ -55,6 +60,10 @@ class ContactOptions:
         fixed nominal controller.
     estimate_friction : bool
         Subtract the friction model from the pressure forces in eq. 15.
+    model : {"exact", "nominal"}
+        The controller's model of the crane: the plant's own parameters, or
+        the nominal model of :func:`systems.crane.params.nominal_model`
+        (masses, friction, bulk modulus and valve flow off by stated amounts).
     """
 
     f_max_n: float = -8000.0
@@ -64,6 +73,7 @@ class ContactOptions:
     sensor_noise_scale: float = 1.0
     adapt: bool = True
     estimate_friction: bool = False
+    model: str = "exact"
 
     def __post_init__(self) -> None:
         _check("f_max_n", self.f_max_n, -12000.0, 0.0)
@@ -74,16 +84,19 @@ class ContactOptions:
         for name in ("adapt", "estimate_friction"):
             if not isinstance(getattr(self, name), bool):
                 raise ValueError(f"{name} must be true or false, got {getattr(self, name)!r}")
+        _check_model(self.model)
 
 
 @dataclass(frozen=True)
 class FreeMotionOptions:
-    """Free-space motion: the foot travels ``travel_m`` along X in ``travel_s`` (Y held)."""
+    """Free-space motion: the foot travels ``travel_m`` along X in ``travel_s`` (Y held); ``model`` as
+    :class:`ContactOptions`."""
 
     travel_m: float = 0.5
     travel_s: float = 5.0
     sensor_noise_scale: float = 1.0
     adapt: bool = True
+    model: str = "exact"
 
     def __post_init__(self) -> None:
         _check("travel_m", self.travel_m, -0.6, 0.6)
@@ -91,3 +104,4 @@ class FreeMotionOptions:
         _check("sensor_noise_scale", self.sensor_noise_scale, 0.0, 10.0)
         if not isinstance(self.adapt, bool):
             raise ValueError(f"adapt must be true or false, got {self.adapt!r}")
+        _check_model(self.model)

@@ -347,3 +347,43 @@ class CraneParams:
     sensors: CraneSensorParams = field(default_factory=CraneSensorParams)
     #: Height of joint 1 above the floor (m), 1.9 (RECONSTRUCTED: column of a loader crane).
     pivot_height_m: float = 1.9
+
+
+#: How the controller's nominal model differs from the plant (``model="nominal"``), RECONSTRUCTED as a
+#: realistic state of knowledge: (multiplier on the plant's value, why).  Each stays inside its adapted
+#: parameter's bounds, so adaptation can close the gap (rigid bodies ×[0.7, 1.3], friction ×[0.25, 2.5],
+#: β ∈ [0.6, 2] GPa, flow coefficients ×[0.6, 1.4]).
+NOMINAL_MODEL_ERRORS: dict[str, tuple[float, str]] = {
+    "payload_mass": (0.85, "the load is weighed to ±15 %: believed 404 kg of the 475 kg"),
+    "structure_mass": (1.10, "boom, jib and cylinders from CAD: +10 % (welds, paint, oil not subtracted)"),
+    "friction": (0.70, "piston friction from the seal maker's catalogue: 30 % low (the paper: 'about 1~2 kN')"),
+    "bulk_modulus": (1.6e9 / 1.2e9, "the oil's datasheet 1.6 GPa, not the 1.2 GPa effective with hoses and air"),
+    "valve_flow": (1.10, "the valve's catalogue flow; the real spool passes 10 % less"),
+}
+
+
+def nominal_model(params: CraneParams) -> CraneParams:
+    """The controller's model of ``params`` with :data:`NOMINAL_MODEL_ERRORS` applied (geometry exact: drawings).
+
+    Masses scale with their first moments and inertias (the CoM stays put); the friction levels
+    (Coulomb, break-away, viscous) and the four flow coefficients by one factor each.
+    """
+    import dataclasses as dc
+
+    def body(b: RigidBodyParams, k: float) -> RigidBodyParams:
+        return RigidBodyParams(k * b.mass_kg, b.com_x_m, b.com_y_m, k * b.izz_kg_m2)
+
+    e = {k: v[0] for k, v in NOMINAL_MODEL_ERRORS.items()}
+    b, ks = params.bodies, e["structure_mass"]
+    bodies = CraneBodies(boom=body(b.boom, ks), jib=body(b.jib, ks), payload=body(b.payload, e["payload_mass"]),
+                         barrel1=body(b.barrel1, ks), rod1=body(b.rod1, ks), barrel2=body(b.barrel2, ks),
+                         rod2=body(b.rod2, ks))
+    h = params.hydraulics
+    fr, kf = h.friction, e["friction"]
+    friction = dc.replace(fr, k_cp_n=kf * fr.k_cp_n, k_cn_n=kf * fr.k_cn_n, k_fp_n=kf * fr.k_fp_n,
+                          k_fn_n=kf * fr.k_fn_n, k_vp_n_s_per_m=kf * fr.k_vp_n_s_per_m,
+                          k_vn_n_s_per_m=kf * fr.k_vn_n_s_per_m)
+    v, kv = h.valve, e["valve_flow"]
+    valve = dc.replace(v, c_p1=kv * v.c_p1, c_n1=kv * v.c_n1, c_p2=kv * v.c_p2, c_n2=kv * v.c_n2)
+    fluid = dc.replace(h.fluid, bulk_modulus_pa=e["bulk_modulus"] * h.fluid.bulk_modulus_pa)
+    return dc.replace(params, bodies=bodies, hydraulics=dc.replace(h, friction=friction, valve=valve, fluid=fluid))

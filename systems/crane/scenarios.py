@@ -19,7 +19,7 @@ import dataclasses
 
 import numpy as np
 
-from systems.crane.params import CRANE_SAMPLE_TIME_S, CraneParams, EnvironmentParams
+from systems.crane.params import CRANE_SAMPLE_TIME_S, CraneParams, EnvironmentParams, nominal_model
 from scenarios.system import Setup
 from systems.crane.metrics import crane_metrics
 from systems.crane.controllers.vdc.reference import CraneTask
@@ -31,7 +31,7 @@ PLATE_X_M = 2.75
 
 def _build(config, task: CraneTask, duration_s: float, *, plate: bool, gap_m: float = 0.005,
            friction: float | None = None, noise: float = 1.0, adapt: bool = True,
-           estimate_friction: bool = False) -> Setup:
+           estimate_friction: bool = False, model: str = "exact") -> Setup:
     from hydraulics import HydraulicActuator
     from systems.crane.model import CranePlantConfig, build_crane
     from systems.crane.controllers import make_controller
@@ -55,8 +55,9 @@ def _build(config, task: CraneTask, duration_s: float, *, plate: bool, gap_m: fl
     settings = dataclasses.replace(settings, adapt_rigid=settings.adapt_rigid and adapt,
                                    adapt_cylinders=settings.adapt_cylinders and adapt,
                                    estimate_friction=settings.estimate_friction or estimate_friction)
-    controller, info = make_controller(config.controller, params, task, settings, sample_time_s=CRANE_SAMPLE_TIME_S)
-    info = {**info, "f_max_n": task.f_max_n if task.contact else 0.0, "start_xy_m": list(START_XY_M),
+    believed = params if model == "exact" else nominal_model(params)
+    controller, info = make_controller(config.controller, believed, task, settings, sample_time_s=CRANE_SAMPLE_TIME_S)
+    info = {**info, "controller_model": model, "f_max_n": task.f_max_n if task.contact else 0.0, "start_xy_m": list(START_XY_M),
             "gap_m": gap_m if plate else None, "friction": params.environment.friction_coefficient if plate else None}
     phases = task.phases() if task.contact else (("free motion", 0.0, duration_s),)
 
@@ -79,7 +80,8 @@ def force_ramp(config) -> Setup:
     o = config.options
     task = CraneTask(contact=True, f_max_n=o.f_max_n, ramp_down=(0.0, o.ramp_s))
     return _build(config, task, o.ramp_s + 2.0, plate=True, gap_m=o.gap_m, friction=o.friction,
-                  noise=o.sensor_noise_scale, adapt=o.adapt, estimate_friction=o.estimate_friction)
+                  noise=o.sensor_noise_scale, adapt=o.adapt, estimate_friction=o.estimate_friction,
+                  model=o.model)
 
 
 def constrained_motion(config) -> Setup:
@@ -88,10 +90,12 @@ def constrained_motion(config) -> Setup:
                      ramp_up=(o.ramp_s + 5.0, o.ramp_s + 7.0), travel_m=0.5,
                      travel_window=(o.ramp_s, o.ramp_s + 5.0))
     return _build(config, task, o.ramp_s + 7.0, plate=True, gap_m=o.gap_m, friction=o.friction,
-                  noise=o.sensor_noise_scale, adapt=o.adapt, estimate_friction=o.estimate_friction)
+                  noise=o.sensor_noise_scale, adapt=o.adapt, estimate_friction=o.estimate_friction,
+                  model=o.model)
 
 
 def free_motion(config) -> Setup:
     o = config.options
     task = CraneTask(contact=False, f_max_n=0.0, travel_m=o.travel_m, travel_window=(1.0, 1.0 + o.travel_s))
-    return _build(config, task, o.travel_s + 2.0, plate=False, noise=o.sensor_noise_scale, adapt=o.adapt)
+    return _build(config, task, o.travel_s + 2.0, plate=False, noise=o.sensor_noise_scale, adapt=o.adapt,
+                  model=o.model)
