@@ -11,8 +11,8 @@ IV; seed 002 Sec. 3-4), and :class:`GraphVDC` runs it:
    a hybrid motion/force law at the tip), and the forces at the
    environment's cuts, required and actual;
 3. **net forces** (library): every rigid body's ``F*_r = Y θ̂ + K (V_r − V)``
-   and its actual ``F* = Y θ̂`` on the measured motion
-   (:class:`vdc.subsystems.rigid_object.PlanarBodyLaw`);
+   and its actual ``F* = Y θ̂`` on the measured motion (a :class:`BodyLaw`, e.g.
+   :class:`vdc.subsystems.rigid_object.PlanarBodyLaw`);
 4. **backward pass** (library): :meth:`vdc.graph.Graph.backward` from the
    environment to the base with the required net forces (closed chains'
    internal forces and actuator forces in the pass's extras);
@@ -37,21 +37,36 @@ from __future__ import annotations
 
 from typing import Any, Mapping, Protocol, Sequence
 
-from vdc import planar as _pl
 from vdc.adaptation import ProjectionAdapter
 from vdc.graph import Graph, Pass
-from vdc.subsystems.rigid_object import PlanarBodyLaw
 
-__all__ = ["GraphVDC", "Wiring"]
+__all__ = ["BodyLaw", "GraphVDC", "Wiring"]
+
+
+class BodyLaw(Protocol):
+    """A rigid body's law in the assembly (e.g. :class:`vdc.subsystems.rigid_object.PlanarBodyLaw`)."""
+
+    name: str
+    frame: str
+    adapter: ProjectionAdapter
+
+    def reset(self) -> None:
+        """Nominal parameters, no previous sample."""
+
+    def sample(self, state: Any, *, actual: bool) -> tuple[Any, Any, Any]:
+        """``(F*_r, s, F*)`` at the wiring's per-sample ``state`` (``F*`` None unless ``actual``)."""
+
+    def update(self, drive: Any) -> None:
+        """One adaptation step driven by ``s``."""
 
 
 class Wiring(Protocol):
     """A system's hooks into :class:`GraphVDC` (module docstring).  ``state`` is the wiring's own per-sample
     object: it carries at least ``v`` and ``v_r`` (frame → velocity), ``contact_r`` and ``contact_a``
-    (environment cut → force) and ``angles`` (frame → planar angle, for the body laws)."""
+    (environment cut → force) and what its body laws read (planar: ``angles``, frame → angle)."""
 
     graph: Graph
-    bodies: Sequence[PlanarBodyLaw]
+    bodies: Sequence[BodyLaw]
     compute_vpf: bool
 
     def reset(self, meas: Any) -> None:
@@ -117,9 +132,7 @@ class GraphVDC:
         vpf = w.compute_vpf
         net_r, net_a, drive = {}, {}, {}
         for body in w.bodies:
-            f = body.frame
-            net_r[body.name], drive[body.name], net_a[body.name] = body.net_forces(
-                state.angles[f], state.v_r[f], state.v[f], actual=vpf)
+            net_r[body.name], drive[body.name], net_a[body.name] = body.sample(state, actual=vpf)
         required = w.graph.backward(w.sample(state, net_r), state.contact_r)
         command = w.actuate(state, required)
         for body in w.bodies:
@@ -130,10 +143,10 @@ class GraphVDC:
             actual = w.graph.backward(w.sample(state, net_a), state.contact_a)
             self.last_passes = (state.v_r, state.v, required, actual)
             rec.update(w.vpfs(state, required, actual))
+            power = w.graph.algebra.vpf
             for body in w.bodies:
                 f = body.frame
-                rec[f"vpf_net_{body.name}"] = _pl.virtual_power_flow(state.v_r[f], state.v[f], net_r[body.name],
-                                                                     net_a[body.name])
+                rec[f"vpf_net_{body.name}"] = power(state.v_r[f], state.v[f], net_r[body.name], net_a[body.name])
         self._record = rec
         return command
 

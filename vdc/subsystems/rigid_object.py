@@ -143,6 +143,11 @@ class PlanarBodyLaw:
         self._vr_prev, self._v_prev = v_r, v
         return net_r, drive, net_a
 
+    def sample(self, state, *, actual: bool = True):
+        """:meth:`net_forces` at a :class:`vdc.assembly.GraphVDC` state (``state.angles``, ``v_r``, ``v``)."""
+        f = self.frame
+        return self.net_forces(state.angles[f], state.v_r[f], state.v[f], actual=actual)
+
     def update(self, drive) -> None:
         """Eq. 31/103: one projection step of θ̂_O driven by ``s_O``."""
         self.adapter.update(drive)
