@@ -1,0 +1,127 @@
+"""The VDC's gains as values (seed 002 Sec. 4, Remark 4.1).
+
+GIVEN by seed 002: Fig. 2 ``A_f = 0.0005``, ``C_f = 8`` (z); Figs. 3-4
+``Λ = diag(3, 3, 15)``, ``A_f = diag(0.00025, 0.005, 0.005)``,
+``C_f = diag(8, 10, 10)``.  Everything else (the link and object gains K, the
+joint gains k_J, A_m, C_m, Z, the update gains and bounds of the 102 + 16
+adapted parameters) the paper does not print: "set approximately to half of
+their critical values that start to make the system chatter" (Remark 4.1).
+CHOSEN here as stated in each field; ``systems/kuka/studies/chatter.py``
+measures the chatter thresholds of the gains it scans.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass
+
+__all__ = ["VDCSettings", "GAIN_SETS"]
+
+
+def _vec(name, x, n, *, positive=True, allow_zero=False):
+    try:
+        t = tuple(float(v) for v in x)
+    except TypeError:
+        raise ValueError(f"VDCSettings.{name} must be {n} numbers, got {x!r}") from None
+    if len(t) != n or not all(math.isfinite(v) for v in t):
+        raise ValueError(f"VDCSettings.{name} must be {n} finite numbers, got {x!r}")
+    if positive and any((v < 0.0) if allow_zero else (v <= 0.0) for v in t):
+        raise ValueError(f"VDCSettings.{name} must be {'>= 0' if allow_zero else '> 0'}, got {x!r}")
+    return t
+
+
+@dataclass(frozen=True)
+class VDCSettings:
+    """Gains of the KUKA 361 VDC (seed 002 eq. 8, 13-14, 18, 21, 24-27).
+
+    Attributes
+    ----------
+    lambda_per_s : 3 floats
+        Λ of ``χ_r = χ_d + Λ E`` (Sec. 4), for x, y (1/s) and yaw (1/s). Paper (Figs. 3-4): 3, 3, 15.
+    a_f : 3 floats
+        A_f for f_z ((m/s)/N), m_x, m_y ((rad/s)/(N m)) (eq. 26). Paper: Fig. 2 0.0005 (z); Figs. 3-4
+        0.00025, 0.005, 0.005.
+    c_f_per_s : 3 floats
+        C_f (1/s) (eq. 24). Paper: Fig. 2 8 (z); Figs. 3-4 8, 10, 10.
+    a_m : 3 floats
+        A_m for the motion space (eq. 26); CHOSEN (not printed).
+    c_m_per_s : 3 floats
+        C_m (1/s) (eq. 24); CHOSEN.
+    dead_zone : 3 floats
+        Z (N, N, N m) (eq. 25); CHOSEN above the sensor's noise and quantisation.
+    link_gain : 6 floats
+        Diagonal of every link's K_{B_k} (N s/m ×3, N m s/rad ×3) (eq. 8 for a link); CHOSEN.
+    object_gain : 6 floats
+        Diagonal of K_O (eq. 8); CHOSEN.
+    joint_gain : 6 floats
+        k_kᴶ (N m s/rad) (eq. 18); CHOSEN.
+    joint_update : 4 floats
+        Update gains of ``[I*, k_c, k_v, d]`` (eq. 21) relative to k_kᴶ: ``c_kjᴶ = joint_update_j · k_kᴶ``; CHOSEN.
+    link_update : float
+        Update gain of every element of a link's θ (eq. 13 for a link), (unit of θ)²/(W s); CHOSEN.
+    object_update : float
+        Update gain of θ_O and θ_m (eq. 13-14); CHOSEN.
+    link_bound_relative : float
+        Bounds of a link's θ: ``θ ∓ (rel |θ| + floor)`` (Remark 4.2: "chosen manually"); CHOSEN.
+    joint_bound_relative : float
+        Bounds of ``I*, k_c, k_v``: ``(1 ∓ rel)`` × prior; CHOSEN.
+    bias_bound_n_m : 6 floats
+        Bounds ``± d_max`` of the joint biases d_k (N m); CHOSEN.
+    coulomb_velocity_rad_s : float
+        ``sign(q̇)`` of eq. 19 is evaluated as ``tanh(q̇ / v)`` with this v (0: the paper's sign); the
+        encoder-differenced velocity at rest is quantisation noise, and a sign of noise would chatter
+        the joints by ±k_c.
+    contact_feedforward : float
+        φ_fr of eq. 9 as this fraction of the desired wrench φ_fd (0: the paper's approach "φ_fr = 0 in
+        (9)", the force then built by the velocity error and d̂; 1: the full feed-forward).
+    """
+
+    lambda_per_s: tuple = (3.0, 3.0, 15.0)
+    a_f: tuple = (0.00025, 0.005, 0.005)
+    c_f_per_s: tuple = (8.0, 10.0, 10.0)
+    a_m: tuple = (0.0002, 0.0002, 0.002)
+    c_m_per_s: tuple = (10.0, 10.0, 10.0)
+    dead_zone: tuple = (1.0, 1.0, 0.1)
+    link_gain: tuple = (20.0, 20.0, 20.0, 2.0, 2.0, 2.0)
+    object_gain: tuple = (200.0, 200.0, 200.0, 5.0, 5.0, 5.0)
+    joint_gain: tuple = (300.0, 800.0, 200.0, 30.0, 30.0, 20.0)
+    joint_update: tuple = (0.01, 0.5, 0.5, 3.0)
+    link_update: float = 0.01
+    object_update: float = 0.01
+    link_bound_relative: float = 0.3
+    joint_bound_relative: float = 0.5
+    bias_bound_n_m: tuple = (150.0, 250.0, 80.0, 20.0, 20.0, 15.0)
+    coulomb_velocity_rad_s: float = 0.02
+    contact_feedforward: float = 0.0
+
+    def __post_init__(self) -> None:
+        for name in ("lambda_per_s", "a_f", "c_f_per_s", "c_m_per_s"):
+            object.__setattr__(self, name, _vec(name, getattr(self, name), 3))
+        for name in ("a_m", "dead_zone"):
+            object.__setattr__(self, name, _vec(name, getattr(self, name), 3, allow_zero=True))
+        for name in ("link_gain", "object_gain", "joint_gain"):
+            object.__setattr__(self, name, _vec(name, getattr(self, name), 6, allow_zero=True))
+        object.__setattr__(self, "joint_update", _vec("joint_update", self.joint_update, 4))
+        object.__setattr__(self, "bias_bound_n_m", _vec("bias_bound_n_m", self.bias_bound_n_m, 6, allow_zero=True))
+        for name in ("link_update", "object_update"):
+            v = getattr(self, name)
+            if isinstance(v, bool) or not isinstance(v, (int, float)) or not (math.isfinite(v) and v > 0.0):
+                raise ValueError(f"VDCSettings.{name} must be a finite number > 0, got {v!r}")
+        for name in ("link_bound_relative", "joint_bound_relative", "coulomb_velocity_rad_s", "contact_feedforward"):
+            v = getattr(self, name)
+            if isinstance(v, bool) or not isinstance(v, (int, float)) or not (math.isfinite(v) and v >= 0.0):
+                raise ValueError(f"VDCSettings.{name} must be a finite number >= 0, got {v!r}")
+        if self.joint_bound_relative > 1.0:
+            raise ValueError(f"VDCSettings.joint_bound_relative must be <= 1, got {self.joint_bound_relative!r}")
+
+    def replace(self, **changes) -> "VDCSettings":
+        """A copy with ``changes`` (checked)."""
+        return dataclasses.replace(self, **changes)
+
+
+#: Named gain sets: the paper's Fig. 2 (force regulation) and Figs. 3-6 (hybrid, inclined).
+GAIN_SETS = {
+    "fig2": VDCSettings(a_f=(0.0005, 0.005, 0.005), c_f_per_s=(8.0, 10.0, 10.0)),
+    "fig3": VDCSettings(),
+}
