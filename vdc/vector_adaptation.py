@@ -38,7 +38,7 @@ def projection_step_array(p: NDArray[np.float64], s: NDArray[np.float64], k: NDA
     A NaN drive holds its element (a bad sample must not poison an estimate).
     """
     frozen = ((p <= lower) & (s <= 0.0)) | ((p >= upper) & (s >= 0.0)) | np.isnan(s)
-    step = np.where(frozen, 0.0, dt_s * k * np.nan_to_num(s))
+    step = np.where(frozen, 0.0, dt_s * (k * np.nan_to_num(s)))
     return np.minimum(np.maximum(p + step, lower), upper)
 
 

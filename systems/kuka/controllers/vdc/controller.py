@@ -150,7 +150,7 @@ class KukaVDC:
     def _priors(self, exact):
         links = self.kin.link_thetas.copy()
         obj = self.kin.object_theta.copy()
-        joints = np.array([[d.armature_kg_m2, d.coulomb_nm, d.viscous_nm_s_rad, -d.offset_nm]
+        joints = np.array([[d.armature_kg_m2, d.coulomb_nm, d.viscous_nm_s_rad, d.offset_nm]
                            for d in self.params.drives])
         if not exact:
             links *= 1.2
@@ -267,7 +267,7 @@ class KukaVDC:
         # adaptation (eq. 13-14, 21 and eq. 13 for the links)
         for k in range(6):
             ad.set_drive(f"link{k + 1}", rb.adaptation_drive(ys[k], v_r[k], v[k]))
-            yj = np.array([qdd_r[k], _sign(qd[k], s.coulomb_velocity_rad_s), qd[k], 1.0])
+            yj = np.array([qdd_r[k], self._coulomb(qd[k], qd_r[k]), qd[k], 1.0])
             ad.set_drive(f"joint{k + 1}", yj * (qd_r[k] - qd[k]))
         ad.set_drive("ee", ct.object_adaptation_drive(y_o, t_m, chi_star, chi))
         ad.set_drive("env", chi_star - chi)  # Y_m = T: (T)ᵀ T (χ*_r − χ)
@@ -277,9 +277,11 @@ class KukaVDC:
         rec = self._record
         rec.update(f_z_ref=fz_ref, m_x_ref=mx_ref, m_y_ref=my_ref, f_z=float(-phi[0]), m_x=float(phi[1]),
                    m_y=float(phi[2]), f_z_filt=float(-hy.eta_f[0]), x=float(p_p[0]), y=float(p_p[1]),
-                   z=float(p_p[2]), x_ref=xd, y_ref=yd, yaw=yaw, yaw_ref=yawd, v_z=float(t_m.shape[1] and
+                   z=float(p_p[2]), tilt_x=math.atan2(r_po[2, 1], r_po[2, 2]),
+                   tilt_y=-math.asin(max(-1.0, min(1.0, r_po[2, 0]))), x_ref=xd, y_ref=yd, yaw=yaw, yaw_ref=yawd, v_z=float(t_m.shape[1] and
                                                                                        (y_f.T @ x)[0]),
-                   v_z_r=float((y_fp @ x_r)[0]), params_outside_bounds=float(ad.outside_bounds()),
+                   v_z_r=float((y_fp @ x_r)[0]), w_x=float((y_fp @ x)[1]), w_x_r=float((y_fp @ x_r)[1]),
+                   w_y=float((y_fp @ x)[2]), w_y_r=float((y_fp @ x_r)[2]), params_outside_bounds=float(ad.outside_bounds()),
                    params_at_bounds=float(ad.at_bounds()))
 
     def _bookkeeping(self, u, q, qd, qd_r, v, v_r, nets_ff, f_star_r, x, x_r, f_o, y_o, th_o, t_m, th_m):
@@ -311,6 +313,11 @@ class KukaVDC:
                             vpf_residual=float(max(abs(b) for b in bal.values())), vpf_scale=float(terms),
                             vpf_identity=float(sum(bal.values())))
 
+    def _coulomb(self, qd, qd_r):
+        """``sign(q̇)`` of eq. 19, as :attr:`VDCSettings.coulomb_on_required` chooses (the docstring there)."""
+        s = self.settings
+        return _sign(qd_r if s.coulomb_on_required else qd, s.coulomb_velocity_rad_s)
+
     # ------------------------------------------------------------------ 400 Hz
     def _fast(self, qd):
         s = self.settings
@@ -322,6 +329,6 @@ class KukaVDC:
         tip_fb = self._u6o @ (self._k_o @ (self._x_r - x))
         tau = mr.split_torques(u, self._tau_ff, nets_fb, tip_fb)
         th = self._thetas_j
-        sg = _sign(qd, s.coulomb_velocity_rad_s)
+        sg = self._coulomb(qd, self._qd_r)
         tau += th[:, 0] * self._qdd_r + th[:, 1] * sg + th[:, 2] * qd + th[:, 3] + self._k_j * (self._qd_r - qd)
         return tau

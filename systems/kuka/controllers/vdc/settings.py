@@ -71,7 +71,16 @@ class VDCSettings:
     coulomb_velocity_rad_s : float
         ``sign(q̇)`` of eq. 19 is evaluated as ``tanh(q̇ / v)`` with this v (0: the paper's sign); the
         encoder-differenced velocity at rest is quantisation noise, and a sign of noise would chatter
-        the joints by ±k_c.
+        the joints by ±k_c.  CHOSEN 0.05 rad/s: in contact (q̇_r ≈ 0, moved by the moment loop's
+        A_f m ~ mrad/s) a smaller v turned that noise into ±N m at the wrist that rocked the
+        end-effector between ball pairs (0.01 rad/s: a ball off the plate in 96 % of the last second
+        of a 5 s contact run; 0.05: none).
+    coulomb_on_required : bool
+        True: the Coulomb column of eq. 19 uses the *required* rate ``q̇_kr`` (noise-free; its sign
+        is the motion's intended direction); False: the measured ``q̇_k`` as printed.  With the
+        measured rate (encoder quantisation ~1e-5 rad, differenced at 400 Hz) the compensation
+        either chatters at rest (small v) or lags the plant's friction by several N m while a wrist
+        joint turns slowly (large v), and the wrist drifted 5 mrad/s during the approach.
     contact_feedforward : float
         φ_fr of eq. 9 as this fraction of the desired wrench φ_fd (0: the paper's approach "φ_fr = 0 in
         (9)", the force then built by the velocity error and d̂; 1: the full feed-forward).
@@ -85,14 +94,15 @@ class VDCSettings:
     dead_zone: tuple = (1.0, 1.0, 0.1)
     link_gain: tuple = (20.0, 20.0, 20.0, 2.0, 2.0, 2.0)
     object_gain: tuple = (200.0, 200.0, 200.0, 5.0, 5.0, 5.0)
-    joint_gain: tuple = (300.0, 800.0, 200.0, 30.0, 30.0, 20.0)
-    joint_update: tuple = (0.01, 0.5, 0.5, 3.0)
+    joint_gain: tuple = (300.0, 800.0, 200.0, 100.0, 100.0, 60.0)
+    joint_update: tuple = (0.01, 0.5, 0.5, 10.0)
     link_update: float = 0.01
     object_update: float = 0.01
     link_bound_relative: float = 0.3
     joint_bound_relative: float = 0.5
     bias_bound_n_m: tuple = (150.0, 250.0, 80.0, 20.0, 20.0, 15.0)
-    coulomb_velocity_rad_s: float = 0.02
+    coulomb_velocity_rad_s: float = 0.05
+    coulomb_on_required: bool = True
     contact_feedforward: float = 0.0
 
     def __post_init__(self) -> None:
