@@ -81,7 +81,7 @@ def _task(params: KukaParams, q0, *, f_points, moves=()):
 
 
 def _build(config, params: KukaParams, task, duration_s: float, metrics, *, reference=None, adapt=True,
-           extra_info=None, controller_name: str | None = None) -> Setup:
+           extra_info=None, controller_name: str | None = None, default_gains: str | None = None) -> Setup:
     from systems.kuka.controllers import make_controller
     from systems.kuka.plant import KukaPlant
     from systems.kuka.sensors import KukaSensors
@@ -89,14 +89,16 @@ def _build(config, params: KukaParams, task, duration_s: float, metrics, *, refe
     plant = KukaPlant(params, timestep_s=config.plant.timestep_s, friction=config.plant.friction)
     plant.reset(task.start_q_rad)
     sensors = KukaSensors(plant, np.random.default_rng(config.seed))
-    name = config.controller if controller_name is None else controller_name
-    if name == config.controller:
-        chosen = config.resolved_settings
-    else:
-        from systems.kuka.controllers import settings as default_settings
+    from systems.kuka.controllers import settings as default_settings
 
-        chosen = default_settings(name)
+    name = config.controller if controller_name is None else controller_name
+    if name == config.controller and config.settings is not None:
+        chosen = config.settings  # --gains or a settings file
+    else:  # the scenario's own default set (Fig. 2's for the force regulation)
+        chosen = default_settings(name, default_gains if name == "vdc" else None)
     controller, info = make_controller(name, params, task, chosen, reference=reference, adapt=adapt)
+    if name == "vdc":
+        info["gains"] = default_gains if config.settings is None else "given (--gains)"
     info = {**info, "start_q_rad": list(task.start_q_rad), "plate_top_center_m": list(params.plate.top_center_m),
             "plate_tilt_deg": params.plate.tilt_deg, **(extra_info or {})}
 
@@ -163,7 +165,7 @@ def force_regulation(config) -> Setup:
                                final_window_s=(o.duration_s - 3.0, o.duration_s), move_window_s=None,
                                controller=controller)
 
-    return _build(config, params, task, o.duration_s, metrics, adapt=o.adapt,
+    return _build(config, params, task, o.duration_s, metrics, adapt=o.adapt, default_gains="fig2",
                   extra_info={"gap_m": o.gap_m, "force_points_n": [list(p) for p in f_points]})
 
 
@@ -185,7 +187,7 @@ def hybrid(config) -> Setup:
                                move_window_s=(o.move_start_s, o.move_end_s), controller=controller,
                                tilt_deg=o.tilt_deg, v_y_m_s=o.v_y_m_s)
 
-    return _build(config, params, task, o.duration_s, metrics, adapt=o.adapt,
+    return _build(config, params, task, o.duration_s, metrics, adapt=o.adapt, default_gains="fig3",
                   extra_info={"gap_m": o.gap_m, "f_n": o.f_n, "v_y_m_s": o.v_y_m_s,
                               "move_window_s": [o.move_start_s, o.move_end_s]})
 

@@ -15,8 +15,9 @@ inequalities by construction; plus the rotor inertias of motors 1, 2, 4, 5, 6
 that 1 is a 2 % error: the 3×3 block of axes 1-3 and the diagonal of axes
 4-6 of M (published: constant, no coupling to 1-3), the static torques of
 axes 2 and 3 (scaled by the amplitude of their gravity terms, 346.8 and
-29.6 N m), and weak priors (the 300 kg robot less a ≈ 70 kg fixed base;
-link 1's mass, which neither M nor G sees).  Poses: q1 ∈ ±π, q2 ∈ [−1.2, 1.4],
+29.6 N m; at random wrist angles with the weight :data:`WRIST_GRAVITY_WEIGHT`),
+and weak priors (the 300 kg robot less a ≈ 70 kg fixed base; link 1's mass,
+which neither M nor G sees; the wrist links' COMs near their axes).  Poses: q1 ∈ ±π, q2 ∈ [−1.2, 1.4],
 q3 ∈ [−0.3, 2.6] rad (the working region), wrist at 0 and at random angles.
 
 ``python -m systems.kuka.studies.fit_inertia [--write]``: prints the fit and
@@ -49,6 +50,9 @@ ROTOR_BOUNDS_KG_M2 = (2e-5, 3e-3)
 #: Moving mass prior (kg): 300 kg robot (seed 002) less a reconstructed 70 kg fixed base.
 MOVING_MASS_KG = 230.0
 SEED = 20021
+#: Weight of the static-torque residuals at random wrist angles: the published model has no wrist
+#: dependence, any physical wrist has some; a small weight keeps the straight-wrist fit exact.
+WRIST_GRAVITY_WEIGHT = 0.1
 
 
 def sample_poses(n: int, rng: np.random.Generator, *, wrist: bool) -> np.ndarray:
@@ -160,10 +164,12 @@ def residuals(x: np.ndarray, ev: Evaluator, poses_arm: np.ndarray, poses_wrist: 
         for i in range(3, 6):
             out.append(0.5 * (M[i, i] - Mp[i, i]) / (0.02 * Mp[i, i]))
         for i in (1, 2):
-            out.append(0.5 * (tau[i] - tp[i]) / (0.02 * amp[i]))
+            out.append(WRIST_GRAVITY_WEIGHT * (tau[i] - tp[i]) / (0.02 * amp[i]))
     masses = x[0:42:7]
     out.append((masses.sum() - MOVING_MASS_KG) / 10.0)
     out.append((masses[0] - 70.0) / 10.0)  # link 1: seen by neither M nor G (mass budget only)
+    for k in (3, 4, 5):  # wrist COMs near the wrist axes (a weak prior: 5 cm is one unit)
+        out.extend(x[7 * k + 1:7 * k + 4] / 0.05)
     return np.array(out)
 
 
@@ -178,7 +184,7 @@ def fit(params: KukaParams | None = None, *, n_arm: int = 40, n_wrist: int = 20,
     ev = Evaluator(params)
     x0, lo, hi = start_vector(params)
     res = least_squares(residuals, x0, bounds=(lo, hi), args=(ev, poses_arm, poses_wrist), x_scale="jac",
-                        max_nfev=400, verbose=verbose)
+                        max_nfev=1000, verbose=verbose)
     return to_links(res.x, params), rotor_inertias(res.x, params.drives[2].rotor_inertia_kg_m2), res
 
 
