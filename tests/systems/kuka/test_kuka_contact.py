@@ -1,0 +1,85 @@
+"""The ball-plate contact: a static press gives the right normal forces, no penetration, no bounce.
+
+The arm starts at rest at the working pose with the balls just touching the
+level plate; the drives hold gravity (minus the spring) and press with a
+vertical force F through the ball circle's centre (J_pᵀ F by ``mj_jac``, an
+independent path to the contact).  By statics and the symmetry of the
+equilateral ball triangle each ball carries F/3.  Measured (F = 40 N): each
+ball within 3e-8 N of F/3 after 1 s, penetration 4.5e-9 m (peak 3.2e-7 m);
+the onset step carries one impulse sample (the arm's velocity from the first
+free step is stopped), after it the total rises monotonically to F
+(decreases ≤ 2.3e-6 N) and reaches 1 % of F in 4.5 ms: the contact's own
+critical damping, no bounce.
+"""
+
+from __future__ import annotations
+
+import mujoco
+import numpy as np
+import pytest
+
+from systems.kuka.params import KukaParams
+from systems.kuka.plant import KukaPlant, hold_torques
+from systems.kuka.scenarios import _place_plate, working_pose
+
+F_N = 40.0
+
+
+def _press(f_n: float, steps: int = 2000, offset_m=(0.0, 0.0)):
+    q0 = working_pose()
+    params = _place_plate(KukaParams(), q0, 0.0, 0.0)
+    plant = KukaPlant(params, friction=False)
+    tau = hold_torques(plant, q0)
+    plant.reset(q0)
+    plant.start()
+    m, d = plant.model, plant.data
+    ee = m.body("end_effector").id
+    R = d.xmat[ee].reshape(3, 3)
+    point = d.xpos[ee] + R @ np.array((0.0, 0.0, params.end_effector.ball_center_z_m))
+    point[:2] += offset_m
+    jac = np.zeros((3, 6))
+    mujoco.mj_jac(m, d, jac, None, point, ee)
+    currents = (tau + jac.T @ np.array((0.0, 0.0, -f_n))) / np.array([x.torque_per_amp_nm_a for x in params.drives])
+    forces, penetration = [], []
+    top = params.plate.top_center_m[2]
+    r = params.end_effector.ball_radius_m
+    for _ in range(steps):
+        plant.step(currents)
+        forces.append(plant.ball_normal_forces())
+        penetration.append(top - min(d.geom(f"ball{b}").xpos[2] for b in (1, 2, 3)) + r)
+    return plant, np.array(forces), np.array(penetration)
+
+
+def test_static_press_gives_a_third_of_the_force_per_ball_without_penetration():
+    plant, fn, pen = _press(F_N)
+    assert fn[-1] == pytest.approx((F_N / 3,) * 3, abs=1e-5)  # measured 3e-8
+    assert pen[-1] < 1e-7 and pen.max() < 2e-6  # m; measured 4.5e-9, 3.2e-7
+    fz, mx, my = plant.contact_wrench_on_plate()  # the second path: contact frames and points
+    assert fz == pytest.approx(F_N, abs=1e-4) and abs(mx) < 1e-4 and abs(my) < 1e-4
+
+
+def test_press_onset_does_not_bounce():
+    _, fn, _ = _press(F_N, steps=400)
+    first = int(np.argmax(fn.sum(axis=1) > 0.0))
+    assert first <= 1
+    assert np.all(fn[first:] > 0.0)  # no ball ever lifts
+    total = fn.sum(axis=1)[first + 1:]  # after the onset impulse sample
+    assert np.diff(total).min() > -1e-4  # monotone rise (measured -2.3e-6 N)
+    assert total.max() < F_N * (1 + 1e-5)  # no overshoot
+    settled = np.nonzero(np.abs(total - F_N) < 0.01 * F_N)[0]
+    assert len(settled) and settled[0] * 0.0005 < 0.01  # s; measured 4.5 ms
+
+
+def test_off_centre_press_splits_by_statics_and_gives_the_moment():
+    """F at e = 10 mm along world x off the ball centre: the three forces solve the 3×3 statics, m_y = e F."""
+    e = 0.010
+    plant, fn, _ = _press(F_N, offset_m=(e, 0.0))
+    d = plant.data
+    xy = np.array([d.geom(f"ball{b}").xpos[:2] for b in (1, 2, 3)])
+    c = xy.mean(axis=0)
+    A = np.vstack((np.ones(3), xy[:, 0] - c[0], xy[:, 1] - c[1]))  # Σf = F, Σ x f = e F, Σ y f = 0
+    expected = np.linalg.solve(A, (F_N, e * F_N, 0.0))
+    assert fn[-1] == pytest.approx(expected, abs=1e-4)
+    fz, mx, my = plant.contact_wrench_on_plate()
+    assert fz == pytest.approx(F_N, abs=1e-4)
+    assert my == pytest.approx(e * F_N, abs=1e-4) and abs(mx) < 1e-4
