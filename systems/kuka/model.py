@@ -101,6 +101,9 @@ def mjcf(params: KukaParams | None = None, *, plate_tilt_deg: float | None = Non
     th = plate.thickness_m
     base_h = 0.05
     c = plate.top_center_m
+    stand_top = c[2] - th - base_h - abs(math.sin(math.radians(tilt))) * hy
+    stand = (f'<geom name="plate_stand" type="box" pos="{c[0]!r} {c[1]!r} {stand_top / 2!r}" '
+             f'size="{0.6 * hx!r} {0.6 * hy!r} {stand_top / 2!r}" rgba="0.35 0.37 0.4 1"/>') if stand_top > 0.01 else ""
     actuators = "\n".join(f'<motor name="drive{k}" joint="j{k}"/>' for k in range(1, 7))
     return f"""<mujoco model="kuka361">
   <compiler angle="radian" autolimits="true"/>
@@ -111,6 +114,7 @@ def mjcf(params: KukaParams | None = None, *, plate_tilt_deg: float | None = Non
     <light pos="1 -1 3" dir="-0.3 0.3 -1"/>
     <geom name="floor" type="plane" size="2 2 0.01" rgba="0.85 0.85 0.85 1"/>
     <geom name="base" type="cylinder" fromto="0 0 0 0 0 0.35" size="0.25" rgba="0.3 0.3 0.3 1"/>
+    {stand}
     <body name="plate_body" pos="{_f(c)}" euler="{math.radians(tilt)!r} 0 0">
       <geom name="plate" type="box" pos="0 0 {-th / 2!r}" size="{hx!r} {hy!r} {th / 2!r}" contype="0"
             conaffinity="1" condim="1" solref="{solref}" solimp="0.99 0.999 0.001" rgba="0.55 0.57 0.6 1"/>

@@ -232,10 +232,16 @@ class EndEffectorParams:
     inertia_kg_m2 : tuple of 6 float
         About the COM, EE axes (kg m²).
     ball_radius_m : float
+        10 mm (a ball transfer unit's ball; RECONSTRUCTED).
     ball_circle_radius_m : float
         Radius of the circle of the ball centres about the EE z axis (m).
+        RECONSTRUCTED from Fig. 5: one ball alone on the 5.5° plate carries the
+        40 N and gives "−2.5 N m around X", a lever of 2.5 / 40 = 62.5 mm, so the
+        first ball sits on the circle's y-extreme and the radius is 62.5 mm.
     ball_angles_rad : tuple of 3 float
-        Angles of the balls about the EE z axis, from the EE x axis (rad).
+        Angles of the balls about the EE z axis, from the EE x axis (rad): ball 1
+        at 180° (the EE's −x axis, which the working pose turns to world +y, the
+        high side of the tilted plate), the others 120° apart.
     ball_center_z_m : float
         z of the ball centres in the EE frame (m).
     """
@@ -245,8 +251,8 @@ class EndEffectorParams:
     com_m: tuple = (0.0, 0.0, 0.045)
     inertia_kg_m2: tuple = (3.0e-3, 3.0e-3, 4.0e-3, 0.0, 0.0, 0.0)
     ball_radius_m: float = 0.010
-    ball_circle_radius_m: float = 0.050
-    ball_angles_rad: tuple = (math.pi / 2, math.pi / 2 + 2 * math.pi / 3, math.pi / 2 + 4 * math.pi / 3)
+    ball_circle_radius_m: float = 0.0625
+    ball_angles_rad: tuple = (math.pi, math.pi + 2 * math.pi / 3, math.pi + 4 * math.pi / 3)
     ball_center_z_m: float = 0.080
 
     def __post_init__(self) -> None:

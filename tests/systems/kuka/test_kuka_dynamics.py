@@ -7,10 +7,11 @@ checks the reconstruction where it was not fitted.  Measured (seed 7, 200
 poses; ``docs/kuka.md``): wrist straight, the axes-1-3 block of M within
 2.0 % (entry error / sqrt(M_ii M_jj)), the static torque of axis 2 within
 0.72 N m (0.2 % of its 346.8 N m gravity amplitude), axis 3 within 0.016 N m;
-with random wrist angles the 1-3 block within 2.3 %, axis 3's torque within
-1.2 N m (4.0 % of 29.6 N m: the published model has no wrist dependence),
-the 4-6 diagonal within 0.03 % and the 1-3 ↔ 4-6 coupling (0 in the
-published model) up to 2.9 %.
+with random wrist angles the 1-3 block within 2.5 %, axis 2's torque within
+1.9 N m, axis 3's within 1.24 N m (4.2 % of 29.6 N m: the published model has
+no wrist dependence), the 4-6 diagonal within 0.03 % and the 1-3 ↔ 4-6
+coupling (0 in the published model) up to 2.9 %.  The same numbers are
+``docs/kuka.md``'s generated table (:func:`systems.kuka.docs.dynamics_table`).
 """
 
 from __future__ import annotations
@@ -69,8 +70,8 @@ def test_mass_matrix_and_gravity_of_axes_1_to_3_match_the_identified_model():
 
 def test_with_the_wrist_turned_axes_1_to_3_stay_within_a_few_percent_and_4_to_6_on_the_diagonal():
     m_err, t_err = _errors(wrist=True)
-    assert m_err[:3, :3].max() < 0.035  # measured 0.023
-    assert t_err[1] < 5.0 and t_err[2] < 3.0  # N m; measured 1.9, 1.2 (wrist gravity the published model lacks)
+    assert m_err[:3, :3].max() < 0.035  # measured 0.025
+    assert t_err[1] < 5.0 and t_err[2] < 3.0  # N m; measured 1.91, 1.24 (wrist gravity the published model lacks)
     assert np.diag(m_err)[3:].max() < 0.005  # measured 0.0003
     assert m_err[:3, 3:].max() < 0.05  # measured 0.029 (published: no coupling)
 

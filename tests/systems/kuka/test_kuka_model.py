@@ -29,7 +29,7 @@ def _ocl_flange(q):
 
 def test_counts_and_names_are_pinned():
     m = build_model()
-    assert (m.nbody, m.njnt, m.nq, m.nv, m.nu, m.nsensor, m.ngeom) == (9, 6, 6, 6, 6, 2, 15)
+    assert (m.nbody, m.njnt, m.nq, m.nv, m.nu, m.nsensor, m.ngeom) == (9, 6, 6, 6, 6, 2, 16)
     for k in range(1, 7):
         assert m.joint(f"j{k}").type == mujoco.mjtJoint.mjJNT_HINGE
         m.body(f"link{k}")
