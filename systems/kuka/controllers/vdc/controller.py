@@ -191,6 +191,7 @@ class KukaVDC:
         self._k = 0
         self._qd_r_prev = None
         self._x_star_prev = None
+        self._ref = None
         r_wo, _ = self.kin.pose_o(np.asarray(meas.q_rad, dtype=float))
         r_po = self._r_wp.T @ r_wo
         self._yaw0 = math.atan2(r_po[1, 0], r_po[0, 0])
@@ -229,12 +230,13 @@ class KukaVDC:
         f_o = self._u_o_c @ wrench_c
         # motion reference and errors in the believed plate frame
         xd, yd, yawd, vxd, vyd, wzd = self.task.motion_ref(t)
+        pos_d, vel_d = self._prefilter(np.array([xd, yd, yawd]), np.array([vxd, vyd, wzd]))
         p_p = self._r_wp.T @ (p_wo - self._o_wp)
         r_po = r_op.T
         yaw = math.atan2(r_po[1, 0], r_po[0, 0]) - self._yaw0
-        e_yaw = math.remainder(yawd - yaw, 2.0 * math.pi)
-        err = np.array([xd - p_p[0], yd - p_p[1], e_yaw])
-        chi_r = np.array([vxd, vyd, wzd]) + self._lambda * err
+        e_yaw = math.remainder(pos_d[2] - yaw, 2.0 * math.pi)
+        err = np.array([pos_d[0] - p_p[0], pos_d[1] - p_p[1], e_yaw])
+        chi_r = vel_d + self._lambda * err
         chi_star, _ = hy.motion(t_m, y_fp, f_o, chi_r)
         x_star = t_m @ chi_star
         dx_star = np.zeros(6) if self._x_star_prev is None else (x_star - self._x_star_prev) / dt
@@ -312,6 +314,25 @@ class KukaVDC:
         self._record.update(vpf_c=float(vp["C"]), vpf_sum=float(sum(vp[c] for c in ("j1",)) - vp["contact"]),
                             vpf_residual=float(max(abs(b) for b in bal.values())), vpf_scale=float(terms),
                             vpf_identity=float(sum(bal.values())))
+
+    def _prefilter(self, pos, vel):
+        """The reference prefilter of :attr:`VDCSettings.reference_filter_s` (semi-implicit Euler, ω dt ≤ 0.05)."""
+        tau = self.settings.reference_filter_s
+        if tau <= 0.0:
+            return pos, vel
+        if self._ref is None:
+            self._ref = (pos.copy(), vel.copy())
+            return self._ref
+        p, v = self._ref
+        w, h = 1.0 / tau, self.dt_slow
+        # critically damped second order driven by (pos, vel): semi-implicit Euler in n sub-steps
+        n = max(1, int(math.ceil(h * w / 0.05)))
+        dt = h / n
+        for _ in range(n):
+            v = v + dt * (w * w * (pos - p) + 2.0 * w * (vel - v))
+            p = p + dt * v
+        self._ref = (p, v)
+        return p, v
 
     def _coulomb(self, qd, qd_r):
         """``sign(q̇)`` of eq. 19, as :attr:`VDCSettings.coulomb_on_required` chooses (the docstring there)."""

@@ -37,6 +37,8 @@ class VDCSettings:
 
     Attributes
     ----------
+    name : str
+        The gain set's name (for metrics.json).
     lambda_per_s : 3 floats
         Λ of ``χ_r = χ_d + Λ E`` (Sec. 4), for x, y (1/s) and yaw (1/s). Paper (Figs. 3-4): 3, 3, 15.
     a_f : 3 floats
@@ -81,11 +83,20 @@ class VDCSettings:
         measured rate (encoder quantisation ~1e-5 rad, differenced at 400 Hz) the compensation
         either chatters at rest (small v) or lags the plant's friction by several N m while a wrist
         joint turns slowly (large v), and the wrist drifted 5 mrad/s during the approach.
+    reference_filter_s : float
+        Time constant τ of a critically damped prefilter on the motion reference (x, y, yaw):
+        ``p̈ = (x_d − p)/τ² + 2 (ẋ_d − ṗ)/τ`` (tracks ramps without lag; 0: none).  CHOSEN
+        0.3 s: the scenarios' velocity steps (0 → 30 mm/s at 20 s, back at 27 s) otherwise put a
+        one-sample q̈_r of ~3 m/s² into the feed-forward, which saturated the drives (5.1 A) and
+        lifted balls (kuka-hybrid: 228 samples with a ball off; τ = 0.1 s: 169; 0.3 s: 17, at the
+        price of a 3.9 mm transient lag of y behind the unfiltered reference); seed 002 does not
+        say how its Y motion started.
     contact_feedforward : float
         φ_fr of eq. 9 as this fraction of the desired wrench φ_fd (0: the paper's approach "φ_fr = 0 in
         (9)", the force then built by the velocity error and d̂; 1: the full feed-forward).
     """
 
+    name: str = "fig3"
     lambda_per_s: tuple = (3.0, 3.0, 15.0)
     a_f: tuple = (0.00025, 0.005, 0.005)
     c_f_per_s: tuple = (8.0, 10.0, 10.0)
@@ -95,7 +106,7 @@ class VDCSettings:
     link_gain: tuple = (20.0, 20.0, 20.0, 2.0, 2.0, 2.0)
     object_gain: tuple = (200.0, 200.0, 200.0, 5.0, 5.0, 5.0)
     joint_gain: tuple = (300.0, 800.0, 200.0, 100.0, 100.0, 60.0)
-    joint_update: tuple = (0.01, 0.5, 0.5, 10.0)
+    joint_update: tuple = (0.01, 0.5, 0.5, 30.0)
     link_update: float = 0.01
     object_update: float = 0.01
     link_bound_relative: float = 0.3
@@ -103,6 +114,7 @@ class VDCSettings:
     bias_bound_n_m: tuple = (150.0, 250.0, 80.0, 20.0, 20.0, 15.0)
     coulomb_velocity_rad_s: float = 0.05
     coulomb_on_required: bool = True
+    reference_filter_s: float = 0.3
     contact_feedforward: float = 0.0
 
     def __post_init__(self) -> None:
@@ -118,7 +130,8 @@ class VDCSettings:
             v = getattr(self, name)
             if isinstance(v, bool) or not isinstance(v, (int, float)) or not (math.isfinite(v) and v > 0.0):
                 raise ValueError(f"VDCSettings.{name} must be a finite number > 0, got {v!r}")
-        for name in ("link_bound_relative", "joint_bound_relative", "coulomb_velocity_rad_s", "contact_feedforward"):
+        for name in ("link_bound_relative", "joint_bound_relative", "coulomb_velocity_rad_s", "contact_feedforward",
+                     "reference_filter_s"):
             v = getattr(self, name)
             if isinstance(v, bool) or not isinstance(v, (int, float)) or not (math.isfinite(v) and v >= 0.0):
                 raise ValueError(f"VDCSettings.{name} must be a finite number >= 0, got {v!r}")
@@ -132,6 +145,7 @@ class VDCSettings:
 
 #: Named gain sets: the paper's Fig. 2 (force regulation) and Figs. 3-6 (hybrid, inclined).
 GAIN_SETS = {
-    "fig2": VDCSettings(a_f=(0.0005, 0.005, 0.005), c_f_per_s=(8.0, 10.0, 10.0)),
-    "fig3": VDCSettings(),
+    "fig2": VDCSettings(name="fig2", a_f=(0.0005, 0.005, 0.005), c_f_per_s=(8.0, 10.0, 10.0)),
+    "fig3": VDCSettings(name="fig3"),
+    "fig5": VDCSettings(name="fig5"),  # Figs. 5-6 use the gains of Figs. 3-4 (Sec. 4)
 }
