@@ -65,7 +65,8 @@ class PlateFrame:
                - rows[0][1] * (rows[1][0] * rows[2][2] - rows[1][2] * rows[2][0])
                + rows[0][2] * (rows[1][0] * rows[2][1] - rows[1][1] * rows[2][0]))
         if err > 1e-9 or det < 0.0:
-            raise ValueError(f"PlateFrame.rotation is not a proper rotation (|RᵀR − I| = {err:.3g}, det = {det:.3g})")
+            raise ValueError(f"PlateFrame.rotation is not a proper rotation "
+                             f"(|RᵀR − I| = {err:.3g}, det = {det:.3g})")
         object.__setattr__(self, "origin_m", o)
         object.__setattr__(self, "rotation", rows)
 

@@ -275,16 +275,16 @@ class KukaVDC:
         ad.set_drive("env", chi_star - chi)  # Y_m = T: (T)ᵀ T (χ*_r − χ)
         ad.update()
         # what the controller sees: the contact wrench (sensor minus the object's model), plate axes
-        phi = y_fp @ (f_o - rb.regressor(z6, x, x, g_o) @ th_o)
-        rec = self._record
-        rec.update(f_z_ref=fz_ref, m_x_ref=mx_ref, m_y_ref=my_ref, f_z=float(-phi[0]), m_x=float(phi[1]),
-                   m_y=float(phi[2]), f_z_filt=float(-hy.eta_f[0]), x=float(p_p[0]), y=float(p_p[1]),
-                   z=float(p_p[2]), tilt_x=math.atan2(r_po[2, 1], r_po[2, 2]),
-                   tilt_y=-math.asin(max(-1.0, min(1.0, r_po[2, 0]))), x_ref=xd, y_ref=yd, yaw=yaw, yaw_ref=yawd, v_z=float(t_m.shape[1] and
-                                                                                       (y_f.T @ x)[0]),
-                   v_z_r=float((y_fp @ x_r)[0]), w_x=float((y_fp @ x)[1]), w_x_r=float((y_fp @ x_r)[1]),
-                   w_y=float((y_fp @ x)[2]), w_y_r=float((y_fp @ x_r)[2]), params_outside_bounds=float(ad.outside_bounds()),
-                   params_at_bounds=float(ad.at_bounds()))
+        model_c = y_fp @ (rb.regressor(z6, x, x, g_o) @ th_o)
+        phi = y_fp @ f_o - model_c
+        v_c, v_c_r = y_fp @ x, y_fp @ x_r
+        self._record.update(
+            f_z_ref=fz_ref, m_x_ref=mx_ref, m_y_ref=my_ref, f_z=float(-phi[0]), m_x=float(phi[1]), m_y=float(phi[2]),
+            f_z_filt=float(model_c[0] - hy.eta_f[0]), x=float(p_p[0]), y=float(p_p[1]), z=float(p_p[2]),
+            x_ref=xd, y_ref=yd, yaw=yaw, yaw_ref=yawd, tilt_x=math.atan2(r_po[2, 1], r_po[2, 2]),
+            tilt_y=-math.asin(max(-1.0, min(1.0, r_po[2, 0]))), v_z=float(v_c[0]), v_z_r=float(v_c_r[0]),
+            w_x=float(v_c[1]), w_x_r=float(v_c_r[1]), w_y=float(v_c[2]), w_y_r=float(v_c_r[2]),
+            params_outside_bounds=float(ad.outside_bounds()), params_at_bounds=float(ad.at_bounds()))
 
     def _bookkeeping(self, u, q, qd, qd_r, v, v_r, nets_ff, f_star_r, x, x_r, f_o, y_o, th_o, t_m, th_m):
         kin, g = self.kin, self.graph
@@ -296,8 +296,8 @@ class KukaVDC:
         tau_graph = np.array([f_r.extras[f"link{k}"]["joint"] for k in range(1, 7)])
         tau_split = mr.split_torques(u, self._tau_ff, nets_fb, self._u6o @ (self._k_o @ (x_r - x)))
         self._record["split_error_n_m"] = float(np.abs(tau_graph - tau_split).max())
-        # actual pass: the measured wrist wrench at C; the object's model at the measured state
-        net_o = rb.regressor(np.zeros(6), x, x, u[0][:3, :3].T @ kin.gravity_base()) @ th_o  # placeholder, below
+        # actual pass: the object's model at the measured state (accelerations unknown: zero) and
+        # the environment's share of the measured wrist wrench, so that ^C F is the measurement
         r_wo, _ = kin.pose_o(q)
         g_o = r_wo.T @ kin.gravity_base()
         net_o = rb.regressor(np.zeros(6), x, x, g_o) @ th_o

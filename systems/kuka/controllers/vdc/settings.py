@@ -59,7 +59,10 @@ class VDCSettings:
     joint_gain : 6 floats
         k_kᴶ (N m s/rad) (eq. 18); CHOSEN.
     joint_update : 4 floats
-        Update gains of ``[I*, k_c, k_v, d]`` (eq. 21) relative to k_kᴶ: ``c_kjᴶ = joint_update_j · k_kᴶ``; CHOSEN.
+        Update gains of ``[I*, k_c, k_v, d]`` (eq. 21) relative to k_kᴶ: ``c_kjᴶ = joint_update_j · k_kᴶ``;
+        CHOSEN.  The d column (30 k_J, a PI zero at 30 rad/s) absorbs the friction the model misses
+        while the wrist turns; with 10 k_J the end-effector arrived tilted and rocked between ball
+        pairs after touch-down (46 samples off in Fig. 2 with the wrist gains at a third).
     link_update : float
         Update gain of every element of a link's θ (eq. 13 for a link), (unit of θ)²/(W s); CHOSEN.
     object_update : float
