@@ -97,8 +97,6 @@ def _build(config, params: KukaParams, task, duration_s: float, metrics, *, refe
     else:  # the scenario's own default set (Fig. 2's for the force regulation)
         chosen = default_settings(name, default_gains if name == "vdc" else None)
     controller, info = make_controller(name, params, task, chosen, reference=reference, adapt=adapt)
-    if name == "vdc":
-        info["gains"] = default_gains if config.settings is None else "given (--gains)"
     info = {**info, "start_q_rad": list(task.start_q_rad), "plate_top_center_m": list(params.plate.top_center_m),
             "plate_tilt_deg": params.plate.tilt_deg, **(extra_info or {})}
 
@@ -187,7 +185,8 @@ def hybrid(config) -> Setup:
                                move_window_s=(o.move_start_s, o.move_end_s), controller=controller,
                                tilt_deg=o.tilt_deg, v_y_m_s=o.v_y_m_s)
 
-    return _build(config, params, task, o.duration_s, metrics, adapt=o.adapt, default_gains="fig3",
+    return _build(config, params, task, o.duration_s, metrics, adapt=o.adapt,
+                  default_gains="fig5" if o.tilt_deg else "fig3",
                   extra_info={"gap_m": o.gap_m, "f_n": o.f_n, "v_y_m_s": o.v_y_m_s,
                               "move_window_s": [o.move_start_s, o.move_end_s]})
 

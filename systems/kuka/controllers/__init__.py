@@ -32,11 +32,6 @@ def settings(controller: str, gains: str | None = None, **extra):
     raise ValueError(f"the kuka has no controller {controller!r}; known: {', '.join(CONTROLLERS)}")
 
 
-def gain_set_names() -> tuple[str, ...]:
-    """Every name ``--gains`` accepts (over both controllers)."""
-    return ("default", "fig2", "fig3", "fig5")
-
-
 def make_controller(controller: str, params, task, settings_value, *, reference=None, adapt: bool = True):
     """(controller, info for metrics.json).
 
@@ -48,7 +43,8 @@ def make_controller(controller: str, params, task, settings_value, *, reference=
         if not isinstance(settings_value, VDCSettings):
             raise ValueError(f"vdc takes VDCSettings, got {type(settings_value).__name__}")
         ctrl = build(params, task, settings_value, exact_model=True, adapt=adapt)
-        return ctrl, {"gains": getattr(settings_value, "name", "vdc"), "adapt": adapt}
+        return ctrl, {"gains": getattr(settings_value, "name", "vdc"), "adapt": adapt,
+                      "a_f": list(settings_value.a_f), "c_f_per_s": list(settings_value.c_f_per_s)}
     if controller == "pd":
         import numpy as np
 

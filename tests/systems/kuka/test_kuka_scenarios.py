@@ -18,11 +18,11 @@ def free_run():
 
 
 def test_free_motion_tracks_the_quintic_move(free_run):
-    """Max joint error 2.8 mrad (measured), no contact, within the current limits."""
+    """Max joint error 1.37 mrad, final 0.39 mrad (measured), no contact, within the current limits."""
     m, s = free_run.metrics, free_run.series
     assert free_run.config.controller == "vdc" and m["controller"] == "pd"  # the PD whatever the default
-    assert m["max_joint_error_mrad"] < 8.0  # measured 2.76
-    assert m["final_joint_error_mrad"] < 8.0  # measured 2.44 (Coulomb friction against 3 Hz PD)
+    assert m["max_joint_error_mrad"] < 4.0  # measured 1.37
+    assert m["final_joint_error_mrad"] < 1.5  # measured 0.39 (Coulomb friction against the 3 Hz PD)
     assert m["contact_samples"] == 0.0
     assert m["peak_current_a"] < 5.1
     moved = s["q1"][-1] - s["q1"][0]
@@ -41,7 +41,7 @@ def test_runs_are_deterministic_for_a_seed(free_run):
 
 def test_force_regulation_with_the_vdc_touches_down_end_to_end():
     """11 s of Fig. 2 with the VDC: approach at A_f·F_d = 10 mm/s, first touch just before 10 s (measured
-    10.07 mm/s, 9.68 s); the closed-loop results are session C's tests."""
+    10.01 mm/s, 9.70 s); the closed-loop results are session C's tests."""
     r = run(RunConfig("kuka-force-regulation", write=False, record=False, duration_s=11.0))
     m = r.metrics
     assert m["approach_speed_mm_s"] == pytest.approx(10.0, abs=1.0)
