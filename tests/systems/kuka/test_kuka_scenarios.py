@@ -104,3 +104,29 @@ def test_contact_metrics_count_a_lifted_ball():
     s["fn_ball2"][lifted] = 0.0
     m = contact_metrics(s, steady_window_s=(25.0, 28.0), final_window_s=(28.0, 30.0))
     assert m["lost_contact_samples"] == np.count_nonzero(lifted) > 0 and m["min_normal_force_after_touch_n"] == 0.0
+
+
+def test_contact_arrows_start_at_the_balls_and_scale_with_the_force():
+    """The recording's dotted arrows: from the ball's lowest point up by 4 mm/N, nothing while off the plate."""
+    import mujoco
+
+    from systems.kuka.model import build_model
+    from systems.kuka.params import KukaParams
+    from systems.kuka.scenarios import contact_arrows, working_pose
+
+    params = KukaParams()
+    q = working_pose(params)
+    n = 4
+    series = {"t": np.arange(n) * 0.0025, **{f"q{k + 1}": np.full(n, q[k]) for k in range(6)},
+              "fn_ball1": np.array((0.0, 10.0, 20.0, 0.0)), "fn_ball2": np.zeros(n), "fn_ball3": np.full(n, 5.0)}
+    pts = contact_arrows(params, series, dots=3)
+    m = build_model(params)
+    d = mujoco.MjData(m)
+    d.qpos[:] = q
+    mujoco.mj_kinematics(m, d)
+    bottom = d.geom("ball1").xpos - (0.0, 0.0, params.end_effector.ball_radius_m)
+    assert np.all(np.isnan(pts["world/contact/ball1/f0"][[0, 3]]))
+    assert pts["world/contact/ball1/f0"][2] == pytest.approx(bottom, abs=1e-12)
+    assert pts["world/contact/ball1/f2"][2] == pytest.approx(bottom + (0.0, 0.0, 20.0 * 0.004), abs=1e-12)
+    assert np.all(np.isnan(pts["world/contact/ball2/f1"]))
+    assert np.all(np.isfinite(pts["world/contact/ball3/f1"]))
