@@ -9,8 +9,7 @@ from a 4 mm gap (touch-down within 1 s) for 6 s at 20 N, and the run *chatters* 
 over its last 2 s,
 
 * the true normal force (the sum of the balls' ``mj_contactForce``) has a standard
-  deviation above 2 N (10 % of F_d; the steady runs measure 0.2-0.6 N of sensor-driven
-  noise), or
+  deviation above 2 N (10 % of F_d; the quiet runs measure 0.5-1.1 N), or
 * a ball is off the plate in more than 10 % of the samples, or the run is not finite.
 
 The threshold is the first chattering multiplier (with the last quiet one below it);
@@ -18,7 +17,24 @@ Remark 4.1's rule puts the gain at half of it, so a gain is "as the paper" when 
 threshold multiplier is about 2.
 
 Run: ``python -m systems.kuka.studies.chatter [--quick] [--json PATH]`` (about 2-3 s of
-CPU per run; the full scan is 5 gains × 9 multipliers).
+CPU per run; a scan stops at the first chattering multiplier).
+
+Measured (2026-12-22, seed 0, gain set ``fig2`` with the gains of :mod:`systems.kuka.controllers.vdc.settings`):
+
+====================  ==========================  ===========  ==============  ================
+gain                  base value                  quiet up to  chatters from   base / threshold
+====================  ==========================  ===========  ==============  ================
+A_f (f_z)             0.0005 (paper, Fig. 2)      ×2           ×3              1/3 - 1/2
+A_f (m_x, m_y)        0.005 (paper, Figs. 3-6)    ×1.5         ×2              1/2 - 2/3
+C_f (f_z)             8 /s (paper)                ×2           ×3              1/3 - 1/2
+C_f (m_x, m_y)        10 /s (paper)               ×1.5         ×2              1/2 - 2/3
+k_J (all joints)      300, 800, 200, 100, 100, 60  ×2           ×3              1/3 - 1/2
+====================  ==========================  ===========  ==============  ================
+
+So the paper's A_f and C_f of the force direction sit at about half their chatter
+thresholds on this plant, as Remark 4.1 says; those of the moment directions at one
+half to two thirds (the moment loop chatters as the end-effector rocking between ball
+pairs: a ball off in 72-74 % of the window at ×2).
 """
 
 from __future__ import annotations

@@ -140,3 +140,12 @@ def test_fig5_inclined_plate():
     # (an excess: the +Y move climbs the plate) against 11.5 N
     assert abs(abs(m["mean_force_deficit_during_move_n"]) - m["predicted_force_deficit_n"]) \
         < 0.1 * m["predicted_force_deficit_n"]
+
+
+@pytest.mark.slow
+def test_chatter_threshold_of_the_force_gain():
+    """Remark 4.1: the paper's A_f (f_z) is about half its chatter threshold (the study: quiet at ×2, chatters at ×3)."""
+    from systems.kuka.studies import chatter
+
+    runs = chatter.scan((2.0, 3.0), ["A_f (f_z)"], verbose=False)["A_f (f_z)"]["runs"]
+    assert not runs[0]["chatters"] and runs[1]["chatters"], runs
