@@ -130,3 +130,18 @@ def test_contact_arrows_start_at_the_balls_and_scale_with_the_force():
     assert pts["world/contact/ball1/f2"][2] == pytest.approx(bottom + (0.0, 0.0, 20.0 * 0.004), abs=1e-12)
     assert np.all(np.isnan(pts["world/contact/ball2/f1"]))
     assert np.all(np.isfinite(pts["world/contact/ball3/f1"]))
+
+
+def test_figures_are_made_from_run_outputs(tmp_path):
+    """``systems.kuka.studies.figures`` on two short runs (VDC Fig. 2, PD holding the start pose in Fig. 3-4)."""
+    from systems.kuka.studies import figures
+
+    runs = []
+    for scenario, controller in (("kuka-force-regulation", "vdc"), ("kuka-hybrid", "pd")):
+        out = tmp_path / scenario
+        r = run(RunConfig(scenario, controller=controller, out_dir=out, record=False, duration_s=0.2))
+        assert np.all(np.isfinite(r.series["q2"])) and np.all(np.isfinite(r.series["i2_ref"]))
+        runs.append(str(out))
+    assert figures.main([*runs, "--out", str(tmp_path / "figs")]) == 0
+    for k in (2, 3, 4):
+        assert (tmp_path / "figs" / f"fig{k}.png").stat().st_size > 10_000
