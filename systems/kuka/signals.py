@@ -16,7 +16,7 @@ _FORCE, _MOMENT, _MOTION, _BALLS, _JOINTS, _DRIVES = ("Force (Figs. 2, 3, 5)", "
 _FZ, _M, _XY, _XYERR, _Z, _FN, _NB = ("F_z [N]", "Moments [N m]", "Position in plate frame [m]",
                                       "Position error [mm]", "z above plate [mm]", "Ball normal force [N]",
                                       "Balls in contact")
-_Q, _I = "Joint angle [rad]", "Motor current [A]"
+_Q, _I, _TILT = "Joint angle [rad]", "Motor current [A]", "End-effector tilt [deg]"
 
 
 def _s(name, unit, description, source="truth", **kw) -> Signal:
@@ -73,9 +73,22 @@ SIGNALS = SignalTable(
         *(_s(f"tau{k}", "N m", f"joint {k} torque of the drive law (motor, Coulomb, offset, spring)")
           for k in range(1, 7)),
         _s("vpf_sum", "W", "sum of the virtual power flows (VDC)", "controller"),
+        _s("vpf_c", "W", "virtual power flow at the cutting point C (VDC)", "controller", optional=True),
+        _s("vpf_residual", "W", "largest subsystem power-balance residual (VDC)", "controller", optional=True),
         _s("params_outside_bounds", "-", "adapted parameters outside their bounds (VDC)", "controller"),
+        _s("params_at_bounds", "-", "adapted parameters at a bound (VDC)", "controller", optional=True),
+        _s("f_z_filt", "N", "filtered contact force η̃_f along z (eq. 24, VDC)", "controller", optional=True,
+           tab=_FORCE, view=_FZ, label="filtered (eq. 24)", color=ORANGE),
+        _s("tilt_x", "rad", "end-effector tilt about x of the nominal plate (encoders' kinematics, VDC)",
+           "controller", optional=True, tab=_MOMENT, view=_TILT, label="about x", plot_unit="deg",
+           plot_scale=57.29577951308232),
+        _s("tilt_y", "rad", "end-effector tilt about y of the nominal plate (VDC)", "controller", optional=True,
+           tab=_MOMENT, view=_TILT, label="about y", plot_unit="deg", plot_scale=57.29577951308232, color=ORANGE),
+        _s("v_z", "m/s", "end-effector velocity along the constraint normal (VDC)", "controller", optional=True),
+        _s("v_z_r", "m/s", "its required value (eq. 26, VDC)", "controller", optional=True),
+        _s("tau_max_n_m", "N m", "largest joint torque commanded (VDC)", "controller", optional=True),
     ),
-    layout=((_FORCE, (_FZ,)), (_MOMENT, (_M,)), (_MOTION, (_XY, _XYERR, _Z)), (_BALLS, (_FN, _NB)),
+    layout=((_FORCE, (_FZ,)), (_MOMENT, (_M, _TILT)), (_MOTION, (_XY, _XYERR, _Z)), (_BALLS, (_FN, _NB)),
             (_JOINTS, (_Q,)), (_DRIVES, (_I,))),
 )
 
