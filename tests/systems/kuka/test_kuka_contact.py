@@ -56,6 +56,13 @@ def test_static_press_gives_a_third_of_the_force_per_ball_without_penetration():
     assert pen[-1] < 1e-7 and pen.max() < 2e-6  # m; measured 4.5e-9, 3.2e-7
     fz, mx, my = plant.contact_wrench_on_plate()  # the second path: contact frames and points
     assert fz == pytest.approx(F_N, abs=1e-4) and abs(mx) < 1e-4 and abs(my) < 1e-4
+    # the wrist sensor (sensors.Measurement): the arm holds the EE's weight up and pushes it down with F
+    from systems.kuka.sensors import KukaSensors
+
+    ee = plant.params.end_effector
+    _, R = plant.end_effector_pose()
+    wrench = KukaSensors(plant, np.random.default_rng(0), ideal=True).sample(1.0, plant.data).wrench_c
+    assert wrench[:3] == pytest.approx(R.T @ np.array((0.0, 0.0, ee.mass_kg * 9.81 - F_N)), abs=1e-4)
 
 
 def test_press_onset_does_not_bounce():
