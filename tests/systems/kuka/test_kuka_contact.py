@@ -5,10 +5,10 @@ level plate; the drives hold gravity (minus the spring) and press with a
 vertical force F through the ball circle's centre (J_pᵀ F by ``mj_jac``, an
 independent path to the contact).  By statics and the symmetry of the
 equilateral ball triangle each ball carries F/3.  Measured (F = 40 N): each
-ball within 3e-8 N of F/3 after 1 s, penetration 4.5e-9 m (peak 3.2e-7 m);
+ball within 1.0e-7 N of F/3 after 1 s, penetration 4.3e-9 m (peak 3.2e-7 m);
 the onset step carries one impulse sample (the arm's velocity from the first
 free step is stopped), after it the total rises monotonically to F
-(decreases ≤ 2.3e-6 N) and reaches 1 % of F in 4.5 ms: the contact's own
+(decreases ≤ 2.3e-6 N, never above F by more than 3e-8 of it) and reaches 1 % of F in 4.5 ms: the contact's own
 critical damping, no bounce.
 """
 
@@ -52,17 +52,17 @@ def _press(f_n: float, steps: int = 2000, offset_m=(0.0, 0.0)):
 
 def test_static_press_gives_a_third_of_the_force_per_ball_without_penetration():
     plant, fn, pen = _press(F_N)
-    assert fn[-1] == pytest.approx((F_N / 3,) * 3, abs=1e-5)  # measured 3e-8
-    assert pen[-1] < 1e-7 and pen.max() < 2e-6  # m; measured 4.5e-9, 3.2e-7
+    assert fn[-1] == pytest.approx((F_N / 3,) * 3, abs=5e-7)  # measured 1.0e-7
+    assert pen[-1] < 2e-8 and pen.max() < 1e-6  # m; measured 4.3e-9, 3.2e-7
     fz, mx, my = plant.contact_wrench_on_plate()  # the second path: contact frames and points
-    assert fz == pytest.approx(F_N, abs=1e-4) and abs(mx) < 1e-4 and abs(my) < 1e-4
+    assert fz == pytest.approx(F_N, abs=2e-7) and abs(mx) < 1e-7 and abs(my) < 1e-7  # measured 3.4e-8, 1e-8
     # the wrist sensor (sensors.Measurement): the arm holds the EE's weight up and pushes it down with F
     from systems.kuka.sensors import KukaSensors
 
     ee = plant.params.end_effector
     _, R = plant.end_effector_pose()
     wrench = KukaSensors(plant, np.random.default_rng(0), ideal=True).sample(1.0, plant.data).wrench_c
-    assert wrench[:3] == pytest.approx(R.T @ np.array((0.0, 0.0, ee.mass_kg * 9.81 - F_N)), abs=1e-4)
+    assert wrench[:3] == pytest.approx(R.T @ np.array((0.0, 0.0, ee.mass_kg * 9.81 - F_N)), abs=2e-7)  # measured 3.5e-8
 
 
 def test_press_onset_does_not_bounce():
@@ -71,8 +71,8 @@ def test_press_onset_does_not_bounce():
     assert first <= 1
     assert np.all(fn[first:] > 0.0)  # no ball ever lifts
     total = fn.sum(axis=1)[first + 1:]  # after the onset impulse sample
-    assert np.diff(total).min() > -1e-4  # monotone rise (measured -2.3e-6 N)
-    assert total.max() < F_N * (1 + 1e-5)  # no overshoot
+    assert np.diff(total).min() > -1e-5  # monotone rise (measured -2.3e-6 N)
+    assert total.max() < F_N * (1 + 1e-7)  # no overshoot (measured 3.1e-8)
     settled = np.nonzero(np.abs(total - F_N) < 0.01 * F_N)[0]
     assert len(settled) and settled[0] * 0.0005 < 0.01  # s; measured 4.5 ms
 
@@ -86,7 +86,7 @@ def test_off_centre_press_splits_by_statics_and_gives_the_moment():
     c = xy.mean(axis=0)
     A = np.vstack((np.ones(3), xy[:, 0] - c[0], xy[:, 1] - c[1]))  # Σf = F, Σ x f = e F, Σ y f = 0
     expected = np.linalg.solve(A, (F_N, e * F_N, 0.0))
-    assert fn[-1] == pytest.approx(expected, abs=1e-4)
+    assert fn[-1] == pytest.approx(expected, abs=1e-5)  # measured 1.6e-6
     fz, mx, my = plant.contact_wrench_on_plate()
-    assert fz == pytest.approx(F_N, abs=1e-4)
-    assert my == pytest.approx(e * F_N, abs=1e-4) and abs(mx) < 1e-4
+    assert fz == pytest.approx(F_N, abs=3e-6)  # measured 5.2e-7
+    assert my == pytest.approx(e * F_N, abs=1e-6) and abs(mx) < 1e-7  # measured 1.6e-7, 1.2e-8

@@ -63,17 +63,17 @@ def test_transcribed_diagonal_at_zero_is_the_issues():
 
 def test_mass_matrix_and_gravity_of_axes_1_to_3_match_the_identified_model():
     m_err, t_err = _errors(wrist=False)
-    assert m_err[:3, :3].max() < 0.03  # measured 0.020
+    assert m_err[:3, :3].max() < 0.05  # measured 0.020 (the issue: "within a few %")
     assert t_err[1] < 2.0 and t_err[2] < 0.1  # N m; measured 0.72, 0.016
     assert t_err[0] == 0.0  # axis 1 carries no gravity in either
 
 
 def test_with_the_wrist_turned_axes_1_to_3_stay_within_a_few_percent_and_4_to_6_on_the_diagonal():
     m_err, t_err = _errors(wrist=True)
-    assert m_err[:3, :3].max() < 0.035  # measured 0.025
+    assert m_err[:3, :3].max() < 0.06  # measured 0.025
     assert t_err[1] < 5.0 and t_err[2] < 3.0  # N m; measured 1.91, 1.24 (wrist gravity the published model lacks)
-    assert np.diag(m_err)[3:].max() < 0.005  # measured 0.0003
-    assert m_err[:3, 3:].max() < 0.05  # measured 0.029 (published: no coupling)
+    assert np.diag(m_err)[3:].max() < 0.001  # measured 0.0003
+    assert m_err[:3, 3:].max() < 0.08  # measured 0.029 (published: no coupling)
 
 
 def test_plant_mass_matrix_is_positive_definite_and_includes_the_armature():

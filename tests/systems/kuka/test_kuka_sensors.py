@@ -31,19 +31,19 @@ def _held(q):
 
 @pytest.mark.parametrize("q", [working_pose(), (0.3, 0.4, 1.1, 0.7, -0.9, 0.5)])
 def test_wrist_sensor_reads_the_end_effectors_weight_at_rest(q):
-    """Force = −(EE weight vector) in the EE frame, R_EEᵀ (0, 0, +m g); moment = c × that, ideal to 1e-9 N.
+    """Force = −(EE weight vector) in the EE frame, R_EEᵀ (0, 0, +m g); moment = c × that (ideal: measured exact).
 
     The weight comes from the parameters (m_ee, c_ee, g), not from the sensor: MuJoCo's ``force`` sensor
     reports the wrench the arm exerts on the end-effector (the arm holds it up).
     """
     plant = _held(q)
-    assert np.max(np.abs(plant.data.qvel)) < 1e-6
+    assert np.max(np.abs(plant.data.qvel)) < 1e-12  # measured 1e-34: held exactly
     ee = plant.params.end_effector
     _, R = plant.end_effector_pose()
     support = R.T @ np.array((0.0, 0.0, ee.mass_kg * G))
     ideal = KukaSensors(plant, np.random.default_rng(0), ideal=True).sample(0.0, plant.data)
-    assert ideal.wrench_c[:3] == pytest.approx(support, abs=1e-6)
-    assert ideal.wrench_c[3:] == pytest.approx(np.cross(ee.com_m, support), abs=1e-6)
+    assert ideal.wrench_c[:3] == pytest.approx(support, abs=1e-9)
+    assert ideal.wrench_c[3:] == pytest.approx(np.cross(ee.com_m, support), abs=1e-9)
     sensors = KukaSensors(plant, np.random.default_rng(1))
     mean = np.mean([sensors.sample(0.0, plant.data).wrench_c for _ in range(200)], axis=0)
     s = plant.params.sensors
