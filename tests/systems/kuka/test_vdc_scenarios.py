@@ -88,12 +88,13 @@ def test_runs_are_deterministic(approach):
 
 # ---------------------------------------------------------------------------------------------- slow
 def _alignment(r):
-    """First ball touch → all three, and the mean measured moment (N m) in between."""
+    """(first touch → all three balls, first touch → a second ball, mean |measured moment| (N m) in between)."""
     t = r.log.t
     fn = np.column_stack([r.log.column(f"fn_ball{i}") for i in (1, 2, 3)])
-    i0, i1 = int(np.argmax(np.any(fn > 0, axis=1))), int(np.argmax(np.all(fn > 0, axis=1)))
+    n_on = np.count_nonzero(fn > 0, axis=1)
+    i0, i1, i2 = int(np.argmax(n_on >= 1)), int(np.argmax(n_on == 3)), int(np.argmax(n_on >= 2))
     rec = r.log.controller
-    return t[i1] - t[i0], float(np.hypot(rec["m_x"][i0:i1].mean(), rec["m_y"][i0:i1].mean()))
+    return t[i1] - t[i0], t[i2] - t[i0], float(np.hypot(rec["m_x"][i0:i2].mean(), rec["m_y"][i0:i2].mean()))
 
 
 @pytest.mark.slow
@@ -128,11 +129,13 @@ def test_fig3_hybrid_motion():
 def test_fig5_inclined_plate():
     r = _run("kuka-inclined", GAIN_SETS["fig5"])
     m = r.metrics
-    duration, moment = _alignment(r)
-    # eq. 27: the constant moment turns {O} at A_f m until the plate's 5.5° are taken up
+    duration, one_ball, moment = _alignment(r)
+    # eq. 27: on one ball the constant moment turns {O} at A_f m until the plate's 5.5° are taken up;
+    # measured: 8.61 s on one ball against 8.68 s from its mean moment 2.21 N m
     predicted = np.radians(5.5) / (GAIN_SETS["fig5"].a_f[1] * moment)
-    # measured: 9.72 s against 8.3 s from the mean moment; the issue's window 6-9.5 s is missed by 0.2 s
-    assert abs(duration - predicted) < 0.25 * predicted, (duration, predicted)
+    assert abs(one_ball - predicted) < 0.05 * predicted, (one_ball, predicted)
+    # issue 23 accepts 6-9.5 s to all three: measured 9.72 s (8.61 s on one ball, then 1.1 s of rocking
+    # between ball pairs before all three hold), NOT reached by 0.2 s
     assert duration < 11.0, duration
     # moment at the first touch (paper: −2.5 N m); measured −2.31 N m
     assert -3.0 < m["moment_x_at_first_touch_n_m"] < -1.5, m["moment_x_at_first_touch_n_m"]

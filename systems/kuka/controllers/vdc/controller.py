@@ -99,9 +99,8 @@ def inverse_dynamics(kin: KukaKinematics, joint_thetas, q, qd, qdd, f_env_o=None
 
 
 def _sign(x, v_s):
-    if v_s > 0.0:
-        return np.tanh(x / v_s)
-    return np.sign(x)
+    """``tanh(x / v_s)`` elementwise, ``sign(x)`` where ``v_s`` is 0."""
+    return np.where(v_s > 0.0, np.tanh(x / np.where(v_s > 0.0, v_s, 1.0)), np.sign(x))
 
 
 class KukaVDC:
@@ -140,6 +139,7 @@ class KukaVDC:
         self._k_o = np.diag(s.object_gain)
         self._k_j = np.array(s.joint_gain)
         self._lambda = np.array(s.lambda_per_s)
+        self._v_s = np.array(s.coulomb_velocity_rad_s)
         self.hybrid = HybridObject(HybridGains(s.c_m_per_s, s.c_f_per_s, s.a_m, s.a_f, s.dead_zone), self.dt_slow)
         self._a_f = np.array(s.a_f)
         self.adapter = BlockAdapter(self._blocks(exact_model), sample_time_s=self.dt_slow, enabled=adapt)
@@ -269,7 +269,7 @@ class KukaVDC:
         # adaptation (eq. 13-14, 21 and eq. 13 for the links)
         for k in range(6):
             ad.set_drive(f"link{k + 1}", rb.adaptation_drive(ys[k], v_r[k], v[k]))
-            yj = np.array([qdd_r[k], self._coulomb(qd[k], qd_r[k]), qd[k], 1.0])
+            yj = np.array([qdd_r[k], self._coulomb(qd, qd_r)[k], qd[k], 1.0])
             ad.set_drive(f"joint{k + 1}", yj * (qd_r[k] - qd[k]))
         ad.set_drive("ee", ct.object_adaptation_drive(y_o, t_m, chi_star, chi))
         ad.set_drive("env", chi_star - chi)  # Y_m = T: (T)ᵀ T (χ*_r − χ)
@@ -336,8 +336,7 @@ class KukaVDC:
 
     def _coulomb(self, qd, qd_r):
         """``sign(q̇)`` of eq. 19, as :attr:`VDCSettings.coulomb_on_required` chooses (the docstring there)."""
-        s = self.settings
-        return _sign(qd_r if s.coulomb_on_required else qd, s.coulomb_velocity_rad_s)
+        return _sign(qd_r if self.settings.coulomb_on_required else qd, self._v_s)
 
     # ------------------------------------------------------------------ 400 Hz
     def _fast(self, qd):

@@ -73,8 +73,8 @@ class VDCSettings:
         Bounds of ``I*, k_c, k_v``: ``(1 ∓ rel)`` × prior; CHOSEN.
     bias_bound_n_m : 6 floats
         Bounds ``± d_max`` of the joint biases d_k (N m); CHOSEN.
-    coulomb_velocity_rad_s : float
-        ``sign(q̇)`` of eq. 19 is evaluated as ``tanh(q̇ / v)`` with this v (0: the paper's sign); the
+    coulomb_velocity_rad_s : 6 floats
+        ``sign(q̇)`` of eq. 19 is evaluated as ``tanh(q̇ / v)`` with this v per joint (0: the paper's sign); the
         encoder-differenced velocity at rest is quantisation noise, and a sign of noise would chatter
         the joints by ±k_c.  CHOSEN 0.05 rad/s: in contact (q̇_r ≈ 0, moved by the moment loop's
         A_f m ~ mrad/s) a smaller v turned that noise into ±N m at the wrist that rocked the
@@ -115,7 +115,7 @@ class VDCSettings:
     link_bound_relative: float = 0.3
     joint_bound_relative: float = 0.5
     bias_bound_n_m: tuple = (150.0, 250.0, 80.0, 20.0, 20.0, 15.0)
-    coulomb_velocity_rad_s: float = 0.05
+    coulomb_velocity_rad_s: tuple = (0.05,) * 6
     coulomb_on_required: bool = True
     reference_filter_s: float = 0.3
     contact_feedforward: float = 0.0
@@ -133,8 +133,9 @@ class VDCSettings:
             v = getattr(self, name)
             if isinstance(v, bool) or not isinstance(v, (int, float)) or not (math.isfinite(v) and v > 0.0):
                 raise ValueError(f"VDCSettings.{name} must be a finite number > 0, got {v!r}")
-        for name in ("link_bound_relative", "joint_bound_relative", "coulomb_velocity_rad_s", "contact_feedforward",
-                     "reference_filter_s"):
+        object.__setattr__(self, "coulomb_velocity_rad_s",
+                           _vec("coulomb_velocity_rad_s", self.coulomb_velocity_rad_s, 6, allow_zero=True))
+        for name in ("link_bound_relative", "joint_bound_relative", "contact_feedforward", "reference_filter_s"):
             v = getattr(self, name)
             if isinstance(v, bool) or not isinstance(v, (int, float)) or not (math.isfinite(v) and v >= 0.0):
                 raise ValueError(f"VDCSettings.{name} must be a finite number >= 0, got {v!r}")
