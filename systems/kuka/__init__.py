@@ -55,6 +55,7 @@ SYSTEM = System(
     body_entities=BODY_ENTITIES,
     camera="+y",
     scene_name="KUKA 361 and plate (x-z plane, side view)",
+    gym=lazy("systems.kuka.metrics", "gym_spec"),
     docs={"kuka:links": lazy("systems.kuka.docs", "links_table"),
           "kuka:dynamics": lazy("systems.kuka.docs", "dynamics_table")},
 )

@@ -134,3 +134,20 @@ def free_motion_metrics(series: dict, *, move_window_s) -> dict:
     per_axis = np.max(np.abs(err[moving]), axis=0) if np.any(moving) else np.full(6, math.nan)
     out.update({f"max_joint_error_q{k + 1}_mrad": float(1e3 * per_axis[k]) for k in range(6)})
     return out
+
+
+def gym_spec():
+    """The KUKA 361 as a Gymnasium env (:class:`scenarios.system.GymSpec`): the drives' physical range, scales.
+
+    Observation: the sensor record, ``q_rad`` over π, ``qd_rad_s`` over 2 rad/s, ``wrench_c`` over 64 (N, N m).
+    Action: the six motor currents, ± each drive's current limit (5.1 A).  No cost is declared (reward 0).
+    """
+    from scenarios.system import GymSpec
+
+    return GymSpec(scales={"q_rad": (math.pi, "rad"), "qd_rad_s": (2.0, "rad/s"), "wrench_c": (64.0, "N, N m")},
+                   command_range=gym_command_range)
+
+
+def gym_command_range(setup) -> dict:
+    """Each motor current reference within ± its limit (A)."""
+    return {f"i{k + 1}_ref": (-d.current_limit_a, d.current_limit_a) for k, d in enumerate(setup.plant.params.drives)}

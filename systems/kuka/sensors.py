@@ -51,6 +51,18 @@ class Measurement(NamedTuple):
     qd_rad_s: np.ndarray
     wrench_c: np.ndarray
 
+    def __eq__(self, other) -> bool:
+        """Field by field, arrays by value (a tuple's ``==`` would ask an array for one truth value)."""
+        if not isinstance(other, tuple) or len(other) != len(self):
+            return NotImplemented
+        return all(np.array_equal(a, b) for a, b in zip(self, other))
+
+    def __ne__(self, other) -> bool:
+        eq = self.__eq__(other)
+        return eq if eq is NotImplemented else not eq
+
+    __hash__ = None  # arrays are not hashable
+
 
 class KukaSensors:
     """The sensors of a :class:`systems.kuka.plant.KukaPlant`.
@@ -93,7 +105,7 @@ class KukaSensors:
         q = self.quantum_rad * np.round(q_true / self.quantum_rad)
         if self._q_prev is not None:
             self._v += self.alpha * ((q - self._q_prev) / self.period_s - self._v)
-        self._q_prev = q
+        self._q_prev = q.copy()  # the record's arrays are the controller's: no state shared with them
         w = raw + self.noise * self.rng.standard_normal(6)
         w = np.clip(self.resolution * np.round(w / self.resolution), -self.range, self.range)
         return Measurement(float(t_s), q, self._v.copy(), w)
