@@ -75,3 +75,30 @@ def test_object_frame_matches_the_model_site():
         worst = max(worst, np.abs(r_c - d.site("wrist_c").xmat.reshape(3, 3)).max(),
                     np.abs(p_c - d.site("wrist_c").xpos).max())
     assert worst < 1e-12, worst  # measured below 1e-15
+
+
+def _controller(exact):
+    from systems.kuka.controllers.vdc import GAIN_SETS, build
+    from systems.kuka.task import KukaTask
+
+    return build(KukaParams(), KukaTask(START_Q), GAIN_SETS["fig3"], exact_model=exact)
+
+
+def test_adapted_parameter_table():
+    """Remark 4.2's 13 × 6 + 4 × 6 = 102 of the arm, plus θ_O (13, eq. 13) and θ_m (3, eq. 14); the plant's
+    values inside every bound, the perturbed priors too."""
+    c = _controller(exact=True)
+    ad = c.adapter
+    names = ad.names
+    assert sum(n.startswith("link") for n in names) == 78 and sum(n.startswith("joint") for n in names) == 24
+    assert len(names) == 102 + 13 + 3
+    exact = ad.values
+    assert np.all((ad.lower <= exact) & (exact <= ad.upper))
+    # the exact priors are the plant's: the link θ of P's params, the joints' armature and friction
+    assert np.allclose(ad.block("link2"), c.kin.link_thetas[1])
+    d = KukaParams().drives[3]
+    assert np.allclose(ad.block("joint4"), [d.armature_kg_m2, d.coulomb_nm, d.viscous_nm_s_rad, d.offset_nm])
+    rough = _controller(exact=False).adapter
+    assert np.all((rough.lower <= rough.values) & (rough.values <= rough.upper))
+    assert np.all((rough.lower <= exact) & (exact <= rough.upper))  # the truth stays reachable
+    assert not np.allclose(rough.values, exact)
