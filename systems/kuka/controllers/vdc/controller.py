@@ -141,7 +141,6 @@ class KukaVDC:
         self._lambda = np.array(s.lambda_per_s)
         self._v_s = np.array(s.coulomb_velocity_rad_s)
         self.hybrid = HybridObject(HybridGains(s.c_m_per_s, s.c_f_per_s, s.a_m, s.a_f, s.dead_zone), self.dt_slow)
-        self._a_f = np.array(s.a_f)
         self.adapter = BlockAdapter(self._blocks(exact_model), sample_time_s=self.dt_slow, enabled=adapt)
         self._record: dict[str, float] = {}
         self._k = 0
@@ -265,7 +264,7 @@ class KukaVDC:
         self._tau_ff = f_ff[:, 5].copy()
         self._thetas_j = np.array([ad.block(f"joint{k + 1}") for k in range(6)])
         # virtual power bookkeeping (graph passes) and the split's check, before adapting
-        self._bookkeeping(u, q, qd, qd_r, v, v_r, nets_ff, f_star_r, x, x_r, f_o, y_o, th_o, t_m, th_m)
+        self._bookkeeping(u, q, qd, qd_r, v, v_r, nets_ff, f_star_r, x, x_r, f_o, th_o)
         # adaptation (eq. 13-14, 21 and eq. 13 for the links)
         for k in range(6):
             ad.set_drive(f"link{k + 1}", rb.adaptation_drive(ys[k], v_r[k], v[k]))
@@ -286,7 +285,9 @@ class KukaVDC:
             w_x=float(v_c[1]), w_x_r=float(v_c_r[1]), w_y=float(v_c[2]), w_y_r=float(v_c_r[2]),
             params_outside_bounds=float(ad.outside_bounds()), params_at_bounds=float(ad.at_bounds()))
 
-    def _bookkeeping(self, u, q, qd, qd_r, v, v_r, nets_ff, f_star_r, x, x_r, f_o, y_o, th_o, t_m, th_m):
+    def _bookkeeping(self, u, q, qd, qd_r, v, v_r, nets_ff, f_star_r, x, x_r, f_o, th_o):
+        """The graph's required and actual passes: VPF at every cut, each subsystem's power balance, and the
+        400 Hz split's torques against the graph's one pass (record keys ``vpf_*``, ``split_error_n_m``)."""
         kin, g = self.kin, self.graph
         nets_fb = (self._k_links @ (v_r - v).T).T
         net_o_r = f_star_r + self._k_o @ (x_r - x)
@@ -311,7 +312,8 @@ class KukaVDC:
         bal = g.power_balance(vr, va, f_r, f_a)
         vp = g.vpfs(vr, va, f_r, f_a)
         terms = max(1e-300, max(abs(p) for p in vp.values()))
-        self._record.update(vpf_c=float(vp["C"]), vpf_sum=float(sum(vp[c] for c in ("j1",)) - vp["contact"]),
+        # vpf_sum: Σ of the subsystems' net virtual powers = p(base cut j1) − p(contact) (internal cuts cancel)
+        self._record.update(vpf_c=float(vp["C"]), vpf_sum=float(vp["j1"] - vp["contact"]),
                             vpf_residual=float(max(abs(b) for b in bal.values())), vpf_scale=float(terms),
                             vpf_identity=float(sum(bal.values())))
 
