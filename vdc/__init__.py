@@ -19,6 +19,8 @@ of these subsystems wired in its own folder (the boom's
 * :mod:`vdc.trajectory` — cubic path (eq. 6.4-6.12) plus an optional sine.
 * :mod:`vdc.estimation` — Kalman-filter building blocks for the observers.
 * :mod:`vdc.adaptation` — parameter adaptation with the projection function (seed 001 eq. 8-9, seed 002 eq. 13-14, 21).
+* :mod:`vdc.vector_adaptation` — the same law for numpy blocks of many parameters (seed 002 Remark 4.2's 102).
+* :mod:`vdc.multirate` — dynamics at a slow rate, feedback at a fast one (seed 002 Sec. 4: 100/400 Hz).
 
 The package never imports mujoco: controllers see the plant only through
 measurement records.

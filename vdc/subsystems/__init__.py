@@ -25,7 +25,8 @@ or load distribution, and its part of the virtual power bookkeeping:
   joint law.
 * :mod:`vdc.subsystems.contact` — object with a unilateral constraint: ``T``, ``Y_f``, ``Y_f#``, ``Ω``
   (seed 002 eq. 2-7) and the hybrid required velocity with filtered contact forces (seed 002 eq. 24-27;
-  seed 001 eq. 33-40).
+  seed 001 eq. 33-40); :mod:`vdc.subsystems.hybrid_object` — those pieces as one per-sample state
+  (η, χ_fr, the previous χ*_r) in the order the equations need.
 
 The modules are imported on demand (this package imports none of them); every function works on
 floats and numpy arrays (no dicts, no state), so that a per-sample pass can be compiled from the same
