@@ -152,3 +152,23 @@ def test_chatter_threshold_of_the_force_gain():
 
     runs = chatter.scan((2.0, 3.0), ["A_f (f_z)"], verbose=False)["A_f (f_z)"]["runs"]
     assert not runs[0]["chatters"] and runs[1]["chatters"], runs
+
+
+@pytest.mark.slow
+def test_fig3_with_a_wrong_model(monkeypatch):
+    """Priors off by 20 % (masses and moments ×1.2, friction ×0.8, offsets zero), adaptation on.
+
+    Measured: approach 9.20 mm/s, steady |F − 40 N| 3.24 N, |F − 40 N| during the move 18.3 %,
+    x/y errors 0.28/4.1 mm, every estimate inside its bounds.
+    """
+    import systems.kuka.controllers.vdc as vdc_pkg
+
+    build = vdc_pkg.build
+    monkeypatch.setattr(vdc_pkg, "build", lambda p, t, s=None, *, exact_model=True, adapt=True:
+                        build(p, t, s, exact_model=False, adapt=adapt))
+    r = _run("kuka-hybrid", GAIN_SETS["fig3"])
+    m = r.metrics
+    assert np.max(r.log.controller["params_outside_bounds"]) == 0
+    assert abs(m["approach_speed_mm_s"] - 10.0) < 1.5, m["approach_speed_mm_s"]
+    assert m["steady_force_error_n"] < 5.0, m["steady_force_error_n"]
+    assert m["max_x_error_mm"] < 1.0 and m["max_y_error_mm"] < 6.0
