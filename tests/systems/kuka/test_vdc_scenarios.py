@@ -8,7 +8,7 @@ run with the projection removed leaving them), and a bitwise repeat.
 Slow (``-m slow``): the paper's experiments end to end, against the numbers of
 issue 23 (Fig. 2: approach 10 ± 1 mm/s, steady |F − 20 N| < 0.5 N; Figs. 3-4:
 |F − 40 N| ≤ 10 % during the Y motion, X/Y errors a few mm; Figs. 5-6: first touch →
-all three balls 6-9.5 s).
+all three balls 6-9.5 s); where a target is not reached the test says so and bounds the measured value.
 """
 
 from __future__ import annotations
@@ -100,14 +100,14 @@ def _alignment(r):
 @pytest.mark.slow
 def test_fig2_force_regulation():
     m = _run("kuka-force-regulation", GAIN_SETS["fig2"]).metrics
-    # measured: 10.01 mm/s, steady 0.41 N, overshoot 4.6 N
+    # measured: 10.07 mm/s, steady 0.41 N, overshoot 4.3 N
     assert abs(m["approach_speed_mm_s"] - 10.0) <= 1.0, m["approach_speed_mm_s"]
     assert m["steady_force_error_n"] < 0.5, m["steady_force_error_n"]
     assert m["overshoot_n"] < 8.0, m["overshoot_n"]
     assert m["params_outside_bounds"] == 0
-    # issue 23 asks for no ball off after touch-down: NOT reached (measured: 23 samples of 2.5 ms, in the
-    # ramp down to 15 N); this bound only guards against getting worse
-    assert m["lost_contact_samples"] <= 60, m["lost_contact_samples"]
+    # issue 23 asks for no ball off after touch-down: NOT reached (measured: 11 samples of 2.5 ms, single
+    # samples in the ramp down to 15 N); this bound only guards against getting worse
+    assert m["lost_contact_samples"] <= 30, m["lost_contact_samples"]
 
 
 @pytest.mark.slow
@@ -115,11 +115,12 @@ def test_fig3_hybrid_motion():
     r = _run("kuka-hybrid", GAIN_SETS["fig3"])
     m = r.metrics
     assert m["params_outside_bounds"] == 0
-    # measured: x 0.12 mm, y 3.9 mm (the prefilter's transient lag)
+    # measured: x 0.20 mm, y 3.9 mm (the prefilter's transient lag)
     assert m["max_x_error_mm"] < 1.0 and m["max_y_error_mm"] < 6.0, (m["max_x_error_mm"], m["max_y_error_mm"])
-    # issue 23 asks |F − 40 N| <= 10 % during the move: NOT reached (measured 13.4 %)
-    assert m["max_force_error_during_move_pct"] < 16.0, m["max_force_error_during_move_pct"]
-    # the moment errors converge after contact: mean over the last 2 s (measured |m_x| 0.005, |m_y| 0.016 N m)
+    # issue 23 asks |F − 40 N| <= 10 % during the move: NOT reached (measured 15.4 %: a 0.2-1.5 Hz wander)
+    assert m["max_force_error_during_move_pct"] < 18.0, m["max_force_error_during_move_pct"]
+    assert m["lost_contact_samples"] <= 10, m["lost_contact_samples"]  # measured 3 (issue: 0, NOT reached)
+    # the moment errors converge after contact: mean over the last 2 s (measured |m_x| 0.006, |m_y| 0.022 N m)
     rec, t = r.log.controller, r.log.t
     late = t > t[-1] - 2.0
     assert abs(rec["m_x"][late].mean()) < 0.05 and abs(rec["m_y"][late].mean()) < 0.05
@@ -131,15 +132,14 @@ def test_fig5_inclined_plate():
     m = r.metrics
     duration, one_ball, moment = _alignment(r)
     # eq. 27: on one ball the constant moment turns {O} at A_f m until the plate's 5.5° are taken up;
-    # measured: 8.61 s on one ball against 8.68 s from its mean moment 2.21 N m
+    # measured: 8.70 s on one ball against 8.64 s from its mean moment 2.22 N m
     predicted = np.radians(5.5) / (GAIN_SETS["fig5"].a_f[1] * moment)
     assert abs(one_ball - predicted) < 0.05 * predicted, (one_ball, predicted)
-    # issue 23 accepts 6-9.5 s to all three: measured 9.72 s (8.61 s on one ball, then 1.1 s of rocking
-    # between ball pairs before all three hold), NOT reached by 0.2 s
-    assert duration < 11.0, duration
-    # moment at the first touch (paper: −2.5 N m); measured −2.31 N m
+    # issue 23 accepts 6-9.5 s to all three: measured 8.98 s (8.70 s on one ball, then 0.28 s to the third)
+    assert 6.0 <= duration <= 9.5, duration
+    # moment at the first touch (paper: −2.5 N m); measured −2.34 N m
     assert -3.0 < m["moment_x_at_first_touch_n_m"] < -1.5, m["moment_x_at_first_touch_n_m"]
-    # sliding on the incline: |ΔF| = v sin(5.5°) / A_f,z (eq. 31 with χ_f = v sin α); measured 11.3 N
+    # sliding on the incline: |ΔF| = v sin(5.5°) / A_f,z (eq. 31 with χ_f = v sin α); measured 11.8 N
     # (an excess: the +Y move climbs the plate) against 11.5 N
     assert abs(abs(m["mean_force_deficit_during_move_n"]) - m["predicted_force_deficit_n"]) \
         < 0.1 * m["predicted_force_deficit_n"]

@@ -26,14 +26,12 @@ How the paper's equations are read (seed 002 numbers)
   up): pressing with F gives ``φ_f,z = −F``.  The task's desired
   ``(f_z, m_x, m_y)`` (f_z > 0 presses) maps to ``φ_fd = (−f_z, m_x, m_y)``; the
   recorded ``f_z`` is ``−φ_f,z`` of the sensor's wrench minus the object's model.
-* **φ_fr in eq. 9 (Sec. 3, after eq. 31: "In the approach motion ... (φ_fr = 0 in
-  (9))").**  Read literally, φ_fr = 0 in the object's required net force that goes
-  to the backward pass (``VDCSettings.contact_feedforward = 0``), while χ_fr (text
-  after Remark 3.2) is driven by ``Y_f# ^O F*_r`` *with* ``Y_f φ_fd`` in F*_r:
-  otherwise χ_fr − A_f η_f would carry no reference at all and the approach speed
-  could not be "A_f × 20 N ≈ 10 mm/s".  The contact force is then built by the
-  velocity error of eq. 26-31 and the joints' d̂ (Remark 4.2: "a strong integral
-  control").
+* **φ_fr in eq. 9.**  φ_fr = φ_fd, the desired contact wrench, at all times
+  (``VDCSettings.contact_feedforward = 1``), and χ_fr (text after Remark 3.2) is driven by
+  ``Y_f# ^O F*_r`` with that F*_r, so that χ_fr − A_f η_f = A_f (φ_fd − φ_f) filtered and the
+  approach speed is "A_f × 20 N ≈ 10 mm/s".  The text's "(φ_fr = 0 in (9))" for the approach
+  is available as ``contact_feedforward = 0`` (χ_fr still driven with φ_fd, or there would be
+  no reference at all); it measured more ball lifts (the numbers in :mod:`.settings`).
 * **X*_r (eq. 10-11)** is ``T χ*_r``; its rate (for Y_O) and q̈_r (for the links) are
   backward differences over the 100 Hz dynamics period; q̇_r = J⁻¹ ^O X_r.
 * **Y_m = T (Sec. 4)** and φ_m = θ_m (three motion-space friction forces, eq. 4-5,

@@ -95,8 +95,12 @@ class VDCSettings:
         price of a 3.9 mm transient lag of y behind the unfiltered reference); seed 002 does not
         say how its Y motion started.
     contact_feedforward : float
-        φ_fr of eq. 9 as this fraction of the desired wrench φ_fd (0: the paper's approach "φ_fr = 0 in
-        (9)", the force then built by the velocity error and d̂; 1: the full feed-forward).
+        φ_fr of eq. 9 as this fraction of the desired wrench φ_fd.  1 (CHOSEN): eq. 9 as printed,
+        φ_fr the required contact wrench at all times; 0: the text's "(φ_fr = 0 in (9))" for the
+        approach read as always, the force then built only by the velocity error and d̂.  Measured
+        with 0 against 1: balls off after touch-down 23 against 11 samples (Fig. 2), 17 against 3
+        (Figs. 3-4); first touch → all three on the 5.5° plate 9.72 s against 8.98 s; the approach
+        speed is A_f·F_d either way (d̂ takes up the feed-forward before touch-down).
     """
 
     name: str = "fig3"
@@ -118,7 +122,7 @@ class VDCSettings:
     coulomb_velocity_rad_s: tuple = (0.05,) * 6
     coulomb_on_required: bool = True
     reference_filter_s: float = 0.3
-    contact_feedforward: float = 0.0
+    contact_feedforward: float = 1.0
 
     def __post_init__(self) -> None:
         for name in ("lambda_per_s", "a_f", "c_f_per_s", "c_m_per_s"):
