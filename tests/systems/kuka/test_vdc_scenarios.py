@@ -40,7 +40,7 @@ def test_approach_speed_is_a_f_times_the_desired_force(approach):
     late = t > 0.5  # after the start transient (filters from rest, C_f = 8 /s)
     speed = -np.polyfit(t[late], z[late], 1)[0]
     want = GAIN_SETS["fig2"].a_f[0] * 20.0
-    # measured: 9.82 mm/s against 10.0
+    # measured: 9.88 mm/s against 10.0
     assert abs(speed - want) < 0.05 * want, speed
 
 
@@ -50,11 +50,11 @@ def test_virtual_power_identity_and_split_on_every_sample(approach):
     rec = approach.log.controller
     scale = np.maximum(rec["vpf_scale"], 1e-12)
     worst = float(np.max(np.abs(rec["vpf_residual"]) / scale))
-    # measured: 2.3e-13 of the largest cut's |p| (the sum: 2.1e-13)
-    assert worst < 1e-12, worst
-    assert np.max(np.abs(rec["vpf_identity"]) / scale) < 1e-12
-    # measured: 8.5e-14 N m against torques up to 42 N m
-    assert np.max(rec["split_error_n_m"]) < 1e-12
+    # measured: 4.1e-15 of the largest cut's |p| (the sum over subsystems: 8.9e-15)
+    assert worst < 5e-14, worst
+    assert np.max(np.abs(rec["vpf_identity"]) / scale) < 5e-14
+    # measured: 8.5e-14 N m against torques up to 30 N m
+    assert np.max(rec["split_error_n_m"]) < 5e-13
     assert np.all(np.isfinite(rec["vpf_sum"]))
 
 
