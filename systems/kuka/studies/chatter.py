@@ -9,7 +9,7 @@ from a 4 mm gap (touch-down within 1 s) for 6 s at 20 N, and the run *chatters* 
 over its last 2 s,
 
 * the true normal force (the sum of the balls' ``mj_contactForce``) has a standard
-  deviation above 2 N (10 % of F_d; the quiet runs measure 0.5-1.1 N), or
+  deviation above 2 N (10 % of F_d; the quiet runs measure 0.7-1.3 N), or
 * a ball is off the plate in more than 10 % of the samples, or the run is not finite.
 
 The threshold is the first chattering multiplier (with the last quiet one below it);
@@ -34,7 +34,8 @@ k_J (all joints)      300, 800, 200, 100, 100, 60  ×2           ×3            
 So the paper's A_f and C_f of the force direction sit at about half their chatter
 thresholds on this plant, as Remark 4.1 says; those of the moment directions at one
 half to two thirds (the moment loop chatters as the end-effector rocking between ball
-pairs: a ball off in 72-74 % of the window at ×2).
+pairs: a ball off in 66 % of the window at ×2 of A_f).  The same multipliers were measured
+with ``contact_feedforward`` 0 and 1.
 """
 
 from __future__ import annotations

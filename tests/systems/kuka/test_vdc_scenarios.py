@@ -158,8 +158,8 @@ def test_chatter_threshold_of_the_force_gain():
 def test_fig3_with_a_wrong_model(monkeypatch):
     """Priors off by 20 % (masses and moments ×1.2, friction ×0.8, offsets zero), adaptation on.
 
-    Measured: approach 9.20 mm/s, steady |F − 40 N| 3.24 N, |F − 40 N| during the move 18.3 %,
-    x/y errors 0.28/4.1 mm, every estimate inside its bounds.
+    Measured: approach 9.31 mm/s, steady |F − 40 N| 3.13 N, |F − 40 N| during the move 21.1 %,
+    x/y errors 0.11/4.1 mm, 109 samples with a ball off, every estimate inside its bounds.
     """
     import systems.kuka.controllers.vdc as vdc_pkg
 
