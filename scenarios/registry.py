@@ -12,7 +12,7 @@ import importlib
 from scenarios.system import Scenario, System
 
 #: One package per system (``systems/<name>/``), in the order ``list`` shows them.
-SYSTEM_PACKAGES = ("systems.boom", "systems.cart_arm", "systems.crane", "systems.pendulum")
+SYSTEM_PACKAGES = ("systems.boom", "systems.cart_arm", "systems.crane", "systems.pendulum", "systems.slider_crank")
 
 
 def _load() -> tuple[dict[str, System], dict[str, Scenario]]:

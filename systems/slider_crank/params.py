@@ -12,8 +12,10 @@ at the field and in ``docs/slider_crank.md``:
 * **Damping.** ε1 = C_x/(ρA ω_T), ε2 = C_y/(ρA ω_T), ε3 = C_ψ/(ρA ω_T)
   (Sec. 2.2) are dimensionless.  ε2 = 0.2 is a viscous force per length
   C_y v_t proportional to the rod's mass: mass-proportional damping with
-  α = ε2 ω_T = 693 1/s, i.e. modal damping ζ_n = α/(2 ω_n) ≈ 0.1/n²
-  (ζ1 = 0.100, ζ2 = 0.025, ζ3 = 0.011); :attr:`DampingParams.rayleigh_alpha_1_s`.
+  α = ε2 ω_T = 693 1/s, i.e. modal damping α/(2 ω_n) ≈ 0.1/n²; ε3 adds
+  ε3 π²/2 = 0.0049 to every mode: ζ1 = 0.105, ζ2 = 0.030, ζ3 = 0.016
+  (:meth:`DampingParams.modal_damping_ratio`).  ε1 (axial) acts on the
+  axial motion, which the model recovers quasi-statically (no axial DOF).
 * **Crank.** The paper's crank is a uniform bar of mass M2 rotating about O:
   T2 = M2 r² θ_t²/6 (eq. A20).
 * **Gravity.** None: the paper's equations have no gravity term (a
@@ -26,9 +28,10 @@ import dataclasses
 import math
 from dataclasses import dataclass, field
 
-#: Physics time step (s): resolves the rod's first three modes (551-4965 Hz) with
-#: ≥ 40 steps per period of the third and keeps the tuned chain explicit-stable.
-TIMESTEP_S = 5e-6
+#: Physics time step (s): 80 steps per period of the rod's third mode (4874 Hz), the tuned chain explicit-stable
+#: (max ω Δt = 0.5) and the loop closure (solref 2 Δt) stiff enough for a gap below 1 µm under the ~800 N
+#: inertia force at B (measured 0.3 µm; 5 µs gives 1.2 µm, 4 µs 0.75 µm).
+TIMESTEP_S = 2.5e-6
 #: Control period of the drive's speed/position loop (s): 20 kHz, typical of a
 #: servo drive's current loop rate, 5.8 samples per period of the rod's first mode.
 CONTROL_PERIOD_S = 5e-5
@@ -209,10 +212,16 @@ class DampingParams:
         """α = C_y/(ρA) = ε2 ω_T (1/s): the transverse damping as mass-proportional damping."""
         return self.epsilon_transverse * rod.omega_t_rad_s
 
-    def modal_damping_ratios(self, rod: RodParams, omega_rad_s) -> list[float]:
-        """ζ_n = α/(2 ω_n) of the rod's bending modes at ``omega_rad_s`` (-)."""
-        alpha = self.rayleigh_alpha_1_s(rod)
-        return [alpha / (2.0 * float(w)) for w in omega_rad_s]
+    def modal_damping_ratio(self, rod: RodParams, omega_rad_s: float) -> float:
+        """ζ of a bending mode at ``omega_rad_s``: ε2 ω_T/(2ω) + ε3 π²/2 (-).
+
+        The transverse term C_y v_t is mass-proportional (α = ε2 ω_T).  The
+        rotation term: in eq. 13e, ζ²Ψ̈ + ε3 Ψ̇ + ... (eq. 3e times ζ²), with
+        Ψ_m slaved to its bending mode (Ψ_m ≈ mπ g_m) dissipates ε3 (mπ)² ġ_m²,
+        a damping ε3 (mπ)² ω_T on a mode of frequency ≈ m² ω_T: ζ = ε3 π²/2 for
+        every mode (0.0049).  ζ1 = 0.105, ζ2 = 0.030, ζ3 = 0.016.
+        """
+        return self.rayleigh_alpha_1_s(rod) / (2.0 * float(omega_rad_s)) + self.epsilon_rotation * math.pi**2 / 2.0
 
 
 @dataclass(frozen=True)

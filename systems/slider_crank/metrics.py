@@ -1,0 +1,96 @@
+"""Metrics of the slider-crank runs, from the logged series (SI in; keys name their units)."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from systems.slider_crank.params import SliderCrankParams
+
+
+def _common(series: dict) -> dict:
+    gap = series["loop_gap"]
+    return {"max_loop_gap_um": float(np.max(gap)) * 1e6, "peak_torque_n_m": float(np.max(np.abs(series["torque"]))),
+            "peak_i_q_a": float(np.max(np.abs(series["i_q"]))),
+            "finite": bool(np.all(np.isfinite(series["theta"])) and np.all(np.isfinite(series["v_mid"])))}
+
+
+def peak_decay(t_s: np.ndarray, y: np.ndarray) -> tuple[float, float, int]:
+    """(decay rate σ 1/s, damped frequency Hz, peaks used) of a free oscillation, from its |peaks|.
+
+    Local maxima of |y| (half periods) are fitted by ln|y_k| = c - σ t_k; the
+    frequency is half the inverse of the mean peak spacing.  Peaks below
+    1e-6 of the first are left out (numerical floor).
+    """
+    a = np.abs(y)
+    idx = np.nonzero((a[1:-1] > a[:-2]) & (a[1:-1] >= a[2:]))[0] + 1
+    if len(idx) < 3:
+        return math.nan, math.nan, len(idx)
+    idx = idx[a[idx] > 1e-6 * a[idx[0]]]
+    if len(idx) < 3:
+        return math.nan, math.nan, len(idx)
+    # parabolic refinement of each peak's time and height (the sampling is ~36 samples per period)
+    tk, yk = [], []
+    dt = float(t_s[1] - t_s[0])
+    for i in idx:
+        y0, y1, y2 = np.log(a[i - 1]), np.log(a[i]), np.log(a[i + 1])
+        den = y0 - 2 * y1 + y2
+        off = 0.5 * (y0 - y2) / den if den != 0 else 0.0
+        tk.append(t_s[i] + off * dt)
+        yk.append(y1 - 0.25 * (y0 - y2) * off)
+    slope = np.polyfit(tk, yk, 1)[0]
+    return float(-slope), float(0.5 / np.mean(np.diff(tk))), len(idx)
+
+
+def constant_speed_metrics(series: dict, *, params: SliderCrankParams, speed: float) -> dict:
+    """Steady deflection against the quasi-static estimate, g1/f1, the start transient's decay."""
+    from systems.slider_crank.reference import quasi_static_midspan
+
+    tau, l = series["tau"], params.rod.length_m
+    period_tau = 2 * math.pi / speed
+    steady = tau >= tau[-1] - 2 * period_tau
+    out = _common(series)
+    _, v_qs = quasi_static_midspan(params, speed * params.omega_t_rad_s)
+    out["peak_v_mid_over_l"] = float(np.max(np.abs(series["v_mid"][steady]))) / l
+    out["quasi_static_v_mid_over_l"] = float(np.max(np.abs(v_qs))) / l
+    out["peak_g1"] = float(np.max(np.abs(series["g1"][steady])))
+    out["peak_f1"] = float(np.max(np.abs(series["f1"][steady])))
+    out["g1_over_f1"] = out["peak_g1"] / out["peak_f1"] if out["peak_f1"] > 0 else math.nan
+    out["peak_h"] = float(np.max(np.abs(series["h"][steady])))
+    out["peak_g2_over_g1"] = float(np.max(np.abs(series["g2"][steady]))) / out["peak_g1"]
+    out["peak_g3_over_g1"] = float(np.max(np.abs(series["g3"][steady]))) / out["peak_g1"]
+    # The start transient: g1(t) - g1(t + one crank period) removes the periodic steady response.
+    t = series["t"]
+    shift = int(round(period_tau / params.omega_t_rad_s / (t[1] - t[0])))
+    window = tau[: len(tau) - shift] <= period_tau
+    if shift < len(t) and window.sum() > 20:
+        trans = series["g1"][: len(t) - shift][window] - series["g1"][shift:][window]
+        sigma, freq, peaks = peak_decay(t[: len(t) - shift][window], trans)
+        out["transient_decay_1_s"], out["transient_freq_hz"], out["transient_peaks"] = sigma, freq, peaks
+    return out
+
+
+def trapezoid_metrics(series: dict, *, params: SliderCrankParams, taus: tuple[float, float, float]) -> dict:
+    """θ at τ = 150, the ramps' and the residual vibration's amplitudes, the free decay after τ3."""
+    tau, g1, t = series["tau"], series["g1"], series["t"]
+    t1, t2, t3 = taus
+    out = _common(series)
+    out["theta_at_tau150_rad"] = float(np.interp(150.0, tau, series["theta"]))
+    out["theta_ref_at_tau150_rad"] = float(np.interp(150.0, tau, series["theta_ref"]))
+
+    def peak(a, b):
+        sel = (tau >= a) & (tau <= b)
+        return float(np.max(np.abs(g1[sel]))) if sel.any() else math.nan
+
+    # Windows fixed in τ (case 1's ramps), so that both cases are compared over the same interval.
+    out["peak_g1_tau_0_40"] = peak(0.0, 40.0)
+    out["peak_g1_tau_110_150"] = peak(110.0, 150.0)
+    out["peak_g1_residual"] = peak(t3, t3 + 20.0)
+    free = tau >= t3 + 2.0
+    if free.sum() > 20:
+        sigma, freq, peaks = peak_decay(t[free], g1[free])
+        out["decay_rate_1_s"], out["decay_freq_hz"], out["decay_peaks"] = sigma, freq, peaks
+        w_d = 2 * math.pi * freq
+        out["decay_zeta1"] = sigma / math.hypot(sigma, w_d) if math.isfinite(sigma) else math.nan
+    return out

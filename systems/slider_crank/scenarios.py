@@ -1,0 +1,69 @@
+"""The slider-crank's scenarios (seed 003, Sec. 4.1): the crank's prescribed motions.
+
+``slider-crank-constant-speed`` (Fig. 6): dθ/dτ = 0.2 (693 rad/s) from θ = 0,
+rod undeformed at rest relative to the rigid motion (the paper's
+q(0) = 0, q̇(0) = [0.2 0 ...]).  ``slider-crank-trapezoid`` (Fig. 7): the
+trapezoidal speed 0 → 0.2 → 0, ``case`` 1 (40, 110, 150) or 2 (50, 100, 150),
+from rest.  Both last ``duration_tau`` (300: 86.6 ms) and may add the 49 N
+disturbance on the slider (50 ≤ τ ≤ 200).
+"""
+
+from __future__ import annotations
+
+from functools import partial
+
+import numpy as np
+
+from scenarios.system import Setup
+from systems.slider_crank.params import SliderCrankParams
+
+
+def disturbance_force(params: SliderCrankParams):
+    """``t_s -> F`` (N): F on the slider while start_tau ≤ ω_T t ≤ end_tau (Sec. 4.2.1)."""
+    dist, wt = params.disturbance, params.omega_t_rad_s
+
+    def force(t_s: float) -> float:
+        return dist.force_n if dist.start_tau <= wt * t_s <= dist.end_tau else 0.0
+
+    return force
+
+
+def _setup(config, trajectory, duration_tau: float, disturbance: bool, metrics, theta_dot0: float) -> Setup:
+    from systems.slider_crank.controllers import ReferenceRecorder
+    from systems.slider_crank.plant import SliderCrankPlant
+    from systems.slider_crank.sensors import SliderCrankSensors
+
+    params = SliderCrankParams()
+    plant = SliderCrankPlant(params, segments=config.plant.segments, timestep_s=config.plant.timestep_s,
+                             current_loop=config.plant.current_loop, prescribed=trajectory,
+                             disturbance=disturbance_force(params) if disturbance else None)
+    plant.reset(0.0, theta_dot0)
+    sensors = SliderCrankSensors(plant, np.random.default_rng(config.seed))
+    info = {"open_loop": True, "omega_t_rad_s": params.omega_t_rad_s, "duration_tau": duration_tau,
+            "rod_frequencies_hz": [float(f) for f in plant.tuning.frequencies_hz[:3]],
+            "fe_frequencies_hz": [float(f) for f in plant.tuning.targets.frequencies_hz],
+            "rod_damping_ratios": [float(z) for z in plant.tuning.damping_ratios[:3]]}
+    return Setup(plant, sensors, ReferenceRecorder(trajectory), duration_tau / params.omega_t_rad_s, "open-loop",
+                 metrics, info=info)
+
+
+def constant_speed(config) -> Setup:
+    """``slider-crank-constant-speed`` (:class:`systems.slider_crank.options.ConstantSpeedOptions`)."""
+    from systems.slider_crank.metrics import constant_speed_metrics
+    from systems.slider_crank.trajectories import ConstantSpeed
+
+    o, params = config.options, SliderCrankParams()
+    trajectory = ConstantSpeed(o.speed, params.omega_t_rad_s)
+    metrics = partial(constant_speed_metrics, params=params, speed=o.speed)
+    return _setup(config, trajectory, o.duration_tau, o.disturbance, metrics, o.speed * params.omega_t_rad_s)
+
+
+def trapezoid(config) -> Setup:
+    """``slider-crank-trapezoid`` (:class:`systems.slider_crank.options.TrapezoidOptions`)."""
+    from systems.slider_crank.metrics import trapezoid_metrics
+    from systems.slider_crank.trajectories import Trapezoid
+
+    o, params = config.options, SliderCrankParams()
+    trajectory = Trapezoid(*o.taus, omega_t_rad_s=params.omega_t_rad_s)
+    metrics = partial(trapezoid_metrics, params=params, taus=o.taus)
+    return _setup(config, trajectory, o.duration_tau, o.disturbance, metrics, 0.0)

@@ -1,0 +1,1 @@
+"""Studies of the slider-crank: the paper's figures from the runs."""
