@@ -15,10 +15,11 @@ module              what
 ``sensors``         crank encoder and its differenced speed
 ``trajectories``    constant and trapezoidal crank speed (Sec. 4.1)
 ``reference``       rigid kinematics and the rod's quasi-static deflection
-``controllers``     the open-loop drive (records the reference)
+``controllers``     the open-loop drive (records the reference), the one-mode
+                    model and the reaching-law VSC laws (eqs. 28, 30-32)
 ``options``         plant and scenario options
 ``signals``         the signal table, CLI summary, body entities
-``scenarios``       constant speed and trapezoid (Figs. 6, 7)
+``scenarios``       constant speed, trapezoid (Figs. 6, 7), VSC speed/track (Figs. 8-11)
 ``metrics``         steady deflection, g1/f1, decay, θ(τ = 150)
 ``linear``          the ``eig`` case ``slider-crank-rod``
 ==================  =====================================================
@@ -27,7 +28,7 @@ module              what
 from __future__ import annotations
 
 from scenarios.system import Linearization, Scenario, System, lazy
-from systems.slider_crank.options import ConstantSpeedOptions, SliderCrankPlantOptions, TrapezoidOptions
+from systems.slider_crank.options import ConstantSpeedOptions, SliderCrankPlantOptions, TrapezoidOptions, VscOptions
 from systems.slider_crank.signals import BODY_ENTITIES, BODY_PATTERNS, METRICS, SIGNALS
 
 _SCENARIOS = "systems.slider_crank.scenarios"
@@ -42,8 +43,12 @@ SYSTEM = System(
                  lazy(_SCENARIOS, "constant_speed"), ConstantSpeedOptions, closed_loop=False),
         Scenario("slider-crank-trapezoid", "crank speed 0 → 0.2 → 0 (dθ/dτ), case 1 or 2, τ ≤ 300 (Fig. 7)",
                  lazy(_SCENARIOS, "trapezoid"), TrapezoidOptions, closed_loop=False),
+        Scenario("slider-crank-vsc-speed", "integral VSC (eq. 30) holds dθ/dτ = 0.2, option disturbance (Figs. 8-9)",
+                 lazy(_SCENARIOS, "vsc_speed"), VscOptions),
+        Scenario("slider-crank-vsc-track", "VSC tracking (eq. 31) of case 1's trapezoid, option disturbance (Figs. 10-11)",
+                 lazy(_SCENARIOS, "vsc_track"), VscOptions),
     ),
-    controllers=("open-loop",),
+    controllers=("vsc",),
     plant_options=SliderCrankPlantOptions,
     settings=lazy("systems.slider_crank.controllers", "settings"),
     body_entities=BODY_ENTITIES,

@@ -17,7 +17,8 @@ def build(closed_loop: bool) -> dict:
     from systems.slider_crank.plant import SliderCrankPlant
 
     if closed_loop:
-        raise ValueError("slider-crank-rod has no closed-loop case (the VSC controllers are not implemented)")
+        raise ValueError("slider-crank-rod has no closed-loop case: the VSC laws carry an integral and a "
+                         "time-varying reference, not a static law at an equilibrium")
     plant = SliderCrankPlant()
     plant.reset(0.0, 0.0)
     plant.start()

@@ -94,3 +94,53 @@ def trapezoid_metrics(series: dict, *, params: SliderCrankParams, taus: tuple[fl
         w_d = 2 * math.pi * freq
         out["decay_zeta1"] = sigma / math.hypot(sigma, w_d) if math.isfinite(sigma) else math.nan
     return out
+
+
+def _vsc_common(series: dict) -> dict:
+    out = _common(series)
+    i_q, s = series["i_q"], series["s"]
+    out["rms_i_q_a"] = float(np.sqrt(np.mean(i_q**2)))
+    # chattering: the sample-to-sample part of i_q, and how often S leaves the boundary layer (sat = sgn there)
+    out["rms_i_q_step_a"] = float(np.sqrt(np.mean(np.diff(i_q) ** 2)))
+    out["max_abs_s"] = float(np.max(np.abs(s)))
+    return out
+
+
+def vsc_speed_metrics(series: dict, *, params: SliderCrankParams, speed: float, boundary: float) -> dict:
+    """Steady speed error (of the 0.2), deflection, chattering of the speed VSC."""
+    tau, l = series["tau"], params.rod.length_m
+    w_d = speed * params.omega_t_rad_s
+    out = _vsc_common(series)
+    steady = tau >= 100.0
+    err = (series["theta_dot"] - w_d) / w_d
+    out["speed_error_pct"] = 100.0 * float(abs(np.mean(err[steady])))
+    out["max_speed_error_pct"] = 100.0 * float(np.max(np.abs(err[tau >= 20.0])))
+    period_tau = 2 * math.pi / speed
+    last = tau >= tau[-1] - 2 * period_tau
+    out["peak_v_mid_over_l"] = float(np.max(np.abs(series["v_mid"][last]))) / l
+    out["peak_g1"] = float(np.max(np.abs(series["g1"][last])))
+    out["s_outside_boundary_fraction"] = float(np.mean(np.abs(series["s"]) > boundary))
+    return out
+
+
+def vsc_track_metrics(series: dict, *, params: SliderCrankParams, taus: tuple[float, float, float],
+                      boundary: float) -> dict:
+    """Tracking error of the trapezoid, deflection, residual vibration, chattering."""
+    tau = series["tau"]
+    out = _vsc_common(series)
+    err = series["theta"] - series["theta_ref"]
+    out["max_tracking_error_rad"] = float(np.max(np.abs(err)))
+    out["rms_tracking_error_rad"] = float(np.sqrt(np.mean(err**2)))
+    out["final_tracking_error_rad"] = float(err[-1])
+    out["theta_at_tau150_rad"] = float(np.interp(150.0, tau, series["theta"]))
+    g1 = series["g1"]
+
+    def peak(a, b):
+        sel = (tau >= a) & (tau <= b)
+        return float(np.max(np.abs(g1[sel]))) if sel.any() else math.nan
+
+    out["peak_g1_tau_0_40"] = peak(0.0, 40.0)
+    out["peak_g1_tau_110_150"] = peak(110.0, 150.0)
+    out["peak_g1_residual"] = peak(taus[2], taus[2] + 20.0)
+    out["s_outside_boundary_fraction"] = float(np.mean(np.abs(series["s"]) > boundary))
+    return out

@@ -146,7 +146,16 @@ def build_spec(config: SliderCrankModelConfig) -> tuple[mujoco.MjSpec, PinnedTun
                     objname="crank")
     spec.add_sensor(name="crank_rate", type=mujoco.mjtSensor.mjSENS_JOINTVEL, objtype=mujoco.mjtObj.mjOBJ_JOINT,
                     objname="crank")
+    # The strain gauges beside midspan read the hinge angles there (the element's integrated curvature).
+    for k in gauge_hinges(config.segments):
+        spec.add_sensor(name=f"gauge_{k}", type=mujoco.mjtSensor.mjSENS_JOINTPOS, objtype=mujoco.mjtObj.mjOBJ_JOINT,
+                        objname=ROD.hinge(k))
     return spec, tuning
+
+
+def gauge_hinges(segments: int) -> tuple[int, int]:
+    """The two hinges beside midspan that carry strain gauges (N/2 and N/2 + 1)."""
+    return segments // 2, segments // 2 + 1
 
 
 def build_model(config: SliderCrankModelConfig) -> tuple[mujoco.MjModel, PinnedTuning]:

@@ -99,3 +99,22 @@ class TrapezoidOptions:
     @property
     def taus(self) -> tuple[float, float, float]:
         return TRAPEZOID_CASES[self.case]
+
+
+@dataclass(frozen=True)
+class VscOptions:
+    """``slider-crank-vsc-speed`` / ``-vsc-track`` (Sec. 4.2, Figs. 8-11).
+
+    Attributes
+    ----------
+    disturbance : bool
+        F = 49 N on the slider for 50 ≤ τ ≤ 200 (Figs. 9, 11).
+    duration_tau : float
+    """
+
+    disturbance: bool = False
+    duration_tau: float = 300.0
+
+    def __post_init__(self) -> None:
+        _check_bool("disturbance", self.disturbance)
+        _check_range("duration_tau", self.duration_tau, 1.0, 2000.0)

@@ -67,3 +67,50 @@ def trapezoid(config) -> Setup:
     trajectory = Trapezoid(*o.taus, omega_t_rad_s=params.omega_t_rad_s)
     metrics = partial(trapezoid_metrics, params=params, taus=o.taus)
     return _setup(config, trajectory, o.duration_tau, o.disturbance, metrics, 0.0)
+
+
+def _vsc_setup(config, trajectory, gains, mode: str, metrics, theta_dot0: float) -> Setup:
+    from systems.slider_crank.controllers.vsc import VSCController
+    from systems.slider_crank.plant import SliderCrankPlant
+    from systems.slider_crank.sensors import SliderCrankSensors
+
+    o, params = config.options, SliderCrankParams()
+    plant = SliderCrankPlant(params, segments=config.plant.segments, timestep_s=config.plant.timestep_s,
+                             current_loop=config.plant.current_loop,
+                             disturbance=disturbance_force(params) if o.disturbance else None)
+    plant.reset(0.0, theta_dot0)
+    sensors = SliderCrankSensors(plant, np.random.default_rng(config.seed))
+    tuning = plant.tuning
+    controller = VSCController(params, gains, trajectory, mode,
+                               omega1_rad_s=2 * np.pi * float(tuning.targets.frequencies_hz[0]),
+                               zeta1=float(tuning.damping_ratios[0]))
+    info = {"gains": gains.name, "omega_t_rad_s": params.omega_t_rad_s, "duration_tau": o.duration_tau,
+            "disturbance": o.disturbance}
+    return Setup(plant, sensors, controller, o.duration_tau / params.omega_t_rad_s, config.controller, metrics,
+                 info=info)
+
+
+def vsc_speed(config) -> Setup:
+    """``slider-crank-vsc-speed``: eq. 30 holds dθ/dτ = 0.2 from the Fig. 6 start (Figs. 8, 9)."""
+    from systems.slider_crank.controllers.vsc import SPEED_GAINS
+    from systems.slider_crank.metrics import vsc_speed_metrics
+    from systems.slider_crank.trajectories import ConstantSpeed
+
+    params = SliderCrankParams()
+    trajectory = ConstantSpeed(0.2, params.omega_t_rad_s)
+    metrics = partial(vsc_speed_metrics, params=params, speed=0.2, boundary=SPEED_GAINS.boundary)
+    return _vsc_setup(config, trajectory, SPEED_GAINS, "speed", metrics, 0.2 * params.omega_t_rad_s)
+
+
+def vsc_track(config) -> Setup:
+    """``slider-crank-vsc-track``: eq. 31 tracks case 1's trapezoid from rest (Figs. 10, 11)."""
+    from systems.slider_crank.controllers.vsc import TRACK_GAINS
+    from systems.slider_crank.metrics import vsc_track_metrics
+    from systems.slider_crank.options import TRAPEZOID_CASES
+    from systems.slider_crank.trajectories import Trapezoid
+
+    params = SliderCrankParams()
+    taus = TRAPEZOID_CASES[1]
+    trajectory = Trapezoid(*taus, omega_t_rad_s=params.omega_t_rad_s)
+    metrics = partial(vsc_track_metrics, params=params, taus=taus, boundary=TRACK_GAINS.boundary)
+    return _vsc_setup(config, trajectory, TRACK_GAINS, "track", metrics, 0.0)

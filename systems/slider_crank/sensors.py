@@ -3,9 +3,12 @@
 The encoder (``encoder`` sensor of the model) is quantised to
 ``counts_per_rev``; the speed is the encoder's difference quotient over the
 control period (what a drive computes), the first sample's from the exact
-``crank_rate`` sensor (the drive's initial speed is known).  The rod's
-modal estimate for the VSC controllers is not measured here: the paper's
-controller reads the model state; stage 4 (not done) would add strain gauges.
+``crank_rate`` sensor (the drive's initial speed is known).
+
+Two strain gauges on the rod's surface beside midspan (hinges N/2, N/2 + 1,
+at ξ_k) read the bending strain ε_k = (d/2) κ_k, κ_k = (hinge angle)/h the
+element's curvature.  The first mode's estimate: with v = l g Y1,
+κ = -(√2 π²/l) g sin πξ, so g = -l Σκ_k / (√2 π² Σ sin πξ_k).
 """
 
 from __future__ import annotations
@@ -24,6 +27,8 @@ class Measurement(NamedTuple):
     t_s: float
     theta_rad: float
     theta_dot_rad_s: float
+    strain: tuple[float, float]
+    g1: float
 
 
 class SliderCrankSensors:
@@ -45,6 +50,17 @@ class SliderCrankSensors:
         self._enc = int(model.sensor_adr[model.sensor("encoder").id])
         self._rate = int(model.sensor_adr[model.sensor("crank_rate").id])
         self._last: tuple[float, float] | None = None
+        from systems.slider_crank.model import gauge_hinges
+
+        layout = plant.tuning.layout
+        hinges = gauge_hinges(layout.segments)
+        self._gauges = [int(model.sensor_adr[model.sensor(f"gauge_{k}").id]) for k in hinges]
+        self._strain_per_rad = 0.5 * plant.params.rod.diameter_m / layout.h
+        xi = layout.hinge_positions_m[[k - 1 for k in hinges]] / layout.flexible_length_m
+        length = plant.params.rod.length_m
+        # g = -l Σκ / (√2 π² Σ sin πξ), κ = ε / (d/2)
+        self._g_per_strain = -length / (0.5 * plant.params.rod.diameter_m) / (math.sqrt(2) * math.pi**2
+                                                                           * float(np.sum(np.sin(math.pi * xi))))
 
     def sample(self, t_s: float, data) -> Measurement:
         theta = data.sensordata.item(self._enc)
@@ -55,4 +71,5 @@ class SliderCrankSensors:
         else:
             rate = (theta - self._last[1]) / (t_s - self._last[0])
         self._last = (float(t_s), float(theta))
-        return Measurement(float(t_s), float(theta), float(rate))
+        strain = tuple(self._strain_per_rad * data.sensordata.item(i) for i in self._gauges)
+        return Measurement(float(t_s), float(theta), float(rate), strain, self._g_per_strain * sum(strain))

@@ -11,7 +11,7 @@ from scenarios.signals import GREY, ORANGE, Metric, Signal, SignalTable
 _CRANK, _ROD, _DRIVE = "Crank", "Rod", "Drive"
 _ANGLE, _RATE = "Crank angle [rad]", "Crank speed [rad/s]"
 _MID, _MODES, _AXIAL, _GAP = "Midspan deflection [mm]", "Modal amplitudes [-]", "Axial [µm]", "Loop gap [µm]"
-_I, _TAU, _F = "q-axis current [A]", "Torque [N m]", "Slider force [N]"
+_I, _TAU = "q-axis current [A]", "Torque [N m]"
 
 SIGNALS = SignalTable(
     (
@@ -29,8 +29,7 @@ SIGNALS = SignalTable(
         Signal("i_q", "A", "q-axis current i_q (prescribed drive: the servo torque / g_r K_t)", tab=_DRIVE, view=_I,
                label="i_q"),
         Signal("torque", "N m", "drive torque on the crank", tab=_DRIVE, view=_TAU, label="torque"),
-        Signal("disturbance", "N", "external force F on the slider along +X", tab=_DRIVE, view=_F, label="F",
-               color=ORANGE),
+        Signal("disturbance", "N", "external force F on the slider along +X"),
         Signal("slider_x", "m", "slider (pin B) position along X from O"),
         Signal("v_mid", "m", "rod's transverse deflection at midspan relative to the chord A-B", tab=_ROD, view=_MID,
                label="v_mid", plot_unit="mm", plot_scale=1e3),
@@ -46,10 +45,15 @@ SIGNALS = SignalTable(
         Signal("psi1", "-", "first rotation modal amplitude, ∫ ψ √2 cos πξ dξ", tab=_ROD, view=_MODES,
                label="psi1 / π", plot_scale=1.0 / 3.141592653589793, color=GREY),
         Signal("axial_force_b", "N", "rod tension at pin B"),
+        Signal("s", "-", "switching function S (eq. 22 speed, eq. 26 tracking)", "controller", optional=True),
+        Signal("u_dimensionless", "-", "control input U = I_q* of eq. 30/31 (dimensionless)", "controller",
+               optional=True),
+        Signal("g1_est", "-", "g1 estimated from the two midspan strain gauges", "controller", tab=_ROD,
+               view=_MODES, label="g1 (gauges)", color=GREY, optional=True),
         Signal("loop_gap", "m", "distance of the rod's end from the slider pin (loop closure)", tab=_ROD, view=_GAP,
                label="gap", plot_unit="µm", plot_scale=1e6),
     ),
-    layout=((_CRANK, (_ANGLE, _RATE)), (_ROD, (_MID, _MODES, _AXIAL, _GAP)), (_DRIVE, (_I, _TAU, _F))),
+    layout=((_CRANK, (_ANGLE, _RATE)), (_ROD, (_MID, _MODES, _AXIAL, _GAP)), (_DRIVE, (_I, _TAU))),
 )
 
 #: The CLI's run summary (a row shows only if the scenario's metrics have it).
@@ -61,6 +65,8 @@ METRICS = (
     Metric("decay_zeta1", "free decay: ζ1 measured", "-"),
     Metric("decay_freq_hz", "free decay: frequency", "Hz"),
     Metric("speed_error_pct", "steady speed error (of 0.2)", "%"),
+    Metric("max_tracking_error_rad", "max tracking error θ - θ_d", "rad"),
+    Metric("rms_i_q_step_a", "chattering: RMS of i_q's sample-to-sample steps", "A"),
     Metric("max_loop_gap_um", "max loop gap", "µm"),
     Metric("peak_torque_n_m", "peak drive torque", "N m"),
     Metric("real_time_factor", "real-time factor", "×"),

@@ -1,9 +1,12 @@
-"""The slider-crank's controllers (no MuJoCo): the open-loop drive of the prescribed-motion runs.
+"""The slider-crank's controllers (no MuJoCo).
 
-``open-loop``: the paper's Sec. 4.1 cases prescribe the crank's motion; the
-plant's servo follows the trajectory and this controller only records the
-reference (its command, i_q* = 0, is ignored by the prescribed drive).
-The VSC controllers of Sec. 3 (eqs. 28, 30, 31) are not implemented yet.
+``vsc`` (:mod:`systems.slider_crank.controllers.vsc`): the reaching-law VSC of
+Sec. 3 on the one-mode model (:mod:`systems.slider_crank.controllers.one_mode`),
+eq. 30 for the speed scenario and eq. 31 for the tracking scenario, each
+with the paper's gains (the scenario picks them).  The open-loop scenarios
+of Sec. 4.1 prescribe the crank's motion instead: the plant's servo follows
+the trajectory and :class:`ReferenceRecorder` only records the reference
+(its command, i_q* = 0, is ignored by the prescribed drive).
 """
 
 from __future__ import annotations
@@ -30,9 +33,9 @@ class ReferenceRecorder:
 
 
 def settings(controller: str, gains: str | None = None) -> None:
-    """The open-loop drive has no settings."""
-    if controller != "open-loop":
-        raise ValueError(f"the slider-crank has one controller, 'open-loop'; got {controller!r}")
-    if gains is not None:
-        raise ValueError(f"the open-loop drive has no gain sets; got {gains!r}")
+    """No run-time settings: each VSC scenario uses the paper's gains for its law (Sec. 4.2.1, 4.2.2)."""
+    if controller != "vsc":
+        raise ValueError(f"the slider-crank has one controller, 'vsc'; got {controller!r}")
+    if gains not in (None, "paper"):
+        raise ValueError(f"unknown gain set {gains!r}; known: paper")
     return None
