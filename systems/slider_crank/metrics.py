@@ -144,3 +144,37 @@ def vsc_track_metrics(series: dict, *, params: SliderCrankParams, taus: tuple[fl
     out["peak_g1_residual"] = peak(taus[2], taus[2] + 20.0)
     out["s_outside_boundary_fraction"] = float(np.mean(np.abs(series["s"]) > boundary))
     return out
+
+
+def gym_spec():
+    """The slider-crank as a Gymnasium env (:class:`scenarios.system.GymSpec`).
+
+    Observation: the sensor record (``theta_rad`` over 64 rad, ``theta_dot_rad_s``
+    over 1024 rad/s, the gauges' strain over 2⁻⁸, ``g1`` over 2⁻⁵) and the
+    reference ``theta_dot_ref`` (rad/s).  Action: ``i_q_ref`` within ±100 A.
+    Cost, on the true state: ((θ̇ - θ̇_d) / 1 % of 693 rad/s)² + (v_mid / (l/1000))².
+    """
+    from scenarios.system import GymSpec
+
+    return GymSpec(
+        scales={"theta_rad": (64.0, "rad"), "theta_dot_rad_s": (1024.0, "rad/s"), "strain_1": (2.0**-8, "-"),
+                "strain_2": (2.0**-8, "-"), "g1": (2.0**-5, "-"), "theta_dot_ref": (1024.0, "rad/s")},
+        reference=gym_reference, cost=gym_cost, command_range=gym_command_range,
+    )
+
+
+def gym_reference(setup):
+    """``t_s -> {theta_dot_ref (rad/s)}`` from the scenario's trajectory."""
+    trajectory = setup.controller.trajectory
+    return lambda t_s: {"theta_dot_ref": float(trajectory(t_s)[1])}
+
+
+def gym_cost(row, action) -> float:
+    """The cost of :func:`gym_spec` (1 at a 1 % speed error or a 0.15 mm midspan deflection)."""
+    w = 0.2 * SliderCrankParams().omega_t_rad_s
+    return ((row["theta_dot"] - row["theta_dot_ref"]) / (0.01 * w)) ** 2 + (row["v_mid"] / 1.524e-4) ** 2
+
+
+def gym_command_range(setup) -> dict:
+    """``i_q_ref`` within ±100 A (the paper's runs need up to 70 A at constant speed)."""
+    return {"i_q_ref": (-100.0, 100.0)}

@@ -22,9 +22,13 @@ pin, B = the rod's end on the slider), with ξ = s/l:
 * ``u_end`` (m) = h l and ``f1`` (-): the axial deformation, *recovered*
   (the MuJoCo rod is axially rigid): the tension N(s) at A, at every hinge
   and at B is the chain's internal force along the chord
-  (``mj_rnePostConstraint``), u(s) = ∫₀ˢ N/EA ds (quasi-static: the axial
-  mode, 4.6 kHz with the piston, is far above the loads), h = u(l)/l,
-  f1 = ∫₀¹ (U - ξ h) Y₁ dξ (eq. 7b, 12);
+  (``mj_rnePostConstraint``), averaged over the physics steps since the
+  last sample, u(s) = ∫₀ˢ N/EA ds (quasi-static: the axial mode, 4.6 kHz
+  with the piston, is far above the loads), h = u(l)/l,
+  f1 = ∫₀¹ (U - ξ h) Y₁ dξ (eq. 7b, 12).  The average matters: the loop
+  closure's stabilisation (solref 2Δt acting on a sub-µm gap) makes the
+  instantaneous constraint force fluctuate by some 400 N about its mean from
+  step to step;
 * ``loop_gap`` (m): distance of ``rod_tip`` from ``slider_pin``.
 """
 
@@ -123,6 +127,8 @@ class SliderCrankPlant:
         self._ea = self.params.rod.axial_stiffness_n
         self._torque = 0.0
         self._force = 0.0
+        self._tension_sum = np.zeros(len(self._cut_bodies))
+        self._tension_count = 0
         self.reset()
 
     # -- state ---------------------------------------------------------------
@@ -135,6 +141,8 @@ class SliderCrankPlant:
             joint.qpos[0], joint.qvel[0] = pose[name]
         self.drive.reset()
         self._torque = self._force = 0.0
+        self._tension_sum = np.zeros(len(self._cut_bodies))
+        self._tension_count = 0
         self._set_inputs(0.0, 0.0)
         mujoco.mj_forward(self.model, self.data)
 
@@ -171,6 +179,10 @@ class SliderCrankPlant:
         """One physics step with ``i_q_ref`` = ``command[0]`` (A) held."""
         self._set_inputs(self.data.time, float(command[0]))
         mujoco.mj_step2(self.model, self.data)
+        # After mj_step2 the kinematics, qacc and the constraint forces are still those of the step's start.
+        mujoco.mj_rnePostConstraint(self.model, self.data)
+        self._tension_sum += self._tension()
+        self._tension_count += 1
         if self.prescribed is not None:
             self._torque = float(sum(self.data.actuator_force[i] for i in self._servo_ids))
         mujoco.mj_step1(self.model, self.data)
@@ -184,11 +196,25 @@ class SliderCrankPlant:
             raise FloatingPointError(f"slider-crank simulation diverged at t={t_s:.6f} s")
 
     # -- measures ------------------------------------------------------------
+    def _tension(self) -> np.ndarray:
+        """Tension (N) at A, the hinges and B from ``cfrc_int`` (after ``mj_rnePostConstraint``)."""
+        d = self.data
+        chord = d.site_xpos[self._tip] - d.site_xpos[self._pin_a]
+        e = chord / np.linalg.norm(chord)
+        # cfrc_int: the force the parent exerts on the body; a tension pulls the outboard part back toward A
+        return -(d.cfrc_int[self._cut_bodies, 3:6] @ e)
+
     def rod_measures(self) -> dict:
         """The rod's chord-relative shape, modal amplitudes and recovered axial deformation (module docstring)."""
         m, d = self.model, self.data
         mujoco.mj_forward(m, d)
-        mujoco.mj_rnePostConstraint(m, d)
+        if self._tension_count:
+            tension = self._tension_sum / self._tension_count
+            self._tension_sum = np.zeros(len(self._cut_bodies))
+            self._tension_count = 0
+        else:  # the first sample: no step yet
+            mujoco.mj_rnePostConstraint(m, d)
+            tension = self._tension()
         length = self.params.rod.length_m
         a, b = d.site_xpos[self._pin_a], d.site_xpos[self._tip]
         chord = b - a
@@ -202,8 +228,6 @@ class SliderCrankPlant:
         k = math.pi
         psi1 = math.sqrt(2.0) * float(np.sum(slope * (np.sin(k * xi[1:]) - np.sin(k * xi[:-1])) / k))
         v_mid = float((d.site_xpos[self._mid] - a) @ normal)
-        force = d.cfrc_int[self._cut_bodies, 3:6]
-        tension = -(force @ e)
         n_grid = np.interp(self._grid, xi, tension)
         u = np.concatenate(([0.0], np.cumsum(0.5 * (n_grid[1:] + n_grid[:-1]) * np.diff(self._grid)))) * length / self._ea
         h = u[-1] / length

@@ -74,7 +74,11 @@ def _vsc_setup(config, trajectory, gains, mode: str, metrics, theta_dot0: float)
     from systems.slider_crank.plant import SliderCrankPlant
     from systems.slider_crank.sensors import SliderCrankSensors
 
+    from dataclasses import replace
+
     o, params = config.options, SliderCrankParams()
+    chosen = config.resolved_settings
+    gains = replace(gains, boundary=chosen.boundary, kappa=chosen.kappa)
     plant = SliderCrankPlant(params, segments=config.plant.segments, timestep_s=config.plant.timestep_s,
                              current_loop=config.plant.current_loop,
                              disturbance=disturbance_force(params) if o.disturbance else None)
@@ -84,7 +88,7 @@ def _vsc_setup(config, trajectory, gains, mode: str, metrics, theta_dot0: float)
     controller = VSCController(params, gains, trajectory, mode,
                                omega1_rad_s=2 * np.pi * float(tuning.targets.frequencies_hz[0]),
                                zeta1=float(tuning.damping_ratios[0]))
-    info = {"gains": gains.name, "omega_t_rad_s": params.omega_t_rad_s, "duration_tau": o.duration_tau,
+    info = {"gains": gains.name, "boundary": gains.boundary, "kappa": gains.kappa, "omega_t_rad_s": params.omega_t_rad_s, "duration_tau": o.duration_tau,
             "disturbance": o.disturbance}
     return Setup(plant, sensors, controller, o.duration_tau / params.omega_t_rad_s, config.controller, metrics,
                  info=info)

@@ -8,7 +8,9 @@ control period (what a drive computes), the first sample's from the exact
 Two strain gauges on the rod's surface beside midspan (hinges N/2, N/2 + 1,
 at ξ_k) read the bending strain ε_k = (d/2) κ_k, κ_k = (hinge angle)/h the
 element's curvature.  The first mode's estimate: with v = l g Y1,
-κ = -(√2 π²/l) g sin πξ, so g = -l Σκ_k / (√2 π² Σ sin πξ_k).
+κ = -(√2 π²/l) g sin πξ, so g = -l Σκ_k / (√2 π² Σ sin πξ_k).  Each gauge adds
+white noise of ``strain_noise`` (0.1 µε, a bridge amplifier's, from the seeded
+generator): 5e-5 of the gauges' 1.7e-3 signal.
 """
 
 from __future__ import annotations
@@ -27,7 +29,8 @@ class Measurement(NamedTuple):
     t_s: float
     theta_rad: float
     theta_dot_rad_s: float
-    strain: tuple[float, float]
+    strain_1: float
+    strain_2: float
     g1: float
 
 
@@ -38,18 +41,22 @@ class SliderCrankSensors:
     ----------
     plant : SliderCrankPlant
     rng : numpy.random.Generator
-        Unused (no noise); kept for the scenarios' common signature.
+        Seeded source of the gauges' noise.
     counts_per_rev : int
         Encoder counts per crank turn (2²⁰, a 20-bit absolute encoder); 0 = exact.
+    strain_noise : float
+        σ of each gauge's white noise (strain, -); 0 = none.
     """
 
-    def __init__(self, plant, rng: np.random.Generator, *, counts_per_rev: int = 2**20) -> None:
+    def __init__(self, plant, rng: np.random.Generator, *, counts_per_rev: int = 2**20,
+                 strain_noise: float = 1e-7) -> None:
         model = plant.model
         self.rng = rng
         self.quantum_rad = 2 * math.pi / counts_per_rev if counts_per_rev else 0.0
         self._enc = int(model.sensor_adr[model.sensor("encoder").id])
         self._rate = int(model.sensor_adr[model.sensor("crank_rate").id])
         self._last: tuple[float, float] | None = None
+        self.strain_noise = float(strain_noise)
         from systems.slider_crank.model import gauge_hinges
 
         layout = plant.tuning.layout
@@ -71,5 +78,8 @@ class SliderCrankSensors:
         else:
             rate = (theta - self._last[1]) / (t_s - self._last[0])
         self._last = (float(t_s), float(theta))
-        strain = tuple(self._strain_per_rad * data.sensordata.item(i) for i in self._gauges)
-        return Measurement(float(t_s), float(theta), float(rate), strain, self._g_per_strain * sum(strain))
+        e1, e2 = (self._strain_per_rad * data.sensordata.item(i) for i in self._gauges)
+        if self.strain_noise:
+            n1, n2 = self.rng.standard_normal(2)
+            e1, e2 = e1 + self.strain_noise * n1, e2 + self.strain_noise * n2
+        return Measurement(float(t_s), float(theta), float(rate), float(e1), float(e2), self._g_per_strain * (e1 + e2))

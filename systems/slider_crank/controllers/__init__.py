@@ -11,7 +11,31 @@ the trajectory and :class:`ReferenceRecorder` only records the reference
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 from systems.slider_crank.params import CONTROL_PERIOD_S
+
+
+@dataclass(frozen=True)
+class VSCSettings:
+    """What a run may change of the VSC laws; the gain rows are the paper's per scenario (Sec. 4.2).
+
+    Attributes
+    ----------
+    boundary : float
+        Δ of eq. 32 (0.5).
+    kappa : float
+        κ of eq. 28 (0.3), in (0, 1).
+    """
+
+    boundary: float = 0.5
+    kappa: float = 0.3
+
+    def __post_init__(self) -> None:
+        if not (isinstance(self.boundary, (int, float)) and self.boundary > 0):
+            raise ValueError(f"boundary must be > 0, got {self.boundary!r}")
+        if not (isinstance(self.kappa, (int, float)) and 0 < self.kappa < 1):
+            raise ValueError(f"kappa must be in (0, 1), got {self.kappa!r}")
 
 
 class ReferenceRecorder:
@@ -32,10 +56,10 @@ class ReferenceRecorder:
         return (0.0,)
 
 
-def settings(controller: str, gains: str | None = None) -> None:
-    """No run-time settings: each VSC scenario uses the paper's gains for its law (Sec. 4.2.1, 4.2.2)."""
+def settings(controller: str, gains: str | None = None) -> VSCSettings:
+    """The paper's Δ and κ (each VSC scenario takes the paper's gain rows for its law, Sec. 4.2.1, 4.2.2)."""
     if controller != "vsc":
         raise ValueError(f"the slider-crank has one controller, 'vsc'; got {controller!r}")
     if gains not in (None, "paper"):
         raise ValueError(f"unknown gain set {gains!r}; known: paper")
-    return None
+    return VSCSettings()

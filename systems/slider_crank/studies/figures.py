@@ -1,9 +1,11 @@
 """The paper's Figs. 6 and 7 from this project's runs: ``python -m systems.slider_crank.studies.figures``.
 
 Writes ``docs/slider_crank_fig6.png`` (constant speed 0.2: f1, g1, ψ1, h,
-V(1/2) against τ) and ``docs/slider_crank_fig7.png`` (trapezoid, cases 1 and
-2: θ, θ̇, f1, g1, ψ1, h, V(1/2)).  Every curve is a run of the scenario
-(no files kept but the PNGs); about 10 s.
+V(1/2) against τ), ``docs/slider_crank_fig7.png`` (trapezoid, cases 1 and
+2: θ, θ̇, f1, g1, ψ1, h, V(1/2)) and ``slider_crank_fig8_9.png``,
+``slider_crank_fig10_11.png`` (the VSC runs without and with the disturbance
+against the open-loop run).  Every curve is a run of the scenario (no files
+kept but the PNGs); about 40 s.
 """
 
 from __future__ import annotations
@@ -71,13 +73,43 @@ def figure7(path: Path) -> None:
     plt.close(fig)
 
 
+def figure_vsc(path: Path, scenario: str, uncontrolled: tuple[str, dict], title: str) -> None:
+    """Controlled (solid, without and with the 49 N disturbance) against the prescribed open-loop run (dashed)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    runs = {"VSC": _series(scenario), "VSC, F = 49 N": _series(scenario, disturbance=True),
+            "uncontrolled": _series(uncontrolled[0], **uncontrolled[1])}
+    panels = [("theta", "(a) θ [rad]"), ("theta_dot_tau", "(b) dθ/dτ"), ("i_q", "(d) i_q [A]"), ("f1", "(e) f1"),
+              ("g1", "(f) g1"), ("psi1", "(g) ψ1"), ("h", "(h) h")]
+    fig, axes = plt.subplots(len(panels), 1, figsize=(7, 11), sharex=True)
+    for (label, s), style in zip(runs.items(), ("-", ":", "--")):
+        s = dict(s, theta_dot_tau=s["theta_dot"] / (s["tau"][1] / s["t"][1]))
+        for ax, (key, name) in zip(axes, panels):
+            ax.plot(s["tau"], s[key], style, lw=0.8, label=label)
+            ax.set_ylabel(name, fontsize=8)
+            ax.grid(alpha=0.3)
+    axes[0].legend(fontsize=7)
+    axes[-1].set_xlabel("τ = ω_T t")
+    fig.suptitle(title, fontsize=9)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--out-dir", type=Path, default=REPO / "docs")
     args = parser.parse_args(argv)
     figure6(args.out_dir / "slider_crank_fig6.png")
     figure7(args.out_dir / "slider_crank_fig7.png")
-    print(f"wrote {args.out_dir / 'slider_crank_fig6.png'} and {args.out_dir / 'slider_crank_fig7.png'}")
+    figure_vsc(args.out_dir / "slider_crank_fig8_9.png", "slider-crank-vsc-speed",
+               ("slider-crank-constant-speed", {}), "Speed VSC, eq. 30 (seed 003 Figs. 8-9)")
+    figure_vsc(args.out_dir / "slider_crank_fig10_11.png", "slider-crank-vsc-track",
+               ("slider-crank-trapezoid", {"case": 1}), "Tracking VSC, eq. 31, case 1 (seed 003 Figs. 10-11)")
+    print(f"wrote the figures to {args.out_dir}")
     return 0
 
 

@@ -55,7 +55,7 @@ def test_constant_speed_deflection_against_the_quasi_static_estimate(constant):
     # the dynamic amplification of the forcing harmonics)
     assert m["quasi_static_v_mid_over_l"] == pytest.approx(8.07e-3, rel=0.01)
     assert m["peak_v_mid_over_l"] == pytest.approx(m["quasi_static_v_mid_over_l"], rel=0.05)
-    assert 200 < m["g1_over_f1"] < 1000  # paper: "about 500"; measured 394
+    assert 200 < m["g1_over_f1"] < 1000  # paper: "about 500"; measured 446
     assert m["peak_g2_over_g1"] < 0.1 and m["peak_g3_over_g1"] < 0.02  # higher modes small (3.2 %, 0.4 %)
     # g1 against the midspan deflection: v(1/2)/l ≈ √2 g1 for a first-mode shape
     assert m["peak_g1"] * math.sqrt(2) == pytest.approx(m["peak_v_mid_over_l"], rel=0.03)

@@ -45,7 +45,7 @@ def test_speed_vsc_holds_the_speed_with_and_without_the_disturbance(speed_runs):
     for dist, r in speed_runs.items():
         m = r.metrics
         assert m["speed_error_pct"] < 1.0  # measured 0.023 % (no F), 0.039 % (F = 49 N)
-        assert m["max_speed_error_pct"] < 1.0  # instantaneous, τ ≥ 20: measured 0.51 %
+        assert m["max_speed_error_pct"] < 1.0  # instantaneous, τ ≥ 20: measured 0.28 %, 0.51 % with F
         assert m["max_loop_gap_um"] < 1.0
         assert m["s_outside_boundary_fraction"] == 0.0  # |S| ≤ 1e-3 ≪ Δ = 0.5: sat never switches
         assert m["rms_i_q_step_a"] < 0.1 * m["rms_i_q_a"]  # chattering: 2.9 A steps on a 38 A RMS current
