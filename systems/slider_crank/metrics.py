@@ -45,7 +45,7 @@ def peak_decay(t_s: np.ndarray, y: np.ndarray) -> tuple[float, float, int]:
 
 def constant_speed_metrics(series: dict, *, params: SliderCrankParams, speed: float) -> dict:
     """Steady deflection against the quasi-static estimate, g1/f1, the start transient's decay."""
-    from systems.slider_crank.reference import quasi_static_midspan
+    from systems.slider_crank.reference import quasi_static_axial, quasi_static_midspan
 
     tau, l = series["tau"], params.rod.length_m
     period_tau = 2 * math.pi / speed
@@ -58,6 +58,12 @@ def constant_speed_metrics(series: dict, *, params: SliderCrankParams, speed: fl
     out["peak_f1"] = float(np.max(np.abs(series["f1"][steady])))
     out["g1_over_f1"] = out["peak_g1"] / out["peak_f1"] if out["peak_f1"] > 0 else math.nan
     out["peak_h"] = float(np.max(np.abs(series["h"][steady])))
+    _, tension_qs, h_qs = quasi_static_axial(params, speed * params.omega_t_rad_s)
+    out["max_tension_b_n"] = float(np.max(series["axial_force_b"][steady]))
+    out["min_tension_b_n"] = float(np.min(series["axial_force_b"][steady]))
+    out["quasi_static_max_tension_b_n"] = float(np.max(tension_qs))
+    out["quasi_static_min_tension_b_n"] = float(np.min(tension_qs))
+    out["quasi_static_peak_h"] = float(np.max(np.abs(h_qs)))
     out["peak_g2_over_g1"] = float(np.max(np.abs(series["g2"][steady]))) / out["peak_g1"]
     out["peak_g3_over_g1"] = float(np.max(np.abs(series["g3"][steady]))) / out["peak_g1"]
     # The start transient: g1(t) - g1(t + one crank period) removes the periodic steady response.

@@ -48,3 +48,27 @@ def quasi_static_midspan(params: SliderCrankParams, omega_rad_s: float, n_angles
     rho = params.rod.mass_per_length_kg_m
     v = np.array([midspan_deflection_linear_load_m(beam, -rho * qa, -rho * qb) for qa, qb in zip(an_a, an_b)])
     return th, v
+
+
+def quasi_static_axial(params: SliderCrankParams, omega_rad_s: float, n_angles: int = 721) -> tuple:
+    """(θ grid, tension at B in N, h = u(l)/l) of the rigid mechanism at constant ω, the rod's own inertia included.
+
+    Forces on the rod at B from the piston: T e + V n (e from A to B, n = z × e).
+    No moment at the pins: l V = ∫₀ˡ x ρA a⊥(x) dx = ρA l² (a⊥_A/6 + a⊥_B/3).
+    The piston (no friction, no F): M4 ẍ_B = -(T e_x + V n_x).  Along the rod,
+    N(x) = T - ρA ∫ₓˡ a∥ ds (a∥ linear between A and B), u(l) = ∫₀ˡ N/EA dx.
+    """
+    th = np.linspace(0.0, 2 * np.pi, n_angles)
+    a_pos, a_acc, b_pos, b_acc = pin_accelerations(params, th, omega_rad_s)
+    chord = b_pos - a_pos
+    l = params.rod.length_m
+    e = chord / np.linalg.norm(chord, axis=1, keepdims=True)
+    n = np.stack([-e[:, 1], e[:, 0]], axis=1)
+    rho = params.rod.mass_per_length_kg_m
+    an_a, an_b = np.sum(a_acc * n, axis=1), np.sum(b_acc * n, axis=1)
+    at_a, at_b = np.sum(a_acc * e, axis=1), np.sum(b_acc * e, axis=1)
+    shear = rho * l * (an_a / 6.0 + an_b / 3.0)
+    tension = (-params.mechanism.piston_mass_kg * b_acc[:, 0] - shear * n[:, 0]) / e[:, 0]
+    # ∫₀ˡ N dx = T l - ρA ∫₀ˡ ∫ₓˡ a∥ ds dx = T l - ρA ∫₀ˡ s a∥(s) ds = T l - ρA l² (a∥_A/6 + a∥_B/3)
+    u_end = (tension * l - rho * l * l * (at_a / 6.0 + at_b / 3.0)) / params.rod.axial_stiffness_n
+    return th, tension, u_end / l

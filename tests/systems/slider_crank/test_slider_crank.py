@@ -64,6 +64,16 @@ def test_constant_speed_deflection_against_the_quasi_static_estimate(constant):
     assert np.max(np.abs(s["theta_dot"] - w)) < 0.01 * w  # the prescribed drive holds the speed
 
 
+def test_recovered_axial_force_and_h_against_the_rigid_mechanism(constant):
+    """The tension at B and h recovered from MuJoCo's internal forces against the rigid mechanism's
+    d'Alembert balance (piston, rod inertia, no moment at the pins; `reference.quasi_static_axial`)."""
+    m = constant.metrics
+    # measured 1080.6 / -592.9 N against 1079.8 / -593.3 N, h 2.402e-4 against 2.410e-4
+    assert m["max_tension_b_n"] == pytest.approx(m["quasi_static_max_tension_b_n"], rel=0.01)
+    assert m["min_tension_b_n"] == pytest.approx(m["quasi_static_min_tension_b_n"], rel=0.01)
+    assert m["peak_h"] == pytest.approx(m["quasi_static_peak_h"], rel=0.02)
+
+
 def test_constant_speed_start_transient_decays_at_the_derived_rate(constant):
     m = constant.metrics
     sigma = P.damping.modal_damping_ratio(P.rod, 2 * math.pi * 550.5) * 2 * math.pi * 550.5  # ζ1 ω1 = 364 1/s
