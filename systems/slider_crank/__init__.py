@@ -27,7 +27,7 @@ module              what
 
 from __future__ import annotations
 
-from scenarios.system import Linearization, Scenario, System, lazy
+from scenarios.system import Linearization, Scenario, SweepDefaults, System, lazy
 from systems.slider_crank.options import ConstantSpeedOptions, SliderCrankPlantOptions, TrapezoidOptions, VscOptions
 from systems.slider_crank.signals import BODY_ENTITIES, BODY_PATTERNS, METRICS, SIGNALS
 
@@ -54,6 +54,8 @@ SYSTEM = System(
     settings=lazy("systems.slider_crank.controllers", "settings"),
     gain_sets=("paper",),
     gym=lazy("systems.slider_crank.metrics", "gym_spec"),
+    # Tuning minimises the rod's first modal amplitude: the paper's aim (steady for the speed law, whole run for tracking).
+    sweep=SweepDefaults(objective="peak_g1"),
     body_entities=BODY_ENTITIES,
     body_patterns=BODY_PATTERNS,
     camera="-z",

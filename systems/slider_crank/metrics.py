@@ -148,6 +148,7 @@ def vsc_track_metrics(series: dict, *, params: SliderCrankParams, taus: tuple[fl
     out["peak_g1_tau_0_40"] = peak(0.0, 40.0)
     out["peak_g1_tau_110_150"] = peak(110.0, 150.0)
     out["peak_g1_residual"] = peak(taus[2], taus[2] + 20.0)
+    out["peak_g1"] = float(np.max(np.abs(g1)))
     out["s_outside_boundary_fraction"] = float(np.mean(np.abs(series["s"]) > boundary))
     return out
 

@@ -75,3 +75,9 @@ def test_strain_gauge_estimate_of_g1():
     s = r.series
     err = np.max(np.abs(s["g1_est"] - s["g1"])) / np.max(np.abs(s["g1"]))
     assert err < 0.02  # measured 0.8 % (higher modes seen by the gauges)
+
+
+def test_speed_vsc_with_the_current_loop_lag():
+    """The FOC current loop as a 2 kHz first-order lag instead of ideal: the law still holds the speed."""
+    m = run(RunConfig("slider-crank-vsc-speed", write=False, record=False, plant={"current_loop": True})).metrics
+    assert m["speed_error_pct"] < 1.0 and m["max_speed_error_pct"] < 1.0  # measured 0.033 %, 0.57 %
