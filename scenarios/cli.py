@@ -26,7 +26,7 @@ Commands (stable; tests and tooling rely on them):
     scenario's own that leaves metrics null says so in one warning line.
 ``export RUN_DIR --format mat|parquet [--out FILE]``
     A run as ``RUN_DIR/timeseries.mat`` (Matlab) or ``.parquet`` (pandas) (:mod:`scenarios.export`).
-``eig SYSTEM [--closed-loop] [--json]``
+``eig SYSTEM [--closed-loop] [--segments N] [--json]``
     Eigenvalues of the MuJoCo model linearised by finite differences
     (:mod:`scenarios.linearize`), open loop or with the linear controller.
 ``parameters SCENARIO``
@@ -157,6 +157,8 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("eig", help="eigenvalues of the linearised MuJoCo model")
     p.add_argument("name", metavar="SYSTEM", help="linearisation case (see `list`)")
     p.add_argument("--closed-loop", action="store_true", help="with the system's linear controller")
+    p.add_argument("--segments", type=int, default=None,
+                   help="segments per flexible link, for a case that has them (default: the plant's)")
     p.add_argument("--json", action="store_true", help="print JSON")
 
     p = sub.add_parser("parameters", help="the names a sweep or a tune may vary on a scenario")

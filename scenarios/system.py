@@ -142,7 +142,10 @@ class Linearization:
     with ``get_state``/``set_state``), ``period_s`` (the control period) and
     either ``command`` (open loop: the held command vector) or ``sensors``
     and ``controller`` (closed loop: noise-free sensors and a controller
-    whose law is static at the equilibrium); optionally ``eps``.
+    whose law is static at the equilibrium); optionally ``eps`` and
+    ``resolve_aliasing`` (True: the eigenvalues are put on the branches of
+    the one-physics-step map's, :func:`scenarios.linearize.unalias`).  A
+    build that also takes ``segments=N`` serves ``eig --segments N``.
     """
 
     name: str

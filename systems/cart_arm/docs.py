@@ -27,27 +27,18 @@ def paper_tables() -> str:
 
 
 def closed_loop(articulated: bool):
-    """(MuJoCo closed-loop eigenvalues (1/s), the FL design) at the origin, noise-free sensors."""
-    from systems.cart_arm.model import CartArmPlantConfig, build_cart_arm
-    from systems.cart_arm.params import CartArmParams
-    from systems.cart_arm.params import SAMPLE_TIME_S
-    from scenarios.linearize import continuous_eigen, transition_jacobian
-    from scenarios.loop import substeps
-    from systems.cart_arm.controllers import default_settings, make_controller
-    from systems.cart_arm.plant import CartArmPlant
-    from systems.cart_arm.sensors import CartArmSensors
+    """(MuJoCo closed-loop eigenvalues (1/s), the FL design) at the origin, noise-free sensors.
 
-    params = replace(CartArmParams(), articulated=articulated)
-    plant = CartArmPlant(build_cart_arm(CartArmPlantConfig(params=params)))
-    plant.reset()
-    plant.start()
-    sensors = CartArmSensors(plant, np.random.default_rng(0), noise_scale=0.0, quantize=False)
+    The ``eig --closed-loop`` case: one 2 ms period of the sampled loop, each eigenvalue on the
+    branch of the one-physics-step map's (no aliasing of the chain's high modes).
+    """
+    from scenarios.linearize import eigen_of_built
+    from systems.cart_arm.linear import build
+
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
-        ctrl, _ = make_controller("fl", params, default_settings("fl"), sample_time_s=SAMPLE_TIME_S)
-    jac = transition_jacobian(plant, SAMPLE_TIME_S, substeps(SAMPLE_TIME_S, plant.model.opt.timestep),
-                              sensors=sensors, controller=ctrl)
-    return continuous_eigen(jac, SAMPLE_TIME_S).eigenvalues, ctrl.design
+        built = build(True, articulated=articulated)
+    return eigen_of_built(built).eigenvalues, built["controller"].design
 
 
 def closed_loop_table() -> str:

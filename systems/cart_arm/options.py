@@ -38,6 +38,10 @@ class CartArmPlantOptions:
             raise ValueError(f"timestep_s must divide the {SAMPLE_TIME_S} s control period, got {self.timestep_s!r}")
 
 
+#: The maneuvers' references (:class:`ManeuverOptions`).
+REFERENCES = ("shaped", "blend")
+
+
 @dataclass(frozen=True)
 class ManeuverOptions:
     """A regulation maneuver: start at (cart, θ1[, θ2]) at rest, the controller brings it to 0.
@@ -53,18 +57,25 @@ class ManeuverOptions:
     sensor_noise_scale : float
         Multiplies every sensor noise standard deviation.
     reference_s : float
-        Length (s) of the rest-to-rest reference trajectory from the start to
-        the origin; 0: the paper's step regulation (E_a = −G[ξ; ξ̇] from the
-        start state, which saturates the 10 V motors and swings the arm
-        tips by 0.4-0.9 m).  Default 6 s: the shortest the cart motor
-        follows unsaturated (its top speed at 10 V is 0.83 m/s).
+        Length (s) of the 7th-order rest-to-rest blend from the start to the
+        origin (before shaping: the shaped reference lasts longer by the
+        shaper, ~1.6 s one arm, ~3.8 s articulated); 0: the paper's step
+        regulation (E_a = −G[ξ; ξ̇] from the start state, which saturates the
+        10 V motors and swings the arm tips by 0.4-0.9 m).  Default 2.5 s.
+    reference : {"shaped", "blend"}
+        ``"shaped"`` (default): the blend shaped for the arms' modes and
+        inverted through the controllers' model
+        (:mod:`systems.cart_arm.controllers.shaping`); ``"blend"``: the blend
+        alone with the quasi-static arm deflection (the reference before
+        issue 26).
     """
 
     cart_x0_m: float | None = None
     theta1_0_deg: float | None = None
     theta2_0_deg: float | None = None
     sensor_noise_scale: float = 1.0
-    reference_s: float = 6.0
+    reference_s: float = 2.5
+    reference: str = "shaped"
 
     def __post_init__(self) -> None:
         if self.cart_x0_m is not None and not (math.isfinite(self.cart_x0_m) and abs(self.cart_x0_m) <= 3.0):
@@ -77,3 +88,5 @@ class ManeuverOptions:
             raise ValueError(f"sensor_noise_scale must be in [0, 100], got {self.sensor_noise_scale!r}")
         if not (math.isfinite(self.reference_s) and 0.0 <= self.reference_s <= 60.0):
             raise ValueError(f"reference_s must be in [0, 60] s (0: step), got {self.reference_s!r}")
+        if self.reference not in REFERENCES:
+            raise ValueError(f"reference must be one of {REFERENCES}, got {self.reference!r}")

@@ -38,10 +38,10 @@ SAMPLE_TIME_S: float = 0.002
 #: The numeric environment (:func:`scenarios.numerics.fingerprint`) of the fit that gave the FITTED
 #: values: they are its result there to the last printed digit; with another BLAS kernel the fit
 #: lands within its reproducibility spread of them (its weak direction, docs/numerics.md).
-FITTED_IN = "48737fc32badf9e4"
+FITTED_IN = "0f5b69ce55b7acd2"
 
 #: Model-size limits of :mod:`systems.cart_arm.model` (importable without MuJoCo).
-CART_ARM_DEFAULT_SEGMENTS = 10
+CART_ARM_DEFAULT_SEGMENTS = 16
 CART_ARM_DEFAULT_TIMESTEP_S = 0.0005
 CART_ARM_MIN_SEGMENTS = 4
 CART_ARM_MAX_SEGMENTS = 40
@@ -91,7 +91,7 @@ class DCMotorParams:
 #: Gear viscous drag C_v (N m s/rad at the motor shaft): arm FITTED, cart held
 #: at 0 (not identifiable from Table 1, see systems.cart_arm.studies.fit).
 CART_VISCOUS_DRAG_N_M_S_RAD = 0.0
-ARM_VISCOUS_DRAG_N_M_S_RAD = 2.83346e-06
+ARM_VISCOUS_DRAG_N_M_S_RAD = 3.56353e-06
 
 
 def cart_motor() -> DCMotorParams:
@@ -135,8 +135,9 @@ class FlexibleArmParams:
     damping_ratios : tuple of float
         Structural modal damping ratios ζ1, ζ2 of the bare clamped-free arm
         (-).  FITTED (systems.cart_arm.studies.fit): the fit puts all of it in the
-        mass-proportional Rayleigh term (α = 0.214968 1/s, β = 0), i.e.
-        ζ = α/(2ω): 2.51 % and 0.40 %.
+        mass-proportional Rayleigh term (α = 0.122419 1/s, β = 0), i.e.
+        ζ = α/(2ω): 1.43 % and 0.23 % (16 segments; the 10-segment fit
+        had 0.215 1/s, part of it making up the chain's discretisation).
     """
 
     length_m: float = 1.0
@@ -145,7 +146,7 @@ class FlexibleArmParams:
     half_thickness_m: float = 0.41e-3
     width_m: float = 0.0744
     gauge_positions_m: tuple[float, ...] = (0.05, 0.5)
-    damping_ratios: tuple[float, float] = (0.025113322376609928, 0.004007300311867322)
+    damping_ratios: tuple[float, float] = (0.014301420732491398, 0.0022820591756842214)
 
     def __post_init__(self) -> None:
         for name in ("length_m", "bending_stiffness_n_m2", "mass_per_length_kg_m", "half_thickness_m", "width_m"):
@@ -237,9 +238,9 @@ class CartArmParams:
     articulated: bool = False
     cart_mass_kg: float = 0.588
     hub_mass_kg: float = 0.92
-    forearm_motor_mass_kg: float = 1.28576
-    extra_cart_mass_kg: float = 1.67986
-    pulley_radius_m: float = 0.599289
+    forearm_motor_mass_kg: float = 0.655013
+    extra_cart_mass_kg: float = 0.0
+    pulley_radius_m: float = 0.836378
     elbow_mass_kg: float = 0.0
     elbow_ratio: float = 1.0
     cart_motor: DCMotorParams = field(default_factory=_cart_motor)

@@ -56,7 +56,7 @@ def _build(config, *, articulated: bool, start: Start) -> Setup:
     start_rad = (x0, math.radians(th1)) + ((math.radians(th2),) if articulated else ())
     controller, info = make_controller(config.controller, params, config.resolved_settings,
                                        sample_time_s=SAMPLE_TIME_S, start=start_rad,
-                                       reference_s=opts.reference_s)
+                                       reference_s=opts.reference_s, reference=opts.reference)
     limits = tuple(m.voltage_limit_v for m in plant.motors)
     info = {**info, "cart_x0_m": x0, "theta1_0_deg": th1, **({"theta2_0_deg": th2} if articulated else {})}
 

@@ -84,16 +84,29 @@ def _targets(settings, params: CartArmParams) -> PoleTargets | None:
     return dataclasses.replace(t, rigid_poles_rad_s=tuple(p * settings.rigid_pole_scale for p in t.rigid_poles_rad_s))
 
 
-def _reference(start: tuple[float, ...] | None, reference_s: float):
-    """The reference: a rest-to-rest trajectory from ``start`` to the origin over ``reference_s``,
-    or the origin itself (the paper's step regulation) when ``reference_s`` is 0 or there is no start."""
+def _reference(start: tuple[float, ...] | None, reference_s: float, kind: str = "blend",
+               params: CartArmParams | None = None):
+    """The reference: a rest-to-rest trajectory from ``start`` to the origin over ``reference_s``
+    (``kind`` "blend": :class:`~systems.cart_arm.controllers.fl.ReferenceTrajectory`; "shaped": that
+    blend shaped and inverted through the model of ``params``,
+    :func:`systems.cart_arm.controllers.shaping.shaped_reference`), or the origin itself (the
+    paper's step regulation) when ``reference_s`` is 0 or there is no start."""
     from systems.cart_arm.controllers.fl import ReferenceTrajectory
 
     if start is None or reference_s == 0.0:
         return (0.0, 0.0, 0.0)
     if not reference_s > 0.0:
         raise ValueError(f"reference_s must be >= 0 s, got {reference_s!r}")
-    return ReferenceTrajectory(float(reference_s), target=(0.0, 0.0, 0.0), start=tuple(float(v) for v in start))
+    if kind == "blend":
+        return ReferenceTrajectory(float(reference_s), target=(0.0, 0.0, 0.0), start=tuple(float(v) for v in start))
+    if kind != "shaped":
+        raise ValueError(f"reference must be 'shaped' or 'blend', got {kind!r}")
+    if params is None:
+        raise ValueError("a shaped reference needs the machine's params")
+    from systems.cart_arm.controllers.model import build_model
+    from systems.cart_arm.controllers.shaping import shaped_reference
+
+    return shaped_reference(build_model(params), start, (0.0, 0.0, 0.0), blend_s=float(reference_s))
 
 
 def default_settings(controller: str, gains: str | None = None):
@@ -109,16 +122,21 @@ def default_settings(controller: str, gains: str | None = None):
 
 
 def make_controller(controller: str, params: CartArmParams, settings: Any, *, sample_time_s: float,
-                    start: tuple[float, ...] | None = None, reference_s: float = 0.0):
+                    start: tuple[float, ...] | None = None, reference_s: float = 0.0, reference: str = "blend"):
     """(controller, info for metrics.json) of ``controller`` designed for ``params``.
 
     ``start``: the maneuver's (y m, θ1 rad[, θ2 rad]) at rest, where the
-    reference trajectory begins; ``reference_s``: its length (s), 0 for the
-    paper's step regulation to the origin (:class:`systems.cart_arm.controllers.fl.ReferenceTrajectory`:
-    7th-order rest-to-rest, the arms' quasi-static deflection in the
-    reference, the eq. 22 rigid feed-forward for ``fl``).
+    reference trajectory begins; ``reference_s``: its blend's length (s), 0 for the
+    paper's step regulation to the origin; ``reference``: ``"blend"``
+    (:class:`systems.cart_arm.controllers.fl.ReferenceTrajectory`: 7th-order
+    rest-to-rest, the arms' quasi-static deflection in the reference, the
+    eq. 22 rigid feed-forward for ``fl``) or ``"shaped"``
+    (:mod:`systems.cart_arm.controllers.shaping`: shaped for the arms' modes, the
+    model's flexible response and voltages along it).  ``info["reference_s"]`` is the
+    reference's whole length.
     """
-    reference = _reference(start, reference_s)
+    kind = reference
+    reference = _reference(start, reference_s, kind, params)
     t_ref = None if isinstance(reference, tuple) else float(reference.duration_s)
     from systems.cart_arm.controllers.fl import CartArmFLController, CartArmPDController
 
@@ -132,13 +150,15 @@ def make_controller(controller: str, params: CartArmParams, settings: Any, *, sa
         )
         d = ctrl.design
         info = {"gains": settings.name, "design_frequency_error": float(d.frequency_error),
-                "design_damping_error": float(d.damping_error), "reference_s": t_ref}
+                "design_damping_error": float(d.damping_error), "reference_s": t_ref, "reference": kind,
+                "reference_blend_s": float(reference_s)}
         return ctrl, info
     if controller == "pd":
         if not isinstance(settings, PDSettings):
             raise ValueError(f"the pd controller takes PDSettings, got {type(settings).__name__}")
         ctrl = CartArmPDController.from_params(params, sample_time_s=sample_time_s, targets=_targets(settings, params),
                                                reference=reference)
-        return ctrl, {"gains": settings.name, "reference_s": t_ref}
+        return ctrl, {"gains": settings.name, "reference_s": t_ref, "reference": kind,
+                      "reference_blend_s": float(reference_s)}
     raise ValueError(f"the cart-arm has no controller {controller!r}; known: fl, pd")
 

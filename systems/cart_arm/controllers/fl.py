@@ -114,11 +114,19 @@ class _Reference:
     """A constant, callable or :class:`ReferenceTrajectory` reference, resolved at reset."""
 
     def __init__(self, model: CartArmModel, reference: Any) -> None:
+        from systems.cart_arm.controllers.shaping import ShapedReference
+
         self._nr = model.n_rigid
         self._model = model
         self._spec = reference
         self._fn: Any = None
-        if isinstance(reference, ReferenceTrajectory):
+        #: The shaped reference's table (ξ_ref, ξ̇_ref, E along it), or None.
+        self.shaped = reference if isinstance(reference, ShapedReference) else None
+        if self.shaped is not None:
+            if self.shaped.xi.shape[1] != model.n:
+                raise ValueError(f"the shaped reference has {self.shaped.xi.shape[1]} coordinates, the model {model.n}")
+            self._fn = self.shaped
+        elif isinstance(reference, ReferenceTrajectory):
             _reference(model, tuple(reference.target) + (0.0,) * (3 - len(reference.target)))
         elif callable(reference):
             self._fn = reference
@@ -134,8 +142,13 @@ class _Reference:
             spec = self._spec if self._spec.start is not None else self._spec.with_start(rigid)
             self._fn = spec
 
+    def elapsed(self, t_s: float) -> float:
+        """Time since the reset (s)."""
+        return float(t_s) - self._t0
+
     def __call__(self, t_s: float) -> tuple[np.ndarray, ...]:
-        """(position, velocity, acceleration, jerk) of the rigid reference (jerk 0 if not given)."""
+        """(position, velocity, acceleration, jerk) of the rigid reference (jerk 0 if not given;
+        the shaped reference gives acceleration and jerk 0: its controller reads the table)."""
         if self._fn is None:  # never reset: start = target
             self._fn = self._spec.with_start(self._spec.target)
         out = [np.asarray(v, dtype=float)[: self._nr] for v in self._fn(float(t_s) - self._t0)]
@@ -344,11 +357,36 @@ class CartArmFLController:
         n, nr = self._model.n, self._model.n_rigid
         pos, vel, acc, jerk = self._reference(t_s)
         self._ref = pos
+        shaped = self._reference.shaped
+        if shaped is not None:
+            return self._shaped_state(shaped, self._reference.elapsed(t_s))
         if not (np.any(vel != 0.0) or np.any(acc != 0.0) or np.any(jerk != 0.0)):
             r = np.zeros(n)
             r[:nr] = pos
             return r, np.zeros(n), np.zeros(self._model.n_inputs)
         return reference_state(self.design.fl, pos, vel, acc, jerk)
+
+    def _shaped_state(self, shaped: Any, t_s: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(ξ_ref, ξ̇_ref, U_ff) of the shaped reference ``t_s`` after the reset.
+
+        U_ff is the U for which the feedback linearisation returns the model's voltages E(t) at
+        the reference state (E_a is affine in U), with the modal rates the controller itself
+        uses there; after the end, the held target and U_ff = 0.
+        """
+        r, rd, e = shaped.at(t_s)
+        m = self._model
+        if t_s >= shaped.duration_s:
+            return r, np.zeros(m.n), np.zeros(m.n_inputs)
+        xd = rd.copy()
+        if self._modal_rate == "none":
+            xd[m.n_rigid:] = 0.0
+        e0 = self._voltage(r, xd.copy(), np.zeros(m.n_inputs))
+        jac = np.column_stack([self._voltage(r, xd.copy(), col) - e0 for col in np.eye(m.n_inputs)])
+        return r, rd, np.linalg.solve(jac, e - e0)
+
+    def reference_position(self, t_s: float) -> np.ndarray:
+        """The rigid reference (y m, θ1 rad[, θ2 rad]) at ``t_s`` (after :meth:`reset`)."""
+        return np.array(self._reference(t_s)[0], dtype=float)
 
     # ------------------------------------------------------------- protocol
     def reset(self, meas: Any) -> None:
@@ -487,6 +525,10 @@ class CartArmPDController:
         """Build the model and the PD rule for ``params``."""
         model = build_model(params, elbow_drive=elbow_drive)
         return cls(model, pd_design(model, targets), sample_time_s=sample_time_s, **options)
+
+    def reference_position(self, t_s: float) -> np.ndarray:
+        """The rigid reference (y m, θ1 rad[, θ2 rad]) at ``t_s`` (after :meth:`reset`)."""
+        return np.array(self._reference(t_s)[0], dtype=float)
 
     def reset(self, meas: Any) -> None:
         """Start the reference at ``meas`` (no other state)."""

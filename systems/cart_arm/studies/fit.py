@@ -69,7 +69,7 @@ import numpy as np
 import scipy.linalg
 import scipy.optimize
 
-from systems.cart_arm.params import CartArmParams, DCMotorParams
+from systems.cart_arm.params import CART_ARM_DEFAULT_SEGMENTS, CartArmParams, DCMotorParams
 
 #: The published open-loop eigenvalues (rad/s; see the module docstring).
 #: Real: -λ of the rigid-body velocity poles; flexible: (ω, ζ).
@@ -84,8 +84,9 @@ TABLE2 = {
     "zeros": 3,
 }
 
-#: Segments per arm used by the fit (the plant default).
-FIT_SEGMENTS = 10
+#: Segments per arm used by the fit: the plant default, converged to within 0.25 % of the FE
+#: reference on every listed eigenvalue (:mod:`systems.cart_arm.studies.converged`).
+FIT_SEGMENTS = CART_ARM_DEFAULT_SEGMENTS
 
 
 @dataclass(frozen=True)

@@ -63,16 +63,19 @@ def test_defaults_equal_the_fit(result):
 
 
 def test_residual_at_the_shipped_values_is_the_minimum():
-    """Residual norms at the defaults (Table 1: 0.0285, Table 2: 0.762 incl. damping) and no better neighbour."""
+    """Residual norms at the defaults (16 segments; Table 1: 0.0335, Table 2: 0.427 incl. damping; at 10
+    segments they were 0.0285 and 0.762) and no better neighbour (the extra cart mass is on its bound 0)."""
     p1, p2 = linear_pieces(False), linear_pieces(True)
     x = FitParameters.from_params(CartArmParams())
     m1, m2 = evaluate(x, p1, p2)
     r1 = np.linalg.norm(residuals(m1, TABLE1))
-    assert r1 == pytest.approx(0.02854, abs=2e-4)
-    assert np.linalg.norm(residuals(m2, TABLE2)) == pytest.approx(0.7623, abs=5e-3)
+    assert r1 == pytest.approx(0.03346, abs=2e-4)
+    assert np.linalg.norm(residuals(m2, TABLE2)) == pytest.approx(0.4273, abs=5e-3)
     for name in ("pulley_radius_m", "extra_cart_mass_kg", "arm_viscous_drag_n_m_s_rad", "rayleigh_alpha_1_s"):
         for f in (0.99, 1.01):
-            y = replace(x, **{name: getattr(x, name) * f})
+            if getattr(x, name) == 0.0 and f < 1.0:
+                continue
+            y = replace(x, **{name: getattr(x, name) * f if getattr(x, name) else 0.01 * (f - 0.99) / 0.02})
             assert np.linalg.norm(residuals(evaluate(y, p1, p2)[0], TABLE1)) >= r1 - 1e-9, name
 
 
@@ -103,8 +106,10 @@ def test_table2_needs_the_absolute_wire_drive():
         for me in (0.0, 0.92):
             m = match(pieces.eigenvalues(replace(x, elbow_mass_kg=me)), TABLE2)
             err[name, me] = 100 * (m.frequencies_rad_s / tf - 1.0)
-    np.testing.assert_allclose(err["absolute", 0.0], [-2.6, -2.2, -2.3, -2.5], atol=0.15)
-    np.testing.assert_allclose(err["relative", 0.0], [-43.2, 6.2, -13.3, 3.5], atol=0.15)
-    np.testing.assert_allclose(err["absolute_rigid", 0.0], [-43.3, 7.3, -13.2, 3.2], atol=0.15)
-    np.testing.assert_allclose(err["absolute", 0.92], [-36.6, -24.2, -6.9, -20.2], atol=0.15)
+    # 16 segments (at 10 they were -2.6/-2.2/-2.3/-2.5, -43.2/6.2/-13.3/3.5, -43.3/7.3/-13.2/3.2,
+    # -36.6/-24.2/-6.9/-20.2).
+    np.testing.assert_allclose(err["absolute", 0.0], [-0.9, -0.5, -2.7, -2.2], atol=0.15)
+    np.testing.assert_allclose(err["relative", 0.0], [-41.7, 7.4, -10.7, 4.6], atol=0.15)
+    np.testing.assert_allclose(err["absolute_rigid", 0.0], [-41.8, 8.7, -10.7, 4.3], atol=0.15)
+    np.testing.assert_allclose(err["absolute", 0.92], [-35.2, -23.7, -7.6, -20.4], atol=0.15)
     assert np.max(np.abs(err["absolute", 0.0])) < 5.0

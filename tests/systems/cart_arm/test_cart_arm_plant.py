@@ -65,9 +65,9 @@ def fd_eigenvalues(plant, eps=1e-6):
 
 def test_model_counts(one_arm, articulated):
     m = one_arm.model
-    assert (m.nq, m.nv, m.nu, m.nbody) == (12, 12, 2, 15)  # slide + hub + 10 hinges
+    assert (m.nq, m.nv, m.nu, m.nbody) == (18, 18, 2, 21)  # slide + hub + 16 hinges
     m = articulated.model
-    assert (m.nq, m.nv, m.nu, m.nbody) == (23, 23, 3, 28)  # + elbow + 10 forearm hinges
+    assert (m.nq, m.nv, m.nu, m.nbody) == (35, 35, 3, 40)  # + elbow + 16 forearm hinges
     assert one_arm.command_names == ("v0", "v1") and articulated.command_names == ("v0", "v1", "v2")
 
 
@@ -187,35 +187,34 @@ def test_bang_bang_at_the_voltage_limit_stays_finite(variant, request):
 def test_one_arm_eigenvalues_match_table_1(one_arm):
     m = match(fd_eigenvalues(one_arm), TABLE1)
     assert m.zeros == TABLE1["zeros"]
-    # At 0.5 ms, measured: real poles +0.07 % and +0.47 %; flexible -1.9 %, -1.7 %.
+    # At 0.5 ms, 16 segments, measured: real poles +0.82 % and +1.77 % (the explicit back-EMF's
+    # +0.85 % on the fast pole included); flexible -0.98 %, -0.87 %.
     np.testing.assert_allclose(m.real, TABLE1["real"], rtol=0.05)
     tf = np.asarray(TABLE1["flexible"])
     np.testing.assert_allclose(m.frequencies_rad_s, tf[:, 0], rtol=0.05)
-    # Damping: measured 13.18 % vs 13.29 % and 1.96 % vs 1.92 %.  Both come
+    # Damping: measured 13.54 % vs 13.29 % and 1.86 % vs 1.92 %.  Both come
     # from the motors' back-EMF (hub and cart) plus the fitted structural
-    # α = 0.215 1/s; the paper's two-mode model puts slightly more of the hub
-    # damping into mode 1 (its truncated hub inertia), the converged chain
-    # here a little less.
+    # α = 0.122 1/s.
     np.testing.assert_allclose(m.damping_ratios, tf[:, 1], atol=0.005)
 
 
 def test_articulated_eigenvalues_match_table_2(articulated):
     """Table 2 with the wire on the forearm's absolute angle (systems.cart_arm.model).
 
-    Real poles within 0.3 % continuous (the two motor poles +0.6/+1.0 % at
-    the 0.5 ms step), frequencies within 3 % (-2.6, -2.2, -2.3, -2.5 %, the
-    same few per cent low as Table 1's).  Damping, compared (not fitted):
-    model 21.2/8.5/2.6/1.3 % vs 24.1/5.2/2.3/0.48 %: modes 2-4 carry the
-    arms' structural Rayleigh α fitted to Table 1 (α/2ω), which seed 004's
-    eq. 16 model has not (without it: 20.2/4.8/2.0/0.53 %).
+    16 segments (converged, systems.cart_arm.studies.converged).  Real poles
+    +0.0/+1.0/+1.1 % continuous (+0.2/+1.9/+2.0 % at the 0.5 ms step),
+    frequencies -0.9, -0.5, -2.7, -2.2 % (measured).  Damping, compared (not
+    fitted): model 22.5/7.2/2.3/0.89 % vs 24.1/5.2/2.3/0.48 %: modes 2-4 carry
+    the arms' structural Rayleigh α fitted to Table 1 (α/2ω), which seed 004's
+    eq. 16 model has not (without it: 22.0/5.1/2.0/0.46 %).
     """
     m = match(fd_eigenvalues(articulated), TABLE2)
     assert m.zeros == TABLE2["zeros"]
     np.testing.assert_allclose(m.real, TABLE2["real"], rtol=0.05)
     tf = np.asarray(TABLE2["flexible"])
     np.testing.assert_allclose(m.frequencies_rad_s, tf[:, 0], rtol=0.05)
-    np.testing.assert_allclose(m.frequencies_rad_s / tf[:, 0] - 1.0, [-0.026, -0.022, -0.023, -0.025], atol=0.003)
-    np.testing.assert_allclose(m.damping_ratios, [0.2118, 0.0849, 0.0259, 0.0127], atol=0.003)
+    np.testing.assert_allclose(m.frequencies_rad_s / tf[:, 0] - 1.0, [-0.0095, -0.0049, -0.0268, -0.0225], atol=0.003)
+    np.testing.assert_allclose(m.damping_ratios, [0.2252, 0.0722, 0.0231, 0.0089], atol=0.003)
 
 
 def test_forearm_motor_reads_the_tendon_speed(articulated):
@@ -247,7 +246,9 @@ def test_fit_linearisation_equals_the_running_plant(articulated_, one_arm, artic
     np.testing.assert_allclose(fd.frequencies_rad_s, lin.frequencies_rad_s, rtol=1e-3)
     np.testing.assert_allclose(fd.damping_ratios, lin.damping_ratios, atol=5e-4)
     dt = plant.model.opt.timestep
-    np.testing.assert_allclose(fd.real, lin.real * (1.0 + lin.real * dt / 2.0), rtol=2e-3)
+    # Sorted: the two forearm/arm motor poles lie within 1.3 % of each other and the shift can swap
+    # their matching to Table 2's.
+    np.testing.assert_allclose(np.sort(fd.real), np.sort(lin.real * (1.0 + lin.real * dt / 2.0)), rtol=2e-3)
 
 
 # -- sensors ---------------------------------------------------------------------------

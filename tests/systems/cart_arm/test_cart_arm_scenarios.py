@@ -27,7 +27,7 @@ def test_run_writes_the_issue_columns(tmp_path, scenario, articulated):
     assert ("theta2" in header) == articulated and ("v2" in header) == articulated
     assert (tmp_path / "recording.rrd").stat().st_size > 0
     m = json.loads((tmp_path / "metrics.json").read_text())
-    assert m["system"] == "cart-arm" and m["controller"] == "fl" and m["segments"] == 10
+    assert m["system"] == "cart-arm" and m["controller"] == "fl" and m["segments"] == 16
     # the start state of the paper's maneuver: cart 1.5 m, arm 60°
     assert r.series["cart_x"][0] == pytest.approx(1.5) and r.series["theta1"][0] == pytest.approx(math.radians(60))
     # the default 6 s reference starts at the start state and heads for the origin

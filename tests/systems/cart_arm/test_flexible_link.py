@@ -67,11 +67,11 @@ def test_modes_match_fe_and_analytic(bare):
     mj = linear_modes(model, data, ARM1.hinges(N)).omega_rad_s
     fe_w = fem.modal_analysis(fem.assemble(arm_beam_fe(ARM), 40), n_modes=5).omega_rad_s
     an = fem.analytic.clamped_free_frequencies_rad_s(1.0, 0.71, 0.47916, n_modes=5)
-    # Modes 1-3 are tuned to the FE (measured: < 1e-8); the FE is converged
-    # against the analytic (measured: 1e-6 at mode 3).
-    np.testing.assert_allclose(mj[:3], fe_w[:3], rtol=1e-6)
-    np.testing.assert_allclose(mj[:3], an[:3], rtol=1e-5)
-    # Modes 4-5 are not tuned: -0.6 % and -1.0 % at N = 10.
+    # Modes 1-3 are tuned to the FE (measured at N = 16: -5.5e-6, -1.4e-7, -2.7e-8; < 1e-8 at
+    # N = 10); the FE is converged against the analytic (measured: 1e-6 at mode 3).
+    np.testing.assert_allclose(mj[:3], fe_w[:3], rtol=2e-5)
+    np.testing.assert_allclose(mj[:3], an[:3], rtol=2e-5)
+    # Modes 4-5 are not tuned: +0.17 % and +0.34 % at N = 16 (-0.6 % and -1.0 % at N = 10).
     np.testing.assert_allclose(mj[3:5], an[3:5], rtol=0.03)
 
 
@@ -90,10 +90,10 @@ def test_tip_mass_not_in_the_tuning_is_still_carried():
     _, model, data = _cantilever(tip_mass_kg=0.2)
     mj = linear_modes(model, data, ARM1.hinges(N)).omega_rad_s
     fe_w = fem.modal_analysis(fem.assemble(arm_beam_fe(ARM, tip_mass_kg=0.2), 40), n_modes=3).omega_rad_s
-    np.testing.assert_allclose(mj[:3], fe_w[:3], rtol=0.03)  # measured -1.0 %, +1.0 %, -0.1 %
+    np.testing.assert_allclose(mj[:3], fe_w[:3], rtol=0.01)  # measured -0.01 %, -0.24 %, -0.15 % (N = 16)
     solve_static_hinges(model, data, ARM1.hinges(N))
     expected = fem.analytic.static_tip_deflection_m(1.0, 0.71, 0.47916, tip_mass_kg=0.2, gravity_m_s2=0.01)
-    assert -data.site(ARM1.tip_site_name).xpos[1] == pytest.approx(expected, rel=0.05)  # measured +1.7 %
+    assert -data.site(ARM1.tip_site_name).xpos[1] == pytest.approx(expected, rel=0.01)  # measured +0.03 % (N = 16)
 
 
 def test_structural_damping_ratios_are_the_params(bare):
