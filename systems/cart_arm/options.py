@@ -56,26 +56,28 @@ class ManeuverOptions:
         Initial hub and elbow angles (deg).
     sensor_noise_scale : float
         Multiplies every sensor noise standard deviation.
-    reference_s : float
+    reference_s : float or None
         Length (s) of the 7th-order rest-to-rest blend from the start to the
-        origin (before shaping: the shaped reference lasts longer by the
-        shaper, ~1.6 s one arm, ~3.8 s articulated); 0: the paper's step
-        regulation (E_a = −G[ξ; ξ̇] from the start state, which saturates the
-        10 V motors and swings the arm tips by 0.4-0.9 m).  Default 2.5 s.
-    reference : {"shaped", "blend"}
-        ``"shaped"`` (default): the blend shaped for the arms' modes and
-        inverted through the controllers' model
+        origin (shaped, the reference lasts longer by the shaper: +1.6 s one
+        arm); 0: the paper's step regulation (E_a = −G[ξ; ξ̇] from the start
+        state, which saturates the 10 V motors and swings the arm tips by
+        0.4-0.9 m).  None: the scenario's (2.5 s one arm, 6 s articulated).
+    reference : {"shaped", "blend"} or None
+        ``"shaped"``: the blend shaped for the arms' modes and inverted
+        through the controllers' model
         (:mod:`systems.cart_arm.controllers.shaping`); ``"blend"``: the blend
         alone with the quasi-static arm deflection (the reference before
-        issue 26).
+        issue 26).  None: the scenario's ("shaped" one arm; "blend"
+        articulated, where the shaped reference drives the loop into the
+        voltage limits: docs/cart_arm.md).
     """
 
     cart_x0_m: float | None = None
     theta1_0_deg: float | None = None
     theta2_0_deg: float | None = None
     sensor_noise_scale: float = 1.0
-    reference_s: float = 2.5
-    reference: str = "shaped"
+    reference_s: float | None = None
+    reference: str | None = None
 
     def __post_init__(self) -> None:
         if self.cart_x0_m is not None and not (math.isfinite(self.cart_x0_m) and abs(self.cart_x0_m) <= 3.0):
@@ -86,7 +88,7 @@ class ManeuverOptions:
                 raise ValueError(f"{name} must be within ±120°, got {v!r}")
         if not (math.isfinite(self.sensor_noise_scale) and 0.0 <= self.sensor_noise_scale <= 100.0):
             raise ValueError(f"sensor_noise_scale must be in [0, 100], got {self.sensor_noise_scale!r}")
-        if not (math.isfinite(self.reference_s) and 0.0 <= self.reference_s <= 60.0):
+        if self.reference_s is not None and not (math.isfinite(self.reference_s) and 0.0 <= self.reference_s <= 60.0):
             raise ValueError(f"reference_s must be in [0, 60] s (0: step), got {self.reference_s!r}")
-        if self.reference not in REFERENCES:
+        if self.reference is not None and self.reference not in REFERENCES:
             raise ValueError(f"reference must be one of {REFERENCES}, got {self.reference!r}")

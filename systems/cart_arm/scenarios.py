@@ -6,9 +6,11 @@ the arms at (+60°, −60°) / (−60°, +60°) → 0 (Figs. 5a/5b, "within 8 s"
 The runs last 15 s / 25 s so that the settling (which the metrics require
 to hold for 1 s before the end) can be seen.  The plant starts at rest with
 the arms straight.  The paper's controller regulates the state to zero from
-there (eq. 26, a step); by default the controllers follow a 6 s rest-to-rest
-reference to the origin instead (option ``reference_s``; 0 is the paper's
-step), which keeps the 10 V motors out of saturation.
+there (eq. 26, a step); by default the controllers follow a rest-to-rest
+reference to the origin instead (options ``reference`` and ``reference_s``;
+``reference_s=0`` is the paper's step): one arm, a 2.5 s blend shaped for the
+arms' modes and inverted through the model (:mod:`systems.cart_arm.controllers.shaping`);
+articulated, the 6 s blend with the quasi-static deflection.
 """
 
 from __future__ import annotations
@@ -27,12 +29,14 @@ from systems.cart_arm.options import CartArmPlantOptions, ManeuverOptions
 
 @dataclass(frozen=True)
 class Start:
-    """A maneuver's start and length: cart (m), hub and elbow angles (deg), duration (s)."""
+    """A maneuver's start and length: cart (m), hub and elbow angles (deg), duration (s), default reference."""
 
     cart_x_m: float
     theta1_deg: float
     theta2_deg: float
     duration_s: float
+    reference: str = "shaped"
+    reference_s: float = 2.5
 
 
 def _build(config, *, articulated: bool, start: Start) -> Setup:
@@ -56,7 +60,8 @@ def _build(config, *, articulated: bool, start: Start) -> Setup:
     start_rad = (x0, math.radians(th1)) + ((math.radians(th2),) if articulated else ())
     controller, info = make_controller(config.controller, params, config.resolved_settings,
                                        sample_time_s=SAMPLE_TIME_S, start=start_rad,
-                                       reference_s=opts.reference_s, reference=opts.reference)
+                                       reference_s=start.reference_s if opts.reference_s is None else opts.reference_s,
+                                       reference=start.reference if opts.reference is None else opts.reference)
     limits = tuple(m.voltage_limit_v for m in plant.motors)
     info = {**info, "cart_x0_m": x0, "theta1_0_deg": th1, **({"theta2_0_deg": th2} if articulated else {})}
 
@@ -80,8 +85,8 @@ def maneuver(config) -> Setup:
 
 
 def articulated_pm(config) -> Setup:
-    return _build(config, articulated=True, start=Start(1.5, 60.0, -60.0, 25.0))
+    return _build(config, articulated=True, start=Start(1.5, 60.0, -60.0, 25.0, "blend", 6.0))
 
 
 def articulated_mp(config) -> Setup:
-    return _build(config, articulated=True, start=Start(1.5, -60.0, 60.0, 25.0))
+    return _build(config, articulated=True, start=Start(1.5, -60.0, 60.0, 25.0, "blend", 6.0))

@@ -94,3 +94,39 @@ def test_eig_unknown_case_is_a_one_line_error(capsys):
         main(["eig", "excavator"])
     assert exc.value.code == 2
     assert "unknown eig case 'excavator'" in capsys.readouterr().err
+
+
+def test_unalias_recovers_a_mode_above_the_nyquist_rate():
+    """ω = 2000 rad/s sampled every 2 ms (Nyquist π/T = 1571 rad/s): ln(μ)/T folds it to 1142 rad/s; the
+    branch of the one-step (0.25 ms) map's eigenvalue puts it back (error measured 1.1 % from MuJoCo's step)."""
+    from scenarios.linearize import unalias
+
+    dt, n_sub = 2.5e-4, 8
+    plant = _OscillatorPlant(1.0, 2000.0**2, 20.0, 0.0, dt)
+    plant.start()
+    period = dt * n_sub
+    folded = continuous_eigen(transition_jacobian(plant, period, n_sub, command=(0.0,)), period)
+    assert abs(folded.modes[0].omega_rad_s - 2000.0) > 500.0
+    ref = continuous_eigen(transition_jacobian(plant, dt, 1, command=(0.0,)), dt).eigenvalues
+    lam = unalias(folded.eigenvalues, period, ref)
+    assert np.max(np.abs(lam.imag)) == pytest.approx(2000.0, rel=0.02)
+    # the decay rate is the period's, untouched by the branch
+    np.testing.assert_allclose(lam.real, folded.eigenvalues.real, rtol=1e-12)
+    with pytest.raises(ValueError, match="one eigenvalue per"):
+        unalias(folded.eigenvalues, period, ref[:1])
+
+
+def test_eig_segments_option_and_no_false_modes(capsys):
+    """``eig cart-arm --segments 30``: at the 2 ms period the chain's modes up to 5.4e3 rad/s would fold
+    onto low false modes (3.76, 11.9, 133 rad/s at 20-30 segments, issue 26); with the branches of the
+    one-step map the open loop has one mode per hinge, Table 1's two first, none below mode 1."""
+    assert main(["eig", "cart-arm", "--segments", "30", "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    w = [m["omega_rad_s"] for m in out["open_loop"]]
+    assert len(w) == 30
+    assert w[0] == pytest.approx(4.4287, rel=0.02) and w[1] == pytest.approx(27.8106, rel=0.02)
+    assert w[2] > 70.0  # the clamped beam's third mode is 75 rad/s: nothing folded in between
+    with pytest.raises(SystemExit) as exc:
+        main(["eig", "pendulum", "--segments", "3"])
+    assert exc.value.code == 2
+    assert "has no segments" in capsys.readouterr().err

@@ -373,7 +373,10 @@ class CartArmFLController:
         the reference state (E_a is affine in U), with the modal rates the controller itself
         uses there; after the end, the held target and U_ff = 0.
         """
-        r, rd, e = shaped.at(t_s)
+        r, rd, _ = shaped.at(t_s)
+        # The voltage is held over the period: the model's E half a period ahead is what the
+        # hold applies on average (a 1 ms lag of a ±7 V feed-forward is ~0.4 mm of arm-1 tip).
+        e = shaped.at(t_s + 0.5 * self.sample_time_s)[2]
         m = self._model
         if t_s >= shaped.duration_s:
             return r, np.zeros(m.n), np.zeros(m.n_inputs)

@@ -132,6 +132,92 @@ class LargeMotionTerms:
         return dm, df
 
 
+class ExactKinetic:
+    """The q-dependent part of the kinetic energy that eq. 12's M̄(ξ) leaves out, by quadrature.
+
+    Each arm's points in the world (seed 004 Fig. 1, the model's coordinates: θ2 from arm 1's
+    rigid axis)::
+
+        r1(x) = y e_y + x e1 + w1(x) n1,            e1 = (cos θ1, sin θ1)
+        r2(s) = r1(L) + s e2 + w2(s) n2,            e2 at θ1 + θ2
+
+    with w = Ψᵀq, so ṙ = J(ξ) ξ̇ and M(ξ) = Σ ρ w_k J_kᵀJ_k (Gauss-Legendre) plus the elbow
+    mass.  :meth:`__call__` returns ΔM = M(ξ) − M(ξ with q = 0) and its Lagrange force
+    Δf = ½ ξ̇ᵀ ∂ΔM/∂ξ ξ̇ − (∂ΔM/∂ξ · ξ̇) ξ̇, the derivatives by central differences.  For one arm
+    this is :class:`LargeMotionTerms`' kinetic part, derived independently (a test).  No
+    geometric stiffness (the articulated arms' axial loads are not derived here).
+    """
+
+    def __init__(self, model: CartArmModel, elbow_mass_kg: float = 0.0, points: int = 16) -> None:
+        x, w = np.polynomial.legendre.leggauss(points)
+        self.model = model
+        self.n = model.n
+        self.arms = []
+        for i, arm in enumerate(model.arms):
+            length = arm.length_m
+            xs = 0.5 * length * (x + 1.0)
+            self.arms.append((xs, 0.5 * length * w * arm.mass_per_length_kg_m, arm.shapes(xs).T,
+                              np.asarray(arm.tip, dtype=float), model.flex_slice(i), length))
+        self.elbow_mass_kg = float(elbow_mass_kg)
+
+    def mass(self, xi: np.ndarray) -> np.ndarray:
+        """M(ξ) of the arms (and the elbow mass) (SI)."""
+        n = self.n
+        th1 = xi[1]
+        e1 = np.array([math.cos(th1), math.sin(th1)])
+        n1 = np.array([-e1[1], e1[0]])
+        xs, wr, psi, tip, s1, length = self.arms[0]
+        q1 = xi[s1]
+        w1 = psi.T @ q1  # (points,)
+        jac = np.zeros((len(xs), 2, n))
+        jac[:, :, 0] = (0.0, 1.0)
+        jac[:, :, 1] = xs[:, None] * n1 - w1[:, None] * e1
+        jac[:, :, s1] = psi.T[:, None, :] * n1[None, :, None]
+        flat = jac.reshape(-1, n)
+        m = (flat * np.repeat(wr, 2)[:, None]).T @ flat
+        # The elbow: r1(L).
+        w1l = float(tip @ q1)
+        je = np.zeros((2, n))
+        je[:, 0] = (0.0, 1.0)
+        je[:, 1] = length * n1 - w1l * e1
+        je[:, s1] = np.outer(n1, tip)
+        if self.elbow_mass_kg:
+            m += self.elbow_mass_kg * je.T @ je
+        if len(self.arms) > 1:
+            a2 = th1 + xi[2]
+            e2 = np.array([math.cos(a2), math.sin(a2)])
+            n2 = np.array([-e2[1], e2[0]])
+            xs2, wr2, psi2, _, s2, _ = self.arms[1]
+            w2 = psi2.T @ xi[s2]
+            j2 = np.repeat(je[None], len(xs2), axis=0)
+            rot = xs2[:, None] * n2 - w2[:, None] * e2
+            j2[:, :, 1] += rot
+            j2[:, :, 2] += rot
+            j2[:, :, s2] += psi2.T[:, None, :] * n2[None, :, None]
+            flat = j2.reshape(-1, n)
+            m += (flat * np.repeat(wr2, 2)[:, None]).T @ flat
+        return m
+
+    def delta_mass(self, xi: np.ndarray) -> np.ndarray:
+        rigid = xi.copy()
+        rigid[self.model.n_rigid:] = 0.0
+        return self.mass(xi) - self.mass(rigid)
+
+    def __call__(self, xi: np.ndarray, xd: np.ndarray, acc_y: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
+        """(ΔM (n, n), Δf (n)) at (ξ, ξ̇); ``acc_y`` unused (no geometric stiffness)."""
+        dm = self.delta_mass(xi)
+        h = 1e-6
+        force = np.zeros(self.n)
+        mdot = np.zeros((self.n, self.n))
+        for k in range(1, self.n):  # y does not enter M
+            e = np.zeros(self.n)
+            e[k] = h
+            d = (self.delta_mass(xi + e) - self.delta_mass(xi - e)) / (2.0 * h)
+            force[k] += 0.5 * float(xd @ d @ xd)
+            mdot += d * xd[k]
+        return dm, force - mdot @ xd
+
+
 @dataclass(frozen=True, eq=False)
 class ShapedReference:
     """The shaped rigid reference, the model's flexible response and voltages along it, on a time grid.
@@ -242,7 +328,7 @@ def _rigid(t: float, start: np.ndarray, target: np.ndarray, blend_s: float, impu
 
 def shaped_reference(model: CartArmModel, start, target, *, blend_s: float, shaper: str = "zvd",
                      modes: int | None = None, grid_s: float = 0.002, correct: bool = True,
-                     large_motion: bool = True) -> ShapedReference:
+                     large_motion: bool | None = None, elbow_mass_kg: float = 0.0) -> ShapedReference:
     """Shape the rigid reference from ``start`` to ``target`` and invert the model along it.
 
     Parameters
@@ -265,10 +351,15 @@ def shaped_reference(model: CartArmModel, start, target, *, blend_s: float, shap
         coordinates and rates) by adding 2 n_q smooth correction shapes to
         the cart's reference; the residual is affine in their coefficients
         (the angles' references, and so the arms' time-varying
-        coefficients, are left as shaped), so one linear solve on
-        finite differences does it.
+        coefficients, are left as shaped; nearly, with the geometric
+        stiffness), so a linear solve on finite differences and one more
+        Newton step do it.
     large_motion : bool
-        Add :class:`LargeMotionTerms` to the one-arm model (the articulated has none).
+        Add what the model leaves out: :class:`LargeMotionTerms` (one arm) or
+        :class:`ExactKinetic` (articulated; ``elbow_mass_kg`` its elbow mass).  None
+        (default): one arm only; the articulated's :class:`ExactKinetic` costs
+        2-4 ms an evaluation (finite differences of a quadrature), minutes per
+        reference, so it is not the default.
     """
     from scipy.integrate import solve_ivp
 
@@ -287,7 +378,14 @@ def shaped_reference(model: CartArmModel, start, target, *, blend_s: float, shap
     nq = n - nr
     bumps = _Bumps(2 * nq, end)
     lhs_b = -model.b
-    extra = None if model.articulated or not large_motion else LargeMotionTerms(model)
+    if large_motion is None:
+        large_motion = not model.articulated
+    if not large_motion:
+        extra = None
+    elif model.articulated:
+        extra = ExactKinetic(model, elbow_mass_kg=elbow_mass_kg)
+    else:
+        extra = LargeMotionTerms(model)
 
     def solve(t: float, y: np.ndarray, c: np.ndarray | None):
         pos, vel, acc = _rigid(t, start, target, blend_s, impulses, bumps, c)
@@ -320,6 +418,9 @@ def shaped_reference(model: CartArmModel, start, target, *, blend_s: float, shap
             e[j] = h
             jac[:, j] = (final_state(e).y[:, -1] - r0) / h
         c = np.linalg.solve(jac, -r0)
+        # One Newton step more with the same Jacobian: the geometric stiffness (∝ ÿ q) makes the
+        # one-arm residual only nearly affine in c (0.36 mm left after the first solve).
+        c = c - np.linalg.solve(jac, final_state(c).y[:, -1])
     grid = np.arange(0.0, end + 0.5 * grid_s, grid_s)
     grid[-1] = min(grid[-1], end)
     out = final_state(c, t_eval=grid)

@@ -30,10 +30,17 @@ def test_run_writes_the_issue_columns(tmp_path, scenario, articulated):
     assert m["system"] == "cart-arm" and m["controller"] == "fl" and m["segments"] == 16
     # the start state of the paper's maneuver: cart 1.5 m, arm 60°
     assert r.series["cart_x"][0] == pytest.approx(1.5) and r.series["theta1"][0] == pytest.approx(math.radians(60))
-    # the default 6 s reference starts at the start state and heads for the origin
+    # the default reference starts at the start state and heads for the origin: one arm the
+    # 2.5 s blend shaped (ZVD on the 4.28 rad/s zero-dynamics mode, ZV on 26.8 rad/s: 4.085 s
+    # in all), articulated the 6 s blend
     ref = r.series["cart_x_ref"]
     assert ref[0] == pytest.approx(1.5) and 1.4 < ref[-1] < 1.5
-    assert json.loads((tmp_path / "metrics.json").read_text())["reference_s"] == 6.0
+    info = json.loads((tmp_path / "metrics.json").read_text())
+    if articulated:
+        assert info["reference"] == "blend" and info["reference_s"] == 6.0
+    else:
+        assert info["reference"] == "shaped" and info["reference_blend_s"] == 2.5
+        assert info["reference_s"] == pytest.approx(2.5 + 2 * np.pi / 4.2800 + np.pi / 26.822, abs=2e-3)
     # the paper's step: the motors push the cart back (v0 < 0) at once
     step = run(RunConfig(scenario, duration_s=0.04, write=False, record=False, options={"reference_s": 0.0}))
     assert np.min(step.series["v0"]) < -1.0 and np.all(step.series["cart_x_ref"] == 0.0)
