@@ -117,15 +117,17 @@ def test_unalias_recovers_a_mode_above_the_nyquist_rate():
 
 
 def test_eig_segments_option_and_no_false_modes(capsys):
-    """``eig cart-arm --segments 30``: at the 2 ms period the chain's modes up to 5.4e3 rad/s would fold
-    onto low false modes (3.76, 11.9, 133 rad/s at 20-30 segments, issue 26); with the branches of the
-    one-step map the open loop has one mode per hinge, Table 1's two first, none below mode 1."""
+    """``eig cart-arm --segments 30``: at the 2 ms period the chain's modes up to 5.4e3 rad/s fold onto
+    false low modes (measured on the principal branch: 80.9 rad/s between the beam's 75.9 and 148 rad/s;
+    the issue found 3.76, 11.9, 133 rad/s at 20-30 segments); with the branches of the one-step map
+    the open loop has one mode per hinge in the beam's order, Table 1's two first."""
     assert main(["eig", "cart-arm", "--segments", "30", "--json"]) == 0
     out = json.loads(capsys.readouterr().out)
     w = [m["omega_rad_s"] for m in out["open_loop"]]
     assert len(w) == 30
     assert w[0] == pytest.approx(4.4287, rel=0.02) and w[1] == pytest.approx(27.8106, rel=0.02)
-    assert w[2] > 70.0  # the clamped beam's third mode is 75 rad/s: nothing folded in between
+    # the beam's third and fourth modes (75.9, 148 rad/s) with nothing folded in between
+    assert w[2] == pytest.approx(75.9, rel=0.01) and w[3] == pytest.approx(148.0, rel=0.01)
     with pytest.raises(SystemExit) as exc:
         main(["eig", "pendulum", "--segments", "3"])
     assert exc.value.code == 2

@@ -27,6 +27,7 @@ def test_mujoco_closed_loop_reaches_targets(articulated):
         assert min(modes) > 0.0  # no unstable (spillover) mode
 
 
+@pytest.mark.slow
 @pytest.mark.xfail(strict=True, reason="issue 26, not fixed: at 16 segments with the refit (α 0.215 → 0.122 1/s) "
                    "the sampled articulated loop has chain modes at 481 and 838 rad/s with ζ = -1.2e-4 and -1.0e-4")
 def test_mujoco_articulated_closed_loop_has_no_unstable_mode():
