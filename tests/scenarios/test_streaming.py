@@ -160,6 +160,8 @@ def test_same_csv_bytes_and_recording_as_the_reference(tmp_path, name, scenario,
     ref = reference_dir(record_references)
     if record_references:
         write_reference(ref, name, scenario, controller, record, tmp_path)
+    if not (ref / f"{name}.csv.gz").is_file():  # a case re-recorded elsewhere after a change of its system
+        pytest.skip(f"no streaming reference of {name} in numeric environment {ref.name}; record with: {RECORD}")
     out = _run(scenario, controller, record, tmp_path / "run")
     expected = gzip.decompress((ref / f"{name}.csv.gz").read_bytes())
     got = (out / "timeseries.csv").read_bytes()
