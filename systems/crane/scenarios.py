@@ -57,7 +57,7 @@ def _build(config, task: CraneTask, duration_s: float, *, plate: bool, gap_m: fl
                                    estimate_friction=settings.estimate_friction or estimate_friction)
     believed = params if model == "exact" else nominal_model(params)
     controller, info = make_controller(config.controller, believed, task, settings, sample_time_s=CRANE_SAMPLE_TIME_S)
-    info = {**info, "controller_model": model, "f_max_n": task.f_max_n if task.contact else 0.0, "start_xy_m": list(START_XY_M),
+    info = {**info, "controller_model": model, "ramp_s": task.ramp_down[1] - task.ramp_down[0] if task.contact else None, "f_max_n": task.f_max_n if task.contact else 0.0, "start_xy_m": list(START_XY_M),
             "gap_m": gap_m if plate else None, "friction": params.environment.friction_coefficient if plate else None}
     phases = task.phases() if task.contact else (("free motion", 0.0, duration_s),)
 
