@@ -127,7 +127,7 @@ def gym_reference(setup):
     """``t_s -> {cart_x_ref (m), theta1_ref [, theta2_ref] (rad)}``: the controllers' rigid reference.
 
     Rebuilt from the setup's ``info`` (the maneuver's start, the blend's
-    ``reference_blend_s`` and the ``reference`` kind) and the plant's params,
+    ``reference_s`` and the ``reference`` kind) and the plant's params,
     as :mod:`systems.cart_arm.controllers` builds it.
     """
     from systems.cart_arm.controllers import _reference
@@ -137,7 +137,7 @@ def gym_reference(setup):
     if "theta2_0_deg" in info:
         start += (math.radians(float(info["theta2_0_deg"])),)
     names = ("cart_x_ref", "theta1_ref", "theta2_ref")[:len(start)]
-    blend = info.get("reference_blend_s", info.get("reference_s")) or 0.0
+    blend = info.get("reference_s") or 0.0
     ref = _reference(start, float(blend), str(info.get("reference", "blend")), setup.plant.built.params)
     if isinstance(ref, tuple):
         constant = {name: float(v) for name, v in zip(names, ref)}

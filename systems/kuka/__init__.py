@@ -26,7 +26,7 @@ module              what
 
 from __future__ import annotations
 
-from scenarios.system import Scenario, System, lazy
+from scenarios.system import Scenario, SweepDefaults, System, lazy
 from systems.kuka.options import (ForceRegulationOptions, FreeMotionOptions, HybridOptions, InclinedOptions,
                                   KukaPlantOptions)
 from systems.kuka.signals import BODY_ENTITIES, METRICS, SIGNALS
@@ -56,6 +56,7 @@ SYSTEM = System(
     camera="+y",
     scene_name="KUKA 361 and plate (x-z plane, side view)",
     gym=lazy("systems.kuka.metrics", "gym_spec"),
+    sweep=SweepDefaults(objective="steady_force_error_n"),
     docs={"kuka:links": lazy("systems.kuka.docs", "links_table"),
           "kuka:dynamics": lazy("systems.kuka.docs", "dynamics_table")},
 )

@@ -130,7 +130,8 @@ def test_run_options_are_validated_before_anything_runs(case, tmp_path_factory):
         text = str(exc)
         assert "\n" not in text.strip() and text.strip(), text
         keys = [i.partition("=")[0].strip() for i in items[1::2]]
-        assert any(k and k in text for k in keys) or "KEY=VALUE" in text, text
+        # the message names the key as it is or as repr() shows it (a control character escaped)
+        assert any(k and (k in text or repr(k)[1:-1] in text) for k in keys) or "KEY=VALUE" in text, text
 
 
 @FUZZ

@@ -133,6 +133,7 @@ def make_controller(controller: str, params: CartArmParams, settings: Any, *, sa
     eq. 22 rigid feed-forward for ``fl``) or ``"shaped"``
     (:mod:`systems.cart_arm.controllers.shaping`: shaped for the arms' modes, the
     model's flexible response and voltages along it).  ``info["reference_s"]`` is the
+    option (the blend's length, what a replay needs), ``info["reference_duration_s"]`` the
     reference's whole length.
     """
     kind = reference
@@ -150,15 +151,15 @@ def make_controller(controller: str, params: CartArmParams, settings: Any, *, sa
         )
         d = ctrl.design
         info = {"gains": settings.name, "design_frequency_error": float(d.frequency_error),
-                "design_damping_error": float(d.damping_error), "reference_s": t_ref, "reference": kind,
-                "reference_blend_s": float(reference_s)}
+                "design_damping_error": float(d.damping_error), "reference_s": float(reference_s),
+                "reference": kind, "reference_duration_s": t_ref}
         return ctrl, info
     if controller == "pd":
         if not isinstance(settings, PDSettings):
             raise ValueError(f"the pd controller takes PDSettings, got {type(settings).__name__}")
         ctrl = CartArmPDController.from_params(params, sample_time_s=sample_time_s, targets=_targets(settings, params),
                                                reference=reference)
-        return ctrl, {"gains": settings.name, "reference_s": t_ref, "reference": kind,
-                      "reference_blend_s": float(reference_s)}
+        return ctrl, {"gains": settings.name, "reference_s": float(reference_s), "reference": kind,
+                      "reference_duration_s": t_ref}
     raise ValueError(f"the cart-arm has no controller {controller!r}; known: fl, pd")
 

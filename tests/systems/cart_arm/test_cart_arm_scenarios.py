@@ -37,10 +37,10 @@ def test_run_writes_the_issue_columns(tmp_path, scenario, articulated):
     assert ref[0] == pytest.approx(1.5) and 1.4 < ref[-1] < 1.5
     info = json.loads((tmp_path / "metrics.json").read_text())
     if articulated:
-        assert info["reference"] == "blend" and info["reference_s"] == 6.0
+        assert info["reference"] == "blend" and info["reference_s"] == 6.0 and info["reference_duration_s"] == 6.0
     else:
-        assert info["reference"] == "shaped" and info["reference_blend_s"] == 2.5
-        assert info["reference_s"] == pytest.approx(2.5 + 2 * np.pi / 4.2800 + np.pi / 26.822, abs=2e-3)
+        assert info["reference"] == "shaped" and info["reference_s"] == 2.5
+        assert info["reference_duration_s"] == pytest.approx(2.5 + 2 * np.pi / 4.2800 + np.pi / 26.822, abs=2e-3)
     # the paper's step: the motors push the cart back (v0 < 0) at once
     step = run(RunConfig(scenario, duration_s=0.04, write=False, record=False, options={"reference_s": 0.0}))
     assert np.min(step.series["v0"]) < -1.0 and np.all(step.series["cart_x_ref"] == 0.0)
