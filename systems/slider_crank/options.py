@@ -62,16 +62,24 @@ class ConstantSpeedOptions:
         Run length in τ = ω_T t.
     disturbance : bool
         F = 49 N on the slider for 50 ≤ τ ≤ 200.
+    drive : str
+        ``"prescribed"`` (the paper's Sec. 4.1: the crank follows θ = ω τ
+        exactly) or ``"constant_current"`` (the motor at a constant
+        i_q = B_m ω/(g_r K_t), the viscous loss at the set speed: an
+        uncontrolled drive whose speed is free to vary over a turn).
     """
 
     speed: float = 0.2
     duration_tau: float = 300.0
     disturbance: bool = False
+    drive: str = "prescribed"
 
     def __post_init__(self) -> None:
         _check_range("speed", self.speed, 0.001, 0.3)
         _check_range("duration_tau", self.duration_tau, 1.0, 2000.0)
         _check_bool("disturbance", self.disturbance)
+        if self.drive not in ("prescribed", "constant_current"):
+            raise ValueError(f"drive must be 'prescribed' or 'constant_current', got {self.drive!r}")
 
 
 @dataclass(frozen=True)

@@ -28,14 +28,16 @@ def disturbance_force(params: SliderCrankParams):
     return force
 
 
-def _setup(config, trajectory, duration_tau: float, disturbance: bool, metrics, theta_dot0: float) -> Setup:
+def _setup(config, trajectory, duration_tau: float, disturbance: bool, metrics, theta_dot0: float,
+           constant_current_a: float | None = None) -> Setup:
     from systems.slider_crank.controllers import ReferenceRecorder
     from systems.slider_crank.plant import SliderCrankPlant
     from systems.slider_crank.sensors import SliderCrankSensors
 
     params = SliderCrankParams()
+    prescribed = trajectory if constant_current_a is None else None
     plant = SliderCrankPlant(params, segments=config.plant.segments, timestep_s=config.plant.timestep_s,
-                             current_loop=config.plant.current_loop, prescribed=trajectory,
+                             current_loop=config.plant.current_loop, prescribed=prescribed,
                              disturbance=disturbance_force(params) if disturbance else None)
     plant.reset(0.0, theta_dot0)
     sensors = SliderCrankSensors(plant, np.random.default_rng(config.seed))
@@ -43,7 +45,10 @@ def _setup(config, trajectory, duration_tau: float, disturbance: bool, metrics, 
             "rod_frequencies_hz": [float(f) for f in plant.tuning.frequencies_hz[:3]],
             "fe_frequencies_hz": [float(f) for f in plant.tuning.targets.frequencies_hz],
             "rod_damping_ratios": [float(z) for z in plant.tuning.damping_ratios[:3]]}
-    return Setup(plant, sensors, ReferenceRecorder(trajectory), duration_tau / params.omega_t_rad_s, "open-loop",
+    if constant_current_a is not None:
+        info["constant_current_a"] = constant_current_a
+    recorder = ReferenceRecorder(trajectory, 0.0 if constant_current_a is None else constant_current_a)
+    return Setup(plant, sensors, recorder, duration_tau / params.omega_t_rad_s, "open-loop",
                  metrics, info=info)
 
 
@@ -55,7 +60,15 @@ def constant_speed(config) -> Setup:
     o, params = config.options, SliderCrankParams()
     trajectory = ConstantSpeed(o.speed, params.omega_t_rad_s)
     metrics = partial(constant_speed_metrics, params=params, speed=o.speed)
-    return _setup(config, trajectory, o.duration_tau, o.disturbance, metrics, o.speed * params.omega_t_rad_s)
+    current = None
+    if o.drive == "constant_current":
+        # the crank's viscous loss at the set speed: the mean current that keeps it on average (the rod's
+        # own damping costs another ~0.5 %, a drift of ~0.2 % of the speed over τ = 300)
+        motor = params.motor
+        current = (motor.gear_ratio**2 * motor.viscous_damping_n_m_s_rad * o.speed * params.omega_t_rad_s
+                   / (motor.gear_ratio * motor.torque_constant_n_m_a))
+    return _setup(config, trajectory, o.duration_tau, o.disturbance, metrics, o.speed * params.omega_t_rad_s,
+                  current)
 
 
 def trapezoid(config) -> Setup:
@@ -78,7 +91,8 @@ def _vsc_setup(config, trajectory, gains, mode: str, metrics, theta_dot0: float)
 
     o, params = config.options, SliderCrankParams()
     chosen = config.resolved_settings
-    gains = replace(gains, boundary=chosen.boundary, kappa=chosen.kappa)
+    gains = replace(gains, boundary=chosen.boundary, kappa=chosen.kappa, mapping=chosen.mapping,
+                    rod_gain_scale=chosen.rod_gain_scale)
     plant = SliderCrankPlant(params, segments=config.plant.segments, timestep_s=config.plant.timestep_s,
                              current_loop=config.plant.current_loop,
                              disturbance=disturbance_force(params) if o.disturbance else None)
@@ -88,7 +102,8 @@ def _vsc_setup(config, trajectory, gains, mode: str, metrics, theta_dot0: float)
     controller = VSCController(params, gains, trajectory, mode,
                                omega1_rad_s=2 * np.pi * float(tuning.targets.frequencies_hz[0]),
                                zeta1=float(tuning.damping_ratios[0]))
-    info = {"gains": gains.name, "boundary": gains.boundary, "kappa": gains.kappa, "omega_t_rad_s": params.omega_t_rad_s, "duration_tau": o.duration_tau,
+    info = {"gains": gains.name, "boundary": gains.boundary, "kappa": gains.kappa, "mapping": gains.mapping,
+            "rod_gain_scale": gains.rod_gain_scale, "omega_t_rad_s": params.omega_t_rad_s, "duration_tau": o.duration_tau,
             "disturbance": o.disturbance}
     return Setup(plant, sensors, controller, o.duration_tau / params.omega_t_rad_s, config.controller, metrics,
                  info=info)

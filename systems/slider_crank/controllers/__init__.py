@@ -26,25 +26,49 @@ class VSCSettings:
         Δ of eq. 32 (0.5).
     kappa : float
         κ of eq. 28 (0.3), in (0, 1).
+    mapping : str
+        How the printed rows over [θ h f g Ψ] enter the one-mode law
+        (:data:`systems.slider_crank.controllers.vsc.MAPPINGS`): ``"paper"``
+        (C1 = C_j, C2 = C_i, g's entry C_g + π C_Ψ), ``"swapped"`` (C1 = C_i,
+        C2 = C_j), ``"no_psi"`` (C_g alone), ``"flipped"`` (the rod entries'
+        sign reversed).  The alternatives exist for the study of why the
+        deflection is not reduced (``docs/slider_crank.md``).
+    rod_gain_scale : float
+        Factor on the rod's (g) entries of both rows (1: the paper's), to
+        measure what a heavier rod weight in S does.
     """
 
     boundary: float = 0.5
     kappa: float = 0.3
+    mapping: str = "paper"
+    rod_gain_scale: float = 1.0
 
     def __post_init__(self) -> None:
         if not (isinstance(self.boundary, (int, float)) and self.boundary > 0):
             raise ValueError(f"boundary must be > 0, got {self.boundary!r}")
         if not (isinstance(self.kappa, (int, float)) and 0 < self.kappa < 1):
             raise ValueError(f"kappa must be in (0, 1), got {self.kappa!r}")
+        from systems.slider_crank.controllers.vsc import MAPPINGS
+
+        if self.mapping not in MAPPINGS:
+            raise ValueError(f"mapping must be one of {', '.join(MAPPINGS)}, got {self.mapping!r}")
+        if not (isinstance(self.rod_gain_scale, (int, float)) and not isinstance(self.rod_gain_scale, bool)
+                and abs(self.rod_gain_scale) <= 1e4):
+            raise ValueError(f"rod_gain_scale must be a number in [-1e4, 1e4], got {self.rod_gain_scale!r}")
 
 
 class ReferenceRecorder:
-    """Records θ_d, θ̇_d of a trajectory ``t_s -> (θ, θ̇, θ̈)``; commands i_q* = 0."""
+    """Records θ_d, θ̇_d of a trajectory ``t_s -> (θ, θ̇, θ̈)``; commands the constant i_q* = ``command_a`` (A).
+
+    The prescribed drive ignores the command; the constant-current drive of
+    ``slider-crank-constant-speed`` (``drive=constant_current``) applies it.
+    """
 
     sample_time_s = CONTROL_PERIOD_S
 
-    def __init__(self, trajectory) -> None:
+    def __init__(self, trajectory, command_a: float = 0.0) -> None:
         self.trajectory = trajectory
+        self.command_a = float(command_a)
         self.record: dict[str, float] = {}
 
     def reset(self, meas) -> None:
@@ -53,7 +77,7 @@ class ReferenceRecorder:
     def step(self, t_s: float, meas) -> tuple[float]:
         th, w, _ = self.trajectory(t_s)
         self.record = {"theta_ref": th, "theta_dot_ref": w}
-        return (0.0,)
+        return (self.command_a,)
 
 
 def settings(controller: str, gains: str | None = None) -> VSCSettings:

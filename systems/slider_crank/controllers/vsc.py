@@ -56,10 +56,33 @@ class VSCGains:
     kappa: float = 0.3
     boundary: float = 0.5
     name: str = ""
+    mapping: str = "paper"
+    rod_gain_scale: float = 1.0
 
     def reduced(self, row: tuple[float, ...]) -> np.ndarray:
-        """The row over [θ, g]: θ's entry, and g's plus π Ψ's (Ψ = π g)."""
-        return np.array([row[0], row[3] + math.pi * row[4]])
+        """The row over [θ, g] under :attr:`mapping`: θ's entry, and g's (plus π Ψ's, Ψ = π g) times the scale."""
+        if self.mapping not in MAPPINGS:
+            raise ValueError(f"mapping must be one of {', '.join(MAPPINGS)}, got {self.mapping!r}")
+        rod = row[3] if self.mapping == "no_psi" else row[3] + math.pi * row[4]
+        if self.mapping == "flipped":
+            rod = -rod
+        return np.array([row[0], self.rod_gain_scale * rod])
+
+    def rows(self, mode: str) -> tuple[np.ndarray, np.ndarray]:
+        """(row on the lower derivative, row on the higher): eq. 22's (C2, C1) or eq. 26's (C_i, C_j).
+
+        Eq. 26 pairs C_i with the lower derivative (ẽ_i = q - q_d); the speed
+        law's printed rows are read the same way, C2 = C_i on ∫e and C1 = C_j
+        on e, except under ``mapping="swapped"`` (C1 = C_i, C2 = C_j).
+        """
+        lo, hi = self.reduced(self.c_i), self.reduced(self.c_j)
+        if mode == "speed" and self.mapping == "swapped":
+            lo, hi = hi, lo
+        return lo, hi
+
+
+#: The gain-to-state readings :class:`VSCGains` knows (see :attr:`VSCGains.mapping`).
+MAPPINGS = ("paper", "swapped", "no_psi", "flipped")
 
 
 #: Sec. 4.2.1 (constant speed) and 4.2.2 (trapezoid).
@@ -97,8 +120,7 @@ class VSCController:
         rod = params.rod
         # U = I_q* = g_r K_t i_q / (ρA l³ ω_T²)
         self.amps_per_u = rod.mass_per_length_kg_m * rod.length_m**3 * self.wt**2 / self.model.torque_per_amp
-        self.c_lo = gains.reduced(gains.c_i)
-        self.c_hi = gains.reduced(gains.c_j)
+        self.c_lo, self.c_hi = gains.rows(mode)
         self.record: dict[str, float] = {}
         self._integral = np.zeros(2)
         self._last: tuple[float, float] | None = None

@@ -52,22 +52,120 @@ def test_speed_vsc_holds_the_speed_with_and_without_the_disturbance(speed_runs):
     assert np.max(speed_runs[True].series["disturbance"]) == pytest.approx(49.0)
 
 
-def test_speed_vsc_does_not_reduce_the_deflection(speed_runs):
-    """The paper's gains barely weigh the rod (C_g + π C_Ψ = -0.11 against 0.5 on the speed): the steady
-    deflection is the inertia-forced one, controlled/uncontrolled measured 1.004 (the paper's reduction is
-    not reproduced)."""
-    uncontrolled = run(RunConfig("slider-crank-constant-speed", write=False, record=False)).metrics
-    ratio = speed_runs[False].metrics["peak_v_mid_over_l"] / uncontrolled["peak_v_mid_over_l"]
-    assert ratio == pytest.approx(1.0, abs=0.02)
+@pytest.fixture(scope="module")
+def uncontrolled_speed_runs():
+    """The prescribed-speed runs of Fig. 6 (the paper's 'uncontrolled'), with and without F."""
+    return {dist: run(RunConfig("slider-crank-constant-speed", write=False, record=False,
+                                options={"disturbance": dist})) for dist in (False, True)}
 
 
-def test_tracking_vsc_follows_the_trapezoid():
+def test_speed_vsc_deflection_ratio_is_pinned(speed_runs, uncontrolled_speed_runs):
+    """Controlled / uncontrolled steady peak |v_mid|: measured 1.0042 with and without F (the paper's reduction
+    is not reproduced); this pins it so that it fails if it gets worse."""
+    for dist in (False, True):
+        ratio = speed_runs[dist].metrics["peak_v_mid_over_l"] / uncontrolled_speed_runs[dist].metrics["peak_v_mid_over_l"]
+        assert 0.99 < ratio < 1.008
+
+
+def test_no_speed_law_within_its_ripple_can_beat_the_quasi_static_bound(speed_runs, uncontrolled_speed_runs):
+    """The deflection is inertia-forced: a crank held within ±D of its speed can lower the quasi-static peak to
+    1 - 2D at best (linear program over speed profiles, ``reference.least_deflection_with_speed_ripple``).
+    The VSC's own ripple (0.28 %) allows 0.9944; it gets 1.0042.  The dynamic part the bound leaves out is
+    1.4 % (MuJoCo over the quasi-static peak at constant speed)."""
+    from systems.slider_crank.reference import least_deflection_with_speed_ripple
+
+    w = 0.2 * P.omega_t_rad_s
+    for dist in (False, True):
+        r, u = speed_runs[dist], uncontrolled_speed_runs[dist]
+        tau = r.series["tau"]
+        last = tau >= tau[-1] - 2 * 2 * math.pi / 0.2
+        ripple = float(np.max(np.abs(r.series["theta_dot"][last] / w - 1.0)))
+        bound = least_deflection_with_speed_ripple(P, w, ripple)["ratio"]
+        assert bound == pytest.approx(1.0 - 2.0 * ripple, abs=1e-3)
+        ratio = r.metrics["peak_v_mid_over_l"] / u.metrics["peak_v_mid_over_l"]
+        assert ratio > bound - 0.005
+
+
+def test_least_deflection_linear_program_against_a_hand_profile():
+    """The LP's optimum is at least as good as a feasible hand profile δ = -D cos(θ - θ*) (slowest where the
+    constant-speed deflection peaks, θ*), which gives 1 - 2D to first order; and a 10 % reduction needs ±5 %."""
+    from systems.slider_crank.reference import least_deflection_with_speed_ripple, quasi_static_midspan_varying
+
+    w = 0.2 * P.omega_t_rad_s
+    th = np.linspace(0.0, 2 * math.pi, 720, endpoint=False)
+    v0 = quasi_static_midspan_varying(P, th, np.full_like(th, w), np.zeros_like(th))
+    peak_at = th[np.argmax(np.abs(v0))]
+    for ripple in (0.003, 0.05):
+        delta = -ripple * np.cos(th - peak_at)
+        ww = w * (1 + delta)
+        hand = np.max(np.abs(quasi_static_midspan_varying(P, th, ww, ww * w * ripple * np.sin(th - peak_at))))
+        hand /= np.max(np.abs(v0))
+        best = least_deflection_with_speed_ripple(P, w, ripple)
+        assert best["ratio"] <= hand + 1e-3
+        assert np.max(np.abs(best["delta"])) <= ripple * (1 + 1e-6)
+    assert least_deflection_with_speed_ripple(P, w, 0.05)["ratio"] == pytest.approx(0.90, abs=0.01)  # measured 0.9025
+
+
+def test_quasi_static_reference_with_a_varying_speed_against_mujoco(uncontrolled_speed_runs):
+    """The constant-current drive (an uncontrolled motor) lets the speed vary ±4 % over a turn; the quasi-static
+    load of its measured θ̇(t), θ̈(t) predicts MuJoCo's steady peak (measured -2.3 %), and the drop against the
+    prescribed speed (MuJoCo 0.900, predicted 0.934)."""
+    from systems.slider_crank.reference import quasi_static_midspan_varying
+
+    cc = run(RunConfig("slider-crank-constant-speed", write=False, record=False, options={"drive": "constant_current"}))
+    l = P.rod.length_m
+    peaks, predicted = [], []
+    for r in (cc, uncontrolled_speed_runs[False]):
+        s = r.series
+        last = s["tau"] >= s["tau"][-1] - 2 * 2 * math.pi / 0.2
+        alpha = np.gradient(s["theta_dot"], s["t"])
+        v = quasi_static_midspan_varying(P, s["theta"][last], s["theta_dot"][last], alpha[last])
+        peaks.append(float(np.max(np.abs(s["v_mid"][last]))))
+        predicted.append(float(np.max(np.abs(v))))
+    assert peaks[0] == pytest.approx(predicted[0], rel=0.05)
+    assert peaks[0] / peaks[1] == pytest.approx(predicted[0] / predicted[1], abs=0.06)
+    assert cc.metrics["peak_v_mid_over_l"] == pytest.approx(peaks[0] / l)
+    # against the constant-current drive the VSC's deflection is larger, not smaller: 8.22e-3 / 7.37e-3
+    assert peaks[0] / l < 0.95 * uncontrolled_speed_runs[False].metrics["peak_v_mid_over_l"]
+
+
+@pytest.mark.slow
+def test_gain_readings_do_not_reduce_the_deflection(uncontrolled_speed_runs):
+    """Other readings of the printed rows (``VSCSettings.mapping``, ``rod_gain_scale``): reversing the rod
+    entries' sign gives 0.9934, ten times the reversed rod weight 0.9917 at a 2.5 % speed ripple; ten times
+    the paper's sign gives 1.062; C1 = C_i (swapped) or a rod weight of 100 lose the crank (unstable)."""
+    from systems.slider_crank.controllers import VSCSettings
+
+    base = uncontrolled_speed_runs[False].metrics["peak_v_mid_over_l"]
+    for settings, low, high in ((VSCSettings(mapping="flipped"), 0.985, 0.998),
+                                (VSCSettings(rod_gain_scale=10.0), 1.03, 1.10)):
+        m = run(RunConfig("slider-crank-vsc-speed", write=False, record=False, settings=settings)).metrics
+        assert low < m["peak_v_mid_over_l"] / base < high
+        assert m["speed_error_pct"] < 1.0
+
+
+@pytest.fixture(scope="module")
+def track_runs():
+    return {dist: run(RunConfig("slider-crank-vsc-track", write=False, record=False, options={"disturbance": dist}))
+            for dist in (False, True)}
+
+
+def test_tracking_vsc_follows_the_trapezoid(track_runs):
     for dist, bound in ((False, 0.015), (True, 0.025)):
-        m = run(RunConfig("slider-crank-vsc-track", write=False, record=False, options={"disturbance": dist})).metrics
+        m = track_runs[dist].metrics
         assert m["max_tracking_error_rad"] < bound  # measured 0.0108 rad, 0.0167 rad with F
         assert abs(m["final_tracking_error_rad"]) < 1e-3  # measured 2e-5 rad
         assert m["theta_at_tau150_rad"] == pytest.approx(22.0, abs=0.05)
         assert m["max_loop_gap_um"] < 1.0 and m["s_outside_boundary_fraction"] == 0.0
+
+
+def test_tracking_vsc_deflection_ratio_is_pinned(track_runs):
+    """Controlled / prescribed-trapezoid (Fig. 7, case 1) peak |v_mid| over the run: measured 0.9965 (no F),
+    0.9929 (F = 49 N) -- below 1, but by under 1 %, not the paper's visible suppression."""
+    for dist, (low, high) in ((False, (0.985, 1.0)), (True, (0.980, 0.998))):
+        open_loop = run(RunConfig("slider-crank-trapezoid", write=False, record=False, options={"disturbance": dist}))
+        ratio = np.max(np.abs(track_runs[dist].series["v_mid"])) / np.max(np.abs(open_loop.series["v_mid"]))
+        assert low < ratio < high
 
 
 def test_strain_gauge_estimate_of_g1():
