@@ -65,6 +65,9 @@ def test_speed_vsc_deflection_ratio_is_pinned(speed_runs, uncontrolled_speed_run
     for dist in (False, True):
         ratio = speed_runs[dist].metrics["peak_v_mid_over_l"] / uncontrolled_speed_runs[dist].metrics["peak_v_mid_over_l"]
         assert 0.99 < ratio < 1.008
+        # over the whole run, the start transient included: measured 1.0082 (9.03e-3 against 8.96e-3)
+        whole = np.max(np.abs(speed_runs[dist].series["v_mid"])) / np.max(np.abs(uncontrolled_speed_runs[dist].series["v_mid"]))
+        assert 0.99 < whole < 1.012
 
 
 def test_no_speed_law_within_its_ripple_can_beat_the_quasi_static_bound(speed_runs, uncontrolled_speed_runs):
@@ -84,6 +87,24 @@ def test_no_speed_law_within_its_ripple_can_beat_the_quasi_static_bound(speed_ru
         assert bound == pytest.approx(1.0 - 2.0 * ripple, abs=1e-3)
         ratio = r.metrics["peak_v_mid_over_l"] / u.metrics["peak_v_mid_over_l"]
         assert ratio > bound - 0.005
+
+
+def test_the_dropped_h_and_f_entries_could_not_reduce_the_deflection(uncontrolled_speed_runs):
+    """Had the axially flexible paper model fed back h and f (C_j = 0.65, 0.8, the entries the one-mode law
+    drops), S = 0 would ask at most (0.65 max|h'| + 0.8 max|f1'|)/0.5 of extra dθ/dτ (measured h' ≤ 5.3e-5,
+    f1' ≤ 2.9e-6 per τ in the prescribed run): a 0.035 % speed ripple, worth ≤ 0.07 % of deflection."""
+    from systems.slider_crank.controllers.vsc import SPEED_GAINS
+    from systems.slider_crank.reference import least_deflection_with_speed_ripple
+
+    s = uncontrolled_speed_runs[False].series
+    tau = s["tau"]
+    last = tau >= tau[-1] - 2 * 2 * math.pi / 0.2
+    dh = float(np.max(np.abs(np.gradient(s["h"], tau)[last])))
+    df = float(np.max(np.abs(np.gradient(s["f1"], tau)[last])))
+    c_j = SPEED_GAINS.c_j
+    ripple = (abs(c_j[1]) * dh + abs(c_j[2]) * df) / abs(c_j[0]) / 0.2
+    assert 1e-4 < ripple < 1e-3  # measured 3.5e-4
+    assert least_deflection_with_speed_ripple(P, 0.2 * P.omega_t_rad_s, ripple)["ratio"] > 0.998
 
 
 def test_least_deflection_linear_program_against_a_hand_profile():
