@@ -119,8 +119,10 @@ def vsc_speed_metrics(series: dict, *, params: SliderCrankParams, speed: float, 
     out = _vsc_common(series)
     steady = tau >= 100.0
     err = (series["theta_dot"] - w_d) / w_d
-    out["speed_error_pct"] = 100.0 * float(abs(np.mean(err[steady])))
-    out["max_speed_error_pct"] = 100.0 * float(np.max(np.abs(err[tau >= 20.0])))
+    # a run that diverged (MuJoCo's instability check stops it) may end before these windows: NaN, not a crash
+    out["speed_error_pct"] = 100.0 * float(abs(np.mean(err[steady]))) if steady.any() else math.nan
+    late = tau >= 20.0
+    out["max_speed_error_pct"] = 100.0 * float(np.max(np.abs(err[late]))) if late.any() else math.nan
     period_tau = 2 * math.pi / speed
     last = tau >= tau[-1] - 2 * period_tau
     out["peak_v_mid_over_l"] = float(np.max(np.abs(series["v_mid"][last]))) / l

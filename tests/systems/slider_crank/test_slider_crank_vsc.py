@@ -35,6 +35,33 @@ def test_one_mode_model_inertia_against_mujoco(theta):
     assert model.mass(theta, 0.0)[0, 0] == pytest.approx(two_t, rel=2e-3)
 
 
+def test_one_mode_model_against_mujoco_under_a_constant_current():
+    """The controller's model (q = [θ, g], its sign of g included) integrated by scipy from the same start and the
+    same constant current as MuJoCo: g1 correlates 0.993 (same sign: the switching function's rod entries act
+    the way the model says), the speed within 0.03 %; the one-mode g1 runs 16 % larger (RMS difference 12 %)."""
+    from scipy.integrate import solve_ivp
+
+    from systems.slider_crank.controllers.one_mode import OneModeModel
+
+    r = run(RunConfig("slider-crank-constant-speed", write=False, record=False,
+                      options={"drive": "constant_current", "duration_tau": 60.0}))
+    s, m = r.series, r.metrics
+    i_q = m["constant_current_a"]
+    model = OneModeModel(P, 2 * math.pi * m["fe_frequencies_hz"][0], m["rod_damping_ratios"][0])
+
+    def rhs(t, x):
+        a, b = model.ab(x[:2], x[2:])
+        return np.r_[x[2:], a + b * i_q]
+
+    w0 = 0.2 * P.omega_t_rad_s
+    sol = solve_ivp(rhs, (0.0, s["t"][-1]), [0.0, 0.0, w0, 0.0], t_eval=s["t"], rtol=1e-8, atol=1e-10,
+                    method="DOP853")
+    g = sol.y[1]
+    assert np.corrcoef(g, s["g1"])[0, 1] > 0.98
+    assert np.max(np.abs(sol.y[2] - s["theta_dot"])) / w0 < 1e-3
+    assert np.sqrt(np.mean((g - s["g1"]) ** 2)) / np.sqrt(np.mean(s["g1"] ** 2)) < 0.2
+
+
 @pytest.fixture(scope="module")
 def speed_runs():
     return {dist: run(RunConfig("slider-crank-vsc-speed", write=False, record=False, options={"disturbance": dist}))
@@ -153,15 +180,22 @@ def test_quasi_static_reference_with_a_varying_speed_against_mujoco(uncontrolled
 @pytest.mark.slow
 def test_gain_readings_do_not_reduce_the_deflection(uncontrolled_speed_runs):
     """Other readings of the printed rows (``VSCSettings.mapping``, ``rod_gain_scale``): reversing the rod
-    entries' sign gives 0.9934, ten times the reversed rod weight 0.9917 at a 2.5 % speed ripple; ten times
-    the paper's sign gives 1.062; C1 = C_i (swapped) or a rod weight of 100 lose the crank (unstable)."""
+    entries' sign gives 0.9934 (steady); ten times the paper's sign 1.062.  A reversed rod weight five times the
+    paper's (+0.57 on dg/dτ against 0.5 on dθ/dτ, a retuning, not the paper's) lowers the whole-run peak (the
+    start transient) to 0.948, the steady one to 0.989, at a 1.24 % speed ripple; C1 = C_i (swapped) or a rod
+    weight of ±30 or more lose the crank (unstable)."""
     from systems.slider_crank.controllers import VSCSettings
 
-    base = uncontrolled_speed_runs[False].metrics["peak_v_mid_over_l"]
-    for settings, low, high in ((VSCSettings(mapping="flipped"), 0.985, 0.998),
-                                (VSCSettings(rod_gain_scale=10.0), 1.03, 1.10)):
-        m = run(RunConfig("slider-crank-vsc-speed", write=False, record=False, settings=settings)).metrics
+    uncontrolled = uncontrolled_speed_runs[False]
+    base = uncontrolled.metrics["peak_v_mid_over_l"]
+    whole0 = np.max(np.abs(uncontrolled.series["v_mid"]))
+    for settings, low, high, whole_high in ((VSCSettings(mapping="flipped"), 0.985, 0.998, 1.0),
+                                            (VSCSettings(rod_gain_scale=10.0), 1.03, 1.10, 1.15),
+                                            (VSCSettings(rod_gain_scale=-5.0), 0.980, 0.998, 0.96)):
+        r = run(RunConfig("slider-crank-vsc-speed", write=False, record=False, settings=settings))
+        m = r.metrics
         assert low < m["peak_v_mid_over_l"] / base < high
+        assert np.max(np.abs(r.series["v_mid"])) / whole0 < whole_high
         assert m["speed_error_pct"] < 1.0
 
 
