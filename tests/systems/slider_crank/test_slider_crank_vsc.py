@@ -134,6 +134,28 @@ def test_the_dropped_h_and_f_entries_could_not_reduce_the_deflection(uncontrolle
     assert least_deflection_with_speed_ripple(P, 0.2 * P.omega_t_rad_s, ripple)["ratio"] > 0.998
 
 
+def test_the_paper_rod_entries_imply_a_speed_ripple_too_small_to_matter(speed_runs, uncontrolled_speed_runs):
+    """With |S| ≪ Δ the law holds S ≈ 0, so the speed error follows the rod: e ≈ -(C_g + π C_Ψ)/C_θ g'
+    (the integral term is slow).  With max|g1'| = 1.56e-3 per τ (prescribed run) that is a 0.18 % ripple of
+    0.2; the VSC's measured ripple (last two turns) is of that order (measured 0.28 %), and the bound at
+    either allows at most a 0.6 % reduction."""
+    from systems.slider_crank.controllers.vsc import SPEED_GAINS
+    from systems.slider_crank.reference import least_deflection_with_speed_ripple
+
+    s = uncontrolled_speed_runs[False].series
+    tau = s["tau"]
+    last = tau >= tau[-1] - 2 * 2 * math.pi / 0.2
+    dg = float(np.max(np.abs(np.gradient(s["g1"], tau)[last])))
+    lo, hi = SPEED_GAINS.rows("speed")
+    implied = abs(hi[1] / hi[0]) * dg / 0.2
+    assert 1e-3 < implied < 3e-3  # measured 1.76e-3
+    w = 0.2 * P.omega_t_rad_s
+    r = speed_runs[False].series
+    measured = float(np.max(np.abs(r["theta_dot"][r["tau"] >= r["tau"][-1] - 4 * math.pi / 0.2] / w - 1.0)))
+    assert 0.5 * implied < measured < 3.0 * implied
+    assert least_deflection_with_speed_ripple(P, w, max(implied, measured))["ratio"] > 0.99
+
+
 def test_least_deflection_linear_program_against_a_hand_profile():
     """The LP's optimum is at least as good as a feasible hand profile δ = -D cos(θ - θ*) (slowest where the
     constant-speed deflection peaks, θ*), which gives 1 - 2D to first order; and a 10 % reduction needs ±5 %."""
@@ -154,7 +176,7 @@ def test_least_deflection_linear_program_against_a_hand_profile():
     assert least_deflection_with_speed_ripple(P, w, 0.05)["ratio"] == pytest.approx(0.90, abs=0.01)  # measured 0.9025
 
 
-def test_quasi_static_reference_with_a_varying_speed_against_mujoco(uncontrolled_speed_runs):
+def test_quasi_static_reference_with_a_varying_speed_against_mujoco(uncontrolled_speed_runs, speed_runs):
     """The constant-current drive (an uncontrolled motor) lets the speed vary ±4 % over a turn; the quasi-static
     load of its measured θ̇(t), θ̈(t) predicts MuJoCo's steady peak (measured -2.3 %), and the drop against the
     prescribed speed (MuJoCo 0.900, predicted 0.934)."""
@@ -173,8 +195,9 @@ def test_quasi_static_reference_with_a_varying_speed_against_mujoco(uncontrolled
     assert peaks[0] == pytest.approx(predicted[0], rel=0.05)
     assert peaks[0] / peaks[1] == pytest.approx(predicted[0] / predicted[1], abs=0.06)
     assert cc.metrics["peak_v_mid_over_l"] == pytest.approx(peaks[0] / l)
-    # against the constant-current drive the VSC's deflection is larger, not smaller: 8.22e-3 / 7.37e-3
+    # against the constant-current drive the VSC's deflection is larger, not smaller: 8.22e-3 / 7.37e-3 = 1.116
     assert peaks[0] / l < 0.95 * uncontrolled_speed_runs[False].metrics["peak_v_mid_over_l"]
+    assert speed_runs[False].metrics["peak_v_mid_over_l"] / cc.metrics["peak_v_mid_over_l"] == pytest.approx(1.116, abs=0.03)
 
 
 @pytest.mark.slow
