@@ -5,7 +5,9 @@ rod undeformed at rest relative to the rigid motion (the paper's
 q(0) = 0, q̇(0) = [0.2 0 ...]).  ``slider-crank-trapezoid`` (Fig. 7): the
 trapezoidal speed 0 → 0.2 → 0, ``case`` 1 (40, 110, 150) or 2 (50, 100, 150),
 from rest.  Both last ``duration_tau`` (300: 86.6 ms) and may add the 49 N
-disturbance on the slider (50 ≤ τ ≤ 200).
+disturbance on the slider (50 ≤ τ ≤ 200).  ``slider-crank-constant-speed``
+with ``drive=constant_current`` drives the motor at the constant current of
+the crank's viscous loss instead (an uncontrolled motor, its speed free).
 """
 
 from __future__ import annotations

@@ -15,7 +15,9 @@ paper's gain rows are over q = [θ h f g Ψ] (Appendix D); the reduced model
 has no h, f (axially rigid) and Ψ = π g (slaved), so the θ entry is kept, the
 g entry becomes C_g + π C_Ψ and h, f drop.  For the speed law C1 = C_j (on
 the speed error) and C2 = C_i (on its integral), as eq. 26 pairs C_i with
-the lower derivative.
+the lower derivative.  Other readings (``mapping``: ``swapped``, ``no_psi``,
+``flipped``; ``rod_gain_scale``) exist to measure why the deflection is not
+reduced (``docs/slider_crank.md``, "Why the VSC cannot reduce the deflection").
 
 Measurements: the crank encoder and its differenced speed, and g from two
 strain gauges at the hinges beside midspan (:mod:`systems.slider_crank.sensors`),
@@ -47,6 +49,11 @@ class VSCGains:
     boundary : float
         Δ of eq. 32 (0.5).
     name : str
+    mapping : str
+        The reading of the rows (:data:`MAPPINGS`; ``"paper"`` is the one
+        described in the module docstring).
+    rod_gain_scale : float
+        Factor on the g entries (1: the paper's).
     """
 
     c_i: tuple[float, ...]
