@@ -10,6 +10,8 @@ tachometers.  The settings are values, so a sweep passes its own targets.
 
 from __future__ import annotations
 
+import functools
+
 import dataclasses
 import math
 from dataclasses import dataclass
@@ -103,10 +105,18 @@ def _reference(start: tuple[float, ...] | None, reference_s: float, kind: str = 
         raise ValueError(f"reference must be 'shaped' or 'blend', got {kind!r}")
     if params is None:
         raise ValueError("a shaped reference needs the machine's params")
+    return _shaped(params, tuple(float(v) for v in start), float(reference_s))
+
+
+@functools.lru_cache(maxsize=8)
+def _shaped(params: CartArmParams, start: tuple[float, ...], blend_s: float):
+    """:func:`systems.cart_arm.controllers.shaping.shaped_reference` to the origin, kept per process: it integrates
+    the model along the blend (seconds of CPU) and is a frozen value of its arguments, so a second run, an env's
+    reset or a replay reuses it."""
     from systems.cart_arm.controllers.model import build_model
     from systems.cart_arm.controllers.shaping import shaped_reference
 
-    return shaped_reference(build_model(params), start, (0.0, 0.0, 0.0), blend_s=float(reference_s))
+    return shaped_reference(build_model(params), start, (0.0, 0.0, 0.0), blend_s=blend_s)
 
 
 def default_settings(controller: str, gains: str | None = None):
