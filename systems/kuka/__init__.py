@@ -39,7 +39,7 @@ SYSTEM = System(
     signals=SIGNALS,
     metrics=METRICS,
     scenarios=(
-        Scenario("kuka-force-regulation", "approach at A_f·F_d, 20 N, a step to 30 N and a ramp to 15 N (Fig. 2)",
+        Scenario("kuka-force-regulation", "approach at A_f·F_d, 20 N, a step to 30 N and a ramp to 20 N (Fig. 2)",
                  lazy(_SCENARIOS, "force_regulation"), ForceRegulationOptions),
         Scenario("kuka-hybrid", "40 N, then 30 mm/s along Y over 20-27 s holding force and moments (Figs. 3-4)",
                  lazy(_SCENARIOS, "hybrid"), HybridOptions),

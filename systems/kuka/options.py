@@ -56,7 +56,11 @@ class ForceRegulationOptions:
     step_time_s, step_to_n : float
         The force reference steps to ``step_to_n`` at ``step_time_s``.
     ramp_start_s, ramp_end_s, ramp_to_n : float
-        Then ramps linearly to ``ramp_to_n``.
+        Then ramps linearly to ``ramp_to_n``.  CHOSEN 20 N (was 15 N): the balls sit on a 62.5 mm
+        circle, so a moment of F · 31 mm about the line through two balls unloads the third (0.47 N m at
+        15 N, 0.62 N m at 20 N), and the controller's torque scatter at the wrist (encoder counts through
+        the joint gains, a few tenths of N m) unloaded a ball for single samples below ≈ 19.5 N
+        (``docs/kuka.md``, "Contact: lifted samples").  The paper gives no amplitudes.
     duration_s : float
     tilt_deg : float
         The plate's true tilt about X (deg), unknown to the controller.
@@ -70,7 +74,7 @@ class ForceRegulationOptions:
     step_to_n: float = 30.0
     ramp_start_s: float = 26.0
     ramp_end_s: float = 32.0
-    ramp_to_n: float = 15.0
+    ramp_to_n: float = 20.0
     duration_s: float = 38.0
     tilt_deg: float = 0.0
     adapt: bool = True

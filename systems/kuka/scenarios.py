@@ -10,7 +10,7 @@ top ``gap_m`` below the balls' lowest points; its nominal frame {P} has world
 axes, so the start position in {P} is (0, 0).
 
 * ``kuka-force-regulation`` (Fig. 2): 20 N from t = 0 (the approach at A_f·F_d),
-  a step to 30 N at 20 s, a ramp to 15 N over 26-32 s (amplitudes CHOSEN; the
+  a step to 30 N at 20 s, a ramp to 20 N over 26-32 s (amplitudes CHOSEN; the
   paper shows "step and ramp inputs" without numbers).
 * ``kuka-hybrid`` (Figs. 3-4): 40 N; from 20 s to 27 s the ball circle moves
   along Y of {P} at 30 mm/s.

@@ -31,6 +31,10 @@ C_f (m_x, m_y)        10 /s (paper)               ×1.5         ×2             
 k_J (all joints)      300, 800, 200, 100, 100, 60  ×2           ×3              1/3 - 1/2
 ====================  ==========================  ===========  ==============  ================
 
+The table was measured with k_J = 300, 800, 200, 100, 100, 60, before issue 23 lowered
+axes 2 and 3 to 200 and 125 (``docs/kuka.md``, "Contact: lifted samples"); the slow test
+``test_chatter_threshold_of_the_force_gain`` re-checks the A_f (f_z) row with the current gains.
+
 So the paper's A_f and C_f of the force direction sit at about half their chatter
 thresholds on this plant, as Remark 4.1 says; those of the moment directions at one
 half to two thirds (the moment loop chatters as the end-effector rocking between ball

@@ -90,3 +90,26 @@ def test_off_centre_press_splits_by_statics_and_gives_the_moment():
     fz, mx, my = plant.contact_wrench_on_plate()
     assert fz == pytest.approx(F_N, abs=3e-6)  # measured 5.2e-7
     assert my == pytest.approx(e * F_N, abs=1e-6) and abs(mx) < 1e-7  # measured 1.6e-7, 1.2e-8
+
+
+def test_lift_report_measures_the_gap_of_a_ball_off_the_plate():
+    """systems.kuka.studies.contact_lift.lifts at the start pose, where the scenario put the plate gap_m below the
+    balls: the reported gap is that distance (mj_geomDistance against the placement's kinematics), per lifted ball."""
+    import numpy as np
+
+    from systems.kuka.params import KukaParams
+    from systems.kuka.scenarios import _place_plate, working_pose
+    from systems.kuka.studies.contact_lift import lifts, tipping_margin_n_m
+
+    base = KukaParams()
+    q0 = working_pose(base)
+    params = _place_plate(base, q0, 0.004, 0.0)
+    n = 5
+    series = {"t": 0.0025 * np.arange(n), "f_z_true": np.full(n, 30.0), "f_z_ref": np.full(n, 30.0),
+              **{f"q{k + 1}": np.full(n, q0[k]) for k in range(6)},
+              **{f"fn_ball{b}": np.full(n, 10.0) for b in (1, 2, 3)}}
+    series["fn_ball2"][3] = 0.0
+    found = lifts(series, params)
+    assert [(x["t_s"], x["ball"]) for x in found] == [(0.0075, 2)]
+    assert abs(found[0]["gap_m"] - 0.004) < 1e-9, found[0]["gap_m"]
+    assert tipping_margin_n_m(40.0, 0.0625) == 1.25

@@ -51,3 +51,24 @@ def test_gain_sets_carry_the_papers_values():
     assert GAIN_SETS["fig2"].a_f[0] == 0.0005 and GAIN_SETS["fig2"].c_f_per_s[0] == 8.0
     s = GAIN_SETS["fig3"]
     assert s.lambda_per_s == (3.0, 3.0, 15.0) and s.a_f == (0.00025, 0.005, 0.005) and s.c_f_per_s == (8.0, 10.0, 10.0)
+
+
+def test_coulomb_sign_follows_the_desired_motion_while_it_moves_and_the_required_rate_at_rest():
+    """``coulomb_desired_velocity_rad_s``: s_d + (1 − |s_d|) s_r (settings docstring), s_d = tanh(q̇_d / v_d)."""
+    import numpy as np
+
+    from systems.kuka.params import KukaParams
+
+    ctrl = build(KukaParams(), KukaTask(Q0), GAIN_SETS["fig3"])
+    v_s = np.array(GAIN_SETS["fig3"].coulomb_velocity_rad_s)
+    qd_r = np.array([0.01, -0.02, 0.0, 0.05, -0.001, 0.2])
+    ctrl._qd_d = np.zeros(6)  # at rest: the required rate's sign alone
+    assert np.allclose(ctrl._coulomb(np.zeros(6), qd_r), np.tanh(qd_r / v_s), rtol=0, atol=1e-15)
+    ctrl._qd_d = np.array([1.0, -1.0, 1.0, -1.0, 1.0, -1.0])  # 100 v_d: the desired direction, whatever q̇_r says
+    assert np.allclose(ctrl._coulomb(np.zeros(6), qd_r), np.sign(ctrl._qd_d), rtol=0, atol=1e-12)
+    ctrl._qd_d = np.full(6, 0.01)  # one v_d: tanh(1) + (1 − tanh(1)) s_r, between s_r and 1
+    got = ctrl._coulomb(np.zeros(6), qd_r)
+    assert np.all(got <= 1.0) and np.all(got >= np.tanh(1.0) - (1 - np.tanh(1.0)))
+    assert np.allclose(got, math.tanh(1.0) + (1 - math.tanh(1.0)) * np.tanh(qd_r / v_s))
+    with pytest.raises(ValueError, match="coulomb_desired_velocity_rad_s must be a finite number >= 0"):
+        VDCSettings(coulomb_desired_velocity_rad_s=-0.01)

@@ -236,6 +236,7 @@ class KukaVDC:
         e_yaw = math.remainder(pos_d[2] - yaw, 2.0 * math.pi)
         err = np.array([pos_d[0] - p_p[0], pos_d[1] - p_p[1], e_yaw])
         chi_r = vel_d + self._lambda * err
+        self._qd_d = np.linalg.solve(jac, t_m @ vel_d)  # the desired motion's joint rates (coulomb_desired_velocity_rad_s)
         chi_star, _ = hy.motion(t_m, y_fp, f_o, chi_r)
         x_star = t_m @ chi_star
         dx_star = np.zeros(6) if self._x_star_prev is None else (x_star - self._x_star_prev) / dt
@@ -338,7 +339,12 @@ class KukaVDC:
 
     def _coulomb(self, qd, qd_r):
         """``sign(q̇)`` of eq. 19, as :attr:`VDCSettings.coulomb_on_required` chooses (the docstring there)."""
-        return _sign(qd_r if self.settings.coulomb_on_required else qd, self._v_s)
+        s = self.settings
+        sign = _sign(qd_r if s.coulomb_on_required else qd, self._v_s)
+        if s.coulomb_desired_velocity_rad_s > 0.0:
+            s_d = np.tanh(self._qd_d / s.coulomb_desired_velocity_rad_s)
+            sign = s_d + (1.0 - np.abs(s_d)) * sign
+        return sign
 
     # ------------------------------------------------------------------ 400 Hz
     def _fast(self, qd):

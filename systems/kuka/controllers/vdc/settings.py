@@ -57,7 +57,11 @@ class VDCSettings:
     object_gain : 6 floats
         Diagonal of K_O (eq. 8); CHOSEN.
     joint_gain : 6 floats
-        k_kᴶ (N m s/rad) (eq. 18); CHOSEN.
+        k_kᴶ (N m s/rad) (eq. 18); CHOSEN.  Axes 2 and 3 at 200 and 125 (were 800 and 200): k_J acts on
+        the drives' encoder-differenced velocity, and one encoder count (2π/(4096 |N|) over 2.5 ms,
+        through the 50 Hz filter) is a torque step of k_J · 3.2e-3 rad/s = 2.6 N m on axis 2 at 800,
+        i.e. a ±3-4 N sample-to-sample scatter of the true contact force on the rigid plate that alone
+        made the max |F − 40 N| of the Y move 11.5 % (``docs/kuka.md``, "Contact: lifted samples").
     joint_update : 4 floats
         Update gains of ``[I*, k_c, k_v, d]`` (eq. 21) relative to k_kᴶ: ``c_kjᴶ = joint_update_j · k_kᴶ``;
         CHOSEN.  The d column (30 k_J, a PI zero at 30 rad/s) absorbs the friction the model misses
@@ -86,6 +90,13 @@ class VDCSettings:
         measured rate (encoder quantisation ~1e-5 rad, differenced at 400 Hz) the compensation
         either chatters at rest (small v) or lags the plant's friction by several N m while a wrist
         joint turns slowly (large v), and the wrist drifted 5 mrad/s during the approach.
+    coulomb_desired_velocity_rad_s : float
+        v_d > 0: the Coulomb column of eq. 19 is ``s_d + (1 − |s_d|) s_r`` with ``s_d = tanh(q̇_kd / v_d)``,
+        q̇_kd the *desired* joint rate ``J⁻¹ T χ_d`` (the prefiltered motion reference alone, noise-free)
+        and ``s_r`` the sign above: while the task moves, the full ±k_c in the intended direction (the
+        plant's friction saturates at 0.01 rad/s, the rate-based sign at v = 0.05 rad/s gave only 40-70 %
+        of it on the slowly moving joints, a wandering torque mismatch of several N m); at rest the
+        sign above unchanged.  0: off.  CHOSEN 0.01 rad/s (measured in ``docs/kuka.md``).
     reference_filter_s : float
         Time constant τ of a critically damped prefilter on the motion reference (x, y, yaw):
         ``p̈ = (x_d − p)/τ² + 2 (ẋ_d − ṗ)/τ`` (tracks ramps without lag; 0: none).  CHOSEN
@@ -112,7 +123,7 @@ class VDCSettings:
     dead_zone: tuple = (1.0, 1.0, 0.1)
     link_gain: tuple = (20.0, 20.0, 20.0, 2.0, 2.0, 2.0)
     object_gain: tuple = (200.0, 200.0, 200.0, 5.0, 5.0, 5.0)
-    joint_gain: tuple = (300.0, 800.0, 200.0, 100.0, 100.0, 60.0)
+    joint_gain: tuple = (300.0, 200.0, 125.0, 100.0, 100.0, 60.0)
     joint_update: tuple = (0.01, 0.5, 0.5, 30.0)
     link_update: float = 0.01
     object_update: float = 0.01
@@ -121,6 +132,7 @@ class VDCSettings:
     bias_bound_n_m: tuple = (150.0, 250.0, 80.0, 20.0, 20.0, 15.0)
     coulomb_velocity_rad_s: tuple = (0.05,) * 6
     coulomb_on_required: bool = True
+    coulomb_desired_velocity_rad_s: float = 0.01
     reference_filter_s: float = 0.3
     contact_feedforward: float = 1.0
 
@@ -139,7 +151,10 @@ class VDCSettings:
                 raise ValueError(f"VDCSettings.{name} must be a finite number > 0, got {v!r}")
         object.__setattr__(self, "coulomb_velocity_rad_s",
                            _vec("coulomb_velocity_rad_s", self.coulomb_velocity_rad_s, 6, allow_zero=True))
-        for name in ("link_bound_relative", "joint_bound_relative", "contact_feedforward", "reference_filter_s"):
+        if not isinstance(self.coulomb_on_required, bool):
+            raise ValueError(f"VDCSettings.coulomb_on_required must be true or false, got {self.coulomb_on_required!r}")
+        for name in ("link_bound_relative", "joint_bound_relative", "contact_feedforward", "reference_filter_s",
+                     "coulomb_desired_velocity_rad_s"):
             v = getattr(self, name)
             if isinstance(v, bool) or not isinstance(v, (int, float)) or not (math.isfinite(v) and v >= 0.0):
                 raise ValueError(f"VDCSettings.{name} must be a finite number >= 0, got {v!r}")
