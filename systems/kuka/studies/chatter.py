@@ -32,8 +32,10 @@ k_J (all joints)      300, 800, 200, 100, 100, 60  ×2           ×3            
 ====================  ==========================  ===========  ==============  ================
 
 The table was measured with k_J = 300, 800, 200, 100, 100, 60, before issue 23 lowered
-axes 2 and 3 to 200 and 125 (``docs/kuka.md``, "Contact: lifted samples"); the slow test
-``test_chatter_threshold_of_the_force_gain`` re-checks the A_f (f_z) row with the current gains.
+axes 2 and 3 to 200 and 125 (``docs/kuka.md``, "Contact: lifted samples").  Re-measured with
+the current gains (``scan((2, 3, 4, 6, 8), ["A_f (f_z)", "k_J (all joints)"])``): A_f (f_z) quiet up
+to ×3, chatters from ×4 (1/4 - 1/3: below Remark 4.1's half); k_J quiet up to ×4, chatters from ×6.
+The other rows are not re-measured.  ``test_chatter_threshold_of_the_force_gain`` checks the A_f (f_z) row.
 
 So the paper's A_f and C_f of the force direction sit at about half their chatter
 thresholds on this plant, as Remark 4.1 says; those of the moment directions at one

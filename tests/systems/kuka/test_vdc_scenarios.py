@@ -105,7 +105,7 @@ def test_fig2_force_regulation():
     assert m["steady_force_error_n"] < 0.5, m["steady_force_error_n"]
     assert m["overshoot_n"] < 8.0, m["overshoot_n"]
     assert m["params_outside_bounds"] == 0
-    # issue 23: no ball off after touch-down ("bouncing-free"); measured 0 samples (min ball force MIN_FIG2 N)
+    # issue 23: no ball off after touch-down ("bouncing-free"); measured 0 samples (min ball force 0.78 N)
     assert m["lost_contact_samples"] == 0, m["lost_contact_samples"]
     assert m["min_normal_force_after_touch_n"] > 0.0
 
@@ -121,7 +121,7 @@ def test_fig3_hybrid_motion():
     # docs/kuka.md), the extreme of a ±3 N sample-to-sample scatter on a mean within ±1.2 N
     assert m["max_force_error_during_move_pct"] <= 10.0, m["max_force_error_during_move_pct"]
     assert m["lost_contact_samples"] == 0, m["lost_contact_samples"]  # issue 23: bouncing-free; measured 0
-    # the moment errors converge after contact: mean over the last 2 s (measured |m_x| 0.006, |m_y| 0.022 N m)
+    # the moment errors converge after contact: mean over the last 2 s (measured |m_x| 0.0006, |m_y| 0.002 N m)
     rec, t = r.log.controller, r.log.t
     late = t > t[-1] - 2.0
     assert abs(rec["m_x"][late].mean()) < 0.05 and abs(rec["m_y"][late].mean()) < 0.05
@@ -133,14 +133,17 @@ def test_fig5_inclined_plate():
     m = r.metrics
     duration, one_ball, moment = _alignment(r)
     # eq. 27: on one ball the constant moment turns {O} at A_f m until the plate's 5.5° are taken up;
-    # measured: 8.70 s on one ball against 8.64 s from its mean moment 2.22 N m
+    # measured: 8.98 s on one ball against 8.87 s from its mean moment 2.17 N m
     predicted = np.radians(5.5) / (GAIN_SETS["fig5"].a_f[1] * moment)
     assert abs(one_ball - predicted) < 0.05 * predicted, (one_ball, predicted)
-    # issue 23 accepts 6-9.5 s to all three: measured 8.98 s (8.70 s on one ball, then 0.28 s to the third)
+    # issue 23 accepts 6-9.5 s to all three: measured 9.31 s (8.98 s on one ball, then 0.33 s to the third)
     assert 6.0 <= duration <= 9.5, duration
-    # moment at the first touch (paper: −2.5 N m); measured −2.34 N m
+    # moment at the first touch (paper: −2.5 N m); measured −2.31 N m
     assert -3.0 < m["moment_x_at_first_touch_n_m"] < -1.5, m["moment_x_at_first_touch_n_m"]
-    # sliding on the incline: |ΔF| = v sin(5.5°) / A_f,z (eq. 31 with χ_f = v sin α); measured 11.8 N
+    # issue 23's bouncing-free contact is NOT reached on the incline: measured 49 samples (ball 2, up to 0.39 µm
+    # off, in the 0.12 s after the move starts up the slope; was 104); this bound only guards against getting worse
+    assert m["lost_contact_samples"] <= 100, m["lost_contact_samples"]
+    # sliding on the incline: |ΔF| = v sin(5.5°) / A_f,z (eq. 31 with χ_f = v sin α); measured 11.2 N
     # (an excess: the +Y move climbs the plate) against 11.5 N
     assert abs(abs(m["mean_force_deficit_during_move_n"]) - m["predicted_force_deficit_n"]) \
         < 0.1 * m["predicted_force_deficit_n"]
@@ -148,10 +151,12 @@ def test_fig5_inclined_plate():
 
 @pytest.mark.slow
 def test_chatter_threshold_of_the_force_gain():
-    """Remark 4.1: the paper's A_f (f_z) is about half its chatter threshold (the study: quiet at ×2, chatters at ×3)."""
+    """Remark 4.1 puts a gain at about half its chatter threshold; the paper's A_f (f_z) sits at 1/4-1/3 of it
+    with issue 23's k_J (measured: quiet at ×3, force std 1.59 N, a ball off 6 % of the window; chatters at ×4,
+    5.79 N, 99 %); with the earlier k_J (800 on axis 2) it chattered from ×3."""
     from systems.kuka.studies import chatter
 
-    runs = chatter.scan((2.0, 3.0), ["A_f (f_z)"], verbose=False)["A_f (f_z)"]["runs"]
+    runs = chatter.scan((3.0, 4.0), ["A_f (f_z)"], verbose=False)["A_f (f_z)"]["runs"]
     assert not runs[0]["chatters"] and runs[1]["chatters"], runs
 
 
@@ -159,8 +164,9 @@ def test_chatter_threshold_of_the_force_gain():
 def test_fig3_with_a_wrong_model(monkeypatch):
     """Priors off by 20 % (masses and moments ×1.2, friction ×0.8, offsets zero), adaptation on.
 
-    Measured: approach 9.31 mm/s, steady |F − 40 N| 3.13 N, |F − 40 N| during the move 21.1 %,
-    x/y errors 0.11/4.1 mm, 109 samples with a ball off, every estimate inside its bounds.
+    Measured: approach 9.28 mm/s, steady |F − 40 N| 3.19 N, |F − 40 N| during the move 15.2 %,
+    x/y errors 0.10/3.4 mm, 0 samples with a ball off (was 109 before issue 23's changes), every
+    estimate inside its bounds.
     """
     import systems.kuka.controllers.vdc as vdc_pkg
 
