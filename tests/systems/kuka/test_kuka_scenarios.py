@@ -41,7 +41,7 @@ def test_runs_are_deterministic_for_a_seed(free_run):
 
 def test_force_regulation_with_the_vdc_touches_down_end_to_end():
     """11 s of Fig. 2 with the VDC: approach at A_f·F_d = 10 mm/s, first touch just before 10 s (measured
-    10.01 mm/s, 9.70 s); the closed-loop results are session C's tests."""
+    10.08 mm/s, 9.56 s); the closed-loop results are session C's tests."""
     r = run(RunConfig("kuka-force-regulation", write=False, record=False, duration_s=11.0))
     m = r.metrics
     assert m["approach_speed_mm_s"] == pytest.approx(10.0, abs=1.0)

@@ -40,7 +40,7 @@ def test_approach_speed_is_a_f_times_the_desired_force(approach):
     late = t > 0.5  # after the start transient (filters from rest, C_f = 8 /s)
     speed = -np.polyfit(t[late], z[late], 1)[0]
     want = GAIN_SETS["fig2"].a_f[0] * 20.0
-    # measured: 9.88 mm/s against 10.0
+    # measured: 10.15 mm/s against 10.0
     assert abs(speed - want) < 0.05 * want, speed
 
 
@@ -50,7 +50,7 @@ def test_virtual_power_identity_and_split_on_every_sample(approach):
     rec = approach.log.controller
     scale = np.maximum(rec["vpf_scale"], 1e-12)
     worst = float(np.max(np.abs(rec["vpf_residual"]) / scale))
-    # measured: 4.1e-15 of the largest cut's |p| (the sum over subsystems: 8.9e-15)
+    # measured: 9.0e-15 of the largest cut's |p|
     assert worst < 5e-14, worst
     assert np.max(np.abs(rec["vpf_identity"]) / scale) < 5e-14
     # measured: 8.5e-14 N m against torques up to 30 N m
@@ -67,7 +67,7 @@ def test_projection_keeps_every_estimate_inside_its_bounds():
     r = _run("kuka-force-regulation", _tight(GAIN_SETS["fig2"]), APPROACH_S)
     rec = r.log.controller
     assert np.max(rec["params_outside_bounds"]) == 0
-    assert np.max(rec["params_at_bounds"]) >= 1  # the bounds were reached (measured: 3 estimates on a bound)
+    assert np.max(rec["params_at_bounds"]) >= 1  # the bounds were reached (measured: 4 estimates on a bound)
 
 
 def test_without_the_projection_estimates_leave_their_bounds(monkeypatch):

@@ -8,6 +8,11 @@ adapted parameters) the paper does not print: "set approximately to half of
 their critical values that start to make the system chatter" (Remark 4.1).
 CHOSEN here as stated in each field; ``systems/kuka/studies/chatter.py``
 measures the chatter thresholds of the gains it scans.
+
+The numbers in the fields' notes were measured with the settings of their time;
+issue 23 lowered k_J of axes 2-3 and added ``coulomb_desired_velocity_rad_s``
+(0 lifted samples in Figs. 2-4): its measurements are in ``docs/kuka.md``,
+"Contact: lifted samples", reproduced by ``systems/kuka/studies/contact_lift.py``.
 """
 
 from __future__ import annotations
