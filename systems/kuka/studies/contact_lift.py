@@ -37,7 +37,7 @@ import math
 
 import numpy as np
 
-__all__ = ["lifts", "tipping_margin_n_m", "count_torque_step_n_m", "BEFORE", "CASES", "run_case", "main"]
+__all__ = ["lifts", "force_scatter", "tipping_margin_n_m", "count_torque_step_n_m", "BEFORE", "CASES", "run_case", "main"]
 
 #: The settings and Fig. 2 profile of the previous sessions (the baseline of issue 23's measurement).
 BEFORE = {"joint_gain": (300.0, 800.0, 200.0, 100.0, 100.0, 60.0), "coulomb_desired_velocity_rad_s": 0.0}
@@ -106,6 +106,24 @@ def lifts(series: dict, params) -> list[dict]:
     return out
 
 
+def force_scatter(series: dict, window_s=(20.0, 27.0), *, block_s: float = 0.25) -> dict:
+    """The force error F_true − F_ref over ``window_s`` split into its slow part and the sample scatter (N).
+
+    ``block_min_n``/``block_max_n``: the extreme means over ``block_s`` blocks (the slow wander);
+    ``scatter_std_n``/``scatter_max_n``: the error minus its 0.25 s running mean (the sample-to-sample part).
+    """
+    t = np.asarray(series["t"], dtype=float)
+    e = np.asarray(series["f_z_true"], dtype=float) - np.asarray(series["f_z_ref"], dtype=float)
+    lo, hi = window_s
+    blocks = [e[(t >= a) & (t < a + block_s)].mean() for a in np.arange(lo, hi - 1e-9, block_s)]
+    n = max(1, int(round(block_s / float(t[1] - t[0]))))
+    resid = e - np.convolve(e, np.ones(n) / n, mode="same")
+    w = (t >= lo) & (t <= hi)
+    return {"block_min_n": float(min(blocks)), "block_max_n": float(max(blocks)),
+            "scatter_std_n": float(resid[w].std()), "scatter_max_n": float(np.abs(resid[w]).max()),
+            "max_abs_error_n": float(np.abs(e[w]).max())}
+
+
 def run_case(scenario: str, changes: dict, options, plant, solref, *, seed: int = 0) -> dict:
     """One run: its metrics and :func:`lifts` (the contact's ``solref`` replaced on every geom if given)."""
     import systems.kuka.plant as kuka_plant
@@ -135,7 +153,8 @@ def run_case(scenario: str, changes: dict, options, plant, solref, *, seed: int 
     m = r.metrics
     keys = ("lost_contact_samples", "max_force_error_during_move_pct", "steady_force_error_n", "approach_speed_mm_s",
             "all_balls_after_first_touch_s", "overshoot_n", "max_x_error_mm", "max_y_error_mm")
-    return {"metrics": {k: m[k] for k in keys if k in m}, "lifts": found,
+    scatter = force_scatter(r.series) if scenario != "kuka-force-regulation" else None
+    return {"metrics": {k: m[k] for k in keys if k in m}, "lifts": found, "force_scatter": scatter,
             "max_gap_m": max((x["gap_m"] for x in found), default=math.nan),
             "min_total_at_lift_n": min((x["total_n"] for x in found), default=math.nan)}
 
@@ -158,6 +177,10 @@ def main(argv=None) -> dict:
         print(f"{label:40s} {sc:24s} lifted {m['lost_contact_samples']:5.0f}  max gap "
               f"{1e9 * res['max_gap_m']:8.2f} nm  min total at a lift {res['min_total_at_lift_n']:6.2f} N  "
               f"F error in move {m.get('max_force_error_during_move_pct', math.nan):6.2f} %")
+        if res["force_scatter"]:
+            fs = res["force_scatter"]
+            print(f"{'':40s} {'':24s} 0.25 s means {fs['block_min_n']:+.2f} .. {fs['block_max_n']:+.2f} N, "
+                  f"scatter std {fs['scatter_std_n']:.2f} N, max {fs['scatter_max_n']:.2f} N")
         out.append({"case": label, "scenario": sc, **res})
     if a.json:
         with open(a.json, "w") as fh:

@@ -118,7 +118,7 @@ def test_fig3_hybrid_motion():
     # measured: x 0.08 mm, y 3.1 mm (the prefilter's transient lag)
     assert m["max_x_error_mm"] < 1.0 and m["max_y_error_mm"] < 6.0, (m["max_x_error_mm"], m["max_y_error_mm"])
     # issue 23: |F − 40 N| <= 10 % during the move; measured 8.5 % (seed 0; seeds 1, 2: 10.8 %, 9.4 %:
-    # docs/kuka.md), the extreme of a ±3 N sample-to-sample scatter on a mean within ±1.2 N
+    # docs/kuka.md): 3.41 N, a sample scatter (std 1.02 N) on 0.25 s means within −1.33 … +1.16 N
     assert m["max_force_error_during_move_pct"] <= 10.0, m["max_force_error_during_move_pct"]
     assert m["lost_contact_samples"] == 0, m["lost_contact_samples"]  # issue 23: bouncing-free; measured 0
     # the moment errors converge after contact: mean over the last 2 s (measured |m_x| 0.0006, |m_y| 0.002 N m)
