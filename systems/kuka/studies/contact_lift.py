@@ -164,12 +164,13 @@ def main(argv=None) -> dict:
     ap.add_argument("--json", help="write the results here")
     ap.add_argument("--jobs", type=int, default=2)
     ap.add_argument("--only", help="run only the cases whose label contains this")
+    ap.add_argument("--seed", type=int, default=0, help="the sensor noise's seed (default 0, the tests')")
     a = ap.parse_args(argv)
     cases = [c for c in CASES if a.only is None or a.only in c[0]]
     from concurrent.futures import ProcessPoolExecutor
 
     with ProcessPoolExecutor(a.jobs) as ex:
-        futures = [ex.submit(run_case, sc, ch, op, pl, sr) for _, sc, ch, op, pl, sr in cases]
+        futures = [ex.submit(run_case, sc, ch, op, pl, sr, seed=a.seed) for _, sc, ch, op, pl, sr in cases]
         results = [f.result() for f in futures]
     out = []
     for (label, sc, *_), res in zip(cases, results):
