@@ -99,9 +99,9 @@ class VDCSettings:
         v_d > 0: the Coulomb column of eq. 19 is ``s_d + (1 − |s_d|) s_r`` with ``s_d = tanh(q̇_kd / v_d)``,
         q̇_kd the *desired* joint rate ``J⁻¹ T χ_d`` (the prefiltered motion reference alone, noise-free)
         and ``s_r`` the sign above: while the task moves, the full ±k_c in the intended direction (the
-        plant's friction saturates at 0.01 rad/s, the rate-based sign at v = 0.05 rad/s gave only 40-70 %
-        of it on the slowly moving joints, a wandering torque mismatch of several N m); at rest the
-        sign above unchanged.  0: off.  CHOSEN 0.01 rad/s (measured in ``docs/kuka.md``).
+        plant's friction saturates at 0.01 rad/s; the rate-based sign at v = 0.05 rad/s gives 66 % of k_c
+        at 0.04 rad/s, 20 % at 0.01 rad/s: a wandering torque mismatch of several N m during the Y
+        move, the force wander of Figs. 3-4 and the rocking at the stop); at rest the sign above unchanged.  0: off.  CHOSEN 0.01 rad/s (measured in ``docs/kuka.md``).
     reference_filter_s : float
         Time constant τ of a critically damped prefilter on the motion reference (x, y, yaw):
         ``p̈ = (x_d − p)/τ² + 2 (ẋ_d − ṗ)/τ`` (tracks ramps without lag; 0: none).  CHOSEN
