@@ -56,6 +56,7 @@ SYSTEM = System(
     docs={"cart-arm:paper-tables": lazy(_DOCS, "paper_tables"), "cart-arm:closed-loop": lazy(_DOCS, "closed_loop_table"),
           "cart-arm:maneuvers": lazy(_DOCS, "maneuver_table")},
     scene_name="Cart and arms (x-y plane, from above)",
+    slow_docs={"cart-arm:maneuvers": "tests/layout/test_slow_docs.py (slow): its maneuver runs"},
     linearizations=(
         Linearization("cart-arm", "one arm at the origin, motors at 0 V (closed loop: fl)",
                       lazy(_LINEAR, "one_arm")),

@@ -57,6 +57,7 @@ SYSTEM = System(
           "crane:reflection": lazy(_DOCS, "reflection_table"), "crane:noise": lazy(_DOCS, "noise_table"),
           "crane:section": lazy(_DOCS, "section")},
     scene_name="Crane and plate (x-z plane, side view)",
+    slow_docs={"crane:models": "tests/layout/test_slow_docs.py (slow): six 9-s runs"},
     linearizations=(
         Linearization("crane", "the crane at the contact start pose, valves at 0 V (open loop)",
                       lazy("systems.crane.linear", "open_loop")),

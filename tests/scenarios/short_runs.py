@@ -37,3 +37,14 @@ def one_line(text: str) -> str:
     assert len(lines) == 1, text
     assert "Traceback" not in text
     return lines[0]
+
+
+def fine_step_slow(name: str):
+    """System ``name`` as a test parameter, slow-marked where its physics step is under 10 µs (the generic
+    front-end tests' 0.2 s runs are then 80 000 steps and more: the slider-crank's 2.5 µs)."""
+    import pytest
+
+    from scenarios.registry import SYSTEMS
+
+    step = getattr(SYSTEMS[name].plant_options(), "timestep_s", 1.0)
+    return pytest.param(name, marks=pytest.mark.slow) if step < 1e-5 else name

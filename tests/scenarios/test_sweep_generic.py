@@ -19,6 +19,7 @@ import pytest
 
 from scenarios import parameters as P
 from scenarios.registry import SYSTEMS
+from short_runs import fine_step_slow
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 DUR = 0.2
@@ -218,7 +219,7 @@ def client():
     cluster.close()
 
 
-@pytest.mark.parametrize("name", list(SYSTEMS))
+@pytest.mark.parametrize("name", [fine_step_slow(n) for n in SYSTEMS])
 def test_two_variant_sweep_varies_a_gain_and_a_plant_option(name, client, tmp_path):
     from scenarios.sweep import SweepSpec, _run_config, run_sweep
 

@@ -12,6 +12,7 @@ import pytest
 from scenarios import parameters as P
 from scenarios.registry import SYSTEMS
 from scenarios.sweep import SpecError
+from short_runs import fine_step_slow
 
 DUR = 0.2
 
@@ -94,7 +95,7 @@ def test_shipped_boom_tune_specs_still_load():
         TuneSpec(variables={"vdc.k_mb": {"low": 1.0, "high": 2.0}}, scenarios=["measurement1", "crane-force-ramp"])
 
 
-@pytest.mark.parametrize("name", list(SYSTEMS))
+@pytest.mark.parametrize("name", [fine_step_slow(n) for n in SYSTEMS])
 def test_tune_two_generations_on_each_system(name, client, tmp_path):
     from scenarios.tune import PENALTY, TuneSpec, run_tune
 
