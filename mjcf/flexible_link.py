@@ -52,6 +52,7 @@ import scipy.linalg
 
 import fem
 from mjcf.analysis import dof_indices, mass_matrix
+from mjcf.solve_cache import least_squares_cached
 
 DEFAULT_FE_ELEMENTS = 40
 DEFAULT_STABILITY_NUMBER = 1.5
@@ -873,12 +874,13 @@ def tune_link_hinges(
 
     # Bounded trust region: the profile stays within e^±3 of EI/h, which keeps
     # every eigenproblem of the search well posed.
-    import scipy.optimize  # here: only a (re)tuning needs it, not a run's start-up
-
-    sol = scipy.optimize.least_squares(
-        residual, np.zeros(n_coef), bounds=(-3.0, 3.0), xtol=1e-15, ftol=1e-15, gtol=1e-15
+    # Remembered on disk (mjcf.solve_cache): scipy.optimize's import is a quarter of a run's start-up.
+    coef = least_squares_cached(
+        residual, np.zeros(n_coef), bounds=(-3.0, 3.0), xtol=1e-15, ftol=1e-15, gtol=1e-15,
+        key=(k_rfe, basis, lin.mass, lin.gravity, lin.tip_jacobian_z, omega_target,
+             float(targets.static_tip_deflection_m), matched),
     )
-    k = stiffness(sol.x)
+    k = stiffness(coef)
     w, phi = chain_modes(lin.mass, k)
 
     omega_limit = stability_number / timestep_s

@@ -485,6 +485,47 @@ def import_times(repeat: int = 5, *, pythonpath: str | None = None) -> dict:
     return out
 
 
+def cli_run(scenario: str | None = None, controller: str | None = None, *, plant: Mapping[str, Any] | None = None,
+            record: bool = True, repeat: int = 3, pythonpath: str | None = None) -> dict:
+    """What a user's ``python -m scenarios run`` costs, each in a fresh interpreter (numba's cache as it is).
+
+    ``startup_s``: the minimum over ``repeat`` 0.02-s runs of the CLI's start-up (process
+    start to the first simulated step, ``startup_s`` of its ``--json`` output; Linux); ``setup_s`` the
+    same runs' set-up alone (from the run's start).  ``whole_run_s``: the wall time of one whole run of
+    the scenario's own duration, from before the interpreter starts until it has exited (imports,
+    set-up, loop, every file written), with its ``duration_s``, ``loop_real_time_factor`` and
+    ``startup_s``.  Divided by a bare ``mj_step`` of the same steps (the suite's first case) it is the
+    one-process ratio (:func:`suite`).
+    """
+    scenario, controller, plant = _first_case(scenario, controller, plant)
+    env = _python_env(pythonpath)
+    base = [sys.executable, "-m", "scenarios", "run", scenario, "--controller", controller, "--no-progress",
+            "--json", *(["--no-record"] if not record else [])]
+    for key, value in (plant or {}).items():
+        base += ["--plant", f"{key}={value}"]
+
+    def once(*extra: str) -> tuple[float, dict]:
+        with tempfile.TemporaryDirectory() as out:
+            t0 = time.perf_counter()
+            got = _probe([*base, "--out", os.path.join(out, "run"), *extra], env)
+            wall = time.perf_counter() - t0
+        if got.returncode != 0:
+            raise RuntimeError(f"{' '.join(base[1:])} failed: {got.stderr.strip()[-300:]}")
+        return wall, json.loads(got.stdout)
+
+    short = []
+    for _ in range(repeat):
+        _, m = once("--duration", "0.02")  # a few control periods: what the start-up costs, not the loop
+        short.append(m)
+    wall, m = once()
+    return {"scenario": scenario, "controller": controller, "record": record, "repeat": repeat,
+            "startup_s": min(x["startup_s"] for x in short) if all(x.get("startup_s") is not None
+                                                                  for x in short) else None,
+            "setup_s": min(x["setup_s"] for x in short),
+            "whole_run_s": wall, "duration_s": m["duration_s"], "loop_real_time_factor": m["loop_real_time_factor"],
+            "whole_run_startup_s": m.get("startup_s")}
+
+
 #: Run by :func:`compile_times` in a fresh interpreter: a short whole run, then what it cost.
 _RUN_PROBE = """
 import json, sys, tempfile, time
@@ -563,6 +604,10 @@ def suite(repeat: int = 1, *, memory: bool = True, startup: bool = True, system:
                          memory_growth(first.scenario, controller, record=False, plant=first.plant)]
     if startup:
         out["startup"] = import_times()
+        run = cli_run(first.scenario, controller, plant=first.plant, record=first.record)
+        run["ratio_to_bare_mj_step"] = run["whole_run_s"] / cases[0]["bare_mj_step_s"]
+        run["warm_ratio_to_bare_mj_step"] = cases[0]["ratios_to_bare_mj_step"]["total"]
+        out["cli_run"] = run
         for table in spec.tables:
             out[table.key] = table.measure()
         out["compile"] = compile_times(first.scenario, controller, plant=first.plant)
@@ -614,6 +659,17 @@ def suite_markdown(report: dict, tables: Sequence | None = None) -> str:
                   f"| {st['python_startup_s']:.2f} | ≤ 0.5 |",
                   f"| `python -m scenarios list` | {st['scenarios_list_s']:.2f} "
                   f"| {st['importtime_scenarios_list_s']:.2f} | {st['python_startup_s']:.2f} | ≤ 0.5 |"]
+    if "cli_run" in report:
+        cr = report["cli_run"]
+        lines += ["", f"| `python -m scenarios run {cr['scenario']} --controller {cr['controller']}` "
+                      "(fresh interpreter) | wall (s) | ratio to bare `mj_step` | target |",
+                  "|---|---|---|---|",
+                  f"| start-up: process start to the first step (minimum of {cr['repeat']}) "
+                  f"| {'n/a' if cr['startup_s'] is None else format(cr['startup_s'], '.2f')} | | ≤ 1.0 |",
+                  f"| the whole run, {cr['duration_s']:.0f} s simulated, one process (start to exit) "
+                  f"| {cr['whole_run_s']:.2f} | {cr['ratio_to_bare_mj_step']:.2f}× | |",
+                  f"| the same run warm, in the suite's process (`total` above) | | "
+                  f"{cr['warm_ratio_to_bare_mj_step']:.2f}× | |"]
     for table in tables:
         if table.key in report:
             text = table.markdown(report[table.key])

@@ -494,6 +494,7 @@ def _run(args, parser: argparse.ArgumentParser) -> int:
     from scenarios.progress import FractionBar, shown
 
     bar = FractionBar(args.name) if shown(not args.no_progress) else None
+    age_at_run = _process_age_s()
     try:
         result = run(config, progress=bar)
     except RunConfigError as exc:
@@ -538,6 +539,9 @@ def _run(args, parser: argparse.ArgumentParser) -> int:
         return exit_code(signum)
     try:
         m = result.metrics
+        if age_at_run is not None and m.get("setup_s") is not None:
+            # The process's, not the run's (metrics.json has the run's set-up only): printed, not written.
+            m = {**m, "startup_s": age_at_run + m["setup_s"]}
         title = f"{m['scenario']} ({m['controller']}), {m['duration_s']:.1f} s simulated"
         print(dumps_json(m) if args.json else format_summary(m, system.metrics, title=title))
         for note in result.notes:
@@ -550,6 +554,18 @@ def _run(args, parser: argparse.ArgumentParser) -> int:
         print(f"interrupted ({signal.Signals(signum).name}) after the run was complete{where}", file=sys.stderr)
         return exit_code(signum)
     return EXIT_OK
+
+
+def _process_age_s() -> float | None:
+    """Seconds since this process started (Linux ``/proc``, 10 ms resolution); None where unknown."""
+    try:
+        with open("/proc/self/stat", encoding="ascii") as fh:
+            fields = fh.read().rsplit(")", 1)[1].split()  # after the command name, which may hold spaces
+        with open("/proc/uptime", encoding="ascii") as fh:
+            uptime_s = float(fh.read().split()[0])
+        return uptime_s - int(fields[19]) / os.sysconf("SC_CLK_TCK")  # field 22: start time, clock ticks
+    except (OSError, ValueError, IndexError, AttributeError):
+        return None
 
 
 def _error(bar, exc) -> None:

@@ -359,6 +359,8 @@ def format_summary(metrics: Mapping, rows: Sequence[Metric], *, title: str) -> s
             lines.append(f"  {m.label + ' (simulation loop)':<44} {metrics['loop_real_time_factor']:>10.4g} {m.unit}")
             if metrics.get("setup_s") is not None:
                 lines.append(f"  {'set-up before the first step':<44} {metrics['setup_s']:>10.4g} s")
+            if metrics.get("startup_s") is not None:
+                lines.append(f"  {'start-up (process start to first step)':<44} {metrics['startup_s']:>10.4g} s")
             continue
         lines.append(f"  {m.label:<44} {value:>10.4g} {m.unit}")
     return "\n".join(lines)

@@ -60,15 +60,23 @@ def available() -> bool:
 
 def _callees(fn: types.FunctionType) -> dict[str, types.FunctionType]:
     """The plain functions ``fn`` loads as globals, by name."""
+    return dict(_callee_items(fn))
+
+
+# Cached: every compiled function's cache stamp walks its whole call tree, so without it a kernel of
+# ~100 functions disassembles each of them once per caller (0.25 s of every run's start on two cores).
+@functools.cache
+def _callee_items(fn: types.FunctionType) -> tuple[tuple[str, types.FunctionType], ...]:
     out = {}
     for ins in dis.get_instructions(fn):
         if ins.opname == "LOAD_GLOBAL":
             value = fn.__globals__.get(ins.argval)
             if isinstance(value, types.FunctionType):
                 out[ins.argval] = value
-    return out
+    return tuple(out.items())
 
 
+@functools.cache
 def call_tree(fn: types.FunctionType) -> tuple[types.FunctionType, ...]:
     """``fn`` and every plain function it calls, directly or not (each once, depth first)."""
     seen: dict[int, types.FunctionType] = {}
@@ -77,7 +85,7 @@ def call_tree(fn: types.FunctionType) -> tuple[types.FunctionType, ...]:
         if id(f) in seen:
             return
         seen[id(f)] = f
-        for g in _callees(f).values():
+        for _, g in _callee_items(f):
             visit(g)
 
     visit(fn)

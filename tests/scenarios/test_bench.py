@@ -44,6 +44,15 @@ def test_import_times_probe():
     assert st["importtime_scenarios_list_s"] > st["importtime_import_scenarios_s"] >= 0.0
 
 
+def test_cli_run_probe_reports_the_start_up_from_the_process_start():
+    """The CLI's start-up (process start to the first step) covers its set-up and is inside the probe's wall."""
+    m = bench.cli_run("pendulum-step", "pd", record=False, repeat=1)
+    assert m["startup_s"] > m["setup_s"] > 0.0
+    assert m["duration_s"] > 0.0
+    assert m["whole_run_s"] > m["whole_run_startup_s"] > 0.0
+    assert m["loop_real_time_factor"] > 0.0
+
+
 def _case(label: str, segments=None) -> dict:
     parts = ("setup", "physics", "actuators", "controller", "sensors", "logging", "loop_overhead", "csv",
              "recording")
