@@ -86,8 +86,9 @@ implemented):
   ẋ_r), 5.95 (sign), 5.165 (m_Br), 6.2 (x(kh - 5h)) — here and in
   :mod:`systems.boom.controllers.vdc.kinematics`, :mod:`vdc.spatial`, :mod:`vdc.filters`.
 
-One source, two paths: the sample is :func:`systems.boom.controllers.vdc.step.vdc_step`,
-a plain function over float vectors that :meth:`VDCController.reset` packs
+One source, two paths: the sample is the boom's graph
+(:data:`systems.boom.controllers.vdc.wiring.WIRING`) written by :mod:`vdc.kernel` as one
+plain function over float vectors (``graph_step`` of ``boom_kernel.py``) that :meth:`VDCController.reset` packs
 from the subsystems (whose own vectors then become views into them, so
 ``flex``, ``actuator``, ``observer``, ``adaptation`` show the running
 state); ``compiled`` runs it compiled by numba
@@ -113,6 +114,7 @@ from systems.boom.params.geometry import ClosedChainGeometry
 from systems.boom.params.rigid import ClosedChainBodies
 from systems.boom.controllers.vdc import step as kernel
 from vdc import jit
+from vdc.kernel import build
 from systems.boom.controllers.vdc.actuator import ActuatorController
 from systems.boom.controllers.vdc.adaptive import A_HAS_REF, apply_estimates
 from systems.boom.controllers.vdc.closed_chain import ClosedChainModel
@@ -128,6 +130,7 @@ from systems.boom.controllers.vdc.gains import (
 from systems.boom.controllers.vdc.kinematics import ClosedChainKinematics
 from systems.boom.controllers.vdc.observer.runtime import P_ACC
 from systems.boom.controllers.vdc.step import RECORD_KEYS
+from systems.boom.controllers.vdc.wiring import WIRING
 from systems.boom.measurements import Measurements
 from vdc.filters import derivative_reset
 from vdc.trajectory import Trajectory, pack_trajectory
@@ -238,7 +241,7 @@ class VDCController:
         given tip load; called when the load has been identified before a
         sine starts.
     compiled : bool or "auto", keyword-only
-        Run the sample (:func:`systems.boom.controllers.vdc.step.vdc_step`) compiled
+        Run the sample (``graph_step`` of :data:`systems.boom.controllers.vdc.wiring.WIRING`) compiled
         by numba: True requires it (``ValueError`` at reset where numba is
         missing), "auto" where numba is installed, False (default) as
         Python (the same function, the same floats).  Kept as
@@ -387,13 +390,14 @@ class VDCController:
         request = self.compiled_request
         self._compiled = False
         self.compiled_reason = None
-        fns = (kernel.vdc_step, kernel.step_tail)
+        graph = build(WIRING)  # the boom's graph as one per-sample function (vdc.kernel)
+        fns = (graph.graph_step, graph.graph_tail)
         if request and not jit.available():
             self.compiled_reason = "numba is not installed"
             if request is True:
                 raise ValueError("compiled=True, but the compiled step cannot run: numba is not installed")
         elif request:
-            fns = (jit.compiled(kernel.vdc_step), jit.compiled(kernel.step_tail))
+            fns = (jit.compiled(graph.graph_step), jit.compiled(graph.graph_tail))
             self._compiled = True
         self._fn, self._tail = fns
 

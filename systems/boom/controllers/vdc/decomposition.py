@@ -4,7 +4,7 @@ The ground, the four-link closed chain (:class:`vdc.subsystems.closed_chain.Clos
 boom link, the cylinder barrel and the piston, with the zero-mass objects at {Bcc} and {Tcc}) and the
 flexible boom (:class:`vdc.subsystems.flexible_link.FlexibleLink`, rooted at {B3}, carrying the tip
 load); the hydraulic cylinder's law (:mod:`systems.boom.controllers.vdc.actuator`) takes the chain's
-``f_c``.  :func:`systems.boom.controllers.vdc.step.step_tail` runs this graph's backward pass as one
+``f_c``.  :mod:`vdc.kernel` runs this graph (:data:`systems.boom.controllers.vdc.wiring.WIRING`) as one
 compiled kernel: the link's law, ``^{Tcc}F_r = ^{Tcc}U_{B3} (0, f_B, m_B)``, the chain's
 :func:`~vdc.subsystems.closed_chain.chain_required`, then the cylinder.  :class:`BoomSample` gives a
 graph pass what that kernel has at one sample (the tests run the graph on it and compare).

@@ -1,10 +1,11 @@
-"""One control sample of the boom VDC as a plain function over float vectors (thesis Ch. 5-6).
+"""One control sample of the boom VDC as plain functions over float vectors (thesis Ch. 5-6).
 
-:func:`vdc_step` is :meth:`systems.boom.controllers.vdc.controller.VDCController.step`:
+The steps of the boom's graph (:data:`systems.boom.controllers.vdc.wiring.WIRING`, run by
+:mod:`vdc.kernel`) are :meth:`systems.boom.controllers.vdc.controller.VDCController.step`:
 sections 1-7 of :mod:`systems.boom.controllers.vdc.controller`, calling the
 per-sample functions of the subsystems (:func:`~systems.boom.controllers.vdc.flexible_link.flex_step`,
-:func:`~systems.boom.controllers.vdc.closed_chain.chain_required`,
-:func:`~systems.boom.controllers.vdc.actuator.actuator_step`,
+:func:`~vdc.subsystems.closed_chain.chain_required`,
+:func:`~vdc.subsystems.valve_cylinder.actuator_step`,
 :func:`~systems.boom.controllers.vdc.observer.runtime.observer_update`,
 :func:`~systems.boom.controllers.vdc.adaptive.adaptation_sample`, ...).  It is
 plain Python (the controller's interpreted path) and compiles with numba as it
@@ -23,7 +24,7 @@ The vectors (built by the controller at reset):
     (m s), the last u (V)), then the reference generator's, the link's,
     the actuator's, the observer's, the load estimate's, the adaptation's.
 ``W`` (work): the values handed from :func:`step_head` to
-    :func:`step_tail` (``W_*``) and the observer's output.
+    the kernel's tail (``W_*``) and the observer's output.
 ``rec``: the record, :data:`RECORD_KEYS` order (then the adaptation's).
 ``y`` (the sample's inputs, ``Y_*``): t (s), θ (rad), p_a, p_b, p_s (Pa)
     (written by the head from its arguments); an observer estimate and a
@@ -33,17 +34,22 @@ The vectors (built by the controller at reset):
     its arguments ``g0..g2``, ``a0..a5`` where there are three IMUs
     (``C_IMU_ARGS``), else by the caller.
 
-A sample is :func:`step_head` (signal conditioning, kinematics,
-trajectory, required piston rates, the observer's update) then
-:func:`step_tail` (the rest).  The head returns True where the load
-estimate has a full block to close (every 100 samples, Python:
+A sample is the boom's graph (:data:`systems.boom.controllers.vdc.wiring.WIRING`) run by
+:mod:`vdc.kernel`: :func:`boom_measure` (:func:`step_head`: signal
+conditioning, kinematics, trajectory, required piston rates, the observer's
+update), :func:`boom_require`, the backward pass link → chain
+(:func:`link_required`, :func:`chain_required_step`), :func:`boom_actuate`,
+:func:`boom_adapt`, the actual pass (:func:`link_actual`,
+:func:`chain_actual_step`), :func:`boom_vpf` and :func:`boom_record`.  The
+head returns True where the load estimate has a full block to close (every
+100 samples, Python:
 :meth:`systems.boom.controllers.vdc.observer.load.LoadAwareObserver.after_block`);
-the controller then runs the tail itself.
+the controller then runs the kernel's tail itself.
 """
 
 from __future__ import annotations
 
-import numpy as np
+from typing import Any, NamedTuple
 
 from vdc.filters import derivative_update
 from vdc.planar import transform_force
@@ -57,7 +63,9 @@ from systems.boom.controllers.vdc.observer.load import E_MASS, E_OBSERVABLE, L_E
 from systems.boom.controllers.vdc.observer.runtime import P_NIMU, observer_update
 from systems.boom.controllers.vdc.reference import reference_step
 
-__all__ = ["RECORD_KEYS", "step_head", "step_tail", "vdc_step"]
+__all__ = ["RECORD_KEYS", "BoomContext", "boom_actuate", "boom_adapt", "boom_contact", "boom_measure", "boom_no_vpf",
+           "boom_record", "boom_require", "boom_vpf", "boom_vpf_on", "chain_actual_step", "chain_required_step",
+           "link_actual", "link_required", "step_head"]
 
 RECORD_KEYS: tuple[str, ...] = (
     # boom angle and piston
@@ -249,62 +257,118 @@ def step_head(P, S, off, W, y, t_s, theta, p_a, p_b, p_s, g0, g1, g2, a0, a1, a2
     return False
 
 
-def step_tail(P, S, off, W, rec, y):
-    """Sections 4-7 and the record (see the module docstring); returns the valve voltage u (V)."""
+class BoomContext(NamedTuple):
+    """What :func:`boom_require` hands to the later steps of a sample (rad, rad/s, rad/s², m, m/s, 1/s ...)."""
+
+    th: float
+    thd: float
+    thdd: float
+    th_d: float
+    thd_d: float
+    thdd_d: float
+    th_req: float
+    has_dyn: bool
+    xdot_r: float
+    qd_r: float
+    qdd_r: float
+    y_t: float
+    phi_t: float
+    y_t_dot: float
+    phi_t_dot: float
+    th_tip: float
+    thd_tip: float
+    kind: float
+    cp: Any
+    st: Any
+    x: float
+    xdot: float
+    tr: Any
+    ang: Any
+
+
+def boom_measure(P, S, off, W, y, t_s, theta, p_a, p_b, p_s, g0, g1, g2, a0, a1, a2, a3, a4, a5):
+    """Step 1 of :mod:`vdc.kernel`: :func:`step_head`; True (and ``W[W_BLOCK]`` = 1): a load block to close."""
+    if step_head(P, S, off, W, y, t_s, theta, p_a, p_b, p_s, g0, g1, g2, a0, a1, a2, a3, a4, a5):
+        W[W_BLOCK] = 1.0
+        return True
+    return False
+
+
+def boom_require(P, S, off, W, y):
+    """Step 2: the head's values, the observer's tip (load-corrected), the chain's configuration at θ."""
     c = _part(P, off, O_C)
-    cs = _part(S, off, O_CS)
     th = W[W_TH]
     thd = W[W_THD]
-    thdd = W[W_THDD]
-    th_d = W[W_TH_D]
-    thd_d = W[W_THD_D]
-    thdd_d = W[W_THDD_D]
-    th_req = W[W_TH_REQ]
-    has_dyn = W[W_HAS_DYN] != 0.0
-    xdot_r = W[W_XDOT_R]
-    qd_r = W[W_QD_R]
-    qdd_r = W[W_QDD_R]
     y_t = W[W_EST]
     phi_t = W[W_EST + 1]
-    y_t_dot = W[W_EST + 2]
-    phi_t_dot = W[W_EST + 3]
     th_obs = W[W_EST + 4]
     thd_obs = W[W_EST + 5]
     kind = c[C_OBSERVER]
-    load_p = _part(P, off, O_LOAD)
-    load_s = _part(S, off, O_LOAD_S)
     if kind == 2.0:  # the static deflection of the estimated tip load
-        y_t, phi_t = load_correction(load_p, load_s, y_t, phi_t, th_obs)
-    chain_p = _part(P, off, O_CHAIN)
-    flex_p = _part(P, off, O_FLEX)
-    act_p = _part(P, off, O_ACT)
-    cp = chain_params(chain_p)
+        y_t, phi_t = load_correction(_part(P, off, O_LOAD), _part(S, off, O_LOAD_S), y_t, phi_t, th_obs)
+    cp = chain_params(_part(P, off, O_CHAIN))
     st = chain_state(th, cp.phi_q, cp.l1, cp.l2, cp.x0, cp.lsq, cp.l1l2, cp.dsq)
-    x = st.x
-    xdot = st.dx_dq * thd
-    # 4. flexible link
     if c[C_TIP_FROM_OBS] != 0.0 and W[W_HAS_TH_OBS] != 0.0:
         th_tip = th_obs
         thd_tip = thd_obs if W[W_HAS_THD_OBS] != 0.0 else thd
     else:
         th_tip = th
         thd_tip = thd
-    fl = flex_step(flex_p, _part(S, off, O_FLEX_S), th_d, thd_d, th, thd, y_t, phi_t, y_t_dot, phi_t_dot, thdd_d,
-                   th_tip, thd_tip, has_dyn, W[W_DYN], W[W_DYN + 1], W[W_DYN + 2], W[W_DYN + 3], W[W_DYN + 4],
-                   W[W_DYN + 5])
-    # 4-6: the backward pass of the boom's graph (systems.boom.controllers.vdc.decomposition): link -> chain
-    # -> cylinder, fused into this kernel
-    f_tcc_r = transform_force(cp.tcc_b3, (0.0, fl.f_b, fl.m_b))  # 5.29, 5.31
-    # 5. closed chain
     tr = chain_transforms(st, cp.l1, cp.b11_t1, cp.tcc_b3)
     ang = chain_frame_angles(st, cp.b1_angle, cp.b3_angle)
-    cf_r, _, v_r, v = chain_required(cp, st, thd, qd_r, qdd_r, f_tcc_r, tr, ang)
-    f_cr = cf_r.f_c  # 5.115
-    # 6. actuator
-    act, regs = actuator_step(act_p, _part(S, off, O_ACT_S), f_cr, xdot_r, xdot, x, y[Y_PA], y[Y_PB], y[Y_PS])
-    cs[CS_U_LAST] = act.u
-    # 6b. parameter adaptation (option; the estimates take effect from the next sample)
-    if kind == 2.0:
+    return BoomContext(th, thd, W[W_THDD], W[W_TH_D], W[W_THD_D], W[W_THDD_D], W[W_TH_REQ], W[W_HAS_DYN] != 0.0,
+                       W[W_XDOT_R], W[W_QD_R], W[W_QDD_R], y_t, phi_t, W[W_EST + 2], W[W_EST + 3], th_tip, thd_tip,
+                       kind, cp, st, st.x, st.dx_dq * thd, tr, ang)
+
+
+def boom_contact(P, S, off, W, y, ctx):
+    """The force at the tip cut (zero: the tip load is the link's own, eq. 5.25-5.26 feed-forward)."""
+    return ((0.0, 0.0, 0.0),)
+
+
+def link_required(P, S, off, W, y, ctx, tips):
+    """Section 4: the flexible link's law (:func:`flex_step`); ``^Tcc F_r = ^Tcc U_B3 (0, f_B, m_B)``
+    (5.29, 5.31) at its base cut, and the link's values."""
+    fl = flex_step(_part(P, off, O_FLEX), _part(S, off, O_FLEX_S), ctx.th_d, ctx.thd_d, ctx.th, ctx.thd, ctx.y_t,
+                   ctx.phi_t, ctx.y_t_dot, ctx.phi_t_dot, ctx.thdd_d, ctx.th_tip, ctx.thd_tip, ctx.has_dyn, W[W_DYN],
+                   W[W_DYN + 1], W[W_DYN + 2], W[W_DYN + 3], W[W_DYN + 4], W[W_DYN + 5])
+    return transform_force(ctx.cp.tcc_b3, (0.0, fl.f_b, fl.m_b)), fl
+
+
+def link_actual(P, S, off, W, y, ctx, fl, tips):
+    """``^Tcc F = ^Tcc U_B3 (0, f̂_B, m̂_B)`` (5.30, the observer-based estimate) with Θ_A as adapted."""
+    cp = chain_params(_part(P, off, O_CHAIN))
+    return transform_force(cp.tcc_b3, (0.0, fl.f_b_est, fl.m_b_est)), fl
+
+
+def chain_required_step(P, S, off, W, y, ctx, tips):
+    """Section 5: the closed chain's required forces (:func:`chain_required`, 5.84-5.115) from ``^Tcc F_r``."""
+    cf_r, _, v_r, v = chain_required(ctx.cp, ctx.st, ctx.thd, ctx.qd_r, ctx.qdd_r, tips[0], ctx.tr, ctx.ang)
+    return cf_r.bcc, (cf_r, v_r, v, tips[0])
+
+
+def chain_actual_step(P, S, off, W, y, ctx, own, tips):
+    """The chain's model forces (:func:`chain_actual`, 5.49-5.62) at the measured motion, Θ_A as adapted."""
+    cp = chain_params(_part(P, off, O_CHAIN))
+    cf, _ = chain_actual(cp, ctx.st, ctx.thd, ctx.thdd, tips[0], ctx.tr, ctx.ang)
+    return cf.bcc, cf
+
+
+def boom_actuate(P, S, off, W, y, ctx, xr):
+    """Section 6: the cylinder (:func:`actuator_step`) on ``f_cr`` (5.115); ``(u, (values, regressors))``."""
+    f_cr = xr[0][0].f_c
+    act, regs = actuator_step(_part(P, off, O_ACT), _part(S, off, O_ACT_S), f_cr, ctx.xdot_r, ctx.xdot, ctx.x,
+                              y[Y_PA], y[Y_PB], y[Y_PS])
+    _part(S, off, O_CS)[CS_U_LAST] = act.u
+    return act.u, (act, regs)
+
+
+def boom_adapt(P, S, off, W, y, ctx, xr, act):
+    """Section 6b: the parameter adaptation (option; the estimates take effect from the next sample); the
+    observer's tip mass (kg) for the record."""
+    c = _part(P, off, O_C)
+    load_s = _part(S, off, O_LOAD_S)
+    if ctx.kind == 2.0:
         has_est = True
         observable = load_s[L_EST + E_OBSERVABLE] != 0.0
         m_obs = load_s[L_EST + E_MASS]
@@ -312,23 +376,48 @@ def step_tail(P, S, off, W, rec, y):
         has_est = y[Y_HAS_EST] != 0.0
         observable = y[Y_OBSERVABLE] != 0.0
         m_obs = y[Y_M_OBS]
+    if c[C_ADAPT] != 0.0:
+        _, v_r, v, _ = xr[0]
+        a, regs = act
+        retune = adaptation_sample(_part(P, off, O_ADAPT), _part(S, off, O_ADAPT_S), ctx.st, ctx.thd, ctx.qd_r,
+                                   ctx.qdd_r, ctx.ang, v_r, v, xr[1], a, regs, has_est, observable, m_obs,
+                                   _part(P, off, O_CHAIN), _part(P, off, O_FLEX), _part(P, off, O_ACT), ctx.cp.l2,
+                                   ctx.cp.b3_unit)
+        W[W_RETUNE] = 1.0 if retune else 0.0
+    return m_obs
+
+
+def boom_vpf_on(P, S, off, W, y, ctx):
+    """Section 7 runs (option ``compute_vpf``)."""
+    return _part(P, off, O_C)[C_VPF] != 0.0
+
+
+def boom_vpf(P, S, off, W, y, ctx, xr, xa, forces_r, forces_a):
+    """Section 7: the VPFs at the chain's frames (eq. 3.16) and the model's f_c (N)."""
+    cf_r, v_r, v, _ = xr[0]
+    cf = xa[0]
+    return chain_vpfs(v_r, v, cf_r, cf), cf.f_c
+
+
+def boom_no_vpf(P, S, off, W, y, ctx, xr):
+    """Section 7 off: zeros of the same types."""
+    return ChainVPF(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0), 0.0
+
+
+def boom_record(P, S, off, W, rec, y, ctx, xr, act_out, m_obs, vpf_out):
+    """The record (:data:`RECORD_KEYS`, then the adaptation's per parameter)."""
+    c = _part(P, off, O_C)
+    flex_p = _part(P, off, O_FLEX)
     ad_p = _part(P, off, O_ADAPT)
     ad_s = _part(S, off, O_ADAPT_S)
-    if c[C_ADAPT] != 0.0:
-        retune = adaptation_sample(ad_p, ad_s, st, thd, qd_r, qdd_r, ang, v_r, v, fl, act, regs, has_est,
-                                   observable, m_obs, chain_p, flex_p, act_p, cp.l2, cp.b3_unit)
-        W[W_RETUNE] = 1.0 if retune else 0.0
-        cp = chain_params(chain_p)  # Θ_A as adapted
-    # 7. virtual power flows (record only)
-    if c[C_VPF] != 0.0:
-        f_tcc = transform_force(cp.tcc_b3, (0.0, fl.f_b_est, fl.m_b_est))  # 5.30, estimated
-        cf, _ = chain_actual(cp, st, thd, thdd, f_tcc, tr, ang)
-        vp = chain_vpfs(v_r, v, cf_r, cf)
-        f_c_model = cf.f_c
-    else:
-        vp = ChainVPF(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
-        f_c_model = 0.0
-    if th_req == th_d and not has_dyn:
+    cf_r, _, _, f_tcc_r = xr[0]
+    fl = xr[1]
+    act = act_out[0]
+    vp, f_c_model = vpf_out
+    th, th_d, thd_d, thdd_d, thd, thdd = ctx.th, ctx.th_d, ctx.thd_d, ctx.thdd_d, ctx.thd, ctx.thdd
+    th_req, x, xdot, xdot_r, qd_r, f_cr = ctx.th_req, ctx.x, ctx.xdot, ctx.xdot_r, ctx.qd_r, cf_r.f_c
+    y_t, phi_t = ctx.y_t, ctx.phi_t
+    if th_req == th_d and not ctx.has_dyn:
         tip_ref = fl.tip_ref
     else:
         tip_ref = flex_desired_tip(flex_p, th_req)[0]
@@ -359,13 +448,3 @@ def step_tail(P, S, off, W, rec, y):
             j += 4
     if c[C_RECORD_M_OBS] != 0.0:
         rec[j] = m_obs
-    return act.u
-
-
-def vdc_step(P, S, off, W, rec, y, t_s, theta, p_a, p_b, p_s, g0, g1, g2, a0, a1, a2, a3, a4, a5):
-    """One control period (module docstring; the arguments those of :func:`step_head`); returns u (V), or
-    NaN where a load block is to be closed first (``W[W_BLOCK]`` = 1: close it, then call :func:`step_tail`)."""
-    if step_head(P, S, off, W, y, t_s, theta, p_a, p_b, p_s, g0, g1, g2, a0, a1, a2, a3, a4, a5):
-        W[W_BLOCK] = 1.0
-        return np.nan
-    return step_tail(P, S, off, W, rec, y)
