@@ -44,7 +44,7 @@ No MuJoCo import; nothing imports numba until a kernel is compiled.
 
 from __future__ import annotations
 
-import importlib
+import hashlib
 import importlib.util
 import sys
 import types
@@ -198,14 +198,27 @@ def kernel_source(w: KernelWiring) -> str:
     return "\n".join(body)
 
 
-def build(w: KernelWiring) -> types.ModuleType:
-    """The generated module of ``w`` (its ``graph_step``, ``graph_tail``): (re)written next to the wiring
-    where missing or stale, then imported."""
+def build(w: KernelWiring, directory: str | Path | None = None) -> types.ModuleType:
+    """The generated module of ``w`` (its ``graph_step``, ``graph_tail``), imported.
+
+    It is ``<name>_kernel.py`` in ``directory`` (default: next to the module of ``w.measure``, the file kept
+    in the repository), (re)written where missing or stale.
+    """
     src = kernel_source(w)
-    mod_name = w.module_name
-    path = Path(sys.modules[w.measure.__module__].__file__).with_name(f"{w.name}_kernel.py")
+    if directory is None:
+        path = Path(sys.modules[w.measure.__module__].__file__).with_name(f"{w.name}_kernel.py")
+        mod_name = w.module_name
+    else:
+        path = Path(directory) / f"{w.name}_kernel.py"
+        mod_name = f"_vdc_kernel_{w.name}_{hashlib.sha256(str(path.resolve()).encode()).hexdigest()[:12]}"
     if not path.is_file() or path.read_text() != src:
         path.write_text(src)
         sys.modules.pop(mod_name, None)
-        importlib.invalidate_caches()
-    return importlib.import_module(mod_name)
+    mod = sys.modules.get(mod_name)
+    if mod is not None and getattr(mod, "__file__", None) == str(path):
+        return mod
+    spec = importlib.util.spec_from_file_location(mod_name, path)
+    mod = importlib.util.module_from_spec(spec)
+    sys.modules[mod_name] = mod
+    spec.loader.exec_module(mod)
+    return mod

@@ -1,6 +1,7 @@
 """The VDC sample compiled by numba against the same function run as Python (one source, two paths).
 
-:func:`systems.boom.controllers.vdc.step.vdc_step` is plain Python; the
+The boom's sample (``graph_step``, written by :mod:`vdc.kernel` from
+:data:`systems.boom.controllers.vdc.wiring.WIRING`) is plain Python; the
 compiled path is that function (and every function it calls) compiled by
 :mod:`vdc.jit`.  The check is equality of every
 recorded float and of the valve command (``==``, NaN = NaN), sample by

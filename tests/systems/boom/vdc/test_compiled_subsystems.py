@@ -208,12 +208,18 @@ def test_observer(config):
 # ---------------------------------------------------------------------------
 # jit
 # ---------------------------------------------------------------------------
-def test_compiled_once_and_the_call_tree():
-    from systems.boom.controllers.vdc import step
+def _graph_step():
+    from systems.boom.controllers.vdc.wiring import WIRING
+    from vdc.kernel import build
 
-    assert jit.compiled(step.vdc_step) is jit.compiled(step.vdc_step)
-    files = {f.__code__.co_filename.rsplit("/", 1)[-1] for f in jit.call_tree(step.vdc_step)}
-    for name in ("step.py", "flexible_link.py", "beam_recursion.py", "closed_chain.py", "valve_cylinder.py",
+    return build(WIRING).graph_step
+
+
+def test_compiled_once_and_the_call_tree():
+    fn = _graph_step()
+    assert jit.compiled(fn) is jit.compiled(fn)
+    files = {f.__code__.co_filename.rsplit("/", 1)[-1] for f in jit.call_tree(fn)}
+    for name in ("boom_kernel.py", "step.py", "flexible_link.py", "beam_recursion.py", "closed_chain.py", "valve_cylinder.py",
                  "adaptive.py", "runtime.py", "load.py", "reference.py", "filters.py", "trajectory.py", "planar.py",
                  "friction.py", "adaptation.py"):
         assert name in files, name
@@ -222,18 +228,17 @@ def test_compiled_once_and_the_call_tree():
 def test_the_cache_is_stamped_with_every_source_of_the_call_tree(monkeypatch):
     """numba's cache knows only the defining file; the stamp covers every file of the call tree (and jit.py, how
     they are compiled), so an edit to a callee recompiles its callers."""
-    from systems.boom.controllers.vdc import step
-
-    disp = jit.compiled(step.vdc_step)
+    fn = _graph_step()
+    disp = jit.compiled(fn)
     stamp = disp._cache._cache_file._source_stamp
-    assert stamp[1] == jit._tree_stamp(step.vdc_step)
-    assert len(stamp[1]) == len({f.__code__.co_filename for f in jit.call_tree(step.vdc_step)} | {jit.__file__})
+    assert stamp[1] == jit._tree_stamp(fn)
+    assert len(stamp[1]) == len({f.__code__.co_filename for f in jit.call_tree(fn)} | {jit.__file__})
     # an edited callee: another stamp
     import vdc.filters
 
     path, original = vdc.filters.__file__, jit._file_hash
     monkeypatch.setattr(jit, "_file_hash", lambda p: b"edited" if p == path else original(p))
-    assert jit._tree_stamp(step.vdc_step) != stamp[1]
+    assert jit._tree_stamp(fn) != stamp[1]
 
 
 def _gravities(a):
