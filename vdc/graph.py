@@ -343,6 +343,24 @@ class Graph:
             out[name] = p[cuts[0].name] - sum(p[c.name] for c in cuts[1:]) - net
         return out
 
+    def vpf_sum(self, v_r: Mapping[str, Any], v: Mapping[str, Any], f_r: Pass, f: Pass) -> tuple[float, float] | None:
+        """The graph's virtual-power identity (seed 001 Theorem 1, thesis eq. 5.182), its two sides (W).
+
+        ``(Σ p at the base cuts − Σ p at the environment cuts, Σ every subsystem's net power)``: the cut
+        VPFs summed over the graph telescope to the base and the environment, so the two are equal up to
+        rounding.  None where a subsystem has no instantaneous identity (its net power is None).
+        """
+        net = 0.0
+        for name in self._order:
+            p = self._by_name[name].net_power(self, v_r, v, f_r, f)
+            if p is None:
+                return None
+            net += p
+        vp = self.algebra.vpf
+        ends = sum(vp(v_r[c.name], v[c.name], f_r.forces[c.name], f.forces[c.name]) for c in self.base_cuts)
+        ends -= sum(vp(v_r[c.name], v[c.name], f_r.forces[c.name], f.forces[c.name]) for c in self.environment_cuts)
+        return ends, net
+
 
 def contact_force_estimate(graph: Graph, gravity: Sample, unloaded: Sample, cut: str, measured: Sequence[float],
                            actuator_forces: Callable[[Pass], Sequence[float]],

@@ -17,7 +17,12 @@ module attribute, and uses only what numba compiles (math, tuples,
 namedtuples, numpy arrays; no dicts, no f-strings).
 
 Small helpers and the large subsystem steps are inlined into their callers
-(:data:`INLINE_UP_TO`, :data:`INLINE_ABOVE`); the floats do not depend on it.
+(:data:`INLINE_UP_TO`, :data:`INLINE_ABOVE`), and so is every function a
+module marked ``__jit_inline_callees__ = True`` calls (the steps of a graph
+kernel written by :mod:`vdc.kernel`, each called at one site, whose
+namedtuple arguments would otherwise be copied at every call); the floats
+do not depend on it.  A function is compiled once, with the choice of its
+first caller.
 
 numba's on-disk cache is keyed by the source of the file that defines a
 function, not by the files of the functions it calls (whose code it
@@ -110,10 +115,11 @@ def _positional(fn: types.FunctionType):
             (defaults or ()) + tuple(kwd[name] for name in names))
 
 
-def compiled(fn: types.FunctionType):
+def compiled(fn: types.FunctionType, *, inline: bool | None = None):
     """``numba.njit(cache=True)`` of ``fn``, calling the compiled copies of its callees (module docstring).
 
-    Raises ImportError where numba is not installed.
+    ``inline``: True inlines ``fn`` into its callers whatever its size (None: the size rule).  Raises
+    ImportError where numba is not installed.
     """
     done = _COMPILED.get(fn)
     if done is not None:
@@ -127,13 +133,16 @@ def compiled(fn: types.FunctionType):
     clone.__module__ = fn.__module__
     clone.__doc__ = fn.__doc__
     size = len(fn.__code__.co_code)
-    disp = numba.njit(cache=True, inline="always" if size <= INLINE_UP_TO or size > INLINE_ABOVE else "never")(clone)
+    if inline is None:
+        inline = size <= INLINE_UP_TO or size > INLINE_ABOVE
+    disp = numba.njit(cache=True, inline="always" if inline else "never")(clone)
     try:  # the cache is fresh only while every file of the call tree is unchanged
         cache_file = disp._cache._cache_file
         cache_file._source_stamp = (cache_file._source_stamp, _tree_stamp(fn))
     except AttributeError:  # another numba: compile afresh in every process rather than load a stale kernel
         disp._cache = numba.core.caching.NullCache()
     _COMPILED[fn] = disp
+    inline_callees = True if fn.__globals__.get("__jit_inline_callees__") is True else None
     for name, callee in _callees(fn).items():
-        glb[name] = compiled(callee)
+        glb[name] = compiled(callee, inline=inline_callees)
     return disp

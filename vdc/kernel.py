@@ -169,6 +169,8 @@ def kernel_source(w: KernelWiring) -> str:
         "",
         *imports,
         "",
+        "__jit_inline_callees__ = True  # vdc.jit: every step is called at one site; inline it",
+        "",
         "",
         "def graph_tail(P, S, off, W, rec, y):",
         '    """Steps 2-8 of vdc.kernel: the valve/actuator command u."""',

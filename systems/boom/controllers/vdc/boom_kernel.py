@@ -19,6 +19,8 @@ from systems.boom.controllers.vdc.step import (
     boom_vpf_on as h_vpf_on,
 )
 
+__jit_inline_callees__ = True  # vdc.jit: every step is called at one site; inline it
+
 
 def graph_tail(P, S, off, W, rec, y):
     """Steps 2-8 of vdc.kernel: the valve/actuator command u."""
