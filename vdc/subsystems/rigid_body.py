@@ -70,6 +70,7 @@ __all__ = [
     "N_THETA",
     "PLANAR_COLUMNS",
     "PLANAR_ROWS",
+    "SpatialBodyLaw",
     "SpatialBodyParams",
     "adaptation_drive",
     "cut_power_flows",
@@ -344,3 +345,90 @@ def cut_power_flows(u_cuts: NDArray[np.float64], v_r: NDArray[np.float64], v: ND
     vr_c = cut_velocities(u_cuts, v_r)
     v_c = cut_velocities(u_cuts, v)
     return np.array([virtual_power_flow(vr_c[i], v_c[i], f_r_cuts[i], f_cuts[i]) for i in range(u_cuts.shape[0])])
+
+
+class SpatialBodyLaw:
+    """One spatial rigid body's law in :class:`vdc.assembly.GraphVDC` (the :class:`vdc.assembly.BodyLaw`
+    protocol): ``^A F*_r = Y_A θ̂_A + K_A (^A V_r − ^A V)`` (seed 001 eq. 7, seed 002 eq. 8-13), its drive
+    ``s_A = Y_Aᵀ (^A V_r − ^A V)`` and the "actual" ``^A F* = Y_A(dV, V, V) θ̂_A`` on the measured motion.
+
+    ``d/dt ^A V_r`` (and ``d/dt ^A V``) by a first-order-filtered backward difference of the samples (zero
+    at the first), as :class:`vdc.subsystems.rigid_object.PlanarBodyLaw`; ``^A g`` from the frame's
+    rotation ``^I R_A`` and the inertial up vector.
+
+    Parameters
+    ----------
+    name : str
+        The body (the key of its net force in the graph's sample).
+    frame : str
+        Its frame {A}; the wiring's state gives ``v_r[frame]``, ``v[frame]`` (6-vectors, [m/s; rad/s] in
+        {A}) and ``rotations[frame]`` (``^I R_A``, 3×3).
+    adapter : vdc.adaptation.ProjectionAdapter
+        Its 13 parameters θ_A in the order of :func:`theta_from_inertia` (nominal values, bounds, gains).
+    gain : float or array_like (6, 6)
+        ``K_A`` ([N s/m; N m s/rad]); a float is ``k I``.
+    accel_filter_s : float
+        Time constant of the filtered derivatives (s), ≥ 0 (0: the plain backward difference).
+    sample_time_s : float
+    up_m_s2 : array_like (3,)
+        The inertial vector opposite to the gravitational acceleration (m/s²), default ``(0, 0, 9.81)``.
+    """
+
+    def __init__(self, name: str, frame: str, adapter, *, gain, accel_filter_s: float, sample_time_s: float,
+                 up_m_s2=(0.0, 0.0, 9.81)) -> None:
+        if len(adapter.values) != N_THETA:
+            raise ValueError(f"adapter must hold the {N_THETA} parameters of seed 002 eq. 12, got "
+                             f"{len(adapter.values)}")
+        k = np.asarray(gain, dtype=float)
+        k = k * np.eye(6) if k.ndim == 0 else k
+        if k.shape != (6, 6) or not np.all(np.isfinite(k)):
+            raise ValueError(f"gain must be a finite float or a 6×6 matrix, got {gain!r}")
+        dt, tau = float(sample_time_s), float(accel_filter_s)
+        if not (math.isfinite(dt) and dt > 0.0):
+            raise ValueError(f"sample_time_s must be a finite number > 0, got {sample_time_s!r}")
+        if not (math.isfinite(tau) and tau >= 0.0):
+            raise ValueError(f"accel_filter_s must be a finite number >= 0, got {accel_filter_s!r}")
+        self.name, self.frame, self.adapter = name, frame, adapter
+        self.gain, self.dt, self.accel_filter_s = k, dt, tau
+        self.up = np.asarray(up_m_s2, dtype=float)
+        self.reset()
+
+    def reset(self) -> None:
+        """Nominal parameters, no previous sample."""
+        self.adapter.reset()
+        self._vr_prev = self._v_prev = None
+        self._dvr = np.zeros(6)
+        self._dv = np.zeros(6)
+
+    def _derivative(self, old, prev, now):
+        if prev is None:
+            return np.zeros(6)
+        a = self.dt / (self.accel_filter_s + self.dt)
+        return old + a * ((now - prev) / self.dt - old)
+
+    def net_forces(self, rotation, v_r, v, *, actual: bool = True):
+        """``(^A F*_r, s_A, ^A F*)`` at this sample (the last None unless ``actual``); ``rotation`` is
+        ``^I R_A``, ``v_r``, ``v`` the required and measured ``^A V``."""
+        v_r, v = np.asarray(v_r, dtype=float), np.asarray(v, dtype=float)
+        g_a = np.asarray(rotation, dtype=float).T @ self.up
+        self._dvr = dvr = self._derivative(self._dvr, self._vr_prev, v_r)
+        th = np.asarray(self.adapter.values, dtype=float)
+        y = regressor(dvr, v, v_r, g_a)
+        err = v_r - v
+        net_r = y @ th + self.gain @ err
+        drive = tuple(float(x) for x in adaptation_drive(y, v_r, v))
+        net_a = None
+        if actual:
+            self._dv = dva = self._derivative(self._dv, self._v_prev, v)
+            net_a = model_force(dva, v, v, g_a, th)
+        self._vr_prev, self._v_prev = v_r.copy(), v.copy()
+        return net_r, drive, net_a
+
+    def sample(self, state, *, actual: bool = True):
+        """:meth:`net_forces` at a :class:`vdc.assembly.GraphVDC` state (``rotations``, ``v_r``, ``v``)."""
+        f = self.frame
+        return self.net_forces(state.rotations[f], state.v_r[f], state.v[f], actual=actual)
+
+    def update(self, drive) -> None:
+        """One projection step of θ̂_A driven by ``s_A`` (seed 002 eq. 13 / seed 001 eq. 8)."""
+        self.adapter.update(drive)
