@@ -35,8 +35,8 @@ def test_crane_vpf_sum_on_every_sample(monkeypatch):
     r = run(RunConfig("crane-constrained-motion", write=False, record=False, duration_s=1.5))
     assert r.metrics["finite"]
     assert len(worst) >= 450
-    assert max(big) > 1.0  # the net power is not zero: a real test (measured below)
-    assert max(worst) < 5e-10, max(worst)  # the zero-torque constraints' rounding (test_crane_graph: 9.6e-11)
+    assert max(big) > 1.0  # the net power is not zero (measured 9.9 W at most): a real test
+    assert max(worst) < 5e-10, max(worst)  # measured 1.1e-10: the rounding of the zero-torque constraints (eq. 98-100)
 
 
 def test_boom_vpf_sum_is_none_with_the_flexible_link_and_holds_on_the_chain(monkeypatch):
@@ -85,6 +85,6 @@ def test_boom_vpf_sum_is_none_with_the_flexible_link_and_holds_on_the_chain(monk
     assert r.metrics["finite"]
     assert len(seen) >= 900
     big = max(s for _, s in seen)
-    assert big > 1.0  # measured ~10 W: the passes differ
+    assert big > 1.0  # measured 10.3 W: the passes differ
     worst = max(e for e, _ in seen) / big
-    assert worst < 2e-14, worst
+    assert worst < 2e-14, worst  # measured 3.5e-15
