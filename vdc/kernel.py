@@ -33,8 +33,8 @@ the sample from the graph:
    returns ``u``.
 
 The generated source is a module of its own (``<name>_kernel.py`` next to
-the wiring's module, written by :func:`build` where it is missing or
-stale, and kept in the repository): it imports the hooks by their module
+the wiring's steps, kept in the repository, written by
+``python -m vdc.kernel MODULE``; :func:`build` refuses a stale one): it imports the hooks by their module
 and name, so the interpreted path calls the very functions the compiled one
 is made of, and :mod:`vdc.jit` stamps the kernel's cache with every file of
 its call tree.
@@ -45,6 +45,7 @@ No MuJoCo import; nothing imports numba until a kernel is compiled.
 from __future__ import annotations
 
 import hashlib
+import importlib
 import importlib.util
 import sys
 import types
@@ -200,11 +201,13 @@ def kernel_source(w: KernelWiring) -> str:
     return "\n".join(body)
 
 
-def build(w: KernelWiring, directory: str | Path | None = None) -> types.ModuleType:
+def build(w: KernelWiring, directory: str | Path | None = None, *, write: bool = False) -> types.ModuleType:
     """The generated module of ``w`` (its ``graph_step``, ``graph_tail``), imported.
 
     It is ``<name>_kernel.py`` in ``directory`` (default: next to the module of ``w.measure``, the file kept
-    in the repository), (re)written where missing or stale.
+    in the repository).  Where it is missing or differs from :func:`kernel_source` it is written if
+    ``write``, else ValueError names the command that writes it (``python -m vdc.kernel MODULE``); the
+    text depends only on the graph and the steps' names, not on their bodies.
     """
     src = kernel_source(w)
     if directory is None:
@@ -214,6 +217,9 @@ def build(w: KernelWiring, directory: str | Path | None = None) -> types.ModuleT
         path = Path(directory) / f"{w.name}_kernel.py"
         mod_name = f"_vdc_kernel_{w.name}_{hashlib.sha256(str(path.resolve()).encode()).hexdigest()[:12]}"
     if not path.is_file() or path.read_text() != src:
+        if not write:
+            raise ValueError(f"{path} is missing or stale for the wiring {w.name!r}: write it with "
+                             f"`python -m vdc.kernel <the wiring's module>`")
         path.write_text(src)
         sys.modules.pop(mod_name, None)
     mod = sys.modules.get(mod_name)
@@ -224,3 +230,24 @@ def build(w: KernelWiring, directory: str | Path | None = None) -> types.ModuleT
     sys.modules[mod_name] = mod
     spec.loader.exec_module(mod)
     return mod
+
+
+def main(argv: list[str] | None = None) -> int:
+    """``python -m vdc.kernel MODULE [NAME]``: (re)write the kernel of the :class:`KernelWiring` ``NAME``
+    (default ``WIRING``) of the module ``MODULE`` next to its steps."""
+    import argparse
+
+    p = argparse.ArgumentParser(description=main.__doc__)
+    p.add_argument("module")
+    p.add_argument("name", nargs="?", default="WIRING")
+    a = p.parse_args(argv)
+    lib = importlib.import_module("vdc.kernel")  # not __main__: the wiring's KernelWiring is that module's
+    w = getattr(importlib.import_module(a.module), a.name)
+    if not isinstance(w, lib.KernelWiring):
+        raise SystemExit(f"{a.module}.{a.name} is not a KernelWiring: {type(w).__name__}")
+    print(lib.build(w, write=True).__file__)
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -62,7 +62,7 @@ def test_generated_backward_pass_is_the_graphs(tmp_path, compiled):
     """Random loads and transforms on a branched graph: every cut's required and actual force equals
     Graph.backward's (measured: equal to the last bit; the same additions in the same order), u is the
     actuate step's, NaN where measure stops the sample; the VPF switch off gives the no_vpf values."""
-    mod = build(_wiring(), tmp_path)
+    mod = build(_wiring(), tmp_path, write=True)
     fns = (mod.graph_step, mod.graph_tail)
     if compiled:
         pytest.importorskip("numba")
@@ -101,6 +101,14 @@ def test_wiring_checks():
         _wiring(name="a toy")
     with pytest.raises(ValueError, match="n_inputs"):
         _wiring(n_inputs=-1)
+
+
+def test_a_stale_kernel_is_refused_and_rewritten_on_request(tmp_path):
+    (tmp_path / "toy_kernel.py").write_text("# stale\n")
+    with pytest.raises(ValueError, match="missing or stale"):
+        build(_wiring(), tmp_path)
+    assert build(_wiring(), tmp_path, write=True).graph_step is not None
+    assert (tmp_path / "toy_kernel.py").read_text() == kernel_source(_wiring())
 
 
 def test_the_boom_kernel_in_the_repository_is_fresh():
