@@ -12,7 +12,7 @@ import pytest
 
 from tests.vdc import kernel_toy as toy
 from vdc import jit
-from vdc.kernel import KernelWiring, build, kernel_source
+from vdc.kernel import KernelWiring, build, kernel_functions, kernel_source
 from vdc.planar import planar_transform
 
 
@@ -116,3 +116,16 @@ def test_the_boom_kernel_in_the_repository_is_fresh():
 
     path = Path(wiring.__file__).with_name("boom_kernel.py")
     assert path.read_text() == kernel_source(wiring.WIRING)
+
+
+def test_kernel_functions_choose_the_path(monkeypatch):
+    from systems.boom.controllers.vdc.wiring import WIRING
+
+    step, tail, compiled, reason = kernel_functions(WIRING, False)
+    assert not compiled and reason is None and step is build(WIRING).graph_step
+    monkeypatch.setattr(jit, "available", lambda: False)
+    assert kernel_functions(WIRING, "auto")[2:] == (False, "numba is not installed")
+    with pytest.raises(ValueError, match="numba is not installed"):
+        kernel_functions(WIRING, True)
+    with pytest.raises(ValueError, match="compiled must be"):
+        kernel_functions(WIRING, "yes")

@@ -113,8 +113,7 @@ from systems.boom.params.constants import SAMPLE_TIME_S
 from systems.boom.params.geometry import ClosedChainGeometry
 from systems.boom.params.rigid import ClosedChainBodies
 from systems.boom.controllers.vdc import step as kernel
-from vdc import jit
-from vdc.kernel import build
+from vdc.kernel import kernel_functions
 from systems.boom.controllers.vdc.actuator import ActuatorController
 from systems.boom.controllers.vdc.adaptive import A_HAS_REF, apply_estimates
 from systems.boom.controllers.vdc.closed_chain import ClosedChainModel
@@ -387,19 +386,8 @@ class VDCController:
         self._choose_path()
 
     def _choose_path(self) -> None:
-        request = self.compiled_request
-        self._compiled = False
-        self.compiled_reason = None
-        graph = build(WIRING)  # the boom's graph as one per-sample function (vdc.kernel)
-        fns = (graph.graph_step, graph.graph_tail)
-        if request and not jit.available():
-            self.compiled_reason = "numba is not installed"
-            if request is True:
-                raise ValueError("compiled=True, but the compiled step cannot run: numba is not installed")
-        elif request:
-            fns = (jit.compiled(graph.graph_step), jit.compiled(graph.graph_tail))
-            self._compiled = True
-        self._fn, self._tail = fns
+        # the boom's graph as one per-sample function (vdc.kernel), compiled where requested and possible
+        self._fn, self._tail, self._compiled, self.compiled_reason = kernel_functions(WIRING, self.compiled_request)
 
     def _pack(self, meas: Measurements, th: float) -> None:
         """Build P, S, W, the record and the input vector from the subsystems, and bind them to views."""

@@ -219,7 +219,8 @@ def test_compiled_once_and_the_call_tree():
     fn = _graph_step()
     assert jit.compiled(fn) is jit.compiled(fn)
     files = {f.__code__.co_filename.rsplit("/", 1)[-1] for f in jit.call_tree(fn)}
-    for name in ("boom_kernel.py", "step.py", "flexible_link.py", "beam_recursion.py", "closed_chain.py", "valve_cylinder.py",
+    for name in ("boom_kernel.py", "step.py", "flexible_link.py", "beam_recursion.py", "closed_chain.py",
+                 "valve_cylinder.py",
                  "adaptive.py", "runtime.py", "load.py", "reference.py", "filters.py", "trajectory.py", "planar.py",
                  "friction.py", "adaptation.py"):
         assert name in files, name
