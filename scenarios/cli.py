@@ -493,6 +493,14 @@ def _run(args, parser: argparse.ArgumentParser) -> int:
                      f"or a cycle of files); name a gain set as the base")
     from scenarios.progress import FractionBar, shown
 
+    from scenarios import warmup
+
+    try:
+        first_run = warmup.prepare(system.name, args.name, controller)
+    except ValueError as exc:
+        parser.error(str(exc))
+    if first_run is not None:
+        print(one_line(f"note: {first_run}"), file=sys.stderr)
     bar = FractionBar(args.name) if shown(not args.no_progress) else None
     age_at_run = _process_age_s()
     try:
@@ -537,6 +545,8 @@ def _run(args, parser: argparse.ArgumentParser) -> int:
         signum = getattr(exc, "signum", signal.SIGINT)
         print(f"interrupted ({signal.Signals(signum).name}) before simulating; nothing written", file=sys.stderr)
         return exit_code(signum)
+    if first_run is None and os.environ.get("NUMBA_DISABLE_JIT", "0") in ("", "0"):
+        warmup.mark_compiled(system.name, controller)  # numba's cache now holds what this run compiled
     try:
         m = result.metrics
         if age_at_run is not None and m.get("setup_s") is not None:

@@ -780,12 +780,15 @@ def write_csv(path: Path, columns: Sequence[str], data: Mapping[str, np.ndarray]
 
 
 def _csv_formatter():
-    """:mod:`scenarios._csvformat` (imports numba), or None where numba is not installed."""
+    """:mod:`scenarios._csvformat` (imports numba), or None where numba is not installed or disabled
+    (``NUMBA_DISABLE_JIT``: its kernel would run element by element in Python)."""
     try:
         from scenarios import _csvformat
     except ImportError:
         return None
-    return _csvformat
+    import numba
+
+    return None if numba.config.DISABLE_JIT else _csvformat
 
 
 def json_safe(value):

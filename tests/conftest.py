@@ -9,7 +9,14 @@ references (docs/numerics.md).
 
 from __future__ import annotations
 
+import os
+
 import pytest
+
+# The CLI's first-run policy (scenarios.warmup) would run the Python path and start a background compile in
+# every fresh checkout's first CLI runs: the suite compiles in the run, as it always did (a test of the
+# policy sets it back).
+os.environ.setdefault("FLEXBOOM_FIRST_RUN", "compile")
 
 
 def pytest_addoption(parser: pytest.Parser) -> None:

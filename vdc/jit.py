@@ -55,12 +55,18 @@ INLINE_ABOVE = 1300
 
 @functools.cache
 def available() -> bool:
-    """Whether numba can be imported."""
+    """Whether numba can be imported and is not disabled (``NUMBA_DISABLE_JIT``: e.g. the CLI's first run on
+    a machine, :mod:`scenarios.warmup`)."""
+    return unavailable_reason() is None
+
+
+def unavailable_reason() -> str | None:
+    """Why the kernels run as Python (numba missing or disabled), or None."""
     try:
-        import numba  # noqa: F401
+        import numba
     except ImportError:
-        return False
-    return True
+        return "numba is not installed"
+    return "NUMBA_DISABLE_JIT is set" if numba.config.DISABLE_JIT else None
 
 
 def _callees(fn: types.FunctionType) -> dict[str, types.FunctionType]:

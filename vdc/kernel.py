@@ -247,9 +247,10 @@ def kernel_functions(w: KernelWiring, compiled: bool | str = False):
     if not compiled:
         return mod.graph_step, mod.graph_tail, False, None
     if not jit.available():
+        why = jit.unavailable_reason()
         if compiled is True:
-            raise ValueError("compiled=True, but the compiled step cannot run: numba is not installed")
-        return mod.graph_step, mod.graph_tail, False, "numba is not installed"
+            raise ValueError(f"compiled=True, but the compiled step cannot run: {why}")
+        return mod.graph_step, mod.graph_tail, False, why
     return jit.compiled(mod.graph_step), jit.compiled(mod.graph_tail), True, None
 
 

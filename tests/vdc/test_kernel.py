@@ -124,6 +124,7 @@ def test_kernel_functions_choose_the_path(monkeypatch):
     step, tail, compiled, reason = kernel_functions(WIRING, False)
     assert not compiled and reason is None and step is build(WIRING).graph_step
     monkeypatch.setattr(jit, "available", lambda: False)
+    monkeypatch.setattr(jit, "unavailable_reason", lambda: "numba is not installed")
     assert kernel_functions(WIRING, "auto")[2:] == (False, "numba is not installed")
     with pytest.raises(ValueError, match="numba is not installed"):
         kernel_functions(WIRING, True)

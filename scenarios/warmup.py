@@ -1,0 +1,179 @@
+"""The first run on a machine: the Python path now, the compiled kernels built in the background.
+
+numba compiles a run's kernels the first time they are called and keeps them
+on disk (``cache=True``): the first ``python -m scenarios run`` of the boom on
+a fresh machine spends ~45 s of CPU compiling (about 20× the cached run),
+every later one loads them.  The interpreted path is the same functions run
+by Python, bit for bit (``tests/systems/boom/vdc/test_compiled_step.py``;
+``NUMBA_DISABLE_JIT``), ~4× slower than compiled but with nothing to build.
+So the CLI's run (:func:`prepare`), where this code has not yet run compiled
+for this system and controller on this machine:
+
+1. runs the Python path (``NUMBA_DISABLE_JIT=1`` before numba is imported;
+   ``metrics.json``'s ``controller_step`` says ``python``);
+2. starts one detached background process, the same scenario for
+   :data:`WARM_DURATION_S` compiled (:func:`start_warmup`), which fills
+   numba's cache and then leaves the marker (:func:`mark_compiled`);
+
+and every later run finds the marker and runs compiled.  A compiled run that
+completes leaves the marker too.  The marker is keyed by the hash of the
+project's sources, numba's installation and ``NUMBA_CACHE_DIR``
+(:func:`marker_path`; the markers live in ``$FLEXBOOM_CACHE_DIR/first_run``
+or ``scenarios/__pycache__/first_run``): an edit of the code makes the next run a first run
+again (the kernels whose sources did not change still load from numba's
+cache in the background process).
+
+``FLEXBOOM_FIRST_RUN``: ``python`` (the default: as above), ``compile``
+(compile in the run itself, as before; what the test suite uses), ``off``
+(the same as ``compile``).
+"""
+
+from __future__ import annotations
+
+import hashlib
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+__all__ = ["ENV", "WARM_DURATION_S", "mark_compiled", "marker_path", "prepare", "start_warmup", "warming"]
+
+#: The policy's environment variable (module docstring).
+ENV = "FLEXBOOM_FIRST_RUN"
+#: Simulated seconds of the background run: long enough to reach every kernel a run calls (the CSV
+#: formatter, the plant's sub-steps, the controller's step and its periodic blocks).
+WARM_DURATION_S = 0.5
+_PACKAGES = ("fem", "hydraulics", "mjcf", "motors", "scenarios", "systems", "vdc")
+
+
+def _root() -> Path:
+    return Path(__file__).resolve().parent.parent
+
+
+def source_hash() -> str:
+    """SHA-256 (hex) of the path, size and modification time of every ``.py`` file of the project's packages
+    (a stat per file, not a read: a few ms on every run; a touched file counts as an edit)."""
+    h = hashlib.sha256()
+    root = _root()
+    for pkg in _PACKAGES:
+        for path in sorted((root / pkg).rglob("*.py")):
+            st = path.stat()
+            h.update(f"{path.relative_to(root)}\0{st.st_size}\0{st.st_mtime_ns}\0".encode())
+    return h.hexdigest()
+
+
+def _marker_dir() -> Path | None:
+    """``$FLEXBOOM_CACHE_DIR/first_run`` if set, else ``__pycache__/first_run`` beside this module, else
+    ``~/.cache/flexboom/first_run``: the first that can be written."""
+    candidates = [Path(os.environ["FLEXBOOM_CACHE_DIR"]) / "first_run"] if os.environ.get("FLEXBOOM_CACHE_DIR") else []
+    candidates += [Path(__file__).resolve().parent / "__pycache__" / "first_run",
+                   Path.home() / ".cache" / "flexboom" / "first_run"]
+    for path in candidates:
+        try:
+            path.mkdir(parents=True, exist_ok=True)
+        except OSError:
+            continue
+        if os.access(path, os.W_OK):
+            return path
+    return None
+
+
+def marker_path(system: str, controller: str) -> Path | None:
+    """The marker of a compiled run of ``system``/``controller`` with this code; None where no directory
+    can be written."""
+    where = _marker_dir()
+    if where is None:
+        return None
+    import importlib.util
+
+    try:  # numba's installation (not its version: importlib.metadata alone costs more than the rest)
+        spec = importlib.util.find_spec("numba")
+        numba_version = f"{spec.origin}:{os.stat(spec.origin).st_mtime_ns}" if spec and spec.origin else "none"
+    except (ImportError, ValueError, OSError):
+        numba_version = "none"
+    key = hashlib.sha256("\0".join((source_hash(), numba_version, os.environ.get("NUMBA_CACHE_DIR", ""),
+                                    sys.version)).encode()).hexdigest()[:24]
+    return where / f"{system}-{controller}-{key}"
+
+
+def mark_compiled(system: str, controller: str) -> None:
+    """Leave the marker: this code has run compiled for ``system``/``controller`` (numba's cache is filled)."""
+    path = marker_path(system, controller)
+    if path is not None:
+        try:
+            path.touch()
+        except OSError:
+            pass
+
+
+def warming(path: Path) -> bool:
+    """Whether a background process for ``path``'s marker is alive (its pid file names a live process)."""
+    pid_file = path.with_name(path.name + ".pid")
+    try:
+        pid = int(pid_file.read_text().strip())
+    except (OSError, ValueError):
+        return False
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:
+        return True
+    return True
+
+
+def start_warmup(path: Path, scenario: str, controller: str) -> int | None:
+    """The background process that compiles the kernels of ``scenario``/``controller`` (detached, quiet,
+    at low priority); its pid, or None where it could not start."""
+    import tempfile
+
+    out = Path(tempfile.mkdtemp(prefix="flexboom-first-run-")) / "run"
+    env = dict(os.environ)
+    env[ENV] = "compile"
+    env.pop("NUMBA_DISABLE_JIT", None)
+    argv = [sys.executable, "-m", "scenarios", "run", scenario, "--controller", controller, "--duration",
+            str(WARM_DURATION_S), "--no-record", "--no-progress", "--out", os.fspath(out)]
+    kwargs: dict = {"stdin": subprocess.DEVNULL, "stdout": subprocess.DEVNULL, "stderr": subprocess.DEVNULL,
+                    "env": env, "cwd": os.fspath(out.parent)}
+    if os.name == "posix":
+        kwargs["start_new_session"] = True  # outlives this run, not killed by its Ctrl-C
+        kwargs["preexec_fn"] = lambda: os.nice(10)
+    try:
+        proc = subprocess.Popen(argv, **kwargs)
+    except OSError:
+        return None
+    try:
+        path.with_name(path.name + ".pid").write_text(str(proc.pid))
+    except OSError:
+        pass
+    return proc.pid
+
+
+def prepare(system: str, scenario: str, controller: str) -> str | None:
+    """Before a CLI run: the Python path and a background compile where this is a first run (module
+    docstring); the note to print, or None (a compiled run)."""
+    policy = os.environ.get(ENV, "python").strip().lower()
+    if policy in ("compile", "off"):
+        return None
+    if policy != "python":
+        raise ValueError(f"{ENV} must be python, compile or off, got {os.environ.get(ENV)!r}")
+    if os.environ.get("NUMBA_DISABLE_JIT", "0") not in ("", "0") or "numba" in sys.modules:
+        return None  # the user's own choice, or too late to choose
+    try:
+        import importlib.util
+
+        if importlib.util.find_spec("numba") is None:
+            return None
+    except (ImportError, ValueError):
+        return None
+    path = marker_path(system, controller)
+    if path is None or path.exists():
+        return None
+    os.environ["NUMBA_DISABLE_JIT"] = "1"
+    busy = warming(path)
+    if not busy and start_warmup(path, scenario, controller) is None:
+        return ("first run of this code on this machine: running the Python path (the same equations, "
+                "~4x slower); the background compile could not start, so the next run compiles")
+    return ("first run of this code on this machine: running the Python path (the same equations, ~4x slower) "
+            f"while numba compiles the kernels in the background{' (already started)' if busy else ''}; "
+            "the runs after it are compiled")
