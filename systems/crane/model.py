@@ -79,8 +79,9 @@ class CranePlantConfig:
     timestep_s : float
     loop_solref : tuple or None
         solref of the two loop closures (default: two physics steps, critically damped).
-    contact_solref : (float, float)
-        solref of the foot-plate contact: (2 Δt, 1) by default (stiffest that is safe).
+    contact_solref : (float, float) or None
+        solref of the foot-plate contact; None: (``EnvironmentParams.contact_time_constant_s``, 1),
+        the steel foot on the top board's local compliance (a one-step impact spike otherwise).
     """
 
     params: CraneParams = field(default_factory=CraneParams)
@@ -206,7 +207,8 @@ def build_spec(config: CranePlantConfig) -> tuple[mujoco.MjSpec, CraneKinematics
     # step under the crane's load (measured: the normal force alternated 0 / 2× per step); the sliding
     # friction is applied by the plant as a regularised Coulomb law (systems.crane.plant).
     foot.condim = 1
-    foot.solref = loop_solref(dt, config.contact_solref)
+    foot.solref = loop_solref(dt, config.contact_solref if config.contact_solref is not None
+                              else (p.environment.contact_time_constant_s, 1.0))
     foot.solimp = solimp(NEAR_RIGID_SOLIMP)
     payload.add_site(name="foot_centre", pos=_xz(geo.foot_m))
 

@@ -50,7 +50,10 @@ class ContactOptions:
     ramp_s : float
         Down-ramp time (s): 1, 2 or 4 in Fig. 8; 2 in Figs. 10-12.
     gap_m : float
-        Start height of the foot above the plate (m): "just above the wooden palettes".
+        Start height of the foot above the plate (m): "just above the wooden palettes"
+        (Sec. VI-B), 1 mm (RECONSTRUCTED; with 5 mm the down-ramp's maximum error
+        fell on the last sample before touch-down, the ramp running ahead of a
+        foot that had not arrived: 876 N at −8 kN against 492 N with 1 mm).
     friction : float
         Foot-on-plate sliding friction coefficient μ (-).
     sensor_noise_scale : float
@@ -68,7 +71,7 @@ class ContactOptions:
 
     f_max_n: float = -8000.0
     ramp_s: float = 2.0
-    gap_m: float = 0.005
+    gap_m: float = 0.001
     friction: float = 0.3
     sensor_noise_scale: float = 1.0
     adapt: bool = True

@@ -19,9 +19,11 @@ RECONSTRUCTED (not in the paper; every value below says why it was chosen):
 link lengths, pin positions, masses and inertias, supply pressure, hoses,
 friction split, spool damping, encoder interpolation factor, environment law,
 contact friction.  The reconstruction is a consistent crane of this size: the
-two links of 1.6 m give the 3.2 m reach, and at full reach (boom 10°, jib −10°
-relative) both cylinders hold M with margin (:func:`tests/crane/test_crane_params.py`
-checks ≥ 2.5× on the piston side at the chosen 20 MPa).
+two links of 1.6 m give the 3.2 m reach, the lift cylinder's short lever
+passes about 0.1 N of its friction to the foot per N (seed 001 Sec. III), and
+at full reach (boom 10°, jib −10° relative) both cylinders hold M with margin
+(tests/systems/crane/test_crane_model.py checks ≥ 1.2× on the piston side at
+the chosen 22 MPa).
 
 Coordinates
 -----------
@@ -78,13 +80,24 @@ class CraneGeometry:
     jib_length_m : float
         Joint 2 → jib tip, 1.6 m: the other half.
     cyl1_base_pin_m : (float, float)
-        Lift-cylinder pin on the base, in the base frame: (0.25, −0.75).  Below and
-        slightly ahead of joint 1 as on a loader crane's column; with the boom
-        pin it puts the lift cylinder's stroke range at boom angles ≈ 3°-57°
-        and its lever at 0.52-0.60 m.
+        Lift-cylinder pin on the base, in the base frame: (0.10, −0.95), low on
+        the column, nearly under joint 1.  Chosen with the boom pin for seed
+        001's friction reflection (Sec. III: the geometry scales piston friction
+        at the tool down "by an order of magnitude (10 times, for example)"):
+        the foot's Y force per N of lift-cylinder force, a column of J_x^{-T}
+        (eq. 15), is about lever / (foot's distance from joint 1), so 0.1 N/N at
+        the 2.5-3.0 m working reach needs a lever of ≈ 0.21 m (measured
+        0.100-0.103 N/N, docs/crane.md "crane:reflection").  The first
+        reconstruction (base (0.25, −0.75), boom (0.65, −0.15), lever
+        0.52-0.59 m) passed 0.26-0.28 N/N.  Stroke 0.20-0.26 m on the working
+        path, 0.19 m at full reach.
     cyl1_boom_pin_m : (float, float)
-        Lift-cylinder pin on the boom, in the boom frame: (0.65, −0.15) (a
-        bracket under the boom, 0.65 m out).
+        Lift-cylinder pin on the boom, in the boom frame: (0.20, −0.08) (a short
+        bracket under the boom root, as on loader cranes whose lift cylinder
+        sits close to the column); lever 0.21-0.215 m.  The price of the short
+        lever is the holding force: 76.9-86.2 kN on the working path and
+        89.3 kN at full reach (≈ 0.8 of the 110.6 kN piston-side capacity at
+        the 22 MPa supply, :func:`crane_supply`).
     cyl2_boom_pin_m : (float, float)
         Jib-cylinder pin on the boom, boom frame: (0.75, −0.20) (under the boom).
     cyl2_jib_pin_m : (float, float)
@@ -105,8 +118,8 @@ class CraneGeometry:
 
     boom_length_m: float = 1.6
     jib_length_m: float = 1.6
-    cyl1_base_pin_m: tuple[float, float] = (0.25, -0.75)
-    cyl1_boom_pin_m: tuple[float, float] = (0.65, -0.15)
+    cyl1_base_pin_m: tuple[float, float] = (0.10, -0.95)
+    cyl1_boom_pin_m: tuple[float, float] = (0.20, -0.08)
     cyl2_boom_pin_m: tuple[float, float] = (0.75, -0.20)
     cyl2_jib_pin_m: tuple[float, float] = (0.276, -0.207)
     cyl1_closed_length_m: float = 0.72
@@ -213,16 +226,19 @@ def crane_friction() -> FrictionParams:
 
 
 def crane_supply() -> SupplyParams:
-    """Supply 20 MPa, relief 23 MPa, return 0.3 MPa (RECONSTRUCTED).
+    """Supply 22 MPa, relief 24 MPa, return 0.3 MPa (RECONSTRUCTED).
 
-    20 MPa: the largest static force in the scenarios (both cylinders at full
-    reach, ≈ 34 kN, or the −8 kN push with its ≈ 19 kN rod-side pull on the
-    jib) is at most a third of the 100.5 kN piston-side (69 kN rod-side)
-    capacity, leaving the rest for the valve's 2 × 3.5 MPa nominal drop and
-    for acceleration.  Relief 23 MPa stays inside the 25 MPa transmitters
-    (seed 001), so the controller sees every pressure the plant can reach.
+    22 MPa: the short lift-cylinder lever that seed 001's friction reflection
+    asks for (:class:`CraneGeometry`) makes the lift cylinder hold 77-86 kN on
+    the working path and 89.3 kN at full reach; 22 MPa gives 110.6 kN on the
+    piston side (margin 1.24 at full reach, 1.28-1.44 on the path) and leaves
+    ≥ 4.7 MPa for the valve's drop while the boom rises.  The jib cylinder
+    holds at most 34.6 kN (margin 3.2).  Relief 24 MPa stays inside the
+    25 MPa transmitters (seed 001), so the controller sees every pressure the
+    plant can reach.  (The first reconstruction ran 20 MPa with a 0.52-0.59 m
+    lever, holding ≤ 32 kN.)
     """
-    return SupplyParams(supply_pressure_pa=20e6, relief_pressure_pa=23e6, return_pressure_pa=0.3e6,
+    return SupplyParams(supply_pressure_pa=22e6, relief_pressure_pa=24e6, return_pressure_pa=0.3e6,
                         pump_flow_limit_m3_per_s=200e-3 / 60.0)
 
 
@@ -270,6 +286,16 @@ class EnvironmentParams:
         Sliding friction foot-on-plate, 0.3 (RECONSTRUCTED, dry steel on
         wood 0.2-0.6; the paper does not say; option ``friction`` of the
         contact scenarios changes it).
+    contact_time_constant_s : float
+        Time constant of MuJoCo's foot-plate contact (solref, critically
+        damped), 0.01 s (RECONSTRUCTED): the steel foot (R 50 mm) on a pine
+        board is a Hertz contact, F = 4/3 E* √R δ^1.5 with E* ≈ 0.5 GPa across
+        the grain, whose impact with the 30 kg plate at the measured 0.046 m/s
+        approach peaks at (5/4 m v²)^0.6 K^0.4 ≈ 0.4 kN; the default
+        near-rigid contact (2 physics steps) gave a one-sample 3.3 kN spike at
+        touch-down (f_max −2 kN), 0.01 s gives 0.34 kN.  Its static
+        compliance stays in the µm (the solimp is near-rigid), so Fig. 9's law
+        is unchanged.
     """
 
     k1_n_per_m: float = 1.6e5
@@ -279,9 +305,11 @@ class EnvironmentParams:
     plate_mass_kg: float = 30.0
     travel_m: float = 0.1
     friction_coefficient: float = 0.3
+    contact_time_constant_s: float = 0.01
 
     def __post_init__(self) -> None:
-        _check_positive(self, "k1_n_per_m", "force_at_end_n", "end_deflection_m", "plate_mass_kg", "travel_m")
+        _check_positive(self, "k1_n_per_m", "force_at_end_n", "end_deflection_m", "plate_mass_kg", "travel_m",
+                        "contact_time_constant_s")
         if not (math.isfinite(self.damping_n_s_per_m) and self.damping_n_s_per_m >= 0.0):
             raise ValueError(f"damping_n_s_per_m must be >= 0, got {self.damping_n_s_per_m!r}")
         if not (math.isfinite(self.friction_coefficient) and 0.0 <= self.friction_coefficient <= 2.0):

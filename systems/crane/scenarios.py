@@ -29,7 +29,7 @@ START_XY_M = (2.5, -0.55)
 PLATE_X_M = 2.75
 
 
-def _build(config, task: CraneTask, duration_s: float, *, plate: bool, gap_m: float = 0.005,
+def _build(config, task: CraneTask, duration_s: float, *, plate: bool, gap_m: float = 0.001,
            friction: float | None = None, noise: float = 1.0, adapt: bool = True,
            estimate_friction: bool = False, model: str = "exact") -> Setup:
     from hydraulics import HydraulicActuator
