@@ -14,6 +14,11 @@ def _check(name: str, value, lo: float, hi: float) -> None:
         raise ValueError(f"{name} must be a number in [{lo}, {hi}], got {value!r}")
 
 
+def _check_estimate(estimate) -> None:
+    if estimate not in ("eq15", "stick_hold"):
+        raise ValueError(f"estimate must be 'eq15' or 'stick_hold', got {estimate!r}")
+
+
 def _check_model(model) -> None:
     if model not in ("exact", "nominal"):
         raise ValueError(f"model must be 'exact' or 'nominal', got {model!r}")
@@ -63,6 +68,9 @@ class ContactOptions:
         fixed nominal controller.
     estimate_friction : bool
         Subtract the friction model from the pressure forces in eq. 15.
+    estimate : {"eq15", "stick_hold"}
+        The contact-force estimate: eq. 15 (the paper's) or the friction-aware stick-hold
+        estimate (:mod:`systems.crane.controllers.vdc.estimate`).
     model : {"exact", "nominal"}
         The controller's model of the crane: the plant's own parameters, or
         the nominal model of :func:`systems.crane.params.nominal_model`
@@ -76,6 +84,7 @@ class ContactOptions:
     sensor_noise_scale: float = 1.0
     adapt: bool = True
     estimate_friction: bool = False
+    estimate: str = "eq15"
     model: str = "exact"
 
     def __post_init__(self) -> None:
@@ -87,18 +96,20 @@ class ContactOptions:
         for name in ("adapt", "estimate_friction"):
             if not isinstance(getattr(self, name), bool):
                 raise ValueError(f"{name} must be true or false, got {getattr(self, name)!r}")
+        _check_estimate(self.estimate)
         _check_model(self.model)
 
 
 @dataclass(frozen=True)
 class FreeMotionOptions:
-    """Free-space motion: the foot travels ``travel_m`` along X in ``travel_s`` (Y held); ``model`` as
-    :class:`ContactOptions`."""
+    """Free-space motion: the foot travels ``travel_m`` along X in ``travel_s`` (Y held); ``estimate`` and
+    ``model`` as :class:`ContactOptions`."""
 
     travel_m: float = 0.5
     travel_s: float = 5.0
     sensor_noise_scale: float = 1.0
     adapt: bool = True
+    estimate: str = "eq15"
     model: str = "exact"
 
     def __post_init__(self) -> None:
@@ -107,4 +118,5 @@ class FreeMotionOptions:
         _check("sensor_noise_scale", self.sensor_noise_scale, 0.0, 10.0)
         if not isinstance(self.adapt, bool):
             raise ValueError(f"adapt must be true or false, got {self.adapt!r}")
+        _check_estimate(self.estimate)
         _check_model(self.model)

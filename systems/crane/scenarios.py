@@ -31,7 +31,7 @@ PLATE_X_M = 2.75
 
 def _build(config, task: CraneTask, duration_s: float, *, plate: bool, gap_m: float = 0.001,
            friction: float | None = None, noise: float = 1.0, adapt: bool = True,
-           estimate_friction: bool = False, model: str = "exact") -> Setup:
+           estimate_friction: bool = False, estimate: str = "eq15", model: str = "exact") -> Setup:
     from hydraulics import HydraulicActuator
     from systems.crane.model import CranePlantConfig, build_crane
     from systems.crane.controllers import make_controller
@@ -54,7 +54,8 @@ def _build(config, task: CraneTask, duration_s: float, *, plate: bool, gap_m: fl
     settings = config.resolved_settings
     settings = dataclasses.replace(settings, adapt_rigid=settings.adapt_rigid and adapt,
                                    adapt_cylinders=settings.adapt_cylinders and adapt,
-                                   estimate_friction=settings.estimate_friction or estimate_friction)
+                                   estimate_friction=settings.estimate_friction or estimate_friction,
+                                   estimate_mode=estimate if estimate != "eq15" else settings.estimate_mode)
     believed = params if model == "exact" else nominal_model(params)
     controller, info = make_controller(config.controller, believed, task, settings, sample_time_s=CRANE_SAMPLE_TIME_S)
     info = {**info, "controller_model": model, "ramp_s": task.ramp_down[1] - task.ramp_down[0] if task.contact else None, "f_max_n": task.f_max_n if task.contact else 0.0, "start_xy_m": list(START_XY_M),
@@ -81,7 +82,7 @@ def force_ramp(config) -> Setup:
     task = CraneTask(contact=True, f_max_n=o.f_max_n, ramp_down=(0.0, o.ramp_s))
     return _build(config, task, o.ramp_s + 2.0, plate=True, gap_m=o.gap_m, friction=o.friction,
                   noise=o.sensor_noise_scale, adapt=o.adapt, estimate_friction=o.estimate_friction,
-                  model=o.model)
+                  estimate=o.estimate, model=o.model)
 
 
 def constrained_motion(config) -> Setup:
@@ -91,11 +92,11 @@ def constrained_motion(config) -> Setup:
                      travel_window=(o.ramp_s, o.ramp_s + 5.0))
     return _build(config, task, o.ramp_s + 7.0, plate=True, gap_m=o.gap_m, friction=o.friction,
                   noise=o.sensor_noise_scale, adapt=o.adapt, estimate_friction=o.estimate_friction,
-                  model=o.model)
+                  estimate=o.estimate, model=o.model)
 
 
 def free_motion(config) -> Setup:
     o = config.options
     task = CraneTask(contact=False, f_max_n=0.0, travel_m=o.travel_m, travel_window=(1.0, 1.0 + o.travel_s))
     return _build(config, task, o.travel_s + 2.0, plate=False, noise=o.sensor_noise_scale, adapt=o.adapt,
-                  model=o.model)
+                  estimate=o.estimate, model=o.model)

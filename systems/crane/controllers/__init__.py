@@ -29,5 +29,5 @@ def make_controller(controller: str, params, task, settings, *, sample_time_s: f
     info = {"gains": "paper (Table I) + chosen", "k_a": g.k_a, "lambda_chi": g.lambda_chi, "a_f": g.a_f,
             "c_f_per_s": g.c_f_per_s, "k_x_m": g.cylinder.k_x_m, "k_f": g.cylinder.k_f_m2_per_s_n,
             "adapt_rigid": g.adapt_rigid, "adapt_cylinders": g.adapt_cylinders,
-            "estimate_friction": g.estimate_friction}
+            "estimate_friction": g.estimate_friction, "estimate_mode": g.estimate_mode}
     return ctrl, info

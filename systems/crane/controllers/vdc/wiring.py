@@ -60,6 +60,7 @@ from vdc.filters import AlphaBetaFilter, FirstOrderLag
 from vdc.subsystems.contact import planar_hybrid_velocity
 from vdc.subsystems.cylinder import CylinderGains, CylinderLaw
 from vdc.subsystems.rigid_object import PlanarBodyLaw
+from systems.crane.controllers.vdc.estimate import StickHoldEstimate, StickHoldGains
 from systems.crane.controllers.vdc.kinematics import CraneKinematics
 from systems.crane.measurements import CraneMeasurements
 from systems.crane.controllers.vdc.reference import CraneTask
@@ -102,6 +103,13 @@ class CraneVDCGains:
         Subtract the sliding part of the cylinders' friction model (Coulomb and
         viscous, weighted by 1 − 𝓛 of the previous sample) from f_c in eq. 15
         (the paper does not: "the piston friction ... comes into play").
+    estimate_mode : {"eq15", "stick_hold"}
+        The contact-force estimate φ: eq. 15 as printed (``estimate_friction`` aside), or
+        :class:`systems.crane.controllers.vdc.estimate.StickHoldEstimate` on eq. 15 minus the
+        sliding friction (issue 25: held while the pistons stick, moved by the foot's
+        displacement times the environment's stiffness).  ψ stays eq. 15's.
+    stick_hold : StickHoldGains
+        Its gains.
     estimate_model : {"nominal", "adapted"}
         Rigid-body parameters of G(x_c) in eq. 15.
     compute_vpf : bool
@@ -132,6 +140,8 @@ class CraneVDCGains:
     adapt_rigid: bool = True
     adapt_cylinders: bool = True
     estimate_friction: bool = False
+    estimate_mode: str = "eq15"
+    stick_hold: StickHoldGains = field(default_factory=StickHoldGains)
     estimate_model: str = "nominal"
     compute_vpf: bool = True
     psi_mode: str = "filtered"
@@ -143,6 +153,8 @@ class CraneVDCGains:
                 raise ValueError(f"{name} must be a finite number > 0, got {v!r}")
         if self.psi_mode not in ("filtered", "raw", "off"):
             raise ValueError(f"psi_mode must be 'filtered', 'raw' or 'off', got {self.psi_mode!r}")
+        if self.estimate_mode not in ("eq15", "stick_hold"):
+            raise ValueError(f"estimate_mode must be 'eq15' or 'stick_hold', got {self.estimate_mode!r}")
         if self.estimate_model not in ("nominal", "adapted"):
             raise ValueError(f"estimate_model must be 'nominal' or 'adapted', got {self.estimate_model!r}")
         lo, hi = self.mass_bounds
@@ -249,9 +261,11 @@ class CraneWiring:
         self.phi_d_f, self.phi_f, self.psi_f = (FirstOrderLag(g.c_f_per_s, dt) for _ in range(3))  # eq. 35-36
         self._start = (0.0, 0.0)
         self._g = (0.0, 0.0)
+        self.stick = StickHoldEstimate(g.stick_hold, sample_time_s=dt) if g.estimate_mode == "stick_hold" else None
 
     # ------------------------------------------------------------------ eq. 15
-    def _estimate(self, cfg: Configuration, meas: CraneMeasurements) -> tuple[float, float]:
+    def _estimate(self, cfg: Configuration, meas: CraneMeasurements, *,
+                  friction: bool | None = None) -> tuple[float, float]:
         """Eq. 15: (ψ, φ) = J_x^{-T} (f_c − G(x_c)) in {C} (N); G(x_c) by the backward pass with every body's
         net force its gravity term only (A F* = G_A)."""
         nominal = self.gains.estimate_model == "nominal"
@@ -262,7 +276,7 @@ class CraneWiring:
         g1, g2 = self._g = backward(cfg, net, zero, 0.0)["f_c"]
         cyl = self.params.hydraulics.cylinder
         f1, f2 = (cyl.piston_area_a_m2 * pa - cyl.piston_area_b_m2 * pb for pa, pb in zip(meas.p_a_pa, meas.p_b_pa))
-        if self.gains.estimate_friction:
+        if self.gains.estimate_friction if friction is None else friction:
             f1 -= self.cylinders[0].last.get("f_fric_sliding", 0.0)
             f2 -= self.cylinders[1].last.get("f_fric_sliding", 0.0)
         return pl.solve2_transposed(self.kin.jacobian_x(meas.q1_rad, meas.q2_rad), (f1 - g1, f2 - g2))
@@ -276,6 +290,8 @@ class CraneWiring:
         for c in self.cylinders:
             c.reset()
         psi, phi = self._estimate(Configuration.at(self.kin, meas.q1_rad, meas.q2_rad), meas)
+        if self.stick is not None:
+            self.stick.reset(phi, self._start[1])
         self.phi_f.reset(phi)
         self.psi_f.reset(psi)
         self.phi_d_f.reset(self.task.at(0.0)[1])
@@ -289,6 +305,11 @@ class CraneWiring:
         state = _State(cfg, meas, q, (qd1, qd2), cfg.velocities(qd1, qd2),
                        {f: fr.phi for f, fr in cfg.frames.items()})
         state.psi_m, state.phi_m = self._estimate(cfg, meas)
+        if self.stick is not None:
+            _, phi_slide = self._estimate(cfg, meas, friction=True)
+            lv = cfg.levers
+            state.phi_m = self.stick.step(phi_slide, self.kin.foot(*q)[1], (lv[0] * qd1, lv[1] * qd2),
+                                          contact=self.task.at(t_s)[0] > 0.5)
         return state
 
     def require(self, t_s: float, s: _State) -> None:
