@@ -4,6 +4,7 @@
   of Table II (down-ramp, constrained motion, up-ramp), with the true contact
   force and with the pressure-based estimate (what the paper measured).
 * ``max_x_error_mm``: max |x_ref − x| (true) over the whole run.
+* ``piston_force_error_{phase}_rms_n_{k}``: RMS of f_cr − f_c of cylinder k per phase (Figs. 13-15).
 * ``estimate_error_{phase}_{max,rms}_n``: f_est − f_true per phase (eq. 15's
   error, which the paper could not measure).
 * ``bounced``: after the first touch (true force below −50 N), the force came
@@ -83,6 +84,10 @@ def crane_metrics(series: dict, *, phases: tuple, contact: bool, adapters=None) 
         out[f"estimate_error_{slug}_max_n"] = float(np.max(np.abs(e)))
         out[f"estimate_error_{slug}_rms_n"] = float(np.sqrt(np.mean(e**2)))
         out[f"estimate_error_{slug}_mean_n"] = float(np.mean(e))
+        for k in (1, 2):  # Figs. 13-15: required piston force (eq. 112) against the true one
+            if f"f_cr{k}" in series and f"f_c{k}" in series:
+                ek = series[f"f_cr{k}"][m] - series[f"f_c{k}"][m]
+                out[f"piston_force_error_{slug}_rms_n_{k}"] = float(np.sqrt(np.mean(ek**2)))
     ex = series["x_ref"] - series["x"]
     out["max_x_error_mm"] = 1e3 * float(np.max(np.abs(ex)))
     out["rms_x_error_mm"] = 1e3 * float(np.sqrt(np.mean(ex**2)))

@@ -6,11 +6,11 @@ While a piston slides its friction is the controller's model (Coulomb + viscous,
 while it is stuck it is anywhere in ±k_f (1.6 kN) and the pressures alone cannot tell it from a
 contact force.  But a stuck crane does not move, and the contact force of a sprung environment is
 a function of where the foot is: so while the pistons stick the estimate is *held* and moved only
-by the foot's encoder-resolution displacement times the environment's stiffness (the paper's own
-identification, Fig. 9: 2.25e5 N/m), and while they slide it is pulled toward the
+by the foot's encoder-resolution displacement times the environment's tangent stiffness (the paper's
+own identification, Fig. 9: the curve, or its 2.25e5 N/m linear fit), and while they slide it is pulled toward the
 friction-compensated eq. 15.  Per sample (Δt):
 
-    f̂⁻ = f̂ − k_e Δy_G               (prediction; only in a contact task, δ_f = 1, while f̂ < 0)
+    f̂⁻ = f̂ + k_t(f̂) Δy_G               (prediction; only in a contact task, δ_f = 1, while f̂ < 0)
     w  = Π_k min(1, |ẋ_k| / v_slide)²  (both pistons sliding: their friction is the model's)
     f̂  = f̂⁻ + w Δt/τ (f_meas − f̂⁻)    (f_meas: eq. 15 with the sliding friction model removed)
 
@@ -30,7 +30,8 @@ class StickHoldGains:
     Attributes
     ----------
     env_stiffness_n_per_m : float
-        k_e, 2.25e5 N/m: seed 001's best linear fit of its environment (Sec. VI-B, Fig. 9).
+        k_e, 2.25e5 N/m: seed 001's best linear fit of its environment (Sec. VI-B, Fig. 9)
+        (used as given only with ``use_model_law=False``).
     slide_speed_m_s : float
         v_slide, 2e-3 m/s (CHOSEN): piston speed above which the friction model's sliding
         part is trusted (the friction model's presliding bristles take ~1e-4 m, i.e. < 0.1 s
@@ -38,17 +39,43 @@ class StickHoldGains:
     time_constant_s : float
         τ, 0.03 s (CHOSEN): how fast a sliding measurement pulls the estimate (filters the
         transmitters' noise as well).
+    env_k3_n_per_m3 : float
+        k₃ of a stiffening law F = k_e d + k₃ d³ (N/m³); 0: the linear k_e.  With k₃ > 0 the
+        prediction uses the law's tangent at the deflection the current estimate implies.
+    use_model_law : bool
+        True (default): the controller's wiring replaces k_e and k₃ by its model's environment law
+        (``CraneParams.environment``: the Fig. 9 curve, k₁ = 1.6e5 N/m and 8 kN at 35 mm; measured
+        with the linear 2.25e5 N/m fit instead, the true force at 9 s was −40 / −170 N at f_max
+        −2 / −8 kN, with the curve −49 / −10 N); False: k_e and k₃ as given.
     """
 
     env_stiffness_n_per_m: float = 2.25e5
     slide_speed_m_s: float = 2e-3
     time_constant_s: float = 0.03
+    env_k3_n_per_m3: float = 0.0
+    use_model_law: bool = True
 
     def __post_init__(self) -> None:
         for name in ("env_stiffness_n_per_m", "slide_speed_m_s", "time_constant_s"):
             v = getattr(self, name)
             if isinstance(v, bool) or not (isinstance(v, (int, float)) and math.isfinite(v) and v > 0.0):
                 raise ValueError(f"StickHoldGains.{name} must be a finite number > 0, got {v!r}")
+        k3 = self.env_k3_n_per_m3
+        if isinstance(k3, bool) or not (isinstance(k3, (int, float)) and math.isfinite(k3) and k3 >= 0.0):
+            raise ValueError(f"StickHoldGains.env_k3_n_per_m3 must be a finite number >= 0, got {k3!r}")
+
+    def tangent_n_per_m(self, force_n: float) -> float:
+        """dF/dd (N/m) of the law at the deflection where F = |force_n| (Newton on k_e d + k₃ d³)."""
+        k1, k3 = self.env_stiffness_n_per_m, self.env_k3_n_per_m3
+        if k3 == 0.0:
+            return k1
+        f, d = abs(force_n), abs(force_n) / k1
+        for _ in range(30):
+            step = (k1 * d + k3 * d**3 - f) / (k1 + 3.0 * k3 * d * d)
+            d -= step
+            if abs(step) < 1e-12:
+                break
+        return k1 + 3.0 * k3 * d * d
 
 
 class StickHoldEstimate:
@@ -78,7 +105,7 @@ class StickHoldEstimate:
             self.reset(f_meas_n, y_m)
         f = self.value
         if contact and f < 0.0:
-            f = min(0.0, f - g.env_stiffness_n_per_m * (y_m - self._y))  # foot down (Δy < 0): more push
+            f = min(0.0, f + g.tangent_n_per_m(f) * (y_m - self._y))  # foot down (Δy < 0): more push
         self._y = float(y_m)
         w = 1.0
         for v in piston_speeds_m_s:

@@ -47,6 +47,7 @@ No MuJoCo import.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass, field
 
@@ -84,7 +85,13 @@ class CraneVDCGains:
     velocity_filter_hz : float
         Bandwidth of the encoders' α-β rate filter (Hz), 20.
     accel_filter_s : float
-        Time constant of the filtered d/dt V_r (s), 0.01.
+        Time constant of the filtered d/dt V_r (s), 0.03 (CHOSEN with the cylinders'
+        ``f_dot_filter_s`` = 0.03 s, both 0.01 s before: with the 0.21 m lift lever of the
+        friction-faithful geometry a N·m of required boom torque is 2.5× the piston force it was,
+        and the worst 0.1-s valve window above 30 Hz at f_max −8 kN was 0.113 V; measured
+        0.046 V with both at 0.03 s, 0.054 V at 0.02 s; see docs/crane.md "crane:seeds").
+    cylinder : CylinderGains
+        Table I's k_x, k_f and the chosen update gains, ``f_dot_filter_s`` 0.03 s (above).
     rho_mass, rho_moment, rho_inertia : float
         Update gains of the rigid bodies' (m, m r, m r² + I) (eq. 31, 103), 20:
         with gravity in the regressor (≈ 10 m/s²) and a 5 mm/s velocity error,
@@ -129,9 +136,9 @@ class CraneVDCGains:
     lambda_chi: float = 5.0
     a_f: float = 2.4e-4
     c_f_per_s: float = 10.0
-    cylinder: CylinderGains = field(default_factory=CylinderGains)
+    cylinder: CylinderGains = field(default_factory=lambda: CylinderGains(f_dot_filter_s=0.03))
     velocity_filter_hz: float = 20.0
-    accel_filter_s: float = 0.01
+    accel_filter_s: float = 0.03
     rho_mass: float = 20.0
     rho_moment: float = 20.0
     rho_inertia: float = 20.0
@@ -261,7 +268,11 @@ class CraneWiring:
         self.phi_d_f, self.phi_f, self.psi_f = (FirstOrderLag(g.c_f_per_s, dt) for _ in range(3))  # eq. 35-36
         self._start = (0.0, 0.0)
         self._g = (0.0, 0.0)
-        self.stick = StickHoldEstimate(g.stick_hold, sample_time_s=dt) if g.estimate_mode == "stick_hold" else None
+        sh = g.stick_hold
+        if sh.use_model_law:  # the controller's model of the environment: Fig. 9's curve
+            env = params.environment
+            sh = dataclasses.replace(sh, env_stiffness_n_per_m=env.k1_n_per_m, env_k3_n_per_m3=env.k3_n_per_m3)
+        self.stick = StickHoldEstimate(sh, sample_time_s=dt) if g.estimate_mode == "stick_hold" else None
 
     # ------------------------------------------------------------------ eq. 15
     def _estimate(self, cfg: Configuration, meas: CraneMeasurements, *,

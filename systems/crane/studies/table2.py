@@ -1,0 +1,100 @@
+"""Seed 001 Table II over seeds and estimates, and the gain margins of a_f and c_f (issue 25).
+
+``python -m systems.crane.studies.table2 [--seeds 0 1 2 3] [--estimate eq15 sliding stick_hold]`` prints, per
+seed, estimate (eq. 15; eq. 15 minus the sliding friction model, ``estimate_friction``; the stick-hold
+estimate) and f_max, the max |f_ref − f| per phase against the estimate and against the true
+force beside the paper, the X error, the worst 0.1-s valve window above 30 Hz, the true force at
+9 s and the piston-force tracking RMS per phase.  ``--margins`` prints the a_f and c_f multipliers
+instead (seed 0, f_max −8 kN): a run limit-cycles when its worst 0.1-s valve window above 30 Hz
+exceeds 0.05 V or its valve RMS above 10 Hz exceeds 0.1 V.  Runs go two at a time.
+"""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import warnings
+from concurrent.futures import ProcessPoolExecutor
+
+PAPER_TABLE2 = {-2000.0: (400.0, 178.0, 237.0), -4000.0: (454.0, 214.0, 352.0), -8000.0: (585.0, 331.0, 697.0)}
+PHASES = ("down_ramp", "constrained_motion", "up_ramp")
+#: Limit-cycle thresholds of the margins study (V).
+WINDOW_LIMIT_V, RMS10_LIMIT_V = 0.05, 0.1
+
+
+def run_case(case: tuple) -> dict:
+    """One crane-constrained-motion run: (seed, estimate, f_max, a_f multiplier, c_f multiplier) → metrics."""
+    from scenarios.runner import RunConfig, run
+    from systems.crane.controllers import default_settings
+
+    seed, estimate, f_max, ka, kc = case
+    settings = default_settings("vdc")
+    settings = dataclasses.replace(settings, a_f=settings.a_f * ka, c_f_per_s=settings.c_f_per_s * kc)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        m = run(RunConfig("crane-constrained-motion", write=False, record=False, seed=seed, settings=settings,
+                          options={"f_max_n": f_max, "estimate": "eq15" if estimate == "sliding" else estimate,
+                                   "estimate_friction": estimate == "sliding"})).metrics
+    return {"seed": seed, "estimate": estimate, "f_max_n": f_max, "a_f_x": ka, "c_f_x": kc, **m}
+
+
+def run_cases(cases: list, workers: int = 2) -> list[dict]:
+    with ProcessPoolExecutor(max_workers=workers) as ex:
+        return list(ex.map(run_case, cases))
+
+
+def limit_cycles(r: dict) -> bool:
+    return r["valve_worst_window_rms_above_30hz_v"] > WINDOW_LIMIT_V or r["valve_rms_above_10hz_v"] > RMS10_LIMIT_V
+
+
+def table2_markdown(seeds=(0, 1, 2, 3), estimates=("eq15", "sliding", "stick_hold")) -> str:
+    cases = [(s, e, f, 1.0, 1.0) for e in estimates for s in seeds for f in PAPER_TABLE2]
+    rows = run_cases(cases)
+    lines = ["| estimate | seed | f_max | est.: down / CM / up (N) | true: down / CM / up (N) | paper (N) | cells ≤ paper "
+             "est. / true CM | X err (mm) | worst 0.1-s window > 30 Hz (V) | f_true at 9 s (N) | "
+             "f_cr − f_c RMS 1 / 2, down / CM / up (kN) |", "|---|---|---|---|---|---|---|---|---|---|---|"]
+    for r in rows:
+        paper = PAPER_TABLE2[r["f_max_n"]]
+        est = [r[f"max_force_error_est_{p}_n"] for p in PHASES]
+        tru = [r[f"max_force_error_true_{p}_n"] for p in PHASES]
+        n_est = sum(e <= p for e, p in zip(est, paper))
+        trk = " / ".join(f"{r[f'piston_force_error_{p}_rms_n_1'] / 1e3:.2f}, {r[f'piston_force_error_{p}_rms_n_2'] / 1e3:.2f}"
+                         for p in PHASES)
+        lines.append(f"| {r['estimate']} | {r['seed']} | {r['f_max_n']:.0f} | {' / '.join(f'{v:.0f}' for v in est)} | "
+                     f"{' / '.join(f'{v:.0f}' for v in tru)} | {' / '.join(f'{v:.0f}' for v in paper)} | "
+                     f"{n_est} of 3 / {'yes' if tru[1] <= paper[1] else 'no'} | {r['max_x_error_mm']:.2f} | "
+                     f"{r['valve_worst_window_rms_above_30hz_v']:.3f} | {r['final_force_true_n']:.0f} | {trk} |")
+    return "\n".join(lines)
+
+
+def margins_markdown(multipliers=(1.0, 1.5, 2.0, 3.0)) -> str:
+    cases = [(0, "eq15", -8000.0, k, 1.0) for k in multipliers] + [(0, "eq15", -8000.0, 1.0, k) for k in multipliers[1:]]
+    rows = run_cases(cases)
+    lines = ["| a_f × | c_f × | worst 0.1-s window > 30 Hz (V) | valve RMS > 10 Hz (V) | limit cycle | "
+             "est. CM max error (N) |", "|---|---|---|---|---|---|"]
+    for r in rows:
+        lines.append(f"| {r['a_f_x']:g} | {r['c_f_x']:g} | {r['valve_worst_window_rms_above_30hz_v']:.3f} | "
+                     f"{r['valve_rms_above_10hz_v']:.3f} | {'yes' if limit_cycles(r) else 'no'} | "
+                     f"{r['max_force_error_est_constrained_motion_n']:.0f} |")
+    free_a = [r["a_f_x"] for r in rows if r["c_f_x"] == 1.0 and not limit_cycles(r)]
+    free_c = [r["c_f_x"] for r in rows if r["a_f_x"] == 1.0 and not limit_cycles(r)]
+    lines.append("")
+    lines.append(f"Largest multiplier free of limit cycles (of those run; criterion: worst window > "
+                 f"{WINDOW_LIMIT_V} V or RMS > 10 Hz > {RMS10_LIMIT_V} V): a_f × {max(free_a) if free_a else 'none'}, "
+                 f"c_f × {max(free_c) if free_c else 'none'}.")
+    return "\n".join(lines)
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--seeds", type=int, nargs="+", default=[0, 1, 2, 3])
+    ap.add_argument("--estimate", nargs="+", default=["eq15", "sliding", "stick_hold"],
+                    choices=["eq15", "sliding", "stick_hold"])
+    ap.add_argument("--margins", action="store_true")
+    a = ap.parse_args(argv)
+    print(margins_markdown() if a.margins else table2_markdown(tuple(a.seeds), tuple(a.estimate)))
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
