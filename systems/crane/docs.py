@@ -78,16 +78,23 @@ def models_table() -> str:
 
 
 def friction_table() -> str:
-    """The estimate's error (eq. 15) with and without the sliding-friction model subtracted, f_max = −8 kN."""
-    lines = ["| eq. 15 with | phase | estimate error max / RMS / mean (N) | max \\|f_ref − f\\| true (N) |",
-             "|---|---|---|---|"]
-    for comp in (False, True):
-        r = _run("crane-constrained-motion", f_max_n=-8000.0, estimate_friction=comp)
-        label = "f_p − friction model (sliding part)" if comp else "f_p (the paper's)"
-        for phase in PHASES:
-            lines.append(f"| {label} | {phase.replace('_', ' ')} | {r[f'estimate_error_{phase}_max_n']:.0f} / "
-                         f"{r[f'estimate_error_{phase}_rms_n']:.0f} / {r[f'estimate_error_{phase}_mean_n']:+.0f} | "
-                         f"{r[f'max_force_error_true_{phase}_n']:.0f} |")
+    """The estimate's error, f_max = −8 kN and −2 kN: eq. 15, eq. 15 minus the sliding-friction model, stick-hold."""
+    lines = ["| f_max | estimate | phase | estimate error max / RMS / mean (N) | max \\|f_ref − f\\| true (N) | "
+             "true force at 9 s (N) |", "|---|---|---|---|---|---|"]
+    variants = (("f_p (eq. 15, the paper's)", {}), ("f_p − friction model (sliding part)", {"estimate_friction": True}),
+                ("stick-hold", {"estimate": "stick_hold"}))
+    for f in (-8000.0, -2000.0):
+        for label, opts in variants:
+            r = _run("crane-constrained-motion", f_max_n=f, **opts)
+            for phase in PHASES:
+                lines.append(f"| {f:.0f} N | {label} | {phase.replace('_', ' ')} | {r[f'estimate_error_{phase}_max_n']:.0f} / "
+                             f"{r[f'estimate_error_{phase}_rms_n']:.0f} / {r[f'estimate_error_{phase}_mean_n']:+.0f} | "
+                             f"{r[f'max_force_error_true_{phase}_n']:.0f} | {r['final_force_true_n']:.0f} |")
+    free = {label: _run("crane-free-motion", **({"estimate": "stick_hold"} if "stick" in label else {}))
+            for label in ("eq. 15", "stick-hold")}
+    lines.append("")
+    lines.append("Free motion (no contact), the estimate's RMS / max: " + "; ".join(
+        f"{k} {v['free_estimate_rms_n']:.0f} / {v['max_force_error_est_free_motion_n']:.0f} N" for k, v in free.items()) + ".")
     return "\n".join(lines)
 
 
@@ -145,11 +152,14 @@ applies a regularised Coulomb friction (a stiff frictional MuJoCo contact
 chattered at the physics step); the chamber volumes include the hoses.
 Table II is given both with the true contact force (which the paper could
 not measure) and with the pressure-based estimate (what the paper's
-"measured contact force" is).  The estimate's error is mostly piston
-friction: at the start pose 1 N of lift-cylinder friction is 0.26 N at the
-foot (the paper's crane: "10 times, for example"), and a stuck piston can
-hold up to its 1.6 kN break-away; the transmitters' 0.1 % FS white noise
-adds about 40 N RMS to it."""
+"measured contact force" is).  The geometry passes 0.10 N of lift-cylinder
+and 0.07-0.08 N of jib-cylinder friction to the foot per N (the paper's
+crane: "10 times, for example"); the estimate's remaining error is mostly
+that friction (a stuck piston holds up to its 1.6 kN break-away) and the
+transmitters' 0.1 % FS white noise, about 19 N RMS at the foot.  Options:
+`--option estimate_friction=true` (eq. 15 minus the sliding friction model),
+`--option estimate=stick_hold` (held while the pistons stick, moved by the
+foot's displacement on the Fig. 9 curve), `--option model=nominal`."""
 
 
 def section() -> str:
@@ -173,3 +183,17 @@ def reflection_table() -> str:
         lines.append(f"| {x:.2f} | {l1:.3f} / {l2:.3f} | {abs(r[1, 0]):.3f} | {abs(r[1, 1]):.3f} | "
                      f"{abs(r[0, 0]):.3f} | {abs(r[0, 1]):.3f} |")
     return "\n".join(lines)
+
+
+def seeds_table() -> str:
+    """Table II for seeds 0-3 with eq. 15, eq. 15 minus the sliding friction and the stick-hold estimate."""
+    from systems.crane.studies.table2 import table2_markdown
+
+    return table2_markdown()
+
+
+def margins_table() -> str:
+    """The largest a_f and c_f multipliers free of limit cycles (seed 0, f_max −8 kN)."""
+    from systems.crane.studies.table2 import margins_markdown
+
+    return margins_markdown()

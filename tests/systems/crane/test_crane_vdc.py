@@ -116,13 +116,23 @@ def test_constrained_motion_8kN_meets_targets():
     """X error < 10 mm (paper: "well below"), no bounce, no chatter, estimate-based Table II within the paper's."""
     m = _metrics("crane-constrained-motion", f_max_n=-8000.0)
     assert m["finite"]
-    assert m["max_x_error_mm"] < 10.0, m["max_x_error_mm"]  # measured 6.6 mm
+    assert m["max_x_error_mm"] < 10.0, m["max_x_error_mm"]  # measured 6.55 mm
     assert not m["bounced"]
-    assert m["valve_rms_above_10hz_v"] < 0.1  # measured 0.02 V
+    assert m["valve_rms_above_10hz_v"] < 0.1  # measured 0.012 V
+    # issue 25: the worst 0.1-s window above 30 Hz (the stick-slip bursts); measured 0.046 V (0.113 V with the
+    # 0.01-s d/dt V_r and f_pr filters on this geometry)
+    assert m["valve_worst_window_rms_above_30hz_v"] < 0.05
     assert m["adapted_outside_bounds"] == 0
     # Table II as the paper measured it (its "measured" force is the pressure estimate), −8 kN: 585/331/697 N
-    assert m["max_force_error_est_down_ramp_n"] < 585.0  # measured 340
-    assert m["max_force_error_est_up_ramp_n"] < 697.0  # measured 297
+    assert m["max_force_error_est_down_ramp_n"] < 585.0  # measured 170
+    assert m["max_force_error_est_up_ramp_n"] < 697.0  # measured 208
+
+
+def test_stick_hold_estimate_in_free_motion_below_100_n_rms():
+    """Issue 25: in free space the estimate reads < 100 N RMS (eq. 15 reads ≈ 200 N; stick-hold measured 36 N)."""
+    m = _metrics("crane-free-motion", estimate="stick_hold")
+    assert m["free_estimate_rms_n"] < 100.0, m["free_estimate_rms_n"]
+    assert m["max_x_error_mm"] < 2.0
 
 
 @pytest.mark.slow
