@@ -64,7 +64,34 @@ def table2_markdown(seeds=(0, 1, 2, 3), estimates=("eq15", "sliding", "stick_hol
                      f"{' / '.join(f'{v:.0f}' for v in tru)} | {' / '.join(f'{v:.0f}' for v in paper)} | "
                      f"{n_est} of 3 / {'yes' if tru[1] <= paper[1] else 'no'} | {r['max_x_error_mm']:.2f} | "
                      f"{r['valve_worst_window_rms_above_30hz_v']:.3f} | {r['final_force_true_n']:.0f} | {trk} |")
+    lines.append("")
+    lines += summary_lines(rows)
     return "\n".join(lines)
+
+
+def summary_lines(rows: list[dict]) -> list[str]:
+    """Per estimate: how many of the 9 cells per seed are at or below the paper, the ranges over the seeds."""
+    out = []
+    for est in dict.fromkeys(r["estimate"] for r in rows):
+        rs = [r for r in rows if r["estimate"] == est]
+        per_seed = {}
+        for r in rs:
+            paper = PAPER_TABLE2[r["f_max_n"]]
+            per_seed[r["seed"]] = per_seed.get(r["seed"], 0) + sum(
+                r[f"max_force_error_est_{p}_n"] <= v for p, v in zip(PHASES, paper))
+        cm = "; ".join(
+            f"{f:.0f} N: est. {min(r['max_force_error_est_constrained_motion_n'] for r in rs if r['f_max_n'] == f):.0f}-"
+            f"{max(r['max_force_error_est_constrained_motion_n'] for r in rs if r['f_max_n'] == f):.0f}, true "
+            f"{min(r['max_force_error_true_constrained_motion_n'] for r in rs if r['f_max_n'] == f):.0f}-"
+            f"{max(r['max_force_error_true_constrained_motion_n'] for r in rs if r['f_max_n'] == f):.0f} "
+            f"(paper {PAPER_TABLE2[f][1]:.0f})" for f in PAPER_TABLE2)
+        f9 = [abs(r["final_force_true_n"]) for r in rs]
+        out.append(f"* `{est}`: cells at or below the paper against the estimate, per seed: "
+                   f"{', '.join(f'{n} of 9' for n in per_seed.values())}; constrained motion (N) {cm}; "
+                   f"max X error {max(r['max_x_error_mm'] for r in rs):.2f} mm; worst valve window "
+                   f"{max(r['valve_worst_window_rms_above_30hz_v'] for r in rs):.3f} V; |f_true| at 9 s "
+                   f"{min(f9):.1f}-{max(f9):.1f} N ({sum(v < 50.0 for v in f9)} of {len(f9)} runs below 50 N).")
+    return out
 
 
 def margins_markdown(multipliers=(1.0, 1.5, 2.0, 3.0)) -> str:

@@ -98,7 +98,7 @@ def test_force_ramp_1s_reaches_8_kN_without_bounce():
     m, s = r.metrics, r.series
     assert m["finite"] and not m["bounced"]
     end = s["t"] > s["t"][-1] - 0.5
-    # measured −8510 N: the estimate (eq. 15) carries the stuck pistons' friction (≈ 500 N at {G})
+    # measured −8342 N at the end: the estimate (eq. 15) carries the stuck pistons' friction (0.1 N/N at {G})
     assert np.mean(s["f_contact_true"][end]) == pytest.approx(-8000.0, abs=1000.0)
     assert np.mean(s["f_est"][end]) == pytest.approx(-8000.0, abs=300.0)
     assert m["valve_rms_above_30hz_v"] < 0.3
@@ -114,9 +114,14 @@ def test_constrained_motion_8kN_x_error_and_bounds_with_adaptation():
 
 def test_constrained_motion_8kN_meets_targets():
     """X error < 10 mm (paper: "well below"), no bounce, no chatter, estimate-based Table II within the paper's."""
-    m = _metrics("crane-constrained-motion", f_max_n=-8000.0)
+    r = run(RunConfig("crane-constrained-motion", write=False, record=False, options={"f_max_n": -8000.0}))
+    m, s = r.metrics, r.series
     assert m["finite"]
     assert m["max_x_error_mm"] < 10.0, m["max_x_error_mm"]  # measured 6.55 mm
+    # touch-down without an impact spike (issue 25: a one-sample −3.3 kN with the near-rigid contact and the
+    # 5-mm gap): the first 30 ms of contact stay inside the desired force; measured −200 N against −624 N
+    i = int(np.argmax(s["f_contact_true"] < 0.0))
+    assert np.min(s["f_contact_true"][i:i + 10]) > s["f_ref"][i + 9]
     assert not m["bounced"]
     assert m["valve_rms_above_10hz_v"] < 0.1  # measured 0.012 V
     # issue 25: the worst 0.1-s window above 30 Hz (the stick-slip bursts); measured 0.046 V (0.113 V with the
@@ -126,6 +131,15 @@ def test_constrained_motion_8kN_meets_targets():
     # Table II as the paper measured it (its "measured" force is the pressure estimate), −8 kN: 585/331/697 N
     assert m["max_force_error_est_down_ramp_n"] < 585.0  # measured 170
     assert m["max_force_error_est_up_ramp_n"] < 697.0  # measured 208
+
+
+@pytest.mark.slow
+def test_stick_hold_estimate_unloads_the_plate_at_8_kn():
+    """Issue 25: |f_true| < 50 N at 9 s (eq. 15 leaves −243 N; stick-hold measured −10 N, seeds 0-3 −10…−15 N)."""
+    m = _metrics("crane-constrained-motion", f_max_n=-8000.0, estimate="stick_hold")
+    assert abs(m["final_force_true_n"]) < 50.0, m["final_force_true_n"]
+    assert m["max_x_error_mm"] < 10.0  # measured 8.42 mm
+    assert m["valve_worst_window_rms_above_30hz_v"] < 0.05  # measured 0.020 V
 
 
 def test_stick_hold_estimate_in_free_motion_below_100_n_rms():
