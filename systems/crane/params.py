@@ -340,10 +340,10 @@ class CraneSensorParams:
     encoder_lines : int
         5000 inc/rev (Heidenhain ROD 456, given).
     interpolation : int
-        IVB interpolation factor, 512 (RECONSTRUCTED: the smallest power of two
-        for which the paper's "< 1.2e-3 mm" piston resolution holds at the
-        lift cylinder's 0.6 m lever: 2π/(5000·512) · 0.6 m = 1.47e-6 m… with
-        the lever 0.49 m at mid-stroke it is 1.2e-6 m).
+        IVB interpolation factor, 512 (RECONSTRUCTED for the first geometry's
+        0.49-0.6 m lift lever, where 2π/(5000·512) · 0.49 m = 1.2e-6 m is the
+        paper's "< 1.2e-3 mm" piston resolution; kept with the 0.21 m lever of
+        the second, where one count is 0.52 µm of piston travel).
     encoder_noise_counts : float
         Encoder noise σ in counts (0: an interpolated encoder's error is
         sub-count and deterministic); quantisation is always applied.

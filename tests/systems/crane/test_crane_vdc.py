@@ -117,29 +117,29 @@ def test_constrained_motion_8kN_meets_targets():
     r = run(RunConfig("crane-constrained-motion", write=False, record=False, options={"f_max_n": -8000.0}))
     m, s = r.metrics, r.series
     assert m["finite"]
-    assert m["max_x_error_mm"] < 10.0, m["max_x_error_mm"]  # measured 6.55 mm
+    assert m["max_x_error_mm"] < 10.0, m["max_x_error_mm"]  # measured 6.65 mm
     # touch-down without an impact spike (issue 25: a one-sample −3.3 kN with the near-rigid contact and the
     # 5-mm gap): the first 30 ms of contact stay inside the desired force; measured −200 N against −624 N
     i = int(np.argmax(s["f_contact_true"] < 0.0))
     assert np.min(s["f_contact_true"][i:i + 10]) > s["f_ref"][i + 9]
     assert not m["bounced"]
-    assert m["valve_rms_above_10hz_v"] < 0.1  # measured 0.012 V
-    # issue 25: the worst 0.1-s window above 30 Hz (the stick-slip bursts); measured 0.046 V (0.113 V with the
-    # 0.01-s d/dt V_r and f_pr filters on this geometry)
+    assert m["valve_rms_above_10hz_v"] < 0.1  # measured 0.010 V
+    # issue 25: the worst 0.1-s window above 30 Hz (the stick-slip bursts); measured 0.020 V (0.113 V with the
+    # 0.01-s d/dt V_r and f_pr filters on this geometry; 0.040 V for seed 3)
     assert m["valve_worst_window_rms_above_30hz_v"] < 0.05
     assert m["adapted_outside_bounds"] == 0
     # Table II as the paper measured it (its "measured" force is the pressure estimate), −8 kN: 585/331/697 N
-    assert m["max_force_error_est_down_ramp_n"] < 585.0  # measured 170
-    assert m["max_force_error_est_up_ramp_n"] < 697.0  # measured 208
+    assert m["max_force_error_est_down_ramp_n"] < 585.0  # measured 172
+    assert m["max_force_error_est_up_ramp_n"] < 697.0  # measured 202
 
 
 @pytest.mark.slow
 def test_stick_hold_estimate_unloads_the_plate_at_8_kn():
-    """Issue 25: |f_true| < 50 N at 9 s (eq. 15 leaves −243 N; stick-hold measured −10 N, seeds 0-3 −10…−15 N)."""
+    """Issue 25: |f_true| < 50 N at 9 s (eq. 15 leaves −244 N; stick-hold measured −14 N, seeds 0-3 −14…−19 N)."""
     m = _metrics("crane-constrained-motion", f_max_n=-8000.0, estimate="stick_hold")
     assert abs(m["final_force_true_n"]) < 50.0, m["final_force_true_n"]
-    assert m["max_x_error_mm"] < 10.0  # measured 8.42 mm
-    assert m["valve_worst_window_rms_above_30hz_v"] < 0.05  # measured 0.020 V
+    assert m["max_x_error_mm"] < 10.0  # measured 8.94 mm
+    assert m["valve_worst_window_rms_above_30hz_v"] < 0.05  # measured 0.019 V
 
 
 def test_stick_hold_estimate_in_free_motion_below_100_n_rms():

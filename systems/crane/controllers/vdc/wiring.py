@@ -85,13 +85,14 @@ class CraneVDCGains:
     velocity_filter_hz : float
         Bandwidth of the encoders' α-β rate filter (Hz), 20.
     accel_filter_s : float
-        Time constant of the filtered d/dt V_r (s), 0.03 (CHOSEN with the cylinders'
-        ``f_dot_filter_s`` = 0.03 s, both 0.01 s before: with the 0.21 m lift lever of the
+        Time constant of the filtered d/dt V_r (s), 0.04 (CHOSEN with the cylinders'
+        ``f_dot_filter_s`` = 0.04 s, both 0.01 s before: with the 0.21 m lift lever of the
         friction-faithful geometry a N·m of required boom torque is 2.5× the piston force it was,
-        and the worst 0.1-s valve window above 30 Hz at f_max −8 kN was 0.113 V; measured
-        0.046 V with both at 0.03 s, 0.054 V at 0.02 s; see docs/crane.md "crane:seeds").
+        and the worst 0.1-s valve window above 30 Hz at f_max −8 kN was 0.113 V (seed 0); measured
+        with both at 0.02 s 0.054 V, at 0.03 s 0.046 V (0.051 V for seed 3), at 0.04 s 0.020 V
+        (0.040 V for seed 3); docs/crane.md "crane:seeds").
     cylinder : CylinderGains
-        Table I's k_x, k_f and the chosen update gains, ``f_dot_filter_s`` 0.03 s (above).
+        Table I's k_x, k_f and the chosen update gains, ``f_dot_filter_s`` 0.04 s (above).
     rho_mass, rho_moment, rho_inertia : float
         Update gains of the rigid bodies' (m, m r, m r² + I) (eq. 31, 103), 20:
         with gravity in the regressor (≈ 10 m/s²) and a 5 mm/s velocity error,
@@ -136,9 +137,9 @@ class CraneVDCGains:
     lambda_chi: float = 5.0
     a_f: float = 2.4e-4
     c_f_per_s: float = 10.0
-    cylinder: CylinderGains = field(default_factory=lambda: CylinderGains(f_dot_filter_s=0.03))
+    cylinder: CylinderGains = field(default_factory=lambda: CylinderGains(f_dot_filter_s=0.04))
     velocity_filter_hz: float = 20.0
-    accel_filter_s: float = 0.03
+    accel_filter_s: float = 0.04
     rho_mass: float = 20.0
     rho_moment: float = 20.0
     rho_inertia: float = 20.0
