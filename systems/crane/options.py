@@ -58,7 +58,8 @@ class ContactOptions:
         Start height of the foot above the plate (m): "just above the wooden palettes"
         (Sec. VI-B), 1 mm (RECONSTRUCTED; with 5 mm the down-ramp's maximum error
         fell on the last sample before touch-down, the ramp running ahead of a
-        foot that had not arrived: 876 N at −8 kN against 492 N with 1 mm).
+        foot that had not arrived: 864 N at −8 kN against 492 N with 1 mm, both measured with the
+        0.01-s d/dt V_r and f_pr filters).
     friction : float
         Foot-on-plate sliding friction coefficient μ (-).
     sensor_noise_scale : float

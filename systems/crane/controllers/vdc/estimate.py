@@ -46,7 +46,8 @@ class StickHoldGains:
         True (default): the controller's wiring replaces k_e and k₃ by its model's environment law
         (``CraneParams.environment``: the Fig. 9 curve, k₁ = 1.6e5 N/m and 8 kN at 35 mm; measured
         with the linear 2.25e5 N/m fit instead, the true force at 9 s was −40 / −170 N at f_max
-        −2 / −8 kN, with the curve −49 / −10 N); False: k_e and k₃ as given.
+        −2 / −8 kN, with the curve −49 / −10 N, seed 0, 0.01-s d/dt V_r and f_pr filters; with the
+        0.04-s ones over seeds 0-3: docs/crane.md "crane:seeds"); False: k_e and k₃ as given.
     """
 
     env_stiffness_n_per_m: float = 2.25e5
