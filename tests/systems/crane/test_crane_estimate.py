@@ -55,7 +55,7 @@ def test_sliding_pistons_pull_toward_the_measurement_at_the_time_constant():
 
 
 def test_half_speed_pistons_weigh_a_quarter_each():
-    e = _est(time_constant_s=DT)
+    e = _est(time_constant_s=DT, slide_speed_m_s=2e-3)
     e.step(-1000.0, -0.56, (1e-3, 2e-3), contact=True)
     assert e.weight == pytest.approx(0.25)
     assert e.value == pytest.approx(-2000.0 + 0.25 * 1000.0)

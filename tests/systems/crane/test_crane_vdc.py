@@ -135,15 +135,15 @@ def test_constrained_motion_8kN_meets_targets():
 
 @pytest.mark.slow
 def test_stick_hold_estimate_unloads_the_plate_at_8_kn():
-    """Issue 25: |f_true| < 50 N at 9 s (eq. 15 leaves −244 N; stick-hold measured −14 N, seeds 0-3 −14…−19 N)."""
+    """Issue 25: |f_true| < 50 N at 9 s (eq. 15 leaves −244 N; stick-hold measured −32 N, seeds 0-3 −28…−35 N)."""
     m = _metrics("crane-constrained-motion", f_max_n=-8000.0, estimate="stick_hold")
     assert abs(m["final_force_true_n"]) < 50.0, m["final_force_true_n"]
-    assert m["max_x_error_mm"] < 10.0  # measured 8.94 mm
+    assert m["max_x_error_mm"] < 10.0  # measured 7.87 mm
     assert m["valve_worst_window_rms_above_30hz_v"] < 0.05  # measured 0.019 V
 
 
 def test_stick_hold_estimate_in_free_motion_below_100_n_rms():
-    """Issue 25: in free space the estimate reads < 100 N RMS (eq. 15 reads ≈ 200 N; stick-hold measured 36 N)."""
+    """Issue 25: in free space the estimate reads < 100 N RMS (eq. 15 reads ≈ 200 N; stick-hold measured 62 N)."""
     m = _metrics("crane-free-motion", estimate="stick_hold")
     assert m["free_estimate_rms_n"] < 100.0, m["free_estimate_rms_n"]
     assert m["max_x_error_mm"] < 2.0

@@ -33,12 +33,15 @@ class StickHoldGains:
         k_e, 2.25e5 N/m: seed 001's best linear fit of its environment (Sec. VI-B, Fig. 9)
         (used as given only with ``use_model_law=False``).
     slide_speed_m_s : float
-        v_slide, 2e-3 m/s (CHOSEN): piston speed above which the friction model's sliding
-        part is trusted (the friction model's presliding bristles take ~1e-4 m, i.e. < 0.1 s
+        v_slide, 1e-3 m/s (CHOSEN): piston speed above which the friction model's sliding
+        part is trusted (the friction model's presliding bristles take ~1e-4 m, i.e. ~0.1 s
         at this speed).
     time_constant_s : float
-        τ, 0.03 s (CHOSEN): how fast a sliding measurement pulls the estimate (filters the
-        transmitters' noise as well).
+        τ, 0.01 s (CHOSEN): how fast a sliding measurement pulls the estimate (filters the
+        transmitters' noise as well).  Measured, seed 0, f_max −2 / −4 / −8 kN: with
+        (v_slide, τ) = (2e-3 m/s, 0.03 s) the constrained-motion maximum against the true force
+        was 348 / 384 / 401 N, with (1e-3, 0.03) 357 / 355 / 391 N, with (1e-3, 0.01)
+        350 / 341 / 267 N.
     env_k3_n_per_m3 : float
         k₃ of a stiffening law F = k_e d + k₃ d³ (N/m³); 0: the linear k_e.  With k₃ > 0 the
         prediction uses the law's tangent at the deflection the current estimate implies.
@@ -51,8 +54,8 @@ class StickHoldGains:
     """
 
     env_stiffness_n_per_m: float = 2.25e5
-    slide_speed_m_s: float = 2e-3
-    time_constant_s: float = 0.03
+    slide_speed_m_s: float = 1e-3
+    time_constant_s: float = 0.01
     env_k3_n_per_m3: float = 0.0
     use_model_law: bool = True
 
