@@ -5,7 +5,9 @@ seed, estimate (eq. 15; eq. 15 minus the sliding friction model, ``estimate_fric
 estimate) and f_max, the max |f_ref − f| per phase against the estimate and against the true
 force beside the paper, the X error, the worst 0.1-s valve window above 30 Hz, the true force at
 9 s and the piston-force tracking RMS per phase.  ``--margins`` prints the a_f and c_f multipliers
-instead (seed 0, f_max −8 kN): a run limit-cycles when its worst 0.1-s valve window above 30 Hz
+instead (seed 0, f_max −8 kN); ``--set NAME=VALUE ...`` changes controller settings (the filter and
+stick-hold comparisons quoted in the docstrings: e.g. ``--set accel_filter_s=0.01 cylinder.f_dot_filter_s=0.01``).
+A margins run limit-cycles when its worst 0.1-s valve window above 30 Hz
 exceeds 0.05 V or its valve RMS above 10 Hz exceeds 0.1 V.  Runs go two at a time.
 """
 
@@ -22,13 +24,25 @@ PHASES = ("down_ramp", "constrained_motion", "up_ramp")
 WINDOW_LIMIT_V, RMS10_LIMIT_V = 0.05, 0.1
 
 
+def with_overrides(settings, overrides: dict):
+    """``settings`` with dotted-name overrides, e.g. ``{"cylinder.f_dot_filter_s": 0.02}`` (floats)."""
+    for name, value in overrides.items():
+        head, _, rest = name.partition(".")
+        if not hasattr(settings, head):
+            raise ValueError(f"no setting {head!r} in {type(settings).__name__} (from {name!r})")
+        value = with_overrides(getattr(settings, head), {rest: value}) if rest else value
+        settings = dataclasses.replace(settings, **{head: value})
+    return settings
+
+
 def run_case(case: tuple) -> dict:
-    """One crane-constrained-motion run: (seed, estimate, f_max, a_f multiplier, c_f multiplier) → metrics."""
+    """One crane-constrained-motion run: (seed, estimate, f_max, a_f multiplier, c_f multiplier[, overrides])
+    → metrics."""
     from scenarios.runner import RunConfig, run
     from systems.crane.controllers import default_settings
 
-    seed, estimate, f_max, ka, kc = case
-    settings = default_settings("vdc")
+    seed, estimate, f_max, ka, kc = case[:5]
+    settings = with_overrides(default_settings("vdc"), case[5] if len(case) > 5 else {})
     settings = dataclasses.replace(settings, a_f=settings.a_f * ka, c_f_per_s=settings.c_f_per_s * kc)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
@@ -47,8 +61,8 @@ def limit_cycles(r: dict) -> bool:
     return r["valve_worst_window_rms_above_30hz_v"] > WINDOW_LIMIT_V or r["valve_rms_above_10hz_v"] > RMS10_LIMIT_V
 
 
-def table2_markdown(seeds=(0, 1, 2, 3), estimates=("eq15", "sliding", "stick_hold")) -> str:
-    cases = [(s, e, f, 1.0, 1.0) for e in estimates for s in seeds for f in PAPER_TABLE2]
+def table2_markdown(seeds=(0, 1, 2, 3), estimates=("eq15", "sliding", "stick_hold"), overrides=None) -> str:
+    cases = [(s, e, f, 1.0, 1.0, dict(overrides or {})) for e in estimates for s in seeds for f in PAPER_TABLE2]
     rows = run_cases(cases)
     lines = ["| estimate | seed | f_max | est.: down / CM / up (N) | true: down / CM / up (N) | paper (N) | cells ≤ paper "
              "est. / true CM | X err (mm) | worst 0.1-s window > 30 Hz (V) | f_true at 9 s (N) | "
@@ -118,8 +132,20 @@ def main(argv=None) -> int:
     ap.add_argument("--estimate", nargs="+", default=["eq15", "sliding", "stick_hold"],
                     choices=["eq15", "sliding", "stick_hold"])
     ap.add_argument("--margins", action="store_true")
+    ap.add_argument("--set", nargs="*", default=[], metavar="NAME=VALUE",
+                    help="controller settings to change (floats), e.g. accel_filter_s=0.01 "
+                         "cylinder.f_dot_filter_s=0.01 stick_hold.time_constant_s=0.03")
     a = ap.parse_args(argv)
-    print(margins_markdown() if a.margins else table2_markdown(tuple(a.seeds), tuple(a.estimate)))
+    overrides = {}
+    for item in a.set:
+        name, eq, value = item.partition("=")
+        if not eq:
+            ap.error(f"--set takes NAME=VALUE, got {item!r}")
+        try:
+            overrides[name] = float(value)
+        except ValueError:
+            ap.error(f"--set {name}: {value!r} is not a number")
+    print(margins_markdown() if a.margins else table2_markdown(tuple(a.seeds), tuple(a.estimate), overrides))
     return 0
 
 
