@@ -47,6 +47,7 @@ No MuJoCo import.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass, field
 
@@ -60,6 +61,7 @@ from vdc.filters import AlphaBetaFilter, FirstOrderLag
 from vdc.subsystems.contact import planar_hybrid_velocity
 from vdc.subsystems.cylinder import CylinderGains, CylinderLaw
 from vdc.subsystems.rigid_object import PlanarBodyLaw
+from systems.crane.controllers.vdc.estimate import StickHoldEstimate, StickHoldGains
 from systems.crane.controllers.vdc.kinematics import CraneKinematics
 from systems.crane.measurements import CraneMeasurements
 from systems.crane.controllers.vdc.reference import CraneTask
@@ -83,7 +85,14 @@ class CraneVDCGains:
     velocity_filter_hz : float
         Bandwidth of the encoders' α-β rate filter (Hz), 20.
     accel_filter_s : float
-        Time constant of the filtered d/dt V_r (s), 0.01.
+        Time constant of the filtered d/dt V_r (s), 0.04 (CHOSEN with the cylinders'
+        ``f_dot_filter_s`` = 0.04 s, both 0.01 s before: with the 0.21 m lift lever of the
+        friction-faithful geometry a N·m of required boom torque is 2.5× the piston force it was,
+        and the worst 0.1-s valve window above 30 Hz at f_max −8 kN was 0.113 V (seed 0); measured
+        with both at 0.02 s 0.054 V, at 0.03 s 0.046 V (0.051 V for seed 3), at 0.04 s 0.020 V
+        (0.040 V for seed 3); docs/crane.md "crane:seeds").
+    cylinder : CylinderGains
+        Table I's k_x, k_f and the chosen update gains, ``f_dot_filter_s`` 0.04 s (above).
     rho_mass, rho_moment, rho_inertia : float
         Update gains of the rigid bodies' (m, m r, m r² + I) (eq. 31, 103), 20:
         with gravity in the regressor (≈ 10 m/s²) and a 5 mm/s velocity error,
@@ -102,6 +111,13 @@ class CraneVDCGains:
         Subtract the sliding part of the cylinders' friction model (Coulomb and
         viscous, weighted by 1 − 𝓛 of the previous sample) from f_c in eq. 15
         (the paper does not: "the piston friction ... comes into play").
+    estimate_mode : {"eq15", "stick_hold"}
+        The contact-force estimate φ: eq. 15 as printed (``estimate_friction`` aside), or
+        :class:`systems.crane.controllers.vdc.estimate.StickHoldEstimate` on eq. 15 minus the
+        sliding friction (issue 25: held while the pistons stick, moved by the foot's
+        displacement times the environment's stiffness).  ψ stays eq. 15's.
+    stick_hold : StickHoldGains
+        Its gains.
     estimate_model : {"nominal", "adapted"}
         Rigid-body parameters of G(x_c) in eq. 15.
     compute_vpf : bool
@@ -121,9 +137,9 @@ class CraneVDCGains:
     lambda_chi: float = 5.0
     a_f: float = 2.4e-4
     c_f_per_s: float = 10.0
-    cylinder: CylinderGains = field(default_factory=CylinderGains)
+    cylinder: CylinderGains = field(default_factory=lambda: CylinderGains(f_dot_filter_s=0.04))
     velocity_filter_hz: float = 20.0
-    accel_filter_s: float = 0.01
+    accel_filter_s: float = 0.04
     rho_mass: float = 20.0
     rho_moment: float = 20.0
     rho_inertia: float = 20.0
@@ -132,6 +148,8 @@ class CraneVDCGains:
     adapt_rigid: bool = True
     adapt_cylinders: bool = True
     estimate_friction: bool = False
+    estimate_mode: str = "eq15"
+    stick_hold: StickHoldGains = field(default_factory=StickHoldGains)
     estimate_model: str = "nominal"
     compute_vpf: bool = True
     psi_mode: str = "filtered"
@@ -143,6 +161,8 @@ class CraneVDCGains:
                 raise ValueError(f"{name} must be a finite number > 0, got {v!r}")
         if self.psi_mode not in ("filtered", "raw", "off"):
             raise ValueError(f"psi_mode must be 'filtered', 'raw' or 'off', got {self.psi_mode!r}")
+        if self.estimate_mode not in ("eq15", "stick_hold"):
+            raise ValueError(f"estimate_mode must be 'eq15' or 'stick_hold', got {self.estimate_mode!r}")
         if self.estimate_model not in ("nominal", "adapted"):
             raise ValueError(f"estimate_model must be 'nominal' or 'adapted', got {self.estimate_model!r}")
         lo, hi = self.mass_bounds
@@ -249,9 +269,15 @@ class CraneWiring:
         self.phi_d_f, self.phi_f, self.psi_f = (FirstOrderLag(g.c_f_per_s, dt) for _ in range(3))  # eq. 35-36
         self._start = (0.0, 0.0)
         self._g = (0.0, 0.0)
+        sh = g.stick_hold
+        if sh.use_model_law:  # the controller's model of the environment: Fig. 9's curve
+            env = params.environment
+            sh = dataclasses.replace(sh, env_stiffness_n_per_m=env.k1_n_per_m, env_k3_n_per_m3=env.k3_n_per_m3)
+        self.stick = StickHoldEstimate(sh, sample_time_s=dt) if g.estimate_mode == "stick_hold" else None
 
     # ------------------------------------------------------------------ eq. 15
-    def _estimate(self, cfg: Configuration, meas: CraneMeasurements) -> tuple[float, float]:
+    def _estimate(self, cfg: Configuration, meas: CraneMeasurements, *,
+                  friction: bool | None = None) -> tuple[float, float]:
         """Eq. 15: (ψ, φ) = J_x^{-T} (f_c − G(x_c)) in {C} (N); G(x_c) by the backward pass with every body's
         net force its gravity term only (A F* = G_A)."""
         nominal = self.gains.estimate_model == "nominal"
@@ -262,7 +288,7 @@ class CraneWiring:
         g1, g2 = self._g = backward(cfg, net, zero, 0.0)["f_c"]
         cyl = self.params.hydraulics.cylinder
         f1, f2 = (cyl.piston_area_a_m2 * pa - cyl.piston_area_b_m2 * pb for pa, pb in zip(meas.p_a_pa, meas.p_b_pa))
-        if self.gains.estimate_friction:
+        if self.gains.estimate_friction if friction is None else friction:
             f1 -= self.cylinders[0].last.get("f_fric_sliding", 0.0)
             f2 -= self.cylinders[1].last.get("f_fric_sliding", 0.0)
         return pl.solve2_transposed(self.kin.jacobian_x(meas.q1_rad, meas.q2_rad), (f1 - g1, f2 - g2))
@@ -276,6 +302,8 @@ class CraneWiring:
         for c in self.cylinders:
             c.reset()
         psi, phi = self._estimate(Configuration.at(self.kin, meas.q1_rad, meas.q2_rad), meas)
+        if self.stick is not None:
+            self.stick.reset(phi, self._start[1])
         self.phi_f.reset(phi)
         self.psi_f.reset(psi)
         self.phi_d_f.reset(self.task.at(0.0)[1])
@@ -289,6 +317,11 @@ class CraneWiring:
         state = _State(cfg, meas, q, (qd1, qd2), cfg.velocities(qd1, qd2),
                        {f: fr.phi for f, fr in cfg.frames.items()})
         state.psi_m, state.phi_m = self._estimate(cfg, meas)
+        if self.stick is not None:
+            _, phi_slide = self._estimate(cfg, meas, friction=True)
+            lv = cfg.levers
+            state.phi_m = self.stick.step(phi_slide, self.kin.foot(*q)[1], (lv[0] * qd1, lv[1] * qd2),
+                                          contact=self.task.at(t_s)[0] > 0.5)
         return state
 
     def require(self, t_s: float, s: _State) -> None:
