@@ -60,15 +60,22 @@ __all__ = [
     "SineRequirement",
     "actuator_limits",
     "DEFAULT_MODE1_DAMPING_RATIO",
+    "PLANT_MODE1_FREQUENCY_HZ",
     "RATED_PRESSURE_DROP_PA",
 ]
 
+#: The first clamped mode of the plant's closed chain with the boom angle held (Hz): fitted to the
+#: plant's tip response under a pure 0.3° sine at 1 Hz (systems.boom.studies.limits.plant_mode1_frequency_hz,
+#: re-measured by tests/systems/boom/test_limits.py); the FE (40 elements) says 1.181 Hz.
+PLANT_MODE1_FREQUENCY_HZ = 1.157
 #: Default closed-loop damping ratio of the first bending mode (-), see the module docstring.
 DEFAULT_MODE1_DAMPING_RATIO = 0.2
 #: Pressure drop per edge at which a valve's nominal flow is quoted (Pa): 35 bar.
 RATED_PRESSURE_DROP_PA = 35e5
 #: Sub-steps of the chamber-level integration per sample.
 _SUBSTEPS = 2
+#: Whole periods the level equation runs before the kept one (plus a quarter).
+_LEVEL_PERIODS = 1
 
 FloatArray = NDArray[np.float64]
 
@@ -517,6 +524,7 @@ class SineFeasibility:
     _r_kinv_r: float = field(repr=False)
     _valve: ValveModel = field(repr=False)
     _limits: ActuatorLimits = field(repr=False)
+    pressure_limits: str = "valve"
 
     # -- construction ------------------------------------------------------
     @classmethod
@@ -535,6 +543,8 @@ class SineFeasibility:
         fe_elements: int = 40,
         samples_per_cycle: int = 128,
         gravity_m_s2: float = GRAVITY_M_S2,
+        mode1_frequency_hz: float | None = None,
+        pressure_limits: str = "valve",
     ) -> "SineFeasibility":
         """The model for the project's parameter objects.
 
@@ -563,6 +573,19 @@ class SineFeasibility:
         samples_per_cycle : int, optional
             Samples of one period, a multiple of 4, >= 16 (default 128).
         gravity_m_s2 : float, optional
+        mode1_frequency_hz : float or None, optional
+            The first clamped mode's frequency (Hz) in place of the FE's
+            (shape, coupling and static compliance kept): the plant's closed
+            chain puts it at :data:`PLANT_MODE1_FREQUENCY_HZ` with the boom
+            angle held, 2 % below the FE's 1.18 Hz, which moves the 1 Hz
+            response by 16 % (docs/boom.md, "The plant's first mode").
+            ``None``: the FE's.
+        pressure_limits : {"valve", "plant"}, optional
+            The admissible chamber pressures: "valve" [p_r, p_s] (the
+            default: what the valve can hold without the relief valve or
+            cavitation, the governor's criterion) or "plant" [cavitation
+            floor, relief] (what the plant's limit-finder,
+            :mod:`systems.boom.studies.limits`, admits: no refill, no spill).
 
         Raises
         ------
@@ -591,6 +614,9 @@ class SineFeasibility:
                 or samples_per_cycle < 16 or samples_per_cycle % 4:
             raise ValueError(f"samples_per_cycle must be a multiple of 4, >= 16, got {samples_per_cycle!r}")
         g = _real("gravity_m_s2", gravity_m_s2, nonnegative=True)
+        if pressure_limits not in ("valve", "plant"):
+            raise ValueError(f"pressure_limits must be 'valve' or 'plant', got {pressure_limits!r}")
+        f1 = None if mode1_frequency_hz is None else _real("mode1_frequency_hz", mode1_frequency_hz, positive=True)
 
         kin = ClosedChainKinematics(geometry, hydraulics_params.cylinder)
         u_pin, w_pin = geometry.rod_pin_boom()
@@ -603,6 +629,11 @@ class SineFeasibility:
         omega = np.array(modes.omega_rad_s)
         alpha, beta = fem.rayleigh_coefficients(omega[0], omega[1], *boom.damping_ratios)
         zeta_s = np.array(fem.modal_damping_ratios(omega, alpha, beta))
+        if f1 is not None:
+            if not 2.0 * math.pi * f1 < omega[1]:
+                raise ValueError(f"mode1_frequency_hz must be below the second mode "
+                                 f"({omega[1] / (2.0 * math.pi):.3f} Hz), got {mode1_frequency_hz!r}")
+            omega[0] = 2.0 * math.pi * f1
         zeta_resp = zeta_s.copy()
         zeta_resp[0] = zeta1
         zeta_stress = zeta_s.copy()
@@ -640,6 +671,7 @@ class SineFeasibility:
             _r_kinv_r=r_kinv_r,
             _valve=ValveModel.from_params(hydraulics_params),
             _limits=actuator_limits(hydraulics_params, kin),
+            pressure_limits=pressure_limits,
         )
 
     # -- static limits -----------------------------------------------------
@@ -662,6 +694,21 @@ class SineFeasibility:
         d = om**2 - w * w + 2j * self._zeta_response * om * w
         resid = self.beam_rigid_inertia_kg_m2 - float(np.sum(g2))
         return complex(resid + np.sum(g2 * (om**2 + 2j * self._zeta_stress * om * w) / d))
+
+    def tip_response(self, theta0_rad: float, frequency_hz: float) -> complex:
+        """Tip deflection w per unit boom angle under θ = θ0 + A sin ωt (m/rad, complex, all modes).
+
+        The steady base-rotation response of the clamped beam (gravity's part included):
+        ``W/Θ = Σ φ_tip,i (Γ_i ω² + g sin θ0 ρ_i) / (ω_i² - ω² + 2jζ_i ω_i ω)``, with the phasor
+        convention Re(W e^{jωt}); the quantity the plant's first mode is identified from
+        (:func:`systems.boom.studies.limits.plant_mode1_frequency_hz`).
+        """
+        th0, f = self._check(theta0_rad, frequency_hz)
+        w = 2.0 * math.pi * f
+        om = self._omega
+        gs = self.gravity_m_s2 * math.sin(th0)
+        d = om**2 - w * w + 2j * self._zeta_response * om * w
+        return complex(np.sum(self._tip_shape * (self._gamma * w * w + gs * self._rho) / d))
 
     def _beam_phasors(self, theta0: float, w: float) -> tuple[complex, complex, complex]:
         """Per unit amplitude A of δθ = A sin ωt: (root-moment phasor, mode-1 η phasor,
@@ -865,7 +912,7 @@ class SineFeasibility:
         if self.compressibility:
             # Start at θ = θ0 (top speed, where the level sits on the steady balance
             # after a half stroke of travel), run 1¼ periods, keep the last one.
-            mid = np.r_[1:m:2, 1:m // 4:2]
+            mid = np.r_[np.tile(np.arange(1, m, 2), _LEVEL_PERIODS), 1:m // 4:2]
             p_a0 = float(self._steady_level(f_p[0:1], u_fd[0:1] >= 0.0)[0])
             levels = self._level(p_a0, 1.0 / (sub * n * f), f_p[mid].tolist(), u_fd[mid].tolist(),
                                  xd[mid].tolist(), xa[mid].tolist(), xb[mid].tolist(), n_keep=sub * n)
@@ -914,11 +961,18 @@ class SineFeasibility:
 
     def _utilisation(self, cyc: SineCycle, theta0: float, amp: float) -> tuple[float, float, float, float]:
         hp = self.hydraulics_params
-        p_s, p_r = hp.supply.supply_pressure_pa, hp.supply.return_pressure_pa
+        if self.pressure_limits == "plant":
+            p_s, p_r = hp.supply.relief_pressure_pa, hp.fluid.cavitation_pressure_pa
+        else:
+            p_s, p_r = hp.supply.supply_pressure_pa, hp.supply.return_pressure_pa
         r_u = float(np.max(np.abs(cyc.command_v))) / (self.margin * hp.valve.command_limit_v)
         scale = 2.0 / (p_s - p_r)
         r_p = float(max(np.max(np.abs((cyc.p_a_pa - p_r) * scale - 1.0)),
                         np.max(np.abs((cyc.p_b_pa - p_r) * scale - 1.0))))
+        if self.pressure_limits == "plant" and r_p >= 1.0:
+            # the level equation holds a chamber at the floor or the relief (where the plant refills or
+            # spills): touching the limit is already a violation
+            r_p = 1.0 + 1e-9
         room = self._stroke_room(theta0)
         if room < 0.0:
             r_x = math.inf
