@@ -116,25 +116,23 @@ def derivatives_table() -> str:
 
 
 def feasibility_table() -> str:
-    """Markdown: the largest sine amplitude the actuator can deliver at 50° (:mod:`systems.boom.studies.feasibility`)."""
-    from hydraulics.params import HydraulicsParams
+    """Markdown: the pure-sine limit the governor's model puts on the actuator at 50°
+    (:func:`systems.boom.scenarios.pure_sine_model`) and the governed amplitude of a 2° request per controller."""
+    import hydraulics
     from systems.boom.params import BoomParams, ClosedChainBodies, ClosedChainGeometry
-    from systems.boom.options import PathOptions
-    from systems.boom.studies.feasibility import SineFeasibility
-    from systems.boom.controllers.vdc.gains import TUNED_GAINS
+    from systems.boom.scenarios import GOVERNOR_MARGINS, pure_sine_model
 
-    margin = PathOptions().governor_margin
-    full = SineFeasibility.from_params(HydraulicsParams(), ClosedChainGeometry(), BoomParams(), ClosedChainBodies(),
-                                       mode1_damping_ratio=TUNED_GAINS.tip_reference_zeta, margin=1.0)
+    model = pure_sine_model(hydraulics.HydraulicsParams(), ClosedChainGeometry(), BoomParams(), ClosedChainBodies())
     th = math.radians(50.0)
     freqs = (0.5, 1.0, 2.0, 3.0, 5.0, 10.0)
+    lims = [model.max_amplitude(th, f) for f in freqs]
     out = ["| frequency (Hz) | " + " | ".join(f"{f:g}" for f in freqs) + " |",
            "|---|" + "---|" * len(freqs),
-           "| feasible amplitude at 10 V (°) | "
-           + " | ".join(f"{math.degrees(full.max_amplitude_rad(th, f)):.2f}" for f in freqs) + " |",
-           f"| governed 2° request, margin {margin:g} (°) | "
-           + " | ".join(f"{min(2.0, margin * math.degrees(full.max_amplitude_rad(th, f))):.2f}" for f in freqs)
-           + " |"]
+           "| pure-sine limit, model (°) | " + " | ".join(f"{math.degrees(x.amplitude_rad):.3f}" for x in lims) + " |",
+           "| binding constraint | " + " | ".join(x.limiting for x in lims) + " |"]
+    for c, m in GOVERNOR_MARGINS.items():
+        out.append(f"| governed 2° request, {c} (margin {m:g}) (°) | "
+                   + " | ".join(f"{min(2.0, m * math.degrees(x.amplitude_rad)):.2f}" for x in lims) + " |")
     return "\n".join(out)
 
 
@@ -224,4 +222,49 @@ def adaptation_groups_table() -> str:
         out.append(f"| {r['case']} | {a['residual_tip_vibration_p2p_mm']:.2f} "
                    f"| {a['tip_estimate_rms_error_last5_mm']:.1f} | {b['residual_tip_vibration_p2p_mm']:.2f} "
                    f"| {b['hold_boom_angle_rms_error_deg']:.4f} | {b['tip_estimate_rms_error_last5_mm']:.1f} |")
+    return "\n".join(out)
+
+
+def limits_rows() -> dict:
+    """The open-loop limits (:mod:`systems.boom.studies.limits`) at every frequency of its table, the pure-sine
+    model's (:func:`systems.boom.scenarios.pure_sine_model`) beside them, the governed amplitudes per
+    controller, and the plant under a pure 1 Hz sine of 1.0° (the docs' explanation of the 1 Hz limit)."""
+    import hydraulics
+    from systems.boom.params import BoomParams, ClosedChainBodies, ClosedChainGeometry
+    from systems.boom.scenarios import GOVERNOR_MARGINS, pure_sine_model
+    from systems.boom.studies.limits import FREQUENCIES_HZ, LimitFinder
+
+    finder = LimitFinder()
+    model = pure_sine_model(hydraulics.HydraulicsParams(), ClosedChainGeometry(), BoomParams(), ClosedChainBodies())
+    rows = []
+    for f in FREQUENCIES_HZ:
+        lim = finder.limit(f)
+        pred = model.max_amplitude(finder.theta0_rad, f)
+        rows.append({"frequency_hz": f, "measured_deg": lim.amplitude_deg, "mechanism": lim.mechanism,
+                     "model_deg": math.degrees(pred.amplitude_rad), "model_limiting": pred.limiting,
+                     "governed_deg": {c: min(2.0, m * math.degrees(pred.amplitude_rad))
+                                      for c, m in GOVERNOR_MARGINS.items()}})
+    one, _, _ = finder.solve(math.radians(1.0), 1.0)
+    return {"rows": rows, "one_degree": one, "margins": dict(GOVERNOR_MARGINS)}
+
+
+def limits_table(data: dict | None = None) -> str:
+    """Markdown of :func:`limits_rows`: the limits table and the sentence on the plant at 1° and 1 Hz."""
+    data = limits_rows() if data is None else data
+    rows, one = data["rows"], data["one_degree"]
+    out = ["| frequency (Hz) | " + " | ".join(f"{r['frequency_hz']:g}" for r in rows) + " |",
+           "|---|" + "---|" * len(rows),
+           "| pure-sine limit, plant open loop (°) | " + " | ".join(f"{r['measured_deg']:.3f}" for r in rows) + " |",
+           "| limiting mechanism | " + " | ".join(r["mechanism"] for r in rows) + " |",
+           "| feasibility model (°) | " + " | ".join(f"{r['model_deg']:.3f}" for r in rows) + " |",
+           "| model − plant | " + " | ".join(f"{100 * (r['model_deg'] / r['measured_deg'] - 1):+.1f} %" for r in rows)
+           + " |"]
+    for c, m in data["margins"].items():
+        out.append(f"| governed 2° request, {c} (margin {m:g}) (°) | "
+                   + " | ".join(f"{r['governed_deg'][c]:.2f}" for r in rows) + " |")
+    out += ["",
+            f"A pure 1 Hz sine of 1.0° at 50° (plant, open loop): the tip swings ±{one.tip_deflection_amplitude_m:.2f} m "
+            f"about its static sag, the cylinder force between {one.force_min_n / 1e3:+.1f} and "
+            f"{one.force_max_n / 1e3:+.1f} kN, the piston chamber down to {one.min_p_a_pa / 1e5:+.1f} bar "
+            f"(valve at most {one.max_command_v:.2f} V)."]
     return "\n".join(out)

@@ -208,12 +208,12 @@ class PathOptions:
         (:mod:`systems.boom.studies.feasibility`, :class:`systems.boom.controllers.vdc.reference.GovernedTrajectory`);
         ``theta_ref`` stays the request, ``theta_gov`` is followed.  False:
         the request as it is (the thesis' 2°).
-    governor_margin : float
-        The governor asks for at most this fraction of the largest amplitude
-        the feasibility model allows at the full valve command
-        (0 < margin ≤ 1).  0.65: chosen on measurement 2 (1 Hz, next to the
-        first mode, where the model is least exact); the measurements:
-        docs/boom.md (options.py, "Governor margin").
+    governor_margin : float or None
+        The governor asks for at most this fraction of the plant's pure-sine
+        limit (the feasibility model matched to the open-loop limit-finder,
+        :func:`systems.boom.scenarios.pure_sine_model`), 0 < margin ≤ 1;
+        ``None``: the controller's own (:data:`systems.boom.scenarios.GOVERNOR_MARGINS`,
+        measured per controller: docs/boom.md, "Governor margin").
     sine_amplitude_deg, sine_frequency_hz : float or None
         The requested sine (deg, Hz) of measurements 2-4 and ``payload``;
         ``None``: the scenario's (2° at 1, 3, 10 Hz, thesis Ch. 7).
@@ -226,7 +226,7 @@ class PathOptions:
     sensor_noise_scale: float = 1.0
     path_order: int = 7
     governor: bool = True
-    governor_margin: float = 0.65
+    governor_margin: float | None = None
     sine_amplitude_deg: float | None = None
     sine_frequency_hz: float | None = None
     sine_start_s: float | None = None
@@ -245,7 +245,9 @@ class PathOptions:
         if self.sine_frequency_hz is not None and not (
                 math.isfinite(self.sine_frequency_hz) and 0.0 < self.sine_frequency_hz <= 50.0):
             raise ValueError(f"sine_frequency_hz must be in (0, 50] Hz, got {self.sine_frequency_hz!r}")
-        if not (math.isfinite(self.governor_margin) and 0.0 < self.governor_margin <= 1.0):
+        if self.governor_margin is not None and (
+                isinstance(self.governor_margin, bool) or not isinstance(self.governor_margin, (int, float))
+                or not (math.isfinite(self.governor_margin) and 0.0 < self.governor_margin <= 1.0)):
             raise ValueError(f"governor_margin must be in (0, 1], got {self.governor_margin!r}")
         if not isinstance(self.governor, bool):
             raise ValueError(f"governor must be true or false, got {self.governor!r}")

@@ -276,10 +276,11 @@ def _closed_loop(config, spec: PathSpec, *, plant_tip_mass_kg: float | None = No
     regovern = None
     if spec.has_sine:
         requested_trajectory = trajectory
-        trajectory, info_gov = _governed(trajectory, spec, opts, hyd_params, geometry, boom, bodies, settings)
+        trajectory, info_gov = _governed(trajectory, spec, opts, hyd_params, geometry, boom, bodies,
+                                         config.controller)
         if adapt and opts.governor:
-            regovern = _regovernor(requested_trajectory, spec, opts, hyd_params, geometry, boom, bodies, settings,
-                                   info_gov)
+            regovern = _regovernor(requested_trajectory, spec, opts, hyd_params, geometry, boom, bodies,
+                                   config.controller, info_gov)
     info: dict = {}
     if config.controller == "vdc":
         assert isinstance(settings, VDCSettings)
@@ -320,6 +321,10 @@ def _closed_loop(config, spec: PathSpec, *, plant_tip_mass_kg: float | None = No
             sine_frequency_hz=spec.sine_frequency_hz if spec.has_sine else None,
         ))
         out.update(info_gov)
+        # the pressure limits' booked volumes over the run (m³): cavitation refill (> 0) and relief spill
+        # (< 0, booked as a magnitude) of each chamber (hydraulics.HydraulicActuator's counters)
+        out["cavitation_refill_m3"] = max(actuator.volume_limit_a_m3, 0.0) + max(actuator.volume_limit_b_m3, 0.0)
+        out["relief_spill_m3"] = max(-actuator.volume_limit_a_m3, 0.0) + max(-actuator.volume_limit_b_m3, 0.0)
         if config.controller == "vdc":
             out["adapt"] = adapt
             # what ran (decided at the controller's reset), with the reason where it was not compiled
@@ -347,32 +352,56 @@ def _adaptation_gains(settings):
     return AdaptationGains(groups=tuple(groups))
 
 
-def _governed(trajectory, spec: PathSpec, opts: PathOptions, hyd_params, geometry, boom, bodies, settings):
-    """The sine scaled to what the actuator can deliver (:mod:`systems.boom.studies.feasibility`), and its metrics entries."""
+#: The governor's margin per controller (fraction of the pure-sine limit the governed sine may use) when
+#: ``governor_margin`` is not given; measured on measurements 2-4 (seed 0): docs/boom.md ("Governor margin").
+GOVERNOR_MARGINS = {"vdc": 0.92, "p": 0.55}
+
+
+def governor_margin(opts: PathOptions, controller: str) -> float:
+    """The margin the governor applies for ``controller``: the option's, else :data:`GOVERNOR_MARGINS`'."""
+    if opts.governor_margin is not None:
+        return float(opts.governor_margin)
+    if controller not in GOVERNOR_MARGINS:
+        raise ValueError(f"no governor margin for controller {controller!r}; known: {', '.join(GOVERNOR_MARGINS)}")
+    return GOVERNOR_MARGINS[controller]
+
+
+def pure_sine_model(hyd_params, geometry, boom, bodies):
+    """The feasibility model of the plant's pure-sine limit (the one :mod:`systems.boom.studies.limits`
+    measures open loop): the structural damping of the first mode (a pure joint sine leaves the beam to
+    its own damping, whatever the controller), the plant's first clamped mode
+    (:data:`~systems.boom.studies.feasibility.PLANT_MODE1_FREQUENCY_HZ`, scaled with the FE's for another
+    tip load) and the plant's pressure limits (no cavitation refill, no relief spill)."""
+    from systems.boom.studies.feasibility import PLANT_MODE1_FREQUENCY_HZ, SineFeasibility
+    from systems.boom.params import BoomParams
+
+    def fe_f1(b):
+        return float(SineFeasibility.from_params(hyd_params, geometry, b, bodies).mode_frequencies_hz[0])
+
+    f1 = PLANT_MODE1_FREQUENCY_HZ * fe_f1(boom) / fe_f1(BoomParams())
+    return SineFeasibility.from_params(hyd_params, geometry, boom, bodies, mode1_damping_ratio=boom.damping_ratios[0],
+                                       mode1_frequency_hz=f1, pressure_limits="plant", margin=1.0)
+
+
+def _governed(trajectory, spec: PathSpec, opts: PathOptions, hyd_params, geometry, boom, bodies, controller: str):
+    """The sine scaled to ``margin`` × the plant's pure-sine limit (:func:`pure_sine_model`), and its metrics entries."""
     from systems.boom.controllers.vdc.reference import GovernedTrajectory
 
     requested = math.radians(spec.sine_amplitude_deg)
-    info = {"governor": bool(opts.governor), "governor_margin": opts.governor_margin}
+    margin = governor_margin(opts, controller)
+    info = {"governor": bool(opts.governor), "governor_margin": margin}
     if not opts.governor:
         info["governed_amplitude_deg"] = spec.sine_amplitude_deg
         return GovernedTrajectory(trajectory, trajectory), info
-    from systems.boom.studies.feasibility import SineFeasibility
-
-    # The first mode's damping the governor assumes: the VDC's reference model's (its tip target is the
-    # mode's response to the joint command, so the closed loop leaves the mode about that damped); a
-    # controller without one (P) tracks the joint and damps the mode no more: the tuned set's value.
-    from systems.boom.controllers.vdc.gains import TUNED_GAINS
-
-    zeta = getattr(getattr(settings, "gains", None), "tip_reference_zeta", TUNED_GAINS.tip_reference_zeta)
-    feas = SineFeasibility.from_params(hyd_params, geometry, boom, bodies, mode1_damping_ratio=zeta, margin=1.0)
-    feasible = feas.max_amplitude_rad(math.radians(THESIS_TARGET_DEG), spec.sine_frequency_hz)
-    governed = min(requested, opts.governor_margin * feasible)
+    feasible = pure_sine_model(hyd_params, geometry, boom, bodies).max_amplitude_rad(
+        math.radians(THESIS_TARGET_DEG), spec.sine_frequency_hz)
+    governed = min(requested, margin * feasible)
     info["feasible_amplitude_deg"] = math.degrees(feasible)
     info["governed_amplitude_deg"] = math.degrees(governed)
     return GovernedTrajectory(trajectory, trajectory.with_sine_amplitude(governed)), info
 
 
-def _regovernor(trajectory, spec: PathSpec, opts: PathOptions, hyd_params, geometry, boom, bodies, settings, info):
+def _regovernor(trajectory, spec: PathSpec, opts: PathOptions, hyd_params, geometry, boom, bodies, controller, info):
     """``mass_kg -> governed trajectory`` for an adaptive VDC (the governor re-run for the adapted load).
 
     The chosen amplitudes land in ``info`` (``regoverned_*``) for ``metrics.json``.
@@ -380,7 +409,7 @@ def _regovernor(trajectory, spec: PathSpec, opts: PathOptions, hyd_params, geome
 
     def regovern(mass_kg: float):
         traj, inf = _governed(trajectory, spec, opts, hyd_params, geometry, boom.with_tip_mass(mass_kg), bodies,
-                              settings)
+                              controller)
         info["regoverned_tip_mass_kg"] = float(mass_kg)
         info["regoverned_feasible_amplitude_deg"] = inf.get("feasible_amplitude_deg")
         info["regoverned_amplitude_deg"] = inf.get("governed_amplitude_deg")
@@ -417,7 +446,7 @@ def measurement1(config) -> Setup:
     # measurement 1 has no sine: its options are refused, not ignored
     given = [f"{name}={getattr(opts, name)!r}" for name, default in
              (("sine_amplitude_deg", None), ("sine_frequency_hz", None), ("sine_start_s", None),
-              ("governor", True), ("governor_margin", 0.65)) if getattr(opts, name) != default]
+              ("governor", True), ("governor_margin", None)) if getattr(opts, name) != default]
     if given:
         raise ValueError(f"option {', '.join(given)} does not apply to measurement1 (no sine; the sine options are "
                          f"measurement2-4's and payload's); its options: transition_s, sensor_noise_scale, path_order")
