@@ -354,7 +354,7 @@ def _adaptation_gains(settings):
 
 #: The governor's margin per controller (fraction of the pure-sine limit the governed sine may use) when
 #: ``governor_margin`` is not given; measured on measurements 2-4 (seed 0): docs/boom.md ("Governor margin").
-GOVERNOR_MARGINS = {"vdc": 0.92, "p": 0.55}
+GOVERNOR_MARGINS = {"vdc": 0.69, "p": 0.55}
 
 
 def governor_margin(opts: PathOptions, controller: str) -> float:
