@@ -240,7 +240,7 @@ def limits_rows() -> dict:
     for f in FREQUENCIES_HZ:
         lim = finder.limit(f)
         pred = model.max_amplitude(finder.theta0_rad, f)
-        rows.append({"frequency_hz": f, "measured_deg": lim.amplitude_deg, "mechanism": lim.mechanism,
+        rows.append({"frequency_hz": f, "limit": lim, "measured_deg": lim.amplitude_deg, "mechanism": lim.mechanism,
                      "model_deg": math.degrees(pred.amplitude_rad), "model_limiting": pred.limiting,
                      "governed_deg": {c: min(2.0, m * math.degrees(pred.amplitude_rad))
                                       for c, m in GOVERNOR_MARGINS.items()}})

@@ -1,9 +1,9 @@
 """The boom's open-loop limit-finder (systems/boom/studies/limits.py) and the feasibility model against it (issue 26).
 
-Default tests: the harmonic fit against an analytic signal, the admissibility verdicts of single
-plant runs (a valve command over 10 V, a 1 Hz sine past the cavitation limit), bad input.  Slow:
-the limits at 1 and 10 Hz (mechanisms, purity), the settle-time convergence, the plant's first
-clamped mode, and the feasibility model within 3 % of the measured limits at 0.5-10 Hz.
+Default tests: the harmonic fit against an analytic signal, the admissibility verdict of one plant
+run (a valve command over 10 V), bad input.  Slow: the trim under a small input, the limits at
+0.5-10 Hz (mechanisms, purity), the settle-time convergence, the plant's first clamped mode, the
+feasibility model within 3 % of the measured limits, the docs block.
 """
 
 from __future__ import annotations
@@ -45,6 +45,7 @@ def test_command_over_the_limit_is_inadmissible(finder):
     assert "valve command" in sol.violations
 
 
+@pytest.mark.slow
 def test_small_input_holds_the_operating_point(finder):
     """A 0.2 V input at 3 Hz: admissible, the trim keeps the mean within 0.1° of 50°."""
     z = np.zeros(1 + 2 * finder.harmonics(3.0))
@@ -66,11 +67,13 @@ def test_bad_input_is_refused(finder):
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("frequency_hz, mechanism", [(1.0, "cavitation refill A"), (10.0, "valve command")])
-def test_limit_and_mechanism(finder, frequency_hz, mechanism):
+@pytest.mark.parametrize("frequency_hz, mechanism", [(0.5, "stroke end"), (1.0, "cavitation refill A"),
+                                                     (2.0, "cavitation refill A"), (3.0, "valve command"),
+                                                     (5.0, "valve command"), (10.0, "valve command")])
+def test_limit_and_mechanism(table, frequency_hz, mechanism):
     """The bisection's bracket ≤ 0.5 % wide; the limit's input is a pure sine (distortion < 2 %,
     mean within 0.1°), admissible; just above it the named mechanism breaks."""
-    lim = finder.limit(frequency_hz)
+    lim = next(r["limit"] for r in table["rows"] if r["frequency_hz"] == frequency_hz)
     assert lim.upper_rad - lim.amplitude_rad <= 0.005 * lim.amplitude_rad
     assert lim.at_limit.admissible
     assert lim.at_limit.distortion < 0.02
@@ -101,18 +104,32 @@ def test_plant_first_mode_constant(finder):
     assert plant_mode1_frequency_hz(finder) == pytest.approx(PLANT_MODE1_FREQUENCY_HZ, rel=2e-3)
 
 
+@pytest.fixture(scope="module")
+def table():
+    """The docs' limits rows (systems.boom.docs.limits_rows: the limit-finder at every frequency, ~440 runs)."""
+    from systems.boom.docs import limits_rows
+
+    return limits_rows()
+
+
 @pytest.mark.slow
-def test_feasibility_model_within_3_percent_of_the_plant(finder):
+def test_feasibility_model_within_3_percent_of_the_plant(table):
     """The governor's model (systems.boom.scenarios.pure_sine_model) against the limit-finder at every
     frequency of the issue's table: within 3 %, the same mechanism (cavitation/pressure, valve command, stroke)."""
-    import hydraulics
-    from systems.boom.params import BoomParams, ClosedChainBodies, ClosedChainGeometry
-    from systems.boom.scenarios import pure_sine_model
-
-    model = pure_sine_model(hydraulics.HydraulicsParams(), ClosedChainGeometry(), BoomParams(), ClosedChainBodies())
     kinds = {"pressure": ("cavitation", "relief"), "command": ("valve command",), "stroke": ("stroke end",)}
-    for f in FREQUENCIES_HZ:
-        measured = finder.limit(f)
-        predicted = model.max_amplitude(finder.theta0_rad, f)
-        assert predicted.amplitude_rad == pytest.approx(measured.amplitude_rad, rel=0.03), f
-        assert any(k in measured.mechanism for k in kinds[predicted.limiting]), (f, measured.mechanism)
+    assert [r["frequency_hz"] for r in table["rows"]] == list(FREQUENCIES_HZ)
+    for r in table["rows"]:
+        assert r["model_deg"] == pytest.approx(r["measured_deg"], rel=0.03), r
+        assert any(k in r["mechanism"] for k in kinds[r["model_limiting"]]), r
+
+
+@pytest.mark.slow
+def test_docs_limits_block_is_current(table):
+    from pathlib import Path
+
+    from systems.boom.docs import limits_table
+
+    page = (Path(__file__).resolve().parents[3] / "docs" / "boom.md").read_text(encoding="utf-8")
+    start = page.index("<!-- generated:boom:limits")
+    body = page[page.index("-->", start) + 3:page.index("<!-- /generated:boom:limits -->")]
+    assert body.strip() == limits_table(table).strip()
