@@ -30,7 +30,7 @@ from __future__ import annotations
 import argparse
 import json
 import math
-from dataclasses import asdict, dataclass, field
+from dataclasses import dataclass, field
 from types import SimpleNamespace
 
 import mujoco
@@ -38,6 +38,7 @@ import numpy as np
 
 import hydraulics
 from systems.boom.params.constants import SAMPLE_TIME_S
+from systems.boom.studies.limit_results import PeriodicSolution, SineLimit, limits_table
 
 __all__ = ["LimitFinder", "PeriodicSolution", "SineLimit", "FREQUENCIES_HZ", "OPERATING_ANGLE_DEG", "main"]
 
@@ -62,114 +63,12 @@ _RAMP_S = 6.0
 #: ~3.6 s measured at 1 Hz) and the trim settle; 10 s leaves < 0.2 % of the amplitude (measured
 #: against 30 s by tests/systems/boom/test_limits.py).
 _SETTLE_S = 10.0
-_DEBUG = False
 
 #: Relative accuracy of the periodic solution (of A): the fundamental's amplitude and harmonics 2..H.
 _SOLVE_RTOL = 2e-3
 #: Largest offset of the window's mean from θ0 (rad): 0.1°, the PI trim's residual at the window
 #: (≤ 0.07° measured); the limits move < 0.5 % per 0.1° of operating angle.
 _MEAN_TOL_RAD = math.radians(0.1)
-
-
-@dataclass(frozen=True)
-class PeriodicSolution:
-    """One converged (or not) periodic input and what the plant did with it (SI units, angles in rad).
-
-    Attributes
-    ----------
-    amplitude_rad, frequency_hz : float
-        The requested pure sine.
-    coefficients : tuple of float
-        (U0, a_1, b_1, ..., a_H, b_H) of the input (V).
-    converged : bool
-        Whether the residual fell below the tolerance.
-    iterations : int
-        Plant runs of the solve (the Jacobian's included).
-    fundamental_rad : float
-        Amplitude of θ's fundamental over the window.
-    distortion : float
-        RMS of θ's harmonics 2-10 over the fundamental's amplitude (-).
-    mean_offset_rad, drift_rad : float
-        Mean of θ minus θ0, and the fitted drift over the window.
-    max_command_v : float
-        Largest |u| over the window.
-    min_p_a_pa, min_p_b_pa, max_p_a_pa, max_p_b_pa : float
-        Chamber pressure extremes over the window (Pa gauge).
-    refill_a_m3, refill_b_m3, spill_a_m3, spill_b_m3 : float
-        Cavitation refill (≥ 0) and relief spill (≥ 0, a magnitude) of each chamber over the window.
-    force_min_n, force_max_n : float
-        Cylinder force extremes over the window (N).
-    tip_deflection_amplitude_m : float
-        Half the peak-to-peak of the tip's elastic deflection w over the window.
-    violations : tuple of str
-        The admissibility constraints it breaks ("valve command", "cavitation refill A/B",
-        "relief spill A/B", "stroke end": the end stops touched); empty when admissible.
-    """
-
-    amplitude_rad: float
-    frequency_hz: float
-    coefficients: tuple
-    converged: bool
-    iterations: int
-    fundamental_rad: float
-    distortion: float
-    mean_offset_rad: float
-    drift_rad: float
-    max_command_v: float
-    min_p_a_pa: float
-    min_p_b_pa: float
-    max_p_a_pa: float
-    max_p_b_pa: float
-    refill_a_m3: float
-    refill_b_m3: float
-    spill_a_m3: float
-    spill_b_m3: float
-    force_min_n: float
-    force_max_n: float
-    tip_deflection_amplitude_m: float
-    violations: tuple = ()
-
-    @property
-    def admissible(self) -> bool:
-        """Converged to a pure sine and no constraint broken."""
-        return self.converged and not self.violations
-
-
-@dataclass(frozen=True)
-class SineLimit:
-    """The largest admissible pure-sine amplitude at one frequency.
-
-    Attributes
-    ----------
-    frequency_hz : float
-    amplitude_rad : float
-        Largest admissible amplitude found (the bracket's lower end).
-    upper_rad : float
-        Smallest inadmissible amplitude found (the bracket's upper end).
-    mechanism : str
-        The constraint(s) broken at ``upper_rad``.
-    at_limit : PeriodicSolution
-        The solution at ``amplitude_rad``.
-    runs : int
-        Plant runs spent.
-    """
-
-    frequency_hz: float
-    amplitude_rad: float
-    upper_rad: float
-    mechanism: str
-    at_limit: PeriodicSolution
-    runs: int
-
-    @property
-    def amplitude_deg(self) -> float:
-        return math.degrees(self.amplitude_rad)
-
-    def as_dict(self) -> dict:
-        d = asdict(self)
-        d["amplitude_deg"] = self.amplitude_deg
-        d["upper_deg"] = math.degrees(self.upper_rad)
-        return d
 
 
 @dataclass
@@ -215,7 +114,7 @@ class LimitFinder:
             self.command_limit_v = float(self.hydraulics_params.valve.command_limit_v)
         self._substeps = int(round(SAMPLE_TIME_S / float(self._built.model.opt.timestep)))
         self.runs = 0
-        lever = abs(kin.state(self.theta0_rad).dx_dq)
+        self._lever = lever = abs(kin.state(self.theta0_rad).dx_dq)  # ∂x/∂θ at θ0 (m/rad)
         self._trim_gain = _TRIM_RAD_S * lever / _SPEED_PER_VOLT_M_S
 
     # -- one run -----------------------------------------------------------------
@@ -321,15 +220,9 @@ class LimitFinder:
     # -- the solve ---------------------------------------------------------------
 
     def initial_guess(self, amplitude_rad: float, frequency_hz: float) -> np.ndarray:
-        """A first input: the rigid integrator (ẋ = k u, k from the valve's no-load speed), mean and drift zero."""
-        from systems.boom.controllers.vdc.kinematics import ClosedChainKinematics
-        from systems.boom.params import ClosedChainGeometry
-
-        kin = ClosedChainKinematics(ClosedChainGeometry(), self.hydraulics_params.cylinder)
-        lever = abs(kin.state(self.theta0_rad).dx_dq)
-        h = self.harmonics(frequency_hz)
-        z = np.zeros(1 + 2 * h)
-        z[1] = amplitude_rad * 2.0 * math.pi * frequency_hz * lever / _SPEED_PER_VOLT_M_S
+        """A first input: the rigid integrator (ẋ = k u, k = :data:`_SPEED_PER_VOLT_M_S`)."""
+        z = np.zeros(1 + 2 * self.harmonics(frequency_hz))
+        z[1] = amplitude_rad * 2.0 * math.pi * frequency_hz * self._lever / _SPEED_PER_VOLT_M_S
         return z
 
     def _jacobian(self, z: np.ndarray, frequency_hz: float, c0: np.ndarray) -> np.ndarray:
@@ -388,8 +281,6 @@ class LimitFinder:
         for _ in range(max_iterations):
             err = self._error(c, a)
             size = float(np.max(np.abs(err[1:])))
-            if _DEBUG:
-                print("   it", self.runs, np.round(np.degrees(err), 4), np.round(z, 3))
             if size <= _SOLVE_RTOL * a and abs(err[0]) <= _MEAN_TOL_RAD:
                 converged = True
                 break
@@ -572,24 +463,6 @@ def plant_mode1_frequency_hz(finder: LimitFinder | None = None, *, amplitude_deg
         return feas.tip_response(finder.theta0_rad, frequency_hz).real - measured
 
     return float(brentq(mismatch, 1.05 * frequency_hz, 1.5 * frequency_hz, xtol=1e-5))
-
-
-def limits_table(limits) -> str:
-    """Markdown of the measured limits."""
-    out = ["| frequency (Hz) | " + " | ".join(f"{s.frequency_hz:g}" for s in limits) + " |",
-           "|---|" + "---|" * len(limits),
-           "| pure-sine limit, plant open loop (°) | " + " | ".join(f"{s.amplitude_deg:.3f}" for s in limits) + " |",
-           "| limiting mechanism | " + " | ".join(s.mechanism for s in limits) + " |",
-           "| distortion at the limit (%) | " + " | ".join(f"{100 * s.at_limit.distortion:.2f}" for s in limits)
-           + " |",
-           "| max \\|u\\| at the limit (V) | " + " | ".join(f"{s.at_limit.max_command_v:.2f}" for s in limits) + " |",
-           "| min p_a / p_b at the limit (bar) | "
-           + " | ".join(f"{s.at_limit.min_p_a_pa / 1e5:.1f} / {s.at_limit.min_p_b_pa / 1e5:.1f}" for s in limits)
-           + " |",
-           "| max p_a / p_b at the limit (bar) | "
-           + " | ".join(f"{s.at_limit.max_p_a_pa / 1e5:.1f} / {s.at_limit.max_p_b_pa / 1e5:.1f}" for s in limits)
-           + " |"]
-    return "\n".join(out)
 
 
 def main(argv=None) -> int:
