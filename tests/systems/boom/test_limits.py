@@ -133,3 +133,12 @@ def test_docs_limits_block_is_current(table):
     start = page.index("<!-- generated:boom:limits")
     body = page[page.index("-->", start) + 3:page.index("<!-- /generated:boom:limits -->")]
     assert body.strip() == limits_table(table).strip()
+
+
+def test_command_line_help(capsys):
+    from systems.boom.studies.limits import main
+
+    with pytest.raises(SystemExit) as exc:
+        main(["--help"])
+    assert exc.value.code == 0
+    assert "--identify" in capsys.readouterr().out
