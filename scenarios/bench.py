@@ -526,6 +526,54 @@ def cli_run(scenario: str | None = None, controller: str | None = None, *, plant
             "whole_run_startup_s": m.get("startup_s")}
 
 
+def first_cli_run(scenario: str | None = None, controller: str | None = None, *,
+                  plant: Mapping[str, Any] | None = None, record: bool = True, timeout_s: float = 900.0) -> dict:
+    """A user's first ``python -m scenarios run`` on a machine against the runs after it (fresh interpreters).
+
+    With an empty numba cache and no first-run marker (:mod:`scenarios.warmup`): the first whole run
+    (``first_s``: the Python path while a background process compiles), then, once that process has left
+    its marker (``background_compile_s`` after the first run's start), the same run again (``cached_s``,
+    compiled) and ``ratio`` = ``first_s / cached_s``; and the first run as it was before the policy,
+    compiling in the run (``compile_in_run_s``, ``FLEXBOOM_FIRST_RUN=compile``, another empty cache)."""
+    from scenarios import warmup
+
+    scenario, controller, plant = _first_case(scenario, controller, plant)
+    argv = [sys.executable, "-m", "scenarios", "run", scenario, "--controller", controller, "--no-progress",
+            "--json", *(["--no-record"] if not record else [])]
+    for key, value in (plant or {}).items():
+        argv += ["--plant", f"{key}={value}"]
+    out: dict = {"scenario": scenario, "controller": controller, "record": record}
+    with tempfile.TemporaryDirectory() as tmp:
+        env = _python_env(None)
+        env.pop("NUMBA_DISABLE_JIT", None)
+
+        def timed(key: str, policy: str, cache: str) -> dict:
+            env.update({warmup.ENV: policy, "NUMBA_CACHE_DIR": os.path.join(tmp, cache),
+                        "FLEXBOOM_CACHE_DIR": os.path.join(tmp, cache + "-markers")})
+            t0 = time.perf_counter()
+            got = _probe([*argv, "--out", os.path.join(tmp, key)], env)
+            out[f"{key}_s"] = time.perf_counter() - t0
+            if got.returncode != 0:
+                raise RuntimeError(f"{key} run failed: {got.stderr.strip()[-300:]}")
+            return json.loads(got.stdout)
+
+        t_first = time.perf_counter()
+        out["first_controller_step"] = timed("first", "python", "numba").get("controller_step")
+        markers = Path(tmp) / "numba-markers" / "first_run"
+        deadline = time.perf_counter() + timeout_s
+        while not any(p.suffix != ".pid" for p in markers.glob("*")):  # the background compile's marker
+            if time.perf_counter() > deadline:
+                raise RuntimeError(f"the background compile left no marker in {timeout_s:g} s")
+            time.sleep(0.5)
+        out["background_compile_s"] = time.perf_counter() - t_first
+        out["cached_controller_step"] = timed("cached", "python", "numba").get("controller_step")
+        out["compile_in_run_controller_step"] = timed("compile_in_run", "compile", "numba-in-run").get(
+            "controller_step")
+    out["ratio"] = out["first_s"] / out["cached_s"]
+    out["compile_in_run_ratio"] = out["compile_in_run_s"] / out["cached_s"]
+    return out
+
+
 #: Run by :func:`compile_times` in a fresh interpreter: a short whole run, then what it cost.
 _RUN_PROBE = """
 import json, sys, tempfile, time
@@ -608,6 +656,7 @@ def suite(repeat: int = 1, *, memory: bool = True, startup: bool = True, system:
         run["ratio_to_bare_mj_step"] = run["whole_run_s"] / cases[0]["bare_mj_step_s"]
         run["warm_ratio_to_bare_mj_step"] = cases[0]["ratios_to_bare_mj_step"]["total"]
         out["cli_run"] = run
+        out["first_cli_run"] = first_cli_run(first.scenario, controller, plant=first.plant, record=first.record)
         for table in spec.tables:
             out[table.key] = table.measure()
         out["compile"] = compile_times(first.scenario, controller, plant=first.plant)
@@ -670,6 +719,17 @@ def suite_markdown(report: dict, tables: Sequence | None = None) -> str:
                   f"| {cr['whole_run_s']:.2f} | {cr['ratio_to_bare_mj_step']:.2f}× | |",
                   f"| the same run warm, in the suite's process (`total` above) | | "
                   f"{cr['warm_ratio_to_bare_mj_step']:.2f}× | |"]
+    if "first_cli_run" in report:
+        fr = report["first_cli_run"]
+        lines += ["", f"| the first `python -m scenarios run {fr['scenario']} --controller {fr['controller']}` "
+                      "on a machine (fresh interpreters, empty numba cache) | wall (s) | ratio to the cached run |",
+                  "|---|---|---|",
+                  f"| first run: the Python path, the kernels compiled in the background "
+                  f"| {fr['first_s']:.1f} | {fr['ratio']:.2f}× |",
+                  f"| the background compile done (after the first run's start) | {fr['background_compile_s']:.1f} | |",
+                  f"| every later run (compiled, cached) | {fr['cached_s']:.1f} | 1 |",
+                  f"| first run compiling in the run (`FLEXBOOM_FIRST_RUN=compile`) | {fr['compile_in_run_s']:.1f} "
+                  f"| {fr['compile_in_run_ratio']:.2f}× |"]
     for table in tables:
         if table.key in report:
             text = table.markdown(report[table.key])

@@ -125,15 +125,17 @@ def warming(path: Path) -> bool:
 def start_warmup(path: Path, scenario: str, controller: str) -> int | None:
     """The background process that compiles the kernels of ``scenario``/``controller`` (detached, quiet,
     at low priority); its pid, or None where it could not start."""
-    import tempfile
-
-    out = Path(tempfile.mkdtemp(prefix="flexboom-first-run-")) / "run"
+    out = path.with_name(path.name + ".run")  # its outputs: one small run directory beside the marker, replaced
     env = dict(os.environ)
     env[ENV] = "compile"
     env.pop("NUMBA_DISABLE_JIT", None)
     argv = [sys.executable, "-m", "scenarios", "run", scenario, "--controller", controller, "--duration",
             str(WARM_DURATION_S), "--no-record", "--no-progress", "--out", os.fspath(out)]
-    kwargs: dict = {"stdin": subprocess.DEVNULL, "stdout": subprocess.DEVNULL, "stderr": subprocess.DEVNULL,
+    try:  # what it printed, for when it leaves no marker
+        log = open(path.with_name(path.name + ".log"), "wb")
+    except OSError:
+        log = subprocess.DEVNULL
+    kwargs: dict = {"stdin": subprocess.DEVNULL, "stdout": subprocess.DEVNULL, "stderr": log,
                     "env": env, "cwd": os.fspath(out.parent)}
     if os.name == "posix":
         kwargs["start_new_session"] = True  # outlives this run, not killed by its Ctrl-C
@@ -142,6 +144,9 @@ def start_warmup(path: Path, scenario: str, controller: str) -> int | None:
         proc = subprocess.Popen(argv, **kwargs)
     except OSError:
         return None
+    finally:
+        if log is not subprocess.DEVNULL:
+            log.close()
     try:
         path.with_name(path.name + ".pid").write_text(str(proc.pid))
     except OSError:
