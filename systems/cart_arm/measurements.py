@@ -28,7 +28,9 @@ class CartArmMeasurements(NamedTuple):
         Potentiometers: cart position y (m), hub angle θ1, elbow angle θ2
         relative to arm 1 (rad).
     cart_v_m_s, theta1_dot_rad_s, theta2_dot_rad_s : float
-        Tachometers (m/s, rad/s).
+        Tachometers (m/s, rad/s).  θ̇2 is the rate of seed 004's θ2, to arm 1's
+        undeformed axis (the forearm motor's tachometer less the arm motor's),
+        not of the elbow hinge's θ2_hinge.
     strain1, strain2 : tuple of float
         Strain-gauge readings (-) of arm 1 and of the forearm, one per gauge,
         positive when the arm bends toward +θ (its curvature is positive).

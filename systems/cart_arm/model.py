@@ -112,6 +112,8 @@ HUB_POS_SENSOR = "hub_pos"
 HUB_VEL_SENSOR = "hub_vel"
 ELBOW_POS_SENSOR = "elbow_pos"
 ELBOW_VEL_SENSOR = "elbow_vel"
+#: The forearm motor's tachometer: the wire drive's rate φ̇2 relative to the cart (rad/s).
+FOREARM_DRIVE_VEL_SENSOR = "forearm_drive_vel"
 
 #: Half sizes of the cart's box (m); its inertia does not matter (the cart only translates).
 _CART_SIZE = (0.12, 0.10, 0.04)
@@ -398,6 +400,9 @@ def build_spec(config: CartArmPlantConfig, tunings: tuple[HingeTuning, ...]) -> 
     for pos_name, vel_name, jname in joints:
         spec.add_sensor(name=pos_name, type=S.mjSENS_JOINTPOS, objtype=O.mjOBJ_JOINT, objname=jname)
         spec.add_sensor(name=vel_name, type=S.mjSENS_JOINTVEL, objtype=O.mjOBJ_JOINT, objname=jname)
+    if p.articulated:
+        spec.add_sensor(name=FOREARM_DRIVE_VEL_SENSOR, type=S.mjSENS_TENDONVEL, objtype=O.mjOBJ_TENDON,
+                        objname=FOREARM_DRIVE)
     for names in (ARM1, ARM2) if p.articulated else (ARM1,):
         spec.add_sensor(
             name=f"{names.tip_site_name}_pos", type=S.mjSENS_FRAMEPOS, objtype=O.mjOBJ_SITE, objname=names.tip_site_name

@@ -9,8 +9,16 @@ What the controller may read, as :class:`systems.cart_arm.measurements.CartArmMe
   noise σ = 0.5 mrad (wiper noise and linearity, ~0.003 % of the range).
   The cart pot turns with the pulley, so its reading is r × angle: quantum
   r·0.959 mrad (0.57 mm at the default r), noise r·0.5 mrad.
-* **Tachometers** - on the same shafts: white noise σ = 5 mrad/s (cart:
-  r × that), no quantisation (analogue).  RECONSTRUCTED.
+* **Tachometers** - on the motor shafts: white noise σ = 5 mrad/s (cart:
+  r × that), no quantisation (analogue).  RECONSTRUCTED.  Articulated, the
+  forearm's tachometer sits on its motor, on the cart (seed 004: the motor is
+  "concatenated axially" with the arm motor and drives the forearm "through a
+  wire"), so it turns with the wire drive, φ̇2 = θ̇1 + ψ1'(L)ᵀq̇1 + θ̇2_hinge,
+  and the record's θ̇2 is the difference of the two arm tachometers, φ̇2 − θ̇1:
+  the rate of seed 004's θ2, measured from arm 1's undeformed x1 axis (eq. 15's
+  θ̇2).  Why there and not at the elbow (whose relative rate θ̇2_hinge, fed back
+  through the 2 ms hold to the drive on φ2, destabilised two chain modes at
+  16 segments): docs/cart_arm.md (sensors.py, "The forearm tachometer").
 * **Strain gauges** - two per arm (:attr:`systems.cart_arm.params.FlexibleArmParams.gauge_positions_m`),
   reading the surface strain ε = h κ(s) (eq. 8: ε = h ψ''(x) q), with h the
   strip's half-thickness and κ the curvature, positive when the arm bends
@@ -45,7 +53,7 @@ from systems.cart_arm.model import (
     CART_POS_SENSOR,
     CART_VEL_SENSOR,
     ELBOW_POS_SENSOR,
-    ELBOW_VEL_SENSOR,
+    FOREARM_DRIVE_VEL_SENSOR,
     HUB_POS_SENSOR,
     HUB_VEL_SENSOR,
 )
@@ -136,7 +144,7 @@ class CartArmSensors:
             return int(model.sensor_adr[model.sensor(name).id])
 
         pos = [CART_POS_SENSOR, HUB_POS_SENSOR] + ([ELBOW_POS_SENSOR] if self.articulated else [])
-        vel = [CART_VEL_SENSOR, HUB_VEL_SENSOR] + ([ELBOW_VEL_SENSOR] if self.articulated else [])
+        vel = [CART_VEL_SENSOR, HUB_VEL_SENSOR] + ([FOREARM_DRIVE_VEL_SENSOR] if self.articulated else [])
         self._pos_adr = tuple(adr(n) for n in pos)
         self._vel_adr = tuple(adr(n) for n in vel)
         # Shaft radians per unit of the coordinate: the cart pot turns with the pulley.
@@ -173,6 +181,8 @@ class CartArmSensors:
         sd = data.sensordata
         pots = [self._pot(sd[a] * k) / k for a, k in zip(self._pos_adr, self._shaft_per_unit)]
         tachs = [self._tacho(sd[a] * k) / k for a, k in zip(self._vel_adr, self._shaft_per_unit)]
+        if self.articulated:
+            tachs[2] -= tachs[1]  # the forearm motor turns with φ2: θ̇2 = φ̇2 − θ̇1 (module docstring)
         sigma = self.noise_scale * self.params.strain_noise
         strains = []
         for qadr, w in self._gauges:

@@ -30,7 +30,7 @@ from systems.cart_arm.controllers.eigenstructure import (
 from systems.cart_arm.controllers.feedback_linearization import FeedbackLinearization, build_feedback_linearization
 from systems.cart_arm.params import CartArmParams
 
-__all__ = ["FLDesign", "PDDesign", "measured_coordinates_matrix", "spillover_cost", "truncated_modes_closed_loop", "pd_design", "design_fl", "parameter_perturbations", "pole_shifts", "state_weights"]
+__all__ = ["FLDesign", "PDDesign", "measured_coordinates_matrix", "measured_state_matrix", "spillover_cost", "truncated_modes_closed_loop", "pd_design", "design_fl", "parameter_perturbations", "pole_shifts", "state_weights"]
 
 
 @dataclass(frozen=True)
@@ -52,9 +52,8 @@ class FLDesign:
         K of the robust full-state placement (m × 2n).
     gain : numpy.ndarray
         G (m × 2n) on (ξ, ξ̇), columns ``state_names``; zero on the
-        modal velocities *in the measured coordinates*
-        (:func:`measured_coordinates_matrix`): exactly 0 columns for one arm
-        and the forearm, ``−G[:, θ̇2] ψ1'(L)ᵀ`` on arm 1's q̇1 (articulated).  Units V/m, V/rad, V s/m, V s/rad.
+        modal velocities (the tachometers read ξ̇_r itself,
+        :func:`measured_state_matrix`): exactly 0 columns.  Units V/m, V/rad, V s/m, V s/rad.
     achieved_poles : numpy.ndarray
         Eigenvalues of A − B G (rad/s).
     frequency_error, damping_error : float
@@ -205,24 +204,32 @@ def pd_design(model: CartArmModel, targets: PoleTargets | None = None) -> PDDesi
 
 
 def measured_coordinates_matrix(model: CartArmModel) -> np.ndarray:
-    """S with ξ_m = S ξ: the coordinates the sensors read (potentiometers, c_ε⁺ of the gauges).
+    """S with ξ_m = S ξ: the positions the sensors read (potentiometers, c_ε⁺ of the gauges).
 
     One arm: the identity.  Articulated: ξ_m = (y, θ1, θ2_hinge, q1, q2)
-    with ``θ2_hinge = θ2 − ψ1'(L)ᵀ q1`` (the elbow potentiometer and
-    tachometer read the hinge, :meth:`systems.cart_arm.controllers.model.CartArmModel.theta2_from_hinge`).
-    The rates transform alike, so "modal velocities not fed back" is
-    ``G_m[:, modal rates] = 0`` in these coordinates: in ξ the arm-1
-    modal-rate columns of G are ``−G[:, θ̇2] ψ1'(L)ᵀ``, which cancels the
-    ψ1'(L)ᵀ q̇1 the controller adds to the tachometer's θ̇2 whatever q̇1
-    estimate it uses.  (Designing with zeros on q̇1 *in ξ* instead, while the
-    controller's θ̇2 lacks q̇1, puts an unintended gain −G_θ̇2 ψ1'(L)ᵀ on q̇1;
-    what that did to the loop: docs/cart_arm.md (controllers/design.py, "Zeros on q̇1 in the
-    measured coordinates").)
+    with ``θ2_hinge = θ2 − ψ1'(L)ᵀ q1`` (the elbow potentiometer reads the
+    hinge, :meth:`systems.cart_arm.controllers.model.CartArmModel.theta2_from_hinge`).
     """
     s = np.eye(model.n)
     if model.articulated:
         s[2, model.flex_slice(0)] = -model.arms[0].tip_slope_per_m
     return s
+
+
+def measured_state_matrix(model: CartArmModel) -> np.ndarray:
+    """T with x_m = T (ξ, ξ̇): positions by :func:`measured_coordinates_matrix`, rates as ξ̇ itself.
+
+    The tachometers sit on the motors (articulated: θ̇2 is the forearm motor's
+    tachometer less the arm motor's, :mod:`systems.cart_arm.sensors`), so they
+    read the model's ξ̇_r and "modal velocities not fed back" is exactly
+    ``G[:, modal rates] = 0`` in ξ.  (The elbow's own rate θ̇2_hinge =
+    θ̇2 − ψ1'(L)ᵀ q̇1, read before, put a gain on q̇1 through the drive and
+    destabilised two chain modes: docs/cart_arm.md (sensors.py, "The forearm
+    tachometer").)
+    """
+    t = np.eye(2 * model.n)
+    t[:model.n, :model.n] = measured_coordinates_matrix(model)
+    return t
 
 
 def state_weights(model: CartArmModel) -> np.ndarray:
@@ -247,7 +254,7 @@ def truncated_modes_closed_loop(design_model: CartArmModel, params: CartArmParam
 
     The controller sees the truth through its sensors only: the pots and
     tachometers (y, θ1, θ2_hinge = θ2 − ψ1'(L)ᵀ q1 with *all* the truth's
-    modes in the tip slope) and the gauges (q̂ = c_ε⁺ c_ε,t q_t, the
+    modes in the tip slope; the rates ẏ, θ̇1, θ̇2 from the motors) and the gauges (q̂ = c_ε⁺ c_ε,t q_t, the
     truncated modes aliased onto the design's).  With ``x_m = R x_t`` the
     closed loop at the origin is ``A_t − B_t G_m R`` (the linearised FL law
     is E_a = U there), which shows the spillover of the modes the design
@@ -259,11 +266,14 @@ def truncated_modes_closed_loop(design_model: CartArmModel, params: CartArmParam
     p = np.zeros((m.n, mt.n))
     for i in range(m.n_rigid):
         p[i, i] = 1.0
-    if m.articulated:
-        p[2, mt.flex_slice(0)] = -mt.arms[0].tip_slope_per_m
     for k, (ad, at) in enumerate(zip(m.arms, mt.arms)):
         p[m.flex_slice(k), mt.flex_slice(k)] = np.linalg.pinv(ad.strain_matrix) @ at.strain_matrix
-    return a_t, b_t, np.kron(np.eye(2), p)
+    rates = p.copy()  # the tachometers read the truth's θ̇2 (to the undeformed axis)
+    if m.articulated:
+        p[2, mt.flex_slice(0)] = -mt.arms[0].tip_slope_per_m
+    r = np.zeros((2 * m.n, 2 * mt.n))
+    r[:m.n, :mt.n], r[m.n:, mt.n:] = p, rates
+    return a_t, b_t, r
 
 
 def spillover_cost(design_model: CartArmModel, params: CartArmParams, poles: np.ndarray, *, n_modes: int,
@@ -291,6 +301,37 @@ def spillover_cost(design_model: CartArmModel, params: CartArmParams, poles: np.
         rest = rest[np.abs(rest) > 1e-9]
         z = -rest.real / np.abs(rest)
         c += float(np.sum((np.maximum(0.0, min_damping - z) / 0.001) ** 2))
+        return c
+
+    return cost
+
+
+def robustness_cost(design_model: CartArmModel, params: CartArmParams, poles: np.ndarray, *,
+                    relative: float = 0.01, frequency_tol: float = 0.05):
+    """``G_m ↦ cost``: Σ over :func:`parameter_perturbations` and the target poles of ((|s| error)/frequency_tol)².
+
+    The check :func:`pole_shifts` makes, as a smooth term (``G_m`` in the
+    measured coordinates, :func:`measured_state_matrix`).  The articulated
+    design's close pairs (the motor poles 34.03/34.47 1/s, the rigid 2.06/2.13
+    1/s) are what 1 % errors split; the leftover gain freedom otherwise lands
+    where they split by 6-8 % (docs/cart_arm.md (sensors.py, "The forearm tachometer")).
+    """
+    t = measured_state_matrix(design_model)
+    tgt = np.asarray(poles, dtype=complex)
+    systems = []
+    for _name, p in parameter_perturbations(params, relative=relative):
+        m = build_model(p, n_modes=design_model.arms[0].n_modes, elbow_drive=design_model.elbow_drive)
+        ss = build_feedback_linearization(m).linear_state_space()
+        systems.append((ss.a, ss.b))
+
+    def cost(gm: np.ndarray) -> float:
+        g = gm @ t
+        c = 0.0
+        for a, b in systems:
+            lam = np.linalg.eigvals(a - b @ g)
+            cst = np.abs(lam[:, None] - tgt[None, :]) / np.abs(tgt)[None, :]
+            rows, cols = linear_sum_assignment(cst)
+            c += float(np.sum(((np.abs(lam[rows]) - np.abs(tgt[cols])) / np.abs(tgt[cols]) / frequency_tol) ** 2))
         return c
 
     return cost
@@ -345,9 +386,9 @@ def design_fl(
     poles = target_poles(targets, ol, model.n_rigid)
     n, nr = model.n, model.n_rigid
     # Design in the measured coordinates x_m = T x (articulated: the elbow
-    # tachometer reads θ̇2_hinge = θ̇2 − ψ1'(L)ᵀ q̇1, not θ̇2), where the
-    # unmeasured modal rates are exactly the zero columns; G = G_m T.
-    t = np.kron(np.eye(2), measured_coordinates_matrix(model))
+    # potentiometer reads θ2_hinge = θ2 − ψ1'(L)ᵀ q1), where the unmeasured
+    # modal rates are exactly the zero columns; G = G_m T.
+    t = measured_state_matrix(model)
     t_inv = np.linalg.inv(t)
     am, bm = t @ ss.a @ t_inv, t @ ss.b
     km = place_state_feedback(am, bm, poles, method=method)
@@ -359,7 +400,11 @@ def design_fl(
     if spillover_modes == "auto":
         spillover_modes = 8 if model.articulated else None
     if spillover_modes is not None and spillover_modes > n_modes:
-        cost = spillover_cost(model, params, poles, n_modes=spillover_modes, elbow_drive=elbow_drive)
+        spill = spillover_cost(model, params, poles, n_modes=spillover_modes, elbow_drive=elbow_drive)
+        robust = robustness_cost(model, params, poles)
+
+        def cost(gm: np.ndarray) -> float:
+            return spill(gm) + robust(gm)
     gm, _ = output_feedback_gain(am, bm, poles, free=free, k0=km, state_weights=state_weights(model),
                                  reference_gain=pd.gain, cost=cost)
     g = gm @ t

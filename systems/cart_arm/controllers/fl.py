@@ -12,10 +12,11 @@ theta2_dot_rad_s, strain1, strain2``).  No MuJoCo.
    gauges and two modes), and, articulated, the model's θ2 (to arm 1's
    undeformed axis) from the elbow potentiometer, θ2 = θ2_hinge + ψ1'(L)ᵀ q1
    (:meth:`systems.cart_arm.controllers.model.CartArmModel.theta2_from_hinge`).
-2. ξ̇: rigid rates from the tachometers.  The modal rates are not measured
+2. ξ̇: rigid rates from the tachometers (articulated, θ̇2 is already the
+   model's: the forearm motor's tachometer less the arm motor's,
+   :mod:`systems.cart_arm.sensors`).  The modal rates are not measured
    (seed 004); the feedback gain has zeros there (eq. 26), but the FL terms
-   of eq. 23 (Coriolis/centrifugal f̃, structural damping, θ̇2's ψ1'(L)ᵀ q̇1
-   term) use them: ``modal_rate="filtered"`` (default) estimates q̇ by a
+   of eq. 23 (Coriolis/centrifugal f̃, structural damping) use them: ``modal_rate="filtered"`` (default) estimates q̇ by a
    first-order filtered derivative ``ω_c s / (s + ω_c)`` of q (backward
    Euler, ω_c = ``modal_rate_cutoff_rad_s``); ``"none"`` sets q̇ = 0 there
    (those terms dropped).
@@ -349,7 +350,7 @@ class CartArmFLController:
             s1 = m.flex_slice(0)
             slope = m.arms[0].tip_slope_per_m
             xi[2] = meas.theta2_rad + float(slope @ xi[s1])
-            xd[2] = meas.theta2_dot_rad_s + float(slope @ xd[s1])
+            xd[2] = meas.theta2_dot_rad_s  # already the model's θ̇2 (the motors' tachometers)
         return xi, xd
 
     def _reference_state(self, t_s: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:

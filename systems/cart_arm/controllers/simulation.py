@@ -73,7 +73,7 @@ def measure(model: CartArmModel, t_s: float, x: np.ndarray, v_applied: tuple[flo
         s1 = model.flex_slice(0)
         slope = model.arms[0].tip_slope_per_m
         th2 = xi[2] - float(slope @ xi[s1])
-        th2d = xd[2] - float(slope @ xd[s1])
+        th2d = xd[2]  # the forearm motor's tachometer less the arm motor's (systems.cart_arm.sensors)
     e1 = tuple(float(v) for v in model.strain(xi, 0))
     e2 = tuple(float(v) for v in model.strain(xi, 1)) if model.articulated else ()
     return ModelMeasurements(float(t_s), float(xi[0]), float(xi[1]), th2, float(xd[0]), float(xd[1]), th2d,

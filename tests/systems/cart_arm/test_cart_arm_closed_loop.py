@@ -19,22 +19,29 @@ def test_mujoco_closed_loop_reaches_targets(articulated):
     modes = [(-z.real / abs(z)) for z in lam if z.imag > 1e-6]
     lam = lam[np.abs(lam) > 1e-6]
     ferr, zerr = pole_errors(lam, design.target_poles)
-    # Measured (16 segments, refit): 2.1 %/0.13 pts (one arm), 6.2 %/1.0 pts (articulated: its cart pole
+    # Measured (16 segments): 2.1 %/0.13 pts (one arm), 6.2 %/1.0 pts (articulated: its cart pole
     # -6.81 → -6.39 1/s); at 10 segments 1.9 %/0.3 pts and 3.4 %/1.1 pts.
     assert ferr < 0.08 and zerr < 0.02
     assert max(z.real for z in lam if abs(z.imag) <= 1e-6) < 0.0
-    if not articulated:
-        assert min(modes) > 0.0  # no unstable (spillover) mode
+    # No unstable (spillover) mode, the chain's included.  Articulated, the elbow tachometer (θ̇2 of the
+    # hinge, non-collocated with the wire drive on φ2) left the 481 and 838 rad/s chain modes at ζ -1.2e-4
+    # and -1.0e-4; with the forearm's tachometer on its motor they are at +1.8e-4 and +0.8e-4, the
+    # least damped mode 2962 rad/s at +2.1e-5 (the arms' Rayleigh α/2ω alone: 2.1e-5).
+    assert min(modes) > 0.0
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(strict=True, reason="issue 26, not fixed: at 16 segments with the refit (α 0.215 → 0.122 1/s) "
-                   "the sampled articulated loop has chain modes at 481 and 838 rad/s with ζ = -1.2e-4 and -1.0e-4")
-def test_mujoco_articulated_closed_loop_has_no_unstable_mode():
-    from systems.cart_arm.docs import closed_loop
+@pytest.mark.parametrize("segments", [10, 24])
+def test_mujoco_articulated_closed_loop_stable_at_other_segment_counts(segments):
+    """The sampled articulated loop has no unstable mode at 10 and 24 segments either (measured: least
+    damped ζ 6.0e-5 at 1024 rad/s and 1.8e-5 at 3393 rad/s; every real pole below -1.8 1/s)."""
+    from scenarios.linearize import eigen_of_built
+    from systems.cart_arm.linear import build
 
-    lam, _ = closed_loop(True)
-    assert min(-z.real / abs(z) for z in lam if z.imag > 1e-6) > 0.0
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        lam = eigen_of_built(build(True, articulated=True, segments=segments)).eigenvalues
+    assert max(z.real for z in lam) < 0.0
 
 
 #: The design's slowest flexible mode, ζω (1/s), from its targets (docs/cart_arm.md "Controllers of the cart-arm"):
@@ -84,9 +91,9 @@ def test_one_arm_maneuver_settles_within_five_seconds(seed):
 def test_mujoco_articulated_off_origin_no_divergent_pole():
     """Held at (0°, −30°): eq. 23 ("paper") gave real poles +3.7, +20.8 1/s and ζ −13 %/−21 % modes.
 
-    With the collocated FL (default) only the design's 0.5 %-damped ~21 rad/s
-    arm mode is left marginal there (measured 20.94 rad/s ζ −0.64 %); the
-    bound guards against the return of the eq. 23 instability.
+    With the collocated FL (default) and the forearm's tachometer on its motor every mode is
+    damped there (measured: the design's 0.5 %-damped arm mode at 20.61 rad/s ζ +0.70 %, was
+    −0.64 % with the elbow tachometer; least damped the chain at 1556 rad/s, ζ +4.0e-5).
     """
     import math
 
@@ -112,4 +119,5 @@ def test_mujoco_articulated_off_origin_no_divergent_pole():
                               sensors=sensors, controller=ctrl)
     eig = continuous_eigen(jac, SAMPLE_TIME_S)
     assert max(eig.real_poles_1_s, default=-1.0) < 0.0
-    assert min(m.zeta for m in eig.modes) > -0.015
+    assert min(m.zeta for m in eig.modes) > 0.0
+    assert min(m.zeta for m in eig.modes if 15.0 < m.omega_rad_s < 25.0) > 0.0035

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from systems.cart_arm.controllers.design import measured_coordinates_matrix, pd_design
+from systems.cart_arm.controllers.design import measured_state_matrix, pd_design
 from systems.cart_arm.controllers.eigenstructure import (
     PAPER_TABLE3_ONE_ARM,
     PoleTargets,
@@ -41,10 +41,10 @@ def test_full_state_and_output_feedback_reach_the_targets(design):
     ev_k = np.linalg.eigvals(ss.a - ss.b @ design.full_state_gain)
     assert max(pole_errors(ev_k, design.target_poles)) < 1e-6
     n, nr = design.model.n, design.model.n_rigid
-    gm = design.gain @ np.linalg.inv(np.kron(np.eye(2), measured_coordinates_matrix(design.model)))
+    gm = design.gain @ np.linalg.inv(measured_state_matrix(design.model))
     assert np.all(np.abs(gm[:, n + nr:]) < 1e-9 * np.max(np.abs(gm)))  # modal velocities not fed back (Table 3)
-    if not design.model.articulated:
-        assert np.all(design.gain[:, n + nr:] == 0.0)
+    # The tachometers read ξ̇_r (the forearm's on its motor): no gain on any modal rate, in ξ either.
+    assert np.all(np.abs(design.gain[:, n + nr:]) < 1e-9 * np.max(np.abs(design.gain)))
     ev_g = np.linalg.eigvals(ss.a - ss.b @ design.gain)
     ferr, zerr = pole_errors(ev_g, design.target_poles)
     assert ferr < 1e-6 and zerr < 1e-6

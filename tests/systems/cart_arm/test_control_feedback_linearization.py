@@ -125,5 +125,6 @@ def test_collocated_fl_equals_eq23_at_origin_and_is_stable_off_origin():
     e0_coll = _model_closed_loop_eigs(0.0, "voltage_collocated")
     np.testing.assert_allclose(np.sort_complex(e0_coll), np.sort_complex(e0_paper), rtol=1e-5, atol=1e-6)
     th = math.radians(-30.0)
-    assert np.max(_model_closed_loop_eigs(th, "voltage").real) > 1.0  # eq. 23: unstable (5.1 ± 30.7j, ...)
+    # eq. 23: unstable (measured +0.447 ± 5.83j 1/s; +5.1 ± 30.7j with the gain designed for the elbow tachometer)
+    assert np.max(_model_closed_loop_eigs(th, "voltage").real) > 0.2
     assert np.max(_model_closed_loop_eigs(th, "voltage_collocated").real) < 0.0  # model: all stable
