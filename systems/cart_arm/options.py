@@ -59,17 +59,15 @@ class ManeuverOptions:
     reference_s : float or None
         Length (s) of the 7th-order rest-to-rest blend from the start to the
         origin (shaped, the reference lasts longer by the shaper: +1.6 s one
-        arm); 0: the paper's step regulation (E_a = −G[ξ; ξ̇] from the start
+        arm, +4.2 s articulated); 0: the paper's step regulation (E_a = −G[ξ; ξ̇] from the start
         state, which saturates the 10 V motors and swings the arm tips by
-        0.4-0.9 m).  None: the scenario's (2.5 s one arm, 6 s articulated).
+        0.4-0.9 m).  None: the scenario's (2.5 s one arm, 3 s articulated).
     reference : {"shaped", "blend"} or None
         ``"shaped"``: the blend shaped for the arms' modes and inverted
         through the controllers' model
         (:mod:`systems.cart_arm.controllers.shaping`); ``"blend"``: the blend
         alone with the quasi-static arm deflection (the reference before
-        issue 26).  None: the scenario's ("shaped" one arm; "blend"
-        articulated, where the shaped reference drives the loop into the
-        voltage limits: docs/cart_arm.md).
+        issue 26).  None: the scenario's ("shaped").
     """
 
     cart_x0_m: float | None = None

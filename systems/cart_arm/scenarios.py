@@ -8,9 +8,10 @@ to hold for 1 s before the end) can be seen.  The plant starts at rest with
 the arms straight.  The paper's controller regulates the state to zero from
 there (eq. 26, a step); by default the controllers follow a rest-to-rest
 reference to the origin instead (options ``reference`` and ``reference_s``;
-``reference_s=0`` is the paper's step): one arm, a 2.5 s blend shaped for the
-arms' modes and inverted through the model (:mod:`systems.cart_arm.controllers.shaping`);
-articulated, the 6 s blend with the quasi-static deflection.
+``reference_s=0`` is the paper's step): a blend shaped for the arms' modes and
+inverted through the model (:mod:`systems.cart_arm.controllers.shaping`), 2.5 s
+one arm (4.09 s in all), 3 s articulated (7.23 s in all), a ZVD on the first
+zero-dynamics mode and a ZV on each other.
 """
 
 from __future__ import annotations
@@ -85,8 +86,8 @@ def maneuver(config) -> Setup:
 
 
 def articulated_pm(config) -> Setup:
-    return _build(config, articulated=True, start=Start(1.5, 60.0, -60.0, 25.0, "blend", 6.0))
+    return _build(config, articulated=True, start=Start(1.5, 60.0, -60.0, 25.0, "shaped", 3.0))
 
 
 def articulated_mp(config) -> Setup:
-    return _build(config, articulated=True, start=Start(1.5, -60.0, 60.0, 25.0, "blend", 6.0))
+    return _build(config, articulated=True, start=Start(1.5, -60.0, 60.0, 25.0, "shaped", 3.0))

@@ -116,7 +116,9 @@ def _shaped(params: CartArmParams, start: tuple[float, ...], blend_s: float):
     from systems.cart_arm.controllers.model import build_model
     from systems.cart_arm.controllers.shaping import shaped_reference
 
-    return shaped_reference(build_model(params), start, (0.0, 0.0, 0.0), blend_s=blend_s)
+    # With the kinetic terms and axial loads eq. 4-6 / 12 leave out (articulated, ExactKinetic: ~15 s of
+    # CPU a reference).
+    return shaped_reference(build_model(params), start, (0.0, 0.0, 0.0), blend_s=blend_s, large_motion=True)
 
 
 def default_settings(controller: str, gains: str | None = None):

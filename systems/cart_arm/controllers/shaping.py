@@ -139,29 +139,53 @@ class ExactKinetic:
     rigid axis)::
 
         r1(x) = y e_y + x e1 + w1(x) n1,            e1 = (cos θ1, sin θ1)
-        r2(s) = r1(L) + s e2 + w2(s) n2,            e2 at θ1 + θ2
+        r2(s) = r1(L) + s e2 + w2(s) n2,            e2 at β = θ1 + θ2
 
     with w = Ψᵀq, so ṙ = J(ξ) ξ̇ and M(ξ) = Σ ρ w_k J_kᵀJ_k (Gauss-Legendre) plus the elbow
     mass.  :meth:`__call__` returns ΔM = M(ξ) − M(ξ with q = 0) and its Lagrange force
-    Δf = ½ ξ̇ᵀ ∂ΔM/∂ξ ξ̇ − (∂ΔM/∂ξ · ξ̇) ξ̇, the derivatives by central differences.  For one arm
-    this is :class:`LargeMotionTerms`' kinetic part, derived independently (a test).  No
-    geometric stiffness (the articulated arms' axial loads are not derived here).
+    Δf = ½ ξ̇ᵀ ∂ΔM/∂ξ ξ̇ − (∂ΔM/∂ξ · ξ̇) ξ̇: the whole of M's, −Σ ρ w_k J_kᵀ a_k with a_k the
+    points' velocity-product accelerations (r̈ at ξ̈ = 0, in closed form)
+
+        a1(x) = −(x θ̇1² + 2 ẇ1 θ̇1) e1 − w1 θ̇1² n1,
+        a2(s) = a1(L) − (s β̇² + 2 ẇ2 β̇) e2 − w2 β̇² n2,
+
+    less that of M(ξ, q = 0) (eq. 12's arm terms; central differences in the angles, the only
+    coordinates it depends on).  For one arm this is :class:`LargeMotionTerms`' kinetic part,
+    derived independently (a test), and the closed form equals central differences of the
+    quadrature (a test; ~10× faster, what makes an articulated reference take seconds).
+
+    ``geometric_stiffness`` adds each arm's axial-load stiffness as :class:`LargeMotionTerms`
+    does for one arm, K_g = Ω² K_c − a_ax K_a, with Ω the arm's absolute rate (θ̇1; β̇) and a_ax
+    its root's acceleration along the arm (ÿ sin θ1; ÿ sin β + L θ̈1 sin θ2 − L θ̇1² cos θ2, the
+    rigid elbow's), and on arm 1 the forearm's pull at its tip, a tension
+    N = −m2 a_c2·e1 − m_e a_e·e1 uniform along the arm (K_g += N ∫Ψ'Ψ'ᵀ), with the rigid
+    forearm's centre accelerating at a_c2·e1 = ÿ sin θ1 − L θ̇1² − (L2/2)(β̈ sin θ2 + β̇² cos θ2):
+    ~0.7 N at 1 rad/s, three times the arm's own centrifugal tension at the root.
     """
 
-    def __init__(self, model: CartArmModel, elbow_mass_kg: float = 0.0, points: int = 16) -> None:
+    def __init__(self, model: CartArmModel, elbow_mass_kg: float = 0.0, points: int = 16,
+                 geometric_stiffness: bool = True) -> None:
         x, w = np.polynomial.legendre.leggauss(points)
         self.model = model
         self.n = model.n
         self.arms = []
+        self.k_centrifugal, self.k_axial, self.k_uniform = [], [], []
         for i, arm in enumerate(model.arms):
             length = arm.length_m
             xs = 0.5 * length * (x + 1.0)
-            self.arms.append((xs, 0.5 * length * w * arm.mass_per_length_kg_m, arm.shapes(xs).T,
-                              np.asarray(arm.tip, dtype=float), model.flex_slice(i), length))
+            wq = 0.5 * length * w
+            rho = arm.mass_per_length_kg_m
+            self.arms.append((xs, wq * rho, arm.shapes(xs).T, np.asarray(arm.tip, dtype=float),
+                              model.flex_slice(i), length))
+            d1 = arm.shapes(xs, derivative=1).T
+            self.k_centrifugal.append((d1 * (wq * 0.5 * rho * (length**2 - xs**2))) @ d1.T)
+            self.k_axial.append((d1 * (wq * rho * (length - xs))) @ d1.T)
+            self.k_uniform.append((d1 * wq) @ d1.T)
         self.elbow_mass_kg = float(elbow_mass_kg)
+        self.geometric_stiffness = bool(geometric_stiffness)
 
-    def mass(self, xi: np.ndarray) -> np.ndarray:
-        """M(ξ) of the arms (and the elbow mass) (SI)."""
+    def _points(self, xi: np.ndarray, xd: np.ndarray | None = None):
+        """(J (P, 2, n), weights (P,), velocity-product accelerations (P, 2) or None) of every mass point."""
         n = self.n
         th1 = xi[1]
         e1 = np.array([math.cos(th1), math.sin(th1)])
@@ -173,8 +197,7 @@ class ExactKinetic:
         jac[:, :, 0] = (0.0, 1.0)
         jac[:, :, 1] = xs[:, None] * n1 - w1[:, None] * e1
         jac[:, :, s1] = psi.T[:, None, :] * n1[None, :, None]
-        flat = jac.reshape(-1, n)
-        m = (flat * np.repeat(wr, 2)[:, None]).T @ flat
+        js, ws = [jac], [wr]
         # The elbow: r1(L).
         w1l = float(tip @ q1)
         je = np.zeros((2, n))
@@ -182,7 +205,15 @@ class ExactKinetic:
         je[:, 1] = length * n1 - w1l * e1
         je[:, s1] = np.outer(n1, tip)
         if self.elbow_mass_kg:
-            m += self.elbow_mass_kg * je.T @ je
+            js.append(je[None])
+            ws.append(np.array([self.elbow_mass_kg]))
+        accs = None
+        if xd is not None:
+            t1 = xd[1]
+            wd1 = psi.T @ xd[s1]
+            a1 = -(xs * t1 * t1 + 2.0 * wd1 * t1)[:, None] * e1 - (w1 * t1 * t1)[:, None] * n1
+            a1l = -(length * t1 * t1 + 2.0 * float(tip @ xd[s1]) * t1) * e1 - w1l * t1 * t1 * n1
+            accs = [a1] + ([a1l[None]] if self.elbow_mass_kg else [])
         if len(self.arms) > 1:
             a2 = th1 + xi[2]
             e2 = np.array([math.cos(a2), math.sin(a2)])
@@ -194,28 +225,69 @@ class ExactKinetic:
             j2[:, :, 1] += rot
             j2[:, :, 2] += rot
             j2[:, :, s2] += psi2.T[:, None, :] * n2[None, :, None]
-            flat = j2.reshape(-1, n)
-            m += (flat * np.repeat(wr2, 2)[:, None]).T @ flat
-        return m
+            js.append(j2)
+            ws.append(wr2)
+            if xd is not None:
+                b = xd[1] + xd[2]
+                wd2 = psi2.T @ xd[s2]
+                accs.append(a1l[None] - (xs2 * b * b + 2.0 * wd2 * b)[:, None] * e2 - (w2 * b * b)[:, None] * n2)
+        return (np.concatenate(js), np.concatenate(ws), None if accs is None else np.concatenate(accs))
+
+    def mass(self, xi: np.ndarray) -> np.ndarray:
+        """M(ξ) of the arms (and the elbow mass) (SI)."""
+        jac, w, _ = self._points(xi)
+        flat = jac.reshape(-1, self.n)
+        return (flat * np.repeat(w, 2)[:, None]).T @ flat
 
     def delta_mass(self, xi: np.ndarray) -> np.ndarray:
         rigid = xi.copy()
         rigid[self.model.n_rigid:] = 0.0
         return self.mass(xi) - self.mass(rigid)
 
-    def __call__(self, xi: np.ndarray, xd: np.ndarray, acc_y: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
-        """(ΔM (n, n), Δf (n)) at (ξ, ξ̇); ``acc_y`` unused (no geometric stiffness)."""
-        dm = self.delta_mass(xi)
+    def __call__(self, xi: np.ndarray, xd: np.ndarray, acc=0.0) -> tuple[np.ndarray, np.ndarray]:
+        """(ΔM (n, n), Δf (n)) at (ξ, ξ̇); ``acc``: the rigid accelerations (y m/s², θ rad/s²; a float: ÿ alone)."""
+        xi = np.asarray(xi, dtype=float)
+        xd = np.asarray(xd, dtype=float)
+        jac, w, a = self._points(xi, xd)
+        force = -np.einsum("p,pij,pi->j", w, jac, a)
+        rigid = xi.copy()
+        rigid[self.model.n_rigid:] = 0.0
+        m0 = self.mass(rigid)
+        dm = self.mass(xi) - m0
         h = 1e-6
-        force = np.zeros(self.n)
         mdot = np.zeros((self.n, self.n))
-        for k in range(1, self.n):  # y does not enter M
+        for k in range(1, self.model.n_rigid):  # M(q = 0) depends on the angles only
             e = np.zeros(self.n)
             e[k] = h
-            d = (self.delta_mass(xi + e) - self.delta_mass(xi - e)) / (2.0 * h)
-            force[k] += 0.5 * float(xd @ d @ xd)
+            d = (self.mass(rigid + e) - self.mass(rigid - e)) / (2.0 * h)
+            force[k] -= 0.5 * float(xd @ d @ xd)
             mdot += d * xd[k]
-        return dm, force - mdot @ xd
+        force += mdot @ xd
+        if self.geometric_stiffness:
+            acc = np.atleast_1d(np.asarray(acc, dtype=float))
+            ydd = float(acc[0])
+            th1 = xi[1]
+            s1 = self.model.flex_slice(0)
+            kg = xd[1] ** 2 * self.k_centrifugal[0] - ydd * math.sin(th1) * self.k_axial[0]
+            force[s1] -= kg @ xi[s1]
+            if len(self.arms) > 1:
+                s2 = self.model.flex_slice(1)
+                th2, beta = xi[2], xi[1] + xi[2]
+                t1dd = float(acc[1]) if acc.size > 1 else 0.0
+                length = self.arms[0][5]
+                a_ax = ydd * math.sin(beta) + length * t1dd * math.sin(th2) - length * xd[1] ** 2 * math.cos(th2)
+                bd = xd[1] + xd[2]
+                bdd = t1dd + (float(acc[2]) if acc.size > 2 else 0.0)
+                kg2 = bd**2 * self.k_centrifugal[1] - a_ax * self.k_axial[1]
+                force[s2] -= kg2 @ xi[s2]
+                # The forearm's pull on arm 1's tip (rigid forearm, its centre at L2/2; the elbow mass).
+                length2 = self.arms[1][5]
+                m2 = float(np.sum(self.arms[1][1]))
+                a_e = ydd * math.sin(th1) - length * xd[1] ** 2
+                a_c2 = a_e - 0.5 * length2 * (bdd * math.sin(th2) + bd**2 * math.cos(th2))
+                tension = -m2 * a_c2 - self.elbow_mass_kg * a_e
+                force[s1] -= tension * (self.k_uniform[0] @ xi[s1])
+        return dm, force
 
 
 @dataclass(frozen=True, eq=False)
@@ -357,9 +429,8 @@ def shaped_reference(model: CartArmModel, start, target, *, blend_s: float, shap
     large_motion : bool
         Add what the model leaves out: :class:`LargeMotionTerms` (one arm) or
         :class:`ExactKinetic` (articulated; ``elbow_mass_kg`` its elbow mass).  None
-        (default): one arm only; the articulated's :class:`ExactKinetic` costs
-        2-4 ms an evaluation (finite differences of a quadrature), minutes per
-        reference, so it is not the default.
+        (default): True.  Without them the articulated plant's tips leave the
+        reference by ~10 % of their 0.2-0.27 m peaks (docs/cart_arm.md).
     """
     from scipy.integrate import solve_ivp
 
@@ -379,7 +450,7 @@ def shaped_reference(model: CartArmModel, start, target, *, blend_s: float, shap
     bumps = _Bumps(2 * nq, end)
     lhs_b = -model.b
     if large_motion is None:
-        large_motion = not model.articulated
+        large_motion = True
     if not large_motion:
         extra = None
     elif model.articulated:
@@ -394,7 +465,7 @@ def shaped_reference(model: CartArmModel, start, target, *, blend_s: float, shap
         m = model.mass_matrix(xi)
         f = model.nonlinear_force(xi, xd)
         if extra is not None:
-            dm, df = extra(xi, xd, float(acc[0]))
+            dm, df = extra(xi, xd, acc if model.articulated else float(acc[0]))
             m = m + dm
             f = f + df
         rhs = -m[:, :nr] @ acc - model.c_bar @ xd - model.k @ xi + f
@@ -418,9 +489,14 @@ def shaped_reference(model: CartArmModel, start, target, *, blend_s: float, shap
             e[j] = h
             jac[:, j] = (final_state(e).y[:, -1] - r0) / h
         c = np.linalg.solve(jac, -r0)
-        # One Newton step more with the same Jacobian: the geometric stiffness (∝ ÿ q) makes the
-        # one-arm residual only nearly affine in c (0.36 mm left after the first solve).
-        c = c - np.linalg.solve(jac, final_state(c).y[:, -1])
+        # Newton steps more with the same Jacobian: the geometric stiffness (∝ ÿ q, and the forearm's
+        # pull) makes the residual only nearly affine in c (one arm: 0.36 mm left after the first
+        # solve; articulated, 0.9 mm of forearm tip after the second).
+        for _ in range(1 if not model.articulated else 3):
+            r = final_state(c).y[:, -1]
+            if np.max(np.abs(r[:nq])) < 1e-7:
+                break
+            c = c - np.linalg.solve(jac, r)
     grid = np.arange(0.0, end + 0.5 * grid_s, grid_s)
     grid[-1] = min(grid[-1], end)
     out = final_state(c, t_eval=grid)

@@ -44,18 +44,29 @@ def test_mujoco_articulated_closed_loop_stable_at_other_segment_counts(segments)
     assert max(z.real for z in lam) < 0.0
 
 
-#: The design's slowest flexible mode, ζω (1/s), from its targets (docs/cart_arm.md "Controllers of the cart-arm"):
-#: one arm ζ 15 % at 4.3440 rad/s, articulated ζ 17 % at 1.8251 rad/s.
-DESIGN_DECAY_1_S = {False: 0.15 * 4.3440, True: 0.17 * 1.8251}
+@pytest.mark.slow
+def test_elbow_hinge_rate_in_place_of_the_motor_tachometer_destabilises_the_chain():
+    """The cause of the unstable chain modes: θ̇2 read across the elbow hinge (non-collocated with the wire
+    drive on φ2) instead of from the motors.  Fed to the same controller it leaves the sampled loop with
+    unstable modes (measured 7, from 34.8 to 1051 rad/s, worst ζ -1.5e-3 at 132 rad/s)."""
+    from scenarios.linearize import eigen_of_built
+    from systems.cart_arm.linear import build
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        built = build(True, articulated=True)
+    sensors = built["sensors"]
+    true_sample = sensors.sample
+    sensors.sample = lambda t, d: true_sample(t, d)._replace(theta2_dot_rad_s=float(d.joint("elbow").qvel[0]))
+    lam = eigen_of_built(built).eigenvalues
+    assert sum(1 for z in lam if z.real > 0.0 and z.imag > 0.0) >= 3
+
+
 @pytest.mark.slow
 def test_fl_maneuvers_settle():
-    """All three maneuvers settle with the FL controller (seed 0) and never saturate.
-
-    One arm (the shaped reference, 4.085 s): within the issue's 5 s (measured 3.84 s).  Articulated
-    (the 6 s blend): within the envelope of the design, the reference's length, then the slowest
-    designed mode decaying from the largest tip deflection to the 1 mm band, t ≤ T_ref +
-    ln(w_max / 1 mm) / ζω (+0.5 s for the hold and the other bands); not the issue's 9 s (measured:
-    docs/cart_arm.md's maneuver table)."""
+    """All three maneuvers settle with the FL controller (seed 0) and never saturate: within the issue's
+    5 s (one arm) and 9 s (articulated), not before their references end (measured: docs/cart_arm.md's
+    maneuver table)."""
     from systems.cart_arm.docs import maneuver_results
 
     for r in maneuver_results():
@@ -63,12 +74,31 @@ def test_fl_maneuvers_settle():
             continue
         assert r["settling_time_s"] == r["settling_time_s"], r["scenario"]  # settled (not NaN)
         assert r["saturation_fraction"] == 0.0
-        if "articulated" not in r["scenario"]:
-            assert r["reference_s"] - 0.5 < r["settling_time_s"] < 5.0
-            continue
-        decay = DESIGN_DECAY_1_S[True]
-        envelope = r["reference_s"] + np.log(r["max_tip_deflection_mm"] / 1.0) / decay + 0.5
-        assert r["reference_s"] - 1.0 < r["settling_time_s"] < envelope, (r["scenario"], r["settling_time_s"])
+        bound = 9.0 if "articulated" in r["scenario"] else 5.0
+        assert r["reference_duration_s"] - 1.0 < r["settling_time_s"] < bound, (r["scenario"], r["settling_time_s"])
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("scenario", ["cart-arm-articulated-pm", "cart-arm-articulated-mp"])
+def test_articulated_maneuvers_settle_within_nine_seconds(scenario):
+    """Issue 26: Fig. 5's maneuvers settle (cart 1 cm, angles 1°, tips 1 mm, held ≥ 1 s) within 9 s on
+    seeds 0-4 on the shaped reference (3 s blend, ZVD on the 1.80 rad/s zero-dynamics mode and a ZV on
+    each of 6.27, 20.6, 35.1 rad/s: 7.23 s), the motors
+    unsaturated (measured: docs/cart_arm.md, "The shaped reference (articulated)"; before: 18.71 and
+    12.46 s on the 6 s blend)."""
+    import warnings
+
+    from scenarios.runner import RunConfig, run
+
+    for seed in range(5):
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            m = run(RunConfig(scenario, seed=seed, write=False, record=False)).metrics
+        assert m["reference"] == "shaped"
+        assert m["reference_duration_s"] == pytest.approx(3.0 + 2 * np.pi / 1.804 + np.pi * (1 / 6.268 + 1 / 20.61
+                                                                                           + 1 / 35.14), abs=3e-3)
+        assert m["settling_time_s"] < 9.0, (seed, m["settling_time_s"])
+        assert m["saturation_fraction"] == 0.0 and m["peak_voltage_v"] < 10.0
 
 
 @pytest.mark.slow

@@ -20,7 +20,10 @@ def _header(path):
 
 @pytest.mark.parametrize("scenario, articulated", [("cart-arm-maneuver", False), ("cart-arm-articulated-pm", True)])
 def test_run_writes_the_issue_columns(tmp_path, scenario, articulated):
-    r = run(RunConfig(scenario, duration_s=0.2, out_dir=tmp_path, record=True))
+    # Articulated on the blend: its shaped default takes ~15 s of CPU to build (the slow
+    # test_articulated_maneuvers_settle_within_nine_seconds runs it).
+    options = {"reference": "blend", "reference_s": 6.0} if articulated else {}
+    r = run(RunConfig(scenario, duration_s=0.2, out_dir=tmp_path, record=True, options=options))
     header = _header(tmp_path / "timeseries.csv")
     for col in ("t", "cart_x", "theta1", "tip_deflection1", "v0", "v1"):
         assert col in header
@@ -30,9 +33,9 @@ def test_run_writes_the_issue_columns(tmp_path, scenario, articulated):
     assert m["system"] == "cart-arm" and m["controller"] == "fl" and m["segments"] == 16
     # the start state of the paper's maneuver: cart 1.5 m, arm 60°
     assert r.series["cart_x"][0] == pytest.approx(1.5) and r.series["theta1"][0] == pytest.approx(math.radians(60))
-    # the default reference starts at the start state and heads for the origin: one arm the
+    # the reference starts at the start state and heads for the origin: one arm (the default) the
     # 2.5 s blend shaped (ZVD on the 4.28 rad/s zero-dynamics mode, ZV on 26.8 rad/s: 4.085 s
-    # in all), articulated the 6 s blend
+    # in all), articulated the 6 s blend asked for
     ref = r.series["cart_x_ref"]
     assert ref[0] == pytest.approx(1.5) and 1.4 < ref[-1] < 1.5
     info = json.loads((tmp_path / "metrics.json").read_text())

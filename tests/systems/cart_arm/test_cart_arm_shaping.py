@@ -53,7 +53,7 @@ def test_large_motion_terms_equal_the_kinetic_energy_by_quadrature():
     """The one-arm ΔM, Δf derived by hand equal those of the quadrature of ½∫ρ|ṙ|² (finite-differenced),
     two independent derivations (the centrifugal geometric stiffness, which only the first has, removed)."""
     m = build_model(CartArmParams())
-    hand, quad = LargeMotionTerms(m), ExactKinetic(m)
+    hand, quad = LargeMotionTerms(m), ExactKinetic(m, geometric_stiffness=False)
     rng = np.random.default_rng(3)
     for _ in range(3):
         xi = np.concatenate([rng.normal(size=2), 0.05 * rng.normal(size=2)])
@@ -64,6 +64,56 @@ def test_large_motion_terms_equal_the_kinetic_energy_by_quadrature():
         f1[2:] += xd[1] ** 2 * hand.k_centrifugal @ xi[2:]
         np.testing.assert_allclose(dm1, dm2, atol=1e-12)
         np.testing.assert_allclose(f1, f2, rtol=1e-6, atol=1e-9)
+
+
+def _lagrange_force_by_differences(quad, xi, xd, h=1e-6):
+    """Δf = ½ ξ̇ᵀ ∂ΔM/∂ξ ξ̇ − (∂ΔM/∂ξ · ξ̇) ξ̇ by central differences of the quadrature's ΔM (the reference)."""
+    n = len(xi)
+    force = np.zeros(n)
+    mdot = np.zeros((n, n))
+    for k in range(1, n):
+        e = np.zeros(n)
+        e[k] = h
+        d = (quad.delta_mass(xi + e) - quad.delta_mass(xi - e)) / (2.0 * h)
+        force[k] += 0.5 * float(xd @ d @ xd)
+        mdot += d * xd[k]
+    return force - mdot @ xd
+
+
+@pytest.mark.parametrize("articulated", [False, True], ids=["one_arm", "articulated"])
+def test_exact_kinetic_closed_form_equals_differences_of_the_quadrature(articulated):
+    """ExactKinetic's Δf from the points' closed-form accelerations equals the Lagrange force of its ΔM by
+    central differences (measured agreement ~1e-9 relative), the elbow mass included."""
+    m = build_model(replace(CartArmParams(), articulated=articulated))
+    quad = ExactKinetic(m, elbow_mass_kg=0.3, geometric_stiffness=False)
+    rng = np.random.default_rng(5)
+    nr = m.n_rigid
+    for _ in range(3):
+        xi = np.concatenate([rng.normal(size=nr), 0.05 * rng.normal(size=m.n - nr)])
+        xd = rng.normal(size=m.n)
+        dm, f = quad(xi, xd)
+        np.testing.assert_allclose(dm, quad.delta_mass(xi), atol=1e-14)
+        ref = _lagrange_force_by_differences(quad, xi, xd)
+        np.testing.assert_allclose(f, ref, rtol=1e-6, atol=1e-8 * np.max(np.abs(ref)))
+
+
+def test_articulated_geometric_stiffness_of_a_spinning_forearm():
+    """The forearm spinning at β̇ about a fixed elbow (cart and arm 1 at rest) stiffens by β̇² K_c, whose
+    mode-1 entry is the rotating cantilever's (zero hub radius) Southwell coefficient 1.193 (out of plane,
+    ω² = ω0² + 1.193 Ω²; in the plane the kinetic θ̇² qᵀmq term takes 1 off): K_c[0, 0] = 1.193 ρ L with
+    the modes normalised to ∫Ψ² = L."""
+    m = build_model(replace(CartArmParams(), articulated=True))
+    quad = ExactKinetic(m)
+    arm = m.arms[1]
+    assert quad.k_centrifugal[1][0, 0] / (arm.mass_per_length_kg_m * arm.length_m) == pytest.approx(1.193, abs=2e-3)
+    xi = np.zeros(m.n)
+    s2 = m.flex_slice(1)
+    xi[s2] = (0.01, 0.0)
+    xd = np.zeros(m.n)
+    xd[2] = 2.0
+    _, f = quad(xi, xd, np.zeros(3))
+    _, f0 = ExactKinetic(m, geometric_stiffness=False)(xi, xd, np.zeros(3))
+    np.testing.assert_allclose(f0[s2] - f[s2], 4.0 * quad.k_centrifugal[1] @ xi[s2], rtol=1e-12)
 
 
 def test_articulated_quadrature_mass_is_the_model_at_rest():
