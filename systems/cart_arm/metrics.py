@@ -138,7 +138,8 @@ def gym_reference(setup):
         start += (math.radians(float(info["theta2_0_deg"])),)
     names = ("cart_x_ref", "theta1_ref", "theta2_ref")[:len(start)]
     blend = info.get("reference_s") or 0.0
-    ref = _reference(start, float(blend), str(info.get("reference", "blend")), setup.plant.built.params)
+    ref = _reference(start, float(blend), str(info.get("reference", "blend")), setup.plant.built.params,
+                     str(info.get("shaper", "zvd")))
     if isinstance(ref, tuple):
         constant = {name: float(v) for name, v in zip(names, ref)}
         return lambda t_s: dict(constant)

@@ -40,6 +40,8 @@ class CartArmPlantOptions:
 
 #: The maneuvers' references (:class:`ManeuverOptions`).
 REFERENCES = ("shaped", "blend")
+#: The shapers of the shaped reference's first mode (as systems.cart_arm.controllers.shaping.SHAPERS).
+SHAPERS = ("zv", "zvd")
 
 
 @dataclass(frozen=True)
@@ -59,15 +61,19 @@ class ManeuverOptions:
     reference_s : float or None
         Length (s) of the 7th-order rest-to-rest blend from the start to the
         origin (shaped, the reference lasts longer by the shaper: +1.6 s one
-        arm, +4.2 s articulated); 0: the paper's step regulation (E_a = −G[ξ; ξ̇] from the start
+        arm, +4.2 s pm, +2.5 s mp); 0: the paper's step regulation (E_a = −G[ξ; ξ̇] from the start
         state, which saturates the 10 V motors and swings the arm tips by
-        0.4-0.9 m).  None: the scenario's (2.5 s one arm, 3 s articulated).
+        0.4-0.9 m).  None: the scenario's (2.5 s one arm, 3 s pm, 4 s mp).
     reference : {"shaped", "blend"} or None
         ``"shaped"``: the blend shaped for the arms' modes and inverted
         through the controllers' model
         (:mod:`systems.cart_arm.controllers.shaping`); ``"blend"``: the blend
         alone with the quasi-static arm deflection (the reference before
         issue 26).  None: the scenario's ("shaped").
+    shaper : {"zv", "zvd"} or None
+        The shaped reference's shaper on the first zero-dynamics mode (the
+        others get a ZV).  None: the scenario's ("zvd"; "zv" for
+        ``cart-arm-articulated-mp``).
     """
 
     cart_x0_m: float | None = None
@@ -76,6 +82,7 @@ class ManeuverOptions:
     sensor_noise_scale: float = 1.0
     reference_s: float | None = None
     reference: str | None = None
+    shaper: str | None = None
 
     def __post_init__(self) -> None:
         if self.cart_x0_m is not None and not (math.isfinite(self.cart_x0_m) and abs(self.cart_x0_m) <= 3.0):
@@ -90,3 +97,5 @@ class ManeuverOptions:
             raise ValueError(f"reference_s must be in [0, 60] s (0: step), got {self.reference_s!r}")
         if self.reference is not None and self.reference not in REFERENCES:
             raise ValueError(f"reference must be one of {REFERENCES}, got {self.reference!r}")
+        if self.shaper is not None and self.shaper not in SHAPERS:
+            raise ValueError(f"shaper must be one of {SHAPERS}, got {self.shaper!r}")

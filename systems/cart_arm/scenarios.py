@@ -10,8 +10,9 @@ there (eq. 26, a step); by default the controllers follow a rest-to-rest
 reference to the origin instead (options ``reference`` and ``reference_s``;
 ``reference_s=0`` is the paper's step): a blend shaped for the arms' modes and
 inverted through the model (:mod:`systems.cart_arm.controllers.shaping`), 2.5 s
-one arm (4.09 s in all), 3 s articulated (7.23 s in all), a ZVD on the first
-zero-dynamics mode and a ZV on each other.
+one arm (4.09 s in all) and 3 s pm (7.23 s) with a ZVD on the first
+zero-dynamics mode and a ZV on each other, 4 s mp with a ZV on each (6.48 s;
+a 3 s blend with the ZVD asks the model's inverse for more than ±10 V there).
 """
 
 from __future__ import annotations
@@ -38,6 +39,7 @@ class Start:
     duration_s: float
     reference: str = "shaped"
     reference_s: float = 2.5
+    shaper: str = "zvd"
 
 
 def _build(config, *, articulated: bool, start: Start) -> Setup:
@@ -62,7 +64,8 @@ def _build(config, *, articulated: bool, start: Start) -> Setup:
     controller, info = make_controller(config.controller, params, config.resolved_settings,
                                        sample_time_s=SAMPLE_TIME_S, start=start_rad,
                                        reference_s=start.reference_s if opts.reference_s is None else opts.reference_s,
-                                       reference=start.reference if opts.reference is None else opts.reference)
+                                       reference=start.reference if opts.reference is None else opts.reference,
+                                       shaper=start.shaper if opts.shaper is None else opts.shaper)
     limits = tuple(m.voltage_limit_v for m in plant.motors)
     info = {**info, "cart_x0_m": x0, "theta1_0_deg": th1, **({"theta2_0_deg": th2} if articulated else {})}
 
@@ -90,4 +93,4 @@ def articulated_pm(config) -> Setup:
 
 
 def articulated_mp(config) -> Setup:
-    return _build(config, articulated=True, start=Start(1.5, -60.0, 60.0, 25.0, "shaped", 3.0))
+    return _build(config, articulated=True, start=Start(1.5, -60.0, 60.0, 25.0, "shaped", 4.0, "zv"))

@@ -87,12 +87,13 @@ def _targets(settings, params: CartArmParams) -> PoleTargets | None:
 
 
 def _reference(start: tuple[float, ...] | None, reference_s: float, kind: str = "blend",
-               params: CartArmParams | None = None):
+               params: CartArmParams | None = None, shaper: str = "zvd"):
     """The reference: a rest-to-rest trajectory from ``start`` to the origin over ``reference_s``
     (``kind`` "blend": :class:`~systems.cart_arm.controllers.fl.ReferenceTrajectory`; "shaped": that
     blend shaped and inverted through the model of ``params``,
     :func:`systems.cart_arm.controllers.shaping.shaped_reference`), or the origin itself (the
-    paper's step regulation) when ``reference_s`` is 0 or there is no start."""
+    paper's step regulation) when ``reference_s`` is 0 or there is no start.  ``shaper``: that of the
+    first zero-dynamics mode (``"zv"`` or ``"zvd"``; the others get a ZV)."""
     from systems.cart_arm.controllers.fl import ReferenceTrajectory
 
     if start is None or reference_s == 0.0:
@@ -105,11 +106,11 @@ def _reference(start: tuple[float, ...] | None, reference_s: float, kind: str = 
         raise ValueError(f"reference must be 'shaped' or 'blend', got {kind!r}")
     if params is None:
         raise ValueError("a shaped reference needs the machine's params")
-    return _shaped(params, tuple(float(v) for v in start), float(reference_s))
+    return _shaped(params, tuple(float(v) for v in start), float(reference_s), str(shaper))
 
 
 @functools.lru_cache(maxsize=8)
-def _shaped(params: CartArmParams, start: tuple[float, ...], blend_s: float):
+def _shaped(params: CartArmParams, start: tuple[float, ...], blend_s: float, shaper: str = "zvd"):
     """:func:`systems.cart_arm.controllers.shaping.shaped_reference` to the origin, kept per process: it integrates
     the model along the blend (seconds of CPU) and is a frozen value of its arguments, so a second run, an env's
     reset or a replay reuses it."""
@@ -118,7 +119,8 @@ def _shaped(params: CartArmParams, start: tuple[float, ...], blend_s: float):
 
     # With the kinetic terms and axial loads eq. 4-6 / 12 leave out (articulated, ExactKinetic: ~15 s of
     # CPU a reference).
-    return shaped_reference(build_model(params), start, (0.0, 0.0, 0.0), blend_s=blend_s, large_motion=True)
+    return shaped_reference(build_model(params), start, (0.0, 0.0, 0.0), blend_s=blend_s, shaper=shaper,
+                            large_motion=True)
 
 
 def default_settings(controller: str, gains: str | None = None):
@@ -134,7 +136,8 @@ def default_settings(controller: str, gains: str | None = None):
 
 
 def make_controller(controller: str, params: CartArmParams, settings: Any, *, sample_time_s: float,
-                    start: tuple[float, ...] | None = None, reference_s: float = 0.0, reference: str = "blend"):
+                    start: tuple[float, ...] | None = None, reference_s: float = 0.0, reference: str = "blend",
+                    shaper: str = "zvd"):
     """(controller, info for metrics.json) of ``controller`` designed for ``params``.
 
     ``start``: the maneuver's (y m, θ1 rad[, θ2 rad]) at rest, where the
@@ -144,12 +147,12 @@ def make_controller(controller: str, params: CartArmParams, settings: Any, *, sa
     rest-to-rest, the arms' quasi-static deflection in the reference, the
     eq. 22 rigid feed-forward for ``fl``) or ``"shaped"``
     (:mod:`systems.cart_arm.controllers.shaping`: shaped for the arms' modes, the
-    model's flexible response and voltages along it).  ``info["reference_s"]`` is the
+    model's flexible response and voltages along it; ``shaper`` that of its first mode).  ``info["reference_s"]`` is the
     option (the blend's length, what a replay needs), ``info["reference_duration_s"]`` the
     reference's whole length.
     """
     kind = reference
-    reference = _reference(start, reference_s, kind, params)
+    reference = _reference(start, reference_s, kind, params, shaper)
     t_ref = None if isinstance(reference, tuple) else float(reference.duration_s)
     from systems.cart_arm.controllers.fl import CartArmFLController, CartArmPDController
 
@@ -164,7 +167,7 @@ def make_controller(controller: str, params: CartArmParams, settings: Any, *, sa
         d = ctrl.design
         info = {"gains": settings.name, "design_frequency_error": float(d.frequency_error),
                 "design_damping_error": float(d.damping_error), "reference_s": float(reference_s),
-                "reference": kind, "reference_duration_s": t_ref}
+                "reference": kind, "shaper": shaper, "reference_duration_s": t_ref}
         return ctrl, info
     if controller == "pd":
         if not isinstance(settings, PDSettings):
@@ -172,6 +175,6 @@ def make_controller(controller: str, params: CartArmParams, settings: Any, *, sa
         ctrl = CartArmPDController.from_params(params, sample_time_s=sample_time_s, targets=_targets(settings, params),
                                                reference=reference)
         return ctrl, {"gains": settings.name, "reference_s": float(reference_s), "reference": kind,
-                      "reference_duration_s": t_ref}
+                      "shaper": shaper, "reference_duration_s": t_ref}
     raise ValueError(f"the cart-arm has no controller {controller!r}; known: fl, pd")
 

@@ -19,8 +19,8 @@ def test_mujoco_closed_loop_reaches_targets(articulated):
     modes = [(-z.real / abs(z)) for z in lam if z.imag > 1e-6]
     lam = lam[np.abs(lam) > 1e-6]
     ferr, zerr = pole_errors(lam, design.target_poles)
-    # Measured (16 segments): 2.1 %/0.13 pts (one arm), 6.2 %/1.0 pts (articulated: its cart pole
-    # -6.81 → -6.39 1/s); at 10 segments 1.9 %/0.3 pts and 3.4 %/1.1 pts.
+    # Measured (16 segments): 2.1 %/0.13 pts (one arm), 3.3 %/0.39 pts (articulated; 6.2 %/1.0 pts, its cart
+    # pole -6.81 → -6.39 1/s, with the elbow tachometer).
     assert ferr < 0.08 and zerr < 0.02
     assert max(z.real for z in lam if abs(z.imag) <= 1e-6) < 0.0
     # No unstable (spillover) mode, the chain's included.  Articulated, the elbow tachometer (θ̇2 of the
@@ -82,8 +82,8 @@ def test_fl_maneuvers_settle():
 @pytest.mark.parametrize("scenario", ["cart-arm-articulated-pm", "cart-arm-articulated-mp"])
 def test_articulated_maneuvers_settle_within_nine_seconds(scenario):
     """Issue 26: Fig. 5's maneuvers settle (cart 1 cm, angles 1°, tips 1 mm, held ≥ 1 s) within 9 s on
-    seeds 0-4 on the shaped reference (3 s blend, ZVD on the 1.80 rad/s zero-dynamics mode and a ZV on
-    each of 6.27, 20.6, 35.1 rad/s: 7.23 s), the motors
+    seeds 0-4 on the shaped reference (pm: 3 s blend, ZVD on the 1.80 rad/s zero-dynamics mode and a ZV
+    on each of 6.27, 20.6, 35.1 rad/s, 7.23 s; mp: 4 s blend, a ZV on each, 6.48 s), the motors
     unsaturated (measured: docs/cart_arm.md, "The shaped reference (articulated)"; before: 18.71 and
     12.46 s on the 6 s blend)."""
     import warnings
@@ -95,8 +95,10 @@ def test_articulated_maneuvers_settle_within_nine_seconds(scenario):
             warnings.simplefilter("ignore")
             m = run(RunConfig(scenario, seed=seed, write=False, record=False)).metrics
         assert m["reference"] == "shaped"
-        assert m["reference_duration_s"] == pytest.approx(3.0 + 2 * np.pi / 1.804 + np.pi * (1 / 6.268 + 1 / 20.61
-                                                                                           + 1 / 35.14), abs=3e-3)
+        # blend + half damped periods of the modes (ω_d ≈ ω_n here): two of mode 1 with the ZVD
+        blend, first = (3.0, 2) if scenario.endswith("pm") else (4.0, 1)
+        shaper_s = np.pi * (first / 1.804 + 1 / 6.268 + 1 / 20.61 + 1 / 35.14)
+        assert m["reference_duration_s"] == pytest.approx(blend + shaper_s, abs=3e-3)
         assert m["settling_time_s"] < 9.0, (seed, m["settling_time_s"])
         assert m["saturation_fraction"] == 0.0 and m["peak_voltage_v"] < 10.0
 
