@@ -94,8 +94,8 @@ class LargeMotionTerms:
         K_g = θ̇1² ∫ ½ρ(L² − x²) Ψ'Ψ'ᵀ dx − (ÿ sin θ1) ∫ ρ(L − x) Ψ'Ψ'ᵀ dx
 
     (centrifugal tension, and the compression of a root accelerating along the arm).  The
-    articulated model's counterparts (the forearm on a moving, rotating elbow) are not
-    derived here: it gets none (stated in docs/cart_arm.md).
+    articulated model's counterparts (the forearm on a moving, rotating elbow) are
+    :class:`ExactKinetic`'s.
     """
 
     def __init__(self, model: CartArmModel) -> None:

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import functools
+
 import numpy as np
 import pytest
 
@@ -91,7 +93,8 @@ def test_bad_input(fl):
         fl.linear_state_space(coordinates="q")
 
 
-def _model_closed_loop_eigs(theta2_rad, law):
+@functools.cache
+def _articulated_design():
     import warnings
     from dataclasses import replace
 
@@ -100,7 +103,11 @@ def _model_closed_loop_eigs(theta2_rad, law):
 
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
-        d = design_fl(replace(CartArmParams(), articulated=True), check_robustness=False)
+        return design_fl(replace(CartArmParams(), articulated=True), check_robustness=False)
+
+
+def _model_closed_loop_eigs(theta2_rad, law):
+    d = _articulated_design()
     m, fl, g = d.model, d.fl, d.gain
     n, nr = m.n, m.n_rigid
     ref = np.zeros(n)
