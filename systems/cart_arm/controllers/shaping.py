@@ -32,6 +32,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from systems.cart_arm.controllers.large_motion import ExactKinetic, LargeMotionTerms
 from systems.cart_arm.controllers.model import CartArmModel
 
 SHAPERS = ("zv", "zvd")
@@ -77,145 +78,6 @@ def zero_dynamics(model: CartArmModel) -> tuple[np.ndarray, np.ndarray]:
     lam = lam[lam.imag > 0.0]
     lam = lam[np.argsort(np.abs(lam))]
     return np.abs(lam), -lam.real / np.abs(lam)
-
-
-class LargeMotionTerms:
-    """What seed 004's one-arm model (eq. 4-6) leaves out and a 60° maneuver at ~1 rad/s needs.
-
-    Its M̄(ξ) keeps only the angle-dependent entries, so the kinetic energy's terms linear and
-    quadratic in q are missing: with v = ẏ e_y + θ̇ × (x e_1 + w e_2) + ẇ e_2,
-
-        T ⊃ −ẏ θ̇ sin θ1 hᵀq + ½ θ̇² qᵀ m q        (h = ∫ρΨ, m = ∫ρΨΨᵀ, eq. A4-A8)
-
-    whose ∂T/∂q cancels the −ẏ θ̇ sin θ1 h that d/dt(M̄_qy ẏ) of the model alone leaves (a
-    spurious modal force of ~1 m/s² times h at the maneuver's peak).  The axial load of the
-    rotating, axially accelerated arm adds the geometric stiffness
-
-        K_g = θ̇1² ∫ ½ρ(L² − x²) Ψ'Ψ'ᵀ dx − (ÿ sin θ1) ∫ ρ(L − x) Ψ'Ψ'ᵀ dx
-
-    (centrifugal tension, and the compression of a root accelerating along the arm).  The
-    articulated model's counterparts (the forearm on a moving, rotating elbow) are not
-    derived here: it gets none (stated in docs/cart_arm.md).
-    """
-
-    def __init__(self, model: CartArmModel) -> None:
-        arm = model.arms[0]
-        x, wq = np.polynomial.legendre.leggauss(24)
-        length = arm.length_m
-        x = 0.5 * length * (x + 1.0)
-        wq = 0.5 * length * wq
-        d1 = arm.shapes(x, derivative=1).T  # (n_modes, len(x))
-        rho = arm.mass_per_length_kg_m
-        self.k_centrifugal = (d1 * (wq * 0.5 * rho * (length**2 - x**2))) @ d1.T
-        self.k_axial = (d1 * (wq * rho * (length - x))) @ d1.T
-        self.h = np.asarray(arm.h_kg, dtype=float)
-        self.m = np.asarray(arm.m_kg, dtype=float)
-        self.flex = model.flex_slice(0)
-        self.n = model.n
-
-    def __call__(self, xi: np.ndarray, xd: np.ndarray, acc_y: float) -> tuple[np.ndarray, np.ndarray]:
-        """(ΔM (n, n), Δf (n)) at (ξ, ξ̇) with the cart acceleration ``acc_y`` (m/s²), one arm."""
-        s = self.flex
-        q, qd = xi[s], xd[s]
-        th, yd, thd = xi[1], xd[0], xd[1]
-        sn, cs = math.sin(th), math.cos(th)
-        hq, hqd = float(self.h @ q), float(self.h @ qd)
-        mq = self.m @ q
-        dm = np.zeros((self.n, self.n))
-        dm[0, 1] = dm[1, 0] = -sn * hq
-        dm[1, 1] = float(q @ mq)
-        df = np.zeros(self.n)
-        df[0] = thd * thd * cs * hq + thd * sn * hqd
-        df[1] = yd * sn * hqd - 2.0 * thd * float(qd @ mq)
-        k_g = thd * thd * self.k_centrifugal - acc_y * sn * self.k_axial
-        df[s] = -yd * thd * sn * self.h + thd * thd * mq - k_g @ q
-        return dm, df
-
-
-class ExactKinetic:
-    """The q-dependent part of the kinetic energy that eq. 12's M̄(ξ) leaves out, by quadrature.
-
-    Each arm's points in the world (seed 004 Fig. 1, the model's coordinates: θ2 from arm 1's
-    rigid axis)::
-
-        r1(x) = y e_y + x e1 + w1(x) n1,            e1 = (cos θ1, sin θ1)
-        r2(s) = r1(L) + s e2 + w2(s) n2,            e2 at θ1 + θ2
-
-    with w = Ψᵀq, so ṙ = J(ξ) ξ̇ and M(ξ) = Σ ρ w_k J_kᵀJ_k (Gauss-Legendre) plus the elbow
-    mass.  :meth:`__call__` returns ΔM = M(ξ) − M(ξ with q = 0) and its Lagrange force
-    Δf = ½ ξ̇ᵀ ∂ΔM/∂ξ ξ̇ − (∂ΔM/∂ξ · ξ̇) ξ̇, the derivatives by central differences.  For one arm
-    this is :class:`LargeMotionTerms`' kinetic part, derived independently (a test).  No
-    geometric stiffness (the articulated arms' axial loads are not derived here).
-    """
-
-    def __init__(self, model: CartArmModel, elbow_mass_kg: float = 0.0, points: int = 16) -> None:
-        x, w = np.polynomial.legendre.leggauss(points)
-        self.model = model
-        self.n = model.n
-        self.arms = []
-        for i, arm in enumerate(model.arms):
-            length = arm.length_m
-            xs = 0.5 * length * (x + 1.0)
-            self.arms.append((xs, 0.5 * length * w * arm.mass_per_length_kg_m, arm.shapes(xs).T,
-                              np.asarray(arm.tip, dtype=float), model.flex_slice(i), length))
-        self.elbow_mass_kg = float(elbow_mass_kg)
-
-    def mass(self, xi: np.ndarray) -> np.ndarray:
-        """M(ξ) of the arms (and the elbow mass) (SI)."""
-        n = self.n
-        th1 = xi[1]
-        e1 = np.array([math.cos(th1), math.sin(th1)])
-        n1 = np.array([-e1[1], e1[0]])
-        xs, wr, psi, tip, s1, length = self.arms[0]
-        q1 = xi[s1]
-        w1 = psi.T @ q1  # (points,)
-        jac = np.zeros((len(xs), 2, n))
-        jac[:, :, 0] = (0.0, 1.0)
-        jac[:, :, 1] = xs[:, None] * n1 - w1[:, None] * e1
-        jac[:, :, s1] = psi.T[:, None, :] * n1[None, :, None]
-        flat = jac.reshape(-1, n)
-        m = (flat * np.repeat(wr, 2)[:, None]).T @ flat
-        # The elbow: r1(L).
-        w1l = float(tip @ q1)
-        je = np.zeros((2, n))
-        je[:, 0] = (0.0, 1.0)
-        je[:, 1] = length * n1 - w1l * e1
-        je[:, s1] = np.outer(n1, tip)
-        if self.elbow_mass_kg:
-            m += self.elbow_mass_kg * je.T @ je
-        if len(self.arms) > 1:
-            a2 = th1 + xi[2]
-            e2 = np.array([math.cos(a2), math.sin(a2)])
-            n2 = np.array([-e2[1], e2[0]])
-            xs2, wr2, psi2, _, s2, _ = self.arms[1]
-            w2 = psi2.T @ xi[s2]
-            j2 = np.repeat(je[None], len(xs2), axis=0)
-            rot = xs2[:, None] * n2 - w2[:, None] * e2
-            j2[:, :, 1] += rot
-            j2[:, :, 2] += rot
-            j2[:, :, s2] += psi2.T[:, None, :] * n2[None, :, None]
-            flat = j2.reshape(-1, n)
-            m += (flat * np.repeat(wr2, 2)[:, None]).T @ flat
-        return m
-
-    def delta_mass(self, xi: np.ndarray) -> np.ndarray:
-        rigid = xi.copy()
-        rigid[self.model.n_rigid:] = 0.0
-        return self.mass(xi) - self.mass(rigid)
-
-    def __call__(self, xi: np.ndarray, xd: np.ndarray, acc_y: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
-        """(ΔM (n, n), Δf (n)) at (ξ, ξ̇); ``acc_y`` unused (no geometric stiffness)."""
-        dm = self.delta_mass(xi)
-        h = 1e-6
-        force = np.zeros(self.n)
-        mdot = np.zeros((self.n, self.n))
-        for k in range(1, self.n):  # y does not enter M
-            e = np.zeros(self.n)
-            e[k] = h
-            d = (self.delta_mass(xi + e) - self.delta_mass(xi - e)) / (2.0 * h)
-            force[k] += 0.5 * float(xd @ d @ xd)
-            mdot += d * xd[k]
-        return dm, force - mdot @ xd
 
 
 @dataclass(frozen=True, eq=False)
@@ -357,9 +219,8 @@ def shaped_reference(model: CartArmModel, start, target, *, blend_s: float, shap
     large_motion : bool
         Add what the model leaves out: :class:`LargeMotionTerms` (one arm) or
         :class:`ExactKinetic` (articulated; ``elbow_mass_kg`` its elbow mass).  None
-        (default): one arm only; the articulated's :class:`ExactKinetic` costs
-        2-4 ms an evaluation (finite differences of a quadrature), minutes per
-        reference, so it is not the default.
+        (default): True.  Without them the articulated plant's tips leave the
+        reference by ~10 % of their 0.2-0.27 m peaks (docs/cart_arm.md).
     """
     from scipy.integrate import solve_ivp
 
@@ -379,7 +240,7 @@ def shaped_reference(model: CartArmModel, start, target, *, blend_s: float, shap
     bumps = _Bumps(2 * nq, end)
     lhs_b = -model.b
     if large_motion is None:
-        large_motion = not model.articulated
+        large_motion = True
     if not large_motion:
         extra = None
     elif model.articulated:
@@ -394,7 +255,7 @@ def shaped_reference(model: CartArmModel, start, target, *, blend_s: float, shap
         m = model.mass_matrix(xi)
         f = model.nonlinear_force(xi, xd)
         if extra is not None:
-            dm, df = extra(xi, xd, float(acc[0]))
+            dm, df = extra(xi, xd, acc if model.articulated else float(acc[0]))
             m = m + dm
             f = f + df
         rhs = -m[:, :nr] @ acc - model.c_bar @ xd - model.k @ xi + f
@@ -418,9 +279,14 @@ def shaped_reference(model: CartArmModel, start, target, *, blend_s: float, shap
             e[j] = h
             jac[:, j] = (final_state(e).y[:, -1] - r0) / h
         c = np.linalg.solve(jac, -r0)
-        # One Newton step more with the same Jacobian: the geometric stiffness (∝ ÿ q) makes the
-        # one-arm residual only nearly affine in c (0.36 mm left after the first solve).
-        c = c - np.linalg.solve(jac, final_state(c).y[:, -1])
+        # Newton steps more with the same Jacobian: the geometric stiffness (∝ ÿ q, and the forearm's
+        # pull) makes the residual only nearly affine in c (one arm: 0.36 mm left after the first
+        # solve; articulated, 0.9 mm of forearm tip after the second).
+        for _ in range(1 if not model.articulated else 3):
+            r = final_state(c).y[:, -1]
+            if np.max(np.abs(r[:nq])) < 1e-7:
+                break
+            c = c - np.linalg.solve(jac, r)
     grid = np.arange(0.0, end + 0.5 * grid_s, grid_s)
     grid[-1] = min(grid[-1], end)
     out = final_state(c, t_eval=grid)
