@@ -16,7 +16,7 @@ import mujoco
 import numpy as np
 import pytest
 
-from systems.kuka.controllers.vdc.controller import inverse_dynamics
+from systems.kuka.controllers.vdc.wiring import inverse_dynamics
 from systems.kuka.controllers.vdc.kinematics import KukaKinematics
 from systems.kuka.model import mjcf
 from systems.kuka.params import KukaParams
@@ -87,7 +87,7 @@ def _controller(exact):
 def test_adapted_parameter_table():
     """Remark 4.2's 13 × 6 + 4 × 6 = 102 of the arm, plus θ_O (13, eq. 13) and θ_m (3, eq. 14); the plant's
     values inside every bound, the perturbed priors too."""
-    c = _controller(exact=True)
+    c = _controller(exact=True).wiring  # the controller is vdc.assembly.GraphVDC running KukaWiring
     ad = c.adapter
     names = ad.names
     assert sum(n.startswith("link") for n in names) == 78 and sum(n.startswith("joint") for n in names) == 24
@@ -98,7 +98,7 @@ def test_adapted_parameter_table():
     assert np.allclose(ad.block("link2"), c.kin.link_thetas[1])
     d = KukaParams().drives[3]
     assert np.allclose(ad.block("joint4"), [d.armature_kg_m2, d.coulomb_nm, d.viscous_nm_s_rad, d.offset_nm])
-    rough = _controller(exact=False).adapter
+    rough = _controller(exact=False).wiring.adapter
     assert np.all((rough.lower <= rough.values) & (rough.values <= rough.upper))
     assert np.all((rough.lower <= exact) & (exact <= rough.upper))  # the truth stays reachable
     assert not np.allclose(rough.values, exact)

@@ -62,12 +62,12 @@ def test_coulomb_sign_follows_the_desired_motion_while_it_moves_and_the_required
     ctrl = build(KukaParams(), KukaTask(Q0), GAIN_SETS["fig3"])
     v_s = np.array(GAIN_SETS["fig3"].coulomb_velocity_rad_s)
     qd_r = np.array([0.01, -0.02, 0.0, 0.05, -0.001, 0.2])
-    ctrl._qd_d = np.zeros(6)  # at rest: the required rate's sign alone
-    assert np.allclose(ctrl._coulomb(np.zeros(6), qd_r), np.tanh(qd_r / v_s), rtol=0, atol=1e-15)
-    ctrl._qd_d = np.array([1.0, -1.0, 1.0, -1.0, 1.0, -1.0])  # 100 v_d: the desired direction, whatever q̇_r says
-    assert np.allclose(ctrl._coulomb(np.zeros(6), qd_r), np.sign(ctrl._qd_d), rtol=0, atol=1e-12)
-    ctrl._qd_d = np.full(6, 0.01)  # one v_d: tanh(1) + (1 − tanh(1)) s_r, between s_r and 1
-    got = ctrl._coulomb(np.zeros(6), qd_r)
+    ctrl.wiring._qd_d = np.zeros(6)  # at rest: the required rate's sign alone
+    assert np.allclose(ctrl.wiring._coulomb(np.zeros(6), qd_r), np.tanh(qd_r / v_s), rtol=0, atol=1e-15)
+    ctrl.wiring._qd_d = np.array([1.0, -1.0, 1.0, -1.0, 1.0, -1.0])  # 100 v_d: the desired direction
+    assert np.allclose(ctrl.wiring._coulomb(np.zeros(6), qd_r), np.sign(ctrl.wiring._qd_d), rtol=0, atol=1e-12)
+    ctrl.wiring._qd_d = np.full(6, 0.01)  # one v_d: tanh(1) + (1 − tanh(1)) s_r, between s_r and 1
+    got = ctrl.wiring._coulomb(np.zeros(6), qd_r)
     assert np.all(got <= 1.0) and np.all(got >= np.tanh(1.0) - (1 - np.tanh(1.0)))
     assert np.allclose(got, math.tanh(1.0) + (1 - math.tanh(1.0)) * np.tanh(qd_r / v_s))
     with pytest.raises(ValueError, match="coulomb_desired_velocity_rad_s must be a finite number >= 0"):

@@ -5,8 +5,10 @@ The arm is a :class:`vdc.graph.Graph` (:mod:`.graph`): six
 cutting point C at the wrist sensor, the end-effector as a
 :class:`~vdc.subsystems.rigid_object.RigidObject` (eq. 1-14) and the contact cut to
 the plate; frames and exact parameter vectors in :mod:`.kinematics`, gains in
-:mod:`.settings`, the two-rate sample in :mod:`.controller`.  :func:`build` is the
-factory the system's controller dispatch calls.  No MuJoCo import.
+:mod:`.settings`.  The controller is :class:`vdc.assembly.GraphVDC` running
+:class:`.wiring.KukaWiring` (the hooks that name the arm's sensors, drives and task,
+the two-rate sample, the body laws); :func:`build` is the factory the system's
+controller dispatch calls.  No MuJoCo import.
 
 How the paper's equations are read (seed 002 numbers)
 -----------------------------------------------------
@@ -60,7 +62,8 @@ __all__ = ["GAIN_SETS", "VDCSettings", "build"]
 
 
 def build(params, task, settings=None, *, exact_model: bool = True, adapt: bool = True):
-    """The VDC controller (``scenarios.protocols.Controller``) for ``params`` and ``task``.
+    """The VDC controller (``scenarios.protocols.Controller``: a :class:`vdc.assembly.GraphVDC`) for ``params``
+    and ``task``.
 
     Parameters
     ----------
@@ -69,16 +72,16 @@ def build(params, task, settings=None, *, exact_model: bool = True, adapt: bool 
     settings : VDCSettings, optional
         Default ``GAIN_SETS["fig3"]``.
     exact_model : bool, keyword-only
-        Priors equal to the plant's parameters (True) or perturbed (False; :class:`.controller.KukaVDC`).
+        Priors equal to the plant's parameters (True) or perturbed (False; :class:`.wiring.KukaWiring`).
     adapt : bool, keyword-only
         Parameter adaptation on (True) or the estimates held at their priors.
     """
-    from systems.kuka.controllers.vdc.controller import KukaVDC
+    from systems.kuka.controllers.vdc.wiring import build_graph_vdc
     from systems.kuka.params import spring_torque_nm
 
     if settings is None:
         settings = GAIN_SETS["fig3"]
     if not isinstance(settings, VDCSettings):
         raise ValueError(f"settings must be a VDCSettings, got {type(settings).__name__}")
-    return KukaVDC(params, task, settings, exact_model=exact_model, adapt=adapt,
-                   spring_torque=lambda q2: spring_torque_nm(params, q2))
+    return build_graph_vdc(params, task, settings, exact_model=exact_model, adapt=adapt,
+                           spring_torque=lambda q2: spring_torque_nm(params, q2))
