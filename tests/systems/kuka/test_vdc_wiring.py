@@ -39,3 +39,34 @@ def test_kuka_vpf_sum_on_every_dynamics_sample(monkeypatch):
     assert len(worst) >= 150 and len({id(p) for p in seen}) == len(worst)  # 1.5 s at 100 Hz, a fresh pass each
     assert max(big) > 1e-4, max(big)  # the net power is not zero: the two sides are not trivially equal
     assert max(worst) < 5e-14, max(worst)  # measured 1.25e-14
+
+
+def test_400hz_feedback_split_equals_the_graphs_one_pass(monkeypatch):
+    """Between dynamics samples the joint moments are the held feed-forward ones plus those of the fresh
+    feedback (vdc.multirate.split_torques, two passes added: the backward pass is linear); GraphVDC's own
+    required pass of the same net forces (held Y θ̂ + fresh K (V_r − V)) at every 400 Hz sample is the
+    independent one-pass result.  kuka-force-regulation, 1 s: 400 samples, 300 of them between dynamics
+    samples."""
+    import numpy as np
+
+    from systems.kuka.controllers.vdc.wiring import KukaWiring
+    from vdc import multirate as mr
+
+    errors, sizes = {True: [], False: []}, []
+    actuate = KukaWiring.actuate
+
+    def checked(self, st, forces):
+        command = actuate(self, st, forces)
+        one = np.array([forces.extras[f"link{k}"]["joint"] for k in range(1, 7)])
+        split = mr.split_torques(st.u, st.tau_ff, st.nets_fb, self.kin.u_b6_o @ (self._k_o @ (st.x_r - st.x)))
+        errors[st.slow].append(float(np.abs(one - split).max()))
+        sizes.append(float(np.abs(one).max()))
+        return command
+
+    monkeypatch.setattr(KukaWiring, "actuate", checked)
+    r = run(RunConfig("kuka-force-regulation", write=False, record=False, duration_s=1.0))
+    assert r.metrics["finite"]
+    assert len(errors[False]) >= 300 and len(errors[True]) >= 100
+    assert min(sizes) > 10.0  # N m: the moments carry the arm's weight (measured 194 N m at least)
+    assert max(errors[False]) < 5e-13, max(errors[False])  # measured 8.5e-14 N m (dynamics samples: 5.7e-14)
+    assert max(errors[True]) < 5e-13, max(errors[True])
