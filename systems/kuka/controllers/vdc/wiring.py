@@ -421,4 +421,6 @@ class KukaWiring:
 def build_graph_vdc(params, task, settings, *, exact_model=True, adapt=True, spring_torque=None) -> GraphVDC:
     """:class:`vdc.assembly.GraphVDC` running :class:`KukaWiring` at the 400 Hz control period."""
     wiring = KukaWiring(params, task, settings, exact_model=exact_model, adapt=adapt, spring_torque=spring_torque)
-    return GraphVDC(wiring, sample_time_s=float(params.control_period_s))
+    ctrl = GraphVDC(wiring, sample_time_s=float(params.control_period_s))
+    ctrl.settings = settings  # what systems.kuka.metrics reads off the controller (A_f: the incline's force deficit)
+    return ctrl
