@@ -15,7 +15,7 @@ numeric environment: the residual at the start point and a small SVD (the
 eigensolver and the trust-region's linear algebra; another BLAS/LAPACK kernel
 gives other bits and so another entry, never a stale one).
 
-Where the entries live: ``$FLEXBOOM_CACHE_DIR`` if set, else
+Where the entries live: ``$FLEXBOOM_CACHE_DIR/solve_cache`` if set, else
 ``__pycache__/solve_cache`` beside this module (where numba keeps its cache
 of the project's kernels), else ``~/.cache/flexboom/solve_cache``.  An entry
 is written whole (a temporary file renamed into place) or not at all; a
@@ -34,17 +34,17 @@ from pathlib import Path
 
 import numpy as np
 
-__all__ = ["cache_dir", "least_squares_cached"]
+__all__ = ["cache_dir", "least_squares_cached", "project_cache_dir"]
 
 _ENV = "FLEXBOOM_CACHE_DIR"
 
 
-def cache_dir() -> Path | None:
-    """The first writable directory of ``$FLEXBOOM_CACHE_DIR``, ``__pycache__/solve_cache`` beside this
-    module and ``~/.cache/flexboom/solve_cache``; None where none is."""
-    candidates = [Path(os.environ[_ENV])] if os.environ.get(_ENV) else []
-    candidates += [Path(__file__).resolve().parent / "__pycache__" / "solve_cache",
-                   Path.home() / ".cache" / "flexboom" / "solve_cache"]
+def project_cache_dir(name: str, beside: str | os.PathLike) -> Path | None:
+    """The project's cache folder ``name``: the first that can be written of ``$FLEXBOOM_CACHE_DIR/name``
+    (where set), ``__pycache__/name`` in the folder of ``beside`` (a module's file, as numba keeps its
+    cache) and ``~/.cache/flexboom/name``; None where none can."""
+    candidates = [Path(os.environ[_ENV]) / name] if os.environ.get(_ENV) else []
+    candidates += [Path(beside).resolve().parent / "__pycache__" / name, Path.home() / ".cache" / "flexboom" / name]
     for path in candidates:
         try:
             path.mkdir(parents=True, exist_ok=True)
@@ -53,6 +53,11 @@ def cache_dir() -> Path | None:
         if os.access(path, os.W_OK):
             return path
     return None
+
+
+def cache_dir() -> Path | None:
+    """Where the solves are kept (:func:`project_cache_dir` ``solve_cache``)."""
+    return project_cache_dir("solve_cache", __file__)
 
 
 def _probe_svd() -> np.ndarray:

@@ -65,17 +65,9 @@ def source_hash() -> str:
 def _marker_dir() -> Path | None:
     """``$FLEXBOOM_CACHE_DIR/first_run`` if set, else ``__pycache__/first_run`` beside this module, else
     ``~/.cache/flexboom/first_run``: the first that can be written."""
-    candidates = [Path(os.environ["FLEXBOOM_CACHE_DIR"]) / "first_run"] if os.environ.get("FLEXBOOM_CACHE_DIR") else []
-    candidates += [Path(__file__).resolve().parent / "__pycache__" / "first_run",
-                   Path.home() / ".cache" / "flexboom" / "first_run"]
-    for path in candidates:
-        try:
-            path.mkdir(parents=True, exist_ok=True)
-        except OSError:
-            continue
-        if os.access(path, os.W_OK):
-            return path
-    return None
+    from mjcf.solve_cache import project_cache_dir
+
+    return project_cache_dir("first_run", __file__)
 
 
 def marker_path(system: str, controller: str) -> Path | None:

@@ -247,7 +247,7 @@ def kernel_functions(w: KernelWiring, compiled: bool | str = False):
     if not compiled:
         return mod.graph_step, mod.graph_tail, False, None
     if not jit.available():
-        why = jit.unavailable_reason()
+        why = jit.unavailable_reason() or "numba is not available"
         if compiled is True:
             raise ValueError(f"compiled=True, but the compiled step cannot run: {why}")
         return mod.graph_step, mod.graph_tail, False, why

@@ -21,7 +21,7 @@ def _problem(scale):
 @pytest.fixture
 def where(tmp_path, monkeypatch):
     monkeypatch.setenv("FLEXBOOM_CACHE_DIR", str(tmp_path))
-    return tmp_path
+    return tmp_path / "solve_cache"
 
 
 def test_the_second_call_reads_the_first_calls_solution(where, monkeypatch):
