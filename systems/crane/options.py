@@ -69,9 +69,10 @@ class ContactOptions:
         fixed nominal controller.
     estimate_friction : bool
         Subtract the friction model from the pressure forces in eq. 15.
-    estimate : {"eq15", "stick_hold"}
-        The contact-force estimate: eq. 15 (the paper's) or the friction-aware stick-hold
-        estimate (:mod:`systems.crane.controllers.vdc.estimate`).
+    estimate : {"stick_hold", "eq15"}
+        The contact-force estimate: the friction-aware stick-hold estimate (default, issue 25:
+        :mod:`systems.crane.controllers.vdc.estimate`) or the paper's eq. 15 as printed
+        (``estimate=eq15``; with ``estimate_friction`` eq. 15 minus the sliding friction model).
     model : {"exact", "nominal"}
         The controller's model of the crane: the plant's own parameters, or
         the nominal model of :func:`systems.crane.params.nominal_model`
@@ -85,7 +86,7 @@ class ContactOptions:
     sensor_noise_scale: float = 1.0
     adapt: bool = True
     estimate_friction: bool = False
-    estimate: str = "eq15"
+    estimate: str = "stick_hold"
     model: str = "exact"
 
     def __post_init__(self) -> None:
@@ -110,7 +111,7 @@ class FreeMotionOptions:
     travel_s: float = 5.0
     sensor_noise_scale: float = 1.0
     adapt: bool = True
-    estimate: str = "eq15"
+    estimate: str = "stick_hold"
     model: str = "exact"
 
     def __post_init__(self) -> None:

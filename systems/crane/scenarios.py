@@ -31,7 +31,7 @@ PLATE_X_M = 2.75
 
 def _build(config, task: CraneTask, duration_s: float, *, plate: bool, gap_m: float = 0.001,
            friction: float | None = None, noise: float = 1.0, adapt: bool = True,
-           estimate_friction: bool = False, estimate: str = "eq15", model: str = "exact") -> Setup:
+           estimate_friction: bool = False, estimate: str = "stick_hold", model: str = "exact") -> Setup:
     from hydraulics import HydraulicActuator
     from systems.crane.model import CranePlantConfig, build_crane
     from systems.crane.controllers import make_controller
@@ -55,7 +55,7 @@ def _build(config, task: CraneTask, duration_s: float, *, plate: bool, gap_m: fl
     settings = dataclasses.replace(settings, adapt_rigid=settings.adapt_rigid and adapt,
                                    adapt_cylinders=settings.adapt_cylinders and adapt,
                                    estimate_friction=settings.estimate_friction or estimate_friction,
-                                   estimate_mode=estimate if estimate != "eq15" else settings.estimate_mode)
+                                   estimate_mode=estimate)  # the run option decides: eq15 or stick_hold
     believed = params if model == "exact" else nominal_model(params)
     controller, info = make_controller(config.controller, believed, task, settings, sample_time_s=CRANE_SAMPLE_TIME_S)
     info = {**info, "controller_model": model, "ramp_s": task.ramp_down[1] - task.ramp_down[0] if task.contact else None, "f_max_n": task.f_max_n if task.contact else 0.0, "start_xy_m": list(START_XY_M),

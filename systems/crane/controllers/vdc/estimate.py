@@ -15,12 +15,25 @@ friction-compensated eq. 15.  Per sample (Δt):
     f̂  = f̂⁻ + w Δt/τ (f_meas − f̂⁻)    (f_meas: eq. 15 with the sliding friction model removed)
 
 No MuJoCo, no plant state: the encoders' foot Y and piston rates and the pressure estimate only.
+
+With ``trust="presliding"`` (default) f_meas is eq. 15 minus the *whole* friction model, its
+presliding branch included (:class:`PistonFriction`: the elastic-plastic presliding contact of the
+project's friction model, :func:`hydraulics.friction.plant_friction_n`, whose deflection y follows
+the encoders' piston stroke and is clipped at ±z_ss), and w = Π_k s_k with s_k = 1 once piston k has
+slipped (|y_k| reached z_ss) since the start: before that y_k's offset, and so the stuck piston's
+force anywhere in ±k_f, is unknown; after it y_k is tracked to the encoders' µm.  Why: while the
+pistons creep (0.3-1 mm/s in the down ramp) the friction is the 1.6 kN break-away force, of which
+the sliding part weighted by 1 − 𝓛 is only a fraction; the rest (≈ 280 N at the foot, the lift
+and jib reflections 0.10 and 0.07 N/N) biased the speed-weighted estimate (``trust="speed"``, the
+first version) before touch-down and through the whole down ramp.
 """
 
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+
+from hydraulics.friction import FrictionParams, friction_vector, plant_friction_n
 
 
 @dataclass(frozen=True)
@@ -29,6 +42,10 @@ class StickHoldGains:
 
     Attributes
     ----------
+    trust : {"presliding", "speed"}
+        When a sample may pull the estimate: "presliding" (default): f_meas minus the whole friction
+        model (:class:`PistonFriction`), weight 1 once both pistons have slipped; "speed": f_meas
+        minus the sliding part only, weight Π min(1, |ẋ_k|/v_slide)² (the first version).
     env_stiffness_n_per_m : float
         k_e, 2.25e5 N/m: seed 001's best linear fit of its environment (Sec. VI-B, Fig. 9)
         (used as given only with ``use_model_law=False``).
@@ -54,12 +71,15 @@ class StickHoldGains:
     """
 
     env_stiffness_n_per_m: float = 2.25e5
+    trust: str = "presliding"
     slide_speed_m_s: float = 1e-3
     time_constant_s: float = 0.01
     env_k3_n_per_m3: float = 0.0
     use_model_law: bool = True
 
     def __post_init__(self) -> None:
+        if self.trust not in ("presliding", "speed"):
+            raise ValueError(f"StickHoldGains.trust must be 'presliding' or 'speed', got {self.trust!r}")
         for name in ("env_stiffness_n_per_m", "slide_speed_m_s", "time_constant_s"):
             v = getattr(self, name)
             if isinstance(v, bool) or not (isinstance(v, (int, float)) and math.isfinite(v) and v > 0.0):
@@ -101,9 +121,11 @@ class StickHoldEstimate:
         """Start at ``f_meas_n`` with the foot at ``y_m`` (m)."""
         self.value, self._y, self.weight = float(f_meas_n), float(y_m), 0.0
 
-    def step(self, f_meas_n: float, y_m: float, piston_speeds_m_s: tuple[float, ...], *, contact: bool) -> float:
+    def step(self, f_meas_n: float, y_m: float, piston_speeds_m_s: tuple[float, ...], *, contact: bool,
+             weight: float | None = None) -> float:
         """One sample: the friction-compensated eq. 15 value, the foot's Y (m), the piston rates (m/s) and
-        whether the task is in contact (δ_f = 1: in free space the held value is not moved by Δy)."""
+        whether the task is in contact (δ_f = 1: in free space the held value is not moved by Δy);
+        ``weight`` in [0, 1] replaces the speed weight (``trust="presliding"``)."""
         g = self.gains
         if self._y is None:
             self.reset(f_meas_n, y_m)
@@ -111,9 +133,50 @@ class StickHoldEstimate:
         if contact and f < 0.0:
             f = min(0.0, f + g.tangent_n_per_m(f) * (y_m - self._y))  # foot down (Δy < 0): more push
         self._y = float(y_m)
-        w = 1.0
-        for v in piston_speeds_m_s:
-            w *= min(1.0, abs(v) / g.slide_speed_m_s) ** 2
+        if weight is None:
+            w = 1.0
+            for v in piston_speeds_m_s:
+                w *= min(1.0, abs(v) / g.slide_speed_m_s) ** 2
+        else:
+            w = min(1.0, max(0.0, float(weight)))
         self.weight = w
         self.value = f + w * min(1.0, self.dt / g.time_constant_s) * (f_meas_n - f)
         return self.value
+
+
+class PistonFriction:
+    """One piston's friction as the project's friction model has it, from the encoders' stroke (N).
+
+    ``(1 − 𝓛) f_cf(z, ẋ) + 𝓛 k_f y/z_ss`` (eq. 5.125-5.126 with the elastic-plastic presliding
+    contact, :func:`hydraulics.friction.plant_friction_n`), with the controller's friction parameters;
+    y follows the measured stroke x, dy = dx, clipped at ±z_ss.  y starts at 0, which is wrong by
+    the unknown presliding deflection of a piston at rest: :attr:`slipped` turns true once |y|
+    reached z_ss (the contact slipped, so from there y is the true deflection to the stroke's
+    resolution).
+
+    Parameters
+    ----------
+    params : FrictionParams
+        The controller's model of the piston friction (N, m, s).
+    """
+
+    def __init__(self, params: FrictionParams) -> None:
+        self.fv = friction_vector(params)
+        self.z_ss = params.z_ss_m
+        self.y = 0.0
+        self.slipped = False
+        self._x: float | None = None
+
+    def reset(self, x_m: float) -> None:
+        """Start with the piston at stroke ``x_m`` (m), deflection unknown."""
+        self.y, self.slipped, self._x = 0.0, False, float(x_m)
+
+    def step(self, x_m: float, z_m: float, xdot_m_s: float, xdot_filtered_m_s: float) -> float:
+        """Friction (N, the sign of the motion) at stroke ``x_m`` (m); z, ẋ, x̃ as the cylinder law has them."""
+        if self._x is None:
+            self.reset(x_m)
+        self.y = min(self.z_ss, max(-self.z_ss, self.y + (float(x_m) - self._x)))
+        self._x = float(x_m)
+        if abs(self.y) >= self.z_ss:
+            self.slipped = True
+        return plant_friction_n(self.fv, z_m, self.y, xdot_m_s, xdot_filtered_m_s)

@@ -61,7 +61,7 @@ from vdc.filters import AlphaBetaFilter, FirstOrderLag
 from vdc.subsystems.contact import planar_hybrid_velocity
 from vdc.subsystems.cylinder import CylinderGains, CylinderLaw
 from vdc.subsystems.rigid_object import PlanarBodyLaw
-from systems.crane.controllers.vdc.estimate import StickHoldEstimate, StickHoldGains
+from systems.crane.controllers.vdc.estimate import PistonFriction, StickHoldEstimate, StickHoldGains
 from systems.crane.controllers.vdc.kinematics import CraneKinematics
 from systems.crane.measurements import CraneMeasurements
 from systems.crane.controllers.vdc.reference import CraneTask
@@ -111,8 +111,9 @@ class CraneVDCGains:
         Subtract the sliding part of the cylinders' friction model (Coulomb and
         viscous, weighted by 1 − 𝓛 of the previous sample) from f_c in eq. 15
         (the paper does not: "the piston friction ... comes into play").
-    estimate_mode : {"eq15", "stick_hold"}
-        The contact-force estimate φ: eq. 15 as printed (``estimate_friction`` aside), or
+    estimate_mode : {"stick_hold", "eq15"}
+        The contact-force estimate φ (the scenarios set it from ``--option estimate``, default
+        stick-hold, issue 25): eq. 15 as printed (``estimate_friction`` aside), or
         :class:`systems.crane.controllers.vdc.estimate.StickHoldEstimate` on eq. 15 minus the
         sliding friction (issue 25: held while the pistons stick, moved by the foot's
         displacement times the environment's stiffness).  ψ stays eq. 15's.
@@ -148,7 +149,7 @@ class CraneVDCGains:
     adapt_rigid: bool = True
     adapt_cylinders: bool = True
     estimate_friction: bool = False
-    estimate_mode: str = "eq15"
+    estimate_mode: str = "stick_hold"
     stick_hold: StickHoldGains = field(default_factory=StickHoldGains)
     estimate_model: str = "nominal"
     compute_vpf: bool = True
@@ -274,12 +275,14 @@ class CraneWiring:
             env = params.environment
             sh = dataclasses.replace(sh, env_stiffness_n_per_m=env.k1_n_per_m, env_k3_n_per_m3=env.k3_n_per_m3)
         self.stick = StickHoldEstimate(sh, sample_time_s=dt) if g.estimate_mode == "stick_hold" else None
+        self.piston_friction = tuple(PistonFriction(params.hydraulics.friction) for _ in range(2))
 
     # ------------------------------------------------------------------ eq. 15
     def _estimate(self, cfg: Configuration, meas: CraneMeasurements, *,
-                  friction: bool | None = None) -> tuple[float, float]:
+                  friction: bool | tuple[float, float] | None = None) -> tuple[float, float]:
         """Eq. 15: (ψ, φ) = J_x^{-T} (f_c − G(x_c)) in {C} (N); G(x_c) by the backward pass with every body's
-        net force its gravity term only (A F* = G_A)."""
+        net force its gravity term only (A F* = G_A).  ``friction``: subtract the sliding friction model
+        (True), nothing (False), the given piston frictions (N, a pair), or as the gains say (None)."""
         nominal = self.gains.estimate_model == "nominal"
         zero = (0.0, 0.0, 0.0)
         net = {name: pl.regressor_product(zero, 0.0, zero, pl.gravity_in_frame(cfg.frames[BODY_FRAMES[name]].phi),
@@ -288,7 +291,10 @@ class CraneWiring:
         g1, g2 = self._g = backward(cfg, net, zero, 0.0)["f_c"]
         cyl = self.params.hydraulics.cylinder
         f1, f2 = (cyl.piston_area_a_m2 * pa - cyl.piston_area_b_m2 * pb for pa, pb in zip(meas.p_a_pa, meas.p_b_pa))
-        if self.gains.estimate_friction if friction is None else friction:
+        if isinstance(friction, tuple):
+            f1 -= friction[0]
+            f2 -= friction[1]
+        elif self.gains.estimate_friction if friction is None else friction:
             f1 -= self.cylinders[0].last.get("f_fric_sliding", 0.0)
             f2 -= self.cylinders[1].last.get("f_fric_sliding", 0.0)
         return pl.solve2_transposed(self.kin.jacobian_x(meas.q1_rad, meas.q2_rad), (f1 - g1, f2 - g2))
@@ -304,6 +310,8 @@ class CraneWiring:
         psi, phi = self._estimate(Configuration.at(self.kin, meas.q1_rad, meas.q2_rad), meas)
         if self.stick is not None:
             self.stick.reset(phi, self._start[1])
+        for pf, x in zip(self.piston_friction, self.kin.strokes(meas.q1_rad, meas.q2_rad)):
+            pf.reset(x)
         self.phi_f.reset(phi)
         self.psi_f.reset(psi)
         self.phi_d_f.reset(self.task.at(0.0)[1])
@@ -318,10 +326,19 @@ class CraneWiring:
                        {f: fr.phi for f, fr in cfg.frames.items()})
         state.psi_m, state.phi_m = self._estimate(cfg, meas)
         if self.stick is not None:
-            _, phi_slide = self._estimate(cfg, meas, friction=True)
             lv = cfg.levers
-            state.phi_m = self.stick.step(phi_slide, self.kin.foot(*q)[1], (lv[0] * qd1, lv[1] * qd2),
-                                          contact=self.task.at(t_s)[0] > 0.5)
+            xdot = (lv[0] * qd1, lv[1] * qd2)
+            weight = None
+            if self.gains.stick_hold.trust == "presliding":
+                # z, x̃ of the cylinder laws are one sample old (they advance in actuate)
+                fr = tuple(pf.step(cfg.strokes[k], self.cylinders[k].z, xdot[k], self.cylinders[k].xf)
+                           for k, pf in enumerate(self.piston_friction))
+                _, phi_slide = self._estimate(cfg, meas, friction=fr)
+                weight = float(all(pf.slipped for pf in self.piston_friction))
+            else:
+                _, phi_slide = self._estimate(cfg, meas, friction=True)
+            state.phi_m = self.stick.step(phi_slide, self.kin.foot(*q)[1], xdot,
+                                          contact=self.task.at(t_s)[0] > 0.5, weight=weight)
         return state
 
     def require(self, t_s: float, s: _State) -> None:
