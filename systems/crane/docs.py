@@ -81,8 +81,9 @@ def friction_table() -> str:
     """The estimate's error, f_max = −8 kN and −2 kN: eq. 15, eq. 15 minus the sliding-friction model, stick-hold."""
     lines = ["| f_max | estimate | phase | estimate error max / RMS / mean (N) | max \\|f_ref − f\\| true (N) | "
              "true force at 9 s (N) |", "|---|---|---|---|---|---|"]
-    variants = (("f_p (eq. 15, the paper's)", {}), ("f_p − friction model (sliding part)", {"estimate_friction": True}),
-                ("stick-hold", {"estimate": "stick_hold"}))
+    variants = (("f_p (eq. 15, the paper's)", {"estimate": "eq15"}),
+                ("f_p − friction model (sliding part)", {"estimate": "eq15", "estimate_friction": True}),
+                ("stick-hold (default)", {}))
     for f in (-8000.0, -2000.0):
         for label, opts in variants:
             r = _run("crane-constrained-motion", f_max_n=f, **opts)
@@ -90,8 +91,8 @@ def friction_table() -> str:
                 lines.append(f"| {f:.0f} N | {label} | {phase.replace('_', ' ')} | {r[f'estimate_error_{phase}_max_n']:.0f} / "
                              f"{r[f'estimate_error_{phase}_rms_n']:.0f} / {r[f'estimate_error_{phase}_mean_n']:+.0f} | "
                              f"{r[f'max_force_error_true_{phase}_n']:.0f} | {r['final_force_true_n']:.0f} |")
-    free = {label: _run("crane-free-motion", **({"estimate": "stick_hold"} if "stick" in label else {}))
-            for label in ("eq. 15", "stick-hold")}
+    free = {label: _run("crane-free-motion", estimate=est) for label, est in (("eq. 15", "eq15"),
+                                                                              ("stick-hold", "stick_hold"))}
     lines.append("")
     lines.append("Free motion (no contact), the estimate's RMS / max: " + "; ".join(
         f"{k} {v['free_estimate_rms_n']:.0f} / {v['max_force_error_est_free_motion_n']:.0f} N" for k, v in free.items()) + ".")
@@ -154,12 +155,16 @@ Table II is given both with the true contact force (which the paper could
 not measure) and with the pressure-based estimate (what the paper's
 "measured contact force" is).  The geometry passes 0.10 N of lift-cylinder
 and 0.07-0.08 N of jib-cylinder friction to the foot per N (the paper's
-crane: "10 times, for example"); the estimate's remaining error is mostly
-that friction (a stuck piston holds up to its 1.6 kN break-away) and the
-transmitters' 0.1 % FS white noise, about 19 N RMS at the foot.  Options:
-`--option estimate_friction=true` (eq. 15 minus the sliding friction model),
-`--option estimate=stick_hold` (held while the pistons stick, moved by the
-foot's displacement on the Fig. 9 curve), `--option model=nominal`."""
+crane: "10 times, for example"), still enough to bias eq. 15 (a stuck
+piston holds up to its 1.6 kN break-away).  The default contact-force
+estimate is therefore the friction-aware stick-hold estimate
+(`systems/crane/controllers/vdc/estimate.py`, issue 25): eq. 15 minus the
+whole friction model, its presliding force tracked from the encoders'
+strokes, trusted once both pistons have slipped; held before that and moved
+by the foot's displacement on the Fig. 9 curve.  Options: `--option
+estimate=eq15` (the paper's eq. 15 as printed), with `--option
+estimate_friction=true` (eq. 15 minus the sliding friction model),
+`--option model=nominal`."""
 
 
 def section() -> str:
@@ -193,7 +198,7 @@ def seeds_table() -> str:
 
 
 def margins_table() -> str:
-    """The largest a_f and c_f multipliers free of limit cycles (seed 0, f_max −8 kN)."""
+    """The largest a_f and c_f multipliers free of limit cycles (seed 0, f_max −8 kN, the default estimate)."""
     from systems.crane.studies.table2 import margins_markdown
 
     return margins_markdown()

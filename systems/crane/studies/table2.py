@@ -52,9 +52,23 @@ def run_case(case: tuple) -> dict:
     return {"seed": seed, "estimate": estimate, "f_max_n": f_max, "a_f_x": ka, "c_f_x": kc, **m}
 
 
-def run_cases(cases: list, workers: int = 2) -> list[dict]:
+def run_free_case(case: tuple) -> dict:
+    """One crane-free-motion run: (seed, estimate[, overrides]) → metrics (the estimate's RMS with no contact)."""
+    from scenarios.runner import RunConfig, run
+    from systems.crane.controllers import default_settings
+
+    seed, estimate = case[:2]
+    settings = with_overrides(default_settings("vdc"), case[2] if len(case) > 2 else {})
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        m = run(RunConfig("crane-free-motion", write=False, record=False, seed=seed, settings=settings,
+                          options={"estimate": "eq15" if estimate == "sliding" else estimate})).metrics
+    return {"seed": seed, "estimate": estimate, **m}
+
+
+def run_cases(cases: list, workers: int = 2, fn=None) -> list[dict]:
     with ProcessPoolExecutor(max_workers=workers) as ex:
-        return list(ex.map(run_case, cases))
+        return list(ex.map(run_case if fn is None else fn, cases))
 
 
 def limit_cycles(r: dict) -> bool:
@@ -79,12 +93,15 @@ def table2_markdown(seeds=(0, 1, 2, 3), estimates=("eq15", "sliding", "stick_hol
                      f"{n_est} of 3 / {'yes' if tru[1] <= paper[1] else 'no'} | {r['max_x_error_mm']:.2f} | "
                      f"{r['valve_worst_window_rms_above_30hz_v']:.3f} | {r['final_force_true_n']:.0f} | {trk} |")
     lines.append("")
-    lines += summary_lines(rows)
+    free = run_cases([(s, e, dict(overrides or {})) for e in estimates if e != "sliding" for s in seeds],
+                     fn=run_free_case)
+    lines += summary_lines(rows, free)
     return "\n".join(lines)
 
 
-def summary_lines(rows: list[dict]) -> list[str]:
-    """Per estimate: how many of the 9 cells per seed are at or below the paper, the ranges over the seeds."""
+def summary_lines(rows: list[dict], free: list[dict] = ()) -> list[str]:
+    """Per estimate: how many of the 9 cells per seed are at or below the paper, the ranges over the seeds
+    (and the free-motion estimate RMS over the seeds of ``free``, crane-free-motion runs)."""
     out = []
     for est in dict.fromkeys(r["estimate"] for r in rows):
         rs = [r for r in rows if r["estimate"] == est]
@@ -104,12 +121,17 @@ def summary_lines(rows: list[dict]) -> list[str]:
                    f"{', '.join(f'{n} of 9' for n in per_seed.values())}; constrained motion (N) {cm}; "
                    f"max X error {max(r['max_x_error_mm'] for r in rs):.2f} mm; worst valve window "
                    f"{max(r['valve_worst_window_rms_above_30hz_v'] for r in rs):.3f} V; |f_true| at 9 s "
-                   f"{min(f9):.1f}-{max(f9):.1f} N ({sum(v < 50.0 for v in f9)} of {len(f9)} runs below 50 N).")
+                   f"{min(f9):.1f}-{max(f9):.1f} N ({sum(v < 50.0 for v in f9)} of {len(f9)} runs below 50 N)"
+                   + ("" if not (fr := [r["free_estimate_rms_n"] for r in free if r["estimate"] == est]) else
+                      f"; free motion (crane-free-motion, no contact): estimate {min(fr):.0f}-{max(fr):.0f} N RMS")
+                   + ".")
     return out
 
 
-def margins_markdown(multipliers=(1.0, 1.5, 2.0, 3.0)) -> str:
-    cases = [(0, "eq15", -8000.0, k, 1.0) for k in multipliers] + [(0, "eq15", -8000.0, 1.0, k) for k in multipliers[1:]]
+def margins_markdown(multipliers=(1.0, 1.5, 2.0, 3.0), estimate: str = "stick_hold") -> str:
+    """a_f and c_f multipliers at seed 0, f_max −8 kN, with ``estimate`` (default: the scenarios' default)."""
+    cases = [(0, estimate, -8000.0, k, 1.0) for k in multipliers] + [(0, estimate, -8000.0, 1.0, k)
+                                                                       for k in multipliers[1:]]
     rows = run_cases(cases)
     lines = ["| a_f × | c_f × | worst 0.1-s window > 30 Hz (V) | valve RMS > 10 Hz (V) | limit cycle | "
              "est. CM max error (N) |", "|---|---|---|---|---|---|"]

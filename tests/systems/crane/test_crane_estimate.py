@@ -65,3 +65,30 @@ def test_half_speed_pistons_weigh_a_quarter_each():
 def test_bad_gains_are_refused(name):
     with pytest.raises(ValueError, match=name):
         StickHoldGains(**{name: -1.0})
+
+
+def test_piston_friction_tracks_the_presliding_deflection_from_the_stroke():
+    """PistonFriction at standstill (𝓛 = 1): k_f y / z_ss with y the stroke's displacement clipped at ±z_ss,
+    by hand for the crane's friction (k_f = 1.6 kN, z_ss = 0.1 mm); slipped once |y| reached z_ss."""
+    from systems.crane.controllers.vdc.estimate import PistonFriction
+    from systems.crane.params import crane_friction
+
+    p = crane_friction()
+    assert (p.k_fp_n, p.k_fn_n, p.z_ss_m) == (1600.0, 1600.0, 1e-4)
+    pf = PistonFriction(p)
+    pf.reset(0.20)
+    got = []
+    for x in (0.20005, 0.20010, 0.20020, 0.20017, 0.20000):
+        got.append(pf.step(x, 0.0, 0.0, 0.0))
+        if x == 0.20005:
+            assert not pf.slipped  # 50 µm of 100: the stuck piston's offset is still unknown
+    assert pf.slipped
+    # +50 µm: 800 N; +100 µm: 1600 N (slips); +200 µm: still 1600 N; back 30 µm: y = 70 µm; back 200 µm: −100 µm
+    assert got == pytest.approx([800.0, 1600.0, 1600.0, 1120.0, -1600.0], rel=1e-9)
+
+
+def test_an_external_weight_replaces_the_speed_weight():
+    e = _est(time_constant_s=DT)
+    assert e.step(-1000.0, -0.56, (0.0, 0.0), contact=True, weight=1.0) == pytest.approx(-1000.0)
+    assert e.weight == 1.0
+    assert e.step(-5000.0, -0.56, (0.05, 0.05), contact=True, weight=0.0) == pytest.approx(-1000.0)

@@ -50,14 +50,20 @@ class StickHoldGains:
         k_e, 2.25e5 N/m: seed 001's best linear fit of its environment (Sec. VI-B, Fig. 9)
         (used as given only with ``use_model_law=False``).
     slide_speed_m_s : float
-        v_slide, 1e-3 m/s (CHOSEN): piston speed above which the friction model's sliding
+        v_slide, 1e-3 m/s (CHOSEN; ``trust="speed"`` only): piston speed above which the friction model's sliding
         part is trusted (the friction model's presliding bristles take ~1e-4 m, i.e. ~0.1 s
         at this speed).
     time_constant_s : float
-        τ, 0.01 s (CHOSEN): how fast a sliding measurement pulls the estimate (filters the
-        transmitters' noise as well).  Measured, seed 0, f_max −2 / −4 / −8 kN: with
-        (v_slide, τ) = (2e-3 m/s, 0.03 s) the constrained-motion maximum against the true force
-        was 348 / 384 / 401 N, with (1e-3, 0.03) 357 / 355 / 391 N, with (1e-3, 0.01)
+        τ, 0.03 s (CHOSEN): how fast a trusted measurement pulls the estimate (filters the
+        transmitters' noise as well).  Measured with ``trust="presliding"`` over seeds 0-3
+        (``python -m systems.crane.studies.table2 --estimate stick_hold --set
+        stick_hold.time_constant_s=...``), constrained-motion maximum against the true force at
+        f_max −2 / −4 / −8 kN: τ = 0.01 s 187-195 / 193-201 / 334-350 N (8 of 9 estimate cells
+        at or below the paper per seed), 0.03 s 181-188 / 187-194 / 323-333 N (9 of 9),
+        0.05 s 177-183 / 183-189 / 321-329 N (9 of 9); seed 0 at τ = 0.1 s: 499 N at −8 kN
+        (a slow estimate inside the force loop overshoots the jib's break-away), so 0.03 s keeps
+        a factor 3 from there.  With ``trust="speed"`` (first version, seed 0): (v_slide, τ) =
+        (2e-3 m/s, 0.03 s) 348 / 384 / 401 N, (1e-3, 0.03) 357 / 355 / 391 N, (1e-3, 0.01)
         350 / 341 / 267 N.
     env_k3_n_per_m3 : float
         k₃ of a stiffening law F = k_e d + k₃ d³ (N/m³); 0: the linear k_e.  With k₃ > 0 the
@@ -73,7 +79,7 @@ class StickHoldGains:
     env_stiffness_n_per_m: float = 2.25e5
     trust: str = "presliding"
     slide_speed_m_s: float = 1e-3
-    time_constant_s: float = 0.01
+    time_constant_s: float = 0.03
     env_k3_n_per_m3: float = 0.0
     use_model_law: bool = True
 
