@@ -59,7 +59,7 @@ SYSTEM = System(
           "crane:margins": lazy(_DOCS, "margins_table")},
     scene_name="Crane and plate (x-z plane, side view)",
     slow_docs={"crane:models": "tests/layout/test_slow_docs.py (slow): six 9-s runs",
-               "crane:seeds": "tests/layout/test_slow_docs.py (slow): 36 9-s runs",
+               "crane:seeds": "tests/layout/test_slow_docs.py (slow): 36 9-s and eight 7-s runs",
                "crane:margins": "tests/layout/test_slow_docs.py (slow): seven 9-s runs",
                "crane:friction": "tests/layout/test_slow_docs.py (slow): six 9-s and two 7-s runs"},
     linearizations=(
