@@ -60,6 +60,14 @@ def fig8(runs: list) -> object:
     return fig
 
 
+def _estimate_label(meta: dict) -> str:
+    """Legend of the estimate: which one the run used (metrics.json's ``estimate_mode``)."""
+    mode = meta.get("estimate_mode", "eq15")
+    if mode == "stick_hold":
+        return "estimate (stick-hold)"
+    return "estimate (eq. 15 − sliding friction)" if meta.get("estimate_friction") else "estimate (eq. 15)"
+
+
 def fig9(runs: list) -> object:
     """Contact force against plate deflection, with the environment law."""
     from systems.crane.params import EnvironmentParams
@@ -89,7 +97,7 @@ def fig11_12(runs: list) -> tuple[object, object]:
     f12, ax12 = plt.subplots(figsize=(7, 3.4))
     for ax, (meta, s) in zip(axes[:, 0], runs):
         ax.plot(s["t"], 1e-3 * s["f_ref"], "k--", lw=0.8, label="desired")
-        ax.plot(s["t"], 1e-3 * s["f_est"], lw=0.8, label="estimate (eq. 15)")
+        ax.plot(s["t"], 1e-3 * s["f_est"], lw=0.8, label=_estimate_label(meta))
         ax.plot(s["t"], 1e-3 * s["f_contact_true"], lw=0.6, label="true")
         ax.set_ylabel(f"f_max {1e-3 * meta['f_max_n']:g} kN\nforce [kN]")
         ax.legend(fontsize=7, loc="lower right")

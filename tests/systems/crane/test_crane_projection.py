@@ -9,11 +9,14 @@ import vdc.adaptation as adaptation
 from scenarios.runner import RunConfig, run
 from vdc.assembly import GraphVDC
 
-DURATION_S = 3.0
+#: The whole 2-s force ramp (ramp + 2 s).  With the default stick-hold estimate nothing reaches a bound in
+#: its first 3 s (measured 0 at a bound, 0 outside without the projection); over 4 s 3 and 3.  (With
+#: ``estimate=eq15`` 2 at a bound and 7 outside over 4 s.)
+DURATION_S = 4.0
 
 
 def _bounds_of_a_run(monkeypatch):
-    """(parameters outside their bounds, parameters at a bound, all) at the end of 3 s of the 2-s force ramp."""
+    """(parameters outside their bounds, parameters at a bound, all) at the end of the 2-s force ramp (4 s)."""
     adapters = {}
     reset = GraphVDC.reset
 
@@ -40,4 +43,4 @@ def test_projection_holds_parameters_that_the_plain_update_drives_out(monkeypatc
     with monkeypatch.context() as m:
         m.setattr(adaptation, "projection_step", lambda p, s, k, lo, hi, dt: p + dt * k * s)
         outside_free, _, _ = _bounds_of_a_run(m)
-    assert outside_free >= 4, outside_free  # measured 8 outside without the projection
+    assert outside_free >= 2, outside_free  # measured 3 outside without the projection
