@@ -182,3 +182,25 @@ def test_projection_identity_holds_on_a_controller_run():
         for pc in (0.5, 1.0, 1.5):
             assert projection_identity(pc, before, a.values[0], s, 10.0, 0.003) <= 1e-12
         assert 0.5 <= a.values[0] <= 1.5
+
+
+@pytest.mark.slow
+def test_table2_against_the_estimate_at_or_below_the_paper_in_every_cell_for_seeds_0_to_3():
+    """Issue 25's Table II target with the default stick-hold estimate (seeds 0-3, all 9 cells each), and the
+    −4 kN constrained-motion cell against the true force.  Measured (docs/crane.md "crane:seeds"): the
+    closest cell is −2 kN constrained motion, estimate 172-177 N against the paper's 178 N; true force at
+    −4 kN 187-194 N against 214 N.  (Against the true force −2 kN stays above, 181-188 N, and −8 kN
+    reaches 323-333 N against 331 N: stated there, not asserted.)"""
+    from systems.crane.studies.table2 import PAPER_TABLE2, PHASES, run_cases
+
+    rows = run_cases([(s, "stick_hold", f, 1.0, 1.0) for s in range(4) for f in PAPER_TABLE2])
+    above = [(r["seed"], r["f_max_n"], p, round(r[f"max_force_error_est_{p}_n"])) for r in rows
+             for p, paper in zip(PHASES, PAPER_TABLE2[r["f_max_n"]]) if r[f"max_force_error_est_{p}_n"] > paper]
+    assert not above, above
+    true_cm_4kn = [r["max_force_error_true_constrained_motion_n"] for r in rows if r["f_max_n"] == -4000.0]
+    assert max(true_cm_4kn) <= PAPER_TABLE2[-4000.0][1], true_cm_4kn
+    # and in every one of the 12 runs: unloaded at 9 s (measured 0.4-25.5 N), X error (7.57 mm at most),
+    # the worst 0.1-s valve window above 30 Hz (0.018 V at most)
+    assert max(abs(r["final_force_true_n"]) for r in rows) < 50.0
+    assert max(r["max_x_error_mm"] for r in rows) < 10.0
+    assert max(r["valve_worst_window_rms_above_30hz_v"] for r in rows) < 0.05
