@@ -545,7 +545,8 @@ def _run(args, parser: argparse.ArgumentParser) -> int:
         signum = getattr(exc, "signum", signal.SIGINT)
         print(f"interrupted ({signal.Signals(signum).name}) before simulating; nothing written", file=sys.stderr)
         return exit_code(signum)
-    if first_run is None and os.environ.get("NUMBA_DISABLE_JIT", "0") in ("", "0"):
+    if first_run is None and os.environ.get("NUMBA_DISABLE_JIT", "0") in ("", "0") and not os.environ.get(
+            "FLEXBOOM_PYTHON_KERNELS"):
         warmup.mark_compiled(system.name, controller)  # numba's cache now holds what this run compiled
     try:
         m = result.metrics

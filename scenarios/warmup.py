@@ -4,13 +4,16 @@ numba compiles a run's kernels the first time they are called and keeps them
 on disk (``cache=True``): the first ``python -m scenarios run`` of the boom on
 a fresh machine spends ~45 s of CPU compiling (about 20× the cached run),
 every later one loads them.  The interpreted path is the same functions run
-by Python, bit for bit (``tests/systems/boom/vdc/test_compiled_step.py``;
-``NUMBA_DISABLE_JIT``), ~4× slower than compiled but with nothing to build.
+by Python, bit for bit (``tests/systems/boom/vdc/test_compiled_step.py``),
+slower than compiled but with nothing to build.
 So the CLI's run (:func:`prepare`), where this code has not yet run compiled
 for this system and controller on this machine:
 
-1. runs the Python path (``NUMBA_DISABLE_JIT=1`` before numba is imported;
-   ``metrics.json``'s ``controller_step`` says ``python``);
+1. runs the large kernels of :mod:`vdc.jit` (a VDC's whole sample, ~45 s of
+   compiling for the boom's) as Python (``FLEXBOOM_PYTHON_KERNELS``;
+   ``metrics.json``'s ``controller_step`` says ``python (first run ...)``),
+   the small ones (the hydraulics, the plant's sub-steps, the CSV formatter:
+   a few seconds) compiled in the run as before;
 2. starts one detached background process, the same scenario for
    :data:`WARM_DURATION_S` compiled (:func:`start_warmup`), which fills
    numba's cache and then leaves the marker (:func:`mark_compiled`);
@@ -121,6 +124,7 @@ def start_warmup(path: Path, scenario: str, controller: str) -> int | None:
     env = dict(os.environ)
     env[ENV] = "compile"
     env.pop("NUMBA_DISABLE_JIT", None)
+    env.pop("FLEXBOOM_PYTHON_KERNELS", None)
     argv = [sys.executable, "-m", "scenarios", "run", scenario, "--controller", controller, "--duration",
             str(WARM_DURATION_S), "--no-record", "--no-progress", "--out", os.fspath(out)]
     try:  # what it printed, for when it leaves no marker
@@ -166,11 +170,13 @@ def prepare(system: str, scenario: str, controller: str) -> str | None:
     path = marker_path(system, controller)
     if path is None or path.exists():
         return None
-    os.environ["NUMBA_DISABLE_JIT"] = "1"
+    from vdc.jit import PYTHON_ENV
+
+    os.environ[PYTHON_ENV] = "1"
     busy = warming(path)
     if not busy and start_warmup(path, scenario, controller) is None:
-        return ("first run of this code on this machine: running the Python path (the same equations, "
-                "~4x slower); the background compile could not start, so the next run compiles")
-    return ("first run of this code on this machine: running the Python path (the same equations, ~4x slower) "
-            f"while numba compiles the kernels in the background{' (already started)' if busy else ''}; "
+        return ("first run of this code on this machine: the controller's kernel runs as Python (the same "
+                "equations); the background compile could not start, so the next run compiles")
+    return ("first run of this code on this machine: the controller's kernel runs as Python (the same equations) "
+            f"while numba compiles it in the background{' (already started)' if busy else ''}; "
             "the runs after it are compiled")

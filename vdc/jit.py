@@ -38,6 +38,7 @@ import dis
 import functools
 import hashlib
 import inspect
+import os
 import types
 from pathlib import Path
 
@@ -60,8 +61,15 @@ def available() -> bool:
     return unavailable_reason() is None
 
 
+#: Set by the CLI's first run on a machine (:mod:`scenarios.warmup`): this library's kernels (the large
+#: ones: a VDC's whole sample) run as Python while a background process compiles them.
+PYTHON_ENV = "FLEXBOOM_PYTHON_KERNELS"
+
+
 def unavailable_reason() -> str | None:
-    """Why the kernels run as Python (numba missing or disabled), or None."""
+    """Why the kernels run as Python (numba missing or disabled, or a first run), or None."""
+    if os.environ.get(PYTHON_ENV):
+        return "first run on this machine: compiled in the background (scenarios.warmup)"
     try:
         import numba
     except ImportError:

@@ -26,7 +26,9 @@ def fresh(tmp_path, monkeypatch):
     """A policy of ``python``, markers in ``tmp_path``, numba not yet imported, no process started."""
     monkeypatch.setenv("FLEXBOOM_CACHE_DIR", str(tmp_path))
     monkeypatch.setenv(warmup.ENV, "python")
-    monkeypatch.delenv("NUMBA_DISABLE_JIT", raising=False)
+    for name in ("NUMBA_DISABLE_JIT", "FLEXBOOM_PYTHON_KERNELS"):  # what prepare() sets is undone after the test
+        monkeypatch.setenv(name, "")
+        monkeypatch.delenv(name)
     monkeypatch.delitem(sys.modules, "numba", raising=False)
     started = []
     monkeypatch.setattr(warmup, "start_warmup", lambda path, scenario, controller: started.append(
@@ -37,8 +39,8 @@ def fresh(tmp_path, monkeypatch):
 def test_a_first_run_takes_the_python_path_and_starts_one_compile(fresh):
     tmp_path, started = fresh
     note = warmup.prepare("boom", "measurement1", "vdc")
-    assert "Python path" in note and "background" in note
-    assert os.environ["NUMBA_DISABLE_JIT"] == "1"
+    assert "runs as Python" in note and "background" in note
+    assert os.environ["FLEXBOOM_PYTHON_KERNELS"] == "1" and "NUMBA_DISABLE_JIT" not in os.environ
     (path, scenario, controller), = started
     assert (scenario, controller) == ("measurement1", "vdc")
     assert path.parent == tmp_path / "first_run" and path.name.startswith("boom-vdc-")
@@ -48,7 +50,7 @@ def test_a_marked_system_runs_compiled(fresh):
     tmp_path, started = fresh
     warmup.mark_compiled("boom", "vdc")
     assert warmup.prepare("boom", "measurement1", "vdc") is None
-    assert "NUMBA_DISABLE_JIT" not in os.environ and not started
+    assert "FLEXBOOM_PYTHON_KERNELS" not in os.environ and not started
     # another controller of the same system has not run compiled yet
     assert warmup.prepare("boom", "measurement1", "p") is not None
 
@@ -74,7 +76,7 @@ def test_a_dead_background_compile_is_started_again(fresh):
 def test_the_compile_policy_never_takes_the_python_path(fresh, monkeypatch, policy):
     monkeypatch.setenv(warmup.ENV, policy)
     assert warmup.prepare("boom", "measurement1", "vdc") is None
-    assert "NUMBA_DISABLE_JIT" not in os.environ
+    assert "FLEXBOOM_PYTHON_KERNELS" not in os.environ
 
 
 def test_a_bad_policy_is_named(fresh, monkeypatch):
@@ -108,6 +110,7 @@ def test_first_run_python_then_compiled_same_csv(tmp_path):
     env = dict(os.environ, NUMBA_CACHE_DIR=str(tmp_path / "numba"), FLEXBOOM_CACHE_DIR=str(tmp_path / "cache"))
     env[warmup.ENV] = "python"
     env.pop("NUMBA_DISABLE_JIT", None)
+    env.pop("FLEXBOOM_PYTHON_KERNELS", None)
     env["PYTHONPATH"] = str(ROOT)
 
     def run(out):
@@ -119,7 +122,7 @@ def test_first_run_python_then_compiled_same_csv(tmp_path):
 
     err, first = run("first")
     assert "first run of this code on this machine" in err
-    assert first["controller_step"].startswith("python")
+    assert first["controller_step"].startswith("python (first run")
     (pid_file,) = (tmp_path / "cache" / "first_run").glob("*.pid")
     marker = pid_file.with_suffix("")
     pid = int(pid_file.read_text())
