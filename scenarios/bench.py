@@ -561,7 +561,8 @@ def first_cli_run(scenario: str | None = None, controller: str | None = None, *,
         out["first_controller_step"] = timed("first", "python", "numba").get("controller_step")
         markers = Path(tmp) / "numba-markers" / "first_run"
         deadline = time.perf_counter() + timeout_s
-        while not any(p.suffix != ".pid" for p in markers.glob("*")):  # the background compile's marker
+        # the background compile's marker: the name of its pid file without ".pid"
+        while not any(p.with_suffix("").exists() for p in markers.glob("*.pid")):
             if time.perf_counter() > deadline:
                 raise RuntimeError(f"the background compile left no marker in {timeout_s:g} s")
             time.sleep(0.5)
