@@ -19,12 +19,12 @@ for this system and controller on this machine:
    numba's cache and then leaves the marker (:func:`mark_compiled`);
 
 and every later run finds the marker and runs compiled.  A compiled run that
-completes leaves the marker too.  The marker is keyed by the hash of the
-project's sources, numba's installation and ``NUMBA_CACHE_DIR``
-(:func:`marker_path`; the markers live in ``$FLEXBOOM_CACHE_DIR/first_run``
-or ``scenarios/__pycache__/first_run``): an edit of the code makes the next run a first run
-again (the kernels whose sources did not change still load from numba's
-cache in the background process).
+completes leaves the marker too.  The marker (:func:`marker_path`, in
+``$FLEXBOOM_CACHE_DIR/first_run`` or ``scenarios/__pycache__/first_run``;
+one per system, controller, numba installation and ``NUMBA_CACHE_DIR``)
+lists the size and modification time of every source file of the kernels
+that run compiled: an edit of one of them makes the next run a first run
+again (:func:`is_current`), an edit elsewhere does not.
 
 ``FLEXBOOM_FIRST_RUN``: ``python`` (the default: as above), ``compile``
 (compile in the run itself, as before; what the test suite uses), ``off``
@@ -39,30 +39,14 @@ import subprocess
 import sys
 from pathlib import Path
 
-__all__ = ["ENV", "WARM_DURATION_S", "mark_compiled", "marker_path", "prepare", "start_warmup", "warming"]
+__all__ = ["ENV", "WARM_DURATION_S", "is_current", "mark_compiled", "marker_path", "prepare", "start_warmup",
+           "warming"]
 
 #: The policy's environment variable (module docstring).
 ENV = "FLEXBOOM_FIRST_RUN"
 #: Simulated seconds of the background run: long enough to reach every kernel a run calls (the CSV
 #: formatter, the plant's sub-steps, the controller's step and its periodic blocks).
 WARM_DURATION_S = 0.5
-_PACKAGES = ("fem", "hydraulics", "mjcf", "motors", "scenarios", "systems", "vdc")
-
-
-def _root() -> Path:
-    return Path(__file__).resolve().parent.parent
-
-
-def source_hash() -> str:
-    """SHA-256 (hex) of the path, size and modification time of every ``.py`` file of the project's packages
-    (a stat per file, not a read: a few ms on every run; a touched file counts as an edit)."""
-    h = hashlib.sha256()
-    root = _root()
-    for pkg in _PACKAGES:
-        for path in sorted((root / pkg).rglob("*.py")):
-            st = path.stat()
-            h.update(f"{path.relative_to(root)}\0{st.st_size}\0{st.st_mtime_ns}\0".encode())
-    return h.hexdigest()
 
 
 def _marker_dir() -> Path | None:
@@ -74,8 +58,9 @@ def _marker_dir() -> Path | None:
 
 
 def marker_path(system: str, controller: str) -> Path | None:
-    """The marker of a compiled run of ``system``/``controller`` with this code; None where no directory
-    can be written."""
+    """The marker of a compiled run of ``system``/``controller`` with this numba installation and cache
+    (``NUMBA_CACHE_DIR``) and Python; None where no directory can be written.  What it holds says which
+    sources it is true for (:func:`is_current`)."""
     where = _marker_dir()
     if where is None:
         return None
@@ -83,22 +68,55 @@ def marker_path(system: str, controller: str) -> Path | None:
 
     try:  # numba's installation (not its version: importlib.metadata alone costs more than the rest)
         spec = importlib.util.find_spec("numba")
-        numba_version = f"{spec.origin}:{os.stat(spec.origin).st_mtime_ns}" if spec and spec.origin else "none"
+        numba_install = f"{spec.origin}:{os.stat(spec.origin).st_mtime_ns}" if spec and spec.origin else "none"
     except (ImportError, ValueError, OSError):
-        numba_version = "none"
-    key = hashlib.sha256("\0".join((source_hash(), numba_version, os.environ.get("NUMBA_CACHE_DIR", ""),
+        numba_install = "none"
+    key = hashlib.sha256("\0".join((numba_install, os.environ.get("NUMBA_CACHE_DIR", ""),
                                     sys.version)).encode()).hexdigest()[:24]
     return where / f"{system}-{controller}-{key}"
 
 
+def _stats(files) -> dict[str, list[int]]:
+    out = {}
+    for name in files:
+        st = os.stat(name)
+        out[name] = [st.st_size, st.st_mtime_ns]
+    return out
+
+
 def mark_compiled(system: str, controller: str) -> None:
-    """Leave the marker: this code has run compiled for ``system``/``controller`` (numba's cache is filled)."""
+    """Leave the marker of a compiled run of ``system``/``controller``: the size and modification time of
+    every source file of the :mod:`vdc.jit` kernels this process compiled (numba's cache holds them now)."""
+    import json
+    import tempfile
+
     path = marker_path(system, controller)
-    if path is not None:
-        try:
-            path.touch()
-        except OSError:
-            pass
+    if path is None:
+        return
+    from vdc import jit
+
+    tmp = None
+    try:
+        text = json.dumps({"files": _stats(jit.compiled_sources())}, indent=0)
+        fd, tmp = tempfile.mkstemp(dir=path.parent, suffix=".tmp")
+        with os.fdopen(fd, "w", encoding="utf-8") as fh:
+            fh.write(text)
+        os.replace(tmp, path)
+    except OSError:
+        if tmp is not None:
+            Path(tmp).unlink(missing_ok=True)
+
+
+def is_current(path: Path) -> bool:
+    """Whether the marker at ``path`` exists and every source file it lists is as it was (an edit of a
+    kernel's source makes the next run a first run again; other files do not matter)."""
+    import json
+
+    try:
+        files = json.loads(path.read_text(encoding="utf-8"))["files"]
+        return _stats(files) == files
+    except (OSError, ValueError, KeyError, TypeError):
+        return False
 
 
 def warming(path: Path) -> bool:
@@ -168,7 +186,7 @@ def prepare(system: str, scenario: str, controller: str) -> str | None:
     except (ImportError, ValueError):
         return None
     path = marker_path(system, controller)
-    if path is None or path.exists():
+    if path is None or is_current(path):
         return None
     from vdc.jit import PYTHON_ENV
 

@@ -42,7 +42,7 @@ import os
 import types
 from pathlib import Path
 
-__all__ = ["available", "call_tree", "compiled"]
+__all__ = ["available", "call_tree", "compiled", "compiled_sources", "unavailable_reason"]
 
 _COMPILED: dict = {}
 #: Functions with at most this much bytecode (helpers called at many sites, cheap to copy) or more than
@@ -135,6 +135,12 @@ def _positional(fn: types.FunctionType):
         raise TypeError(f"{fn.__qualname__}: keyword-only parameters without defaults cannot be compiled")
     return (code.replace(co_argcount=code.co_argcount + n_kw, co_kwonlyargcount=0),
             (defaults or ()) + tuple(kwd[name] for name in names))
+
+
+def compiled_sources() -> tuple[str, ...]:
+    """The source files of every function compiled by :func:`compiled` in this process, and of this module
+    (what their cache stamps cover; sorted)."""
+    return tuple(sorted({inspect.getfile(f) for fn in _COMPILED for f in call_tree(fn)} | {__file__}))
 
 
 def compiled(fn: types.FunctionType, *, inline: bool | None = None):

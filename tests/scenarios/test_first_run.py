@@ -93,15 +93,36 @@ def test_the_users_own_numba_setting_is_kept(fresh, monkeypatch):
     assert warmup.prepare("boom", "measurement1", "vdc") is None
 
 
-def test_an_edited_source_is_another_marker(tmp_path, monkeypatch):
-    for pkg in warmup._PACKAGES:
-        (tmp_path / pkg).mkdir()
-        (tmp_path / pkg / "a.py").write_text("x = 1\n")
-    monkeypatch.setattr(warmup, "_root", lambda: tmp_path)
-    before = warmup.source_hash()
-    assert warmup.source_hash() == before
-    (tmp_path / "vdc" / "a.py").write_text("x = 2\n")
-    assert warmup.source_hash() != before
+def test_an_edited_kernel_source_makes_the_marker_stale_and_no_other_file_does(fresh, monkeypatch):
+    tmp_path, started = fresh
+    kernel, other = tmp_path / "kernel.py", tmp_path / "other.py"
+    kernel.write_text("x = 1\n")
+    other.write_text("y = 1\n")
+    from vdc import jit
+
+    monkeypatch.setattr(jit, "compiled_sources", lambda: (str(kernel),))
+    warmup.mark_compiled("boom", "vdc")
+    path = warmup.marker_path("boom", "vdc")
+    assert warmup.is_current(path)
+    other.write_text("y = 2  # an edit outside the kernels\n")
+    assert warmup.is_current(path) and warmup.prepare("boom", "measurement1", "vdc") is None
+    kernel.write_text("x = 2  # an edit of a kernel's source\n")
+    assert not warmup.is_current(path)
+    assert warmup.prepare("boom", "measurement1", "vdc") is not None and len(started) == 1
+    path.write_text("not json")
+    assert not warmup.is_current(path)
+
+
+def test_a_compiled_run_lists_its_kernels_sources():
+    from systems.boom.controllers.vdc import wiring
+    from vdc import jit, kernel
+
+    if not jit.available():
+        pytest.skip("numba is not available")
+    kernel.kernel_functions(wiring.WIRING, True)
+    files = jit.compiled_sources()
+    assert jit.__file__ in files and any(f.endswith("boom_kernel.py") for f in files)
+    assert any(f.endswith("flexible_link.py") for f in files)
 
 
 @pytest.mark.slow
