@@ -561,8 +561,8 @@ def first_cli_run(scenario: str | None = None, controller: str | None = None, *,
         out["first_controller_step"] = timed("first", "python", "numba").get("controller_step")
         markers = Path(tmp) / "numba-markers" / "first_run"
         deadline = time.perf_counter() + timeout_s
-        # the background compile's marker: the name of its pid file without ".pid"
-        while not any(p.with_suffix("").exists() for p in markers.glob("*.pid")):
+        # the background compile's marker: the name of its log without ".log" (its pid file goes when it is done)
+        while not any(p.with_suffix("").exists() for p in markers.glob("*.log")):
             if time.perf_counter() > deadline:
                 raise RuntimeError(f"the background compile left no marker in {timeout_s:g} s")
             time.sleep(0.5)

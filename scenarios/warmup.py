@@ -102,6 +102,7 @@ def mark_compiled(system: str, controller: str) -> None:
         with os.fdopen(fd, "w", encoding="utf-8") as fh:
             fh.write(text)
         os.replace(tmp, path)
+        path.with_name(path.name + ".pid").unlink(missing_ok=True)  # a background run's: done
     except OSError:
         if tmp is not None:
             Path(tmp).unlink(missing_ok=True)

@@ -146,7 +146,7 @@ def test_first_run_python_then_compiled_same_csv(tmp_path):
     assert first["controller_step"].startswith("python (first run")
     (pid_file,) = (tmp_path / "cache" / "first_run").glob("*.pid")
     marker = pid_file.with_suffix("")
-    pid = int(pid_file.read_text())
+    pid = int(pid_file.read_text())  # (the background run removes it when it leaves its marker)
     deadline = time.monotonic() + 540
     while not marker.exists():  # the background compile's event: its marker (or its end without one)
         try:
