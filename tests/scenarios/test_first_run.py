@@ -144,15 +144,14 @@ def test_first_run_python_then_compiled_same_csv(tmp_path):
     err, first = run("first")
     assert "first run of this code on this machine" in err
     assert first["controller_step"].startswith("python (first run")
-    (pid_file,) = (tmp_path / "cache" / "first_run").glob("*.pid")
-    marker = pid_file.with_suffix("")
-    pid = int(pid_file.read_text())  # (the background run removes it when it leaves its marker)
+    (log,) = (tmp_path / "cache" / "first_run").glob("*.log")  # the background run's stderr, beside its marker
+    marker, pid_file = log.with_suffix(""), log.with_suffix(".pid")
     deadline = time.monotonic() + 540
     while not marker.exists():  # the background compile's event: its marker (or its end without one)
         try:
-            os.kill(pid, 0)
-        except ProcessLookupError:
-            break
+            os.kill(int(pid_file.read_text()), 0)
+        except (ProcessLookupError, FileNotFoundError, ValueError):
+            break  # it ended (it writes its marker before removing its pid file)
         assert time.monotonic() < deadline, "the background compile did not finish in 540 s"
         time.sleep(0.5)
     assert marker.exists(), "the background compile ended without leaving its marker"
