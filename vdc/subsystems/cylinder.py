@@ -142,13 +142,18 @@ class CylinderLaw:
         self.last: dict[str, float] = {}
 
     def step(self, *, f_cr: float, x: float, xdot: float, xdot_r: float, p_a: float, p_b: float,
-             p_s: float) -> float:
-        """One sample: the valve voltage u (V) for the required piston force ``f_cr`` (N)."""
+             p_s: float, f_d: float | None = None) -> float:
+        """One sample: the valve voltage u (V) for the required piston force ``f_cr`` (N).
+
+        ``f_d`` (N): the force whose sign picks the presliding (stick) term of Y_f (the k_fp / k_fn
+        columns, eq. 113 with the friction regressor of seed 001's ref. [16]); default ``f_cr``, as
+        the paper.  A caller may pass a force in the direction the piston is required to move.
+        """
         th = self.adapter.values
         fric = self.hyd.friction
         # Controller-side friction state (eq. 5.122/5.127 of the project's model) from the measured speed.
         self.z, self.xf = advance_friction_state(self.z, self.xf, xdot, self.dt, fric)
-        y_f = friction_regressor(self.z, xdot, self.xf, f_cr, fric)
+        y_f = friction_regressor(self.z, xdot, self.xf, f_cr if f_d is None else f_d, fric)
         f_fric = sum(a * b for a, b in zip(y_f, th[0:7]))
         # The sliding part only (Coulomb, offset, viscous: the first five terms, weighted by 1 − 𝓛): what
         # the contact-force estimate may subtract; at standstill the friction is anywhere in ±k_f.

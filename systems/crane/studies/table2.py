@@ -155,7 +155,7 @@ def main(argv=None) -> int:
                     choices=["eq15", "sliding", "stick_hold"])
     ap.add_argument("--margins", action="store_true")
     ap.add_argument("--set", nargs="*", default=[], metavar="NAME=VALUE",
-                    help="controller settings to change (floats), e.g. accel_filter_s=0.01 "
+                    help="controller settings to change (floats or names), e.g. accel_filter_s=0.01 "
                          "cylinder.f_dot_filter_s=0.01 stick_hold.time_constant_s=0.03")
     a = ap.parse_args(argv)
     overrides = {}
@@ -166,7 +166,7 @@ def main(argv=None) -> int:
         try:
             overrides[name] = float(value)
         except ValueError:
-            ap.error(f"--set {name}: {value!r} is not a number")
+            overrides[name] = value  # a named choice, e.g. stick_direction=force
     print(margins_markdown() if a.margins else table2_markdown(tuple(a.seeds), tuple(a.estimate), overrides))
     return 0
 

@@ -49,3 +49,16 @@ def test_run_records_satisfy_the_vpf_identities():
     # eq. 155 (Theorem 1's bookkeeping): (V_r − V)ᵀ(F*_r − F*) of object 2 = p_TO2 − p_G
     np.testing.assert_allclose(rec["vpf_net_object2"], rec["vpf_to2"] - rec["vpf_g"],
                                atol=1e-8 * (1.0 + np.max(np.abs(rec["vpf_to2"]))))
+
+
+def test_stick_term_takes_its_sign_from_f_d():
+    """Eq. 113 at rest (𝓛 = 1): the friction term is k_f φ(F_d) with φ(F) = F/(1 + δ|F|) (δ = 1/N), F_d = f_cr
+    by default (the paper) or the ``f_d`` the caller passes (the crane's stick_direction); written out here."""
+    fr = HYD.friction
+    for f_d, k in ((None, fr.k_fp_n), (-2.0, fr.k_fn_n), (0.5, fr.k_fp_n)):
+        law = CylinderLaw(HYD, CylinderGains(), sample_time_s=0.003, name="1", adapt=False)
+        law.step(f_cr=20000.0, x=0.2, xdot=0.0, xdot_r=-0.001, p_a=8e6, p_b=4e6, p_s=20e6, f_d=f_d)
+        f = 20000.0 if f_d is None else f_d
+        expected = k * f / (1.0 + fr.delta_per_n * abs(f))
+        assert law.last["f_fric_model"] == pytest.approx(expected, rel=1e-9), (f_d, law.last["f_fric_model"])
+    assert expected > 0.0 and law.last["f_pr"] - 20000.0 == pytest.approx(expected)

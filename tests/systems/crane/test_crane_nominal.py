@@ -40,3 +40,42 @@ def test_the_plants_values_lie_inside_the_nominal_models_bounds():
 def test_model_option_is_checked():
     with pytest.raises(ValueError, match="model must be 'exact' or 'nominal'"):
         ContactOptions(model="plant")
+
+
+def _nominal_run(scenario: str, estimate_model: str, **options):
+    import dataclasses
+    import warnings
+
+    import numpy as np
+
+    from scenarios.runner import RunConfig, run
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        r = run(RunConfig(scenario, write=False, record=False, settings=dataclasses.replace(
+            CraneVDCGains(), estimate_model=estimate_model), options={"model": "nominal", **options}))
+    t, f = np.asarray(r.series["t"]), np.asarray(r.series["f_est"])
+    return r.metrics, float(f[t > t[-1] - 1.0].mean())
+
+
+@pytest.mark.slow
+def test_nominal_model_free_space_adaptation_fixes_eq15s_gravity_but_not_the_mass_and_contact_does_neither():
+    """Issue 25, the nominal model (why adaptation does not close the gap in a contact run).
+
+    Free space (crane-free-motion, 7 s): the adapted rigid-body parameters fit the gravity torques at the
+    joints, so eq. 15 with the *adapted* G(x_c) (``estimate_model="adapted"``) reads ≈ 0 N at the end
+    (measured −24 N; with the nominal G(x_c) 491 N), although object 2's mass itself only reaches
+    556 kg of the plant's 585 (from 525: the two joint torques do not separate the bodies' masses).
+    In contact (crane-constrained-motion, −8 kN) the payload's weight and the contact force act along
+    the same Y at the foot and the plate holds Y still, so the weight error is not in any velocity error
+    that drives eq. 31: object 2's mass drifts away from the plant's (measured 522 kg nominal G, 512 kg
+    adapted G) and the true force ends at −697 N (nominal G) / −911 N (adapted G) at 9 s."""
+    plant = CraneParams().bodies.object2().mass_kg
+    start = nominal_model(CraneParams()).bodies.object2().mass_kg
+    free_nom, end_nom = _nominal_run("crane-free-motion", "nominal")
+    free_ad, end_ad = _nominal_run("crane-free-motion", "adapted")
+    assert end_nom > 300.0 and abs(end_ad) < 100.0, (end_nom, end_ad)
+    assert start < free_ad["object2_mass_final_kg"] < plant - 10.0, free_ad["object2_mass_final_kg"]
+    contact, _ = _nominal_run("crane-constrained-motion", "nominal", f_max_n=-8000.0)
+    assert contact["object2_mass_final_kg"] < start, contact["object2_mass_final_kg"]
+    assert contact["final_force_true_n"] < -500.0, contact["final_force_true_n"]

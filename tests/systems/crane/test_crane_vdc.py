@@ -185,22 +185,40 @@ def test_projection_identity_holds_on_a_controller_run():
 
 
 @pytest.mark.slow
-def test_table2_against_the_estimate_at_or_below_the_paper_in_every_cell_for_seeds_0_to_3():
-    """Issue 25's Table II target with the default stick-hold estimate (seeds 0-3, all 9 cells each), and the
-    −4 kN constrained-motion cell against the true force.  Measured (docs/crane.md "crane:seeds"): the
-    closest cell is −2 kN constrained motion, estimate 172-177 N against the paper's 178 N; true force at
-    −4 kN 187-194 N against 214 N.  (Against the true force −2 kN stays above, 181-188 N, and −8 kN
-    reaches 323-333 N against 331 N: stated there, not asserted.)"""
+def test_table2_against_the_estimate_and_the_true_force_at_or_below_the_paper_for_seeds_0_to_3():
+    """Issue 25's Table II targets with the defaults (stick-hold estimate, stick_direction="plateau"), seeds 0-3:
+    all 9 cells against the estimate per seed and the constrained-motion cell against the true force at
+    every f_max.  Measured (docs/crane.md "crane:seeds"; study run of 2026-12-22): estimate closest cell
+    −2 kN constrained motion 172-177 N against the paper's 178 N; true force in constrained motion
+    167-172 / 172-178 / 196-203 N at −2 / −4 / −8 kN against 178 / 214 / 331 N."""
     from systems.crane.studies.table2 import PAPER_TABLE2, PHASES, run_cases
 
     rows = run_cases([(s, "stick_hold", f, 1.0, 1.0) for s in range(4) for f in PAPER_TABLE2])
     above = [(r["seed"], r["f_max_n"], p, round(r[f"max_force_error_est_{p}_n"])) for r in rows
              for p, paper in zip(PHASES, PAPER_TABLE2[r["f_max_n"]]) if r[f"max_force_error_est_{p}_n"] > paper]
     assert not above, above
-    true_cm_4kn = [r["max_force_error_true_constrained_motion_n"] for r in rows if r["f_max_n"] == -4000.0]
-    assert max(true_cm_4kn) <= PAPER_TABLE2[-4000.0][1], true_cm_4kn
-    # and in every one of the 12 runs: unloaded at 9 s (measured 0.4-25.5 N), X error (7.57 mm at most),
-    # the worst 0.1-s valve window above 30 Hz (0.018 V at most)
+    true_cm = [(r["seed"], r["f_max_n"], round(r["max_force_error_true_constrained_motion_n"])) for r in rows
+               if r["max_force_error_true_constrained_motion_n"] > PAPER_TABLE2[r["f_max_n"]][1]]
+    assert not true_cm, true_cm
+    # and in every one of the 12 runs: unloaded at 9 s (measured 0-15.3 N), X error (3.88 mm at most),
+    # the worst 0.1-s valve window above 30 Hz (0.023 V at most)
     assert max(abs(r["final_force_true_n"]) for r in rows) < 50.0
     assert max(r["max_x_error_mm"] for r in rows) < 10.0
     assert max(r["valve_worst_window_rms_above_30hz_v"] for r in rows) < 0.05
+
+
+@pytest.mark.slow
+def test_stick_direction_plateau_is_what_brings_the_true_force_under_the_paper():
+    """The paper's eq. 113 stick term (F_d = f_cr, ``stick_direction="force"``) leaves the true force ~190 N
+    short of φ_d when the travel stops (−2 kN, seed 0: measured 188 N against the paper's 178 N); the
+    plateau rule (F_d = K ẋ_r at constant φ_d) 167 N; "motion" everywhere does not unload (measured
+    −65 N at 9 s with K = 2e3 N s/m) where "plateau" does (0 N: the foot lifts off)."""
+    import dataclasses
+    from systems.crane.controllers.vdc.wiring import CraneVDCGains
+    out = {}
+    for mode in ("plateau", "force", "motion"):
+        r = run(RunConfig("crane-constrained-motion", write=False, record=False, options={"f_max_n": -2000.0},
+                          settings=dataclasses.replace(CraneVDCGains(), stick_direction=mode)))
+        out[mode] = (r.metrics["max_force_error_true_constrained_motion_n"], r.metrics["final_force_true_n"])
+    assert out["plateau"][0] <= 178.0 < out["force"][0], out
+    assert abs(out["plateau"][1]) < 50.0 < abs(out["motion"][1]), out

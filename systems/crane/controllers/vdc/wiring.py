@@ -154,6 +154,8 @@ class CraneVDCGains:
     estimate_model: str = "nominal"
     compute_vpf: bool = True
     psi_mode: str = "filtered"
+    stick_direction: str = "plateau"
+    stick_gain_n_s_per_m: float = 2e3
 
     def __post_init__(self) -> None:
         for name in ("k_a", "lambda_chi", "a_f", "c_f_per_s", "velocity_filter_hz", "accel_filter_s"):
@@ -162,6 +164,11 @@ class CraneVDCGains:
                 raise ValueError(f"{name} must be a finite number > 0, got {v!r}")
         if self.psi_mode not in ("filtered", "raw", "off"):
             raise ValueError(f"psi_mode must be 'filtered', 'raw' or 'off', got {self.psi_mode!r}")
+        if self.stick_direction not in ("plateau", "force", "motion"):
+            raise ValueError(f"stick_direction must be 'plateau', 'force' or 'motion', got {self.stick_direction!r}")
+        v = self.stick_gain_n_s_per_m
+        if isinstance(v, bool) or not (isinstance(v, (int, float)) and math.isfinite(v) and v > 0.0):
+            raise ValueError(f"stick_gain_n_s_per_m must be a finite number > 0, got {v!r}")
         if self.estimate_mode not in ("eq15", "stick_hold"):
             raise ValueError(f"estimate_mode must be 'eq15' or 'stick_hold', got {self.estimate_mode!r}")
         if self.estimate_model not in ("nominal", "adapted"):
@@ -315,6 +322,7 @@ class CraneWiring:
         self.phi_f.reset(phi)
         self.psi_f.reset(psi)
         self.phi_d_f.reset(self.task.at(0.0)[1])
+        self._phi_prev = float("nan")
 
     def measure(self, t_s: float, meas: CraneMeasurements) -> _State:
         """Joint rates from the α-β filters (positions: the encoder itself, sub-µrad), the frames and
@@ -374,8 +382,16 @@ class CraneWiring:
         s.xdot_r = (lv[0] * s.qd_r[0], lv[1] * s.qd_r[1])
         s.xdot = (lv[0] * s.qd[0], lv[1] * s.qd[1])
         f_cr = (forces.extras["chain1"]["f_c"], forces.extras["chain2"]["f_c"])
+        g = self.gains
+        # Constant φ_d in contact: the travel (eq. 113's stick term, see CraneVDCGains.stick_direction).
+        plateau = s.task[0] > 0.5 and s.task[1] == self._phi_prev
+        self._phi_prev = s.task[1]
+        if g.stick_direction == "motion" or (g.stick_direction == "plateau" and plateau):
+            f_d = tuple(g.stick_gain_n_s_per_m * v for v in s.xdot_r)
+        else:
+            f_d = f_cr
         return tuple(cyl.step(f_cr=f_cr[k], x=s.cfg.strokes[k], xdot=s.xdot[k], xdot_r=s.xdot_r[k],
-                              p_a=meas.p_a_pa[k], p_b=meas.p_b_pa[k], p_s=meas.p_s_pa[k])
+                              p_a=meas.p_a_pa[k], p_b=meas.p_b_pa[k], p_s=meas.p_s_pa[k], f_d=f_d[k])
                      for k, cyl in enumerate(self.cylinders))
 
     def adapt(self, s: _State) -> None:
