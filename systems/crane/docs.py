@@ -45,14 +45,19 @@ def table2() -> str:
     return "\n".join(lines)
 
 
+#: The free-space calibration phase of the models table (s, ``--option calibrate_s``).
+CALIBRATE_S = 10.0
+
+
 def models_table() -> str:
     """Table II and the adapted parameters with the controller's model exact and nominal (seed 0)."""
     from systems.crane.params import NOMINAL_MODEL_ERRORS, CraneParams
 
     plant = CraneParams()
     lines = ["| controller's model | f_max | down-ramp est / true (N) | constrained motion est / true (N) | "
-             "up-ramp est / true (N) | true force at 9 s (N) | object-2 mass start → end (kg) | "
-             "Coulomb 1 start → end (N) | β₁ start → end (GPa) |", "|---|---|---|---|---|---|---|---|---|"]
+             "up-ramp est / true (N) | true force at the end (N) | object-2 mass start → end (kg) | "
+             "Coulomb 1 start → end (N) | β₁ start → end (GPa) | max X error (mm) |",
+             "|---|---|---|---|---|---|---|---|---|---|"]
     start = {"exact": (plant.bodies.object2().mass_kg, plant.hydraulics.friction.k_cp_n,
                        plant.hydraulics.fluid.bulk_modulus_pa)}
     e = {k: v[0] for k, v in NOMINAL_MODEL_ERRORS.items()}
@@ -60,15 +65,17 @@ def models_table() -> str:
     start["nominal"] = (b.jib.mass_kg * e["structure_mass"] + b.payload.mass_kg * e["payload_mass"],
                         plant.hydraulics.friction.k_cp_n * e["friction"],
                         plant.hydraulics.fluid.bulk_modulus_pa * e["bulk_modulus"])
-    for model in ("exact", "nominal"):
+    start[f"nominal, calibrate_s={CALIBRATE_S:g}"] = start["nominal"]
+    for model in ("exact", "nominal", f"nominal, calibrate_s={CALIBRATE_S:g}"):
         for f in PAPER_TABLE2:
-            r = _run("crane-constrained-motion", f_max_n=f, model=model)
+            extra = {"calibrate_s": CALIBRATE_S} if "calibrate" in model else {}
+            r = _run("crane-constrained-motion", f_max_n=f, model=model.split(",")[0], **extra)
             cells = " | ".join(f"{r[f'max_force_error_est_{p}_n']:.0f} / {r[f'max_force_error_true_{p}_n']:.0f}"
                                for p in PHASES)
             m0, c0, b0 = start[model]
             lines.append(f"| {model} | {f:.0f} N | {cells} | {r['final_force_true_n']:.0f} | "
                          f"{m0:.1f} → {r['object2_mass_final_kg']:.1f} | {c0:.0f} → {r['coulomb_final_n_1']:.0f} | "
-                         f"{b0 / 1e9:.2f} → {r['bulk_modulus_final_pa_1'] / 1e9:.2f} |")
+                         f"{b0 / 1e9:.2f} → {r['bulk_modulus_final_pa_1'] / 1e9:.2f} | {r['max_x_error_mm']:.1f} |")
     lines.append("")
     lines.append(f"The plant: object-2 mass {plant.bodies.object2().mass_kg:.1f} kg, Coulomb "
                  f"{plant.hydraulics.friction.k_cp_n:.0f} N, β {plant.hydraulics.fluid.bulk_modulus_pa / 1e9:.2f} GPa. "

@@ -77,6 +77,13 @@ class ContactOptions:
         The controller's model of the crane: the plant's own parameters, or
         the nominal model of :func:`systems.crane.params.nominal_model`
         (masses, friction, bulk modulus and valve flow off by stated amounts).
+    calibrate_s : float
+        crane-constrained-motion only: 0 (default, the paper's run) or the length (s, ≥ 4) of a
+        free-space phase before the task (issue 25, the nominal model): the foot rises 50 mm, travels
+        0.5 m along X and back, and comes down to its start; meanwhile the rigid-body adaptation runs
+        and eq. 15 uses the adapted G(x_c) (``estimate_model="adapted"``); in contact the rigid-body
+        estimates are then held (``adapt_rigid_in_contact=False``: there the payload's weight and the
+        contact force act along the same Y and no velocity error tells them apart).
     """
 
     f_max_n: float = -8000.0
@@ -88,9 +95,13 @@ class ContactOptions:
     estimate_friction: bool = False
     estimate: str = "stick_hold"
     model: str = "exact"
+    calibrate_s: float = 0.0
 
     def __post_init__(self) -> None:
         _check("f_max_n", self.f_max_n, -12000.0, 0.0)
+        _check("calibrate_s", self.calibrate_s, 0.0, 60.0)
+        if 0.0 < self.calibrate_s < 4.0:
+            raise ValueError(f"calibrate_s must be 0 or at least 4 s, got {self.calibrate_s!r}")
         _check("ramp_s", self.ramp_s, 0.2, 10.0)
         _check("gap_m", self.gap_m, 0.0, 0.05)
         _check("friction", self.friction, 0.0, 1.0)

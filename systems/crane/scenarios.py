@@ -31,7 +31,8 @@ PLATE_X_M = 2.75
 
 def _build(config, task: CraneTask, duration_s: float, *, plate: bool, gap_m: float = 0.001,
            friction: float | None = None, noise: float = 1.0, adapt: bool = True,
-           estimate_friction: bool = False, estimate: str = "stick_hold", model: str = "exact") -> Setup:
+           estimate_friction: bool = False, estimate: str = "stick_hold", model: str = "exact",
+           calibrate: bool = False) -> Setup:
     from hydraulics import HydraulicActuator
     from systems.crane.model import CranePlantConfig, build_crane
     from systems.crane.controllers import make_controller
@@ -56,6 +57,8 @@ def _build(config, task: CraneTask, duration_s: float, *, plate: bool, gap_m: fl
                                    adapt_cylinders=settings.adapt_cylinders and adapt,
                                    estimate_friction=settings.estimate_friction or estimate_friction,
                                    estimate_mode=estimate)  # the run option decides: eq15 or stick_hold
+    if calibrate:  # ContactOptions.calibrate_s: adapted G(x_c) in eq. 15, rigid estimates held in contact
+        settings = dataclasses.replace(settings, estimate_model="adapted", adapt_rigid_in_contact=False)
     believed = params if model == "exact" else nominal_model(params)
     controller, info = make_controller(config.controller, believed, task, settings, sample_time_s=CRANE_SAMPLE_TIME_S)
     info = {**info, "controller_model": model, "ramp_s": task.ramp_down[1] - task.ramp_down[0] if task.contact else None, "f_max_n": task.f_max_n if task.contact else 0.0, "start_xy_m": list(START_XY_M),
@@ -87,12 +90,13 @@ def force_ramp(config) -> Setup:
 
 def constrained_motion(config) -> Setup:
     o = config.options
-    task = CraneTask(contact=True, f_max_n=o.f_max_n, ramp_down=(0.0, o.ramp_s),
-                     ramp_up=(o.ramp_s + 5.0, o.ramp_s + 7.0), travel_m=0.5,
-                     travel_window=(o.ramp_s, o.ramp_s + 5.0))
-    return _build(config, task, o.ramp_s + 7.0, plate=True, gap_m=o.gap_m, friction=o.friction,
+    T = o.calibrate_s
+    task = CraneTask(contact=True, f_max_n=o.f_max_n, ramp_down=(T, T + o.ramp_s),
+                     ramp_up=(T + o.ramp_s + 5.0, T + o.ramp_s + 7.0), travel_m=0.5,
+                     travel_window=(T + o.ramp_s, T + o.ramp_s + 5.0), free_until_s=T)
+    return _build(config, task, T + o.ramp_s + 7.0, plate=True, gap_m=o.gap_m, friction=o.friction,
                   noise=o.sensor_noise_scale, adapt=o.adapt, estimate_friction=o.estimate_friction,
-                  estimate=o.estimate, model=o.model)
+                  estimate=o.estimate, model=o.model, calibrate=T > 0.0)
 
 
 def free_motion(config) -> Setup:

@@ -79,3 +79,20 @@ def test_nominal_model_free_space_adaptation_fixes_eq15s_gravity_but_not_the_mas
     contact, _ = _nominal_run("crane-constrained-motion", "nominal", f_max_n=-8000.0)
     assert contact["object2_mass_final_kg"] < start, contact["object2_mass_final_kg"]
     assert contact["final_force_true_n"] < -500.0, contact["final_force_true_n"]
+
+
+def test_calibration_phase_task_and_option():
+    """--option calibrate_s: free space (δ_f = 0) up 50 mm, out 0.5 m along X and back, down to the start, then
+    the paper's task shifted by calibrate_s; a phase shorter than 4 s is refused."""
+    from systems.crane.controllers.vdc.reference import CraneTask
+
+    T = 10.0
+    task = CraneTask(contact=True, f_max_n=-8000.0, ramp_down=(T, T + 2.0), free_until_s=T)
+    d, phi, chi, _, y, _ = task.at(0.5 * T)
+    assert (d, phi) == (0.0, 0.0) and chi == pytest.approx(0.5) and y == pytest.approx(0.05)
+    d, phi, chi, chid, y, yd = task.at(T - 1e-9)
+    assert d == 0.0 and abs(chi) < 1e-9 and abs(y) < 1e-9 and abs(yd) < 1e-6
+    assert task.at(T + 1.0)[:2] == (1.0, pytest.approx(-4000.0))
+    assert task.phases()[0] == ("calibration", 0.0, T)
+    with pytest.raises(ValueError, match="calibrate_s must be 0 or at least 4 s, got 2"):
+        ContactOptions(calibrate_s=2.0)

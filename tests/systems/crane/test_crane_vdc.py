@@ -120,31 +120,32 @@ def test_constrained_motion_8kN_meets_targets():
     r = run(RunConfig("crane-constrained-motion", write=False, record=False, options={"f_max_n": -8000.0}))
     m, s = r.metrics, r.series
     assert m["finite"]
-    assert m["max_x_error_mm"] < 10.0, m["max_x_error_mm"]  # measured 7.52 mm (stick-hold; eq. 15 6.65 mm)
+    assert m["max_x_error_mm"] < 10.0, m["max_x_error_mm"]  # measured 3.73 mm (stick-hold, plateau stick rule)
     # touch-down without an impact spike (issue 25: a one-sample −3.3 kN with the near-rigid contact and the
     # 5-mm gap): the first 30 ms of contact stay inside the desired force; measured −299 N against −564 N
     i = int(np.argmax(s["f_contact_true"] < 0.0))
     assert np.min(s["f_contact_true"][i:i + 10]) > s["f_ref"][i + 9]
     assert not m["bounced"]
     assert m["valve_rms_above_10hz_v"] < 0.1  # measured 0.007 V
-    # issue 25: the worst 0.1-s window above 30 Hz (the stick-slip bursts); measured 0.017 V (eq. 15: 0.020 V,
-    # 0.113 V with the 0.01-s d/dt V_r and f_pr filters on this geometry; 0.040 V for seed 3)
+    # issue 25: the worst 0.1-s window above 30 Hz (the stick-slip bursts); measured 0.017 V (seeds 0-3, all
+    # f_max: 0.023 V at most, docs/crane.md "crane:seeds"; 0.113 V with the 0.01-s d/dt V_r and f_pr filters)
     assert m["valve_worst_window_rms_above_30hz_v"] < 0.05
     assert m["adapted_outside_bounds"] == 0
     # Table II as the paper measured it (its "measured" force is the pressure estimate), −8 kN: 585/331/697 N
     assert m["max_force_error_est_down_ramp_n"] < 585.0  # measured 290
-    assert m["max_force_error_est_constrained_motion_n"] < 331.0  # measured 299 (eq. 15: 373, above the paper)
-    assert m["max_force_error_est_up_ramp_n"] < 697.0  # measured 255
+    assert m["max_force_error_est_constrained_motion_n"] < 331.0  # measured 180
+    assert m["max_force_error_est_up_ramp_n"] < 697.0  # measured 259
+    assert m["max_force_error_true_constrained_motion_n"] < 331.0  # measured 203 (stick_direction="force": 333)
 
 
 @pytest.mark.slow
 def test_stick_hold_estimate_unloads_the_plate_at_8_kn():
-    """Issue 25: |f_true| < 50 N at 9 s with the default stick-hold estimate (measured −6.8 N; seeds 0-3 and
+    """Issue 25: |f_true| < 50 N at 9 s with the default stick-hold estimate (measured −10 N; seeds 0-3 and
     every f_max: docs/crane.md "crane:seeds"), while the paper's eq. 15, kept as ``estimate=eq15``, leaves the
-    stuck pistons' friction on the plate (measured −244 N)."""
+    stuck pistons' friction on the plate (docs/crane.md "crane:seeds": 224-260 N over seeds and f_max)."""
     m = _metrics("crane-constrained-motion", f_max_n=-8000.0)
     assert abs(m["final_force_true_n"]) < 50.0, m["final_force_true_n"]
-    assert m["max_x_error_mm"] < 10.0  # measured 7.52 mm
+    assert m["max_x_error_mm"] < 10.0  # measured 3.73 mm
     assert m["valve_worst_window_rms_above_30hz_v"] < 0.05  # measured 0.017 V
     eq15 = _metrics("crane-constrained-motion", f_max_n=-8000.0, estimate="eq15")
     assert eq15["final_force_true_n"] < -150.0, eq15["final_force_true_n"]

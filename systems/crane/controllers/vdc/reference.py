@@ -62,6 +62,9 @@ class CraneTask:
     travel_window: tuple[float, float] | None = None
     y_travel_m: float = 0.0
     y_window: tuple[float, float] | None = None
+    free_until_s: float = 0.0
+    free_lift_m: float = 0.05
+    free_travel_m: float = 0.5
 
     def __post_init__(self) -> None:
         if not math.isfinite(self.f_max_n):
@@ -73,6 +76,15 @@ class CraneTask:
 
     def at(self, t: float) -> tuple[float, float, float, float, float, float]:
         """(δ_f, φ_d (N), χ_d (m), χ̇_d (m/s), y_d (m), ẏ_d (m/s)) at t (s)."""
+        T = self.free_until_s
+        if t < T:  # the free-space calibration phase: up, out along X and back, down (quintics)
+            y, yd = quintic(t, 0.0, 1.0, 0.0, self.free_lift_m)
+            if t > T - 1.0:
+                y, yd = quintic(t, T - 1.0, T, self.free_lift_m, 0.0)
+            chi, chid = quintic(t, 1.0, 0.5 * T, 0.0, self.free_travel_m)
+            if t > 0.5 * T:
+                chi, chid = quintic(t, 0.5 * T, T - 1.0, self.free_travel_m, 0.0)
+            return 0.0, 0.0, chi, chid, y, yd
         phi = 0.0
         if self.contact:
             phi = ramp(t, *self.ramp_down, 0.0, self.f_max_n)
@@ -85,6 +97,8 @@ class CraneTask:
     def phases(self) -> tuple[tuple[str, float, float], ...]:
         """Table II phases: (name, t0, t1)."""
         out = [("down-ramp", self.ramp_down[0], self.ramp_down[1])]
+        if self.free_until_s > 0.0:
+            out.insert(0, ("calibration", 0.0, self.free_until_s))
         if self.travel_window is not None:
             out.append(("constrained motion", self.travel_window[0], self.travel_window[1]))
         if self.ramp_up is not None:

@@ -156,6 +156,7 @@ class CraneVDCGains:
     psi_mode: str = "filtered"
     stick_direction: str = "plateau"
     stick_gain_n_s_per_m: float = 2e3
+    adapt_rigid_in_contact: bool = True
 
     def __post_init__(self) -> None:
         for name in ("k_a", "lambda_chi", "a_f", "c_f_per_s", "velocity_filter_hz", "accel_filter_s"):
@@ -355,6 +356,9 @@ class CraneWiring:
         g = self.gains
         s.task = delta_f, phi_d, chi_d, chid_d, y_d, yd_d = self.task.at(t_s)
         s.delta_f = delta_f
+        if not g.adapt_rigid_in_contact:
+            for a in self.rigid.values():  # ψ (eq. 40) is a contact estimate: it keeps adapting
+                a.enabled = g.adapt_rigid and delta_f < 0.5
         self.phi_d_f.update(phi_d)
         self.phi_f.update(s.phi_m)
         s.foot = px, py = self.kin.foot(*s.q)
