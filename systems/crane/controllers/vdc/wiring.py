@@ -132,6 +132,29 @@ class CraneVDCGains:
         (measured: docs/crane.md (controllers/vdc/wiring.py, "psi_mode")).  With a real force
         sensor ψ would carry no actuator
         force and the raw form would be fine.
+    stick_direction : {"plateau", "force", "motion"}
+        Which force's sign picks the presliding (stick) column of the friction regressor Y_f in eq. 113
+        (the k_fp / k_fn terms, weighted by 𝓛, ≈ 1 for a stuck piston): "force": F_d = f_cr (eq. 112),
+        the paper's and its ref. [16]'s choice; "motion": F_d = K ẋ_r (the direction the piston is
+        required to move); "plateau" (default, issue 25): K ẋ_r while in contact at a constant φ_d
+        (the constrained-motion travel), f_cr otherwise.  Why: both pistons hold the crane's weight, so
+        f_cr > 0 always and with "force" a stuck piston is always compensated toward lifting.  When the
+        travel stops (t ≈ 7 s) the force loop asks the jib to retract (ẋ_r < 0) while that +k_f term
+        drives it out: the foot rises and the true force fell ~190 N short of φ_d.  In the force ramps
+        the lifting bias is what unloads the foot by the end of the up ramp: "motion" everywhere left
+        −65 N at 9 s (seed 0, −2 kN; ``test_stick_direction_plateau_is_what_brings_the_true_force_under_the_paper``).
+        CHOSEN, a departure from eq. 113 as printed.
+    stick_gain_n_s_per_m : float
+        K (N s/m), 2e3 (CHOSEN): φ(K ẋ_r) = K ẋ_r / (1 + δ K |ẋ_r|) with δ = 1/N is 0.67 at 1 mm/s, so
+        the term turns smoothly through ẋ_r = 0.  Measured with ``python -m systems.crane.studies.table2
+        --seeds 0 --estimate stick_hold --set stick_gain_n_s_per_m=K`` (true / estimate constrained-motion
+        maximum at f_max −2 kN, true at −8 kN): K = 1e6 (a sign) 167 / 181 N (the estimate above the
+        paper's 178) and 245 N, worst valve window 0.042 V; 1e4: 167 / 174 and 228 N; 2e3: 167 / 174 and
+        203 N, 0.023 V.
+    adapt_rigid_in_contact : bool
+        True (default): eq. 31/103 run in contact as in free space; False: the rigid-body estimates are
+        held while δ_f = 1 (``--option calibrate_s``: in contact the payload's weight and the contact force
+        act along the same Y and no velocity error tells them apart; ψ, eq. 40, keeps adapting).
     """
 
     k_a: float = 500.0
