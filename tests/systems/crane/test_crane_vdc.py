@@ -120,31 +120,32 @@ def test_constrained_motion_8kN_meets_targets():
     r = run(RunConfig("crane-constrained-motion", write=False, record=False, options={"f_max_n": -8000.0}))
     m, s = r.metrics, r.series
     assert m["finite"]
-    assert m["max_x_error_mm"] < 10.0, m["max_x_error_mm"]  # measured 7.52 mm (stick-hold; eq. 15 6.65 mm)
+    assert m["max_x_error_mm"] < 10.0, m["max_x_error_mm"]  # measured 3.73 mm (stick-hold, plateau stick rule)
     # touch-down without an impact spike (issue 25: a one-sample −3.3 kN with the near-rigid contact and the
     # 5-mm gap): the first 30 ms of contact stay inside the desired force; measured −299 N against −564 N
     i = int(np.argmax(s["f_contact_true"] < 0.0))
     assert np.min(s["f_contact_true"][i:i + 10]) > s["f_ref"][i + 9]
     assert not m["bounced"]
     assert m["valve_rms_above_10hz_v"] < 0.1  # measured 0.007 V
-    # issue 25: the worst 0.1-s window above 30 Hz (the stick-slip bursts); measured 0.017 V (eq. 15: 0.020 V,
-    # 0.113 V with the 0.01-s d/dt V_r and f_pr filters on this geometry; 0.040 V for seed 3)
+    # issue 25: the worst 0.1-s window above 30 Hz (the stick-slip bursts); measured 0.017 V (seeds 0-3, all
+    # f_max: 0.023 V at most, docs/crane.md "crane:seeds"; 0.113 V with the 0.01-s d/dt V_r and f_pr filters)
     assert m["valve_worst_window_rms_above_30hz_v"] < 0.05
     assert m["adapted_outside_bounds"] == 0
     # Table II as the paper measured it (its "measured" force is the pressure estimate), −8 kN: 585/331/697 N
     assert m["max_force_error_est_down_ramp_n"] < 585.0  # measured 290
-    assert m["max_force_error_est_constrained_motion_n"] < 331.0  # measured 299 (eq. 15: 373, above the paper)
-    assert m["max_force_error_est_up_ramp_n"] < 697.0  # measured 255
+    assert m["max_force_error_est_constrained_motion_n"] < 331.0  # measured 180
+    assert m["max_force_error_est_up_ramp_n"] < 697.0  # measured 259
+    assert m["max_force_error_true_constrained_motion_n"] < 331.0  # measured 203 (stick_direction="force": 333)
 
 
 @pytest.mark.slow
 def test_stick_hold_estimate_unloads_the_plate_at_8_kn():
-    """Issue 25: |f_true| < 50 N at 9 s with the default stick-hold estimate (measured −6.8 N; seeds 0-3 and
+    """Issue 25: |f_true| < 50 N at 9 s with the default stick-hold estimate (measured −10 N; seeds 0-3 and
     every f_max: docs/crane.md "crane:seeds"), while the paper's eq. 15, kept as ``estimate=eq15``, leaves the
-    stuck pistons' friction on the plate (measured −244 N)."""
+    stuck pistons' friction on the plate (docs/crane.md "crane:seeds": 224-260 N over seeds and f_max)."""
     m = _metrics("crane-constrained-motion", f_max_n=-8000.0)
     assert abs(m["final_force_true_n"]) < 50.0, m["final_force_true_n"]
-    assert m["max_x_error_mm"] < 10.0  # measured 7.52 mm
+    assert m["max_x_error_mm"] < 10.0  # measured 3.73 mm
     assert m["valve_worst_window_rms_above_30hz_v"] < 0.05  # measured 0.017 V
     eq15 = _metrics("crane-constrained-motion", f_max_n=-8000.0, estimate="eq15")
     assert eq15["final_force_true_n"] < -150.0, eq15["final_force_true_n"]
@@ -185,22 +186,40 @@ def test_projection_identity_holds_on_a_controller_run():
 
 
 @pytest.mark.slow
-def test_table2_against_the_estimate_at_or_below_the_paper_in_every_cell_for_seeds_0_to_3():
-    """Issue 25's Table II target with the default stick-hold estimate (seeds 0-3, all 9 cells each), and the
-    −4 kN constrained-motion cell against the true force.  Measured (docs/crane.md "crane:seeds"): the
-    closest cell is −2 kN constrained motion, estimate 172-177 N against the paper's 178 N; true force at
-    −4 kN 187-194 N against 214 N.  (Against the true force −2 kN stays above, 181-188 N, and −8 kN
-    reaches 323-333 N against 331 N: stated there, not asserted.)"""
+def test_table2_against_the_estimate_and_the_true_force_at_or_below_the_paper_for_seeds_0_to_3():
+    """Issue 25's Table II targets with the defaults (stick-hold estimate, stick_direction="plateau"), seeds 0-3:
+    all 9 cells against the estimate per seed and the constrained-motion cell against the true force at
+    every f_max.  Measured (docs/crane.md "crane:seeds"; study run of 2026-12-22): estimate closest cell
+    −2 kN constrained motion 172-177 N against the paper's 178 N; true force in constrained motion
+    167-172 / 172-178 / 196-203 N at −2 / −4 / −8 kN against 178 / 214 / 331 N."""
     from systems.crane.studies.table2 import PAPER_TABLE2, PHASES, run_cases
 
     rows = run_cases([(s, "stick_hold", f, 1.0, 1.0) for s in range(4) for f in PAPER_TABLE2])
     above = [(r["seed"], r["f_max_n"], p, round(r[f"max_force_error_est_{p}_n"])) for r in rows
              for p, paper in zip(PHASES, PAPER_TABLE2[r["f_max_n"]]) if r[f"max_force_error_est_{p}_n"] > paper]
     assert not above, above
-    true_cm_4kn = [r["max_force_error_true_constrained_motion_n"] for r in rows if r["f_max_n"] == -4000.0]
-    assert max(true_cm_4kn) <= PAPER_TABLE2[-4000.0][1], true_cm_4kn
-    # and in every one of the 12 runs: unloaded at 9 s (measured 0.4-25.5 N), X error (7.57 mm at most),
-    # the worst 0.1-s valve window above 30 Hz (0.018 V at most)
+    true_cm = [(r["seed"], r["f_max_n"], round(r["max_force_error_true_constrained_motion_n"])) for r in rows
+               if r["max_force_error_true_constrained_motion_n"] > PAPER_TABLE2[r["f_max_n"]][1]]
+    assert not true_cm, true_cm
+    # and in every one of the 12 runs: unloaded at 9 s (measured 0-15.3 N), X error (3.88 mm at most),
+    # the worst 0.1-s valve window above 30 Hz (0.023 V at most)
     assert max(abs(r["final_force_true_n"]) for r in rows) < 50.0
     assert max(r["max_x_error_mm"] for r in rows) < 10.0
     assert max(r["valve_worst_window_rms_above_30hz_v"] for r in rows) < 0.05
+
+
+@pytest.mark.slow
+def test_stick_direction_plateau_is_what_brings_the_true_force_under_the_paper():
+    """The paper's eq. 113 stick term (F_d = f_cr, ``stick_direction="force"``) leaves the true force ~190 N
+    short of φ_d when the travel stops (−2 kN, seed 0: measured 188 N against the paper's 178 N); the
+    plateau rule (F_d = K ẋ_r at constant φ_d) 167 N; "motion" everywhere does not unload (measured
+    −65 N at 9 s with K = 2e3 N s/m) where "plateau" does (0 N: the foot lifts off)."""
+    import dataclasses
+    from systems.crane.controllers.vdc.wiring import CraneVDCGains
+    out = {}
+    for mode in ("plateau", "force", "motion"):
+        r = run(RunConfig("crane-constrained-motion", write=False, record=False, options={"f_max_n": -2000.0},
+                          settings=dataclasses.replace(CraneVDCGains(), stick_direction=mode)))
+        out[mode] = (r.metrics["max_force_error_true_constrained_motion_n"], r.metrics["final_force_true_n"])
+    assert out["plateau"][0] <= 178.0 < out["force"][0], out
+    assert abs(out["plateau"][1]) < 50.0 < abs(out["motion"][1]), out

@@ -132,6 +132,29 @@ class CraneVDCGains:
         (measured: docs/crane.md (controllers/vdc/wiring.py, "psi_mode")).  With a real force
         sensor ψ would carry no actuator
         force and the raw form would be fine.
+    stick_direction : {"plateau", "force", "motion"}
+        Which force's sign picks the presliding (stick) column of the friction regressor Y_f in eq. 113
+        (the k_fp / k_fn terms, weighted by 𝓛, ≈ 1 for a stuck piston): "force": F_d = f_cr (eq. 112),
+        the paper's and its ref. [16]'s choice; "motion": F_d = K ẋ_r (the direction the piston is
+        required to move); "plateau" (default, issue 25): K ẋ_r while in contact at a constant φ_d
+        (the constrained-motion travel), f_cr otherwise.  Why: both pistons hold the crane's weight, so
+        f_cr > 0 always and with "force" a stuck piston is always compensated toward lifting.  When the
+        travel stops (t ≈ 7 s) the force loop asks the jib to retract (ẋ_r < 0) while that +k_f term
+        drives it out: the foot rises and the true force fell ~190 N short of φ_d.  In the force ramps
+        the lifting bias is what unloads the foot by the end of the up ramp: "motion" everywhere left
+        −65 N at 9 s (seed 0, −2 kN; ``test_stick_direction_plateau_is_what_brings_the_true_force_under_the_paper``).
+        CHOSEN, a departure from eq. 113 as printed.
+    stick_gain_n_s_per_m : float
+        K (N s/m), 2e3 (CHOSEN): φ(K ẋ_r) = K ẋ_r / (1 + δ K |ẋ_r|) with δ = 1/N is 0.67 at 1 mm/s, so
+        the term turns smoothly through ẋ_r = 0.  Measured with ``python -m systems.crane.studies.table2
+        --seeds 0 --estimate stick_hold --set stick_gain_n_s_per_m=K`` (true / estimate constrained-motion
+        maximum at f_max −2 kN, true at −8 kN): K = 1e6 (a sign) 167 / 181 N (the estimate above the
+        paper's 178) and 245 N, worst valve window 0.042 V; 1e4: 167 / 174 and 228 N; 2e3: 167 / 174 and
+        203 N, 0.023 V.
+    adapt_rigid_in_contact : bool
+        True (default): eq. 31/103 run in contact as in free space; False: the rigid-body estimates are
+        held while δ_f = 1 (``--option calibrate_s``: in contact the payload's weight and the contact force
+        act along the same Y and no velocity error tells them apart; ψ, eq. 40, keeps adapting).
     """
 
     k_a: float = 500.0
@@ -154,6 +177,9 @@ class CraneVDCGains:
     estimate_model: str = "nominal"
     compute_vpf: bool = True
     psi_mode: str = "filtered"
+    stick_direction: str = "plateau"
+    stick_gain_n_s_per_m: float = 2e3
+    adapt_rigid_in_contact: bool = True
 
     def __post_init__(self) -> None:
         for name in ("k_a", "lambda_chi", "a_f", "c_f_per_s", "velocity_filter_hz", "accel_filter_s"):
@@ -162,6 +188,11 @@ class CraneVDCGains:
                 raise ValueError(f"{name} must be a finite number > 0, got {v!r}")
         if self.psi_mode not in ("filtered", "raw", "off"):
             raise ValueError(f"psi_mode must be 'filtered', 'raw' or 'off', got {self.psi_mode!r}")
+        if self.stick_direction not in ("plateau", "force", "motion"):
+            raise ValueError(f"stick_direction must be 'plateau', 'force' or 'motion', got {self.stick_direction!r}")
+        v = self.stick_gain_n_s_per_m
+        if isinstance(v, bool) or not (isinstance(v, (int, float)) and math.isfinite(v) and v > 0.0):
+            raise ValueError(f"stick_gain_n_s_per_m must be a finite number > 0, got {v!r}")
         if self.estimate_mode not in ("eq15", "stick_hold"):
             raise ValueError(f"estimate_mode must be 'eq15' or 'stick_hold', got {self.estimate_mode!r}")
         if self.estimate_model not in ("nominal", "adapted"):
@@ -315,6 +346,7 @@ class CraneWiring:
         self.phi_f.reset(phi)
         self.psi_f.reset(psi)
         self.phi_d_f.reset(self.task.at(0.0)[1])
+        self._phi_prev = float("nan")
 
     def measure(self, t_s: float, meas: CraneMeasurements) -> _State:
         """Joint rates from the α-β filters (positions: the encoder itself, sub-µrad), the frames and
@@ -347,6 +379,9 @@ class CraneWiring:
         g = self.gains
         s.task = delta_f, phi_d, chi_d, chid_d, y_d, yd_d = self.task.at(t_s)
         s.delta_f = delta_f
+        if not g.adapt_rigid_in_contact:
+            for a in self.rigid.values():  # ψ (eq. 40) is a contact estimate: it keeps adapting
+                a.enabled = g.adapt_rigid and delta_f < 0.5
         self.phi_d_f.update(phi_d)
         self.phi_f.update(s.phi_m)
         s.foot = px, py = self.kin.foot(*s.q)
@@ -374,8 +409,16 @@ class CraneWiring:
         s.xdot_r = (lv[0] * s.qd_r[0], lv[1] * s.qd_r[1])
         s.xdot = (lv[0] * s.qd[0], lv[1] * s.qd[1])
         f_cr = (forces.extras["chain1"]["f_c"], forces.extras["chain2"]["f_c"])
+        g = self.gains
+        # Constant φ_d in contact: the travel (eq. 113's stick term, see CraneVDCGains.stick_direction).
+        plateau = s.task[0] > 0.5 and s.task[1] == self._phi_prev
+        self._phi_prev = s.task[1]
+        if g.stick_direction == "motion" or (g.stick_direction == "plateau" and plateau):
+            f_d = tuple(g.stick_gain_n_s_per_m * v for v in s.xdot_r)
+        else:
+            f_d = f_cr
         return tuple(cyl.step(f_cr=f_cr[k], x=s.cfg.strokes[k], xdot=s.xdot[k], xdot_r=s.xdot_r[k],
-                              p_a=meas.p_a_pa[k], p_b=meas.p_b_pa[k], p_s=meas.p_s_pa[k])
+                              p_a=meas.p_a_pa[k], p_b=meas.p_b_pa[k], p_s=meas.p_s_pa[k], f_d=f_d[k])
                      for k, cyl in enumerate(self.cylinders))
 
     def adapt(self, s: _State) -> None:
