@@ -61,7 +61,10 @@ import numpy as np
 
 from vdc.trajectory import Trajectory, pack_trajectory, path_derivatives, trajectory_sine
 
-__all__ = ["REF_P_SLOTS", "REF_S_SLOTS", "FirstModeModel", "GovernedTrajectory", "ReferenceGenerator",
+#: γ of the sine's adaptive feed-forward (1/s): :func:`sine_adapt`.
+SINE_FEEDFORWARD_RATE = 1.0
+
+__all__ = ["REF_P_SLOTS", "SINE_FEEDFORWARD_RATE", "sine_adapt", "REF_S_SLOTS", "FirstModeModel", "GovernedTrajectory", "ReferenceGenerator",
            "ReferenceSample", "reference_step"]
 
 
@@ -177,10 +180,13 @@ class ReferenceSample(NamedTuple):
 
 
 #: Constants of :func:`reference_step`: k1 = C/L, k2 = (C/L) 2ζ/ω (s), C_φ/C_y (rad/m), the Tustin
-#: matrix a11, a12, a21, a22 and input b1, b2 of the mode model, ω (rad/s), ζ, C_y (m s²/rad), invert (0/1).
-REF_P_SLOTS = 13
-#: State: z (m), ż (m/s), the last θ̈_c (rad/s²), started (0/1).
-REF_S_SLOTS = 4
+#: matrix a11, a12, a21, a22 and input b1, b2 of the mode model, ω (rad/s), ζ, C_y (m s²/rad), invert (0/1),
+#: steady sine (0/1: the sine's share of the tip target is the mode's steady-state response, not integrated),
+#: γ of the sine's adaptive feed-forward (1/s, 0: off), the sample time h (s).
+REF_P_SLOTS = 16
+#: State: z (m), ż (m/s), the last θ̈_c (rad/s²), started (0/1), the feed-forward's in-phase and quadrature
+#: corrections δa, δb (-) of the commanded sine.
+REF_S_SLOTS = 6
 
 
 def reference_step(rp, rs, tp, t_s):
@@ -197,28 +203,79 @@ def reference_step(rp, rs, tp, t_s):
         thdd = a + k1 * sn - k2 * c5
     else:
         th, thd, thdd = q, v, a
-    if tp[63] != 0.0:  # the sine passes through
-        sq, sv, sa = trajectory_sine(tp, t_s)
-        th, thd, thdd, q = th + sq, thd + sv, thdd + sa, q + sq
     w = rp[9]
     zeta = rp[10]
     c = rp[11]
+    # the sine's share of the tip target (m, m/s, m/s²), when it is the steady state (see the module docstring)
+    zs = 0.0
+    zsd = 0.0
+    zsdd = 0.0
+    u = thdd  # what drives the integrated mode model
+    if tp[63] != 0.0:  # the sine passes through, corrected by the adaptive feed-forward (sine_adapt)
+        sq, sv, sa = trajectory_sine(tp, t_s)
+        q = q + sq
+        om = tp[65]  # the packed sine: flag, A, Ω, start, ramp (vdc.trajectory.pack_trajectory)
+        ga = 1.0 + rs[4]
+        gb = rs[5]
+        # g A sin(Ωτ + φ) = (g cos φ) sin + (g sin φ) cos, with cos = θ̇_sine/(AΩ), and its derivatives
+        sq, sv, sa = ga * sq + gb * sv / om, ga * sv + gb * sa / om, ga * sa - gb * om * sv
+        th, thd, thdd = th + sq, thd + sv, thdd + sa
+        if rp[13] != 0.0:
+            # K = -ω₁² C / (ω₁² - Ω² + 2jζω₁Ω), z_ss = Re(K U e^{jΩt}) = K_r u + (K_i/Ω) u̇ with
+            # u = θ̈_sine, u̇ = -Ω² θ̇_sine (exact after the fade-in, continuous through it)
+            dr = w * w - om * om
+            di = 2.0 * zeta * w * om
+            den = dr * dr + di * di
+            kr = -w * w * c * dr / den
+            ki = w * w * c * di / den
+            zs = kr * sa - ki * om * sv
+            zsd = -om * om * kr * sv - om * ki * sa
+            zsdd = -om * om * zs
+        else:
+            u = thdd
     if rs[3] == 0.0:  # start quasi-statically on the present acceleration
-        rs[0] = -c * thdd
+        rs[0] = -c * u
         rs[1] = 0.0
     else:
-        u2 = rs[2] + thdd
+        u2 = rs[2] + u
         z = rs[0]
         zd = rs[1]
         rs[0] = rp[3] * z + rp[4] * zd + rp[7] * u2
         rs[1] = rp[5] * z + rp[6] * zd + rp[8] * u2
-    rs[2] = thdd
+    rs[2] = u
     rs[3] = 1.0
     z = rs[0]
     zd = rs[1]
-    zdd = -2.0 * zeta * w * zd - w * w * z - w * w * c * thdd
+    zdd = -2.0 * zeta * w * zd - w * w * z - w * w * c * u + zsdd
+    z = z + zs
+    zd = zd + zsd
     r = rp[2]
     return th, thd, thdd, q, z, zd, zdd, r * z, r * zd, r * zdd
+
+
+def sine_adapt(rp, rs, tp, t_s, theta):
+    """One update of the sine's adaptive feed-forward from the measured boom angle ``theta`` (rad).
+
+    Adaptive feed-forward cancellation at the known frequency Ω (Bodson, Sacks & Khosla, IEEE TAC 39(9),
+    1994; not in the thesis): the commanded sine is ``(1 + δa) A sin Ωτ + δb A cos Ωτ`` and
+    ``δa' = 2γ e sin Ωτ / A``, ``δb' = 2γ e cos Ωτ / A`` with ``e = θ_gov - θ``, a gradient on the
+    demodulated error.  It converges (at the rate γ cos ψ) while the closed loop's phase ψ at Ω is within
+    ±90° (measured lags 6-36° at 1-10 Hz) and stops only when the boom's sine at Ω is the governed one, so
+    the amplitude ratio and the lag go to 1 and 0 whatever the loop's gain there.  Adapts after the
+    sine's fade-in; the path's share of ``e`` (no component at Ω) averages out.
+    """
+    if tp[63] == 0.0 or rp[14] == 0.0:
+        return
+    a = tp[64]
+    om = tp[65]
+    if a <= 0.0 or t_s - tp[66] < tp[67]:
+        return
+    q = path_derivatives(tp, t_s)[0]
+    sq, sv, _ = trajectory_sine(tp, t_s)
+    e = q + sq - theta
+    k = 2.0 * rp[14] * rp[15] * e / (a * a)
+    rs[4] += k * sq
+    rs[5] += k * sv / om
 
 
 class ReferenceGenerator:
@@ -238,11 +295,25 @@ class ReferenceGenerator:
     invert_path : bool, keyword-only
         Lead the joint on the path (default True).  False: the joint follows
         θ_d, the tip target is still the mode's response.
+    sine_response : {"steady", "integrated"}, keyword-only
+        The sine's share of the tip target: ``"steady"`` (default) the mode's
+        steady-state response to the sine, no free oscillation; ``"integrated"``
+        the mode model driven by the sine from rest (free oscillation at ω₁
+        included, the former behaviour).
+    sine_feedforward_rate : float, keyword-only
+        γ of :func:`sine_adapt` (1/s); 0 switches the adaptive feed-forward off.
     """
 
-    __slots__ = ("trajectory", "model", "h", "invert", "p", "s", "tp")
+    __slots__ = ("trajectory", "model", "h", "invert", "steady", "p", "s", "tp")
 
-    def __init__(self, trajectory, model: FirstModeModel, *, sample_time_s: float, invert_path: bool = True) -> None:
+    def __init__(self, trajectory, model: FirstModeModel, *, sample_time_s: float, invert_path: bool = True,
+                 sine_response: str = "steady", sine_feedforward_rate: float = SINE_FEEDFORWARD_RATE) -> None:
+        if sine_response not in ("steady", "integrated"):
+            raise ValueError(f"sine_response must be 'steady' or 'integrated', got {sine_response!r}")
+        self.steady = sine_response == "steady"
+        gamma = float(sine_feedforward_rate)
+        if not (math.isfinite(gamma) and gamma >= 0.0):
+            raise ValueError(f"sine_feedforward_rate must be finite and >= 0, got {sine_feedforward_rate!r}")
         h = float(sample_time_s)
         if not (math.isfinite(h) and h > 0.0):
             raise ValueError(f"sample_time_s must be finite and > 0, got {sample_time_s!r}")
@@ -268,7 +339,8 @@ class ReferenceGenerator:
         p11, p12, p21, p22 = 1.0 + hh * a[0][0], hh * a[0][1], hh * a[1][0], 1.0 + hh * a[1][1]
         b = -w * w * c * hh  # h B / 2 (second entry; the first is 0)
         self.p = np.array([k1, k2, ratio, i11 * p11 + i12 * p21, i11 * p12 + i12 * p22, i21 * p11 + i22 * p21,
-                           i21 * p12 + i22 * p22, i12 * b, i22 * b, w, z, c, 1.0 if self.invert else 0.0])
+                           i21 * p12 + i22 * p22, i12 * b, i22 * b, w, z, c, 1.0 if self.invert else 0.0,
+                           1.0 if self.steady else 0.0, gamma, h])
         self.s = np.zeros(REF_S_SLOTS)
         self.reset()
 

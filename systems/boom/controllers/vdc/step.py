@@ -61,7 +61,7 @@ from systems.boom.controllers.vdc.adaptive import A_HDR, A_N, adaptation_sample
 from systems.boom.controllers.vdc.flexible_link import flex_desired_tip, flex_step
 from systems.boom.controllers.vdc.observer.load import E_MASS, E_OBSERVABLE, L_EST, load_accumulate, load_correction
 from systems.boom.controllers.vdc.observer.runtime import P_NIMU, observer_update
-from systems.boom.controllers.vdc.reference import reference_step
+from systems.boom.controllers.vdc.reference import reference_step, sine_adapt
 
 __all__ = ["RECORD_KEYS", "BoomContext", "boom_actuate", "boom_adapt", "boom_contact", "boom_measure", "boom_no_vpf",
            "boom_record", "boom_require", "boom_vpf", "boom_vpf_on", "chain_actual_step", "chain_required_step",
@@ -180,6 +180,7 @@ def step_head(P, S, off, W, y, t_s, theta, p_a, p_b, p_s, g0, g1, g2, a0, a1, a2
     has_dyn = c[C_HAS_REF] != 0.0
     yd = ydd = yddd = fd = fdd = fddd = 0.0
     if has_dyn:
+        sine_adapt(_part(P, off, O_REF), _part(S, off, O_REF_S), _part(P, off, O_REF_TP), t_s, th)
         th_d, thd_d, thdd_d, th_gov, yd, ydd, yddd, fd, fdd, fddd = reference_step(
             _part(P, off, O_REF), _part(S, off, O_REF_S), _part(P, off, O_REF_TP), t_s)
     elif c[C_TRAJ] == 0.0:
