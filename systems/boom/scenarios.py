@@ -352,18 +352,22 @@ def _adaptation_gains(settings):
     return AdaptationGains(groups=tuple(groups))
 
 
-#: The governor's margin per controller (fraction of the pure-sine limit the governed sine may use) when
-#: ``governor_margin`` is not given; measured on measurements 2-4 (seed 0): docs/boom.md ("Governor margin").
-GOVERNOR_MARGINS = {"vdc": 0.69, "p": 0.55}
+#: The governor's margin per controller and limiting mechanism of the pure-sine model (fraction of the
+#: pure-sine limit the governed sine may use; ``"pressure"``: cavitation while braking, 1 Hz; ``"command"``:
+#: the ±10 V valve command, 3-10 Hz) when ``governor_margin`` is not given; measured on measurements 2-4
+#: (seed 0): docs/boom.md ("Governor margin").  Another mechanism (the stroke end) gets the smaller one.
+GOVERNOR_MARGINS = {"vdc": {"pressure": 0.90, "command": 0.96}, "p": {"pressure": 0.55, "command": 0.55}}
 
 
-def governor_margin(opts: PathOptions, controller: str) -> float:
-    """The margin the governor applies for ``controller``: the option's, else :data:`GOVERNOR_MARGINS`'."""
+def governor_margin(opts: PathOptions, controller: str, limiting: str = "pressure") -> float:
+    """The margin the governor applies for ``controller`` where ``limiting`` binds: the option's, else
+    :data:`GOVERNOR_MARGINS`'."""
     if opts.governor_margin is not None:
         return float(opts.governor_margin)
     if controller not in GOVERNOR_MARGINS:
         raise ValueError(f"no governor margin for controller {controller!r}; known: {', '.join(GOVERNOR_MARGINS)}")
-    return GOVERNOR_MARGINS[controller]
+    margins = GOVERNOR_MARGINS[controller]
+    return margins.get(limiting, min(margins.values()))
 
 
 def pure_sine_model(hyd_params, geometry, boom, bodies):
@@ -388,13 +392,15 @@ def _governed(trajectory, spec: PathSpec, opts: PathOptions, hyd_params, geometr
     from systems.boom.controllers.vdc.reference import GovernedTrajectory
 
     requested = math.radians(spec.sine_amplitude_deg)
-    margin = governor_margin(opts, controller)
-    info = {"governor": bool(opts.governor), "governor_margin": margin}
     if not opts.governor:
+        info = {"governor": False, "governor_margin": governor_margin(opts, controller)}
         info["governed_amplitude_deg"] = spec.sine_amplitude_deg
         return GovernedTrajectory(trajectory, trajectory), info
-    feasible = pure_sine_model(hyd_params, geometry, boom, bodies).max_amplitude_rad(
+    limit = pure_sine_model(hyd_params, geometry, boom, bodies).max_amplitude(
         math.radians(THESIS_TARGET_DEG), spec.sine_frequency_hz)
+    feasible = limit.amplitude_rad
+    margin = governor_margin(opts, controller, limit.limiting)
+    info = {"governor": True, "governor_margin": margin, "governor_limiting": limit.limiting}
     governed = min(requested, margin * feasible)
     info["feasible_amplitude_deg"] = math.degrees(feasible)
     info["governed_amplitude_deg"] = math.degrees(governed)

@@ -61,8 +61,10 @@ import numpy as np
 
 from vdc.trajectory import Trajectory, pack_trajectory, path_derivatives, trajectory_sine
 
-#: γ of the sine's adaptive feed-forward (1/s): :func:`sine_adapt`.
-SINE_FEEDFORWARD_RATE = 1.0
+#: κ of the sine's adaptive feed-forward (per cycle of the sine; γ = κ f, 1/s): :func:`sine_adapt`.  0.4:
+#: γ = 1 1/s at 1 Hz cavitated at 0.951° (the correction overshoots while the first mode still beats), 0.4 1/s
+#: at 10 Hz had not converged by the end of the sine (ratio 1.065); docs/boom.md ("Governor margin").
+SINE_FEEDFORWARD_RATE = 0.4
 
 __all__ = ["REF_P_SLOTS", "SINE_FEEDFORWARD_RATE", "sine_adapt", "REF_S_SLOTS", "FirstModeModel", "GovernedTrajectory", "ReferenceGenerator",
            "ReferenceSample", "reference_step"]
@@ -182,7 +184,7 @@ class ReferenceSample(NamedTuple):
 #: Constants of :func:`reference_step`: k1 = C/L, k2 = (C/L) 2ζ/ω (s), C_φ/C_y (rad/m), the Tustin
 #: matrix a11, a12, a21, a22 and input b1, b2 of the mode model, ω (rad/s), ζ, C_y (m s²/rad), invert (0/1),
 #: steady sine (0/1: the sine's share of the tip target is the mode's steady-state response, not integrated),
-#: γ of the sine's adaptive feed-forward (1/s, 0: off), the sample time h (s).
+#: κ of the sine's adaptive feed-forward (per cycle, 0: off), the sample time h (s).
 REF_P_SLOTS = 16
 #: State: z (m), ż (m/s), the last θ̈_c (rad/s²), started (0/1), the feed-forward's in-phase and quadrature
 #: corrections δa, δb (-) of the commanded sine.
@@ -259,7 +261,7 @@ def sine_adapt(rp, rs, tp, t_s, theta):
     Adaptive feed-forward cancellation at the known frequency Ω (Bodson, Sacks & Khosla, IEEE TAC 39(9),
     1994; not in the thesis): the commanded sine is ``(1 + δa) A sin Ωτ + δb A cos Ωτ`` and
     ``δa' = 2γ e sin Ωτ / A``, ``δb' = 2γ e cos Ωτ / A`` with ``e = θ_gov - θ``, a gradient on the
-    demodulated error.  It converges (at the rate γ cos ψ) while the closed loop's phase ψ at Ω is within
+    demodulated error, with γ = κ f (κ per cycle of the sine).  It converges (at the rate γ cos ψ) while the closed loop's phase ψ at Ω is within
     ±90° (measured lags 6-36° at 1-10 Hz) and stops only when the boom's sine at Ω is the governed one, so
     the amplitude ratio and the lag go to 1 and 0 whatever the loop's gain there.  Adapts after the
     sine's fade-in; the path's share of ``e`` (no component at Ω) averages out.
@@ -273,7 +275,7 @@ def sine_adapt(rp, rs, tp, t_s, theta):
     q = path_derivatives(tp, t_s)[0]
     sq, sv, _ = trajectory_sine(tp, t_s)
     e = q + sq - theta
-    k = 2.0 * rp[14] * rp[15] * e / (a * a)
+    k = 2.0 * rp[14] * (om / (2.0 * math.pi)) * rp[15] * e / (a * a)
     rs[4] += k * sq
     rs[5] += k * sv / om
 
@@ -301,7 +303,7 @@ class ReferenceGenerator:
         the mode model driven by the sine from rest (free oscillation at ω₁
         included, the former behaviour).
     sine_feedforward_rate : float, keyword-only
-        γ of :func:`sine_adapt` (1/s); 0 switches the adaptive feed-forward off.
+        κ of :func:`sine_adapt` (per cycle of the sine); 0 switches the adaptive feed-forward off.
     """
 
     __slots__ = ("trajectory", "model", "h", "invert", "steady", "p", "s", "tp")
