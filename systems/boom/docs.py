@@ -130,9 +130,11 @@ def feasibility_table() -> str:
            "|---|" + "---|" * len(freqs),
            "| pure-sine limit, model (°) | " + " | ".join(f"{math.degrees(x.amplitude_rad):.3f}" for x in lims) + " |",
            "| binding constraint | " + " | ".join(x.limiting for x in lims) + " |"]
-    for c, m in GOVERNOR_MARGINS.items():
-        out.append(f"| governed 2° request, {c} (margin {m:g}) (°) | "
-                   + " | ".join(f"{min(2.0, m * math.degrees(x.amplitude_rad)):.2f}" for x in lims) + " |")
+    for c, m in GOVERNOR_MARGINS.items():  # margins per limiting mechanism (the smaller one for another)
+        margin = [m.get(x.limiting, min(m.values())) for x in lims]
+        out.append(f"| governed 2° request, {c} (margin {', '.join(f'{k} {v:g}' for k, v in m.items())}) (°) | "
+                   + " | ".join(f"{min(2.0, g * math.degrees(x.amplitude_rad)):.2f}" for g, x in zip(margin, lims))
+                   + " |")
     return "\n".join(out)
 
 
@@ -242,7 +244,8 @@ def limits_rows() -> dict:
         pred = model.max_amplitude(finder.theta0_rad, f)
         rows.append({"frequency_hz": f, "limit": lim, "measured_deg": lim.amplitude_deg, "mechanism": lim.mechanism,
                      "model_deg": math.degrees(pred.amplitude_rad), "model_limiting": pred.limiting,
-                     "governed_deg": {c: min(2.0, m * math.degrees(pred.amplitude_rad))
+                     "governed_deg": {c: min(2.0, m.get(pred.limiting, min(m.values()))
+                                             * math.degrees(pred.amplitude_rad))
                                       for c, m in GOVERNOR_MARGINS.items()}})
     one, _, _ = finder.solve(math.radians(1.0), 1.0)
     return {"rows": rows, "one_degree": one, "margins": dict(GOVERNOR_MARGINS)}
@@ -260,7 +263,7 @@ def limits_table(data: dict | None = None) -> str:
            "| model − plant | " + " | ".join(f"{100 * (r['model_deg'] / r['measured_deg'] - 1):+.1f} %" for r in rows)
            + " |"]
     for c, m in data["margins"].items():
-        out.append(f"| governed 2° request, {c} (margin {m:g}) (°) | "
+        out.append(f"| governed 2° request, {c} (margin {', '.join(f'{k} {v:g}' for k, v in m.items())}) (°) | "
                    + " | ".join(f"{r['governed_deg'][c]:.2f}" for r in rows) + " |")
     out += ["",
             f"A pure 1 Hz sine of 1.0° at 50° (plant, open loop): the tip swings ±{one.tip_deflection_amplitude_m:.2f} m "

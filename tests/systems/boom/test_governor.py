@@ -39,8 +39,11 @@ def _assert_clean(m: dict) -> None:
 
 
 def test_margins_per_controller_and_option():
-    assert governor_margin(PathOptions(), "vdc") == GOVERNOR_MARGINS["vdc"]
-    assert governor_margin(PathOptions(), "p") == GOVERNOR_MARGINS["p"]
+    assert governor_margin(PathOptions(), "vdc") == GOVERNOR_MARGINS["vdc"]["pressure"]
+    assert governor_margin(PathOptions(), "vdc", "command") == GOVERNOR_MARGINS["vdc"]["command"]
+    # a mechanism without its own margin gets the smaller one
+    assert governor_margin(PathOptions(), "vdc", "stroke") == min(GOVERNOR_MARGINS["vdc"].values())
+    assert governor_margin(PathOptions(), "p") == GOVERNOR_MARGINS["p"]["pressure"]
     assert governor_margin(PathOptions(governor_margin=0.8), "p") == 0.8
     with pytest.raises(ValueError, match="no governor margin for controller 'lqr'"):
         governor_margin(PathOptions(), "lqr")
@@ -65,8 +68,8 @@ def test_pure_sine_model_binds_where_the_plant_does():
 
 def test_p_at_1hz_is_clean():
     m = _run("measurement2", "p")
-    assert m["governor_margin"] == GOVERNOR_MARGINS["p"]
-    assert m["governed_amplitude_deg"] == pytest.approx(GOVERNOR_MARGINS["p"] * m["feasible_amplitude_deg"])
+    assert m["governor_margin"] == GOVERNOR_MARGINS["p"]["pressure"]
+    assert m["governed_amplitude_deg"] == pytest.approx(GOVERNOR_MARGINS["p"]["pressure"] * m["feasible_amplitude_deg"])
     _assert_clean(m)
 
 
@@ -81,5 +84,5 @@ def test_governed_sines_are_clean(scenario, controller):
 @pytest.mark.slow
 def test_p_margin_is_needed():
     """At the VDC's margin P cavitates at 1 Hz: the per-controller margin is not a formality."""
-    m = _run("measurement2", "p", governor_margin=GOVERNOR_MARGINS["vdc"])
+    m = _run("measurement2", "p", governor_margin=GOVERNOR_MARGINS["vdc"]["pressure"])
     assert m["cavitation_refill_m3"] > 0.0 or m["min_p_a_bar"] < -0.9
