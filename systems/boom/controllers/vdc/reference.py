@@ -65,6 +65,11 @@ from vdc.trajectory import Trajectory, pack_trajectory, path_derivatives, trajec
 #: γ = 1 1/s at 1 Hz cavitated at 0.951° (the correction overshoots while the first mode still beats), 0.4 1/s
 #: at 10 Hz had not converged by the end of the sine (ratio 1.065); docs/boom.md ("Governor margin").
 SINE_FEEDFORWARD_RATE = 0.4
+#: Bound of the feed-forward's correction |δ| = |c - 1| (-): the nominal loops need up to 0.56 (10 Hz: the
+#: loop's 1.156 at 34° lag before it); the bound keeps a loop whose phase at Ω passes 90° (the ``payload``
+#: case's 90 kg plant leads by ~104° at 1 Hz), where the gradient runs away, from driving the valve into
+#: saturation.
+SINE_CORRECTION_MAX = 0.7
 
 __all__ = ["REF_P_SLOTS", "SINE_FEEDFORWARD_RATE", "sine_adapt", "REF_S_SLOTS", "FirstModeModel", "GovernedTrajectory", "ReferenceGenerator",
            "ReferenceSample", "reference_step"]
@@ -187,8 +192,8 @@ class ReferenceSample(NamedTuple):
 #: κ of the sine's adaptive feed-forward (per cycle, 0: off), the sample time h (s).
 REF_P_SLOTS = 16
 #: State: z (m), ż (m/s), the last θ̈_c (rad/s²), started (0/1), the feed-forward's in-phase and quadrature
-#: corrections δa, δb (-) of the commanded sine.
-REF_S_SLOTS = 6
+#: corrections δa, δb (-) of the commanded sine, the valve saturated in the last sample (0/1).
+REF_S_SLOTS = 7
 
 
 def reference_step(rp, rs, tp, t_s):
@@ -272,12 +277,24 @@ def sine_adapt(rp, rs, tp, t_s, theta):
     om = tp[65]
     if a <= 0.0 or t_s - tp[66] < tp[67]:
         return
+    if rs[6] != 0.0:  # the valve saturated: back off towards the uncorrected sine at the rate 2γ
+        leak = 1.0 - 2.0 * rp[14] * (om / (2.0 * math.pi)) * rp[15]
+        rs[4] *= leak
+        rs[5] *= leak
+        return
     q = path_derivatives(tp, t_s)[0]
     sq, sv, _ = trajectory_sine(tp, t_s)
     e = q + sq - theta
     k = 2.0 * rp[14] * (om / (2.0 * math.pi)) * rp[15] * e / (a * a)
-    rs[4] += k * sq
-    rs[5] += k * sv / om
+    da = rs[4] + k * sq
+    db = rs[5] + k * sv / om
+    # projection onto |δ| <= SINE_CORRECTION_MAX: beyond ±90° of loop phase at Ω the gradient runs away
+    mag = math.hypot(da, db)
+    if mag > SINE_CORRECTION_MAX:
+        da *= SINE_CORRECTION_MAX / mag
+        db *= SINE_CORRECTION_MAX / mag
+    rs[4] = da
+    rs[5] = db
 
 
 class ReferenceGenerator:

@@ -361,6 +361,8 @@ def boom_actuate(P, S, off, W, y, ctx, xr):
     act, regs = actuator_step(_part(P, off, O_ACT), _part(S, off, O_ACT_S), f_cr, ctx.xdot_r, ctx.xdot, ctx.x,
                               y[Y_PA], y[Y_PB], y[Y_PS])
     _part(S, off, O_CS)[CS_U_LAST] = act.u
+    if _part(P, off, O_C)[C_HAS_REF] != 0.0:  # the sine's feed-forward holds while the valve saturates
+        _part(S, off, O_REF_S)[6] = act.saturated
     return act.u, (act, regs)
 
 
