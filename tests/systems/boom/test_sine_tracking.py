@@ -72,15 +72,40 @@ def _synthetic_loop(freq_hz: float, gain: float, lag_deg: float, t_end_s: float)
     return ratio, lag
 
 
-@pytest.mark.parametrize("gain, lag_deg", [(0.93, 6.6), (1.16, 34.0)])
-def test_feedforward_removes_a_known_gain_and_lag(gain, lag_deg):
+@pytest.mark.parametrize("gain, lag_deg, bound", [(0.93, 6.6, None), (1.16, 34.0, 5.0)])
+def test_feedforward_removes_a_known_gain_and_lag(gain, lag_deg, bound, monkeypatch):
     """The measured closed loops before the feed-forward (1 Hz: 0.933, 6.6°; 10 Hz: 1.156, 34°) as a pure
-    gain and delay: the feed-forward must bring the boom to the request within 0.5 % and 0.5°."""
+    gain and delay: the feed-forward must bring the boom to the request within 0.5 % and 0.5°.  The pure
+    34° delay is run with the correction's bound lifted: its gradient spirals out past |δ| = 0.7 before it
+    converges and the shipped bound stalls it at a ratio 1.27 (the closed loop at 10 Hz converges within
+    it: the slow test)."""
+    import systems.boom.controllers.vdc.reference as ref
+
+    if bound is not None:
+        monkeypatch.setattr(ref, "SINE_CORRECTION_MAX", bound)
     ratio, lag = _synthetic_loop(10.0, gain, lag_deg, 8.0)
     assert ratio == pytest.approx(1.0, abs=5e-3)
     assert abs(lag) < 0.5
     ratio_off, _ = _synthetic_loop_off(gain, lag_deg)
     assert abs(ratio_off - gain) < 5e-3  # without it the loop keeps its gain: the check can fail
+
+
+def test_feedforward_correction_is_bounded():
+    """A loop that leads by 104° (the payload case's mismatched plant at 1 Hz): the gradient runs away, the
+    bound holds it at |δ| = SINE_CORRECTION_MAX."""
+    from systems.boom.controllers.vdc.reference import SINE_CORRECTION_MAX
+
+    gen = _generator(10.0)
+    w = 2 * math.pi * 10.0
+    cmd_t, cmd = [], []
+    peak = 0.0
+    for t in np.arange(0.0, 6.0, H):
+        th = 0.5 + 0.47 * (np.interp(t + math.radians(104.0) / w, cmd_t, cmd) - 0.5) if cmd_t else 0.5
+        sine_adapt(gen.p, gen.s, gen.tp, t, th)
+        cmd_t.append(t)
+        cmd.append(gen.step(t).theta)
+        peak = max(peak, math.hypot(gen.s[4], gen.s[5]))
+    assert SINE_CORRECTION_MAX - 1e-9 <= peak <= SINE_CORRECTION_MAX + 1e-12
 
 
 def _synthetic_loop_off(gain, lag_deg):
