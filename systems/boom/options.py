@@ -212,8 +212,10 @@ class PathOptions:
         The governor asks for at most this fraction of the plant's pure-sine
         limit (the feasibility model matched to the open-loop limit-finder,
         :func:`systems.boom.scenarios.pure_sine_model`), 0 < margin ≤ 1;
-        ``None``: the controller's own (:data:`systems.boom.scenarios.GOVERNOR_MARGINS`,
-        measured per controller: docs/boom.md, "Governor margin").
+        ``None``: the controller's own for the mechanism that limits the
+        sine (:data:`systems.boom.scenarios.GOVERNOR_MARGINS`, measured per
+        controller and mechanism: docs/boom.md, "Governor margin"); a given
+        margin applies whatever the mechanism.
     sine_amplitude_deg, sine_frequency_hz : float or None
         The requested sine (deg, Hz) of measurements 2-4 and ``payload``;
         ``None``: the scenario's (2° at 1, 3, 10 Hz, thesis Ch. 7).
