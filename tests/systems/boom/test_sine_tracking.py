@@ -56,7 +56,7 @@ def _synthetic_loop(freq_hz: float, gain: float, lag_deg: float, t_end_s: float)
     ts = np.arange(0.0, t_end_s, H)
     theta = np.zeros_like(ts)
     for i, t in enumerate(ts):
-        th_meas = gain * np.interp(t - delay, cmd_t, cmd) if cmd_t else 0.0
+        th_meas = 0.5 + gain * (np.interp(t - delay, cmd_t, cmd) - 0.5) if cmd_t else 0.5
         theta[i] = th_meas
         sine_adapt(gen.p, gen.s, gen.tp, t, th_meas)
         cmd_t.append(t)
@@ -72,17 +72,11 @@ def _synthetic_loop(freq_hz: float, gain: float, lag_deg: float, t_end_s: float)
     return ratio, lag
 
 
-@pytest.mark.parametrize("gain, lag_deg, bound", [(0.93, 6.6, None), (1.16, 34.0, 5.0)])
-def test_feedforward_removes_a_known_gain_and_lag(gain, lag_deg, bound, monkeypatch):
-    """The measured closed loops before the feed-forward (1 Hz: 0.933, 6.6°; 10 Hz: 1.156, 34°) as a pure
-    gain and delay: the feed-forward must bring the boom to the request within 0.5 % and 0.5°.  The pure
-    34° delay is run with the correction's bound lifted: its gradient spirals out past |δ| = 0.7 before it
-    converges and the shipped bound stalls it at a ratio 1.27 (the closed loop at 10 Hz converges within
-    it: the slow test)."""
-    import systems.boom.controllers.vdc.reference as ref
-
-    if bound is not None:
-        monkeypatch.setattr(ref, "SINE_CORRECTION_MAX", bound)
+@pytest.mark.parametrize("gain, lag_deg", [(0.93, 6.6), (1.16, 34.0)])
+def test_feedforward_removes_a_known_gain_and_lag(gain, lag_deg):
+    """The measured closed loops before the feed-forward (1 Hz: 0.933, 6.6°; 10 Hz: 1.156, 34°) as a
+    pure gain and delay: the feed-forward must
+    bring the boom to the request within 0.5 % and 0.5°."""
     ratio, lag = _synthetic_loop(10.0, gain, lag_deg, 8.0)
     assert ratio == pytest.approx(1.0, abs=5e-3)
     assert abs(lag) < 0.5
@@ -91,8 +85,7 @@ def test_feedforward_removes_a_known_gain_and_lag(gain, lag_deg, bound, monkeypa
 
 
 def test_feedforward_correction_is_bounded():
-    """A loop that leads by 104° (the payload case's mismatched plant at 1 Hz): the gradient runs away, the
-    bound holds it at |δ| = SINE_CORRECTION_MAX."""
+    """A loop of gain 0.3 (it would need |δ| ≈ 2.3): the bound holds the correction at SINE_CORRECTION_MAX."""
     from systems.boom.controllers.vdc.reference import SINE_CORRECTION_MAX
 
     gen = _generator(10.0)
@@ -100,7 +93,7 @@ def test_feedforward_correction_is_bounded():
     cmd_t, cmd = [], []
     peak = 0.0
     for t in np.arange(0.0, 6.0, H):
-        th = 0.5 + 0.47 * (np.interp(t + math.radians(104.0) / w, cmd_t, cmd) - 0.5) if cmd_t else 0.5
+        th = 0.5 + 0.3 * (np.interp(t - math.radians(60.0) / w, cmd_t, cmd) - 0.5) if cmd_t else 0.5
         sine_adapt(gen.p, gen.s, gen.tp, t, th)
         cmd_t.append(t)
         cmd.append(gen.step(t).theta)

@@ -66,9 +66,8 @@ from vdc.trajectory import Trajectory, pack_trajectory, path_derivatives, trajec
 #: at 10 Hz had not converged by the end of the sine (ratio 1.065); docs/boom.md ("Governor margin").
 SINE_FEEDFORWARD_RATE = 0.4
 #: Bound of the feed-forward's correction |δ| = |c - 1| (-): the nominal loops need up to 0.56 (10 Hz: the
-#: loop's 1.156 at 34° lag before it); the bound keeps a loop whose phase at Ω passes 90° (the ``payload``
-#: case's 90 kg plant leads by ~104° at 1 Hz), where the gradient runs away, from driving the valve into
-#: saturation.
+#: loop's 1.156 at 34° lag before it); the bound keeps a mismatched plant near its resonance (the
+#: ``payload`` case's 90 kg plant at 1 Hz would need |δ| ≈ 2.4) from driving the valve into saturation.
 SINE_CORRECTION_MAX = 0.7
 
 __all__ = ["REF_P_SLOTS", "SINE_FEEDFORWARD_RATE", "sine_adapt", "REF_S_SLOTS", "FirstModeModel", "GovernedTrajectory", "ReferenceGenerator",
@@ -192,8 +191,9 @@ class ReferenceSample(NamedTuple):
 #: κ of the sine's adaptive feed-forward (per cycle, 0: off), the sample time h (s).
 REF_P_SLOTS = 16
 #: State: z (m), ż (m/s), the last θ̈_c (rad/s²), started (0/1), the feed-forward's in-phase and quadrature
-#: corrections δa, δb (-) of the commanded sine, the valve saturated in the last sample (0/1).
-REF_S_SLOTS = 7
+#: corrections δa, δb (-) of the commanded sine, the valve saturated in the last sample (0/1), the filtered
+#: phasors of the boom angle Y (rad, 2) and of the commanded sine U (rad, 2), the filter's weight (-).
+REF_S_SLOTS = 12
 
 
 def reference_step(rp, rs, tp, t_s):
@@ -264,12 +264,17 @@ def sine_adapt(rp, rs, tp, t_s, theta):
     """One update of the sine's adaptive feed-forward from the measured boom angle ``theta`` (rad).
 
     Adaptive feed-forward cancellation at the known frequency Ω (Bodson, Sacks & Khosla, IEEE TAC 39(9),
-    1994; not in the thesis): the commanded sine is ``(1 + δa) A sin Ωτ + δb A cos Ωτ`` and
-    ``δa' = 2γ e sin Ωτ / A``, ``δb' = 2γ e cos Ωτ / A`` with ``e = θ_gov - θ``, a gradient on the
-    demodulated error, with γ = κ f (κ per cycle of the sine).  It converges (at the rate γ cos ψ) while the closed loop's phase ψ at Ω is within
-    ±90° (measured lags 6-36° at 1-10 Hz) and stops only when the boom's sine at Ω is the governed one, so
-    the amplitude ratio and the lag go to 1 and 0 whatever the loop's gain there.  Adapts after the
-    sine's fade-in; the path's share of ``e`` (no component at Ω) averages out.
+    1994; not in the thesis).  With phasors ``X = x_s + j x_c`` of ``x = x_s sin Ωτ + x_c cos Ωτ`` the
+    commanded sine is ``A (1 + δ)``, ``δ = δa + j δb``, and ``δ' = 2γ E conj(T̂)/(A |T̂|)``: a gradient on the
+    demodulated error ``e = θ_gov - θ`` (``E`` its phasor), turned by the loop's phase at Ω, which is
+    identified online as ``T̂ = Y/U`` from the boom angle's and the command's phasors demodulated through
+    the same first-order low-pass (rate γ; their ratio carries neither its lag nor the start-up), with
+    γ = κ f (κ per cycle of the sine).  The plain gradient (no turn, until the filter's weight is 1/2)
+    converges only while that phase is within ±90°; the turn keeps it converging where the loop leads
+    or lags more (the ``payload`` case's mismatched plant leads by ~104° at 1 Hz).  It stops only when the
+    boom's sine at Ω is the governed one, so the amplitude ratio and the lag go to 1 and 0 whatever the
+    loop's gain there.  Adapts after the sine's fade-in; the path's share of ``e`` (no component at Ω)
+    averages out; ``|δ| ≤`` :data:`SINE_CORRECTION_MAX`; backs off while the valve saturates.
     """
     if tp[63] == 0.0 or rp[14] == 0.0:
         return
@@ -285,9 +290,29 @@ def sine_adapt(rp, rs, tp, t_s, theta):
     q = path_derivatives(tp, t_s)[0]
     sq, sv, _ = trajectory_sine(tp, t_s)
     e = q + sq - theta
-    k = 2.0 * rp[14] * (om / (2.0 * math.pi)) * rp[15] * e / (a * a)
-    da = rs[4] + k * sq
-    db = rs[5] + k * sv / om
+    sn = sq / a
+    cs = sv / (a * om)
+    gam = rp[14] * (om / (2.0 * math.pi)) * rp[15]
+    # the loop's phase at Ω, identified online: T̂ = Y/U from the demodulated boom angle Y and command U
+    u = a * ((1.0 + rs[4]) * sn + rs[5] * cs)
+    y = theta - q
+    rs[7] += gam * (2.0 * y * sn - rs[7])
+    rs[8] += gam * (2.0 * y * cs - rs[8])
+    rs[9] += gam * (2.0 * u * sn - rs[9])
+    rs[10] += gam * (2.0 * u * cs - rs[10])
+    rs[11] += gam * (1.0 - rs[11])
+    # gradient step on the phasor E of e, turned by -arg T̂ (conj(T̂)/|T̂| = conj(Y) U / |Y U|)
+    ga = 2.0 * gam * e * sn / a
+    gb = 2.0 * gam * e * cs / a
+    pr = rs[7] * rs[9] + rs[8] * rs[10]
+    pi_ = rs[7] * rs[10] - rs[8] * rs[9]
+    pm = math.hypot(pr, pi_)
+    if rs[11] >= 0.5 and pm > 0.0:
+        pr /= pm
+        pi_ /= pm
+        ga, gb = ga * pr - gb * pi_, ga * pi_ + gb * pr
+    da = rs[4] + ga
+    db = rs[5] + gb
     # projection onto |δ| <= SINE_CORRECTION_MAX: beyond ±90° of loop phase at Ω the gradient runs away
     mag = math.hypot(da, db)
     if mag > SINE_CORRECTION_MAX:
