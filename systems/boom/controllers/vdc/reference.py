@@ -61,7 +61,16 @@ import numpy as np
 
 from vdc.trajectory import Trajectory, pack_trajectory, path_derivatives, trajectory_sine
 
-__all__ = ["REF_P_SLOTS", "REF_S_SLOTS", "FirstModeModel", "GovernedTrajectory", "ReferenceGenerator",
+#: κ of the sine's adaptive feed-forward (per cycle of the sine; γ = κ f, 1/s): :func:`sine_adapt`.  0.4:
+#: γ = 1 1/s at 1 Hz cavitated at 0.951° (the correction overshoots while the first mode still beats), 0.4 1/s
+#: at 10 Hz had not converged by the end of the sine (ratio 1.065); docs/boom.md ("Governor margin").
+SINE_FEEDFORWARD_RATE = 0.4
+#: Bound of the feed-forward's correction |δ| = |c - 1| (-): the nominal loops need up to 0.56 (10 Hz: the
+#: loop's 1.156 at 34° lag before it); the bound keeps a mismatched plant near its resonance (the
+#: ``payload`` case's 90 kg plant at 1 Hz would need |δ| ≈ 2.4) from driving the valve into saturation.
+SINE_CORRECTION_MAX = 0.7
+
+__all__ = ["REF_P_SLOTS", "SINE_FEEDFORWARD_RATE", "sine_adapt", "REF_S_SLOTS", "FirstModeModel", "GovernedTrajectory", "ReferenceGenerator",
            "ReferenceSample", "reference_step"]
 
 
@@ -177,10 +186,14 @@ class ReferenceSample(NamedTuple):
 
 
 #: Constants of :func:`reference_step`: k1 = C/L, k2 = (C/L) 2ζ/ω (s), C_φ/C_y (rad/m), the Tustin
-#: matrix a11, a12, a21, a22 and input b1, b2 of the mode model, ω (rad/s), ζ, C_y (m s²/rad), invert (0/1).
-REF_P_SLOTS = 13
-#: State: z (m), ż (m/s), the last θ̈_c (rad/s²), started (0/1).
-REF_S_SLOTS = 4
+#: matrix a11, a12, a21, a22 and input b1, b2 of the mode model, ω (rad/s), ζ, C_y (m s²/rad), invert (0/1),
+#: steady sine (0/1: the sine's share of the tip target is the mode's steady-state response, not integrated),
+#: κ of the sine's adaptive feed-forward (per cycle, 0: off), the sample time h (s).
+REF_P_SLOTS = 16
+#: State: z (m), ż (m/s), the last θ̈_c (rad/s²), started (0/1), the feed-forward's in-phase and quadrature
+#: corrections δa, δb (-) of the commanded sine, the valve saturated in the last sample (0/1), the filtered
+#: phasors of the boom angle Y (rad, 2) and of the commanded sine U (rad, 2), the filter's weight (-).
+REF_S_SLOTS = 12
 
 
 def reference_step(rp, rs, tp, t_s):
@@ -197,28 +210,116 @@ def reference_step(rp, rs, tp, t_s):
         thdd = a + k1 * sn - k2 * c5
     else:
         th, thd, thdd = q, v, a
-    if tp[63] != 0.0:  # the sine passes through
-        sq, sv, sa = trajectory_sine(tp, t_s)
-        th, thd, thdd, q = th + sq, thd + sv, thdd + sa, q + sq
     w = rp[9]
     zeta = rp[10]
     c = rp[11]
+    # the sine's share of the tip target (m, m/s, m/s²), when it is the steady state (see the module docstring)
+    zs = 0.0
+    zsd = 0.0
+    zsdd = 0.0
+    u = thdd  # what drives the integrated mode model
+    if tp[63] != 0.0:  # the sine passes through, corrected by the adaptive feed-forward (sine_adapt)
+        sq, sv, sa = trajectory_sine(tp, t_s)
+        q = q + sq
+        om = tp[65]  # the packed sine: flag, A, Ω, start, ramp (vdc.trajectory.pack_trajectory)
+        ga = 1.0 + rs[4]
+        gb = rs[5]
+        # g A sin(Ωτ + φ) = (g cos φ) sin + (g sin φ) cos, with cos = θ̇_sine/(AΩ), and its derivatives
+        sq, sv, sa = ga * sq + gb * sv / om, ga * sv + gb * sa / om, ga * sa - gb * om * sv
+        th, thd, thdd = th + sq, thd + sv, thdd + sa
+        if rp[13] != 0.0:
+            # K = -ω₁² C / (ω₁² - Ω² + 2jζω₁Ω), z_ss = Re(K U e^{jΩt}) = K_r u + (K_i/Ω) u̇ with
+            # u = θ̈_sine, u̇ = -Ω² θ̇_sine (exact after the fade-in, continuous through it)
+            dr = w * w - om * om
+            di = 2.0 * zeta * w * om
+            den = dr * dr + di * di
+            kr = -w * w * c * dr / den
+            ki = w * w * c * di / den
+            zs = kr * sa - ki * om * sv
+            zsd = -om * om * kr * sv - om * ki * sa
+            zsdd = -om * om * zs
+        else:
+            u = thdd
     if rs[3] == 0.0:  # start quasi-statically on the present acceleration
-        rs[0] = -c * thdd
+        rs[0] = -c * u
         rs[1] = 0.0
     else:
-        u2 = rs[2] + thdd
+        u2 = rs[2] + u
         z = rs[0]
         zd = rs[1]
         rs[0] = rp[3] * z + rp[4] * zd + rp[7] * u2
         rs[1] = rp[5] * z + rp[6] * zd + rp[8] * u2
-    rs[2] = thdd
+    rs[2] = u
     rs[3] = 1.0
     z = rs[0]
     zd = rs[1]
-    zdd = -2.0 * zeta * w * zd - w * w * z - w * w * c * thdd
+    zdd = -2.0 * zeta * w * zd - w * w * z - w * w * c * u + zsdd
+    z = z + zs
+    zd = zd + zsd
     r = rp[2]
     return th, thd, thdd, q, z, zd, zdd, r * z, r * zd, r * zdd
+
+
+def sine_adapt(rp, rs, tp, t_s, theta):
+    """One update of the sine's adaptive feed-forward from the measured boom angle ``theta`` (rad).
+
+    Adaptive feed-forward cancellation at the known frequency Ω (Bodson, Sacks & Khosla, IEEE TAC 39(9),
+    1994; not in the thesis).  With phasors ``X = x_s + j x_c`` of ``x = x_s sin Ωτ + x_c cos Ωτ`` the
+    commanded sine is ``A (1 + δ)``, ``δ = δa + j δb``, and ``δ' = 2γ E conj(T̂)/(A |T̂|)``: a gradient on the
+    demodulated error ``e = θ_gov - θ`` (``E`` its phasor), turned by the loop's phase at Ω, which is
+    identified online as ``T̂ = Y/U`` from the boom angle's and the command's phasors demodulated through
+    the same first-order low-pass (rate γ; their ratio carries neither its lag nor the start-up), with
+    γ = κ f (κ per cycle of the sine).  The plain gradient (no turn, until the filter's weight is 1/2)
+    converges only while that phase is within ±90°; the turn keeps it converging where the loop leads
+    or lags more (the ``payload`` case's mismatched plant leads by ~104° at 1 Hz).  It stops only when the
+    boom's sine at Ω is the governed one, so the amplitude ratio and the lag go to 1 and 0 whatever the
+    loop's gain there.  Adapts after the sine's fade-in; the path's share of ``e`` (no component at Ω)
+    averages out; ``|δ| ≤`` :data:`SINE_CORRECTION_MAX`; backs off while the valve saturates.
+    """
+    if tp[63] == 0.0 or rp[14] == 0.0:
+        return
+    a = tp[64]
+    om = tp[65]
+    if a <= 0.0 or t_s - tp[66] < tp[67]:
+        return
+    if rs[6] != 0.0:  # the valve saturated: back off towards the uncorrected sine at the rate 2γ
+        leak = 1.0 - 2.0 * rp[14] * (om / (2.0 * math.pi)) * rp[15]
+        rs[4] *= leak
+        rs[5] *= leak
+        return
+    q = path_derivatives(tp, t_s)[0]
+    sq, sv, _ = trajectory_sine(tp, t_s)
+    e = q + sq - theta
+    sn = sq / a
+    cs = sv / (a * om)
+    gam = rp[14] * (om / (2.0 * math.pi)) * rp[15]
+    # the loop's phase at Ω, identified online: T̂ = Y/U from the demodulated boom angle Y and command U
+    u = a * ((1.0 + rs[4]) * sn + rs[5] * cs)
+    y = theta - q
+    rs[7] += gam * (2.0 * y * sn - rs[7])
+    rs[8] += gam * (2.0 * y * cs - rs[8])
+    rs[9] += gam * (2.0 * u * sn - rs[9])
+    rs[10] += gam * (2.0 * u * cs - rs[10])
+    rs[11] += gam * (1.0 - rs[11])
+    # gradient step on the phasor E of e, turned by -arg T̂ (conj(T̂)/|T̂| = conj(Y) U / |Y U|)
+    ga = 2.0 * gam * e * sn / a
+    gb = 2.0 * gam * e * cs / a
+    pr = rs[7] * rs[9] + rs[8] * rs[10]
+    pi_ = rs[7] * rs[10] - rs[8] * rs[9]
+    pm = math.hypot(pr, pi_)
+    if rs[11] >= 0.5 and pm > 0.0:
+        pr /= pm
+        pi_ /= pm
+        ga, gb = ga * pr - gb * pi_, ga * pi_ + gb * pr
+    da = rs[4] + ga
+    db = rs[5] + gb
+    # projection onto |δ| <= SINE_CORRECTION_MAX: beyond ±90° of loop phase at Ω the gradient runs away
+    mag = math.hypot(da, db)
+    if mag > SINE_CORRECTION_MAX:
+        da *= SINE_CORRECTION_MAX / mag
+        db *= SINE_CORRECTION_MAX / mag
+    rs[4] = da
+    rs[5] = db
 
 
 class ReferenceGenerator:
@@ -238,11 +339,25 @@ class ReferenceGenerator:
     invert_path : bool, keyword-only
         Lead the joint on the path (default True).  False: the joint follows
         θ_d, the tip target is still the mode's response.
+    sine_response : {"steady", "integrated"}, keyword-only
+        The sine's share of the tip target: ``"steady"`` (default) the mode's
+        steady-state response to the sine, no free oscillation; ``"integrated"``
+        the mode model driven by the sine from rest (free oscillation at ω₁
+        included, the former behaviour).
+    sine_feedforward_rate : float, keyword-only
+        κ of :func:`sine_adapt` (per cycle of the sine); 0 switches the adaptive feed-forward off.
     """
 
-    __slots__ = ("trajectory", "model", "h", "invert", "p", "s", "tp")
+    __slots__ = ("trajectory", "model", "h", "invert", "steady", "p", "s", "tp")
 
-    def __init__(self, trajectory, model: FirstModeModel, *, sample_time_s: float, invert_path: bool = True) -> None:
+    def __init__(self, trajectory, model: FirstModeModel, *, sample_time_s: float, invert_path: bool = True,
+                 sine_response: str = "steady", sine_feedforward_rate: float = SINE_FEEDFORWARD_RATE) -> None:
+        if sine_response not in ("steady", "integrated"):
+            raise ValueError(f"sine_response must be 'steady' or 'integrated', got {sine_response!r}")
+        self.steady = sine_response == "steady"
+        gamma = float(sine_feedforward_rate)
+        if not (math.isfinite(gamma) and gamma >= 0.0):
+            raise ValueError(f"sine_feedforward_rate must be finite and >= 0, got {sine_feedforward_rate!r}")
         h = float(sample_time_s)
         if not (math.isfinite(h) and h > 0.0):
             raise ValueError(f"sample_time_s must be finite and > 0, got {sample_time_s!r}")
@@ -268,7 +383,8 @@ class ReferenceGenerator:
         p11, p12, p21, p22 = 1.0 + hh * a[0][0], hh * a[0][1], hh * a[1][0], 1.0 + hh * a[1][1]
         b = -w * w * c * hh  # h B / 2 (second entry; the first is 0)
         self.p = np.array([k1, k2, ratio, i11 * p11 + i12 * p21, i11 * p12 + i12 * p22, i21 * p11 + i22 * p21,
-                           i21 * p12 + i22 * p22, i12 * b, i22 * b, w, z, c, 1.0 if self.invert else 0.0])
+                           i21 * p12 + i22 * p22, i12 * b, i22 * b, w, z, c, 1.0 if self.invert else 0.0,
+                           1.0 if self.steady else 0.0, gamma, h])
         self.s = np.zeros(REF_S_SLOTS)
         self.reset()
 
