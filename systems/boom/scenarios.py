@@ -356,7 +356,8 @@ def _adaptation_gains(settings):
 #: pure-sine limit the governed sine may use; ``"pressure"``: cavitation while braking, 1 Hz; ``"command"``:
 #: the ±10 V valve command, 3-10 Hz) when ``governor_margin`` is not given; measured on measurements 2-4
 #: (seed 0): docs/boom.md ("Governor margin").  Another mechanism (the stroke end) gets the smaller one.
-GOVERNOR_MARGINS = {"vdc": {"pressure": 0.90, "command": 0.96}, "p": {"pressure": 0.55, "command": 0.55}}
+#: The VDC's 0.895 at 1 Hz: the largest with no cavitation refill on seeds 0-4 (0.90 refilled on seed 3).
+GOVERNOR_MARGINS = {"vdc": {"pressure": 0.895, "command": 0.96}, "p": {"pressure": 0.55, "command": 0.55}}
 
 
 def governor_margin(opts: PathOptions, controller: str, limiting: str = "pressure") -> float:
