@@ -102,6 +102,21 @@ started, the governor's amplitude (once m̂_L has settled ≥ 3 kg from the
 value they were built for), and the observer's modal model
 (:class:`systems.boom.controllers.vdc.observer.load.LoadAwareObserver`).
 
+The actuator's piston-velocity gain ``k_x`` (thesis 5.152-5.153, the
+``K_x e_x`` term of the pressure law) is scheduled with the load, ``k_x ·
+min(1, m_L0 / m̂_L)`` (``m_L0`` = 60 kg; lighter loads keep the tuned gain;
+``AdaptationGains.schedule_k_x``).  Why: with 120 kg on the tip the hold at 50°
+of measurement 2 falls into a 15-17 Hz limit cycle whenever the piston keeps
+sliding at the end of the path (stiction hides it otherwise; valve RMS
+2.5 V, 0.95° peak to peak, seeds 0, 1 and 4 once the load is known before the
+path), and the sine excites the same mode (10.8-11.3 mm of tip-estimate
+error).  Halving one gain at a time on measurement 2 at 120 kg, seed 1
+(``python -m systems.boom.studies.adaptation_grid`` and the closing note in
+docs/boom.md): only ``k_x`` removed the cycle (valve RMS in the hold 2.5 →
+0.03 V, tip estimate 12 → 1.2 mm); ``k_fv``, ``k_fb``, ``k_fi``, ``k_fp`` and
+``λ_f`` did not.  The inverse-mass law keeps the ratio of ``k_x`` to the
+load it moves at the tuned value (0.5 at 120 kg, the halving measured).
+
 Per sample
 ----------
 :func:`adaptation_sample` (the drives, one projection step and the estimates
@@ -126,7 +141,7 @@ from fem.constants import GRAVITY_M_S2
 from systems.boom.params.rigid import ClosedChainBodies
 from vdc.adaptation import AdaptedParameter, ProjectionAdapter, projection_step
 from vdc.planar import gravity_in_frame, regressor
-from vdc.subsystems.valve_cylinder import P_FLOW_A, P_FLOW_B, P_INV_BETA, P_THETA_F, P_VM
+from vdc.subsystems.valve_cylinder import P_FLOW_A, P_FLOW_B, P_INV_BETA, P_KX, P_THETA_F, P_VM
 from vdc.subsystems.closed_chain import CHAIN_THETA
 from systems.boom.controllers.vdc.flexible_link import P_I_TIP, P_M_TIP
 from vdc.subsystems.closed_chain import chain_frame_accelerations
@@ -195,6 +210,7 @@ class AdaptationGains:
     reference_angle_rad: float = math.radians(50.0)
     tau_composite_s: float = 0.15
     groups: tuple[str, ...] = ("tip mass",)
+    schedule_k_x: bool = True
 
     def __post_init__(self) -> None:
         for name in ("tau_load_s", "tau_slow_s", "tau_composite_s"):
@@ -302,7 +318,10 @@ A_I_BETA = A_I_FRIC + 7
 A_I_AA = A_I_BETA + 1
 A_I_AB = A_I_AA + 1
 A_I_VALVE = A_I_AB + 1
-A_HDR = A_I_VALVE + 4
+# the actuator's nominal k_x (NaN: not scheduled) and the nominal tip mass (kg) of the k_x schedule
+A_KX0 = A_I_VALVE + 4
+A_M0 = A_KX0 + 1
+A_HDR = A_M0 + 1
 # State ``s``: the estimates, the drives as integrated, the drives before the rate limit (n each), the
 # tip mass the reference generator was built for (kg).
 
@@ -401,8 +420,11 @@ def apply_estimates(p, s, chain_p, flex_p, act_p):
             chain_p[o + 3] = s[int(p[j + 3])]
             chain_p[o + 4] = 0.0
             chain_p[o + 5] = 0.0
-    flex_p[P_M_TIP] = s[int(p[A_I_TIP_M])]
+    m_tip = s[int(p[A_I_TIP_M])]
+    flex_p[P_M_TIP] = m_tip
     flex_p[P_I_TIP] = s[int(p[A_I_TIP_I])]
+    if p[A_KX0] == p[A_KX0]:  # the k_x schedule (module docstring, "Certainty equivalence")
+        act_p[P_KX] = p[A_KX0] * min(1.0, p[A_M0] / max(m_tip, 1e-9))
     if p[A_G_ACT] != 0.0:
         for k in range(7):
             act_p[P_THETA_F + k] = s[int(p[A_I_FRIC + k])]
@@ -470,11 +492,17 @@ class BoomAdaptation:
     enabled : bool
         False: estimates stay nominal, drives are still computed (the fixed
         controller with the bookkeeping, for the gain rule's ``s_ref``).
+    k_x_nominal : float or None
+        The actuator's nominal ``k_x`` (:class:`~systems.boom.controllers.vdc.gains.VDCGains`); given, it
+        is scheduled with the adapted tip mass, ``k_x · min(1, m_L0 / m̂_L)`` (module docstring,
+        "Certainty equivalence"); None: not scheduled.
     """
 
     def __init__(self, table: tuple[AdaptedParameter, ...], *, sample_time_s: float, enabled: bool = True,
                  composite_time_s: float = AdaptationGains.tau_composite_s,
-                 groups: tuple[str, ...] = GROUPS) -> None:
+                 groups: tuple[str, ...] = GROUPS, k_x_nominal: float | None = None) -> None:
+        if k_x_nominal is not None and not (math.isfinite(k_x_nominal) and k_x_nominal >= 0.0):
+            raise ValueError(f"k_x_nominal must be a finite number >= 0 or None, got {k_x_nominal!r}")
         self.adapter = ProjectionAdapter(table, sample_time_s=sample_time_s, enabled=enabled)
         self.groups = tuple(groups)
         self._active = [q.group in self.groups for q in table]
@@ -501,7 +529,9 @@ class BoomAdaptation:
         hdr[A_I_TIP_M], hdr[A_I_TIP_I] = self.i_tip_m, self.i_tip_i
         hdr[A_I_FRIC:A_I_BETA] = self.i_fric
         hdr[A_I_BETA], hdr[A_I_AA], hdr[A_I_AB] = self.i_beta, self.i_aa, self.i_ab
-        hdr[A_I_VALVE:A_HDR] = self.i_valve
+        hdr[A_I_VALVE:A_KX0] = self.i_valve
+        hdr[A_KX0] = math.nan if k_x_nominal is None else float(k_x_nominal)
+        hdr[A_M0] = table[self.i_tip_m].nominal
         #: The constants and the state of the per-sample functions (``A_*`` above; the state: estimates,
         #: drives, raw drives, the reference generator's tip mass).
         self.p = np.concatenate([hdr, [q.gain for q in table], [q.lower for q in table], [q.upper for q in table],

@@ -326,7 +326,8 @@ class VDCController:
             table = parameter_table(boom, bodies, hydraulics_params, lambda_f=g.lambda_f,
                                     static_sag_per_kg_m=sag_per_kg, gains=ag)
             self.adaptation = BoomAdaptation(table, sample_time_s=h, enabled=bool(adapt),
-                                             composite_time_s=ag.tau_composite_s, groups=ag.groups)
+                                             composite_time_s=ag.tau_composite_s, groups=ag.groups,
+                                             k_x_nominal=g.k_x if (adapt and ag.schedule_k_x) else None)
             self.actuator.track_regressors = True
         self._reference0 = self.reference
         self._trajectory0 = trajectory

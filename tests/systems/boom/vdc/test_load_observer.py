@@ -10,7 +10,7 @@ import pytest
 
 from systems.boom.params import BoomParams, ClosedChainGeometry
 from fem.constants import GRAVITY_M_S2
-from systems.boom.controllers.vdc.observer.load import StaticShapeTable, TipLoadEstimator
+from systems.boom.controllers.vdc.observer.load import LoadEstimatorConfig, StaticShapeTable, TipLoadEstimator
 
 BOOM, GEOM = BoomParams(), ClosedChainGeometry()
 
@@ -45,7 +45,8 @@ def _feed(est, table, theta, mass, bias, rng, seconds):
 def test_mass_and_biases_from_two_poses(table):
     rng = np.random.default_rng(4)
     bias = np.array([0.09, -0.05, 0.12])  # ~10 mg per axis
-    est = TipLoadEstimator(table, 60.0)
+    # the early report of a far-off load is tested in test_adaptive_load_limits.py; here the two-pose fit alone
+    est = TipLoadEstimator(table, 60.0, config=LoadEstimatorConfig(early_sigmas=0.0))
     _feed(est, table, math.radians(22.68), 105.0, bias, rng, 1.0)
     assert est.mass_kg == 60.0  # one pose: mass and biases are not separable, the nominal is kept
     # the move between the poses (1 s at constant rate: gated out as not quasi-static)

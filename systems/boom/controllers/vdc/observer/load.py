@@ -120,7 +120,20 @@ class LoadEstimatorConfig:
         once the quasi-static data span this much of θ (10°): at one pose
         the mass and the biases cannot be told apart (module docstring) and
         the fit would hand the controller a bias-sized load error (±7 kg,
-        ~17 mm at the tip).
+        ~17 mm at the tip).  Unless the load is that far off the nominal that
+        even one pose tells it (``early_sigmas``).
+    early_sigmas : float
+        Before the data span ``min_pose_span_rad`` the estimate is reported
+        once it departs from the nominal mass by this many of its own
+        posterior standard deviations (4; 0 switches it off).  The posterior
+        σ of the mass (``inv(JᵀWJ)``, the bias prior included) is what a
+        bias-sized error costs at one pose (~6 kg at the 22.68° rest); a load
+        60 kg off is then handed over as ~±6 kg instead of as 60 kg.  Why:
+        with 120 kg on measurement 2 (seeds 1 and 4) the hold at 50° falls
+        into a 17 Hz limit cycle (θ̇ RMS 0.6 rad/s) before its first
+        quasi-static block, so the 10° span was never reached and the tip
+        estimate stayed 125 mm off; the rest before the path already gave
+        117.9 kg.  Once the span is reached the fit over every pose takes over.
     warmup_samples : int
         Samples ignored after :meth:`TipLoadEstimator.reset` (50 = 0.1 s): the
         first accelerometer readings of a run are the start transient, not
@@ -147,6 +160,7 @@ class LoadEstimatorConfig:
     min_pose_span_rad: float = math.radians(10.0)
     warmup_samples: int = 50
     smoothing_s: float = 0.3
+    early_sigmas: float = 4.0
 
     def __post_init__(self) -> None:
         for name in ("block_samples", "update_every_blocks", "warmup_samples"):
@@ -158,6 +172,9 @@ class LoadEstimatorConfig:
             v = getattr(self, name)
             if not (isinstance(v, (int, float)) and math.isfinite(v) and v > 0.0):
                 raise ValueError(f"{name} must be a finite number > 0, got {v!r}")
+        if not (isinstance(self.early_sigmas, (int, float)) and math.isfinite(self.early_sigmas)
+                and self.early_sigmas >= 0.0):
+            raise ValueError(f"early_sigmas must be a finite number >= 0, got {self.early_sigmas!r}")
         lo, hi = self.mass_bounds_kg
         if not (0.0 <= lo < hi):
             raise ValueError(f"mass_bounds_kg must satisfy 0 <= lower < upper, got {self.mass_bounds_kg!r}")
@@ -411,6 +428,9 @@ class TipLoadEstimator:
         self._bins: dict[int, list] = {}  # bin -> [count_blocks, Σθ, Σθ̇², Σa (n)]
         self._blocks = 0
         self.n_blocks_used = 0
+        self.mass_std_kg = math.inf
+        #: Whether the load was reported before the poses spanned ``min_pose_span_rad`` (``early_sigmas``).
+        self.early = False
 
     @property
     def observable(self) -> bool:
@@ -499,11 +519,16 @@ class TipLoadEstimator:
             p[0] = min(max(p[0], lo), hi)
         self.fit_mass_kg = float(p[0])
         self.bias_m_s2 = p[1:].copy()
+        # the mass's posterior σ at the last linearisation (the Gauss-Newton normal matrix, priors included)
+        self.mass_std_kg = float(math.sqrt(np.linalg.inv(jtj)[0, 0]))
         keys = self._bins.keys()
         span = (max(keys) - min(keys) + 1) * cfg.bin_width_rad
         self.n_fits += 1
         if span >= cfg.min_pose_span_rad:
             self.s[E_OBSERVABLE] = 1.0
+        elif cfg.early_sigmas > 0.0 and abs(self.fit_mass_kg - self.nominal_mass_kg) >= cfg.early_sigmas * self.mass_std_kg:
+            self.s[E_OBSERVABLE] = 1.0  # far enough off the nominal that one pose tells it (early_sigmas)
+            self.early = True
 
     def tip_correction(self, theta: float) -> tuple[float, float]:
         """Static tip deflection and slope of the estimated mass minus those of the nominal (m, rad)."""
