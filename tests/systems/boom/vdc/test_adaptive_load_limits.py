@@ -56,20 +56,39 @@ def test_posterior_sigma_at_one_pose_is_the_bias_prior_over_the_sensitivity(tabl
     assert 2.0 < est.mass_std_kg < 10.0  # a bias-sized error at one pose, not a vacuous bound
 
 
-def test_a_load_far_off_the_nominal_is_reported_from_the_rest_pose(table):
+def _stay_unsettled(est, table, mass_kg, seconds, theta=math.radians(50.0)):
+    """At a new pose, every block rejected (a vibration slope rate above the gate, as in a limit cycle)."""
+    phi, _ = table.imu_slopes(theta, mass_kg)
+    for _ in range(int(seconds / 0.002)):
+        est.update(theta, 0.0, (0.01, 0.01, 0.01), GRAVITY_M_S2 * np.sin(theta + phi) + BIAS)
+
+
+def test_a_far_load_is_kept_back_at_the_rest_pose(table):
     est = _rest(table, 120.0)
+    assert not est.observable and est.mass_kg == 60.0
+    assert abs(est.fit_mass_kg - 60.0) > 4.0 * est.mass_std_kg  # the fit itself already sees it
+
+
+def test_a_far_load_is_reported_when_the_new_pose_never_settles(table):
+    est = _rest(table, 120.0)
+    _stay_unsettled(est, table, 120.0, 1.5)
+    assert not est.observable  # 1.5 s < early_wait_blocks (2 s)
+    _stay_unsettled(est, table, 120.0, 1.0)
     assert est.observable and est.early
     assert abs(est.fit_mass_kg - 120.0) <= 3.0 * est.mass_std_kg  # within its own error bar
+    _stay_unsettled(est, table, 120.0, 3.0)
     assert abs(est.mass_kg - est.fit_mass_kg) < 0.5  # the smoothed report has followed the fit
 
 
 def test_a_load_near_the_nominal_waits_for_the_second_pose(table):
     est = _rest(table, 66.0)
+    _stay_unsettled(est, table, 66.0, 3.0)
     assert not est.observable and not est.early and est.mass_kg == 60.0
 
 
 def test_early_report_can_be_switched_off(table):
     est = _rest(table, 120.0, config=LoadEstimatorConfig(early_sigmas=0.0))
+    _stay_unsettled(est, table, 120.0, 3.0)
     assert not est.observable and est.mass_kg == 60.0
 
 

@@ -123,9 +123,16 @@ class LoadEstimatorConfig:
         ~17 mm at the tip).  Unless the load is that far off the nominal that
         even one pose tells it (``early_sigmas``).
     early_sigmas : float
-        Before the data span ``min_pose_span_rad`` the estimate is reported
-        once it departs from the nominal mass by this many of its own
-        posterior standard deviations (4; 0 switches it off).  The posterior
+        When the boom has come to a new pose (``min_pose_span_rad`` from every
+        pose with data, the mean θ̇ of its last ``early_wait_blocks`` blocks
+        within ``gate_rate_rad_s``) without one quasi-static block there, the
+        one-pose estimate is reported if it departs from the nominal mass by
+        this many of its own posterior standard deviations (4; 0 switches it
+        off).  Where the second pose gives quasi-static blocks (every run but
+        the one below) nothing changes: reported at rest before the path, the
+        bias-sized error of the one-pose estimate (−8 kg at 120 kg, +3 kg at 30 kg)
+        was inverted into measurement 1's path and left 5-21 mm of residual
+        vibration (measured with the grid study).  The posterior
         σ of the mass (``inv(JᵀWJ)``, the bias prior included) is what a
         bias-sized error costs at one pose (~6 kg at the 22.68° rest); a load
         60 kg off is then handed over as ~±6 kg instead of as 60 kg.  Why:
@@ -134,6 +141,10 @@ class LoadEstimatorConfig:
         quasi-static block, so the 10° span was never reached and the tip
         estimate stayed 125 mm off; the rest before the path already gave
         117.9 kg.  Once the span is reached the fit over every pose takes over.
+    early_wait_blocks : int
+        Blocks at the new pose without a quasi-static one before the early
+        report (10 = 2 s; the holds that settle give their first block well
+        within it).
     warmup_samples : int
         Samples ignored after :meth:`TipLoadEstimator.reset` (50 = 0.1 s): the
         first accelerometer readings of a run are the start transient, not
@@ -161,9 +172,10 @@ class LoadEstimatorConfig:
     warmup_samples: int = 50
     smoothing_s: float = 0.3
     early_sigmas: float = 4.0
+    early_wait_blocks: int = 10
 
     def __post_init__(self) -> None:
-        for name in ("block_samples", "update_every_blocks", "warmup_samples"):
+        for name in ("block_samples", "update_every_blocks", "warmup_samples", "early_wait_blocks"):
             v = getattr(self, name)
             if not (isinstance(v, int) and v >= (0 if name == "warmup_samples" else 1)):
                 raise ValueError(f"{name} must be an integer >= {0 if name == 'warmup_samples' else 1}, got {v!r}")
@@ -429,6 +441,7 @@ class TipLoadEstimator:
         self._blocks = 0
         self.n_blocks_used = 0
         self.mass_std_kg = math.inf
+        self._away_rates: list[float] = []
         #: Whether the load was reported before the poses spanned ``min_pose_span_rad`` (``early_sigmas``).
         self.early = False
 
@@ -464,7 +477,10 @@ class TipLoadEstimator:
         quasi_static = (abs(rate) <= cfg.gate_rate_rad_s
                         and abs(accel) <= cfg.gate_accel_rad_s2
                         and float(np.max(np.abs(self._rates))) / n <= cfg.gate_slope_rate_rad_s)
+        if not quasi_static and not self.observable and self._bins and cfg.early_sigmas > 0.0:
+            self._check_early(s[E_SUM_TH] / n, rate)
         if quasi_static and np.all(np.isfinite(acc)):
+            self._away_rates.clear()
             th = s[E_SUM_TH] / n
             key = int(math.floor(th / cfg.bin_width_rad))
             b = self._bins.get(key)
@@ -482,6 +498,23 @@ class TipLoadEstimator:
                 self._blocks = 0
                 self._fit()
         s[E_COUNT:] = 0.0
+
+    def _check_early(self, theta: float, rate: float) -> None:
+        """Count a rejected block at a new pose; report a far-off one-pose estimate after ``early_wait_blocks``
+        (``early_sigmas`` in :class:`LoadEstimatorConfig`)."""
+        cfg = self.config
+        away = min(abs(theta - b[1] / b[0]) for b in self._bins.values()) >= cfg.min_pose_span_rad
+        if not away:
+            self._away_rates.clear()
+            return
+        # arrived: the mean θ̇ over the last early_wait_blocks blocks within the gate (a hold that oscillates
+        # has block means of ±0.025 rad/s, a path ~0.1 rad/s of one sign)
+        self._away_rates.append(rate)
+        recent = self._away_rates[-cfg.early_wait_blocks:]
+        if (len(recent) >= cfg.early_wait_blocks and abs(sum(recent) / len(recent)) <= cfg.gate_rate_rad_s
+                and abs(self.fit_mass_kg - self.nominal_mass_kg) >= cfg.early_sigmas * self.mass_std_kg):
+            self.s[E_OBSERVABLE] = 1.0
+            self.early = True
 
     def _fit(self, iterations: int = 2) -> None:
         cfg = self.config
@@ -526,9 +559,6 @@ class TipLoadEstimator:
         self.n_fits += 1
         if span >= cfg.min_pose_span_rad:
             self.s[E_OBSERVABLE] = 1.0
-        elif cfg.early_sigmas > 0.0 and abs(self.fit_mass_kg - self.nominal_mass_kg) >= cfg.early_sigmas * self.mass_std_kg:
-            self.s[E_OBSERVABLE] = 1.0  # far enough off the nominal that one pose tells it (early_sigmas)
-            self.early = True
 
     def tip_correction(self, theta: float) -> tuple[float, float]:
         """Static tip deflection and slope of the estimated mass minus those of the nominal (m, rad)."""
