@@ -26,7 +26,7 @@ def _case(scenario, load, *, fails=()):
 
 
 @pytest.mark.parametrize("scenario,load", [_case("measurement1", m) for m in LOADS]
-                         + [_case("measurement2", m, fails=(120.0,)) for m in LOADS])
+                         + [_case("measurement2", m) for m in LOADS])
 def test_tip_estimate_within_5_mm(rows, scenario, load):
     assert rows[(scenario, load, "adaptive")]["tip_estimate_rms_error_last5_mm"] <= 5.0
 
