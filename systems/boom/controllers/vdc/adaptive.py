@@ -85,12 +85,11 @@ Robustness (measured)
   drives recorded, but on this plant their tracking-error drives are
   dominated by what the rigid model leaves out (the GMA filter lags, the
   flexible modes).  Measured (docs/boom.md table ``boom:adaptation-groups``,
-  :func:`systems.boom.docs.adaptation_groups_rows`): adding the rigid
-  bodies, the friction or the cylinder parameters tips the 120 kg
-  measurement 2 into a 0.28° limit cycle in the hold (6 mm residual
-  vibration, and the load never becomes observable); the load's rotary
-  inertia raises measurement 1's residual vibration at 90 kg from 0.35 to
-  1.2 mm; the valve coefficients change little (0.35 → 0.47 mm).
+  :func:`systems.boom.docs.adaptation_groups_rows`): before the ``k_x``
+  schedule (below), adding the rigid bodies, the friction or the cylinder
+  parameters tipped the 120 kg measurement 2 into a 0.28° limit cycle in
+  the hold; with it no group does (seed 0), and the load's rotary inertia
+  still raises measurement 1's residual vibration at 90 kg (0.41 → 0.62 mm).
   ``adapt_groups`` in the run settings switches them on.
 
 Certainty equivalence (:class:`systems.boom.controllers.vdc.controller.VDCController`)
