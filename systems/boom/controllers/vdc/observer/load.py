@@ -120,7 +120,31 @@ class LoadEstimatorConfig:
         once the quasi-static data span this much of θ (10°): at one pose
         the mass and the biases cannot be told apart (module docstring) and
         the fit would hand the controller a bias-sized load error (±7 kg,
-        ~17 mm at the tip).
+        ~17 mm at the tip).  Unless the load is that far off the nominal that
+        even one pose tells it (``early_sigmas``).
+    early_sigmas : float
+        When the boom has come to a new pose (``min_pose_span_rad`` from every
+        pose with data, the mean θ̇ of its last ``early_wait_blocks`` blocks
+        within ``gate_rate_rad_s``) without one quasi-static block there, the
+        one-pose estimate is reported if it departs from the nominal mass by
+        this many of its own posterior standard deviations (4; 0 switches it
+        off).  Where the second pose gives quasi-static blocks (every run but
+        the one below) nothing changes: reported at rest before the path, the
+        bias-sized error of the one-pose estimate (−8 kg at 120 kg, +3 kg at 30 kg)
+        was inverted into measurement 1's path and left 5-21 mm of residual
+        vibration (measured with the grid study).  The posterior
+        σ of the mass (``inv(JᵀWJ)``, the bias prior included) is what a
+        bias-sized error costs at one pose (~6 kg at the 22.68° rest); a load
+        60 kg off is then handed over as ~±6 kg instead of as 60 kg.  Why:
+        with 120 kg on measurement 2 (seeds 1 and 4) the hold at 50° falls
+        into a 17 Hz limit cycle (θ̇ RMS 0.6 rad/s) before its first
+        quasi-static block, so the 10° span was never reached and the tip
+        estimate stayed 125 mm off; the rest before the path already gave
+        117.9 kg.  Once the span is reached the fit over every pose takes over.
+    early_wait_blocks : int
+        Blocks at the new pose without a quasi-static one before the early
+        report (10 = 2 s; the holds that settle give their first block well
+        within it).
     warmup_samples : int
         Samples ignored after :meth:`TipLoadEstimator.reset` (50 = 0.1 s): the
         first accelerometer readings of a run are the start transient, not
@@ -147,9 +171,11 @@ class LoadEstimatorConfig:
     min_pose_span_rad: float = math.radians(10.0)
     warmup_samples: int = 50
     smoothing_s: float = 0.3
+    early_sigmas: float = 4.0
+    early_wait_blocks: int = 10
 
     def __post_init__(self) -> None:
-        for name in ("block_samples", "update_every_blocks", "warmup_samples"):
+        for name in ("block_samples", "update_every_blocks", "warmup_samples", "early_wait_blocks"):
             v = getattr(self, name)
             if not (isinstance(v, int) and v >= (0 if name == "warmup_samples" else 1)):
                 raise ValueError(f"{name} must be an integer >= {0 if name == 'warmup_samples' else 1}, got {v!r}")
@@ -158,6 +184,9 @@ class LoadEstimatorConfig:
             v = getattr(self, name)
             if not (isinstance(v, (int, float)) and math.isfinite(v) and v > 0.0):
                 raise ValueError(f"{name} must be a finite number > 0, got {v!r}")
+        if not (isinstance(self.early_sigmas, (int, float)) and math.isfinite(self.early_sigmas)
+                and self.early_sigmas >= 0.0):
+            raise ValueError(f"early_sigmas must be a finite number >= 0, got {self.early_sigmas!r}")
         lo, hi = self.mass_bounds_kg
         if not (0.0 <= lo < hi):
             raise ValueError(f"mass_bounds_kg must satisfy 0 <= lower < upper, got {self.mass_bounds_kg!r}")
@@ -411,6 +440,10 @@ class TipLoadEstimator:
         self._bins: dict[int, list] = {}  # bin -> [count_blocks, Σθ, Σθ̇², Σa (n)]
         self._blocks = 0
         self.n_blocks_used = 0
+        self.mass_std_kg = math.inf
+        self._away_rates: list[float] = []
+        #: Whether the load was reported before the poses spanned ``min_pose_span_rad`` (``early_sigmas``).
+        self.early = False
 
     @property
     def observable(self) -> bool:
@@ -444,7 +477,10 @@ class TipLoadEstimator:
         quasi_static = (abs(rate) <= cfg.gate_rate_rad_s
                         and abs(accel) <= cfg.gate_accel_rad_s2
                         and float(np.max(np.abs(self._rates))) / n <= cfg.gate_slope_rate_rad_s)
+        if not quasi_static and not self.observable and self._bins and cfg.early_sigmas > 0.0:
+            self._check_early(s[E_SUM_TH] / n, rate)
         if quasi_static and np.all(np.isfinite(acc)):
+            self._away_rates.clear()
             th = s[E_SUM_TH] / n
             key = int(math.floor(th / cfg.bin_width_rad))
             b = self._bins.get(key)
@@ -462,6 +498,23 @@ class TipLoadEstimator:
                 self._blocks = 0
                 self._fit()
         s[E_COUNT:] = 0.0
+
+    def _check_early(self, theta: float, rate: float) -> None:
+        """Count a rejected block at a new pose; report a far-off one-pose estimate after ``early_wait_blocks``
+        (``early_sigmas`` in :class:`LoadEstimatorConfig`)."""
+        cfg = self.config
+        away = min(abs(theta - b[1] / b[0]) for b in self._bins.values()) >= cfg.min_pose_span_rad
+        if not away:
+            self._away_rates.clear()
+            return
+        # arrived: the mean θ̇ over the last early_wait_blocks blocks within the gate (a hold that oscillates
+        # has block means of ±0.025 rad/s, a path ~0.1 rad/s of one sign)
+        self._away_rates.append(rate)
+        recent = self._away_rates[-cfg.early_wait_blocks:]
+        if (len(recent) >= cfg.early_wait_blocks and abs(sum(recent) / len(recent)) <= cfg.gate_rate_rad_s
+                and abs(self.fit_mass_kg - self.nominal_mass_kg) >= cfg.early_sigmas * self.mass_std_kg):
+            self.s[E_OBSERVABLE] = 1.0
+            self.early = True
 
     def _fit(self, iterations: int = 2) -> None:
         cfg = self.config
@@ -499,6 +552,8 @@ class TipLoadEstimator:
             p[0] = min(max(p[0], lo), hi)
         self.fit_mass_kg = float(p[0])
         self.bias_m_s2 = p[1:].copy()
+        # the mass's posterior σ at the last linearisation (the Gauss-Newton normal matrix, priors included)
+        self.mass_std_kg = float(math.sqrt(np.linalg.inv(jtj)[0, 0]))
         keys = self._bins.keys()
         span = (max(keys) - min(keys) + 1) * cfg.bin_width_rad
         self.n_fits += 1
