@@ -29,3 +29,23 @@ def pytest_addoption(parser: pytest.Parser) -> None:
 def record_references(request: pytest.FixtureRequest) -> bool:
     """Whether this run records the exact references of its numeric environment."""
     return bool(request.config.getoption("--record-references"))
+
+
+def update_json_references(path, change) -> dict:
+    """Read-modify-write the JSON reference file ``path`` under an exclusive lock (the suite runs on several
+    pytest-xdist workers: without it two recording tests read the same old file and the last write drops
+    the other's entry): ``change(refs)`` edits the dict in place; returns it."""
+    import fcntl
+    import json
+    from pathlib import Path
+
+    path = Path(path)
+    with open(path.with_name(path.name + ".lock"), "w") as lock:
+        fcntl.flock(lock, fcntl.LOCK_EX)
+        refs = json.loads(path.read_text()) if path.is_file() else {}
+        change(refs)
+        tmp = path.with_name(path.name + ".tmp")
+        tmp.write_text(json.dumps(refs, indent=1, sort_keys=True) + "\n")
+        tmp.replace(path)
+    return refs
+

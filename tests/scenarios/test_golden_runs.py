@@ -63,8 +63,9 @@ def test_timeseries_bytes_are_the_references(label, args, tmp_path, record_refer
     refs = json.loads(REFERENCES.read_text()) if REFERENCES.is_file() else {}
     got = _sha256_of_run(args, tmp_path / "run")
     if record_references:
-        refs.setdefault(fp, {})[label] = got
-        REFERENCES.write_text(json.dumps(refs, indent=1, sort_keys=True) + "\n")
+        from tests.conftest import update_json_references
+
+        update_json_references(REFERENCES, lambda refs: refs.setdefault(fp, {}).__setitem__(label, got))
         return
     expected = refs.get(fp, {}).get(label)
     if expected is None:

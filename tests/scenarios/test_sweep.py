@@ -179,9 +179,11 @@ def test_no_override_is_bit_identical_to_before(controller, record_references):
                                  RECORD))
     s = run(RunConfig("measurement1", controller=controller, duration_s=2.0, write=False, record=False)).series
     if record_references:
-        here = before.setdefault(fingerprint(), {})
-        here.update({"environment": description(), controller: _digest(s)})
-        BEFORE.write_text(json.dumps(before, indent=1, sort_keys=True) + "\n")
+        from tests.conftest import update_json_references
+
+        before = update_json_references(BEFORE, lambda refs: refs.setdefault(fingerprint(), {}).update(
+            {"environment": description(), controller: _digest(s)}))
+        here = before[fingerprint()]
     assert _digest(s) == here[controller]
 
 
