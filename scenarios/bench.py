@@ -725,7 +725,7 @@ def suite_markdown(report: dict, tables: Sequence | None = None) -> str:
         lines += ["", f"| the first `python -m scenarios run {fr['scenario']} --controller {fr['controller']}` "
                       "on a machine (fresh interpreters, empty numba cache) | wall (s) | ratio to the cached run |",
                   "|---|---|---|",
-                  f"| first run: the Python path, the kernels compiled in the background "
+                  f"| first run: the controller's kernel as Python, compiled in the background "
                   f"| {fr['first_s']:.1f} | {fr['ratio']:.2f}× |",
                   f"| the background compile done (after the first run's start) | {fr['background_compile_s']:.1f} | |",
                   f"| every later run (compiled, cached) | {fr['cached_s']:.1f} | 1 |",

@@ -119,22 +119,24 @@ def test_bad_options_are_refused():
         _generator(1.0, sine_feedforward_rate=-1)
 
 
-def _run(scenario: str):
+def _run(scenario: str, seed: int = 0):
     from scenarios.runner import RunConfig, run
 
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
-        return run(RunConfig(scenario, controller="vdc", write=False, record=False, options={})).metrics
+        return run(RunConfig(scenario, controller="vdc", seed=seed, write=False, record=False, options={})).metrics
 
 
 @pytest.mark.slow
+@pytest.mark.parametrize("seed", range(5))
 @pytest.mark.parametrize("scenario, freq_hz, target_deg, max_lag_deg",
                          [("measurement2", 1.0, 0.96, 10.0), ("measurement3", 3.0, 2.0, 10.0),
                           ("measurement4", 10.0, 1.31, 30.0)])
-def test_vdc_tracks_at_the_limit(scenario, freq_hz, target_deg, max_lag_deg):
+def test_vdc_tracks_at_the_limit(scenario, freq_hz, target_deg, max_lag_deg, seed):
     """The issue's targets (0.9 × the open-loop limits 1.07° and 1.46° it measured; the plant's limits now
-    are 1.066° and 1.367°, docs/boom.md); the tracked amplitude is the fitted amplitude of the true angle."""
-    m = _run(scenario)
+    are 1.066° and 1.367°, docs/boom.md); the tracked amplitude is the fitted amplitude of the true angle.
+    Seeds 0-4 (the sensor noise): at 1 Hz the margin (0.895) is the largest that draws no refill on any."""
+    m = _run(scenario, seed)
     assert m["sine_amplitude_deg"] >= target_deg
     assert 0.95 <= m["sine_amplitude_ratio_gov"] <= 1.05
     assert abs(m["sine_lag_gov_deg"]) <= max_lag_deg
